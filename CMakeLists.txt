@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(camx VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CAMX_NATIVE "Compile for the host CPU (-march=native)" ON)
+set(CAMX_SANITIZE "" CACHE STRING "Sanitizers to enable: '', 'address,undefined' or 'thread'")
+option(CAMX_BUILD_TESTS "Build the test suite and benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics headers when
+  # Eigen's kernels are inlined; the warning carries no information about camx's code there.
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
+if(CAMX_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(CAMX_SANITIZE)
+  add_compile_options(-fsanitize=${CAMX_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${CAMX_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(cxxopts REQUIRED)
+
+# core: the method (model files, network, decomposition, policy, engine, metrics)
+add_library(camx_core
+  core/safetensors.cc
+  core/cam_model.cc
+  core/cam_net.cc
+  core/decompose.cc
+  core/spatial_grid.cc
+  core/policy.cc
+  core/engine.cc
+  core/metrics.cc
+  core/scenario.cc
+)
+target_include_directories(camx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(camx_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_definitions(camx_core PUBLIC CAMX_VERSION="${PROJECT_VERSION}")
+
+# envs: one env per file pair, registered in one table
+add_library(camx_envs
+  envs/swarm_scene.cc
+  envs/car.cc
+  envs/registry.cc
+)
+target_link_libraries(camx_envs PUBLIC camx_core)
+
+# cli: the camx command
+add_executable(camx cli/main.cc cli/eval.cc)
+target_link_libraries(camx PRIVATE camx_envs camx_core cxxopts::cxxopts)
+set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(CAMX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

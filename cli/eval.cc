@@ -1,0 +1,303 @@
+#include "cli/eval.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "core/cam_model.h"
+#include "core/engine.h"
+#include "core/scenario.h"
+#include "envs/registry.h"
+#include "envs/swarm_scene.h"
+
+namespace camx::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Resolved {
+  std::string env, setting, method, model, out;
+  int agents = 0, obstacles = -1, cases = 100, candidates = 2000, max_steps = 512, threads = 0;
+  std::optional<int> size;
+  std::optional<double> density;
+  uint64_t seed = 0;
+  bool model_is_default = false;
+};
+
+template <class T>
+void pick(std::optional<T>& dst, const std::optional<T>& flag, const std::optional<T>& file) {
+  if (flag) dst = flag;
+  else if (file) dst = file;
+}
+
+int bad(const std::string& msg) {
+  std::cerr << "camx eval: " << msg << "\n";
+  return 2;
+}
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+std::string human_time(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  const long t = static_cast<long>(s + 0.5);
+  char buf[32];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", t);
+  return buf;
+}
+
+// writes text to path through a temporary file and a rename, so a reader never sees half a file
+bool write_atomic(const fs::path& path, const std::string& text, std::string& err) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      err = tmp.string() + ": write failed";
+      return false;
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    err = path.string() + ": " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+// the progress line: cases done, agent-steps/s, ETA (on a terminal redrawn in place)
+class ProgressLine {
+ public:
+  ProgressLine(const EngineProgress& p, int total, bool enabled)
+      : p_(p), total_(total), enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0) {
+    if (enabled_) thread_ = std::thread([this] { loop(); });
+  }
+  ~ProgressLine() { stop(); }
+  void stop() {
+    if (!thread_.joinable()) return;
+    done_ = true;
+    thread_.join();
+    print(true);
+  }
+
+ private:
+  void loop() {
+    const auto period = std::chrono::milliseconds(tty_ ? 500 : 10000);
+    auto next = std::chrono::steady_clock::now() + period;
+    while (!done_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (std::chrono::steady_clock::now() >= next) {
+        print(false);
+        next += period;
+      }
+    }
+  }
+  void print(bool final) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const int done = p_.cases_done.load();
+    const double rate = el > 0 ? static_cast<double>(p_.agent_steps.load()) / el : 0.0;
+    const double eta = done > 0 ? el * (total_ - done) / done : NAN;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "cases %d/%d  %.0f agent-steps/s  elapsed %s  ETA %s", done,
+                  total_, rate, human_time(el).c_str(), final ? "0s" : human_time(eta).c_str());
+    if (tty_) std::cerr << "\r" << buf << "\033[K" << (final ? "\n" : "") << std::flush;
+    else std::cerr << buf << "\n";
+  }
+
+  const EngineProgress& p_;
+  int total_;
+  bool enabled_, tty_;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+int run_eval(const EvalArgs& a) {
+  // defaults <- scenario file <- flags
+  ScenarioFile file;
+  if (a.scenario) {
+    auto f = read_scenario(*a.scenario);
+    if (!f) return bad(f.error().message);
+    file = std::move(*f);
+  }
+  std::optional<std::string> env, setting, method, model, out;
+  std::optional<int> agents, obstacles, cases, candidates, max_steps, threads;
+  std::optional<uint64_t> seed;
+  Resolved r;
+  pick(env, a.env, file.env);
+  pick(setting, a.setting, file.setting);
+  pick(method, a.method, file.method);
+  pick(model, a.model, file.model);
+  pick(out, a.out, file.out);
+  pick(agents, a.agents, file.agents);
+  pick(obstacles, a.obstacles, file.obstacles);
+  pick(cases, a.cases, file.cases);
+  pick(candidates, a.candidates, file.candidates);
+  pick(max_steps, a.max_steps, file.max_steps);
+  pick(threads, a.threads, file.threads);
+  pick(seed, a.seed, file.seed);
+  pick(r.size, a.size, file.size);
+  pick(r.density, a.density, file.density);
+  r.env = env.value_or("car");
+  r.setting = setting.value_or("mixed");
+  r.method = method.value_or("cam");
+  r.agents = agents.value_or(r.setting == "static" || r.setting == "train" ? 3 : 64);
+  r.obstacles = obstacles.value_or(-1);
+  r.cases = cases.value_or(100);
+  r.candidates = candidates.value_or(2000);
+  r.max_steps = max_steps.value_or(512);
+  r.threads = threads.value_or(0);
+  r.seed = seed.value_or(0);
+
+  // validate everything before any work
+  const Env* e = find_env(r.env);
+  if (!e) {
+    std::string names;
+    for (const auto& n : env_names()) names += (names.empty() ? "" : ", ") + n;
+    return bad("unknown env '" + r.env + "' (available: " + names + ")");
+  }
+  auto m = parse_method(r.method);
+  if (!m) return bad(m.error().message);
+  if (r.agents <= 0) return bad("--agents must be a positive integer, got " + std::to_string(r.agents));
+  if (r.cases <= 0) return bad("--cases must be a positive integer, got " + std::to_string(r.cases));
+  if (r.candidates <= 0 || r.candidates > 1000000) {
+    return bad("--candidates must be in [1, 1000000], got " + std::to_string(r.candidates));
+  }
+  if (r.max_steps <= 0) return bad("--max-steps must be a positive integer, got " + std::to_string(r.max_steps));
+  if (r.threads < 0) return bad("--threads must be >= 0, got " + std::to_string(r.threads));
+  if (obstacles && r.setting != "static") return bad("--obstacles applies to the static setting only");
+  auto params = setting_params(e->spec(), r.setting, r.agents, r.obstacles);
+  if (!params) return bad(params.error().message);
+  if (r.size) params->size = *r.size;
+  if (r.density) params->density = *r.density;
+  if (auto st = validate_scene_params(*params); !st) return bad(st.error().message);
+
+  CamModel cam;
+  const bool needs_model = *m != Method::kGreedy;
+  if (needs_model) {
+    if (!model) {
+      r.model = "scenarios/models/" + r.env + ".safetensors";
+      r.model_is_default = true;
+    } else {
+      r.model = *model;
+    }
+    if (r.model_is_default && !fs::exists(r.model)) {
+      return bad("the default model " + r.model + " is not there (camx's own " + r.env +
+                 " model comes from `camx train`); pass --model PATH, e.g. --model "
+                 "../shared/reference/models/car_v125.safetensors");
+    }
+    auto loaded = load_cam_model(r.model);
+    if (!loaded) return bad(loaded.error().message);
+    cam = std::move(*loaded);
+    if (cam.env != r.env) {
+      return bad(r.model + ": the model was trained for env '" + cam.env + "', not '" + r.env + "'");
+    }
+    if (cam.edge_dim != e->spec().edge_dim || cam.action_dim != e->spec().action_dim) {
+      return bad(r.model + ": edge_dim " + std::to_string(cam.edge_dim) + " / action_dim " +
+                 std::to_string(cam.action_dim) + " do not match env '" + r.env + "' (" +
+                 std::to_string(e->spec().edge_dim) + " / " +
+                 std::to_string(e->spec().action_dim) + ")");
+    }
+  }
+  r.out = out.value_or("runs/eval-" + r.env + "-" + r.setting + "-" + std::to_string(r.agents));
+  {
+    std::error_code ec;
+    fs::create_directories(r.out, ec);
+    const fs::path probe = fs::path(r.out) / ".camx-write-test";
+    std::ofstream t(probe);
+    if (ec || !t) return bad("cannot write to the output directory " + r.out);
+    t.close();
+    fs::remove(probe, ec);
+  }
+
+  EvalConfig cfg;
+  cfg.scene = *params;
+  cfg.policy.method = *m;
+  cfg.policy.candidates = r.candidates;
+  cfg.cases = r.cases;
+  cfg.seed = r.seed;
+  cfg.max_steps = r.max_steps;
+  cfg.threads = r.threads;
+
+  if (!a.quiet) {
+    std::cerr << "camx eval: env " << r.env << ", setting " << r.setting << ", " << params->agents
+              << " agents, map " << params->size << "x" << params->size << ", method " << r.method
+              << (needs_model ? ", model " + r.model : "") << ", " << r.cases << " cases, "
+              << r.candidates << " candidates\n";
+  }
+  EngineProgress progress;
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<std::vector<EpisodeResult>> results = [&] {
+    ProgressLine line(progress, r.cases, !a.quiet);
+    return run_episodes(*e, needs_model ? &cam : nullptr, cfg, &progress);
+  }();
+  if (!results) return bad(results.error().message);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::ostringstream ep;
+  ep << "env,setting,agents,obstacles,case_seed,method,steps,safety_rate,reward,success_rate,"
+        "collisions,wall_time_s\n";
+  std::vector<double> safety, reward, success, collisions, steps, obstacles_n;
+  int64_t agent_steps = 0;
+  for (const auto& x : *results) {
+    ep << r.env << ',' << r.setting << ',' << x.agents << ',' << x.obstacles << ',' << x.case_seed
+       << ',' << r.method << ',' << x.steps << ',' << fmt(x.metrics.safety_rate) << ','
+       << fmt(x.metrics.reward) << ',' << fmt(x.metrics.success_rate) << ','
+       << x.metrics.collisions << ',' << fmt(x.wall_seconds) << '\n';
+    safety.push_back(x.metrics.safety_rate);
+    reward.push_back(x.metrics.reward);
+    success.push_back(x.metrics.success_rate);
+    collisions.push_back(static_cast<double>(x.metrics.collisions));
+    steps.push_back(x.steps);
+    obstacles_n.push_back(x.obstacles);
+    agent_steps += static_cast<int64_t>(x.agents) * x.steps;
+  }
+  std::ostringstream sm;
+  sm << "env,setting,agents,method,episodes,safety_rate_mean,safety_rate_std,reward_mean,"
+        "reward_std,success_rate_mean,success_rate_std,collisions_mean,collisions_std,steps_mean,"
+        "obstacles_mean\n";
+  const MeanStd s = mean_std(safety), rw = mean_std(reward), sc = mean_std(success),
+                c = mean_std(collisions);
+  sm << r.env << ',' << r.setting << ',' << params->agents << ',' << r.method << ','
+     << results->size() << ',' << fmt(s.mean) << ',' << fmt(s.std) << ',' << fmt(rw.mean) << ','
+     << fmt(rw.std) << ',' << fmt(sc.mean) << ',' << fmt(sc.std) << ',' << fmt(c.mean) << ','
+     << fmt(c.std) << ',' << fmt(mean_std(steps).mean) << ',' << fmt(mean_std(obstacles_n).mean)
+     << '\n';
+  std::string err;
+  if (!write_atomic(fs::path(r.out) / "episodes.csv", ep.str(), err) ||
+      !write_atomic(fs::path(r.out) / "summary.csv", sm.str(), err)) {
+    std::cerr << "camx eval: " << err << "\n";
+    return 1;
+  }
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%s %s %d agents, %s: safety %.4f +- %.4f, reward %.3f +- %.3f, success %.3f; "
+                "%.3f ms per agent-step (%lld agent-steps in %.1f s)",
+                r.env.c_str(), r.setting.c_str(), params->agents, r.method.c_str(), s.mean, s.std,
+                rw.mean, rw.std, sc.mean, agent_steps > 0 ? 1000.0 * wall / agent_steps : 0.0,
+                static_cast<long long>(agent_steps), wall);
+  std::cout << line << "\nwrote " << (fs::path(r.out) / "episodes.csv").string() << " and "
+            << (fs::path(r.out) / "summary.csv").string() << "\n";
+  return 0;
+}
+
+}  // namespace camx::cli

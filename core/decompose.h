@@ -1,0 +1,27 @@
+// Graph decomposition (SPEC section 3): an agent's graph split into subgraphs within the
+// training distribution (at most 2 agent edges and 9 obstacle edges each).
+#pragma once
+
+#include <cstdint>
+
+#include "core/graph.h"
+#include "core/rng.h"
+
+namespace camx {
+
+enum class Decomposition { kRandom, kNone };
+
+struct DecomposeLimits {
+  int max_agents = 2;     // k_a ~ U{0..max_agents}
+  int max_obstacles = 9;  // k_o ~ U{1..max_obstacles}
+};
+
+// Random decomposition: subgraphs are drawn until every edge appears in at least one.
+// An agent without edges gets one empty subgraph.
+void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& limits,
+                      Stream& rng, Subgraphs& out, std::vector<int>& scratch);
+
+// No decomposition: one subgraph holding every edge.
+void decompose_none(int n_edges, Subgraphs& out);
+
+}  // namespace camx

@@ -1,0 +1,96 @@
+#include "core/engine.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+
+namespace camx {
+
+namespace {
+
+using PolicyArenas = tbb::enumerable_thread_specific<PolicyScratch>;
+
+EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& cfg, Episode ep,
+                      uint64_t case_seed, EngineProgress* progress, PolicyArenas& arenas) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int N = ep.n_agents, A = env.spec().action_dim;
+  std::vector<float> actions(static_cast<size_t>(N) * A);  // (N x A)
+  std::vector<uint8_t> danger(N), at_goal(N);             // (N)
+  SwarmGraph graph;
+  EnvScratch env_scratch;
+  EpisodeTally tally(N);
+
+  env.check(ep, danger.data(), at_goal.data(), env_scratch);
+  bool done = tally.observe(danger.data(), at_goal.data());
+  int steps = 0;
+  while (!done && steps < cfg.max_steps) {
+    // state => graphs => actions (agents in parallel) => next state => checks
+    env.build_graph(ep, graph, env_scratch);
+    tbb::parallel_for(tbb::blocked_range<int>(0, N, 4), [&](const tbb::blocked_range<int>& r) {
+      PolicyScratch& scratch = arenas.local();
+      for (int i = r.begin(); i < r.end(); ++i) {
+        select_action(env, model, cfg.policy, ep, graph, i, case_seed, steps, scratch,
+                      actions.data() + static_cast<size_t>(i) * A);
+      }
+    });
+    env.step(ep, actions.data());
+    ++steps;
+    env.check(ep, danger.data(), at_goal.data(), env_scratch);
+    done = tally.observe(danger.data(), at_goal.data());
+    if (progress) progress->agent_steps.fetch_add(N, std::memory_order_relaxed);
+  }
+
+  EpisodeResult r;
+  r.case_seed = case_seed;
+  r.agents = N;
+  r.obstacles = ep.n_obstacles;
+  r.steps = steps;
+  r.metrics = tally.finish();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::optional<tbb::global_control> thread_limit(int threads) {
+  if (threads <= 0) return std::nullopt;
+  return std::make_optional<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                 static_cast<size_t>(threads));
+}
+
+}  // namespace
+
+EpisodeResult run_episode(const Env& env, const CamModel* model, const EvalConfig& cfg,
+                          Episode ep, uint64_t case_seed, EngineProgress* progress) {
+  auto limit = thread_limit(cfg.threads);
+  PolicyArenas arenas;
+  return run_one(env, model, cfg, std::move(ep), case_seed, progress, arenas);
+}
+
+Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* model,
+                                                const EvalConfig& cfg,
+                                                EngineProgress* progress) {
+  auto limit = thread_limit(cfg.threads);
+  const int n = cfg.cases;
+  std::vector<std::optional<Result<Episode>>> scenes(n);
+  tbb::parallel_for(0, n, [&](int k) { scenes[k].emplace(env.make_scene(cfg.scene, cfg.seed + k)); });
+  for (int k = 0; k < n; ++k) {
+    if (!scenes[k]->ok()) return scenes[k]->error();
+  }
+  std::vector<EpisodeResult> results(n);
+  PolicyArenas arenas;
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
+    for (int k = r.begin(); k < r.end(); ++k) {
+      Episode ep = std::move(scenes[k]->value());
+      scenes[k].reset();
+      results[k] = run_one(env, model, cfg, std::move(ep), cfg.seed + k, progress, arenas);
+      if (progress) progress->cases_done.fetch_add(1, std::memory_order_relaxed);
+    }
+  });
+  return results;
+}
+
+}  // namespace camx

@@ -1,0 +1,51 @@
+// The batch engine: runs the episodes of an evaluation in parallel (episodes and, within a
+// step, agents) with TBB. Results do not depend on the thread count.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "core/cam_model.h"
+#include "core/env.h"
+#include "core/metrics.h"
+#include "core/policy.h"
+#include "core/result.h"
+
+namespace camx {
+
+struct EvalConfig {
+  SceneParams scene;
+  PolicyConfig policy;
+  int cases = 100;
+  uint64_t seed = 0;   // case k runs with case seed (seed + k)
+  int max_steps = 512;
+  int threads = 0;     // 0: all cores
+};
+
+struct EpisodeResult {
+  uint64_t case_seed = 0;
+  int agents = 0;
+  int obstacles = 0;
+  int steps = 0;
+  EpisodeMetrics metrics;
+  double wall_seconds = 0;
+};
+
+// counters the caller may read from another thread while the engine runs
+struct EngineProgress {
+  std::atomic<int64_t> agent_steps{0};
+  std::atomic<int> cases_done{0};
+};
+
+// Generates every scene first (a scene that cannot be generated is an error before any episode
+// runs), then runs all episodes. Results are in case order.
+Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* model,
+                                                const EvalConfig& config,
+                                                EngineProgress* progress = nullptr);
+
+// One episode from a given scene, on the calling thread's arena (agents still in parallel).
+EpisodeResult run_episode(const Env& env, const CamModel* model, const EvalConfig& config,
+                          Episode ep, uint64_t case_seed, EngineProgress* progress = nullptr);
+
+}  // namespace camx

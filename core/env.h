@@ -1,0 +1,88 @@
+// The interface every environment implements (one table of them lives in envs/registry).
+// An Env is the const model of an environment: parameters only, shared by every thread;
+// an Episode is the mutable data of one running episode.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/graph.h"
+#include "core/result.h"
+#include "core/spatial_grid.h"
+
+namespace camx {
+
+struct EnvSpec {
+  std::string name;
+  int state_dim = 0;   // per-agent state variables
+  int pos_dim = 0;     // position (and goal) dimensions
+  int action_dim = 0;  // A, every action in [-1, 1]^A
+  int edge_dim = 0;    // E
+  float radius = 1.5f;       // observation radius (strict: distance < radius)
+  float danger_dist = 0.3f;  // collision: distance < danger_dist
+  float goal_dist = 0.45f;   // goal reached: distance < goal_dist
+  int min_goal_dist = 1;     // goal distance lower bound in cells
+};
+
+// What a scene is drawn from; every scene is a pure function of (SceneParams, case seed).
+struct SceneParams {
+  std::string setting;         // "train", "static", "dynamic", "mixed" or "custom"
+  int agents = 0;
+  int size = 0;                // map side (cells), the map is [0, size]^2
+  double density = 0.0;        // obstacle candidates = int(density * size^2)
+  bool random_density = false;  // density ~ U(0, density) per scene (training)
+  int min_obstacles = -1;      // >= 0: sample in doubling rounds until this many exist (static)
+  int min_dist = 1;            // goal distance bounds in cell indices
+  int max_dist = -1;           // < 0: unbounded
+};
+
+struct Episode {
+  int n_agents = 0;
+  int n_obstacles = 0;
+  int state_dim = 0;
+  int pos_dim = 0;
+  float map_size = 0.0f;
+  std::vector<float> state;     // (state_dim x n_agents), SoA: row s is variable s of all agents
+  std::vector<float> goal;      // (pos_dim x n_agents)
+  std::vector<float> obstacle;  // (2 x n_obstacles): x row then y row
+  SpatialGrid obstacle_grid;    // obstacles are static: binned once per episode
+
+  float* var(int s) { return state.data() + static_cast<size_t>(s) * n_agents; }
+  const float* var(int s) const { return state.data() + static_cast<size_t>(s) * n_agents; }
+  const float* goal_dim(int d) const { return goal.data() + static_cast<size_t>(d) * n_agents; }
+  const float* obstacle_x() const { return obstacle.data(); }
+  const float* obstacle_y() const { return obstacle.data() + n_obstacles; }
+};
+
+// per-worker buffers an env may use while building graphs and checking states
+struct EnvScratch {
+  SpatialGrid agent_grid;
+  std::vector<int> neighbours;
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  virtual const EnvSpec& spec() const = 0;
+
+  // (params, case seed) => a fresh episode, or why it cannot be generated
+  virtual Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const = 0;
+
+  // episode state => every agent's egocentric graph (edges within the radius, sorted by type
+  // then sender index)
+  virtual void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const = 0;
+
+  // candidate actions (n x A) of one agent => preference costs (n), lower is better
+  virtual void preference(const Episode& ep, int agent, const float* actions, int n,
+                          float* cost) const = 0;
+
+  // actions (n_agents x A) => the next state
+  virtual void step(Episode& ep, const float* actions) const = 0;
+
+  // state => danger (n_agents) and at_goal (n_agents) flags
+  virtual void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
+                     EnvScratch& scratch) const = 0;
+};
+
+}  // namespace camx

@@ -1,0 +1,171 @@
+#include "core/safetensors.h"
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace camx {
+
+static_assert(std::endian::native == std::endian::little, "camx assumes a little-endian host");
+
+namespace {
+
+int dtype_size(const std::string& dtype) {
+  static const std::map<std::string, int> sizes = {
+      {"F64", 8}, {"F32", 4}, {"F16", 2}, {"BF16", 2}, {"I64", 8}, {"I32", 4},
+      {"I16", 2}, {"I8", 1},  {"U8", 1},  {"BOOL", 1}, {"U16", 2}, {"U32", 4}, {"U64", 8}};
+  auto it = sizes.find(dtype);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+Error fail(const std::string& path, const std::string& what) {
+  return Error{path + ": " + what};
+}
+
+}  // namespace
+
+int64_t Tensor::numel() const {
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  return n;
+}
+
+Result<TensorFile> read_safetensors(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(path, std::string("cannot open model file: ") + std::strerror(errno));
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return fail(path, "read error");
+  const uint64_t size = bytes.size();
+  if (size < 8) return fail(path, "truncated: shorter than the 8-byte safetensors header length");
+  uint64_t header_len = 0;
+  std::memcpy(&header_len, bytes.data(), 8);
+  if (header_len > size - 8) {
+    return fail(path, "truncated or not a safetensors file: header length " +
+                          std::to_string(header_len) + " exceeds the file size " +
+                          std::to_string(size));
+  }
+  nlohmann::json header;
+  try {
+    header = nlohmann::json::parse(bytes.begin() + 8, bytes.begin() + 8 + header_len);
+  } catch (const nlohmann::json::exception& e) {
+    return fail(path, std::string("header is not valid JSON: ") + e.what());
+  }
+  if (!header.is_object()) return fail(path, "header is not a JSON object");
+
+  const uint64_t data_begin = 8 + header_len;
+  const uint64_t data_size = size - data_begin;
+  TensorFile file;
+  std::vector<std::pair<uint64_t, uint64_t>> ranges;
+  std::vector<std::string> range_keys;
+  for (auto it = header.begin(); it != header.end(); ++it) {
+    const std::string& key = it.key();
+    const nlohmann::json& v = it.value();
+    if (key == "__metadata__") {
+      if (!v.is_object()) return fail(path, "key '__metadata__': expected an object of strings");
+      for (auto m = v.begin(); m != v.end(); ++m) {
+        if (!m.value().is_string()) {
+          return fail(path, "key '__metadata__." + m.key() + "': expected a string value");
+        }
+        file.metadata[m.key()] = m.value().get<std::string>();
+      }
+      continue;
+    }
+    if (!v.is_object() || !v.contains("dtype") || !v.contains("shape") ||
+        !v.contains("data_offsets")) {
+      return fail(path, "key '" + key + "': expected an object with dtype, shape and data_offsets");
+    }
+    Tensor t;
+    if (!v["dtype"].is_string()) return fail(path, "key '" + key + "': dtype must be a string");
+    t.dtype = v["dtype"].get<std::string>();
+    const int esize = dtype_size(t.dtype);
+    if (esize == 0) return fail(path, "key '" + key + "': unknown dtype '" + t.dtype + "'");
+    if (!v["shape"].is_array()) return fail(path, "key '" + key + "': shape must be an array");
+    int64_t numel = 1;
+    for (const auto& d : v["shape"]) {
+      if (!d.is_number_unsigned() || d.get<uint64_t>() > (1ull << 40)) {
+        return fail(path, "key '" + key + "': shape entries must be non-negative integers");
+      }
+      t.shape.push_back(d.get<int64_t>());
+      numel *= t.shape.back();
+      if (numel > (1ll << 40)) return fail(path, "key '" + key + "': shape is too large");
+    }
+    const auto& off = v["data_offsets"];
+    if (!off.is_array() || off.size() != 2 || !off[0].is_number_unsigned() ||
+        !off[1].is_number_unsigned()) {
+      return fail(path, "key '" + key + "': data_offsets must be two non-negative integers");
+    }
+    const uint64_t b = off[0].get<uint64_t>(), e = off[1].get<uint64_t>();
+    if (b > e) return fail(path, "key '" + key + "': data_offsets begin after they end");
+    if (e > data_size) {
+      return fail(path, "key '" + key + "': truncated: data ends at byte " + std::to_string(e) +
+                            " of the data section but the file holds only " +
+                            std::to_string(data_size));
+    }
+    if (e - b != static_cast<uint64_t>(numel) * esize) {
+      return fail(path, "key '" + key + "': header says " + std::to_string(e - b) +
+                            " bytes but dtype " + t.dtype + " and its shape need " +
+                            std::to_string(numel * esize));
+    }
+    if (t.dtype == "F32") {
+      t.data.resize(numel);
+      if (numel > 0) std::memcpy(t.data.data(), bytes.data() + data_begin + b, e - b);
+    }
+    ranges.emplace_back(b, e);
+    range_keys.push_back(key);
+    file.tensors.emplace(key, std::move(t));
+  }
+  // byte ranges must not overlap (a header that reuses bytes lies about its tensors)
+  std::vector<size_t> order(ranges.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ranges[a] < ranges[b]; });
+  for (size_t i = 1; i < order.size(); ++i) {
+    if (ranges[order[i]].first < ranges[order[i - 1]].second) {
+      return fail(path, "key '" + range_keys[order[i]] + "': data_offsets overlap those of '" +
+                            range_keys[order[i - 1]] + "'");
+    }
+  }
+  return file;
+}
+
+Status write_safetensors(const std::string& path, const TensorFile& file) {
+  nlohmann::json header = nlohmann::json::object();
+  uint64_t offset = 0;
+  for (const auto& [key, t] : file.tensors) {
+    if (t.dtype != "F32" || static_cast<int64_t>(t.data.size()) != t.numel()) {
+      return Error{path + ": key '" + key + "': only F32 tensors with matching data are written"};
+    }
+    const uint64_t n = t.data.size() * sizeof(float);
+    header[key] = {{"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {offset, offset + n}}};
+    offset += n;
+  }
+  if (!file.metadata.empty()) header["__metadata__"] = file.metadata;
+  std::string text = header.dump();
+  // pad the header with spaces so the data section is 8-byte aligned
+  while ((text.size() + 8) % 8 != 0) text.push_back(' ');
+  const uint64_t header_len = text.size();
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return Error{tmp + ": cannot open for writing: " + std::strerror(errno)};
+    out.write(reinterpret_cast<const char*>(&header_len), 8);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    for (const auto& [key, t] : file.tensors) {
+      out.write(reinterpret_cast<const char*>(t.data.data()),
+                static_cast<std::streamsize>(t.data.size() * sizeof(float)));
+    }
+    out.flush();
+    if (!out) return Error{tmp + ": write failed"};
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return Error{path + ": cannot rename the temporary file into place: " + ec.message()};
+  return Ok{};
+}
+
+}  // namespace camx

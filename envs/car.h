@@ -1,0 +1,34 @@
+// Dubins car swarm (SPEC section 5): state (x, y, theta), one turn action, 9-float edges.
+#pragma once
+
+#include "core/env.h"
+
+namespace camx {
+
+class CarEnv : public Env {
+ public:
+  // state variables (rows of Episode::state)
+  enum Var { kX = 0, kY = 1, kTheta = 2 };
+  static constexpr float kTurnRate = 2.0943951023931953f;  // 2 pi / 3 per unit action
+  static constexpr float kSpeed = 0.05f;                   // distance per step
+
+  CarEnv();
+  const EnvSpec& spec() const override { return spec_; }
+  Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
+  void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
+  void preference(const Episode& ep, int agent, const float* actions, int n,
+                  float* cost) const override;
+  void step(Episode& ep, const float* actions) const override;
+  void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
+             EnvScratch& scratch) const override;
+
+  // Builds an episode from explicit agents (x, y, theta) and obstacles, goals at the starts.
+  static Episode make_episode(const std::vector<float>& x, const std::vector<float>& y,
+                              const std::vector<float>& theta, const std::vector<float>& ox,
+                              const std::vector<float>& oy, float map_size, float radius);
+
+ private:
+  EnvSpec spec_;
+};
+
+}  // namespace camx

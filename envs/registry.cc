@@ -1,0 +1,35 @@
+#include "envs/registry.h"
+
+#include <memory>
+
+#include "envs/car.h"
+
+namespace camx {
+
+namespace {
+
+const std::vector<std::unique_ptr<Env>>& table() {
+  static const std::vector<std::unique_ptr<Env>> envs = [] {
+    std::vector<std::unique_ptr<Env>> v;
+    v.push_back(std::make_unique<CarEnv>());
+    return v;
+  }();
+  return envs;
+}
+
+}  // namespace
+
+const Env* find_env(const std::string& name) {
+  for (const auto& e : table()) {
+    if (e->spec().name == name) return e.get();
+  }
+  return nullptr;
+}
+
+std::vector<std::string> env_names() {
+  std::vector<std::string> names;
+  for (const auto& e : table()) names.push_back(e->spec().name);
+  return names;
+}
+
+}  // namespace camx

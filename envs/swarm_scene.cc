@@ -1,0 +1,174 @@
+#include "envs/swarm_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace camx {
+
+namespace {
+
+constexpr float kGoalClearance = 0.45f;   // obstacle candidates this close to a goal are dropped
+constexpr float kStartClearance = 0.4f;   // ... or this close to a start
+constexpr float kObstacleSpacing = 0.8f;  // accepted obstacles are farther apart than this
+constexpr int kMaxStaticRounds = 20;      // 1, 2, 4, ... candidates, about 1e6 in all
+
+// greedy obstacle acceptance against the obstacles accepted so far (a grid of 0.8 cells)
+class ObstacleSet {
+ public:
+  ObstacleSet(int size, const SwarmLayout& layout) : size_(size) {
+    n_ = static_cast<int>(std::ceil(size / kObstacleSpacing)) + 1;
+    buckets_.assign(static_cast<size_t>(n_) * n_, {});
+    flags_.assign(static_cast<size_t>(size) * size, 0);
+    for (size_t i = 0; i < layout.goal_x.size(); ++i) flags_[cell(layout.goal_x[i], layout.goal_y[i])] |= 1;
+    for (size_t i = 0; i < layout.start_x.size(); ++i) flags_[cell(layout.start_x[i], layout.start_y[i])] |= 2;
+  }
+
+  // one candidate point => accepted or not
+  bool offer(float x, float y, SwarmLayout& out) {
+    // starts and goals are cell centres and both clearances are below half a cell, so only the
+    // candidate's own cell can hold a start or goal that is too close
+    const int c = cell(x, y);
+    const float cx = std::floor(x) + 0.5f, cy = std::floor(y) + 0.5f;
+    const float d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+    if ((flags_[c] & 1) && d2 < kGoalClearance * kGoalClearance) return false;
+    if ((flags_[c] & 2) && d2 < kStartClearance * kStartClearance) return false;
+    const int bx = static_cast<int>(x / kObstacleSpacing), by = static_cast<int>(y / kObstacleSpacing);
+    for (int gy = std::max(by - 1, 0); gy <= std::min(by + 1, n_ - 1); ++gy) {
+      for (int gx = std::max(bx - 1, 0); gx <= std::min(bx + 1, n_ - 1); ++gx) {
+        for (int k : buckets_[static_cast<size_t>(gy) * n_ + gx]) {
+          const float dx = out.obs_x[k] - x, dy = out.obs_y[k] - y;
+          if (dx * dx + dy * dy <= kObstacleSpacing * kObstacleSpacing) return false;
+        }
+      }
+    }
+    buckets_[static_cast<size_t>(by) * n_ + bx].push_back(static_cast<int>(out.obs_x.size()));
+    out.obs_x.push_back(x);
+    out.obs_y.push_back(y);
+    return true;
+  }
+
+ private:
+  int cell(float x, float y) const {
+    const int i = std::clamp(static_cast<int>(x), 0, size_ - 1);
+    const int j = std::clamp(static_cast<int>(y), 0, size_ - 1);
+    return j * size_ + i;
+  }
+  int size_, n_;
+  std::vector<std::vector<int>> buckets_;
+  std::vector<uint8_t> flags_;  // (size x size) bit 0: goal cell, bit 1: start cell
+};
+
+}  // namespace
+
+Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setting, int agents,
+                                   int obstacles) {
+  SceneParams p;
+  p.setting = setting;
+  p.min_dist = spec.min_goal_dist;
+  p.max_dist = 6;
+  if (setting == "train") {
+    p.agents = agents > 0 ? agents : 3;
+    p.size = 3;
+    p.density = 30.0;
+    p.random_density = true;
+    p.max_dist = -1;
+  } else if (setting == "static") {
+    p.agents = agents > 0 ? agents : 3;
+    p.size = 4;
+    p.min_obstacles = obstacles >= 0 ? obstacles : 10;
+  } else if (setting == "dynamic") {
+    p.agents = agents;
+    p.size = agents > 0 ? static_cast<int>(std::floor(std::sqrt(16.0 * agents))) : 0;
+    p.density = 10.0;
+  } else if (setting == "mixed") {
+    p.agents = agents;
+    p.size = 32;
+    p.density = 1.0;
+  } else {
+    return Error{"unknown setting '" + setting + "' (expected train, static, dynamic or mixed)"};
+  }
+  return p;
+}
+
+Status validate_scene_params(const SceneParams& p) {
+  if (p.agents <= 0) return Error{"agents must be a positive integer, got " + std::to_string(p.agents)};
+  if (p.size <= 0) return Error{"map size must be a positive integer, got " + std::to_string(p.size)};
+  if (static_cast<int64_t>(p.size) * p.size < p.agents) {
+    return Error{"a " + std::to_string(p.size) + "x" + std::to_string(p.size) + " map has " +
+                 std::to_string(p.size * p.size) + " cells, too few for " +
+                 std::to_string(p.agents) + " agents (one start cell and one goal cell each)"};
+  }
+  if (!(p.density >= 0.0) || p.density > 1000.0) {
+    return Error{"obstacle density must be in [0, 1000], got " + std::to_string(p.density)};
+  }
+  if (p.min_dist < 0) return Error{"min goal distance must be >= 0"};
+  if (p.max_dist >= 0 && p.max_dist < p.min_dist) return Error{"max goal distance is below the min"};
+  return Ok{};
+}
+
+Result<SwarmLayout> generate_swarm_layout(const SceneParams& p, Stream& rng) {
+  const int size = p.size, n = p.agents, cells = size * size;
+  SwarmLayout out;
+  // starts: n distinct cells, uniformly (partial Fisher-Yates)
+  std::vector<int> cell(cells);
+  std::iota(cell.begin(), cell.end(), 0);
+  std::vector<int> start(n);
+  for (int i = 0; i < n; ++i) {
+    std::swap(cell[i], cell[i + rng.below(cells - i)]);
+    start[i] = cell[i];
+    out.start_x.push_back(static_cast<float>(start[i] % size) + 0.5f);
+    out.start_y.push_back(static_cast<float>(start[i] / size) + 0.5f);
+  }
+  // goals: agent by agent, a cell no other goal has, its cell distance within the bounds
+  // (uniformly), else the free cell nearest to the bounds (lowest cell index on ties)
+  std::vector<uint8_t> goal_taken(cells, 0);
+  std::vector<int> ok;
+  for (int i = 0; i < n; ++i) {
+    const int si = start[i] % size, sj = start[i] / size;
+    ok.clear();
+    int nearest = -1;
+    double nearest_gap = 0;
+    for (int c = 0; c < cells; ++c) {
+      if (goal_taken[c]) continue;
+      const double d = std::hypot(c % size - si, c / size - sj);
+      const double hi = p.max_dist < 0 ? d : p.max_dist;
+      const double gap = d < p.min_dist ? p.min_dist - d : (d > hi ? d - hi : 0.0);
+      if (gap == 0.0) ok.push_back(c);
+      if (nearest < 0 || gap < nearest_gap) {
+        nearest = c;
+        nearest_gap = gap;
+      }
+    }
+    const int g = ok.empty() ? nearest : ok[rng.below(static_cast<uint32_t>(ok.size()))];
+    goal_taken[g] = 1;
+    out.goal_x.push_back(static_cast<float>(g % size) + 0.5f);
+    out.goal_y.push_back(static_cast<float>(g / size) + 0.5f);
+  }
+  // obstacles: uniform candidates, filtered, accepted greedily
+  ObstacleSet accepted(size, out);
+  const float side = static_cast<float>(size);
+  auto offer_round = [&](int64_t count) {
+    for (int64_t k = 0; k < count; ++k) {
+      const float x = rng.uniform() * side, y = rng.uniform() * side;
+      accepted.offer(x, y, out);
+    }
+  };
+  if (p.min_obstacles >= 0) {
+    for (int round = 0; static_cast<int>(out.obs_x.size()) < p.min_obstacles; ++round) {
+      if (round == kMaxStaticRounds) {
+        return Error{"cannot generate the scene: only " + std::to_string(out.obs_x.size()) +
+                     " obstacles fit on a " + std::to_string(size) + "x" + std::to_string(size) +
+                     " map with these starts and goals (asked for at least " +
+                     std::to_string(p.min_obstacles) + ")"};
+      }
+      offer_round(int64_t{1} << round);
+    }
+  } else {
+    const double density = p.random_density ? rng.uniform_double() * p.density : p.density;
+    offer_round(static_cast<int64_t>(density * size * size));
+  }
+  return out;
+}
+
+}  // namespace camx

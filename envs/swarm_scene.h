@@ -1,0 +1,32 @@
+// Scene layout shared by the 2-D/3-D swarm envs (SPEC sections 5 and 6): starts at distinct
+// grid-cell centres, goals cell by cell within [min_dist, max_dist], obstacles accepted greedily.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/env.h"
+#include "core/result.h"
+#include "core/rng.h"
+
+namespace camx {
+
+struct SwarmLayout {
+  std::vector<float> start_x, start_y;  // (N)
+  std::vector<float> goal_x, goal_y;    // (N)
+  std::vector<float> obs_x, obs_y;      // (M)
+};
+
+// the paper's settings for an env: train, static (obstacles = d), dynamic, mixed
+Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setting, int agents,
+                                   int obstacles);
+
+// Checks params against the map (agents fit, sizes positive) before any scene is drawn.
+Status validate_scene_params(const SceneParams& p);
+
+// The layout of one scene, drawn from rng; an error when a static scene cannot reach its
+// obstacle count.
+Result<SwarmLayout> generate_swarm_layout(const SceneParams& p, Stream& rng);
+
+}  // namespace camx

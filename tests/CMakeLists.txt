@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+
+# the shared reference data (optional: tests that need it skip with a message)
+get_filename_component(CAMX_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_executable(camx_tests
+  core/rng_test.cc
+  core/safetensors_test.cc
+  core/cam_model_test.cc
+  core/cam_net_test.cc
+  core/decompose_test.cc
+  core/spatial_grid_test.cc
+  core/policy_test.cc
+  core/metrics_test.cc
+  core/scenario_test.cc
+  envs/car_test.cc
+  envs/swarm_scene_test.cc
+  cli/eval_test.cc
+  test_util.cc
+)
+target_include_directories(camx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(camx_tests PRIVATE camx_envs camx_core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(camx_tests PRIVATE
+  CAMX_SHARED_DIR="${CAMX_SHARED_DIR}"
+  CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CAMX_BINARY="$<TARGET_FILE:camx>")
+add_dependencies(camx_tests camx)
+
+include(GoogleTest)
+gtest_discover_tests(camx_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
