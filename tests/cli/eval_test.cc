@@ -1,0 +1,163 @@
+// `camx eval` end to end: the binary's exit codes, messages and CSV files.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/cam_model.h"
+#include "test_util.h"
+
+namespace camx {
+
+namespace {
+
+const std::string kCamx = CAMX_BINARY;
+
+int camx(const std::string& args, std::string* out = nullptr) {
+  return test::run(kCamx + " " + args, out);
+}
+
+void expect_refused(const std::string& args, const std::string& needle) {
+  std::string out;
+  EXPECT_EQ(camx(args, &out), 2) << args << "\n" << out;
+  EXPECT_NE(out.find(needle), std::string::npos) << args << "\n" << out;
+}
+
+std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(test::read_text(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// episodes.csv without its wall-time column
+std::string without_wall_time(const std::string& path) {
+  std::string text;
+  for (auto row : read_csv(path)) {
+    row.pop_back();
+    for (const auto& c : row) text += c + ",";
+    text += "\n";
+  }
+  return text;
+}
+
+std::string small_model(const std::string& dir, const std::string& env = "car") {
+  const std::string path = dir + "/small.safetensors";
+  EXPECT_TRUE(write_safetensors(path, cam_model_to_tensors(make_random_cam_model(16, 3, 9, 1, 4, env, 0.0f))).ok());
+  return path;
+}
+
+double summary_value(const std::string& dir, const std::string& column) {
+  const auto rows = read_csv(dir + "/summary.csv");
+  for (size_t c = 0; c < rows[0].size(); ++c) {
+    if (rows[0][c] == column) return std::stod(rows[1][c]);
+  }
+  ADD_FAILURE() << "no column " << column;
+  return 0;
+}
+
+}  // namespace
+
+TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
+  const std::string dir = test::temp_dir("cli");
+  const std::string out = " --out " + dir + "/o";
+  expect_refused("eval --bogus 1" + out, "bogus");
+  expect_refused("eval --agents 0 --method greedy" + out, "--agents must be a positive integer");
+  expect_refused("eval --cases -2 --method greedy" + out, "--cases must be a positive integer");
+  expect_refused("eval --agents notanumber" + out, "--agents: expected an integer, got 'notanumber'");
+  expect_refused("eval --candidates 0 --method greedy" + out, "--candidates must be in");
+  expect_refused("eval --max-steps 0 --method greedy" + out, "--max-steps must be a positive integer");
+  expect_refused("eval --setting mixed --agents 2000 --method greedy" + out, "too few for 2000 agents");
+  expect_refused("eval --setting dynamic --size 2 --agents 8 --method greedy" + out, "too few for 8 agents");
+  expect_refused("eval --env plane --method greedy" + out, "unknown env 'plane'");
+  expect_refused("eval --method magic" + out, "unknown method 'magic'");
+  expect_refused("eval --setting windy --method greedy" + out, "unknown setting 'windy'");
+  expect_refused("eval --model " + dir + "/none.safetensors" + out, "cannot open model file");
+  expect_refused("eval --model " + small_model(dir, "drone") + out, "trained for env 'drone'");
+  expect_refused("eval --method greedy --out /proc/camx-cannot-write", "cannot write to the output directory");
+  {
+    std::ofstream(dir + "/bad.yaml") << "env: car\nagnts: 5\n";
+    expect_refused("eval " + dir + "/bad.yaml" + out, "bad.yaml:2:1: unknown key 'agnts' (did you mean 'agents'?)");
+  }
+  // the default model is named in one clear line when it is not there
+  {
+    std::string msg;
+    EXPECT_EQ(test::run("cd " + dir + " && " + kCamx + " eval --out o2", &msg), 2);
+    EXPECT_EQ(msg.find("camx eval: the default model scenarios/models/car.safetensors is not there"), 0u) << msg;
+    EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << "one line: " << msg;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o/episodes.csv"));
+}
+
+TEST(EvalCli, WritesEpisodesAndSummaryCsv) {
+  const std::string dir = test::temp_dir("cli");
+  std::string out;
+  ASSERT_EQ(camx("eval --method greedy --setting mixed --agents 8 --cases 3 --max-steps 40 --quiet --out " + dir, &out), 0) << out;
+  const auto ep = read_csv(dir + "/episodes.csv");
+  ASSERT_EQ(ep.size(), 4u);
+  EXPECT_EQ(ep[0], (std::vector<std::string>{"env", "setting", "agents", "obstacles", "case_seed", "method", "steps",
+                                             "safety_rate", "reward", "success_rate", "collisions", "wall_time_s"}));
+  for (int k = 1; k <= 3; ++k) {
+    EXPECT_EQ(ep[k][0], "car");
+    EXPECT_EQ(ep[k][2], "8");
+    EXPECT_EQ(ep[k][4], std::to_string(k - 1));
+    EXPECT_EQ(ep[k][5], "greedy");
+    EXPECT_LE(std::stoi(ep[k][6]), 40);
+    // safety = 1 - collisions / ((steps + 1) * agents)
+    EXPECT_NEAR(std::stod(ep[k][7]), 1.0 - std::stod(ep[k][10]) / ((std::stoi(ep[k][6]) + 1) * 8.0), 1e-6);
+  }
+  const auto sm = read_csv(dir + "/summary.csv");
+  ASSERT_EQ(sm.size(), 2u);
+  EXPECT_EQ(sm[1][4], "3");
+  EXPECT_NE(out.find("wrote"), std::string::npos);
+}
+
+TEST(EvalCli, SameResultsForAnyThreadCount) {
+  const std::string dir = test::temp_dir("cli");
+  const std::string model = small_model(dir);
+  std::string reference;
+  for (int threads : {1, 2, 3}) {
+    const std::string o = dir + "/t" + std::to_string(threads);
+    std::string out;
+    ASSERT_EQ(camx("eval --model " + model + " --setting mixed --size 8 --agents 24 --cases 4 --max-steps 60 --quiet "
+                   "--threads " + std::to_string(threads) + " --out " + o, &out), 0) << out;
+    const std::string csv = without_wall_time(o + "/episodes.csv");
+    if (threads == 1) {
+      reference = csv;
+    } else {
+      EXPECT_EQ(csv, reference) << "threads " << threads;
+    }
+  }
+}
+
+TEST(EvalCli, ScenarioFileAndFlagsAgree) {
+  const std::string dir = test::temp_dir("cli");
+  std::ofstream(dir + "/s.yaml") << "env: car\nsetting: mixed\nagents: 8\ncases: 2\nmethod: greedy\nmax_steps: 30\n";
+  ASSERT_EQ(camx("eval " + dir + "/s.yaml --quiet --out " + dir + "/a"), 0);
+  ASSERT_EQ(camx("eval --setting mixed --agents 8 --cases 2 --method greedy --max-steps 30 --quiet --out " + dir + "/b"), 0);
+  EXPECT_EQ(without_wall_time(dir + "/a/episodes.csv"), without_wall_time(dir + "/b/episodes.csv"));
+}
+
+TEST(EvalCli, ReferenceModelIsSafeWhereGreedyIsNot) {
+  CAMX_REQUIRE_REFERENCE(model, "models/car_v125.safetensors");
+  const std::string dir = test::temp_dir("cli");
+  const std::string common = " --setting mixed --agents 64 --cases 4 --quiet";
+  ASSERT_EQ(camx("eval --model " + model + common + " --out " + dir + "/cam"), 0);
+  ASSERT_EQ(camx("eval --method greedy" + common + " --out " + dir + "/greedy"), 0);
+  const double cam = summary_value(dir + "/cam", "safety_rate_mean");
+  const double greedy = summary_value(dir + "/greedy", "safety_rate_mean");
+  EXPECT_GE(cam, 0.99);
+  EXPECT_LT(greedy, cam - 0.03);
+  EXPECT_GT(summary_value(dir + "/cam", "success_rate_mean"), 0.9);
+}
+
+}  // namespace camx

@@ -1,0 +1,143 @@
+#include "core/policy.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "envs/car.h"
+#include "envs/swarm_scene.h"
+#include "test_util.h"
+
+namespace camx {
+
+namespace {
+
+// the car with coarsely quantised preference costs, so that many candidates tie
+class TiedCar : public CarEnv {
+ public:
+  void preference(const Episode& ep, int agent, const float* a, int n, float* cost) const override {
+    CarEnv::preference(ep, agent, a, n, cost);
+    for (int j = 0; j < n; ++j) cost[j] = std::round(cost[j] * 2.0f) / 2.0f;
+  }
+};
+
+struct Tally {
+  int agents = 0, admissible = 0, infeasible = 0;
+};
+
+// early exit and full evaluation choose the same candidate for every agent of many scenes
+Tally compare_early_exit(const Env& env, const CamModel& model, int scenes, int candidates) {
+  Tally t;
+  PolicyConfig early, full;
+  early.candidates = full.candidates = candidates;
+  full.early_exit = false;
+  PolicyScratch s1, s2;
+  for (int k = 0; k < scenes; ++k) {
+    SceneParams p;
+    p.setting = "custom";
+    p.agents = 40;
+    p.size = 7;
+    p.density = 3.0;
+    p.min_dist = 2;
+    p.max_dist = 6;
+    auto ep = env.make_scene(p, 1000 + k);
+    EXPECT_TRUE(ep.ok());
+    SwarmGraph g;
+    EnvScratch es;
+    env.build_graph(*ep, g, es);
+    for (int i = 0; i < ep->n_agents; ++i) {
+      float a1 = 0, a2 = 0;
+      for (Method m : {Method::kCam, Method::kCamNoDecomp}) {
+        early.method = full.method = m;
+        const ActionChoice c1 = select_action(env, &model, early, *ep, g, i, k, 0, s1, &a1);
+        const ActionChoice c2 = select_action(env, &model, full, *ep, g, i, k, 0, s2, &a2);
+        EXPECT_EQ(c1.candidate, c2.candidate) << "scene " << k << " agent " << i;
+        EXPECT_EQ(c1.admissible, c2.admissible);
+        EXPECT_EQ(c1.phi, c2.phi);
+        EXPECT_EQ(a1, a2);
+        ++t.agents;
+        (c1.admissible ? t.admissible : t.infeasible)++;
+      }
+    }
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(Policy, EarlyExitChoosesExactlyWhatFullEvaluationChooses) {
+  CarEnv car;
+  TiedCar tied;
+  // a random model whose threshold leaves a mix of admissible and inadmissible agents
+  CamModel m = make_random_cam_model(32, 3, 9, 1, 17);
+  {
+    PolicyConfig full;
+    full.early_exit = false;
+    full.candidates = 64;
+    SceneParams p{"custom", 40, 7, 3.0, false, -1, 2, 6};
+    auto ep = car.make_scene(p, 1);
+    SwarmGraph g;
+    EnvScratch es;
+    car.build_graph(*ep, g, es);
+    std::vector<float> phis;
+    PolicyScratch s;
+    float a;
+    // with an unreachable threshold phi is each agent's best composed score
+    m.threshold = 1e9f;
+    for (int i = 0; i < ep->n_agents; ++i) phis.push_back(select_action(car, &m, full, *ep, g, i, 0, 0, s, &a).phi);
+    std::sort(phis.begin(), phis.end());
+    m.threshold = phis[phis.size() / 2];
+  }
+  for (const Env* env : {static_cast<const Env*>(&car), static_cast<const Env*>(&tied)}) {
+    const Tally t = compare_early_exit(*env, m, 30, 300);
+    EXPECT_EQ(t.agents, 30 * 40 * 2);
+    EXPECT_GT(t.admissible, 100);
+    EXPECT_GT(t.infeasible, 100);
+  }
+}
+
+TEST(Policy, EarlyExitMatchesFullEvaluationWithTheReferenceModel) {
+  CAMX_REQUIRE_REFERENCE(path, "models/car_v125.safetensors");
+  auto m = load_cam_model(path);
+  ASSERT_TRUE(m.ok());
+  TiedCar tied;
+  const Tally t = compare_early_exit(tied, *m, 25, 500);
+  EXPECT_EQ(t.agents, 25 * 40 * 2);
+  EXPECT_GT(t.admissible, 0);
+}
+
+TEST(Policy, GreedyTakesTheLowestCostCandidate) {
+  CarEnv car;
+  Episode ep = CarEnv::make_episode({1.0f}, {1.0f}, {0.0f}, {}, {}, 4, 1.5f);
+  ep.goal = {1.0f, 3.0f};  // straight up: the best turn is +0.75 (pi/2 / (2pi/3))
+  SwarmGraph g;
+  EnvScratch es;
+  car.build_graph(ep, g, es);
+  PolicyConfig cfg;
+  cfg.method = Method::kGreedy;
+  cfg.candidates = 2000;
+  PolicyScratch s;
+  float a = 0;
+  const ActionChoice c = select_action(car, nullptr, cfg, ep, g, 0, 5, 0, s, &a);
+  EXPECT_NEAR(a, 0.75f, 0.01f);
+  for (int j = 0; j < cfg.candidates; ++j) EXPECT_LE(s.cost[c.candidate], s.cost[j]);
+}
+
+TEST(Policy, CandidatesAreUniformInTheActionBoxAndKeyedByCaseAgentStep) {
+  std::vector<float> a(4000), b(4000), c(4000);
+  sample_candidates(3, 7, 11, 2000, 2, a.data());
+  sample_candidates(3, 7, 11, 2000, 2, b.data());
+  sample_candidates(3, 7, 12, 2000, 2, c.data());
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  double mean = 0;
+  for (float v : a) {
+    ASSERT_GE(v, -1.0f);
+    ASSERT_LT(v, 1.0f);
+    mean += v;
+  }
+  EXPECT_NEAR(mean / a.size(), 0.0, 0.05);
+}
+
+}  // namespace camx

@@ -1,0 +1,132 @@
+#include "envs/swarm_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "envs/car.h"
+
+namespace camx {
+
+namespace {
+
+SceneParams params(const std::string& setting, int agents, int obstacles = -1) {
+  CarEnv car;
+  auto p = setting_params(car.spec(), setting, agents, obstacles);
+  EXPECT_TRUE(p.ok());
+  return *p;
+}
+
+// every invariant of SPEC section 5 on one layout
+void check_invariants(const SceneParams& p, const SwarmLayout& l) {
+  const int n = p.agents;
+  ASSERT_EQ(static_cast<int>(l.start_x.size()), n);
+  std::set<std::pair<int, int>> starts, goals;
+  for (int i = 0; i < n; ++i) {
+    // starts and goals at cell centres inside the map, starts distinct, goals distinct
+    ASSERT_EQ(l.start_x[i] - std::floor(l.start_x[i]), 0.5f);
+    ASSERT_EQ(l.goal_y[i] - std::floor(l.goal_y[i]), 0.5f);
+    ASSERT_LT(l.start_x[i], p.size);
+    ASSERT_LT(l.goal_y[i], p.size);
+    ASSERT_TRUE(starts.insert({static_cast<int>(l.start_x[i]), static_cast<int>(l.start_y[i])}).second);
+    ASSERT_TRUE(goals.insert({static_cast<int>(l.goal_x[i]), static_cast<int>(l.goal_y[i])}).second);
+    const double d = std::hypot(l.goal_x[i] - l.start_x[i], l.goal_y[i] - l.start_y[i]);
+    const auto in_bounds = [&](double dist) {
+      return dist >= p.min_dist - 1e-9 && (p.max_dist < 0 || dist <= p.max_dist + 1e-9);
+    };
+    if (!in_bounds(d)) {
+      // the fallback: no cell free of earlier goals was within the bounds
+      for (int c = 0; c < p.size * p.size; ++c) {
+        const float cx = c % p.size + 0.5f, cy = c / p.size + 0.5f;
+        bool taken = false;
+        for (int j = 0; j < i; ++j) taken = taken || (l.goal_x[j] == cx && l.goal_y[j] == cy);
+        ASSERT_FALSE(!taken && in_bounds(std::hypot(cx - l.start_x[i], cy - l.start_y[i])))
+            << "agent " << i << " got an out-of-bounds goal although cell " << c << " qualified";
+      }
+    }
+  }
+  for (size_t k = 0; k < l.obs_x.size(); ++k) {
+    ASSERT_GE(l.obs_x[k], 0.0f);
+    ASSERT_LT(l.obs_x[k], p.size);
+    for (int i = 0; i < n; ++i) {
+      ASSERT_GE(std::hypot(l.obs_x[k] - l.goal_x[i], l.obs_y[k] - l.goal_y[i]), 0.45f);
+      ASSERT_GE(std::hypot(l.obs_x[k] - l.start_x[i], l.obs_y[k] - l.start_y[i]), 0.4f);
+    }
+    for (size_t j = 0; j < k; ++j) {
+      ASSERT_GT(std::hypot(l.obs_x[k] - l.obs_x[j], l.obs_y[k] - l.obs_y[j]), 0.8f);
+    }
+  }
+}
+
+double mean_obstacles(const SceneParams& p, int seeds) {
+  double sum = 0;
+  for (int s = 0; s < seeds; ++s) {
+    Stream rng(s, 0, 0, 0, StreamPurpose::kScene);
+    auto l = generate_swarm_layout(p, rng);
+    EXPECT_TRUE(l.ok());
+    check_invariants(p, *l);
+    sum += l->obs_x.size();
+  }
+  return sum / seeds;
+}
+
+}  // namespace
+
+TEST(SwarmScene, SettingsFollowThePaper) {
+  EXPECT_EQ(params("dynamic", 8).size, 11);
+  EXPECT_EQ(params("dynamic", 256).size, 64);
+  EXPECT_EQ(params("mixed", 512).size, 32);
+  EXPECT_EQ(params("static", 3, 10).size, 4);
+  EXPECT_EQ(params("train", 3).size, 3);
+  EXPECT_EQ(params("train", 3).max_dist, -1);
+  EXPECT_EQ(params("mixed", 3).min_dist, 2);  // the car's lower goal bound
+  EXPECT_FALSE(setting_params(CarEnv().spec(), "chaos", 3, -1).ok());
+}
+
+TEST(SwarmScene, InvariantsAndObstacleCountsMatchThePapersSettings) {
+  // the paper's mean counts: static d=5 about 6.5, dynamic N=8 about 114, mixed about 488 / 360
+  EXPECT_NEAR(mean_obstacles(params("static", 3, 5), 40), 6.5, 0.8);
+  EXPECT_NEAR(mean_obstacles(params("static", 3, 20), 10), 20.4, 1.0);
+  EXPECT_NEAR(mean_obstacles(params("dynamic", 8), 20), 114, 6);
+  EXPECT_NEAR(mean_obstacles(params("mixed", 64), 10), 488, 10);
+  EXPECT_NEAR(mean_obstacles(params("mixed", 512), 10), 360, 10);
+  const double train = mean_obstacles(params("train", 3), 200);
+  EXPECT_GT(train, 3.0);
+  EXPECT_LT(train, 12.0);
+}
+
+TEST(SwarmScene, SceneIsAPureFunctionOfTheCaseSeed) {
+  CarEnv car;
+  const SceneParams p = params("mixed", 64);
+  auto a = car.make_scene(p, 7), b = car.make_scene(p, 7), c = car.make_scene(p, 8);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  EXPECT_EQ(a->state, b->state);
+  EXPECT_EQ(a->goal, b->goal);
+  EXPECT_EQ(a->obstacle, b->obstacle);
+  EXPECT_NE(a->state, c->state);
+}
+
+TEST(SwarmScene, ImpossibleRequestsAreErrors) {
+  SceneParams p = params("static", 3, 200);
+  Stream rng(0, 0, 0, 0, StreamPurpose::kScene);
+  auto l = generate_swarm_layout(p, rng);
+  ASSERT_FALSE(l.ok());
+  EXPECT_NE(l.error().message.find("cannot generate the scene"), std::string::npos);
+  SceneParams q = params("mixed", 2000);
+  EXPECT_FALSE(validate_scene_params(q).ok());
+  EXPECT_NE(validate_scene_params(q).error().message.find("too few for 2000 agents"), std::string::npos);
+}
+
+TEST(SwarmScene, GoalFallsBackToTheNearestCellWhenNoneQualifies) {
+  // a 2x2 map: no cell is 2 cells away from any start, so the nearest free cell is taken
+  SceneParams p{"custom", 2, 2, 0.0, false, -1, 2, 6};
+  Stream rng(0, 0, 0, 0, StreamPurpose::kScene);
+  auto l = generate_swarm_layout(p, rng);
+  ASSERT_TRUE(l.ok());
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(std::hypot(l->goal_x[i] - l->start_x[i], l->goal_y[i] - l->start_y[i]), std::sqrt(2.0), 1e-6);
+  }
+}
+
+}  // namespace camx

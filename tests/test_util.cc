@@ -1,0 +1,47 @@
+#include "test_util.h"
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace camx::test {
+
+std::string reference_file(const std::string& rel) {
+  const std::filesystem::path p = std::filesystem::path(CAMX_SHARED_DIR) / "reference" / rel;
+  return std::filesystem::exists(p) ? p.string() : "";
+}
+
+std::string temp_dir(const std::string& tag) {
+  static int counter = 0;
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("camx-test-" + tag + "-" + std::to_string(getpid()) + "-" +
+                  std::to_string(counter++));
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p.string();
+}
+
+int run(const std::string& cmd, std::string* out) {
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  if (!pipe) return -1;
+  std::array<char, 4096> buf{};
+  std::string text;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) text.append(buf.data(), n);
+  const int status = pclose(pipe);
+  if (out) *out = text;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace camx::test

@@ -1,0 +1,27 @@
+// Helpers shared by the test suites.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace camx::test {
+
+// ../shared/reference/<rel>, or "" when the shared reference data is not there
+std::string reference_file(const std::string& rel);
+
+// a fresh empty directory under the system temp dir
+std::string temp_dir(const std::string& tag);
+
+// runs a shell command, returns its exit code; output captured into *out when given
+int run(const std::string& cmd, std::string* out = nullptr);
+
+std::string read_text(const std::string& path);
+
+}  // namespace camx::test
+
+// skips the current test when the shared reference data is missing
+#define CAMX_REQUIRE_REFERENCE(var, rel)                                                  \
+  const std::string var = ::camx::test::reference_file(rel);                              \
+  if (var.empty()) GTEST_SKIP() << "../shared/reference/" << rel                          \
+                                << " is not present; this test needs the reference data"
