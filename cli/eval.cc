@@ -28,17 +28,9 @@ namespace fs = std::filesystem;
 struct Resolved {
   std::string env, setting, method, model, out;
   int agents = 0, obstacles = -1, cases = 100, candidates = 2000, max_steps = 512, threads = 0;
-  std::optional<int> size;
-  std::optional<double> density;
   uint64_t seed = 0;
   bool model_is_default = false;
 };
-
-template <class T>
-void pick(std::optional<T>& dst, const std::optional<T>& flag, const std::optional<T>& file) {
-  if (flag) dst = flag;
-  else if (file) dst = file;
-}
 
 int bad(const std::string& msg) {
   std::cerr << "camx eval: " << msg << "\n";
@@ -133,40 +125,24 @@ class ProgressLine {
 
 int run_eval(const EvalArgs& a) {
   // defaults <- scenario file <- flags
-  ScenarioFile file;
+  EvalOptions o;
   if (a.scenario) {
     auto f = read_scenario(*a.scenario);
     if (!f) return bad(f.error().message);
-    file = std::move(*f);
+    o = std::move(*f);
   }
-  std::optional<std::string> env, setting, method, model, out;
-  std::optional<int> agents, obstacles, cases, candidates, max_steps, threads;
-  std::optional<uint64_t> seed;
+  o.merge(a.flags);
   Resolved r;
-  pick(env, a.env, file.env);
-  pick(setting, a.setting, file.setting);
-  pick(method, a.method, file.method);
-  pick(model, a.model, file.model);
-  pick(out, a.out, file.out);
-  pick(agents, a.agents, file.agents);
-  pick(obstacles, a.obstacles, file.obstacles);
-  pick(cases, a.cases, file.cases);
-  pick(candidates, a.candidates, file.candidates);
-  pick(max_steps, a.max_steps, file.max_steps);
-  pick(threads, a.threads, file.threads);
-  pick(seed, a.seed, file.seed);
-  pick(r.size, a.size, file.size);
-  pick(r.density, a.density, file.density);
-  r.env = env.value_or("car");
-  r.setting = setting.value_or("mixed");
-  r.method = method.value_or("cam");
-  r.agents = agents.value_or(r.setting == "static" || r.setting == "train" ? 3 : 64);
-  r.obstacles = obstacles.value_or(-1);
-  r.cases = cases.value_or(100);
-  r.candidates = candidates.value_or(2000);
-  r.max_steps = max_steps.value_or(512);
-  r.threads = threads.value_or(0);
-  r.seed = seed.value_or(0);
+  r.env = o.env.value_or("car");
+  r.setting = o.setting.value_or("mixed");
+  r.method = o.method.value_or("cam");
+  r.agents = o.agents.value_or(r.setting == "static" || r.setting == "train" ? 3 : 64);
+  r.obstacles = o.obstacles.value_or(-1);
+  r.cases = o.cases.value_or(100);
+  r.candidates = o.candidates.value_or(2000);
+  r.max_steps = o.max_steps.value_or(512);
+  r.threads = o.threads.value_or(0);
+  r.seed = o.seed.value_or(0);
 
   // validate everything before any work
   const Env* e = find_env(r.env);
@@ -184,21 +160,21 @@ int run_eval(const EvalArgs& a) {
   }
   if (r.max_steps <= 0) return bad("--max-steps must be a positive integer, got " + std::to_string(r.max_steps));
   if (r.threads < 0) return bad("--threads must be >= 0, got " + std::to_string(r.threads));
-  if (obstacles && r.setting != "static") return bad("--obstacles applies to the static setting only");
+  if (o.obstacles && r.setting != "static") return bad("--obstacles applies to the static setting only");
   auto params = setting_params(e->spec(), r.setting, r.agents, r.obstacles);
   if (!params) return bad(params.error().message);
-  if (r.size) params->size = *r.size;
-  if (r.density) params->density = *r.density;
+  if (o.size) params->size = *o.size;
+  if (o.density) params->density = *o.density;
   if (auto st = validate_scene_params(*params); !st) return bad(st.error().message);
 
   CamModel cam;
   const bool needs_model = *m != Method::kGreedy;
   if (needs_model) {
-    if (!model) {
+    if (!o.model) {
       r.model = "scenarios/models/" + r.env + ".safetensors";
       r.model_is_default = true;
     } else {
-      r.model = *model;
+      r.model = *o.model;
     }
     if (r.model_is_default && !fs::exists(r.model)) {
       return bad("the default model " + r.model + " is not there (camx's own " + r.env +
@@ -218,7 +194,7 @@ int run_eval(const EvalArgs& a) {
                  std::to_string(e->spec().action_dim) + ")");
     }
   }
-  r.out = out.value_or("runs/eval-" + r.env + "-" + r.setting + "-" + std::to_string(r.agents));
+  r.out = o.out.value_or("runs/eval-" + r.env + "-" + r.setting + "-" + std::to_string(r.agents));
   {
     std::error_code ec;
     fs::create_directories(r.out, ec);

@@ -2,18 +2,16 @@
 // summary.csv.
 #pragma once
 
-#include <cstdint>
 #include <optional>
 #include <string>
+
+#include "core/scenario.h"
 
 namespace camx::cli {
 
 struct EvalArgs {
   std::optional<std::string> scenario;  // YAML file; flags override its keys
-  std::optional<std::string> env, setting, model, out, method;
-  std::optional<int> agents, obstacles, size, cases, candidates, max_steps, threads;
-  std::optional<double> density;
-  std::optional<uint64_t> seed;
+  EvalOptions flags;
   bool quiet = false;
 };
 

@@ -24,57 +24,56 @@ struct FlagError {
   std::string message;
 };
 
-void take(const cxxopts::ParseResult& r, const char* name, std::optional<std::string>& out) {
-  if (r.count(name)) out = r[name].as<std::string>();
+// the flag of a scenario key: max_steps => max-steps
+std::string flag_name(const char* key) {
+  std::string f = key;
+  for (char& c : f) c = c == '_' ? '-' : c;
+  return f;
 }
 
-// numbers are parsed here, not by cxxopts, so that a bad value names its flag
+// values are parsed here, not by cxxopts, so that a bad value names its flag
 template <class T>
-void take(const cxxopts::ParseResult& r, const char* name, std::optional<T>& out) {
+void take(const cxxopts::ParseResult& r, const std::string& name, std::optional<T>& out) {
   if (!r.count(name)) return;
   const std::string text = r[name].as<std::string>();
-  const char* what = std::is_floating_point_v<T> ? "a number"
-                     : std::is_signed_v<T>       ? "an integer"
-                                                 : "a non-negative integer";
-  try {
-    size_t used = 0;
-    if constexpr (std::is_floating_point_v<T>) {
-      out = std::stod(text, &used);
-    } else if constexpr (std::is_signed_v<T>) {
-      const long long v = std::stoll(text, &used);
-      if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) throw std::out_of_range(text);
-      out = static_cast<T>(v);
-    } else {
-      if (!text.empty() && text[0] == '-') throw std::invalid_argument(text);
-      out = static_cast<T>(std::stoull(text, &used));
+  if constexpr (std::is_same_v<T, std::string>) {
+    out = text;
+  } else {
+    try {
+      size_t used = 0;
+      if constexpr (std::is_floating_point_v<T>) {
+        out = std::stod(text, &used);
+      } else if constexpr (std::is_signed_v<T>) {
+        const long long v = std::stoll(text, &used);
+        if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) {
+          throw std::out_of_range(text);
+        }
+        out = static_cast<T>(v);
+      } else {
+        if (!text.empty() && text[0] == '-') throw std::invalid_argument(text);
+        out = static_cast<T>(std::stoull(text, &used));
+      }
+      if (used != text.size()) throw std::invalid_argument(text);
+    } catch (const std::logic_error&) {
+      throw FlagError{"--" + name + ": expected " + camx::expected_kind<T>() + ", got '" + text +
+                      "'"};
     }
-    if (used != text.size()) throw std::invalid_argument(text);
-  } catch (const std::logic_error&) {
-    throw FlagError{std::string("--") + name + ": expected " + what + ", got '" + text + "'"};
   }
 }
 
 int eval_main(int argc, char** argv) {
   cxxopts::Options opts("camx eval", "Evaluate a CAM on generated scenes.");
   opts.positional_help("[SCENARIO.yaml]");
-  opts.add_options()
-    ("scenario", "scenario YAML file (flags override its keys)", cxxopts::value<std::string>())
-    ("env", "environment (car)", cxxopts::value<std::string>())
-    ("setting", "train, static, dynamic or mixed", cxxopts::value<std::string>())
-    ("agents", "number of agents", cxxopts::value<std::string>())
-    ("obstacles", "static setting: at least this many obstacles", cxxopts::value<std::string>())
-    ("size", "map side, overrides the setting's", cxxopts::value<std::string>())
-    ("density", "obstacle candidates per unit area, overrides the setting's", cxxopts::value<std::string>())
-    ("cases", "number of episodes (case seeds seed .. seed+cases-1)", cxxopts::value<std::string>())
-    ("seed", "base case seed", cxxopts::value<std::string>())
-    ("method", "cam, cam-nodecomp or greedy", cxxopts::value<std::string>())
-    ("model", "CAM model file (.safetensors)", cxxopts::value<std::string>())
-    ("candidates", "candidate actions per agent and step", cxxopts::value<std::string>())
-    ("max-steps", "step limit per episode", cxxopts::value<std::string>())
-    ("threads", "worker threads (0: all cores)", cxxopts::value<std::string>())
-    ("out", "output directory", cxxopts::value<std::string>())
-    ("quiet", "no progress line")
-    ("h,help", "show this help");
+  auto add = opts.add_options();
+  add("scenario", "scenario YAML file (flags override its keys)", cxxopts::value<std::string>());
+  camx::EvalOptions none;
+  camx::EvalOptions::visit(
+      [&](const char* key, const char* help, auto&) {
+        add(flag_name(key), help, cxxopts::value<std::string>());
+      },
+      none);
+  add("quiet", "no progress line");
+  add("h,help", "show this help");
   opts.parse_positional({"scenario"});
   cxxopts::ParseResult r;
   try {
@@ -94,20 +93,9 @@ int eval_main(int argc, char** argv) {
   camx::cli::EvalArgs a;
   try {
     take(r, "scenario", a.scenario);
-    take(r, "env", a.env);
-    take(r, "setting", a.setting);
-    take(r, "agents", a.agents);
-    take(r, "obstacles", a.obstacles);
-    take(r, "size", a.size);
-    take(r, "density", a.density);
-    take(r, "cases", a.cases);
-    take(r, "seed", a.seed);
-    take(r, "method", a.method);
-    take(r, "model", a.model);
-    take(r, "candidates", a.candidates);
-    take(r, "max-steps", a.max_steps);
-    take(r, "threads", a.threads);
-    take(r, "out", a.out);
+    camx::EvalOptions::visit(
+        [&](const char* key, const char*, auto& field) { take(r, flag_name(key), field); },
+        a.flags);
   } catch (const FlagError& e) {
     std::cerr << "camx eval: " << e.message << "\n";
     return 2;

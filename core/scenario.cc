@@ -31,7 +31,8 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 
 template <class T>
 Status read_scalar(const std::string& path, const YAML::Node& node, const std::string& key,
-                   const char* expected, std::optional<T>& out) {
+                   std::optional<T>& out) {
+  const char* expected = expected_kind<T>();
   if (!node.IsScalar()) {
     return Error{where(path, node.Mark()) + ": key '" + key + "': expected " + expected};
   }
@@ -46,10 +47,19 @@ Status read_scalar(const std::string& path, const YAML::Node& node, const std::s
 
 }  // namespace
 
+void EvalOptions::merge(const EvalOptions& over) {
+  visit([](const char*, const char*, auto& dst, const auto& src) {
+    if (src) dst = src;
+  }, *this, over);
+}
+
 const std::vector<std::string>& scenario_keys() {
-  static const std::vector<std::string> keys = {
-      "env",  "setting",   "agents",     "obstacles", "size",    "density", "cases",
-      "seed", "candidates", "max_steps", "method",    "model",   "out",     "threads"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    EvalOptions o;
+    EvalOptions::visit([&](const char* key, const char*, auto&) { k.push_back(key); }, o);
+    return k;
+  }();
   return keys;
 }
 
@@ -66,7 +76,7 @@ std::string nearest_key(const std::string& key, const std::vector<std::string>& 
   return best_d <= std::max<size_t>(2, key.size() / 3) ? best : "";
 }
 
-Result<ScenarioFile> read_scenario(const std::string& path) {
+Result<EvalOptions> read_scenario(const std::string& path) {
   std::ifstream probe(path);
   if (!probe) return Error{path + ": cannot open scenario file"};
   YAML::Node root;
@@ -79,27 +89,17 @@ Result<ScenarioFile> read_scenario(const std::string& path) {
   }
   if (!root.IsMap()) return Error{path + ": expected a mapping of scenario keys at the top level"};
 
-  ScenarioFile s;
-  s.path = path;
+  EvalOptions s;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
+    bool known = false;
     Status st = Ok{};
-    if (key == "env") st = read_scalar(path, v, key, "an env name", s.env);
-    else if (key == "setting") st = read_scalar(path, v, key, "a setting name", s.setting);
-    else if (key == "model") st = read_scalar(path, v, key, "a model path", s.model);
-    else if (key == "out") st = read_scalar(path, v, key, "an output directory", s.out);
-    else if (key == "method") st = read_scalar(path, v, key, "a method name", s.method);
-    else if (key == "agents") st = read_scalar(path, v, key, "an integer", s.agents);
-    else if (key == "obstacles") st = read_scalar(path, v, key, "an integer", s.obstacles);
-    else if (key == "size") st = read_scalar(path, v, key, "an integer", s.size);
-    else if (key == "cases") st = read_scalar(path, v, key, "an integer", s.cases);
-    else if (key == "candidates") st = read_scalar(path, v, key, "an integer", s.candidates);
-    else if (key == "max_steps") st = read_scalar(path, v, key, "an integer", s.max_steps);
-    else if (key == "threads") st = read_scalar(path, v, key, "an integer", s.threads);
-    else if (key == "density") st = read_scalar(path, v, key, "a number", s.density);
-    else if (key == "seed") st = read_scalar(path, v, key, "a non-negative integer", s.seed);
-    else {
+    EvalOptions::visit([&](const char* k, const char*, auto& field) {
+      if (key != k) return;
+      known = true;
+      st = read_scalar(path, kv.second, key, field);
+    }, s);
+    if (!known) {
       const std::string near = nearest_key(key, scenario_keys());
       return Error{where(path, kv.first.Mark()) + ": unknown key '" + key + "'" +
                    (near.empty() ? "" : " (did you mean '" + near + "'?)")};

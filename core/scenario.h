@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -10,21 +11,53 @@
 
 namespace camx {
 
-struct ScenarioFile {
-  std::string path;
-  std::optional<std::string> env, setting, model, out, method;
+// What an evaluation may be told, by a scenario file or by flags; unset fields take defaults.
+struct EvalOptions {
+  std::optional<std::string> env, setting, method, model, out;
   std::optional<int> agents, obstacles, size, cases, candidates, max_steps, threads;
   std::optional<double> density;
   std::optional<uint64_t> seed;
+
+  // Calls f(key, help, field_of_o...) for every field, once, for any number of EvalOptions.
+  // The key is the YAML key; the flag is the key with '-' for '_'.
+  template <class F, class... O>
+  static void visit(F&& f, O&... o) {
+    f("env", "environment (car)", o.env...);
+    f("setting", "train, static, dynamic or mixed", o.setting...);
+    f("agents", "number of agents", o.agents...);
+    f("obstacles", "static setting: at least this many obstacles", o.obstacles...);
+    f("size", "map side, overrides the setting's", o.size...);
+    f("density", "obstacle candidates per unit area, overrides the setting's", o.density...);
+    f("cases", "number of episodes (case seeds seed .. seed+cases-1)", o.cases...);
+    f("seed", "base case seed", o.seed...);
+    f("method", "cam, cam-nodecomp or greedy", o.method...);
+    f("model", "CAM model file (.safetensors)", o.model...);
+    f("candidates", "candidate actions per agent and step", o.candidates...);
+    f("max_steps", "step limit per episode", o.max_steps...);
+    f("threads", "worker threads (0: all cores)", o.threads...);
+    f("out", "output directory", o.out...);
+  }
+
+  // the fields set in `over` replace those of this
+  void merge(const EvalOptions& over);
 };
 
 // the keys a scenario file may hold
 const std::vector<std::string>& scenario_keys();
 
+// what a value of a field's type must look like, for messages: "an integer", ...
+template <class T>
+const char* expected_kind() {
+  if constexpr (std::is_same_v<T, std::string>) return "a string";
+  else if constexpr (std::is_floating_point_v<T>) return "a number";
+  else if constexpr (std::is_signed_v<T>) return "an integer";
+  else return "a non-negative integer";
+}
+
 // Reads a scenario; unknown keys (with the nearest valid key), wrong types and YAML syntax
 // errors are reported with file, line and column. A relative model path is resolved against
 // the scenario file's directory, a relative out path against the working directory.
-Result<ScenarioFile> read_scenario(const std::string& path);
+Result<EvalOptions> read_scenario(const std::string& path);
 
 // the valid key closest to `key` by edit distance, or "" when none is close
 std::string nearest_key(const std::string& key, const std::vector<std::string>& valid);
