@@ -38,6 +38,7 @@ add_library(camx_core
   core/safetensors.cc
   core/cam_model.cc
   core/cam_net.cc
+  core/score_kernel.cc
   core/decompose.cc
   core/spatial_grid.cc
   core/policy.cc

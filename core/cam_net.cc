@@ -122,23 +122,6 @@ void project_head(const CamModel& model, const float* h, int n_sub, float* z) {
   out.rowwise() += model.field.l0.b.transpose();
 }
 
-void project_action(const CamModel& model, const float* action, float* u) {
-  const int H = model.hidden, A = model.action_dim;
-  for (int j = 0; j < H; ++j) {
-    float v = 0.0f;
-    for (int c = 0; c < A; ++c) v += model.field_wa(j, c) * action[c];
-    u[j] = v;
-  }
-}
-
-float score_row(const CamModel& model, const float* z, const float* u) {
-  const int H = model.hidden;
-  const float* w2 = model.field_w2.data();
-  float acc = 0.0f;
-  for (int j = 0; j < H; ++j) acc += w2[j] * std::max(z[j] + u[j], 0.0f);
-  return acc + model.field_b2;
-}
-
 namespace {
 
 // plain y = W x + b with double accumulation

@@ -27,12 +27,6 @@ void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t
 // h (S x H) => z = W_h h + b1 (S x H), the action-independent part of the head.
 void project_head(const CamModel& model, const float* h, int n_sub, float* z);
 
-// u = W_a a (H) for one action a (A).
-void project_action(const CamModel& model, const float* action, float* u);
-
-// phi = w2 . relu(z + u) + b2 for one subgraph row z (H) and one projected action u (H).
-float score_row(const CamModel& model, const float* z, const float* u);
-
 // Plain reference forward pass of one graph (the listed edges), scalar loops, no precomputation.
 std::vector<float> encode_reference(const CamModel& model, const float* feature,
                                     const uint8_t* type, const int* edges, int n);

@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -31,12 +32,11 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   while (!done && steps < cfg.max_steps) {
     // state => graphs => actions (agents in parallel) => next state => checks
     env.build_graph(ep, graph, env_scratch);
-    tbb::parallel_for(tbb::blocked_range<int>(0, N, 4), [&](const tbb::blocked_range<int>& r) {
-      PolicyScratch& scratch = arenas.local();
-      for (int i = r.begin(); i < r.end(); ++i) {
-        select_action(env, model, cfg.policy, ep, graph, i, case_seed, steps, scratch,
-                      actions.data() + static_cast<size_t>(i) * A);
-      }
+    const int blocks = (N + kAgentBlock - 1) / kAgentBlock;
+    tbb::parallel_for(0, blocks, [&](int b) {
+      const int first = b * kAgentBlock, n = std::min(kAgentBlock, N - first);
+      select_actions(env, model, cfg.policy, ep, graph, first, n, case_seed, steps,
+                     arenas.local(), actions.data() + static_cast<size_t>(first) * A);
     });
     env.step(ep, actions.data());
     ++steps;

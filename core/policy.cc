@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cstring>
+#include <limits>
 #include <numeric>
 
 namespace camx {
@@ -31,121 +32,187 @@ void sample_candidates(uint64_t case_seed, int agent, int step, int n, int actio
 
 namespace {
 
-// composed phi of one candidate, stopping at the first subgraph that refuses it when asked
-float composed_phi(const CamModel& model, const float* z, int n_sub, const float* u,
-                   std::vector<int>& sub_order, bool stop_at_refusal, float tau) {
-  const int H = model.hidden;
-  float phi_min = 0.0f;
-  for (int t = 0; t < n_sub; ++t) {
-    const int g = sub_order[t];
-    const float phi = score_row(model, z + static_cast<size_t>(g) * H, u);
-    phi_min = t == 0 ? phi : std::min(phi_min, phi);
-    if (stop_at_refusal && !(phi > tau)) {
-      // the refusing subgraph goes first for the next candidate (a pure speed heuristic)
-      std::rotate(sub_order.begin(), sub_order.begin() + t, sub_order.begin() + t + 1);
-      return phi_min;
+// one agent's candidates (nc x A) and costs (nc), its subgraphs' head rows z (S x H)
+struct AgentView {
+  const float* cand;
+  const float* cost;
+  const float* z;
+  int S;
+};
+
+// cand positions idx[0..n) => composed phi (n) over the agent's subgraphs; with tau given,
+// stops as soon as no candidate of the block is admissible on the subgraphs so far and
+// returns false (the refusing subgraph goes first next time, a pure speed heuristic)
+bool score_candidates(const CamModel& m, const AgentView& v, const int* idx, int n,
+                      const float* tau, PolicyScratch& s) {
+  const int H = m.hidden, A = m.action_dim;
+  for (int j = 0; j < n; ++j) {
+    std::memcpy(s.ablock.data() + static_cast<size_t>(j) * A,
+                v.cand + static_cast<size_t>(idx[j]) * A, sizeof(float) * A);
+  }
+  project_actions(m.field_wa.data(), H, A, s.ablock.data(), n, s.u.data());
+  std::fill(s.phi_min.begin(), s.phi_min.begin() + n, std::numeric_limits<float>::infinity());
+  for (int t = 0; t < v.S; ++t) {
+    const int g = s.sub_order[t];
+    score_block(v.z + static_cast<size_t>(g) * H, s.u.data(), m.field_w2.data(), m.field_b2, H,
+                n, s.phi.data());
+    int alive = 0;
+    for (int j = 0; j < n; ++j) {
+      s.phi_min[j] = std::min(s.phi_min[j], s.phi[j]);
+      alive += s.phi_min[j] > (tau ? *tau : 0.0f);
+    }
+    if (tau && alive == 0) {
+      std::rotate(s.sub_order.begin(), s.sub_order.begin() + t, s.sub_order.begin() + t + 1);
+      return false;
     }
   }
-  return phi_min;
+  return true;
 }
 
-}  // namespace
-
-ActionChoice select_action(const Env& env, const CamModel* model, const PolicyConfig& cfg,
-                           const Episode& ep, const SwarmGraph& graph, int agent,
-                           uint64_t case_seed, int step, PolicyScratch& s, float* action) {
-  const int A = env.spec().action_dim;
+ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView& v,
+                    PolicyScratch& s) {
   const int nc = cfg.candidates;
-  assert(nc >= 1);
-  s.cand.resize(static_cast<size_t>(nc) * A);
-  s.cost.resize(nc);
-  sample_candidates(case_seed, agent, step, nc, A, s.cand.data());
-  env.preference(ep, agent, s.cand.data(), nc, s.cost.data());
+  const float tau = m.threshold;
   const auto better = [&](int a, int b) {
-    return s.cost[a] < s.cost[b] || (s.cost[a] == s.cost[b] && a < b);
+    return v.cost[a] < v.cost[b] || (v.cost[a] == v.cost[b] && a < b);
   };
-
-  ActionChoice choice;
-  auto finish = [&](int idx) {
-    choice.candidate = idx;
-    std::memcpy(action, s.cand.data() + static_cast<size_t>(idx) * A, sizeof(float) * A);
-    return choice;
-  };
-
-  if (cfg.method == Method::kGreedy) {
-    int best = 0;
-    for (int j = 1; j < nc; ++j) best = better(j, best) ? j : best;
-    choice.admissible = true;
-    return finish(best);
-  }
-
-  assert(model != nullptr && model->action_dim == A);
-  const int H = model->hidden;
-  const int off = graph.offset[agent];
-  const int n_edges = graph.edges_of(agent);
-  const float* feature = graph.feature.data() + static_cast<size_t>(off) * graph.edge_dim;
-  const uint8_t* type = graph.type.data() + off;
-  if (cfg.method == Method::kCam) {
-    Stream rng(case_seed, 0, agent, step, StreamPurpose::kDecompose);
-    decompose_random(type, n_edges, cfg.limits, rng, s.subgraphs, s.decompose_scratch);
-  } else {
-    decompose_none(n_edges, s.subgraphs);
-  }
-  const int S = s.subgraphs.count;
-  choice.subgraphs = S;
-  s.h.resize(static_cast<size_t>(S) * H);
-  s.z.resize(static_cast<size_t>(S) * H);
-  s.u.resize(H);
-  encode_subgraphs(*model, feature, type, n_edges, s.subgraphs, s.encoder, s.h.data());
-  project_head(*model, s.h.data(), S, s.z.data());
-  s.sub_order.resize(S);
+  ActionChoice c;
+  c.subgraphs = v.S;
+  s.sub_order.resize(v.S);
   std::iota(s.sub_order.begin(), s.sub_order.end(), 0);
-  const float tau = model->threshold;
+  s.order.resize(nc);
 
   if (cfg.early_exit) {
-    // best preference first, in blocks: only the blocks reached are ordered
-    constexpr int kBlock = 32;
-    s.order.resize(nc);
     std::iota(s.order.begin(), s.order.end(), 0);
-    for (int lo = 0; lo < nc; lo += kBlock) {
-      const int hi = std::min(lo + kBlock, nc);
+    // best preference first, in blocks: only the blocks reached are ordered
+    for (int lo = 0; lo < nc; lo += kScoreBlock) {
+      const int hi = std::min(lo + kScoreBlock, nc);
       if (hi < nc) std::nth_element(s.order.begin() + lo, s.order.begin() + hi, s.order.end(), better);
       std::sort(s.order.begin() + lo, s.order.begin() + hi, better);
-      for (int t = lo; t < hi; ++t) {
-        const int j = s.order[t];
-        project_action(*model, s.cand.data() + static_cast<size_t>(j) * A, s.u.data());
-        const float phi = composed_phi(*model, s.z.data(), S, s.u.data(), s.sub_order, true, tau);
-        if (phi > tau) {
-          choice.admissible = true;
-          choice.phi = phi;
-          return finish(j);
+      if (!score_candidates(m, v, s.order.data() + lo, hi - lo, &tau, s)) continue;
+      for (int j = 0; j < hi - lo; ++j) {
+        if (s.phi_min[j] > tau) {
+          c.candidate = s.order[lo + j];
+          c.admissible = true;
+          c.phi = s.phi_min[j];
+          return c;
         }
       }
     }
   }
 
   // full evaluation: the admissible candidate with the lowest cost, else the highest phi
+  std::iota(s.order.begin(), s.order.end(), 0);
   int best_adm = -1, best_phi = -1;
-  float best_phi_value = 0.0f, adm_phi = 0.0f;
-  for (int j = 0; j < nc; ++j) {
-    project_action(*model, s.cand.data() + static_cast<size_t>(j) * A, s.u.data());
-    const float phi = composed_phi(*model, s.z.data(), S, s.u.data(), s.sub_order, false, tau);
-    if (phi > tau && (best_adm < 0 || better(j, best_adm))) {
-      best_adm = j;
-      adm_phi = phi;
-    }
-    if (best_phi < 0 || phi > best_phi_value) {
-      best_phi = j;
-      best_phi_value = phi;
+  float adm_phi = 0.0f, max_phi = 0.0f;
+  for (int lo = 0; lo < nc; lo += kScoreBlock) {
+    const int n = std::min(kScoreBlock, nc - lo);
+    score_candidates(m, v, s.order.data() + lo, n, nullptr, s);
+    for (int j = 0; j < n; ++j) {
+      const int idx = lo + j;
+      const float phi = s.phi_min[j];
+      if (phi > tau && (best_adm < 0 || better(idx, best_adm))) {
+        best_adm = idx;
+        adm_phi = phi;
+      }
+      if (best_phi < 0 || phi > max_phi) {
+        best_phi = idx;
+        max_phi = phi;
+      }
     }
   }
-  if (best_adm >= 0) {
-    choice.admissible = true;
-    choice.phi = adm_phi;
-    return finish(best_adm);
+  c.admissible = best_adm >= 0;
+  c.candidate = c.admissible ? best_adm : best_phi;
+  c.phi = c.admissible ? adm_phi : max_phi;
+  return c;
+}
+
+// appends src's subgraphs to dst with every edge index shifted
+void append_subgraphs(Subgraphs& dst, const Subgraphs& src, int shift) {
+  const int base = dst.offset.back();
+  for (int e : src.edge) dst.edge.push_back(e + shift);
+  for (int g = 1; g <= src.count; ++g) dst.offset.push_back(base + src.offset[g]);
+  dst.count += src.count;
+}
+
+}  // namespace
+
+void select_actions(const Env& env, const CamModel* model, const PolicyConfig& cfg,
+                    const Episode& ep, const SwarmGraph& graph, int first, int n,
+                    uint64_t case_seed, int step, PolicyScratch& s, float* actions,
+                    ActionChoice* choices) {
+  const int A = env.spec().action_dim;
+  const int nc = cfg.candidates;
+  assert(nc >= 1 && n >= 1);
+  s.cand.resize(static_cast<size_t>(n) * nc * A);
+  s.cost.resize(static_cast<size_t>(n) * nc);
+  for (int b = 0; b < n; ++b) {
+    float* cand = s.cand.data() + static_cast<size_t>(b) * nc * A;
+    sample_candidates(case_seed, first + b, step, nc, A, cand);
+    env.preference(ep, first + b, cand, nc, s.cost.data() + static_cast<size_t>(b) * nc);
   }
-  choice.phi = best_phi_value;
-  return finish(best_phi);
+  auto emit = [&](int b, const ActionChoice& c) {
+    std::memcpy(actions + static_cast<size_t>(b) * A,
+                s.cand.data() + (static_cast<size_t>(b) * nc + c.candidate) * A, sizeof(float) * A);
+    if (choices) choices[b] = c;
+  };
+
+  if (cfg.method == Method::kGreedy) {
+    for (int b = 0; b < n; ++b) {
+      const float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
+      ActionChoice c;
+      c.candidate = static_cast<int>(std::min_element(cost, cost + nc) - cost);
+      c.admissible = true;
+      emit(b, c);
+    }
+    return;
+  }
+
+  assert(model != nullptr && model->action_dim == A);
+  const int H = model->hidden;
+  // every agent's subgraphs, edge indices relative to the block's first edge
+  const int base = graph.offset[first];
+  s.subgraphs.clear();
+  s.agent_sub.assign(n + 1, 0);
+  for (int b = 0; b < n; ++b) {
+    const int agent = first + b;
+    const int off = graph.offset[agent];
+    if (cfg.method == Method::kCam) {
+      Stream rng(case_seed, 0, agent, step, StreamPurpose::kDecompose);
+      decompose_random(graph.type.data() + off, graph.edges_of(agent), cfg.limits, rng, s.one,
+                       s.decompose_scratch);
+    } else {
+      decompose_none(graph.edges_of(agent), s.one);
+    }
+    append_subgraphs(s.subgraphs, s.one, off - base);
+    s.agent_sub[b + 1] = s.subgraphs.count;
+  }
+  const int S = s.subgraphs.count;
+  s.h.resize(static_cast<size_t>(S) * H);
+  s.z.resize(static_cast<size_t>(S) * H);
+  s.ablock.resize(static_cast<size_t>(kScoreBlock) * A);
+  s.u.resize(static_cast<size_t>(H) * kScoreBlock);
+  s.phi.resize(kScoreBlock);
+  s.phi_min.resize(kScoreBlock);
+  encode_subgraphs(*model, graph.feature.data() + static_cast<size_t>(base) * graph.edge_dim,
+                   graph.type.data() + base, graph.offset[first + n] - base, s.subgraphs,
+                   s.encoder, s.h.data());
+  project_head(*model, s.h.data(), S, s.z.data());
+  for (int b = 0; b < n; ++b) {
+    const AgentView v{s.cand.data() + static_cast<size_t>(b) * nc * A,
+                      s.cost.data() + static_cast<size_t>(b) * nc,
+                      s.z.data() + static_cast<size_t>(s.agent_sub[b]) * H,
+                      s.agent_sub[b + 1] - s.agent_sub[b]};
+    emit(b, choose(*model, cfg, v, s));
+  }
+}
+
+ActionChoice select_action(const Env& env, const CamModel* model, const PolicyConfig& cfg,
+                           const Episode& ep, const SwarmGraph& graph, int agent,
+                           uint64_t case_seed, int step, PolicyScratch& s, float* action) {
+  ActionChoice c;
+  select_actions(env, model, cfg, ep, graph, agent, 1, case_seed, step, s, action, &c);
+  return c;
 }
 
 }  // namespace camx

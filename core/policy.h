@@ -11,6 +11,7 @@
 #include "core/env.h"
 #include "core/graph.h"
 #include "core/result.h"
+#include "core/score_kernel.h"
 
 namespace camx {
 
@@ -28,32 +29,47 @@ struct PolicyConfig {
   bool early_exit = true;
 };
 
-// per-worker buffers, grown to the largest agent and reused
+// Agents are encoded in fixed blocks of consecutive agents (agent i is in block i / kAgentBlock):
+// all subgraphs of a block become the row blocks of one set of GEMMs. The block of an agent does
+// not depend on the thread count, so neither do the results.
+inline constexpr int kAgentBlock = 16;
+
+// per-worker buffers, grown to the largest block and reused
 struct PolicyScratch {
-  std::vector<float> cand;      // (n_cand x A) candidate actions
-  std::vector<float> cost;      // (n_cand) preference costs
+  std::vector<float> cand;      // (n_agents x n_cand x A) candidate actions
+  std::vector<float> cost;      // (n_agents x n_cand) preference costs
   std::vector<int> order;       // (n_cand) candidate indices, best preference first
-  std::vector<float> h, z;      // (S x H) subgraph states, head projections
-  std::vector<float> u;         // (H) projected action
-  std::vector<int> sub_order;   // (S) subgraphs, the last one that refused a candidate first
-  Subgraphs subgraphs;
+  std::vector<float> h, z;      // (S x H) subgraph states, head projections, all agents
+  std::vector<int> agent_sub;   // (n_agents + 1) each agent's range of subgraphs
+  std::vector<int> sub_order;   // (S of one agent) the last subgraph that refused first
+  std::vector<float> ablock;    // (kScoreBlock x A) actions of one block of candidates
+  std::vector<float> u;         // (H x kScoreBlock) their projections
+  std::vector<float> phi, phi_min;  // (kScoreBlock) one subgraph's and the composed scores
+  Subgraphs subgraphs, one;     // the block's subgraphs; one agent's before shifting
   std::vector<int> decompose_scratch;
   EncoderScratch encoder;
 };
 
 struct ActionChoice {
-  int candidate = -1;       // index into the candidates
+  int candidate = -1;       // index into the agent's candidates
   bool admissible = false;  // some candidate was admissible (the "feasible" flag)
   int subgraphs = 0;
-  float phi = 0.0f;         // composed phi of the chosen candidate (CAM methods; see below)
+  float phi = 0.0f;         // composed phi of the chosen candidate (CAM methods)
 };
 
 // Candidates of (case seed, agent, step) drawn uniformly in [-1, 1]^A: (n x A).
 void sample_candidates(uint64_t case_seed, int agent, int step, int n, int action_dim,
                        float* out);
 
-// One agent's action. model may be null for kGreedy. With early exit, phi of an admissible
-// choice is its composed score and, when none is admissible, the argmax's composed score.
+// Actions of the n consecutive agents first .. first + n - 1 => actions (n x A) and, when
+// choices is not null, what was chosen (n). model may be null for kGreedy. Early exit and full
+// evaluation choose the same candidates with the same composed phi.
+void select_actions(const Env& env, const CamModel* model, const PolicyConfig& config,
+                    const Episode& ep, const SwarmGraph& graph, int first, int n,
+                    uint64_t case_seed, int step, PolicyScratch& scratch, float* actions,
+                    ActionChoice* choices = nullptr);
+
+// One agent's action (a block of one).
 ActionChoice select_action(const Env& env, const CamModel* model, const PolicyConfig& config,
                            const Episode& ep, const SwarmGraph& graph, int agent,
                            uint64_t case_seed, int step, PolicyScratch& scratch, float* action);

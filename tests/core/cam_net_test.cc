@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/decompose.h"
+#include "core/score_kernel.h"
 #include "envs/car.h"
 #include "test_util.h"
 
@@ -16,14 +17,17 @@ namespace {
 float fast_phi(const CamModel& m, const SwarmGraph& g, int agent, const Subgraphs& sg, float a) {
   EncoderScratch scratch;
   const int off = g.offset[agent];
-  std::vector<float> h(static_cast<size_t>(sg.count) * m.hidden), z(h.size()), u(m.hidden);
+  std::vector<float> h(static_cast<size_t>(sg.count) * m.hidden), z(h.size());
+  std::vector<float> u(static_cast<size_t>(m.hidden) * kScoreBlock);
   encode_subgraphs(m, g.feature.data() + static_cast<size_t>(off) * g.edge_dim,
                    g.type.data() + off, g.edges_of(agent), sg, scratch, h.data());
   project_head(m, h.data(), sg.count, z.data());
-  project_action(m, &a, u.data());
+  project_actions(m.field_wa.data(), m.hidden, m.action_dim, &a, 1, u.data());
   float phi = 0;
   for (int s = 0; s < sg.count; ++s) {
-    const float v = score_row(m, z.data() + static_cast<size_t>(s) * m.hidden, u.data());
+    float v = 0;
+    score_block(z.data() + static_cast<size_t>(s) * m.hidden, u.data(), m.field_w2.data(),
+                m.field_b2, m.hidden, 1, &v);
     phi = s == 0 ? v : std::min(phi, v);
   }
   return phi;
