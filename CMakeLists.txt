@@ -19,6 +19,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # Eigen's kernels are inlined; the warning carries no information about camx's code there.
   add_compile_options(-Wno-maybe-uninitialized)
 endif()
+# camx never reads floating-point exception flags; without this GCC keeps loops with float
+# compares or float-to-int conversions scalar (it changes no computed value)
+add_compile_options(-fno-trapping-math)
 if(CAMX_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -59,8 +62,9 @@ add_library(camx_envs
 target_link_libraries(camx_envs PUBLIC camx_core)
 
 # cli: the camx command
-add_executable(camx cli/main.cc cli/eval.cc)
-target_link_libraries(camx PRIVATE camx_envs camx_core cxxopts::cxxopts)
+add_executable(camx cli/main.cc cli/eval.cc cli/bench.cc)
+target_link_libraries(camx PRIVATE camx_envs camx_core cxxopts::cxxopts nlohmann_json::nlohmann_json)
+target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(CAMX_BUILD_TESTS)

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli/bench.h"
 #include "cli/eval.h"
 
 namespace {
@@ -16,6 +17,7 @@ const char* kUsage =
     "commands:\n"
     "  eval [SCENARIO.yaml] [flags]   evaluate a CAM or a baseline, write episodes.csv and "
     "summary.csv\n"
+    "  bench [--json] [--quick]       performance figures measured in one run\n"
     "  version                        print the version\n"
     "\n"
     "run 'camx <command> --help' for the flags of a command\n";
@@ -104,6 +106,38 @@ int eval_main(int argc, char** argv) {
   return camx::cli::run_eval(a);
 }
 
+int bench_main(int argc, char** argv) {
+  cxxopts::Options opts("camx bench", "Performance figures, measured in one run, as ratios.");
+  opts.add_options()("model", "Car CAM file (default: camx's, else the reference one)",
+                     cxxopts::value<std::string>())("json", "print one JSON object")(
+      "quick", "fewer steps and sizes (a smoke test, not a measurement)")(
+      "threads", "worker threads (0: all cores)", cxxopts::value<std::string>())("h,help", "show this help");
+  cxxopts::ParseResult r;
+  try {
+    r = opts.parse(argc, argv);
+  } catch (const cxxopts::exceptions::exception& e) {
+    std::cerr << "camx bench: " << e.what() << "\n";
+    return 2;
+  }
+  if (r.count("help")) {
+    std::cout << opts.help() << "\n";
+    return 0;
+  }
+  camx::cli::BenchArgs a;
+  std::optional<int> threads;
+  try {
+    take(r, "model", a.model);
+    take(r, "threads", threads);
+  } catch (const FlagError& e) {
+    std::cerr << "camx bench: " << e.message << "\n";
+    return 2;
+  }
+  a.threads = threads.value_or(0);
+  a.json = r.count("json") > 0;
+  a.quick = r.count("quick") > 0;
+  return camx::cli::run_bench(a);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,6 +147,7 @@ int main(int argc, char** argv) {
   }
   const std::string cmd = argv[1];
   if (cmd == "eval") return eval_main(argc - 1, argv + 1);
+  if (cmd == "bench") return bench_main(argc - 1, argv + 1);
   if (cmd == "version" || cmd == "--version") {
     std::cout << "camx " << CAMX_VERSION << "\n";
     return 0;

@@ -116,6 +116,21 @@ void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t
   }
 }
 
+double encoder_flops(const CamModel& m, int n_edges, const Subgraphs& sg) {
+  const double H = m.hidden, E = m.edge_dim, K = m.layers;
+  const double n = n_edges, S = sg.count, R = sg.offset[sg.count];
+  if (n == 0 || R == 0) return 0.0;
+  const double hh = 2.0 * H * H;
+  double f = n * (2.0 * E * H + hh) + n * 2.0 * hh;  // edge embedding, layer-0 messages
+  if (K > 1) f += n * hh;                            // n-part of edge update 0
+  for (int k = 0; k < K - 1; ++k) {
+    f += S * hh + R * hh;                   // m-part and second layer of the edge update
+    if (k > 0) f += R * hh;                 // n-part of the edge update
+    f += R * 2.0 * hh;                      // messages of layer k + 1
+  }
+  return f;
+}
+
 void project_head(const CamModel& model, const float* h, int n_sub, float* z) {
   MapR out(z, n_sub, model.hidden);
   out.noalias() = MapCR(h, n_sub, model.hidden) * model.field_wh_t;

@@ -24,6 +24,9 @@ void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t
                       int n_edges, const Subgraphs& subgraphs, EncoderScratch& scratch,
                       float* h_out);
 
+// floating-point operations of the products encode_subgraphs performs (2 per multiply-add)
+double encoder_flops(const CamModel& model, int n_edges, const Subgraphs& subgraphs);
+
 // h (S x H) => z = W_h h + b1 (S x H), the action-independent part of the head.
 void project_head(const CamModel& model, const float* h, int n_sub, float* z);
 

@@ -80,17 +80,32 @@ Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* 
   for (int k = 0; k < n; ++k) {
     if (!scenes[k]->ok()) return scenes[k]->error();
   }
+  std::vector<Episode> eps;
+  eps.reserve(n);
+  for (int k = 0; k < n; ++k) eps.push_back(std::move(scenes[k]->value()));
+  scenes.clear();
+  return run_scenes(env, model, cfg, std::move(eps), cfg.seed, progress);
+}
+
+std::vector<EpisodeResult> run_scenes(const Env& env, const CamModel* model,
+                                      const EvalConfig& cfg, std::vector<Episode> scenes,
+                                      uint64_t first_case_seed, EngineProgress* progress) {
+  auto limit = thread_limit(cfg.threads);
+  const int n = static_cast<int>(scenes.size());
   std::vector<EpisodeResult> results(n);
   PolicyArenas arenas;
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
     for (int k = r.begin(); k < r.end(); ++k) {
-      Episode ep = std::move(scenes[k]->value());
-      scenes[k].reset();
-      results[k] = run_one(env, model, cfg, std::move(ep), cfg.seed + k, progress, arenas);
+      results[k] = run_one(env, model, cfg, std::move(scenes[k]), first_case_seed + k, progress, arenas);
       if (progress) progress->cases_done.fetch_add(1, std::memory_order_relaxed);
     }
   });
   return results;
+}
+
+void parallel_indices(int n, int threads, const std::function<void(int)>& f) {
+  auto limit = thread_limit(threads);
+  tbb::parallel_for(0, n, [&](int i) { f(i); });
 }
 
 }  // namespace camx

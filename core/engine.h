@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/cam_model.h"
@@ -43,6 +44,15 @@ struct EngineProgress {
 Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* model,
                                                 const EvalConfig& config,
                                                 EngineProgress* progress = nullptr);
+
+// Runs given scenes (scene k with case seed first_case_seed + k); results in scene order.
+std::vector<EpisodeResult> run_scenes(const Env& env, const CamModel* model,
+                                      const EvalConfig& config, std::vector<Episode> scenes,
+                                      uint64_t first_case_seed, EngineProgress* progress = nullptr);
+
+// f(i) for i in [0, n) on up to `threads` workers (0: all cores); for benchmarks and tools that
+// need plain data parallelism outside the engine.
+void parallel_indices(int n, int threads, const std::function<void(int)>& f);
 
 // One episode from a given scene, on the calling thread's arena (agents still in parallel).
 EpisodeResult run_episode(const Env& env, const CamModel* model, const EvalConfig& config,

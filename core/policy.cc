@@ -1,6 +1,7 @@
 #include "core/policy.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cstring>
 #include <limits>
@@ -69,6 +70,32 @@ bool score_candidates(const CamModel& m, const AgentView& v, const int* idx, int
   return true;
 }
 
+// a cost and an index => a key whose integer order is the (cost, index) order
+uint64_t order_key(float cost, int index) {
+  uint32_t b = std::bit_cast<uint32_t>(cost);
+  b = (b & 0x80000000u) ? ~b : (b | 0x80000000u);
+  return (static_cast<uint64_t>(b) << 32) | static_cast<uint32_t>(index);
+}
+
+// the indices of the (up to) kScoreBlock smallest keys, in ascending key order => out;
+// returns how many. One pass: a key enters the sorted buffer only when it beats its largest.
+int first_block(const uint64_t* keys, int n, int* out) {
+  uint64_t buf[kScoreBlock];
+  int count = 0;
+  for (int j = 0; j < n; ++j) {
+    const uint64_t k = keys[j];
+    if (count == kScoreBlock && k >= buf[kScoreBlock - 1]) continue;
+    int p = count < kScoreBlock ? count++ : kScoreBlock - 1;
+    while (p > 0 && buf[p - 1] > k) {
+      buf[p] = buf[p - 1];
+      --p;
+    }
+    buf[p] = k;
+  }
+  for (int i = 0; i < count; ++i) out[i] = static_cast<int>(buf[i] & 0xffffffffu);
+  return count;
+}
+
 ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView& v,
                     PolicyScratch& s) {
   const int nc = cfg.candidates;
@@ -83,20 +110,36 @@ ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView&
   s.order.resize(nc);
 
   if (cfg.early_exit) {
-    std::iota(s.order.begin(), s.order.end(), 0);
-    // best preference first, in blocks: only the blocks reached are ordered
-    for (int lo = 0; lo < nc; lo += kScoreBlock) {
-      const int hi = std::min(lo + kScoreBlock, nc);
-      if (hi < nc) std::nth_element(s.order.begin() + lo, s.order.begin() + hi, s.order.end(), better);
-      std::sort(s.order.begin() + lo, s.order.begin() + hi, better);
-      if (!score_candidates(m, v, s.order.data() + lo, hi - lo, &tau, s)) continue;
-      for (int j = 0; j < hi - lo; ++j) {
+    // best preference first. The first block is the kScoreBlock smallest (cost, index) keys,
+    // found in one pass; most agents stop there. Past it, the remaining keys are ordered in
+    // blocks of doubling size (selection, then a sort of the block only).
+    s.keys.resize(nc);
+    for (int j = 0; j < nc; ++j) s.keys[j] = order_key(v.cost[j], j);
+    auto try_block = [&](int n) {
+      if (!score_candidates(m, v, s.order.data(), n, &tau, s)) return false;
+      for (int j = 0; j < n; ++j) {
         if (s.phi_min[j] > tau) {
-          c.candidate = s.order[lo + j];
+          c.candidate = s.order[j];
           c.admissible = true;
           c.phi = s.phi_min[j];
-          return c;
+          return true;
         }
+      }
+      return false;
+    };
+    const int n0 = first_block(s.keys.data(), nc, s.order.data());
+    if (try_block(n0)) return c;
+    const uint64_t after = s.keys[s.order[n0 - 1]];
+    uint64_t* k = s.keys.data();
+    const int rest = static_cast<int>(std::partition(k, k + nc, [&](uint64_t x) { return x > after; }) - k);
+    for (int lo = 0, size = 2 * kScoreBlock; lo < rest; lo += size, size *= 2) {
+      const int hi = std::min(lo + size, rest);
+      if (hi < rest) std::nth_element(k + lo, k + hi, k + rest);
+      std::sort(k + lo, k + hi);
+      for (int b = lo; b < hi; b += kScoreBlock) {
+        const int n = std::min(kScoreBlock, hi - b);
+        for (int j = 0; j < n; ++j) s.order[j] = static_cast<int>(k[b + j] & 0xffffffffu);
+        if (try_block(n)) return c;
       }
     }
   }

@@ -38,7 +38,8 @@ inline constexpr int kAgentBlock = 16;
 struct PolicyScratch {
   std::vector<float> cand;      // (n_agents x n_cand x A) candidate actions
   std::vector<float> cost;      // (n_agents x n_cand) preference costs
-  std::vector<int> order;       // (n_cand) candidate indices, best preference first
+  std::vector<int> order;       // (n_cand) candidate indices of the block being scored
+  std::vector<uint64_t> keys;   // (n_cand) (cost, index) order keys
   std::vector<float> h, z;      // (S x H) subgraph states, head projections, all agents
   std::vector<int> agent_sub;   // (n_agents + 1) each agent's range of subgraphs
   std::vector<int> sub_order;   // (S of one agent) the last subgraph that refused first

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/fastmath.h"
 #include "envs/swarm_scene.h"
 
 namespace camx {
@@ -104,8 +105,12 @@ void CarEnv::preference(const Episode& ep, int i, const float* a, int n, float* 
   const float x = ep.var(kX)[i], y = ep.var(kY)[i], th = ep.var(kTheta)[i];
   const float gx = ep.goal_dim(0)[i], gy = ep.goal_dim(1)[i];
   for (int j = 0; j < n; ++j) {
-    const float t = th + kTurnRate * std::clamp(a[j], -1.0f, 1.0f);
-    const float dx = x + kSpeed * std::cos(t) - gx, dy = y + kSpeed * std::sin(t) - gy;
+    // clamp by value (std::clamp returns a reference, which keeps the loop scalar)
+    const float aj = a[j] < -1.0f ? -1.0f : (a[j] > 1.0f ? 1.0f : a[j]);
+    const float t = th + kTurnRate * aj;
+    float st, ct;
+    sincos_fast(t, st, ct);
+    const float dx = x + kSpeed * ct - gx, dy = y + kSpeed * st - gy;
     cost[j] = dx * dx + dy * dy;
   }
 }
@@ -115,7 +120,9 @@ void CarEnv::step(Episode& ep, const float* a) const {
   float* y = ep.var(kY);
   float* th = ep.var(kTheta);
   for (int i = 0; i < ep.n_agents; ++i) {
-    th[i] += kTurnRate * std::clamp(a[i], -1.0f, 1.0f);
+    // headings stay in [-pi, pi): only their sine and cosine matter, and small angles keep
+    // full float precision however long the episode
+    th[i] = std::remainder(th[i] + kTurnRate * std::clamp(a[i], -1.0f, 1.0f), 2.0f * std::numbers::pi_v<float>);
     x[i] += kSpeed * std::cos(th[i]);
     y[i] += kSpeed * std::sin(th[i]);
   }

@@ -5,6 +5,8 @@ get_filename_component(CAMX_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 
 add_executable(camx_tests
   core/rng_test.cc
+  core/fastmath_test.cc
+  core/score_kernel_test.cc
   core/safetensors_test.cc
   core/cam_model_test.cc
   core/cam_net_test.cc

@@ -24,6 +24,7 @@ class TiedCar : public CarEnv {
 
 struct Tally {
   int agents = 0, admissible = 0, infeasible = 0;
+  int deep = 0;  // admissible choices ranked past the first block of candidates
 };
 
 // early exit and full evaluation choose the same candidate for every agent of many scenes
@@ -58,6 +59,13 @@ Tally compare_early_exit(const Env& env, const CamModel& model, int scenes, int 
         EXPECT_EQ(a1, a2);
         ++t.agents;
         (c1.admissible ? t.admissible : t.infeasible)++;
+        if (c1.admissible) {
+          int rank = 0;
+          for (int j = 0; j < candidates; ++j) {
+            rank += s2.cost[j] < s2.cost[c2.candidate] || (s2.cost[j] == s2.cost[c2.candidate] && j < c2.candidate);
+          }
+          t.deep += rank >= kScoreBlock;
+        }
       }
     }
   }
@@ -94,6 +102,7 @@ TEST(Policy, EarlyExitChoosesExactlyWhatFullEvaluationChooses) {
     EXPECT_EQ(t.agents, 30 * 40 * 2);
     EXPECT_GT(t.admissible, 100);
     EXPECT_GT(t.infeasible, 100);
+    EXPECT_GT(t.deep, 20) << "the doubling blocks past the first one are exercised";
   }
 }
 
@@ -105,6 +114,7 @@ TEST(Policy, EarlyExitMatchesFullEvaluationWithTheReferenceModel) {
   const Tally t = compare_early_exit(tied, *m, 25, 500);
   EXPECT_EQ(t.agents, 25 * 40 * 2);
   EXPECT_GT(t.admissible, 0);
+  EXPECT_GT(t.deep, 0);
 }
 
 TEST(Policy, GreedyTakesTheLowestCostCandidate) {

@@ -1,0 +1,401 @@
+#include "cli/bench.h"
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/cam_model.h"
+#include "core/cam_net.h"
+#include "core/engine.h"
+#include "core/score_kernel.h"
+#include "envs/registry.h"
+#include "envs/swarm_scene.h"
+
+namespace camx::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// seconds per call of f, averaged over at least min_seconds (after one warm-up call)
+template <class F>
+double seconds_per_call(F&& f, double min_seconds) {
+  f();
+  int reps = 0;
+  const auto t0 = Clock::now();
+  double el = 0;
+  do {
+    f();
+    ++reps;
+    el = std::chrono::duration<double>(Clock::now() - t0).count();
+  } while (el < min_seconds || reps < 3);
+  return el / reps;
+}
+
+struct KernelFigures {
+  double ours = 0, naive_eigen = 0, best_eigen = 0;  // pairs/s
+};
+
+// scoring S subgraph rows against C candidates: the fused kernel, the naive concat-then-GEMM
+// form and the best plain-Eigen form (factored, broadcast add, GEMV), on `threads` workers
+KernelFigures bench_kernel(const CamModel& m, int S, int C, int threads, double secs) {
+  const int H = m.hidden, A = m.action_dim, blocks = C / kScoreBlock;
+  Stream rng(1, 0, 0, 0, StreamPurpose::kTrain);
+  MatR h(S, H), act(C, A);
+  for (int i = 0; i < h.size(); ++i) h.data()[i] = rng.uniform(-1.0f, 1.0f);
+  for (int i = 0; i < act.size(); ++i) act.data()[i] = rng.uniform(-1.0f, 1.0f);
+  MatR z(S, H);
+  project_head(m, h.data(), S, z.data());
+  const double pairs = static_cast<double>(S) * C;
+  const int workers = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+  KernelFigures f;
+
+  // ours: W_a a once per candidate, then the fused relu-dot per (row, candidate block)
+  std::vector<float> u(static_cast<size_t>(blocks) * H * kScoreBlock);
+  std::vector<float> phi(static_cast<size_t>(S) * C);
+  f.ours = pairs / seconds_per_call([&] {
+    parallel_indices(blocks, threads, [&](int b) {
+      project_actions(m.field_wa.data(), H, A, act.data() + static_cast<size_t>(b) * kScoreBlock * A,
+                      kScoreBlock, u.data() + static_cast<size_t>(b) * H * kScoreBlock);
+    });
+    parallel_indices(S, threads, [&](int s) {
+      for (int b = 0; b < blocks; ++b) {
+        score_block(z.data() + static_cast<size_t>(s) * H, u.data() + static_cast<size_t>(b) * H * kScoreBlock,
+                    m.field_w2.data(), m.field_b2, H, kScoreBlock,
+                    phi.data() + static_cast<size_t>(s) * C + b * kScoreBlock);
+      }
+    });
+  }, secs);
+
+  // naive: X = [h, a] for every pair, relu(X W1^T + b1) w2 + b2, rows split over workers
+  {
+    const int chunk = (S + workers - 1) / workers;
+    std::vector<MatR> x(workers), y(workers);
+    f.naive_eigen = pairs / seconds_per_call([&] {
+      parallel_indices(workers, threads, [&](int w) {
+        const int s0 = w * chunk, s1 = std::min(S, s0 + chunk);
+        if (s0 >= s1) return;
+        MatR& X = x[w];
+        MatR& Y = y[w];
+        X.resize(static_cast<Eigen::Index>(s1 - s0) * C, H + A);
+        for (int s = s0; s < s1; ++s) {
+          for (int j = 0; j < C; ++j) {
+            const Eigen::Index r = static_cast<Eigen::Index>(s - s0) * C + j;
+            X.row(r).head(H) = h.row(s);
+            X.row(r).tail(A) = act.row(j);
+          }
+        }
+        Y.noalias() = X * m.field.l0.wt;
+        Y.rowwise() += m.field.l0.b.transpose();
+        Eigen::VectorXf out = Y.cwiseMax(0.0f) * m.field_w2;
+        out.array() += m.field_b2;
+        phi[static_cast<size_t>(s0) * C] = out[0];
+      });
+    }, secs);
+  }
+
+  // best plain Eigen: U = A W_a^T once, per row (U + z).relu() w2 as one GEMV
+  {
+    MatR ua = act * m.field_wa.transpose();  // (C x H)
+    std::vector<MatR> tmp(S);
+    f.best_eigen = pairs / seconds_per_call([&] {
+      ua.noalias() = act * m.field_wa.transpose();
+      parallel_indices(S, threads, [&](int s) {
+        MatR& t = tmp[s];
+        t = (ua.rowwise() + z.row(s)).cwiseMax(0.0f);
+        Eigen::Map<Eigen::VectorXf>(phi.data() + static_cast<size_t>(s) * C, C).noalias() =
+            t * m.field_w2;
+      });
+    }, secs);
+  }
+  return f;
+}
+
+struct EncoderFigures {
+  double gflops = 0, peak_gflops = 0;
+  double rows_per_block = 0;
+};
+
+// the encoder over real block workloads of a mixed-setting scene, single thread, against the
+// GEMM peak of an Eigen (4096 x 128) x (128 x 128) float product on the same thread
+EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
+  EncoderFigures f;
+  {
+    MatR a = MatR::Random(4096, 128), b = MatR::Random(128, 128), c(4096, 128);
+    const double t = seconds_per_call([&] { c.noalias() = a * b; }, secs);
+    f.peak_gflops = 2.0 * 4096 * 128 * 128 / t * 1e-9;
+  }
+  auto params = setting_params(env.spec(), "mixed", 512, -1);
+  auto ep = env.make_scene(*params, 0);
+  SwarmGraph g;
+  EnvScratch es;
+  env.build_graph(*ep, g, es);
+  // the block workloads of one step: subgraphs of kAgentBlock agents each
+  struct Block {
+    int first_edge, n_edges;
+    Subgraphs sg;
+  };
+  std::vector<Block> blocks;
+  std::vector<int> scratch;
+  Subgraphs one;
+  double flops = 0, rows = 0;
+  for (int first = 0; first < ep->n_agents; first += kAgentBlock) {
+    const int n = std::min(kAgentBlock, ep->n_agents - first);
+    Block b{g.offset[first], g.offset[first + n] - g.offset[first], {}};
+    b.sg.clear();
+    for (int a = first; a < first + n; ++a) {
+      Stream rng(0, 0, a, 0, StreamPurpose::kDecompose);
+      decompose_random(g.type.data() + g.offset[a], g.edges_of(a), DecomposeLimits{}, rng, one, scratch);
+      const int base = b.sg.offset.back();
+      for (int e : one.edge) b.sg.edge.push_back(e + g.offset[a] - b.first_edge);
+      for (int k = 1; k <= one.count; ++k) b.sg.offset.push_back(base + one.offset[k]);
+      b.sg.count += one.count;
+    }
+    flops += encoder_flops(m, b.n_edges, b.sg);
+    rows += b.sg.offset[b.sg.count];
+    blocks.push_back(std::move(b));
+  }
+  f.rows_per_block = rows / blocks.size();
+  EncoderScratch es2;
+  std::vector<float> h;
+  const double t = seconds_per_call([&] {
+    for (const Block& b : blocks) {
+      h.resize(static_cast<size_t>(b.sg.count) * m.hidden);
+      encode_subgraphs(m, g.feature.data() + static_cast<size_t>(b.first_edge) * g.edge_dim,
+                       g.type.data() + b.first_edge, b.n_edges, b.sg, es2, h.data());
+    }
+  }, secs);
+  f.gflops = flops / t * 1e-9;
+  return f;
+}
+
+struct E2E {
+  int agents, candidates;
+  double ms_per_agent_step;
+};
+
+E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int steps,
+              int threads) {
+  auto params = setting_params(env.spec(), "mixed", agents, -1);
+  if (agents > 1024) params->size = static_cast<int>(std::lround(std::sqrt(agents * 2.0)));
+  EvalConfig cfg;
+  cfg.scene = *params;
+  cfg.policy.candidates = candidates;
+  cfg.max_steps = steps;
+  cfg.threads = threads;
+  // enough episodes side by side to keep every core busy at small agent counts
+  const int cases = std::max(2, 1024 / agents);
+  std::vector<Episode> scenes;
+  for (int k = 0; k < cases; ++k) scenes.push_back(std::move(*env.make_scene(*params, k)));
+  const auto t0 = Clock::now();
+  auto results = run_scenes(env, &m, cfg, std::move(scenes), 0);
+  const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+  double agent_steps = 0;
+  for (const auto& r : results) agent_steps += static_cast<double>(r.agents) * r.steps;
+  return {agents, candidates, 1000.0 * el / agent_steps};
+}
+
+// dynamics + neighbour search + checks alone, 512 agents, random actions
+double bench_env(const Env& env, int steps) {
+  auto params = setting_params(env.spec(), "mixed", 512, -1);
+  auto ep = env.make_scene(*params, 0);
+  const int A = env.spec().action_dim, N = ep->n_agents;
+  std::vector<float> actions(static_cast<size_t>(N) * A);
+  std::vector<uint8_t> danger(N), at_goal(N);
+  SwarmGraph g;
+  EnvScratch es;
+  Stream rng(3, 0, 0, 0, StreamPurpose::kExplore);
+  const auto t0 = Clock::now();
+  for (int t = 0; t < steps; ++t) {
+    env.build_graph(*ep, g, es);
+    for (float& a : actions) a = rng.uniform(-1.0f, 1.0f);
+    env.step(*ep, actions.data());
+    env.check(*ep, danger.data(), at_goal.data(), es);
+  }
+  const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+  return N * static_cast<double>(steps) / el;
+}
+
+// PyTorch eager on the same weights and shapes (scripts/bench_torch.py), or why not
+nlohmann::json bench_torch(const std::string& model_path, int rows, int candidates, int threads) {
+  const std::string script = std::string(CAMX_SOURCE_DIR) + "/scripts/bench_torch.py";
+  if (!fs::exists("/usr/bin/python3") || !fs::exists(script)) {
+    return {{"error", "/usr/bin/python3 or scripts/bench_torch.py is missing"}};
+  }
+  // the baseline's best case: OpenBLAS's own kernel choice (the two variables unset)
+  const std::string cmd = "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE /usr/bin/python3 " +
+                          script + " '" + model_path + "' --rows " + std::to_string(rows) +
+                          " --candidates " + std::to_string(candidates) + " --threads " +
+                          std::to_string(threads) + " 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return {{"error", "cannot run python"}};
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  pclose(pipe);
+  try {
+    return nlohmann::json::parse(out);
+  } catch (const nlohmann::json::exception&) {
+    return {{"error", "the torch baseline printed no result"}};
+  }
+}
+
+// least-squares slope of log(y) against log(x)
+double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    mx += std::log(x[i]);
+    my += std::log(y[i]);
+  }
+  mx /= x.size();
+  my /= y.size();
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
+    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
+  }
+  return sxy / sxx;
+}
+
+}  // namespace
+
+int run_bench(const BenchArgs& a) {
+  const Env* env = find_env("car");
+  std::string model_path;
+  if (a.model) {
+    model_path = *a.model;
+  } else {
+    for (const std::string& p : {std::string("scenarios/models/car.safetensors"),
+                                std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors",
+                                std::string(CAMX_SOURCE_DIR) + "/../shared/reference/models/car_v125.safetensors"}) {
+      if (fs::exists(p)) {
+        model_path = fs::weakly_canonical(p).string();
+        break;
+      }
+    }
+  }
+  CamModel m;
+  std::string model_name = model_path;
+  if (model_path.empty()) {
+    m = make_random_cam_model(128, 3, 9, 1, 1, "car", 0.02f);
+    model_name = "random (no Car model file found)";
+    model_path = (fs::temp_directory_path() / "camx-bench-random.safetensors").string();
+    if (auto st = write_safetensors(model_path, cam_model_to_tensors(m)); !st) {
+      std::cerr << "camx bench: " << st.error().message << "\n";
+      return 1;
+    }
+  } else {
+    auto loaded = load_cam_model(model_path);
+    if (!loaded) {
+      std::cerr << "camx bench: " << loaded.error().message << "\n";
+      return 2;
+    }
+    m = std::move(*loaded);
+  }
+  if (m.env != "car") {
+    std::cerr << "camx bench: " << model_path << ": a Car model is needed, this one is for '" << m.env << "'\n";
+    return 2;
+  }
+  const int cores = a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const double secs = a.quick ? 0.2 : 1.0;
+  auto say = [&](const std::string& s) {
+    if (!a.json) std::cout << s << std::flush;
+  };
+  auto num = [](const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return std::string(buf);
+  };
+  nlohmann::json j;
+  j["model"] = model_name;
+  j["threads"] = cores;
+  say("camx bench: model " + model_name + ", " + std::to_string(cores) + " threads\n");
+
+  // 1. scoring kernel
+  const int rows = 64, cands = 2048;
+  say("\n1. scoring kernel, " + std::to_string(rows) + " subgraph rows x " + std::to_string(cands) +
+      " candidates (pairs/s)\n");
+  for (int t : {1, cores}) {
+    const KernelFigures k = bench_kernel(m, rows, cands, t, secs);
+    nlohmann::json torch = bench_torch(model_path, rows, cands, t);
+    nlohmann::json kj = {{"threads", t},
+                         {"kernel_pairs_per_s", k.ours},
+                         {"naive_eigen_pairs_per_s", k.naive_eigen},
+                         {"best_eigen_pairs_per_s", k.best_eigen},
+                         {"kernel_vs_naive_eigen", k.ours / k.naive_eigen},
+                         {"kernel_vs_best_eigen", k.ours / k.best_eigen}};
+    say("   threads " + std::to_string(t) + ": kernel " + num("%.3g", k.ours) + ", naive concat-GEMM " +
+        num("%.3g", k.naive_eigen) + " (x" + num("%.1f", k.ours / k.naive_eigen) + "), best plain Eigen " +
+        num("%.3g", k.best_eigen) + " (x" + num("%.1f", k.ours / k.best_eigen) + ")");
+    if (torch.contains("error")) {
+      kj["torch"] = torch["error"];
+      say(", torch skipped: " + torch["error"].get<std::string>() + "\n");
+    } else {
+      const double tn = torch["naive_pairs_per_s"], tf = torch["factored_pairs_per_s"];
+      const double best = std::max(tn, tf);
+      kj["torch_naive_pairs_per_s"] = tn;
+      kj["torch_factored_pairs_per_s"] = tf;
+      kj["kernel_vs_torch"] = k.ours / best;
+      kj["torch_version"] = torch["torch_version"];
+      say(", torch eager naive " + num("%.3g", tn) + " / factored " + num("%.3g", tf) + " (x" +
+          num("%.1f", k.ours / best) + " the better one)\n");
+    }
+    j["kernel"].push_back(kj);
+    if (t == cores && kj.contains("kernel_vs_torch")) j["kernel_vs_torch"] = kj["kernel_vs_torch"];
+    if (cores == 1) break;
+  }
+
+  // 2. encoder against the GEMM peak
+  const EncoderFigures e = bench_encoder(*env, m, secs);
+  j["encoder_gflops"] = e.gflops;
+  j["gemm_peak_gflops"] = e.peak_gflops;
+  j["encoder_peak_fraction"] = e.gflops / e.peak_gflops;
+  j["encoder_rows_per_block"] = e.rows_per_block;
+  say("\n2. encoder (one thread, mixed-512 blocks of " + std::to_string(kAgentBlock) + " agents, " +
+      num("%.0f", e.rows_per_block) + " subgraph-edge rows per block): " + num("%.1f", e.gflops) +
+      " GFLOP/s = " + num("%.0f", 100 * e.gflops / e.peak_gflops) + "% of the GEMM peak " +
+      num("%.1f", e.peak_gflops) + " GFLOP/s\n");
+
+  // 3. end to end
+  say("\n3. end to end, Car mixed setting, decomposition on (ms per agent-step)\n");
+  std::vector<int> counts = a.quick ? std::vector<int>{8, 64, 512} : std::vector<int>{8, 64, 512, 2048};
+  std::vector<double> xs, ys;
+  for (int c : {2000, 10000}) {
+    for (int n : counts) {
+      const int steps = a.quick ? 5 : (n >= 2048 ? 20 : 40);
+      const E2E r = bench_e2e(*env, m, n, c, steps, a.threads);
+      j["ms_per_agent_step"][std::to_string(c)][std::to_string(n)] = r.ms_per_agent_step;
+      say("   " + std::to_string(n) + " agents, " + std::to_string(c) + " candidates: " +
+          num("%.4f", r.ms_per_agent_step) + "\n");
+      if (c == 2000 && n >= 64) {
+        xs.push_back(n);
+        ys.push_back(r.ms_per_agent_step * n);
+      }
+    }
+  }
+  if (xs.size() >= 2) {
+    const double slope = loglog_slope(xs, ys);
+    j["scaling_exponent"] = slope;
+    say("   time per step ~ agents^" + num("%.3f", slope) + " from 64 to " + std::to_string(counts.back()) +
+        " agents (2000 candidates)\n");
+  }
+
+  // 4. environment alone
+  const double env_rate = bench_env(*env, a.quick ? 20 : 200);
+  j["env_agent_steps_per_s"] = env_rate;
+  say("\n4. environment alone (512 agents: dynamics, neighbour search, checks): " + num("%.3g", env_rate) +
+      " agent-steps/s\n");
+
+  if (a.json) std::cout << j.dump(1) << "\n";
+  return 0;
+}
+
+}  // namespace camx::cli
