@@ -30,9 +30,8 @@ void SpatialGrid::build(const float* x, const float* y, int n, float cell) {
   }
   for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
   items_.resize(n);
-  std::vector<int>& fill = cell_of_;  // reused as the write cursor per point
-  std::vector<int> cursor(start_.begin(), start_.end() - 1);
-  for (int i = 0; i < n; ++i) items_[cursor[fill[i]]++] = i;
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  for (int i = 0; i < n; ++i) items_[cursor_[cell_of_[i]]++] = i;
 }
 
 }  // namespace camx

@@ -42,6 +42,7 @@ class SpatialGrid {
   std::vector<int> start_;  // (nx * ny + 1) first item of each cell
   std::vector<int> items_;  // (n) point indices, ascending within a cell
   std::vector<int> cell_of_;  // (n) cell of each point
+  std::vector<int> cursor_;   // (nx * ny) write position per cell while binning
 };
 
 }  // namespace camx

@@ -27,8 +27,10 @@ struct Tally {
   int deep = 0;  // admissible choices ranked past the first block of candidates
 };
 
-// early exit and full evaluation choose the same candidate for every agent of many scenes
-Tally compare_early_exit(const Env& env, const CamModel& model, int scenes, int candidates) {
+// early exit and full evaluation choose the same candidate for every agent of many scenes,
+// along episodes driven by the early-exit choices (steps of them)
+Tally compare_early_exit(const Env& env, const CamModel& model, int scenes, int candidates,
+                         double density = 3.0, int steps = 1) {
   Tally t;
   PolicyConfig early, full;
   early.candidates = full.candidates = candidates;
@@ -39,34 +41,40 @@ Tally compare_early_exit(const Env& env, const CamModel& model, int scenes, int 
     p.setting = "custom";
     p.agents = 40;
     p.size = 7;
-    p.density = 3.0;
+    p.density = density;
     p.min_dist = 2;
     p.max_dist = 6;
     auto ep = env.make_scene(p, 1000 + k);
     EXPECT_TRUE(ep.ok());
-    SwarmGraph g;
-    EnvScratch es;
-    env.build_graph(*ep, g, es);
-    for (int i = 0; i < ep->n_agents; ++i) {
-      float a1 = 0, a2 = 0;
-      for (Method m : {Method::kCam, Method::kCamNoDecomp}) {
-        early.method = full.method = m;
-        const ActionChoice c1 = select_action(env, &model, early, *ep, g, i, k, 0, s1, &a1);
-        const ActionChoice c2 = select_action(env, &model, full, *ep, g, i, k, 0, s2, &a2);
-        EXPECT_EQ(c1.candidate, c2.candidate) << "scene " << k << " agent " << i;
-        EXPECT_EQ(c1.admissible, c2.admissible);
-        EXPECT_EQ(c1.phi, c2.phi);
-        EXPECT_EQ(a1, a2);
-        ++t.agents;
-        (c1.admissible ? t.admissible : t.infeasible)++;
-        if (c1.admissible) {
-          int rank = 0;
-          for (int j = 0; j < candidates; ++j) {
-            rank += s2.cost[j] < s2.cost[c2.candidate] || (s2.cost[j] == s2.cost[c2.candidate] && j < c2.candidate);
+    std::vector<float> actions(ep->n_agents);
+    for (int step = 0; step < steps; ++step) {
+      SwarmGraph g;
+      EnvScratch es;
+      env.build_graph(*ep, g, es);
+      for (int i = 0; i < ep->n_agents; ++i) {
+        float a1 = 0, a2 = 0;
+        for (Method m : {Method::kCam, Method::kCamNoDecomp}) {
+          early.method = full.method = m;
+          const ActionChoice c1 = select_action(env, &model, early, *ep, g, i, k, step, s1, &a1);
+          const ActionChoice c2 = select_action(env, &model, full, *ep, g, i, k, step, s2, &a2);
+          EXPECT_EQ(c1.candidate, c2.candidate) << "scene " << k << " agent " << i;
+          EXPECT_EQ(c1.admissible, c2.admissible);
+          EXPECT_EQ(c1.phi, c2.phi);
+          EXPECT_EQ(a1, a2);
+          ++t.agents;
+          (c1.admissible ? t.admissible : t.infeasible)++;
+          if (c1.admissible) {
+            int rank = 0;
+            for (int j = 0; j < candidates; ++j) {
+              rank += s2.cost[j] < s2.cost[c2.candidate] ||
+                      (s2.cost[j] == s2.cost[c2.candidate] && j < c2.candidate);
+            }
+            t.deep += rank >= kScoreBlock;
           }
-          t.deep += rank >= kScoreBlock;
+          if (m == Method::kCam) actions[i] = a1;
         }
       }
+      env.step(*ep, actions.data());
     }
   }
   return t;
@@ -111,8 +119,12 @@ TEST(Policy, EarlyExitMatchesFullEvaluationWithTheReferenceModel) {
   auto m = load_cam_model(path);
   ASSERT_TRUE(m.ok());
   TiedCar tied;
-  const Tally t = compare_early_exit(tied, *m, 25, 500);
-  EXPECT_EQ(t.agents, 25 * 40 * 2);
+  CarEnv car;
+  Tally t = compare_early_exit(tied, *m, 10, 500);
+  EXPECT_EQ(t.agents, 10 * 40 * 2);
+  // crowded scenes, where the preferred turns are often refused
+  t = compare_early_exit(car, *m, 4, 2000, 3.0, 30);
+  EXPECT_EQ(t.agents, 4 * 30 * 40 * 2);
   EXPECT_GT(t.admissible, 0);
   EXPECT_GT(t.deep, 0);
 }
