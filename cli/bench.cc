@@ -47,6 +47,7 @@ struct KernelFigures {
 // form and the best plain-Eigen form (factored, broadcast add, GEMV), on `threads` workers
 KernelFigures bench_kernel(const CamModel& m, int S, int C, int threads, double secs) {
   const int H = m.hidden, A = m.action_dim, blocks = C / kScoreBlock;
+  if (A > 64) return {};  // the stack block below holds up to 64 action dimensions
   Stream rng(1, 0, 0, 0, StreamPurpose::kTrain);
   MatR h(S, H), act(C, A);
   for (int i = 0; i < h.size(); ++i) h.data()[i] = rng.uniform(-1.0f, 1.0f);
@@ -59,11 +60,16 @@ KernelFigures bench_kernel(const CamModel& m, int S, int C, int threads, double 
 
   // ours: W_a a once per candidate, then the fused relu-dot per (row, candidate block)
   std::vector<float> u(static_cast<size_t>(blocks) * H * kScoreBlock);
+  MatR act_t = act.transpose();  // (A x C): blocks of candidates are column ranges
   std::vector<float> phi(static_cast<size_t>(S) * C);
   f.ours = pairs / seconds_per_call([&] {
     parallel_indices(blocks, threads, [&](int b) {
-      project_actions(m.field_wa.data(), H, A, act.data() + static_cast<size_t>(b) * kScoreBlock * A,
-                      kScoreBlock, u.data() + static_cast<size_t>(b) * H * kScoreBlock);
+      float at[64 * kScoreBlock];
+      for (int c = 0; c < A; ++c) {
+        for (int j = 0; j < kScoreBlock; ++j) at[c * kScoreBlock + j] = act_t(c, b * kScoreBlock + j);
+      }
+      project_actions(m.field_wa.data(), H, A, at, kScoreBlock,
+                      u.data() + static_cast<size_t>(b) * H * kScoreBlock);
     });
     parallel_indices(S, threads, [&](int s) {
       for (int b = 0; b < blocks; ++b) {
@@ -181,10 +187,12 @@ struct E2E {
   double ms_per_agent_step;
 };
 
+// the mixed setting (32x32 up to 1024 agents, beyond that 512 agents' density) or, with
+// fixed_density, every count at the density of 512 agents on 32x32 (side sqrt(2 N))
 E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int steps,
-              int threads) {
+              int threads, bool fixed_density = false) {
   auto params = setting_params(env.spec(), "mixed", agents, -1);
-  if (agents > 1024) params->size = static_cast<int>(std::lround(std::sqrt(agents * 2.0)));
+  if (agents > 1024 || fixed_density) params->size = static_cast<int>(std::lround(std::sqrt(agents * 2.0)));
   EvalConfig cfg;
   cfg.scene = *params;
   cfg.policy.candidates = candidates;
@@ -383,9 +391,27 @@ int run_bench(const BenchArgs& a) {
   }
   if (xs.size() >= 2) {
     const double slope = loglog_slope(xs, ys);
+    j["mixed_scaling_exponent"] = slope;
+    say("   mixed setting: time per step ~ agents^" + num("%.3f", slope) + " from 64 to " +
+        std::to_string(counts.back()) + " agents (the 32x32 map gets denser as agents are added)\n");
+  }
+  {
+    // time per step at fixed agent and obstacle density: the linear-scaling figure
+    std::vector<int> series = a.quick ? std::vector<int>{64, 256} : std::vector<int>{64, 128, 256, 512, 1024, 2048};
+    std::vector<double> fx, fy;
+    std::string line;
+    for (int n : series) {
+      const E2E r = bench_e2e(*env, m, n, 2000, a.quick ? 5 : 40, a.threads, true);
+      j["fixed_density_ms_per_agent_step"][std::to_string(n)] = r.ms_per_agent_step;
+      line += " " + std::to_string(n) + ":" + num("%.4f", r.ms_per_agent_step);
+      fx.push_back(n);
+      fy.push_back(r.ms_per_agent_step * n);
+    }
+    const double slope = loglog_slope(fx, fy);
     j["scaling_exponent"] = slope;
-    say("   time per step ~ agents^" + num("%.3f", slope) + " from 64 to " + std::to_string(counts.back()) +
-        " agents (2000 candidates)\n");
+    say("   fixed density (map side sqrt(2 N), 2000 candidates), ms per agent-step:" + line +
+        "\n   time per step ~ agents^" + num("%.3f", slope) + " from " + std::to_string(series.front()) +
+        " to " + std::to_string(series.back()) + " agents\n");
   }
 
   // 4. environment alone

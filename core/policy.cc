@@ -47,9 +47,12 @@ struct AgentView {
 bool score_candidates(const CamModel& m, const AgentView& v, const int* idx, int n,
                       const float* tau, PolicyScratch& s) {
   const int H = m.hidden, A = m.action_dim;
+  // the block's actions, transposed (A x kScoreBlock), zero past n
+  std::fill(s.ablock.begin(), s.ablock.end(), 0.0f);
   for (int j = 0; j < n; ++j) {
-    std::memcpy(s.ablock.data() + static_cast<size_t>(j) * A,
-                v.cand + static_cast<size_t>(idx[j]) * A, sizeof(float) * A);
+    for (int c = 0; c < A; ++c) {
+      s.ablock[static_cast<size_t>(c) * kScoreBlock + j] = v.cand[static_cast<size_t>(idx[j]) * A + c];
+    }
   }
   project_actions(m.field_wa.data(), H, A, s.ablock.data(), n, s.u.data());
   std::fill(s.phi_min.begin(), s.phi_min.begin() + n, std::numeric_limits<float>::infinity());
@@ -77,13 +80,15 @@ uint64_t order_key(float cost, int index) {
   return (static_cast<uint64_t>(b) << 32) | static_cast<uint32_t>(index);
 }
 
-// the indices of the (up to) kScoreBlock smallest keys, in ascending key order => out;
-// returns how many. One pass: a key enters the sorted buffer only when it beats its largest.
-int first_block(const uint64_t* keys, int n, int* out) {
+// the indices of the (up to) kScoreBlock smallest keys above *after (all keys when after is
+// null), in ascending key order => out; returns how many. One pass: a key enters the sorted
+// buffer only when it beats the buffer's largest.
+int smallest_block(const uint64_t* keys, int n, const uint64_t* after, int* out) {
   uint64_t buf[kScoreBlock];
   int count = 0;
   for (int j = 0; j < n; ++j) {
     const uint64_t k = keys[j];
+    if (after && k <= *after) continue;
     if (count == kScoreBlock && k >= buf[kScoreBlock - 1]) continue;
     int p = count < kScoreBlock ? count++ : kScoreBlock - 1;
     while (p > 0 && buf[p - 1] > k) {
@@ -115,8 +120,11 @@ ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView&
     // blocks of doubling size (selection, then a sort of the block only).
     s.keys.resize(nc);
     for (int j = 0; j < nc; ++j) s.keys[j] = order_key(v.cost[j], j);
+    s.bound.resize(nc);
     auto try_block = [&](int n) {
-      if (!score_candidates(m, v, s.order.data(), n, &tau, s)) return false;
+      const bool complete = score_candidates(m, v, s.order.data(), n, &tau, s);
+      for (int j = 0; j < n; ++j) s.bound[s.order[j]] = s.phi_min[j];
+      if (!complete) return false;
       for (int j = 0; j < n; ++j) {
         if (s.phi_min[j] > tau) {
           c.candidate = s.order[j];
@@ -127,21 +135,67 @@ ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView&
       }
       return false;
     };
-    const int n0 = first_block(s.keys.data(), nc, s.order.data());
+    const int n0 = smallest_block(s.keys.data(), nc, nullptr, s.order.data());
     if (try_block(n0)) return c;
+    // the rest in exact (cost, index) order: a counting sort into buckets of cost ranges
+    // (a monotone bucket function keeps buckets in cost order), each bucket sorted only when
+    // the scan reaches it
     const uint64_t after = s.keys[s.order[n0 - 1]];
-    uint64_t* k = s.keys.data();
-    const int rest = static_cast<int>(std::partition(k, k + nc, [&](uint64_t x) { return x > after; }) - k);
-    for (int lo = 0, size = 2 * kScoreBlock; lo < rest; lo += size, size *= 2) {
-      const int hi = std::min(lo + size, rest);
-      if (hi < rest) std::nth_element(k + lo, k + hi, k + rest);
-      std::sort(k + lo, k + hi);
-      for (int b = lo; b < hi; b += kScoreBlock) {
-        const int n = std::min(kScoreBlock, hi - b);
-        for (int j = 0; j < n; ++j) s.order[j] = static_cast<int>(k[b + j] & 0xffffffffu);
-        if (try_block(n)) return c;
-      }
+    const Eigen::Map<const Eigen::ArrayXf> costs(v.cost, nc);
+    const float lo = costs.minCoeff(), hi = costs.maxCoeff();
+    const int nb = std::clamp(nc / 8, 1, 4096);
+    const float scale = hi > lo ? nb / (hi - lo) : 0.0f;
+    auto bucket = [&](float cost) {
+      const float f = (cost - lo) * scale;
+      return f >= 0.0f ? (f < nb ? static_cast<int>(f) : nb - 1) : 0;
+    };
+    s.bucket_start.assign(nb + 1, 0);
+    for (int j = 0; j < nc; ++j) {
+      if (s.keys[j] > after) ++s.bucket_start[bucket(v.cost[j]) + 1];
     }
+    for (int b = 0; b < nb; ++b) s.bucket_start[b + 1] += s.bucket_start[b];
+    const int rest = s.bucket_start[nb];
+    s.sorted.resize(rest);
+    s.cursor.assign(s.bucket_start.begin(), s.bucket_start.end() - 1);
+    for (int j = 0; j < nc; ++j) {
+      if (s.keys[j] > after) s.sorted[s.cursor[bucket(v.cost[j])]++] = s.keys[j];
+    }
+    uint64_t* k = s.sorted.data();
+    int next_bucket = 0;
+    for (int pos = 0; pos < rest; pos += kScoreBlock) {
+      const int n = std::min(kScoreBlock, rest - pos);
+      while (next_bucket < nb && s.bucket_start[next_bucket] < pos + n) {
+        std::sort(k + s.bucket_start[next_bucket], k + s.bucket_start[next_bucket + 1]);
+        ++next_bucket;
+      }
+      for (int j = 0; j < n; ++j) s.order[j] = static_cast<int>(k[pos + j] & 0xffffffffu);
+      if (try_block(n)) return c;
+    }
+    // No candidate is admissible: the argmax of the composed phi, ties to the lower index.
+    // Each candidate's partial min from the pass above bounds its composed phi from above, so
+    // candidates are scored exactly in decreasing bound order until the bound falls below the
+    // best exact score.
+    for (int j = 0; j < nc; ++j) s.keys[j] = order_key(-s.bound[j], j);
+    float best = 0.0f;
+    int best_idx = -1;
+    uint64_t last = 0;
+    for (bool first = true;; first = false) {
+      const int n = smallest_block(s.keys.data(), nc, first ? nullptr : &last, s.order.data());
+      if (n == 0 || (best_idx >= 0 && s.bound[s.order[0]] < best)) break;
+      score_candidates(m, v, s.order.data(), n, nullptr, s);
+      for (int j = 0; j < n; ++j) {
+        const int idx = s.order[j];
+        const float phi = s.phi_min[j];
+        if (best_idx < 0 || phi > best || (phi == best && idx < best_idx)) {
+          best = phi;
+          best_idx = idx;
+        }
+      }
+      last = order_key(-s.bound[s.order[n - 1]], s.order[n - 1]);
+    }
+    c.candidate = best_idx;
+    c.phi = best;
+    return c;
   }
 
   // full evaluation: the admissible candidate with the lowest cost, else the highest phi

@@ -40,10 +40,13 @@ struct PolicyScratch {
   std::vector<float> cost;      // (n_agents x n_cand) preference costs
   std::vector<int> order;       // (n_cand) candidate indices of the block being scored
   std::vector<uint64_t> keys;   // (n_cand) (cost, index) order keys
+  std::vector<float> bound;     // (n_cand) upper bounds of composed phi from partial scoring
+  std::vector<uint64_t> sorted;  // (n_cand) keys past the first block, bucketed by cost
+  std::vector<int> bucket_start, cursor;  // (n_buckets + 1), (n_buckets)
   std::vector<float> h, z;      // (S x H) subgraph states, head projections, all agents
   std::vector<int> agent_sub;   // (n_agents + 1) each agent's range of subgraphs
   std::vector<int> sub_order;   // (S of one agent) the last subgraph that refused first
-  std::vector<float> ablock;    // (kScoreBlock x A) actions of one block of candidates
+  std::vector<float> ablock;    // (A x kScoreBlock) actions of one block of candidates
   std::vector<float> u;         // (H x kScoreBlock) their projections
   std::vector<float> phi, phi_min;  // (kScoreBlock) one subgraph's and the composed scores
   Subgraphs subgraphs, one;     // the block's subgraphs; one agent's before shifting

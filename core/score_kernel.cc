@@ -49,18 +49,20 @@ void score_block(const float* z, const float* u, const float* w2, float b2, int 
 #endif
 }
 
-void project_actions(const float* wa, int hidden, int action_dim, const float* actions, int n,
+void project_actions(const float* wa, int hidden, int action_dim, const float* actions_t, int n,
                      float* u) {
   assert(n >= 0 && n <= kScoreBlock);
   for (int h = 0; h < hidden; ++h) {
     float* row = u + static_cast<size_t>(h) * kScoreBlock;
     const float* w = wa + static_cast<size_t>(h) * action_dim;
-    for (int j = 0; j < n; ++j) {
-      float v = 0.0f;
-      for (int c = 0; c < action_dim; ++c) v = std::fma(w[c], actions[j * action_dim + c], v);
-      row[j] = v;
+    // one contiguous pass per action dimension (vectorised over the block's candidates)
+    for (int j = 0; j < kScoreBlock; ++j) row[j] = 0.0f;
+    for (int c = 0; c < action_dim; ++c) {
+      const float wc = w[c];
+      const float* ac = actions_t + static_cast<size_t>(c) * kScoreBlock;
+      for (int j = 0; j < kScoreBlock; ++j) row[j] = std::fma(wc, ac[j], row[j]);
     }
-    std::fill(row + n, row + kScoreBlock, 0.0f);
+    for (int j = n; j < kScoreBlock; ++j) row[j] = 0.0f;
   }
 }
 

@@ -20,8 +20,9 @@ void score_block(const float* z, const float* u, const float* w2, float b2, int 
 void score_block_reference(const float* z, const float* u, const float* w2, float b2,
                            int hidden, int n, float* phi);
 
-// U (H x kScoreBlock) = W_a (H x A) a_j for the n candidates (n x A); columns past n are zero.
-void project_actions(const float* wa, int hidden, int action_dim, const float* actions, int n,
+// U (H x kScoreBlock) = W_a (H x A) a_j for a block of candidates given transposed,
+// actions_t (A x kScoreBlock), candidate-minor; columns past n are zero.
+void project_actions(const float* wa, int hidden, int action_dim, const float* actions_t, int n,
                      float* u);
 
 }  // namespace camx

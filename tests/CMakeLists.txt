@@ -30,3 +30,9 @@ add_dependencies(camx_tests camx)
 
 include(GoogleTest)
 gtest_discover_tests(camx_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# microbenchmarks: built with the tests, run by hand (build/camx_microbench), not by ctest
+find_package(benchmark REQUIRED)
+add_executable(camx_microbench bench/camx_bench.cc)
+target_link_libraries(camx_microbench PRIVATE camx_envs camx_core benchmark::benchmark)
+set_target_properties(camx_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -125,7 +125,7 @@ TEST(EvalCli, SameResultsForAnyThreadCount) {
   const std::string dir = test::temp_dir("cli");
   const std::string model = small_model(dir);
   std::string reference;
-  for (int threads : {1, 2, 3}) {
+  for (int threads : {1, 2, 8}) {
     const std::string o = dir + "/t" + std::to_string(threads);
     std::string out;
     ASSERT_EQ(camx("eval --model " + model + " --setting mixed --size 8 --agents 24 --cases 4 --max-steps 60 --quiet "

@@ -22,7 +22,9 @@ float fast_phi(const CamModel& m, const SwarmGraph& g, int agent, const Subgraph
   encode_subgraphs(m, g.feature.data() + static_cast<size_t>(off) * g.edge_dim,
                    g.type.data() + off, g.edges_of(agent), sg, scratch, h.data());
   project_head(m, h.data(), sg.count, z.data());
-  project_actions(m.field_wa.data(), m.hidden, m.action_dim, &a, 1, u.data());
+  std::vector<float> at(static_cast<size_t>(m.action_dim) * kScoreBlock, 0.0f);
+  at[0] = a;
+  project_actions(m.field_wa.data(), m.hidden, m.action_dim, at.data(), 1, u.data());
   float phi = 0;
   for (int s = 0; s < sg.count; ++s) {
     float v = 0;

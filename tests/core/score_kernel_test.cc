@@ -35,9 +35,14 @@ TEST(ScoreKernel, VectorisedKernelMatchesThePlainReference) {
 TEST(ScoreKernel, ProjectActionsIsWaTimesEachActionWithZeroPadding) {
   const int H = 3, A = 2;
   const float wa[H * A] = {1, 2, -1, 0.5f, 0, 3};
-  const float act[2 * A] = {0.5f, -1, 1, 1};
+  // candidates (0.5, -1) and (1, 1), transposed
+  std::vector<float> act(A * kScoreBlock, 0.0f);
+  act[0] = 0.5f;
+  act[kScoreBlock] = -1;
+  act[1] = 1;
+  act[kScoreBlock + 1] = 1;
   std::vector<float> u(H * kScoreBlock, 7.0f);
-  project_actions(wa, H, A, act, 2, u.data());
+  project_actions(wa, H, A, act.data(), 2, u.data());
   EXPECT_FLOAT_EQ(u[0 * kScoreBlock + 0], 0.5f - 2);
   EXPECT_FLOAT_EQ(u[1 * kScoreBlock + 1], -1 + 0.5f);
   EXPECT_FLOAT_EQ(u[2 * kScoreBlock + 0], -3);
