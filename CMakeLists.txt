@@ -27,6 +27,9 @@ if(CAMX_NATIVE)
 endif()
 if(CAMX_SANITIZE)
   add_compile_options(-fsanitize=${CAMX_SANITIZE} -fno-omit-frame-pointer)
+  # instrumented builds inline GCC's AVX-512 intrinsics differently and trip the same false
+  # 'uninitialized' report inside them; the warning stays an error in normal builds
+  add_compile_options(-Wno-error=uninitialized)
   add_link_options(-fsanitize=${CAMX_SANITIZE})
 endif()
 

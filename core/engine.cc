@@ -1,20 +1,82 @@
 #include "core/engine.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <thread>
 
 namespace camx {
 
 namespace {
 
-using PolicyArenas = tbb::enumerable_thread_specific<PolicyScratch>;
+// The one parallel loop of camx: f(i, worker) for i in [0, n), worker < worker_capacity().
+// Release builds run it on TBB's work-stealing scheduler, the worker being TBB's slot index.
+// ThreadSanitizer builds run it on plain std::threads instead: libtbb is not instrumented, so
+// TSan cannot see the ordering TBB provides and reports its internals; plain threads let TSan
+// check camx's own sharing, which is the same under both (nested loops run inline there).
+#if defined(__SANITIZE_THREAD__)
+thread_local int t_worker = -1;
+int g_threads = 0;
+
+int worker_capacity() {
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return g_threads > 0 ? g_threads : hw;
+}
+
+template <class F>
+void for_each_index(int n, F&& f) {
+  if (t_worker >= 0 || n <= 1) {
+    for (int i = 0; i < n; ++i) f(i, std::max(t_worker, 0));
+    return;
+  }
+  const int workers = std::min(n, worker_capacity());
+  std::atomic<int> next{0};
+  auto work = [&](int w) {
+    t_worker = w;
+    for (int i; (i = next.fetch_add(1)) < n;) f(i, w);
+    t_worker = -1;
+  };
+  std::vector<std::thread> threads;
+  for (int w = 1; w < workers; ++w) threads.emplace_back(work, w);
+  work(0);
+  for (auto& t : threads) t.join();
+}
+
+struct ThreadLimit {
+  explicit ThreadLimit(int threads) : saved(g_threads) { g_threads = threads > 0 ? threads : g_threads; }
+  ~ThreadLimit() { g_threads = saved; }
+  int saved;
+};
+#else
+int worker_capacity() { return tbb::this_task_arena::max_concurrency(); }
+
+template <class F>
+void for_each_index(int n, F&& f) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
+    const int w = tbb::this_task_arena::current_thread_index();
+    for (int i = r.begin(); i < r.end(); ++i) f(i, w);
+  });
+}
+
+// limits TBB's workers while it lives (threads <= 0: no limit)
+struct ThreadLimit {
+  explicit ThreadLimit(int threads) {
+    if (threads > 0) control.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+  }
+  std::optional<tbb::global_control> control;
+};
+#endif
+
+// one policy scratch per worker; a worker uses its own only inside a loop body, which never
+// waits on other tasks, so no two tasks share one at a time
+using PolicyArenas = std::vector<PolicyScratch>;
 
 EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& cfg, Episode ep,
                       uint64_t case_seed, EngineProgress* progress, PolicyArenas& arenas) {
@@ -33,10 +95,10 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     // state => graphs => actions (agents in parallel) => next state => checks
     env.build_graph(ep, graph, env_scratch);
     const int blocks = (N + kAgentBlock - 1) / kAgentBlock;
-    tbb::parallel_for(0, blocks, [&](int b) {
+    for_each_index(blocks, [&](int b, int worker) {
       const int first = b * kAgentBlock, n = std::min(kAgentBlock, N - first);
       select_actions(env, model, cfg.policy, ep, graph, first, n, case_seed, steps,
-                     arenas.local(), actions.data() + static_cast<size_t>(first) * A);
+                     arenas[worker], actions.data() + static_cast<size_t>(first) * A);
     });
     env.step(ep, actions.data());
     ++steps;
@@ -55,28 +117,22 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   return r;
 }
 
-std::optional<tbb::global_control> thread_limit(int threads) {
-  if (threads <= 0) return std::nullopt;
-  return std::make_optional<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                 static_cast<size_t>(threads));
-}
-
 }  // namespace
 
 EpisodeResult run_episode(const Env& env, const CamModel* model, const EvalConfig& cfg,
                           Episode ep, uint64_t case_seed, EngineProgress* progress) {
-  auto limit = thread_limit(cfg.threads);
-  PolicyArenas arenas;
+  ThreadLimit limit(cfg.threads);
+  PolicyArenas arenas(worker_capacity());
   return run_one(env, model, cfg, std::move(ep), case_seed, progress, arenas);
 }
 
 Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* model,
                                                 const EvalConfig& cfg,
                                                 EngineProgress* progress) {
-  auto limit = thread_limit(cfg.threads);
+  ThreadLimit limit(cfg.threads);
   const int n = cfg.cases;
   std::vector<std::optional<Result<Episode>>> scenes(n);
-  tbb::parallel_for(0, n, [&](int k) { scenes[k].emplace(env.make_scene(cfg.scene, cfg.seed + k)); });
+  for_each_index(n, [&](int k, int) { scenes[k].emplace(env.make_scene(cfg.scene, cfg.seed + k)); });
   for (int k = 0; k < n; ++k) {
     if (!scenes[k]->ok()) return scenes[k]->error();
   }
@@ -90,22 +146,20 @@ Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* 
 std::vector<EpisodeResult> run_scenes(const Env& env, const CamModel* model,
                                       const EvalConfig& cfg, std::vector<Episode> scenes,
                                       uint64_t first_case_seed, EngineProgress* progress) {
-  auto limit = thread_limit(cfg.threads);
+  ThreadLimit limit(cfg.threads);
   const int n = static_cast<int>(scenes.size());
   std::vector<EpisodeResult> results(n);
-  PolicyArenas arenas;
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
-    for (int k = r.begin(); k < r.end(); ++k) {
-      results[k] = run_one(env, model, cfg, std::move(scenes[k]), first_case_seed + k, progress, arenas);
-      if (progress) progress->cases_done.fetch_add(1, std::memory_order_relaxed);
-    }
+  PolicyArenas arenas(worker_capacity());
+  for_each_index(n, [&](int k, int) {
+    results[k] = run_one(env, model, cfg, std::move(scenes[k]), first_case_seed + k, progress, arenas);
+    if (progress) progress->cases_done.fetch_add(1, std::memory_order_relaxed);
   });
   return results;
 }
 
 void parallel_indices(int n, int threads, const std::function<void(int)>& f) {
-  auto limit = thread_limit(threads);
-  tbb::parallel_for(0, n, [&](int i) { f(i); });
+  ThreadLimit limit(threads);
+  for_each_index(n, [&](int i, int) { f(i); });
 }
 
 }  // namespace camx

@@ -1,0 +1,100 @@
+#include "core/engine.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "envs/car.h"
+#include "envs/swarm_scene.h"
+
+// counts heap allocations made by this thread while counting is on
+namespace {
+thread_local bool g_counting = false;
+thread_local long g_allocations = 0;
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace camx {
+
+TEST(Engine, AStepAllocatesNothingOnceItsBuffersHaveGrown) {
+  CarEnv car;
+  const CamModel model = make_random_cam_model(32, 3, 9, 1, 2, "car", 0.0f);
+  auto params = setting_params(car.spec(), "mixed", 96, -1);
+  params->size = 12;
+  auto scene = car.make_scene(*params, 4);
+  ASSERT_TRUE(scene.ok());
+  PolicyConfig cfg;
+  cfg.candidates = 500;
+  const int N = scene->n_agents;
+  std::vector<float> actions(N);
+  std::vector<uint8_t> danger(N), at_goal(N);
+  SwarmGraph graph;
+  EnvScratch env_scratch;
+  PolicyScratch scratch;
+  EpisodeTally tally(N);
+  // the engine's stages: graphs, actions block by block, dynamics, checks, metrics
+  auto step = [&](Episode& ep, int t) {
+    car.build_graph(ep, graph, env_scratch);
+    for (int first = 0; first < N; first += kAgentBlock) {
+      select_actions(car, &model, cfg, ep, graph, first, std::min(kAgentBlock, N - first), 4, t,
+                     scratch, actions.data() + first);
+    }
+    car.step(ep, actions.data());
+    car.check(ep, danger.data(), at_goal.data(), env_scratch);
+    tally.observe(danger.data(), at_goal.data());
+  };
+  Episode& ep = *scene;
+  for (int t = 0; t < 20; ++t) step(ep, t);
+  // buffers grow to the largest graph seen; a step that needs no larger ones allocates nothing
+  Episode first = ep, again = ep;
+  step(first, 20);
+  g_allocations = 0;
+  g_counting = true;
+  step(again, 20);
+  g_counting = false;
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(first.state, again.state);
+  // and the count is real: a fresh scratch does allocate
+  PolicyScratch fresh;
+  g_allocations = 0;
+  g_counting = true;
+  select_actions(car, &model, cfg, ep, graph, 0, kAgentBlock, 4, 21, fresh, actions.data());
+  g_counting = false;
+  EXPECT_GT(g_allocations, 0);
+}
+
+TEST(Engine, ResultsDoNotDependOnTheThreadCount) {
+  CarEnv car;
+  const CamModel model = make_random_cam_model(16, 3, 9, 1, 9, "car", 0.0f);
+  EvalConfig cfg;
+  cfg.scene = *setting_params(car.spec(), "mixed", 40, -1);
+  cfg.scene.size = 9;
+  cfg.cases = 3;
+  cfg.max_steps = 50;
+  std::vector<EpisodeResult> base;
+  for (int threads : {1, 2, 8}) {
+    cfg.threads = threads;
+    auto r = run_episodes(car, &model, cfg);
+    ASSERT_TRUE(r.ok());
+    if (threads == 1) {
+      base = *r;
+      continue;
+    }
+    for (int k = 0; k < cfg.cases; ++k) {
+      EXPECT_EQ((*r)[k].steps, base[k].steps);
+      EXPECT_EQ((*r)[k].metrics.collisions, base[k].metrics.collisions);
+      EXPECT_EQ((*r)[k].metrics.reward, base[k].metrics.reward);
+    }
+  }
+}
+
+}  // namespace camx
