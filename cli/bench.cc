@@ -313,7 +313,7 @@ int run_bench(const BenchArgs& a) {
     return 2;
   }
   const int cores = a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
-  const double secs = a.quick ? 0.2 : 1.0;
+  const double secs = a.quick ? 0.02 : 1.0;
   auto say = [&](const std::string& s) {
     if (!a.json) std::cout << s << std::flush;
   };
@@ -333,7 +333,8 @@ int run_bench(const BenchArgs& a) {
       " candidates (pairs/s)\n");
   for (int t : {1, cores}) {
     const KernelFigures k = bench_kernel(m, rows, cands, t, secs);
-    nlohmann::json torch = bench_torch(model_path, rows, cands, t);
+    nlohmann::json torch = a.quick ? nlohmann::json{{"error", "not run with --quick"}}
+                                   : bench_torch(model_path, rows, cands, t);
     nlohmann::json kj = {{"threads", t},
                          {"kernel_pairs_per_s", k.ours},
                          {"naive_eigen_pairs_per_s", k.naive_eigen},
@@ -374,11 +375,12 @@ int run_bench(const BenchArgs& a) {
 
   // 3. end to end
   say("\n3. end to end, Car mixed setting, decomposition on (ms per agent-step)\n");
-  std::vector<int> counts = a.quick ? std::vector<int>{8, 64, 512} : std::vector<int>{8, 64, 512, 2048};
+  std::vector<int> counts = a.quick ? std::vector<int>{8, 64} : std::vector<int>{8, 64, 512, 2048};
+  const std::vector<int> cand_counts = a.quick ? std::vector<int>{2000} : std::vector<int>{2000, 10000};
   std::vector<double> xs, ys;
-  for (int c : {2000, 10000}) {
+  for (int c : cand_counts) {
     for (int n : counts) {
-      const int steps = a.quick ? 5 : (n >= 2048 ? 20 : 40);
+      const int steps = a.quick ? 3 : (n >= 2048 ? 20 : 40);
       const E2E r = bench_e2e(*env, m, n, c, steps, a.threads);
       j["ms_per_agent_step"][std::to_string(c)][std::to_string(n)] = r.ms_per_agent_step;
       say("   " + std::to_string(n) + " agents, " + std::to_string(c) + " candidates: " +
@@ -397,11 +399,11 @@ int run_bench(const BenchArgs& a) {
   }
   {
     // time per step at fixed agent and obstacle density: the linear-scaling figure
-    std::vector<int> series = a.quick ? std::vector<int>{64, 256} : std::vector<int>{64, 128, 256, 512, 1024, 2048};
+    std::vector<int> series = a.quick ? std::vector<int>{64, 128} : std::vector<int>{64, 128, 256, 512, 1024, 2048};
     std::vector<double> fx, fy;
     std::string line;
     for (int n : series) {
-      const E2E r = bench_e2e(*env, m, n, 2000, a.quick ? 5 : 40, a.threads, true);
+      const E2E r = bench_e2e(*env, m, n, 2000, a.quick ? 3 : 40, a.threads, true);
       j["fixed_density_ms_per_agent_step"][std::to_string(n)] = r.ms_per_agent_step;
       line += " " + std::to_string(n) + ":" + num("%.4f", r.ms_per_agent_step);
       fx.push_back(n);

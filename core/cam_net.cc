@@ -62,13 +62,12 @@ void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t
   float* msg = ensure(s.msg, static_cast<size_t>(R) * H);
   float* pre = ensure(s.pre, static_cast<size_t>(R) * H);
   float* mproj = ensure(s.mproj, static_cast<size_t>(S) * H);
-  float* acc = ensure(s.tmp, static_cast<size_t>(std::max(n_edges, R)) * H);
   float* agg_buf = ensure(s.agg, 2 * static_cast<size_t>(H));
   const float ninf = -std::numeric_limits<float>::infinity();
 
   for (int k = 0; k < K; ++k) {
     // messages of this layer: layer 0 reuses the per-edge messages
-    if (k > 0) mlp_rows(model.fx[k], rows, R, acc, msg);
+    if (k > 0) mlp_rows(model.fx[k], rows, R, tmp, msg);
     // per-type max into the ego, zero for a missing type, then the max over types
     for (int g = 0; g < S; ++g) {
       float* agg_a = agg_buf;
@@ -111,8 +110,8 @@ void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t
         for (int j = 0; j < H; ++j) p[j] = std::max(p[j] + mg[j], 0.0f);
       }
     }
-    linear_rows(model.edge_mlp[k].l2, pre, R, acc);
-    MapR(rows, R, H) += MapCR(acc, R, H);
+    linear_rows(model.edge_mlp[k].l2, pre, R, tmp);
+    MapR(rows, R, H) += MapCR(tmp, R, H);
   }
 }
 

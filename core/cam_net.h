@@ -11,7 +11,8 @@ namespace camx {
 // Per-worker buffers for the encoder; they grow to the largest agent seen and are then reused.
 struct EncoderScratch {
   std::vector<float> n0, msg0, pre0;  // (n_edges x H) edge embeddings, layer-0 messages, n-part
-  std::vector<float> rows, msg, pre, tmp;  // (R x H) per-row buffers, R = sum of subgraph sizes
+  std::vector<float> rows, msg, pre;  // (R x H) per-row buffers, R = sum of subgraph sizes
+  std::vector<float> tmp;             // (max(n_edges, R) x H) hidden layers of the MLPs
   std::vector<float> mproj;           // (S x H) m-part of the edge update per subgraph
   std::vector<float> agg;             // (2 x H) per-type aggregation
 };

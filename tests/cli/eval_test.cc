@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/cam_model.h"
 #include "test_util.h"
 
@@ -137,6 +139,38 @@ TEST(EvalCli, SameResultsForAnyThreadCount) {
       EXPECT_EQ(csv, reference) << "threads " << threads;
     }
   }
+}
+
+TEST(EvalCli, AnEpisodeDoesNotDependOnWhichEpisodesRunBesideIt) {
+  const std::string dir = test::temp_dir("cli");
+  const std::string model = small_model(dir);
+  const std::string common = " --model " + model + " --setting mixed --size 8 --agents 20 --max-steps 40 --quiet";
+  ASSERT_EQ(camx("eval" + common + " --cases 5 --out " + dir + "/all"), 0);
+  ASSERT_EQ(camx("eval" + common + " --seed 3 --cases 2 --threads 1 --out " + dir + "/part"), 0);
+  const auto all = read_csv(dir + "/all/episodes.csv");
+  const auto part = read_csv(dir + "/part/episodes.csv");
+  ASSERT_EQ(part.size(), 3u);
+  for (int k = 1; k <= 2; ++k) {
+    auto a = all[3 + k], b = part[k];
+    a.pop_back();  // wall time
+    b.pop_back();
+    EXPECT_EQ(a, b) << "case seed " << b[4];
+  }
+}
+
+TEST(EvalCli, BenchPrintsEveryFigureAsJson) {
+  std::string out;
+  ASSERT_EQ(camx("bench --quick --json 2>/dev/null", &out), 0) << out;
+  const auto j = nlohmann::json::parse(out.substr(out.find('{')));
+  for (const char* key : {"kernel", "encoder_peak_fraction", "ms_per_agent_step", "scaling_exponent",
+                          "mixed_scaling_exponent", "env_agent_steps_per_s", "fixed_density_ms_per_agent_step"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_GT(j["kernel"][0]["kernel_pairs_per_s"].get<double>(), 0.0);
+  EXPECT_GT(j["encoder_peak_fraction"].get<double>(), 0.0);
+  EXPECT_LT(j["encoder_peak_fraction"].get<double>(), 2.0);
+  EXPECT_GT(j["ms_per_agent_step"]["2000"]["64"].get<double>(), 0.0);
+  EXPECT_GT(j["env_agent_steps_per_s"].get<double>(), 0.0);
 }
 
 TEST(EvalCli, ScenarioFileAndFlagsAgree) {
