@@ -375,7 +375,7 @@ int run_bench(const BenchArgs& a) {
 
   // 3. end to end
   say("\n3. end to end, Car mixed setting, decomposition on (ms per agent-step)\n");
-  std::vector<int> counts = a.quick ? std::vector<int>{8, 64} : std::vector<int>{8, 64, 512, 2048};
+  std::vector<int> counts = a.quick ? std::vector<int>{8, 64, 256} : std::vector<int>{8, 64, 512, 2048};
   const std::vector<int> cand_counts = a.quick ? std::vector<int>{2000} : std::vector<int>{2000, 10000};
   std::vector<double> xs, ys;
   for (int c : cand_counts) {
