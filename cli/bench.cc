@@ -159,10 +159,7 @@ EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
     for (int a = first; a < first + n; ++a) {
       Stream rng(0, 0, a, 0, StreamPurpose::kDecompose);
       decompose_random(g.type.data() + g.offset[a], g.edges_of(a), DecomposeLimits{}, rng, one, scratch);
-      const int base = b.sg.offset.back();
-      for (int e : one.edge) b.sg.edge.push_back(e + g.offset[a] - b.first_edge);
-      for (int k = 1; k <= one.count; ++k) b.sg.offset.push_back(base + one.offset[k]);
-      b.sg.count += one.count;
+      append_subgraphs(b.sg, one, g.offset[a] - b.first_edge);
     }
     flops += encoder_flops(m, b.n_edges, b.sg);
     rows += b.sg.offset[b.sg.count];

@@ -11,6 +11,13 @@ void decompose_none(int n_edges, Subgraphs& out) {
   out.count = 1;
 }
 
+void append_subgraphs(Subgraphs& dst, const Subgraphs& src, int shift) {
+  const int base = dst.offset.back();
+  for (int e : src.edge) dst.edge.push_back(e + shift);
+  for (int g = 1; g <= src.count; ++g) dst.offset.push_back(base + src.offset[g]);
+  dst.count += src.count;
+}
+
 void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& limits,
                       Stream& rng, Subgraphs& out, std::vector<int>& scratch) {
   out.clear();

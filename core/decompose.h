@@ -24,4 +24,8 @@ void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& l
 // No decomposition: one subgraph holding every edge.
 void decompose_none(int n_edges, Subgraphs& out);
 
+// Appends src's subgraphs to dst with every edge index shifted (to stack several agents'
+// subgraphs over one run of edges).
+void append_subgraphs(Subgraphs& dst, const Subgraphs& src, int shift);
+
 }  // namespace camx

@@ -224,14 +224,6 @@ ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView&
   return c;
 }
 
-// appends src's subgraphs to dst with every edge index shifted
-void append_subgraphs(Subgraphs& dst, const Subgraphs& src, int shift) {
-  const int base = dst.offset.back();
-  for (int e : src.edge) dst.edge.push_back(e + shift);
-  for (int g = 1; g <= src.count; ++g) dst.offset.push_back(base + src.offset[g]);
-  dst.count += src.count;
-}
-
 }  // namespace
 
 void select_actions(const Env& env, const CamModel* model, const PolicyConfig& cfg,
