@@ -46,6 +46,7 @@ add_library(camx_core
   core/cam_net.cc
   core/score_kernel.cc
   core/decompose.cc
+  core/cam_grad.cc
   core/spatial_grid.cc
   core/policy.cc
   core/engine.cc

@@ -1,0 +1,94 @@
+// Reverse-mode gradients of the CAM network (SPEC section 2) over batches of graphs, for
+// training. Templated on the scalar so that tests can check the float code against finite
+// differences in double precision.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "core/cam_model.h"
+
+namespace camx {
+
+template <class T>
+using MatT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+template <class T>
+using VecT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
+template <class T>
+struct LinearP {
+  MatT<T> w;  // (out x in)
+  VecT<T> b;  // (out)
+};
+
+template <class T>
+struct Mlp2P {
+  LinearP<T> l0, l2;
+};
+
+// The trainable parameters (the shared fx once per layer), or their gradients.
+template <class T>
+struct CamParams {
+  int hidden = 0, layers = 0, edge_dim = 0, action_dim = 0;
+  Mlp2P<T> embed, edge_embed, field;
+  std::vector<Mlp2P<T>> fx, edge_mlp;  // (layers)
+
+  // the same shapes, all zero
+  CamParams zeros_like() const;
+  // calls f(w) for every weight and bias array (a fixed order: the flat parameter layout)
+  template <class F>
+  void for_each(F&& f) {
+    visit(*this, f);
+  }
+  template <class F>
+  void for_each(F&& f) const {
+    visit(*this, f);
+  }
+  int64_t size() const;
+
+ private:
+  template <class P, class F>
+  static void visit(P& p, F& f) {
+    auto mlp = [&](auto& m) {
+      f(m.l0.w);
+      f(m.l0.b);
+      f(m.l2.w);
+      f(m.l2.b);
+    };
+    mlp(p.embed);
+    mlp(p.edge_embed);
+    for (int k = 0; k < p.layers; ++k) {
+      mlp(p.fx[k]);
+      mlp(p.edge_mlp[k]);
+    }
+    mlp(p.field);
+  }
+};
+
+CamParams<float> params_of(const CamModel& model);
+template <class T>
+CamParams<T> cast_params(const CamParams<float>& p);
+// writes parameters back into a model (weights, derived members), metadata kept
+void set_params(CamModel& model, const CamParams<float>& p);
+
+// A batch of graphs, each the full incoming graph of one ego agent, with one action each.
+struct GraphBatch {
+  int n_graphs = 0;
+  int edge_dim = 0, action_dim = 0;
+  std::vector<int> offset;      // (n_graphs + 1) graph g owns edges [offset[g], offset[g+1])
+  std::vector<float> feature;   // (n_edges x E)
+  std::vector<uint8_t> type;    // (n_edges)
+  std::vector<float> action;    // (n_graphs x A)
+};
+
+// phi of every graph of the batch (n_graphs).
+template <class T>
+VecT<T> cam_forward(const CamParams<T>& p, const GraphBatch& batch);
+
+// phi (n_graphs) and the gradient of sum_g dphi[g] * phi[g] added into grad.
+template <class T>
+VecT<T> cam_backward(const CamParams<T>& p, const GraphBatch& batch, const VecT<T>& dphi,
+                     CamParams<T>& grad);
+
+}  // namespace camx
