@@ -47,6 +47,7 @@ add_library(camx_core
   core/score_kernel.cc
   core/decompose.cc
   core/cam_grad.cc
+  core/train_loss.cc
   core/spatial_grid.cc
   core/policy.cc
   core/engine.cc
