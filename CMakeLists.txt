@@ -48,6 +48,7 @@ add_library(camx_core
   core/decompose.cc
   core/cam_grad.cc
   core/train_loss.cc
+  core/replay.cc
   core/spatial_grid.cc
   core/policy.cc
   core/engine.cc

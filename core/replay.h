@@ -1,0 +1,66 @@
+// Training data of Algorithm 1 (SPEC section 7): labelled transitions, relabelling through
+// backpropagation, bounded replay buffers and the mini-batches drawn from them.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "core/cam_grad.h"
+#include "core/rng.h"
+
+namespace camx {
+
+// One agent's state-action sample: its incoming graph at x_t and the action taken.
+struct GraphSample {
+  std::vector<float> feature;  // (n_edges x E)
+  std::vector<uint8_t> type;   // (n_edges)
+  std::vector<float> action;   // (A)
+};
+
+// One agent's steps of one episode, in order: sample t is (x_t, a_t).
+struct AgentTrajectory {
+  std::vector<GraphSample> samples;
+  std::vector<uint8_t> danger;    // label of transition t: the next state x_{t+1} is in danger
+  std::vector<uint8_t> feasible;  // some candidate at x_t was admissible
+};
+
+// Relabelling through backpropagation, walking backwards: when the transition out of x_t is
+// danger and x_t had no admissible candidate, the transition into x_t becomes danger too;
+// this chains. Returns how many transitions were relabelled.
+int relabel(AgentTrajectory& traj);
+
+// A bounded first-in first-out store of samples; the oldest are dropped when full.
+class ReplayBuffer {
+ public:
+  explicit ReplayBuffer(size_t capacity) : capacity_(capacity) {}
+  void push(GraphSample s);
+  size_t size() const { return items_.size(); }
+  const GraphSample& at(size_t i) const { return items_[i]; }
+
+ private:
+  size_t capacity_;
+  std::deque<GraphSample> items_;
+};
+
+// Pairs of consecutive free samples (x_t, a_t) -> (x_{t+1}, a_{t+1}), bounded the same way.
+class PairBuffer {
+ public:
+  explicit PairBuffer(size_t capacity) : now_(capacity), next_(capacity) {}
+  void push(GraphSample now, GraphSample next);
+  size_t size() const { return now_.size(); }
+  const GraphSample& now(size_t i) const { return now_.at(i); }
+  const GraphSample& next(size_t i) const { return next_.at(i); }
+
+ private:
+  ReplayBuffer now_, next_;
+};
+
+// the samples picked (indices into a buffer) => one GraphBatch
+GraphBatch make_graph_batch(const std::vector<const GraphSample*>& samples, int edge_dim,
+                            int action_dim);
+
+// up to n indices drawn uniformly with replacement from [0, size)
+std::vector<size_t> draw_indices(size_t size, int n, Stream& rng);
+
+}  // namespace camx
