@@ -49,6 +49,7 @@ add_library(camx_core
   core/cam_grad.cc
   core/train_loss.cc
   core/replay.cc
+  core/train.cc
   core/spatial_grid.cc
   core/policy.cc
   core/engine.cc

@@ -16,6 +16,7 @@ add_executable(camx_tests
   core/cam_grad_test.cc
   core/train_loss_test.cc
   core/replay_test.cc
+  core/train_test.cc
   core/engine_test.cc
   core/metrics_test.cc
   core/scenario_test.cc

@@ -1,0 +1,83 @@
+// Training a CAM (Algorithm 1 of the paper with the reference's choices, SPEC section 7):
+// rollouts of training-distribution scenes with exploration, labels from the next state,
+// relabelling, replay buffers, and rounds of updates of the three-term loss.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/cam_model.h"
+#include "core/env.h"
+#include "core/replay.h"
+#include "core/train_loss.h"
+
+namespace camx {
+
+struct TrainConfig {
+  std::string env = "car";
+  SceneParams scene;          // the training distribution (the cli fills it from the env)
+  int hidden = 128, layers = 3;
+  uint64_t seed = 0;
+  int episodes = 2000;        // training episodes in all
+  int max_steps = 256;        // per episode
+  int candidates = 2000;
+  double explore = 0.1;       // probability of a random admissible (or any) candidate
+  int update_every = 10;      // episodes between rounds of updates
+  int updates = 20;           // updates per round
+  int batch = 256;            // graphs per set and update
+  double lr = 1e-3, weight_decay = 1e-8, clip = 5.0;
+  size_t buffer = 100000;     // samples per replay buffer
+  LossConfig loss;
+  int threads = 0;
+};
+
+// one training episode's outcome
+struct RolloutStats {
+  int agents = 0, steps = 0;
+  int64_t danger = 0;        // transitions labelled danger before relabelling
+  int64_t relabelled = 0;
+  int64_t transitions = 0;
+  int64_t feasible = 0;      // states with some admissible candidate
+  int successes = 0;
+};
+
+// one row of train_log.csv, after a round of updates
+struct TrainLogRow {
+  int episode = 0;
+  LossTerms loss;            // mean over the round's updates
+  double lr = 0;
+  double unsafe_rate = 0;    // the round's episodes: danger transitions / transitions
+  double success_rate = 0;
+  int64_t relabelled = 0;
+  double admissible_ratio = 0;  // feasible states / states
+};
+
+// Rolls out one training episode with the given model (full graphs, exploration) and returns
+// every agent's trajectory, labelled and relabelled. Pure function of (model, config, episode).
+std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& model,
+                                     const TrainConfig& cfg, int episode, RolloutStats& stats);
+
+class Trainer {
+ public:
+  Trainer(const Env& env, const TrainConfig& cfg);
+  // runs the next round: update_every episodes in parallel, then the updates => its log row
+  TrainLogRow round();
+  bool done() const { return episode_ >= cfg_.episodes; }
+  int episode() const { return episode_; }
+  const CamModel& model() const { return model_; }
+
+ private:
+  const Env& env_;
+  TrainConfig cfg_;
+  CamModel model_;
+  CamParams<float> params_;
+  Adam adam_;
+  ReplayBuffer free_, danger_;
+  PairBuffer pairs_;
+  int episode_ = 0;
+  int round_ = 0;
+};
+
+}  // namespace camx
