@@ -8,6 +8,7 @@
 
 #include "cli/bench.h"
 #include "cli/eval.h"
+#include "cli/train.h"
 
 namespace {
 
@@ -17,6 +18,8 @@ const char* kUsage =
     "commands:\n"
     "  eval [SCENARIO.yaml] [flags]   evaluate a CAM or a baseline, write episodes.csv and "
     "summary.csv\n"
+    "  train CONFIG.yaml --out DIR    train a CAM (Algorithm 1), write model.safetensors and "
+    "train_log.csv\n"
     "  bench [--json] [--quick]       performance figures measured in one run\n"
     "  version                        print the version\n"
     "\n"
@@ -106,6 +109,44 @@ int eval_main(int argc, char** argv) {
   return camx::cli::run_eval(a);
 }
 
+int train_main(int argc, char** argv) {
+  cxxopts::Options opts("camx train", "Train a CAM with Algorithm 1.");
+  opts.positional_help("CONFIG.yaml");
+  opts.add_options()("config", "training config (YAML)", cxxopts::value<std::string>())(
+      "out", "output directory", cxxopts::value<std::string>())(
+      "episodes", "override the config's episodes", cxxopts::value<std::string>())(
+      "threads", "worker threads (0: all cores)", cxxopts::value<std::string>())(
+      "quiet", "no progress line")("h,help", "show this help");
+  opts.parse_positional({"config"});
+  cxxopts::ParseResult r;
+  try {
+    r = opts.parse(argc, argv);
+  } catch (const cxxopts::exceptions::exception& e) {
+    std::cerr << "camx train: " << e.what() << "\n";
+    return 2;
+  }
+  if (r.count("help")) {
+    std::cout << opts.help() << "\n";
+    return 0;
+  }
+  if (!r.count("config") || !r.count("out")) {
+    std::cerr << "camx train: usage: camx train CONFIG.yaml --out DIR\n";
+    return 2;
+  }
+  camx::cli::TrainArgs a;
+  a.config = r["config"].as<std::string>();
+  a.out = r["out"].as<std::string>();
+  try {
+    take(r, "episodes", a.episodes);
+    take(r, "threads", a.threads);
+  } catch (const FlagError& e) {
+    std::cerr << "camx train: " << e.message << "\n";
+    return 2;
+  }
+  a.quiet = r.count("quiet") > 0;
+  return camx::cli::run_train(a);
+}
+
 int bench_main(int argc, char** argv) {
   cxxopts::Options opts("camx bench", "Performance figures, measured in one run, as ratios.");
   opts.add_options()("model", "Car CAM file (default: camx's, else the reference one)",
@@ -148,6 +189,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "eval") return eval_main(argc - 1, argv + 1);
   if (cmd == "bench") return bench_main(argc - 1, argv + 1);
+  if (cmd == "train") return train_main(argc - 1, argv + 1);
   if (cmd == "version" || cmd == "--version") {
     std::cout << "camx " << CAMX_VERSION << "\n";
     return 0;

@@ -45,6 +45,14 @@ Status read_scalar(const std::string& path, const YAML::Node& node, const std::s
   return Ok{};
 }
 
+template <class Options>
+std::vector<std::string> keys_of() {
+  std::vector<std::string> k;
+  Options o;
+  Options::visit([&](const char* key, const char*, auto&) { k.push_back(key); }, o);
+  return k;
+}
+
 }  // namespace
 
 void EvalOptions::merge(const EvalOptions& over) {
@@ -54,12 +62,7 @@ void EvalOptions::merge(const EvalOptions& over) {
 }
 
 const std::vector<std::string>& scenario_keys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k;
-    EvalOptions o;
-    EvalOptions::visit([&](const char* key, const char*, auto&) { k.push_back(key); }, o);
-    return k;
-  }();
+  static const std::vector<std::string> keys = keys_of<EvalOptions>();
   return keys;
 }
 
@@ -76,9 +79,10 @@ std::string nearest_key(const std::string& key, const std::vector<std::string>& 
   return best_d <= std::max<size_t>(2, key.size() / 3) ? best : "";
 }
 
-Result<EvalOptions> read_scenario(const std::string& path) {
+template <class Options>
+Result<Options> read_options(const std::string& path, const char* what) {
   std::ifstream probe(path);
-  if (!probe) return Error{path + ": cannot open scenario file"};
+  if (!probe) return Error{path + ": cannot open " + what};
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -87,25 +91,35 @@ Result<EvalOptions> read_scenario(const std::string& path) {
   } catch (const YAML::Exception& e) {
     return Error{path + ": " + e.what()};
   }
-  if (!root.IsMap()) return Error{path + ": expected a mapping of scenario keys at the top level"};
-
-  EvalOptions s;
+  if (!root.IsMap()) return Error{path + ": expected a mapping of keys at the top level"};
+  Options s;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     bool known = false;
     Status st = Ok{};
-    EvalOptions::visit([&](const char* k, const char*, auto& field) {
+    Options::visit([&](const char* k, const char*, auto& field) {
       if (key != k) return;
       known = true;
       st = read_scalar(path, kv.second, key, field);
     }, s);
     if (!known) {
-      const std::string near = nearest_key(key, scenario_keys());
+      const std::string near = nearest_key(key, keys_of<Options>());
       return Error{where(path, kv.first.Mark()) + ": unknown key '" + key + "'" +
                    (near.empty() ? "" : " (did you mean '" + near + "'?)")};
     }
     if (!st) return st.error();
   }
+  return s;
+}
+
+Result<TrainOptions> read_train_config(const std::string& path) {
+  return read_options<TrainOptions>(path, "training config");
+}
+
+Result<EvalOptions> read_scenario(const std::string& path) {
+  auto r = read_options<EvalOptions>(path, "scenario file");
+  if (!r) return r.error();
+  EvalOptions& s = *r;
   if (s.model && !s.model->empty() && std::filesystem::path(*s.model).is_relative()) {
     s.model = (std::filesystem::path(path).parent_path() / *s.model).lexically_normal().string();
   }

@@ -42,6 +42,43 @@ struct EvalOptions {
   void merge(const EvalOptions& over);
 };
 
+// What a training run may be told (`camx train CONFIG.yaml`); unset fields take defaults.
+struct TrainOptions {
+  std::optional<std::string> env;
+  std::optional<uint64_t> seed;
+  std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
+      buffer, threads;
+  std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
+      lambda;
+
+  template <class F, class... O>
+  static void visit(F&& f, O&... o) {
+    f("env", "environment (car)", o.env...);
+    f("seed", "training seed", o.seed...);
+    f("episodes", "training episodes", o.episodes...);
+    f("hidden", "hidden width H", o.hidden...);
+    f("layers", "message-passing layers K", o.layers...);
+    f("max_steps", "steps per training episode", o.max_steps...);
+    f("candidates", "candidate actions per agent and step", o.candidates...);
+    f("explore", "probability of a random candidate", o.explore...);
+    f("update_every", "episodes between rounds of updates", o.update_every...);
+    f("updates", "updates per round", o.updates...);
+    f("batch", "graphs per set and update", o.batch...);
+    f("buffer", "samples per replay buffer", o.buffer...);
+    f("lr", "Adam learning rate", o.lr...);
+    f("weight_decay", "Adam weight decay", o.weight_decay...);
+    f("clip", "gradient-norm clip", o.clip...);
+    f("gamma_free", "loss margin of free states", o.gamma_free...);
+    f("gamma_danger", "loss margin of danger states", o.gamma_danger...);
+    f("gamma_pair", "loss margin of consecutive free pairs", o.gamma_pair...);
+    f("lambda", "the pair term's lambda", o.lambda...);
+    f("threads", "worker threads (0: all cores)", o.threads...);
+  }
+};
+
+// Reads a training config with the same checks as a scenario file.
+Result<TrainOptions> read_train_config(const std::string& path);
+
 // the keys a scenario file may hold
 const std::vector<std::string>& scenario_keys();
 

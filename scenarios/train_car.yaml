@@ -1,0 +1,21 @@
+# Training the Car CAM (SPEC section 7): 3 agents on 3x3 maps, obstacle density ~ U(0, 30),
+# exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes.
+env: car
+seed: 0
+episodes: 4000
+hidden: 128
+layers: 3
+max_steps: 256
+candidates: 2000
+explore: 0.1
+update_every: 10
+updates: 20
+batch: 256
+buffer: 100000
+lr: 0.001
+weight_decay: 1.0e-8
+clip: 5.0
+gamma_free: 0.01
+gamma_danger: 0.01
+gamma_pair: 0.01
+lambda: 0.1
