@@ -1,4 +1,6 @@
 // camx: the command-line entry point. This is the only file that includes cxxopts.
+#include <malloc.h>
+
 #include <cxxopts.hpp>
 #include <limits>
 #include <stdexcept>
@@ -182,6 +184,10 @@ int bench_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // glibc serves large blocks with mmap and returns them at once; the trainer's per-update
+  // matrices then page-fault on every allocation. Keep freed memory in the process instead.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   if (argc < 2) {
     std::cerr << kUsage;
     return 2;

@@ -160,7 +160,7 @@ TrainLogRow Trainer::round() {
     LossBatch lb{make_graph_batch(f, E, A), make_graph_batch(d, E, A), make_graph_batch(pn, E, A),
                  make_graph_batch(px, E, A)};
     CamParams<float> grad = params_.zeros_like();
-    const LossTerms t = cam_loss(params_, lb, cfg_.loss, grad);
+    const LossTerms t = cam_loss(params_, lb, cfg_.loss, grad, cfg_.threads);
     clip_grad_norm(grad, cfg_.clip);
     adam_.step(params_, grad);
     row.loss.free += t.free / cfg_.updates;

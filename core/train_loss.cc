@@ -2,53 +2,72 @@
 
 #include <cmath>
 
+#include "core/engine.h"
+
 namespace camx {
 
 template <class T>
 LossTerms cam_loss(const CamParams<T>& p, const LossBatch& b, const LossConfig& cfg,
-                   CamParams<T>& grad) {
-  LossTerms terms;
+                   CamParams<T>& grad, int threads) {
   const T g1 = cfg.gamma_free, g2 = cfg.gamma_danger, g3 = cfg.gamma_pair, lam = cfg.lambda;
-  if (b.free.n_graphs > 0) {
-    const int n = b.free.n_graphs;
-    const VecT<T> phi = cam_forward(p, b.free);
-    VecT<T> d(n);
-    for (int i = 0; i < n; ++i) {
-      const T s = g1 - phi[i];
-      terms.free += s > T(0) ? static_cast<double>(s) / n : 0.0;
-      d[i] = s > T(0) ? T(-1) / T(n) : T(0);
+  // the three terms are independent: each into its own gradient, summed in a fixed order, so
+  // the result is the same for any thread count
+  double term[3] = {0, 0, 0};
+  std::vector<CamParams<T>> part(3, p.zeros_like());
+  parallel_indices(3, threads, [&](int which) {
+    CamParams<T>& g = part[which];
+    if (which == 0 && b.free.n_graphs > 0) {
+      const int n = b.free.n_graphs;
+      const VecT<T> phi = cam_forward(p, b.free);
+      VecT<T> d(n);
+      for (int i = 0; i < n; ++i) {
+        const T s = g1 - phi[i];
+        term[0] += s > T(0) ? static_cast<double>(s) / n : 0.0;
+        d[i] = s > T(0) ? T(-1) / T(n) : T(0);
+      }
+      cam_backward(p, b.free, d, g);
+    } else if (which == 1 && b.danger.n_graphs > 0) {
+      const int n = b.danger.n_graphs;
+      const VecT<T> phi = cam_forward(p, b.danger);
+      VecT<T> d(n);
+      for (int i = 0; i < n; ++i) {
+        const T s = g2 + phi[i];
+        term[1] += s > T(0) ? static_cast<double>(s) / n : 0.0;
+        d[i] = s > T(0) ? T(1) / T(n) : T(0);
+      }
+      cam_backward(p, b.danger, d, g);
+    } else if (which == 2 && b.pair_now.n_graphs > 0) {
+      const int n = b.pair_now.n_graphs;
+      const VecT<T> phi = cam_forward(p, b.pair_now), next = cam_forward(p, b.pair_next);
+      VecT<T> d_now(n), d_next(n);
+      for (int i = 0; i < n; ++i) {
+        const T s = g3 - (next[i] - phi[i] + lam * phi[i]);
+        term[2] += s > T(0) ? static_cast<double>(s) / n : 0.0;
+        d_now[i] = s > T(0) ? (T(1) - lam) / T(n) : T(0);
+        d_next[i] = s > T(0) ? T(-1) / T(n) : T(0);
+      }
+      cam_backward(p, b.pair_now, d_now, g);
+      cam_backward(p, b.pair_next, d_next, g);
     }
-    cam_backward(p, b.free, d, grad);
+  });
+  for (const CamParams<T>& g : part) {
+    std::vector<T*> dst;
+    grad.for_each([&](auto& x) { dst.push_back(x.data()); });
+    size_t k = 0;
+    g.for_each([&](const auto& x) {
+      for (Eigen::Index i = 0; i < x.size(); ++i) dst[k][i] += x.data()[i];
+      ++k;
+    });
   }
-  if (b.danger.n_graphs > 0) {
-    const int n = b.danger.n_graphs;
-    const VecT<T> phi = cam_forward(p, b.danger);
-    VecT<T> d(n);
-    for (int i = 0; i < n; ++i) {
-      const T s = g2 + phi[i];
-      terms.danger += s > T(0) ? static_cast<double>(s) / n : 0.0;
-      d[i] = s > T(0) ? T(1) / T(n) : T(0);
-    }
-    cam_backward(p, b.danger, d, grad);
-  }
-  if (b.pair_now.n_graphs > 0) {
-    const int n = b.pair_now.n_graphs;
-    const VecT<T> phi = cam_forward(p, b.pair_now), next = cam_forward(p, b.pair_next);
-    VecT<T> d_now(n), d_next(n);
-    for (int i = 0; i < n; ++i) {
-      const T s = g3 - (next[i] - phi[i] + lam * phi[i]);
-      terms.pair += s > T(0) ? static_cast<double>(s) / n : 0.0;
-      d_now[i] = s > T(0) ? (T(1) - lam) / T(n) : T(0);
-      d_next[i] = s > T(0) ? T(-1) / T(n) : T(0);
-    }
-    cam_backward(p, b.pair_now, d_now, grad);
-    cam_backward(p, b.pair_next, d_next, grad);
-  }
+  LossTerms terms;
+  terms.free = term[0];
+  terms.danger = term[1];
+  terms.pair = term[2];
   return terms;
 }
 
-template LossTerms cam_loss<float>(const CamParams<float>&, const LossBatch&, const LossConfig&, CamParams<float>&);
-template LossTerms cam_loss<double>(const CamParams<double>&, const LossBatch&, const LossConfig&, CamParams<double>&);
+template LossTerms cam_loss<float>(const CamParams<float>&, const LossBatch&, const LossConfig&, CamParams<float>&, int);
+template LossTerms cam_loss<double>(const CamParams<double>&, const LossBatch&, const LossConfig&, CamParams<double>&, int);
 
 double clip_grad_norm(CamParams<float>& grad, double max_norm) {
   double ss = 0;

@@ -26,10 +26,11 @@ struct LossTerms {
 
 // mean_free relu(g1 - phi) + mean_danger relu(g2 + phi)
 //   + mean_pairs relu(g3 - (phi(x', a') - phi(x, a) + lambda phi(x, a)));
-// an empty set adds nothing. Gradients are added into grad.
+// an empty set adds nothing. Gradients are added into grad. The three terms run on up to
+// `threads` workers (0: all cores) with the same result for any count.
 template <class T>
 LossTerms cam_loss(const CamParams<T>& p, const LossBatch& batch, const LossConfig& cfg,
-                   CamParams<T>& grad);
+                   CamParams<T>& grad, int threads = 1);
 
 // scales grad so that its global L2 norm is at most max_norm; returns the norm before
 double clip_grad_norm(CamParams<float>& grad, double max_norm);
