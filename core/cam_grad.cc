@@ -138,53 +138,41 @@ int64_t CamParams<T>::size() const {
   return n;
 }
 
-CamParams<float> params_of(const CamModel& m) {
-  CamParams<float> p;
-  p.hidden = m.hidden;
-  p.layers = m.layers;
-  p.edge_dim = m.edge_dim;
-  p.action_dim = m.action_dim;
-  auto conv = [](const Mlp2& src) {
-    Mlp2P<float> d;
-    d.l0.w = src.l0.w;
-    d.l0.b = src.l0.b;
-    d.l2.w = src.l2.w;
-    d.l2.b = src.l2.b;
+namespace {
+
+// a model or a parameter set (both name their networks alike) => parameters of scalar T
+template <class T, class Src>
+CamParams<T> convert(const Src& src) {
+  CamParams<T> q;
+  q.hidden = src.hidden;
+  q.layers = src.layers;
+  q.edge_dim = src.edge_dim;
+  q.action_dim = src.action_dim;
+  auto conv = [](const auto& m) {
+    Mlp2P<T> d;
+    d.l0.w = m.l0.w.template cast<T>();
+    d.l0.b = m.l0.b.template cast<T>();
+    d.l2.w = m.l2.w.template cast<T>();
+    d.l2.b = m.l2.b.template cast<T>();
     return d;
   };
-  p.embed = conv(m.embed);
-  p.edge_embed = conv(m.edge_embed);
-  p.field = conv(m.field);
-  for (int k = 0; k < m.layers; ++k) {
-    p.fx.push_back(conv(m.fx[k]));
-    p.edge_mlp.push_back(conv(m.edge_mlp[k]));
+  q.embed = conv(src.embed);
+  q.edge_embed = conv(src.edge_embed);
+  q.field = conv(src.field);
+  for (int k = 0; k < src.layers; ++k) {
+    q.fx.push_back(conv(src.fx[k]));
+    q.edge_mlp.push_back(conv(src.edge_mlp[k]));
   }
-  return p;
+  return q;
 }
+
+}  // namespace
+
+CamParams<float> params_of(const CamModel& m) { return convert<float>(m); }
 
 template <class T>
 CamParams<T> cast_params(const CamParams<float>& p) {
-  CamParams<T> q;
-  q.hidden = p.hidden;
-  q.layers = p.layers;
-  q.edge_dim = p.edge_dim;
-  q.action_dim = p.action_dim;
-  auto conv = [](const Mlp2P<float>& s) {
-    Mlp2P<T> d;
-    d.l0.w = s.l0.w.template cast<T>();
-    d.l0.b = s.l0.b.template cast<T>();
-    d.l2.w = s.l2.w.template cast<T>();
-    d.l2.b = s.l2.b.template cast<T>();
-    return d;
-  };
-  q.embed = conv(p.embed);
-  q.edge_embed = conv(p.edge_embed);
-  q.field = conv(p.field);
-  for (int k = 0; k < p.layers; ++k) {
-    q.fx.push_back(conv(p.fx[k]));
-    q.edge_mlp.push_back(conv(p.edge_mlp[k]));
-  }
-  return q;
+  return convert<T>(p);
 }
 
 void set_params(CamModel& m, const CamParams<float>& p) {
