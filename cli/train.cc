@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -59,7 +60,8 @@ int run_train(const TrainArgs& a) {
            check(f, "gamma_free", o.gamma_free, o.gamma_free && *o.gamma_free >= 0, "a non-negative number"),
            check(f, "gamma_danger", o.gamma_danger, o.gamma_danger && *o.gamma_danger >= 0, "a non-negative number"),
            check(f, "gamma_pair", o.gamma_pair, o.gamma_pair && *o.gamma_pair >= 0, "a non-negative number"),
-           check(f, "lambda", o.lambda, o.lambda && *o.lambda >= 0, "a non-negative number")}) {
+           check(f, "lambda", o.lambda, o.lambda && *o.lambda >= 0, "a non-negative number"),
+           check(f, "threshold", o.threshold, o.threshold && std::isfinite(*o.threshold), "a finite number")}) {
     if (!msg.empty()) return bad(msg);
   }
   const std::string env_name = o.env.value_or("car");
@@ -122,6 +124,8 @@ int run_train(const TrainArgs& a) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CamModel model = trainer.model();
+  // rollouts use threshold 0; evaluation uses the configured one (the reference's is 0.02)
+  model.threshold = static_cast<float>(o.threshold.value_or(0.02));
   model.metadata["arch"] = "cam-gnn";
   model.metadata["seed"] = std::to_string(cfg.seed);
   model.metadata["episodes"] = std::to_string(cfg.episodes);

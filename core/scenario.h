@@ -49,7 +49,7 @@ struct TrainOptions {
   std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
       buffer, threads;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
-      lambda;
+      lambda, threshold;
 
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
@@ -73,6 +73,7 @@ struct TrainOptions {
     f("gamma_pair", "loss margin of consecutive free pairs", o.gamma_pair...);
     f("lambda", "the pair term's lambda", o.lambda...);
     f("threads", "worker threads (0: all cores)", o.threads...);
+    f("threshold", "admissibility threshold written into the model for evaluation", o.threshold...);
   }
 };
 

@@ -19,3 +19,5 @@ gamma_free: 0.01
 gamma_danger: 0.01
 gamma_pair: 0.01
 lambda: 0.1
+# admissible at evaluation: phi > threshold (rollouts during training use 0)
+threshold: 0.02
