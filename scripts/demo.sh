@@ -12,7 +12,7 @@ reference_model=../shared/reference/models/car_v125.safetensors
 has_model=0
 for a in "$@"; do [ "$a" = "--model" ] && has_model=1; done
 if [ $has_model -eq 0 ] && [ ! -f "$default_model" ] && [ -f "$reference_model" ]; then
-  echo "demo: $default_model is not shipped yet; using the reference model $reference_model"
+  echo "demo: $default_model is missing; using the reference model $reference_model"
   args+=(--model "$reference_model")
 fi
 echo "demo: build/camx eval scenarios/car_mixed_64.yaml ${args[*]}"

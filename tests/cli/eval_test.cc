@@ -181,6 +181,27 @@ TEST(EvalCli, ScenarioFileAndFlagsAgree) {
   EXPECT_EQ(without_wall_time(dir + "/a/episodes.csv"), without_wall_time(dir + "/b/episodes.csv"));
 }
 
+TEST(EvalCli, TheShippedModelIsTheDefaultAndSafe) {
+  const std::string shipped = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors";
+  auto m = load_cam_model(shipped);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m->env, "car");
+  EXPECT_EQ(m->hidden, 128);
+  EXPECT_FLOAT_EQ(m->threshold, 0.02f);
+  const std::string dir = test::temp_dir("cli");
+  std::string out;
+  // from the source tree the default model path resolves to the shipped file
+  ASSERT_EQ(test::run("cd " + std::string(CAMX_SOURCE_DIR) + " && " + kCamx +
+                          " eval --setting mixed --agents 64 --cases 4 --quiet --out " + dir + "/cam",
+                      &out),
+            0)
+      << out;
+  ASSERT_EQ(camx("eval --method greedy --setting mixed --agents 64 --cases 4 --quiet --out " + dir + "/greedy"), 0);
+  const double cam = summary_value(dir + "/cam", "safety_rate_mean");
+  EXPECT_GE(cam, 0.99);
+  EXPECT_LT(summary_value(dir + "/greedy", "safety_rate_mean"), cam - 0.03);
+}
+
 TEST(EvalCli, ReferenceModelIsSafeWhereGreedyIsNot) {
   CAMX_REQUIRE_REFERENCE(model, "models/car_v125.safetensors");
   const std::string dir = test::temp_dir("cli");
