@@ -11,24 +11,14 @@ Usage: bench_torch.py MODEL.safetensors --rows S --candidates C --threads T [--s
 """
 import argparse
 import json
-import struct
 import sys
 import time
 
 
 def load_head(path):
-    import torch
-    with open(path, "rb") as f:
-        n = struct.unpack("<Q", f.read(8))[0]
-        header = json.loads(f.read(n))
-        data = f.read()
-    out = {}
-    for key in ("field.0.weight", "field.0.bias", "field.2.weight", "field.2.bias"):
-        meta = header[key]
-        b, e = meta["data_offsets"]
-        t = torch.frombuffer(bytearray(data[b:e]), dtype=torch.float32).reshape(meta["shape"])
-        out[key] = t.clone()
-    return out
+    from safetensors_torch import read_safetensors
+    tensors, _ = read_safetensors(path)
+    return {k: tensors[k] for k in ("field.0.weight", "field.0.bias", "field.2.weight", "field.2.bias")}
 
 
 def rate(fn, pairs, seconds):

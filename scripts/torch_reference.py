@@ -10,25 +10,16 @@ and prints {"loss": {...}, "grads": {key: flat list}} as JSON.
 Usage: torch_reference.py MODEL.safetensors BATCH.json
 """
 import json
-import struct
 import sys
 
 import torch
 
+from safetensors_torch import read_safetensors
+
 
 def load(path):
-    with open(path, "rb") as f:
-        n = struct.unpack("<Q", f.read(8))[0]
-        header = json.loads(f.read(n))
-        data = f.read()
-    out = {}
-    for key, meta in header.items():
-        if key == "__metadata__":
-            continue
-        b, e = meta["data_offsets"]
-        t = torch.frombuffer(bytearray(data[b:e]), dtype=torch.float32).reshape(meta["shape"])
-        out[key] = t.clone().double().requires_grad_(True)
-    return out, header["__metadata__"]
+    tensors, meta = read_safetensors(path)
+    return {k: v.double().requires_grad_(True) for k, v in tensors.items()}, meta
 
 
 def mlp(w, prefix, x):
