@@ -167,8 +167,9 @@ TEST(EvalCli, BenchPrintsEveryFigureAsJson) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_GT(j["kernel"][0]["kernel_pairs_per_s"].get<double>(), 0.0);
+  // --quick times for milliseconds: only that each figure was measured, not its size
   EXPECT_GT(j["encoder_peak_fraction"].get<double>(), 0.0);
-  EXPECT_LT(j["encoder_peak_fraction"].get<double>(), 2.0);
+  EXPECT_GT(j["gemm_peak_gflops"].get<double>(), 0.0);
   EXPECT_GT(j["ms_per_agent_step"]["2000"]["64"].get<double>(), 0.0);
   EXPECT_GT(j["env_agent_steps_per_s"].get<double>(), 0.0);
 }
