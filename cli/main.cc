@@ -68,6 +68,27 @@ void take(const cxxopts::ParseResult& r, const std::string& name, std::optional<
   }
 }
 
+// parses argv for one subcommand => 0 to go on, else the exit code (help shown, or bad input)
+int parse_or_exit(cxxopts::Options& opts, const char* name, int argc, char** argv,
+                  cxxopts::ParseResult& r) {
+  try {
+    r = opts.parse(argc, argv);
+  } catch (const cxxopts::exceptions::exception& e) {
+    std::cerr << "camx " << name << ": " << e.what() << "\n(run 'camx " << name
+              << " --help' for the flags)\n";
+    return 2;
+  }
+  if (r.count("help")) {
+    std::cout << opts.help() << "\n";
+    return -1;
+  }
+  if (!r.unmatched().empty()) {
+    std::cerr << "camx " << name << ": unexpected argument '" << r.unmatched().front() << "'\n";
+    return 2;
+  }
+  return 0;
+}
+
 int eval_main(int argc, char** argv) {
   cxxopts::Options opts("camx eval", "Evaluate a CAM on generated scenes.");
   opts.positional_help("[SCENARIO.yaml]");
@@ -83,20 +104,7 @@ int eval_main(int argc, char** argv) {
   add("h,help", "show this help");
   opts.parse_positional({"scenario"});
   cxxopts::ParseResult r;
-  try {
-    r = opts.parse(argc, argv);
-  } catch (const cxxopts::exceptions::exception& e) {
-    std::cerr << "camx eval: " << e.what() << "\n(run 'camx eval --help' for the flags)\n";
-    return 2;
-  }
-  if (r.count("help")) {
-    std::cout << opts.help() << "\n";
-    return 0;
-  }
-  if (!r.unmatched().empty()) {
-    std::cerr << "camx eval: unexpected argument '" << r.unmatched().front() << "'\n";
-    return 2;
-  }
+  if (const int code = parse_or_exit(opts, "eval", argc, argv, r)) return code < 0 ? 0 : code;
   camx::cli::EvalArgs a;
   try {
     take(r, "scenario", a.scenario);
@@ -121,16 +129,7 @@ int train_main(int argc, char** argv) {
       "quiet", "no progress line")("h,help", "show this help");
   opts.parse_positional({"config"});
   cxxopts::ParseResult r;
-  try {
-    r = opts.parse(argc, argv);
-  } catch (const cxxopts::exceptions::exception& e) {
-    std::cerr << "camx train: " << e.what() << "\n";
-    return 2;
-  }
-  if (r.count("help")) {
-    std::cout << opts.help() << "\n";
-    return 0;
-  }
+  if (const int code = parse_or_exit(opts, "train", argc, argv, r)) return code < 0 ? 0 : code;
   if (!r.count("config") || !r.count("out")) {
     std::cerr << "camx train: usage: camx train CONFIG.yaml --out DIR\n";
     return 2;
@@ -156,16 +155,7 @@ int bench_main(int argc, char** argv) {
       "quick", "fewer steps and sizes (a smoke test, not a measurement)")(
       "threads", "worker threads (0: all cores)", cxxopts::value<std::string>())("h,help", "show this help");
   cxxopts::ParseResult r;
-  try {
-    r = opts.parse(argc, argv);
-  } catch (const cxxopts::exceptions::exception& e) {
-    std::cerr << "camx bench: " << e.what() << "\n";
-    return 2;
-  }
-  if (r.count("help")) {
-    std::cout << opts.help() << "\n";
-    return 0;
-  }
+  if (const int code = parse_or_exit(opts, "bench", argc, argv, r)) return code < 0 ? 0 : code;
   camx::cli::BenchArgs a;
   std::optional<int> threads;
   try {

@@ -15,14 +15,25 @@ namespace camx {
 
 namespace {
 
+// buffers of score_all, kept for a whole rollout
+struct ScoreScratch {
+  EncoderScratch enc;
+  Subgraphs full;
+  std::vector<float> h, z;   // (H)
+  std::vector<float> at, u;  // (A x kScoreBlock), (H x kScoreBlock)
+};
+
 // composed phi of every candidate (nc x A) on one agent's full graph => phi (nc)
 void score_all(const CamModel& m, const float* feature, const uint8_t* type, int n_edges,
-               const float* cand, int nc, EncoderScratch& enc, std::vector<float>& phi) {
+               const float* cand, int nc, ScoreScratch& sc, std::vector<float>& phi) {
   const int H = m.hidden, A = m.action_dim;
-  Subgraphs full;
-  decompose_none(n_edges, full);
-  std::vector<float> h(H), z(H), at(static_cast<size_t>(A) * kScoreBlock), u(static_cast<size_t>(H) * kScoreBlock);
-  encode_subgraphs(m, feature, type, n_edges, full, enc, h.data());
+  decompose_none(n_edges, sc.full);
+  sc.h.resize(H);
+  sc.z.resize(H);
+  sc.at.resize(static_cast<size_t>(A) * kScoreBlock);
+  sc.u.resize(static_cast<size_t>(H) * kScoreBlock);
+  std::vector<float>&h = sc.h, &z = sc.z, &at = sc.at, &u = sc.u;
+  encode_subgraphs(m, feature, type, n_edges, sc.full, sc.enc, h.data());
   project_head(m, h.data(), 1, z.data());
   phi.resize(nc);
   for (int lo = 0; lo < nc; lo += kScoreBlock) {
@@ -53,7 +64,7 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   std::vector<int> admissible;
   SwarmGraph g;
   EnvScratch es;
-  EncoderScratch enc;
+  ScoreScratch score_scratch;
   EpisodeTally tally(N);
   env.check(ep, danger.data(), at_goal.data(), es);
   bool done = tally.observe(danger.data(), at_goal.data());
@@ -66,7 +77,7 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
       const int off = g.offset[i], n = g.edges_of(i);
       sample_candidates(case_seed, i, t, nc, A, cand.data());
       env.preference(ep, i, cand.data(), nc, cost.data());
-      score_all(m, g.feature.data() + static_cast<size_t>(off) * E, g.type.data() + off, n, cand.data(), nc, enc, phi);
+      score_all(m, g.feature.data() + static_cast<size_t>(off) * E, g.type.data() + off, n, cand.data(), nc, score_scratch, phi);
       admissible.clear();
       for (int j = 0; j < nc; ++j) {
         if (phi[j] > tau) admissible.push_back(j);
