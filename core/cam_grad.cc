@@ -39,27 +39,9 @@ MatT<T> relu_back(const MatT<T>& pre, const MatT<T>& dy) {
   return (pre.array() > T(0)).select(dy, T(0));
 }
 
-// the cached forward pass of one batch
 template <class T>
-struct Forward {
-  int G = 0, N = 0, H = 0, K = 0;
-  std::vector<int> graph_of;       // (N) graph of each edge
-  MatT<T> x;                       // (N x E)
-  MatT<T> ze;                      // (N x H) edge embedding pre-activation
-  VecT<T> zm;                      // (H) node embedding pre-activation
-  std::vector<MatT<T>> n;          // (K) edge states entering layer k, (N x H)
-  std::vector<MatT<T>> u;          // (K) message pre-activations
-  std::vector<MatT<T>> v;          // (K) message hidden
-  std::vector<std::vector<int>> win;  // (K) (G x H) edge that won the max, -1 for zero
-  std::vector<MatT<T>> c, pu;      // (K-1) edge update inputs [n, m] and pre-activations
-  MatT<T> m;                       // (G x H) h
-  MatT<T> xa, y;                   // (G x (H+A)), (G x H) head input and pre-activation
-  VecT<T> phi;
-};
-
-template <class T>
-Forward<T> forward(const CamParams<T>& p, const GraphBatch& b) {
-  Forward<T> f;
+CamTape<T> record(const CamParams<T>& p, const GraphBatch& b) {
+  CamTape<T> f;
   f.G = b.n_graphs;
   f.N = b.offset[b.n_graphs];
   f.H = p.hidden;
@@ -193,14 +175,18 @@ void set_params(CamModel& m, const CamParams<float>& p) {
 }
 
 template <class T>
-VecT<T> cam_forward(const CamParams<T>& p, const GraphBatch& b) {
-  return forward(p, b).phi;
+CamTape<T> cam_record(const CamParams<T>& p, const GraphBatch& b) {
+  return record(p, b);
 }
 
 template <class T>
-VecT<T> cam_backward(const CamParams<T>& p, const GraphBatch& b, const VecT<T>& dphi,
-                     CamParams<T>& grad) {
-  const Forward<T> f = forward(p, b);
+VecT<T> cam_forward(const CamParams<T>& p, const GraphBatch& b) {
+  return record(p, b).phi;
+}
+
+template <class T>
+void cam_backward(const CamParams<T>& p, const CamTape<T>& f,
+                  const VecT<T>& dphi, CamParams<T>& grad) {
   const int G = f.G, N = f.N, H = f.H, K = f.K;
   assert(dphi.size() == G);
   // head: phi = l2(relu(l0([h, a])))
@@ -247,7 +233,6 @@ VecT<T> cam_backward(const CamParams<T>& p, const GraphBatch& b, const VecT<T>& 
   const VecT<T> dzm = (f.zm.array() > T(0)).select(p.embed.l2.w.transpose() * dm0, T(0));
   grad.embed.l0.w.col(0) += dzm;
   grad.embed.l0.b += dzm;
-  return f.phi;
 }
 
 template CamParams<float> cast_params<float>(const CamParams<float>&);
@@ -256,7 +241,9 @@ template struct CamParams<float>;
 template struct CamParams<double>;
 template VecT<float> cam_forward<float>(const CamParams<float>&, const GraphBatch&);
 template VecT<double> cam_forward<double>(const CamParams<double>&, const GraphBatch&);
-template VecT<float> cam_backward<float>(const CamParams<float>&, const GraphBatch&, const VecT<float>&, CamParams<float>&);
-template VecT<double> cam_backward<double>(const CamParams<double>&, const GraphBatch&, const VecT<double>&, CamParams<double>&);
+template CamTape<float> cam_record<float>(const CamParams<float>&, const GraphBatch&);
+template CamTape<double> cam_record<double>(const CamParams<double>&, const GraphBatch&);
+template void cam_backward<float>(const CamParams<float>&, const CamTape<float>&, const VecT<float>&, CamParams<float>&);
+template void cam_backward<double>(const CamParams<double>&, const CamTape<double>&, const VecT<double>&, CamParams<double>&);
 
 }  // namespace camx

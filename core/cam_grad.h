@@ -82,13 +82,35 @@ struct GraphBatch {
   std::vector<float> action;    // (n_graphs x A)
 };
 
+// The forward pass of one batch with everything its backward pass needs.
+template <class T>
+struct CamTape {
+  int G = 0, N = 0, H = 0, K = 0;
+  std::vector<int> graph_of;          // (N) graph of each edge
+  MatT<T> x;                          // (N x E)
+  MatT<T> ze;                         // (N x H) edge embedding pre-activation
+  VecT<T> zm;                         // (H) node embedding pre-activation
+  std::vector<MatT<T>> n;             // (K) edge states entering layer k, (N x H)
+  std::vector<MatT<T>> u;             // (K) message pre-activations
+  std::vector<MatT<T>> v;             // (K) message hidden
+  std::vector<std::vector<int>> win;  // (K) (G x H) edge that won the max, -1 for zero
+  std::vector<MatT<T>> c, pu;         // (K-1) edge update inputs [n, m] and pre-activations
+  MatT<T> m;                          // (G x H) h
+  MatT<T> xa, y;                      // (G x (H+A)), (G x H) head input and pre-activation
+  VecT<T> phi;                        // (G) the output
+};
+
+// the forward pass: tape.phi holds phi of every graph of the batch (n_graphs)
+template <class T>
+CamTape<T> cam_record(const CamParams<T>& p, const GraphBatch& batch);
+
 // phi of every graph of the batch (n_graphs).
 template <class T>
 VecT<T> cam_forward(const CamParams<T>& p, const GraphBatch& batch);
 
-// phi (n_graphs) and the gradient of sum_g dphi[g] * phi[g] added into grad.
+// the gradient of sum_g dphi[g] * phi[g] added into grad, from a recorded forward pass
 template <class T>
-VecT<T> cam_backward(const CamParams<T>& p, const GraphBatch& batch, const VecT<T>& dphi,
-                     CamParams<T>& grad);
+void cam_backward(const CamParams<T>& p, const CamTape<T>& tape,
+                  const VecT<T>& dphi, CamParams<T>& grad);
 
 }  // namespace camx

@@ -10,45 +10,46 @@ template <class T>
 LossTerms cam_loss(const CamParams<T>& p, const LossBatch& b, const LossConfig& cfg,
                    CamParams<T>& grad, int threads) {
   const T g1 = cfg.gamma_free, g2 = cfg.gamma_danger, g3 = cfg.gamma_pair, lam = cfg.lambda;
-  // the three terms are independent: each into its own gradient, summed in a fixed order, so
-  // the result is the same for any thread count
-  double term[3] = {0, 0, 0};
-  std::vector<CamParams<T>> part(3, p.zeros_like());
-  parallel_indices(3, threads, [&](int which) {
-    CamParams<T>& g = part[which];
-    if (which == 0 && b.free.n_graphs > 0) {
-      const int n = b.free.n_graphs;
-      const VecT<T> phi = cam_forward(p, b.free);
-      VecT<T> d(n);
-      for (int i = 0; i < n; ++i) {
-        const T s = g1 - phi[i];
-        term[0] += s > T(0) ? static_cast<double>(s) / n : 0.0;
-        d[i] = s > T(0) ? T(-1) / T(n) : T(0);
-      }
-      cam_backward(p, b.free, d, g);
-    } else if (which == 1 && b.danger.n_graphs > 0) {
-      const int n = b.danger.n_graphs;
-      const VecT<T> phi = cam_forward(p, b.danger);
-      VecT<T> d(n);
-      for (int i = 0; i < n; ++i) {
-        const T s = g2 + phi[i];
-        term[1] += s > T(0) ? static_cast<double>(s) / n : 0.0;
-        d[i] = s > T(0) ? T(1) / T(n) : T(0);
-      }
-      cam_backward(p, b.danger, d, g);
-    } else if (which == 2 && b.pair_now.n_graphs > 0) {
-      const int n = b.pair_now.n_graphs;
-      const VecT<T> phi = cam_forward(p, b.pair_now), next = cam_forward(p, b.pair_next);
-      VecT<T> d_now(n), d_next(n);
-      for (int i = 0; i < n; ++i) {
-        const T s = g3 - (next[i] - phi[i] + lam * phi[i]);
-        term[2] += s > T(0) ? static_cast<double>(s) / n : 0.0;
-        d_now[i] = s > T(0) ? (T(1) - lam) / T(n) : T(0);
-        d_next[i] = s > T(0) ? T(-1) / T(n) : T(0);
-      }
-      cam_backward(p, b.pair_now, d_now, g);
-      cam_backward(p, b.pair_next, d_next, g);
+  // the four batches are independent: forward passes in parallel, then the loss, then the
+  // backward passes in parallel, each into its own gradient, summed in a fixed order (the same
+  // result for any thread count)
+  const GraphBatch* batch[4] = {&b.free, &b.danger, &b.pair_now, &b.pair_next};
+  std::vector<CamTape<T>> tape(4);
+  parallel_indices(4, threads, [&](int k) {
+    if (batch[k]->n_graphs > 0) tape[k] = cam_record(p, *batch[k]);
+  });
+  std::vector<VecT<T>> dphi(4);
+  LossTerms terms;
+  if (const int n = b.free.n_graphs; n > 0) {
+    dphi[0].resize(n);
+    for (int i = 0; i < n; ++i) {
+      const T s = g1 - tape[0].phi[i];
+      terms.free += s > T(0) ? static_cast<double>(s) / n : 0.0;
+      dphi[0][i] = s > T(0) ? T(-1) / T(n) : T(0);
     }
+  }
+  if (const int n = b.danger.n_graphs; n > 0) {
+    dphi[1].resize(n);
+    for (int i = 0; i < n; ++i) {
+      const T s = g2 + tape[1].phi[i];
+      terms.danger += s > T(0) ? static_cast<double>(s) / n : 0.0;
+      dphi[1][i] = s > T(0) ? T(1) / T(n) : T(0);
+    }
+  }
+  if (const int n = b.pair_now.n_graphs; n > 0) {
+    dphi[2].resize(n);
+    dphi[3].resize(n);
+    for (int i = 0; i < n; ++i) {
+      const T now = tape[2].phi[i], next = tape[3].phi[i];
+      const T s = g3 - (next - now + lam * now);
+      terms.pair += s > T(0) ? static_cast<double>(s) / n : 0.0;
+      dphi[2][i] = s > T(0) ? (T(1) - lam) / T(n) : T(0);
+      dphi[3][i] = s > T(0) ? T(-1) / T(n) : T(0);
+    }
+  }
+  std::vector<CamParams<T>> part(4, p.zeros_like());
+  parallel_indices(4, threads, [&](int k) {
+    if (batch[k]->n_graphs > 0) cam_backward(p, tape[k], dphi[k], part[k]);
   });
   for (const CamParams<T>& g : part) {
     std::vector<T*> dst;
@@ -59,10 +60,6 @@ LossTerms cam_loss(const CamParams<T>& p, const LossBatch& b, const LossConfig& 
       ++k;
     });
   }
-  LossTerms terms;
-  terms.free = term[0];
-  terms.danger = term[1];
-  terms.pair = term[2];
   return terms;
 }
 

@@ -63,7 +63,7 @@ TEST(CamGrad, GradientsMatchFiniteDifferencesInDoublePrecision) {
   VecT<double> c(b.n_graphs);
   for (int g = 0; g < b.n_graphs; ++g) c[g] = 0.3 + 0.7 * std::sin(1.0 + g);  // dL/dphi
   CamParams<double> grad = p.zeros_like();
-  cam_backward(p, b, c, grad);
+  cam_backward(p, cam_record(p, b), c, grad);
   // L = sum_g c_g phi_g, central differences on every parameter
   std::vector<double*> params, grads;
   CamParams<double> q = p;
@@ -100,8 +100,8 @@ TEST(CamGrad, FloatGradientsAgreeWithDouble) {
   VecT<double> cd = VecT<double>::Ones(b.n_graphs);
   CamParams<float> gf = pf.zeros_like();
   CamParams<double> gd = pd.zeros_like();
-  cam_backward(pf, b, cf, gf);
-  cam_backward(pd, b, cd, gd);
+  cam_backward(pf, cam_record(pf, b), cf, gf);
+  cam_backward(pd, cam_record(pd, b), cd, gd);
   std::vector<float> a;
   std::vector<double> d;
   gf.for_each([&](const auto& x) { a.insert(a.end(), x.data(), x.data() + x.size()); });
