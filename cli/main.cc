@@ -20,8 +20,9 @@ const char* kUsage =
     "commands:\n"
     "  eval [SCENARIO.yaml] [flags]   evaluate a CAM or a baseline, write episodes.csv and "
     "summary.csv\n"
-    "  train CONFIG.yaml --out DIR    train a CAM (Algorithm 1), write model.safetensors and "
-    "train_log.csv\n"
+    "  train CONFIG.yaml --out DIR [--resume]\n"
+    "                                 train a CAM (Algorithm 1): model.safetensors (best\n"
+    "                                 validation), checkpoints, train_log.csv\n"
     "  bench [--json] [--quick]       performance figures measured in one run\n"
     "  version                        print the version\n"
     "\n"
@@ -126,7 +127,9 @@ int train_main(int argc, char** argv) {
       "out", "output directory", cxxopts::value<std::string>())(
       "episodes", "override the config's episodes", cxxopts::value<std::string>())(
       "threads", "worker threads (0: all cores)", cxxopts::value<std::string>())(
-      "quiet", "no progress line")("h,help", "show this help");
+      "resume", "continue the run in --out from its last checkpoint")(
+      "force", "start over in an --out that already holds a run")("quiet", "no progress line")(
+      "h,help", "show this help");
   opts.parse_positional({"config"});
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "train", argc, argv, r)) return code < 0 ? 0 : code;
@@ -145,6 +148,8 @@ int train_main(int argc, char** argv) {
     return 2;
   }
   a.quiet = r.count("quiet") > 0;
+  a.resume = r.count("resume") > 0;
+  a.force = r.count("force") > 0;
   return camx::cli::run_train(a);
 }
 

@@ -61,7 +61,12 @@ int run_train(const TrainArgs& a) {
            check(f, "gamma_danger", o.gamma_danger, o.gamma_danger && *o.gamma_danger >= 0, "a non-negative number"),
            check(f, "gamma_pair", o.gamma_pair, o.gamma_pair && *o.gamma_pair >= 0, "a non-negative number"),
            check(f, "lambda", o.lambda, o.lambda && *o.lambda >= 0, "a non-negative number"),
-           check(f, "threshold", o.threshold, o.threshold && std::isfinite(*o.threshold), "a finite number")}) {
+           check(f, "threshold", o.threshold, o.threshold && std::isfinite(*o.threshold), "a finite number"),
+           check(f, "validate_every", o.validate_every, o.validate_every && *o.validate_every > 0, "a positive integer"),
+           check(f, "validation_scenes", o.validation_scenes, o.validation_scenes && *o.validation_scenes > 0 && *o.validation_scenes <= 100000, "an integer in [1, 100000]"),
+           check(f, "plateau_patience", o.plateau_patience, o.plateau_patience && *o.plateau_patience >= 0, "a non-negative integer"),
+           check(f, "plateau_factor", o.plateau_factor, o.plateau_factor && *o.plateau_factor > 0 && *o.plateau_factor <= 1, "a number in (0, 1]"),
+           check(f, "min_lr", o.min_lr, o.min_lr && *o.min_lr >= 0, "a non-negative number")}) {
     if (!msg.empty()) return bad(msg);
   }
   const std::string env_name = o.env.value_or("car");
@@ -89,55 +94,129 @@ int run_train(const TrainArgs& a) {
   cfg.loss.gamma_danger = static_cast<float>(o.gamma_danger.value_or(cfg.loss.gamma_danger));
   cfg.loss.gamma_pair = static_cast<float>(o.gamma_pair.value_or(cfg.loss.gamma_pair));
   cfg.loss.lambda = static_cast<float>(o.lambda.value_or(cfg.loss.lambda));
+  cfg.threshold = static_cast<float>(o.threshold.value_or(cfg.threshold));
+  cfg.validate_every = o.validate_every.value_or(cfg.validate_every);
+  cfg.validation_scenes = o.validation_scenes.value_or(cfg.validation_scenes);
+  cfg.plateau_patience = o.plateau_patience.value_or(cfg.plateau_patience);
+  cfg.plateau_factor = o.plateau_factor.value_or(cfg.plateau_factor);
+  cfg.min_lr = o.min_lr.value_or(cfg.min_lr);
   cfg.threads = o.threads.value_or(0);
 
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  const fs::path log_path = fs::path(a.out) / "train_log.csv";
-  std::ofstream log(log_path, std::ios::trunc);
-  if (ec || !log) return bad("cannot write to the output directory " + a.out);
-  log << "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
-         "admissible_ratio\n";
-
+  const fs::path out(a.out);
+  const fs::path state_path = out / "state.safetensors", log_path = out / "train_log.csv";
+  const fs::path model_path = out / "model.safetensors", last_path = out / "checkpoint.safetensors";
   Trainer trainer(*env, cfg);
+  double wall_before = 0;  // seconds spent by the run before this process (resumed runs)
+  std::error_code ec;
+  if (a.resume) {
+    auto state = read_safetensors(state_path.string());
+    if (!state) return bad("--resume: " + state.error().message);
+    if (auto st = trainer.restore(*state, state_path.string()); !st) return bad(st.error().message);
+    wall_before = std::strtod(state->metadata["wall_s"].c_str(), nullptr);
+    // rows written after the checkpoint are redone: keep the header and the rows up to it
+    std::ifstream in(log_path);
+    if (!in) return bad("--resume: cannot read " + log_path.string());
+    std::string kept, line;
+    for (int n = 0; std::getline(in, line); ++n) {
+      if (n > 0 && std::atol(line.c_str()) > trainer.episode()) break;
+      kept += line + "\n";
+    }
+    std::ofstream tmp(log_path.string() + ".tmp", std::ios::trunc);
+    tmp << kept;
+    tmp.close();
+    fs::rename(log_path.string() + ".tmp", log_path, ec);
+    if (!tmp || ec) return bad("--resume: cannot rewrite " + log_path.string());
+    if (!a.quiet) std::cerr << "resuming " << state_path.string() << " at episode " << trainer.episode() << "\n";
+  } else {
+    if (fs::exists(state_path) && !a.force) {
+      return bad(a.out + " already holds a training run (" + state_path.string() +
+                 "); pass --resume to continue it or --force to start over");
+    }
+    fs::create_directories(out, ec);
+    std::ofstream log(log_path, std::ios::trunc);
+    if (ec || !log) return bad("cannot write to the output directory " + a.out);
+    log << "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
+           "admissible_ratio,val_unsafe_rate,val_success_rate,val_reward,val_best\n";
+  }
+  std::ofstream log(log_path, std::ios::app);
+  if (!log) return bad("cannot append to " + log_path.string());
+
+  // a trained model with the metadata of SPEC / the issue: env, dims, threshold, seed, ...
+  auto described = [&](CamModel m, const std::optional<Validation>& v) {
+    m.metadata["arch"] = "cam-gnn";
+    m.metadata["seed"] = std::to_string(cfg.seed);
+    m.metadata["episodes"] = std::to_string(trainer.episode());
+    m.metadata["camx_version"] = CAMX_VERSION;
+    if (v) {
+      m.metadata["validation_episode"] = std::to_string(v->episode);
+      m.metadata["validation_safety_rate"] = std::to_string(1.0 - v->unsafe_rate);
+      m.metadata["validation_success_rate"] = std::to_string(v->success_rate);
+      m.metadata["validation_reward"] = std::to_string(v->reward);
+    }
+    return m;
+  };
+  auto write_model = [&](const fs::path& path, const CamModel& m) -> bool {
+    if (auto st = write_safetensors(path.string(), cam_model_to_tensors(m)); !st) {
+      std::cerr << "camx train: " << st.error().message << "\n";
+      return false;
+    }
+    return true;
+  };
   const auto t0 = std::chrono::steady_clock::now();
+  const int first_episode = trainer.episode();
   const bool tty = isatty(STDERR_FILENO) != 0;
   double last_print = -1e9;
   while (!trainer.done()) {
     const TrainLogRow r = trainer.round();
-    char line[256];
-    std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f\n", r.episode,
-                  r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(), r.lr, r.unsafe_rate,
-                  r.success_rate, static_cast<long long>(r.relabelled), r.admissible_ratio);
+    char line[320];
+    int len = std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,", r.episode,
+                            r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(), r.lr, r.unsafe_rate,
+                            r.success_rate, static_cast<long long>(r.relabelled), r.admissible_ratio);
+    if (r.validation) {
+      std::snprintf(line + len, sizeof line - len, "%.6f,%.6f,%.6f,%d\n", r.validation->unsafe_rate,
+                    r.validation->success_rate, r.validation->reward, r.validation->best ? 1 : 0);
+    } else {
+      std::snprintf(line + len, sizeof line - len, ",,,\n");
+    }
     log << line << std::flush;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!a.quiet && (el - last_print >= (tty ? 0.5 : 10.0) || trainer.done())) {
+    if (r.validation) {
+      // checkpoint: the best model, the latest weights, then the state that resumes the run
+      CamModel last = trainer.model();
+      last.threshold = cfg.threshold;
+      if (r.validation->best && !write_model(model_path, described(trainer.best_model(), trainer.best_validation()))) return 1;
+      if (!write_model(last_path, described(last, r.validation))) return 1;
+      TensorFile state = trainer.state();
+      state.metadata["wall_s"] = std::to_string(wall_before + el);
+      if (auto st = write_safetensors(state_path.string(), state); !st) {
+        std::cerr << "camx train: " << st.error().message << "\n";
+        return 1;
+      }
+    }
+    if (!a.quiet && (el - last_print >= (tty ? 0.5 : 10.0) || trainer.done() || r.validation)) {
       last_print = el;
-      const double rate = r.episode / std::max(el, 1e-9);
-      std::snprintf(line, sizeof line,
-                    "episodes %d/%d  %.1f episodes/s  unsafe %.4f  success %.3f  loss %.4f  ETA %.0fs",
-                    r.episode, cfg.episodes, rate, r.unsafe_rate, r.success_rate, r.loss.total(),
-                    (cfg.episodes - r.episode) / std::max(rate, 1e-9));
-      if (tty) std::cerr << "\r" << line << "\033[K" << (trainer.done() ? "\n" : "") << std::flush;
+      const double rate = (r.episode - first_episode) / std::max(el, 1e-9);
+      len = std::snprintf(line, sizeof line,
+                          "episodes %d/%d  %.1f episodes/s  unsafe %.4f  success %.3f  loss %.4f  lr %.2g  ETA %.0fs",
+                          r.episode, cfg.episodes, rate, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr,
+                          (cfg.episodes - r.episode) / std::max(rate, 1e-9));
+      if (r.validation) {
+        std::snprintf(line + len, sizeof line - len, "  | validation unsafe %.4f success %.3f%s",
+                      r.validation->unsafe_rate, r.validation->success_rate, r.validation->best ? " (best)" : "");
+      }
+      if (tty) std::cerr << "\r" << line << "\033[K" << (trainer.done() || r.validation ? "\n" : "") << std::flush;
       else std::cerr << line << "\n";
     }
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  CamModel model = trainer.model();
-  // rollouts use threshold 0; evaluation uses the configured one (the reference's is 0.02)
-  model.threshold = static_cast<float>(o.threshold.value_or(0.02));
-  model.metadata["arch"] = "cam-gnn";
-  model.metadata["seed"] = std::to_string(cfg.seed);
-  model.metadata["episodes"] = std::to_string(cfg.episodes);
-  model.metadata["camx_version"] = CAMX_VERSION;
-  model.metadata["train_wall_s"] = std::to_string(wall);
-  const std::string model_path = (fs::path(a.out) / "model.safetensors").string();
-  if (auto st = write_safetensors(model_path, cam_model_to_tensors(model)); !st) {
-    std::cerr << "camx train: " << st.error().message << "\n";
-    return 1;
-  }
-  std::cout << "trained " << cfg.episodes << " episodes in " << static_cast<long>(wall + 0.5)
-            << " s; wrote " << model_path << " and " << log_path.string() << "\n";
+  const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // the final model is the best validation's checkpoint (it was written when it became best)
+  if (!trainer.best_validation() && !write_model(model_path, described(trainer.best_model(), std::nullopt))) return 1;
+  const auto& b = trainer.best_validation();
+  std::cout << "trained " << trainer.episode() << " episodes in " << static_cast<long>(wall + 0.5) << " s; "
+            << model_path.string();
+  if (b) std::cout << " is the checkpoint of episode " << b->episode << " (validation safety " << 1.0 - b->unsafe_rate
+                   << ", success " << b->success_rate << ")";
+  std::cout << "; log " << log_path.string() << "\n";
   return 0;
 }
 

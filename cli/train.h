@@ -1,4 +1,4 @@
-// `camx train CONFIG.yaml --out DIR`: train a CAM with Algorithm 1.
+// `camx train CONFIG.yaml --out DIR [--resume]`: train a CAM with Algorithm 1.
 #pragma once
 
 #include <optional>
@@ -10,6 +10,8 @@ struct TrainArgs {
   std::string config;
   std::string out;
   std::optional<int> episodes, threads;  // override the config's
+  bool resume = false;  // continue the run in `out` from its last checkpoint
+  bool force = false;   // start over in an `out` that holds a run
   bool quiet = false;
 };
 

@@ -77,9 +77,9 @@ void fill_mlp(Mlp2& m, const TensorFile& f, const std::string& prefix) {
 }
 
 void put_linear(TensorFile& f, const std::string& prefix, const Linear& l) {
-  Tensor w{"F32", {l.out, l.in}, {}};
+  Tensor w{"F32", {l.out, l.in}, {}, {}};
   w.data.assign(l.w.data(), l.w.data() + l.w.size());
-  Tensor b{"F32", {l.out}, {}};
+  Tensor b{"F32", {l.out}, {}, {}};
   b.data.assign(l.b.data(), l.b.data() + l.b.size());
   f.tensors[prefix + ".weight"] = std::move(w);
   f.tensors[prefix + ".bias"] = std::move(b);

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "core/cam_grad.h"
+#include "core/result.h"
 #include "core/rng.h"
+#include "core/safetensors.h"
 
 namespace camx {
 
@@ -37,6 +39,7 @@ class ReplayBuffer {
   void push(GraphSample s);
   size_t size() const { return items_.size(); }
   const GraphSample& at(size_t i) const { return items_[i]; }
+  void clear() { items_.clear(); }
 
  private:
   size_t capacity_;
@@ -51,10 +54,23 @@ class PairBuffer {
   size_t size() const { return now_.size(); }
   const GraphSample& now(size_t i) const { return now_.at(i); }
   const GraphSample& next(size_t i) const { return next_.at(i); }
+  ReplayBuffer& now_buffer() { return now_; }
+  ReplayBuffer& next_buffer() { return next_; }
+  const ReplayBuffer& now_buffer() const { return now_; }
+  const ReplayBuffer& next_buffer() const { return next_; }
 
  private:
   ReplayBuffer now_, next_;
 };
+
+// A buffer's samples in order as tensors `prefix.offset` (I64, n + 1 edge offsets),
+// `prefix.feature` (F32, edges x E), `prefix.type` (I64, edges) and `prefix.action` (F32, n x A).
+void put_buffer(TensorFile& file, const std::string& prefix, const ReplayBuffer& buffer,
+                int edge_dim, int action_dim);
+// The inverse: refills `buffer` (oldest first); a missing or inconsistent tensor is an error
+// naming the file and key.
+Status get_buffer(const TensorFile& file, const std::string& path, const std::string& prefix,
+                  int edge_dim, int action_dim, ReplayBuffer& buffer);
 
 // the samples picked (indices into a buffer) => one GraphBatch
 GraphBatch make_graph_batch(const std::vector<const GraphSample*>& samples, int edge_dim,

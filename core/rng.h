@@ -16,6 +16,7 @@ enum class StreamPurpose : uint64_t {
   kDecompose = 3,
   kExplore = 4,
   kTrain = 5,
+  kValidation = 6,
 };
 
 inline uint64_t splitmix64(uint64_t x) {

@@ -114,6 +114,9 @@ Result<TensorFile> read_safetensors(const std::string& path) {
     if (t.dtype == "F32") {
       t.data.resize(numel);
       if (numel > 0) std::memcpy(t.data.data(), bytes.data() + data_begin + b, e - b);
+    } else if (t.dtype == "I64") {
+      t.ints.resize(numel);
+      if (numel > 0) std::memcpy(t.ints.data(), bytes.data() + data_begin + b, e - b);
     }
     ranges.emplace_back(b, e);
     range_keys.push_back(key);
@@ -136,11 +139,13 @@ Status write_safetensors(const std::string& path, const TensorFile& file) {
   nlohmann::json header = nlohmann::json::object();
   uint64_t offset = 0;
   for (const auto& [key, t] : file.tensors) {
-    if (t.dtype != "F32" || static_cast<int64_t>(t.data.size()) != t.numel()) {
-      return Error{path + ": key '" + key + "': only F32 tensors with matching data are written"};
+    const bool f32 = t.dtype == "F32" && static_cast<int64_t>(t.data.size()) == t.numel();
+    const bool i64 = t.dtype == "I64" && static_cast<int64_t>(t.ints.size()) == t.numel();
+    if (!f32 && !i64) {
+      return Error{path + ": key '" + key + "': only F32 or I64 tensors with matching data are written"};
     }
-    const uint64_t n = t.data.size() * sizeof(float);
-    header[key] = {{"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {offset, offset + n}}};
+    const uint64_t n = f32 ? t.data.size() * sizeof(float) : t.ints.size() * sizeof(int64_t);
+    header[key] = {{"dtype", t.dtype}, {"shape", t.shape}, {"data_offsets", {offset, offset + n}}};
     offset += n;
   }
   if (!file.metadata.empty()) header["__metadata__"] = file.metadata;
@@ -156,8 +161,13 @@ Status write_safetensors(const std::string& path, const TensorFile& file) {
     out.write(reinterpret_cast<const char*>(&header_len), 8);
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     for (const auto& [key, t] : file.tensors) {
-      out.write(reinterpret_cast<const char*>(t.data.data()),
-                static_cast<std::streamsize>(t.data.size() * sizeof(float)));
+      if (t.dtype == "F32") {
+        out.write(reinterpret_cast<const char*>(t.data.data()),
+                  static_cast<std::streamsize>(t.data.size() * sizeof(float)));
+      } else {
+        out.write(reinterpret_cast<const char*>(t.ints.data()),
+                  static_cast<std::streamsize>(t.ints.size() * sizeof(int64_t)));
+      }
     }
     out.flush();
     if (!out) return Error{tmp + ": write failed"};

@@ -14,7 +14,8 @@ namespace camx {
 struct Tensor {
   std::string dtype;           // safetensors dtype name, e.g. "F32"
   std::vector<int64_t> shape;  // row-major
-  std::vector<float> data;     // filled for F32 tensors only, prod(shape) values
+  std::vector<float> data;     // filled for F32 tensors, prod(shape) values
+  std::vector<int64_t> ints;   // filled for I64 tensors, prod(shape) values
 
   int64_t numel() const;
 };
@@ -28,7 +29,7 @@ struct TensorFile {
 // sizes or offsets, overlapping ranges, unknown dtypes) is an error naming the file and key.
 Result<TensorFile> read_safetensors(const std::string& path);
 
-// Writes F32 tensors atomically: a temporary file in the same directory, then rename.
+// Writes F32 and I64 tensors atomically: a temporary file in the same directory, then rename.
 Status write_safetensors(const std::string& path, const TensorFile& file);
 
 }  // namespace camx

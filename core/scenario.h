@@ -47,9 +47,9 @@ struct TrainOptions {
   std::optional<std::string> env;
   std::optional<uint64_t> seed;
   std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
-      buffer, threads;
+      buffer, threads, validate_every, validation_scenes, plateau_patience;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
-      lambda, threshold;
+      lambda, threshold, plateau_factor, min_lr;
 
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
@@ -74,6 +74,11 @@ struct TrainOptions {
     f("lambda", "the pair term's lambda", o.lambda...);
     f("threads", "worker threads (0: all cores)", o.threads...);
     f("threshold", "admissibility threshold written into the model for evaluation", o.threshold...);
+    f("validate_every", "episodes between validations and checkpoints", o.validate_every...);
+    f("validation_scenes", "fixed training-distribution scenes of a validation", o.validation_scenes...);
+    f("plateau_patience", "validations without improvement before the lr drops", o.plateau_patience...);
+    f("plateau_factor", "factor of an lr drop", o.plateau_factor...);
+    f("min_lr", "lowest learning rate", o.min_lr...);
   }
 };
 

@@ -1,6 +1,8 @@
 #include "core/train.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <numeric>
 
@@ -47,7 +49,76 @@ void score_all(const CamModel& m, const float* feature, const uint8_t* type, int
   }
 }
 
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// params => tensors `prefix.000`, `prefix.001`, ... in the flat parameter order
+void put_params(TensorFile& file, const std::string& prefix, const CamParams<float>& p) {
+  int k = 0;
+  p.for_each([&](const auto& a) {
+    char key[16];
+    std::snprintf(key, sizeof key, ".%03d", k++);
+    Tensor t{"F32", {static_cast<int64_t>(a.rows()), static_cast<int64_t>(a.cols())}, {}, {}};
+    t.data.assign(a.data(), a.data() + a.size());
+    file.tensors[prefix + key] = std::move(t);
+  });
+}
+
+Status get_params(const TensorFile& file, const std::string& path, const std::string& prefix,
+                  CamParams<float>& p) {
+  int k = 0;
+  std::string error;
+  p.for_each([&](auto& a) {
+    char key[16];
+    std::snprintf(key, sizeof key, ".%03d", k++);
+    auto it = file.tensors.find(prefix + key);
+    if (!error.empty()) return;
+    if (it == file.tensors.end() || it->second.dtype != "F32" || it->second.numel() != a.size()) {
+      error = path + ": key '" + prefix + key + "': expected F32 with " + std::to_string(a.size()) + " values";
+      return;
+    }
+    std::copy(it->second.data.begin(), it->second.data.end(), a.data());
+  });
+  if (!error.empty()) return Error{error};
+  return Ok{};
+}
+
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainConfig& c) {
+  const SceneParams& s = c.scene;
+  return {{"env", c.env},
+          {"scene", s.setting + ": " + std::to_string(s.agents) + " agents, side " + std::to_string(s.size) +
+                        ", density " + exact(s.density) + (s.random_density ? " (random)" : "") +
+                        ", min obstacles " + std::to_string(s.min_obstacles) + ", goal distance " +
+                        std::to_string(s.min_dist) + ".." + std::to_string(s.max_dist)},
+          {"hidden", std::to_string(c.hidden)},
+          {"layers", std::to_string(c.layers)},
+          {"seed", std::to_string(c.seed)},
+          {"max_steps", std::to_string(c.max_steps)},
+          {"candidates", std::to_string(c.candidates)},
+          {"explore", exact(c.explore)},
+          {"update_every", std::to_string(c.update_every)},
+          {"updates", std::to_string(c.updates)},
+          {"batch", std::to_string(c.batch)},
+          {"buffer", std::to_string(c.buffer)},
+          {"lr", exact(c.lr)},
+          {"weight_decay", exact(c.weight_decay)},
+          {"clip", exact(c.clip)},
+          {"gamma_free", exact(c.loss.gamma_free)},
+          {"gamma_danger", exact(c.loss.gamma_danger)},
+          {"gamma_pair", exact(c.loss.gamma_pair)},
+          {"lambda", exact(c.loss.lambda)},
+          {"threshold", exact(c.threshold)},
+          {"validate_every", std::to_string(c.validate_every)},
+          {"validation_scenes", std::to_string(c.validation_scenes)},
+          {"plateau_patience", std::to_string(c.plateau_patience)},
+          {"plateau_factor", exact(c.plateau_factor)},
+          {"min_lr", exact(c.min_lr)}};
+}
 
 std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const TrainConfig& cfg,
                                      int episode, RolloutStats& st) {
@@ -130,7 +201,44 @@ Trainer::Trainer(const Env& env, const TrainConfig& cfg)
       adam_(params_, cfg.lr, cfg.weight_decay),
       free_(cfg.buffer),
       danger_(cfg.buffer),
-      pairs_(cfg.buffer) {}
+      pairs_(cfg.buffer),
+      plateau_(cfg.plateau_factor, cfg.plateau_patience, cfg.min_lr),
+      best_params_(params_) {}
+
+CamModel Trainer::best_model() const {
+  CamModel m = model_;
+  if (best_) set_params(m, best_params_);
+  m.threshold = cfg_.threshold;
+  return m;
+}
+
+Validation Trainer::validate() const {
+  CamModel m = model_;
+  m.threshold = cfg_.threshold;
+  EvalConfig ec;
+  ec.scene = cfg_.scene;
+  ec.policy.method = Method::kCam;
+  ec.policy.candidates = cfg_.candidates;
+  ec.cases = cfg_.validation_scenes;
+  ec.seed = Stream(cfg_.seed, 0, 0, 0, StreamPurpose::kValidation).next();
+  ec.max_steps = cfg_.max_steps;
+  ec.threads = cfg_.threads;
+  Validation v;
+  v.episode = episode_;
+  // training-distribution scenes always exist (their parameters are checked when the config
+  // is read): a scene that cannot be generated counts as unsafe
+  auto results = run_episodes(env_, &m, ec);
+  if (!results || results->empty()) {
+    v.unsafe_rate = 1.0;
+    return v;
+  }
+  for (const EpisodeResult& r : *results) {
+    v.unsafe_rate += (1.0 - r.metrics.safety_rate) / static_cast<double>(results->size());
+    v.success_rate += r.metrics.success_rate / static_cast<double>(results->size());
+    v.reward += r.metrics.reward / static_cast<double>(results->size());
+  }
+  return v;
+}
 
 TrainLogRow Trainer::round() {
   const int M = std::min(cfg_.update_every, cfg_.episodes - episode_);
@@ -185,7 +293,127 @@ TrainLogRow Trainer::round() {
   row.unsafe_rate = transitions > 0 ? static_cast<double>(danger) / transitions : 0.0;
   row.success_rate = agents > 0 ? static_cast<double>(successes) / agents : 0.0;
   row.admissible_ratio = transitions > 0 ? static_cast<double>(feasible) / transitions : 0.0;
+  if (episode_ / cfg_.validate_every > (episode_ - M) / cfg_.validate_every || done()) {
+    Validation v = validate();
+    v.best = !best_ || v.unsafe_rate < best_->unsafe_rate ||
+             (v.unsafe_rate == best_->unsafe_rate && v.reward > best_->reward);
+    if (v.best) {
+      best_ = v;
+      best_params_ = params_;
+    }
+    adam_.set_lr(plateau_.step(v.unsafe_rate, adam_.lr()));
+    row.validation = v;
+  }
   return row;
+}
+
+TensorFile Trainer::state() const {
+  TensorFile f;
+  for (const auto& [key, value] : config_fingerprint(cfg_)) f.metadata["config." + key] = value;
+  f.metadata["format"] = "camx-train-state-1";
+  f.metadata["episode"] = std::to_string(episode_);
+  f.metadata["round"] = std::to_string(round_);
+  f.metadata["adam.steps"] = std::to_string(adam_.steps());
+  f.metadata["adam.lr"] = exact(adam_.lr());
+  const ReduceOnPlateau::State ps = plateau_.state();
+  f.metadata["plateau.best"] = exact(ps.best);
+  f.metadata["plateau.has_best"] = ps.has_best ? "1" : "0";
+  f.metadata["plateau.bad"] = std::to_string(ps.bad);
+  put_params(f, "params", params_);
+  put_params(f, "adam.m", adam_.first_moment());
+  put_params(f, "adam.v", adam_.second_moment());
+  if (best_) {
+    f.metadata["best.episode"] = std::to_string(best_->episode);
+    f.metadata["best.unsafe_rate"] = exact(best_->unsafe_rate);
+    f.metadata["best.success_rate"] = exact(best_->success_rate);
+    f.metadata["best.reward"] = exact(best_->reward);
+    put_params(f, "best", best_params_);
+  }
+  const int E = env_.spec().edge_dim, A = env_.spec().action_dim;
+  put_buffer(f, "free", free_, E, A);
+  put_buffer(f, "danger", danger_, E, A);
+  put_buffer(f, "pairs.now", pairs_.now_buffer(), E, A);
+  put_buffer(f, "pairs.next", pairs_.next_buffer(), E, A);
+  return f;
+}
+
+Status Trainer::restore(const TensorFile& f, const std::string& path) {
+  auto meta = [&](const std::string& key) -> const std::string* {
+    auto it = f.metadata.find(key);
+    return it == f.metadata.end() ? nullptr : &it->second;
+  };
+  if (const std::string* fmt = meta("format"); !fmt || *fmt != "camx-train-state-1") {
+    return Error{path + ": not a camx training state (metadata 'format' is not camx-train-state-1)"};
+  }
+  for (const auto& [key, value] : config_fingerprint(cfg_)) {
+    const std::string* was = meta("config." + key);
+    if (!was || *was != value) {
+      return Error{path + ": the run was started with " + key + " = " + (was ? *was : "(none)") +
+                   " but the config now says " + value + "; resume with the original config"};
+    }
+  }
+  std::string error;
+  auto integer = [&](const std::string& key) -> int64_t {
+    const std::string* v = meta(key);
+    char* end = nullptr;
+    const long long x = v ? std::strtoll(v->c_str(), &end, 10) : 0;
+    if (!v || end == v->c_str() || *end != '\0' || x < 0) {
+      if (error.empty()) error = path + ": metadata '" + key + "': expected a non-negative integer";
+    }
+    return x;
+  };
+  auto real = [&](const std::string& key) -> double {
+    const std::string* v = meta(key);
+    char* end = nullptr;
+    const double x = v ? std::strtod(v->c_str(), &end) : 0;
+    if (!v || end == v->c_str() || *end != '\0') {
+      if (error.empty()) error = path + ": metadata '" + key + "': expected a number";
+    }
+    return x;
+  };
+  const int64_t episode = integer("episode"), round = integer("round"), steps = integer("adam.steps");
+  const double lr = real("adam.lr");
+  ReduceOnPlateau::State ps{real("plateau.best"), integer("plateau.has_best") != 0,
+                            static_cast<int>(integer("plateau.bad"))};
+  std::optional<Validation> best;
+  if (meta("best.episode")) {
+    best = Validation{static_cast<int>(integer("best.episode")), real("best.unsafe_rate"),
+                      real("best.success_rate"), real("best.reward"), true};
+  }
+  if (!error.empty()) return Error{error};
+  CamParams<float> params = params_, m = params_, v = params_, best_params = params_;
+  for (auto [prefix, dst] : {std::pair{"params", &params}, {"adam.m", &m}, {"adam.v", &v}}) {
+    if (auto st = get_params(f, path, prefix, *dst); !st) return st;
+  }
+  if (best) {
+    if (auto st = get_params(f, path, "best", best_params); !st) return st;
+  }
+  const int E = env_.spec().edge_dim, A = env_.spec().action_dim;
+  ReplayBuffer free(cfg_.buffer), danger(cfg_.buffer);
+  PairBuffer pairs(cfg_.buffer);
+  for (auto [prefix, dst] : {std::pair{"free", &free}, {"danger", &danger}, {"pairs.now", &pairs.now_buffer()},
+                             {"pairs.next", &pairs.next_buffer()}}) {
+    if (auto st = get_buffer(f, path, prefix, E, A, *dst); !st) return st;
+  }
+  if (pairs.now_buffer().size() != pairs.next_buffer().size()) {
+    return Error{path + ": key 'pairs.next.offset': expected as many samples as 'pairs.now'"};
+  }
+  // all read: commit
+  params_ = std::move(params);
+  adam_.first_moment() = std::move(m);
+  adam_.second_moment() = std::move(v);
+  adam_.set_steps(steps);
+  adam_.set_lr(lr);
+  plateau_.restore(ps);
+  best_ = best;
+  best_params_ = best ? std::move(best_params) : params_;
+  free_ = std::move(free);
+  danger_ = std::move(danger);
+  pairs_ = std::move(pairs);
+  episode_ = static_cast<int>(episode);
+  round_ = static_cast<int>(round);
+  set_params(model_, params_);
+  return Ok{};
 }
 
 }  // namespace camx

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,26 @@ struct TrainConfig {
   double lr = 1e-3, weight_decay = 1e-8, clip = 5.0;
   size_t buffer = 100000;     // samples per replay buffer
   LossConfig loss;
+  float threshold = 0.02f;    // admissible at evaluation (validation, the written model);
+                              // rollouts use 0
+  int validate_every = 400;   // episodes between validations (and checkpoints)
+  int validation_scenes = 50; // fixed training-distribution scenes
+  int plateau_patience = 2;   // validations without a lower unsafe rate before the lr drops
+  double plateau_factor = 0.5, min_lr = 1e-5;
   int threads = 0;
+};
+
+// the configuration values a run's state depends on, as (key, value) pairs (all but episodes
+// and threads)
+std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainConfig& cfg);
+
+// the evaluation policy on the fixed validation scenes
+struct Validation {
+  int episode = 0;
+  double unsafe_rate = 0;   // 1 - mean safety rate
+  double success_rate = 0;  // mean
+  double reward = 0;        // mean
+  bool best = false;        // the best so far: lowest unsafe rate, ties to the higher reward
 };
 
 // one training episode's outcome
@@ -52,6 +72,7 @@ struct TrainLogRow {
   double success_rate = 0;
   int64_t relabelled = 0;
   double admissible_ratio = 0;  // feasible states / states
+  std::optional<Validation> validation;  // when the round ended with one
 };
 
 // Rolls out one training episode with the given model (full graphs, exploration) and returns
@@ -62,11 +83,26 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& model,
 class Trainer {
  public:
   Trainer(const Env& env, const TrainConfig& cfg);
-  // runs the next round: update_every episodes in parallel, then the updates => its log row
+  // runs the next round: update_every episodes in parallel, then the updates, then a
+  // validation when the round reaches a multiple of validate_every (or the last episode)
   TrainLogRow round();
   bool done() const { return episode_ >= cfg_.episodes; }
   int episode() const { return episode_; }
+  // the current weights (threshold 0, as the rollouts use them)
   const CamModel& model() const { return model_; }
+  // the weights of the best validation so far (the current ones before any), with the
+  // evaluation threshold
+  CamModel best_model() const;
+  const std::optional<Validation>& best_validation() const { return best_; }
+  // runs the current weights on the validation scenes (a pure function of the weights)
+  Validation validate() const;
+
+  // everything a resumed run needs to continue exactly: weights, optimiser and scheduler,
+  // replay buffers, counters, the best checkpoint, and the configuration it depends on
+  TensorFile state() const;
+  // the inverse; a state written with another configuration (or damaged) is an error naming
+  // the file and key, and leaves the trainer as it was
+  Status restore(const TensorFile& state, const std::string& path);
 
  private:
   const Env& env_;
@@ -76,8 +112,11 @@ class Trainer {
   Adam adam_;
   ReplayBuffer free_, danger_;
   PairBuffer pairs_;
+  ReduceOnPlateau plateau_;
   int episode_ = 0;
   int round_ = 0;
+  std::optional<Validation> best_;
+  CamParams<float> best_params_;
 };
 
 }  // namespace camx

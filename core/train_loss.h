@@ -44,7 +44,10 @@ class Adam {
   double lr() const { return lr_; }
   void set_lr(double lr) { lr_ = lr; }
   int64_t steps() const { return t_; }
+  void set_steps(int64_t t) { t_ = t; }
   CamParams<float>& first_moment() { return m_; }
+  const CamParams<float>& first_moment() const { return m_; }
+  const CamParams<float>& second_moment() const { return v_; }
   CamParams<float>& second_moment() { return v_; }
 
  private:
@@ -61,6 +64,19 @@ class ReduceOnPlateau {
       : factor_(factor), min_lr_(min_lr), threshold_(threshold), patience_(patience) {}
   // a new value of the watched metric => the learning rate to use from now on
   double step(double metric, double lr);
+
+  // the scheduler's memory, for checkpoints
+  struct State {
+    double best = 0;
+    bool has_best = false;
+    int bad = 0;
+  };
+  State state() const { return {best_, has_best_, bad_}; }
+  void restore(const State& s) {
+    best_ = s.best;
+    has_best_ = s.has_best;
+    bad_ = s.bad;
+  }
 
  private:
   double factor_, min_lr_, threshold_;

@@ -1,7 +1,14 @@
 // `camx train` end to end.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "core/cam_model.h"
 #include "test_util.h"
@@ -47,7 +54,8 @@ TEST(TrainCli, WritesALogRowPerRoundAndAModelCamxCanEvaluate) {
   std::ifstream log(dir + "/run/train_log.csv");
   std::string header, row;
   std::getline(log, header);
-  EXPECT_EQ(header, "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,admissible_ratio");
+  EXPECT_EQ(header, "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,admissible_ratio,"
+                    "val_unsafe_rate,val_success_rate,val_reward,val_best");
   int rows = 0;
   while (std::getline(log, row)) ++rows;
   EXPECT_EQ(rows, 2);
@@ -61,6 +69,46 @@ TEST(TrainCli, WritesALogRowPerRoundAndAModelCamxCanEvaluate) {
                       &out),
             0)
       << out;
+}
+
+TEST(TrainCli, ResumeAfterKill9GivesTheUninterruptedRunsLogAndModels) {
+  const std::string dir = test::temp_dir("train");
+  const std::string cfg = write_config(dir, "validate_every: 8\nvalidation_scenes: 2\n");
+  // episodes 8 in the config; 40 from the flag
+  std::string out;
+  ASSERT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --threads 2 --out " + dir + "/whole --quiet", &out), 0) << out;
+  // the same run, killed right after its first checkpoint
+  const std::string run = dir + "/killed";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(kCamx.c_str(), kCamx.c_str(), "train", cfg.c_str(), "--episodes", "40", "--threads", "2", "--out", run.c_str(),
+          "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!std::filesystem::exists(run + "/state.safetensors") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  // without --resume an existing run is not overwritten
+  EXPECT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --out " + run + " --quiet", &out), 2) << out;
+  EXPECT_NE(out.find("pass --resume to continue it or --force to start over"), std::string::npos) << out;
+  ASSERT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --threads 1 --out " + run + " --resume --quiet", &out), 0) << out;
+  EXPECT_EQ(test::read_text(run + "/train_log.csv"), test::read_text(dir + "/whole/train_log.csv"));
+  EXPECT_EQ(test::read_text(run + "/model.safetensors"), test::read_text(dir + "/whole/model.safetensors"));
+  EXPECT_EQ(test::read_text(run + "/checkpoint.safetensors"), test::read_text(dir + "/whole/checkpoint.safetensors"));
+  auto m = load_cam_model(run + "/model.safetensors");
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_TRUE(m->metadata.count("validation_safety_rate"));
+  EXPECT_TRUE(m->metadata.count("validation_success_rate"));
+  // a resume with another config is refused naming the key
+  const std::string other = write_config(dir, "validate_every: 8\nvalidation_scenes: 2\nupdates: 3\n");
+  EXPECT_EQ(test::run(kCamx + " train " + other + " --episodes 40 --out " + run + " --resume --quiet", &out), 2) << out;
+  EXPECT_NE(out.find("updates = 2 but the config now says 3"), std::string::npos) << out;
 }
 
 }  // namespace camx

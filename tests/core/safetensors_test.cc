@@ -24,8 +24,8 @@ std::string write_raw(const std::string& dir, const std::string& name, const std
 
 TensorFile sample() {
   TensorFile f;
-  f.tensors["a"] = Tensor{"F32", {2, 3}, {1, 2, 3, 4, 5, 6}};
-  f.tensors["b"] = Tensor{"F32", {1}, {-0.5f}};
+  f.tensors["a"] = Tensor{"F32", {2, 3}, {1, 2, 3, 4, 5, 6}, {}};
+  f.tensors["b"] = Tensor{"F32", {1}, {-0.5f}, {}};
   f.metadata["env"] = "car";
   return f;
 }

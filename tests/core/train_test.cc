@@ -22,8 +22,16 @@ TrainConfig tiny_config(int threads) {
   cfg.candidates = 200;
   cfg.max_steps = 60;
   cfg.seed = 11;
+  cfg.validate_every = 4;
+  cfg.validation_scenes = 3;
   cfg.threads = threads;
   return cfg;
+}
+
+std::vector<float> weights(const CamModel& m) {
+  std::vector<float> flat;
+  for (const auto& [k, t] : cam_model_to_tensors(m).tensors) flat.insert(flat.end(), t.data.begin(), t.data.end());
+  return flat;
 }
 
 }  // namespace
@@ -83,6 +91,88 @@ TEST(Train, SameSeedSameModelForAnyThreadCount) {
       EXPECT_EQ(flat, reference);
     }
   }
+}
+
+TEST(Train, ValidatesAtItsIntervalAndKeepsTheBestCheckpoint) {
+  CarEnv car;
+  TrainConfig cfg = tiny_config(2);
+  cfg.episodes = 12;
+  Trainer tr(car, cfg);
+  std::vector<Validation> seen;
+  while (!tr.done()) {
+    const TrainLogRow r = tr.round();
+    ASSERT_TRUE(r.validation.has_value()) << "episode " << r.episode;
+    EXPECT_EQ(r.validation->episode, r.episode);
+    EXPECT_GE(r.validation->unsafe_rate, 0.0);
+    EXPECT_LE(r.validation->unsafe_rate, 1.0);
+    seen.push_back(*r.validation);
+  }
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_TRUE(seen[0].best);
+  // the best is the lowest unsafe rate (ties to the higher reward)
+  const Validation* best = &seen[0];
+  for (const Validation& v : seen) {
+    if (v.unsafe_rate < best->unsafe_rate || (v.unsafe_rate == best->unsafe_rate && v.reward > best->reward)) best = &v;
+  }
+  ASSERT_TRUE(tr.best_validation().has_value());
+  EXPECT_EQ(tr.best_validation()->episode, best->episode);
+  // validation is a pure function of the weights
+  EXPECT_EQ(tr.validate().unsafe_rate, seen.back().unsafe_rate);
+  EXPECT_EQ(tr.best_model().threshold, cfg.threshold);
+  if (best->episode == 12) EXPECT_EQ(weights(tr.best_model()), weights(tr.model()));
+  else EXPECT_NE(weights(tr.best_model()), weights(tr.model()));
+}
+
+TEST(Train, RestoredStateContinuesExactlyAsAnUninterruptedRun) {
+  CarEnv car;
+  TrainConfig cfg = tiny_config(2);
+  cfg.episodes = 12;
+  Trainer whole(car, cfg);
+  while (!whole.done()) whole.round();
+  Trainer first(car, cfg);
+  first.round();
+  first.round();
+  const TensorFile state = first.state();
+  Trainer resumed(car, cfg);
+  ASSERT_TRUE(resumed.restore(state, "state.safetensors").ok());
+  EXPECT_EQ(resumed.episode(), 8);
+  while (!resumed.done()) resumed.round();
+  EXPECT_EQ(weights(resumed.model()), weights(whole.model()));
+  EXPECT_EQ(weights(resumed.best_model()), weights(whole.best_model()));
+  EXPECT_EQ(resumed.best_validation()->episode, whole.best_validation()->episode);
+  EXPECT_EQ(resumed.state().metadata, whole.state().metadata);
+}
+
+TEST(Train, AStateOfAnotherConfigOrDamagedIsRefusedNamingTheKey) {
+  CarEnv car;
+  TrainConfig cfg = tiny_config(1);
+  Trainer tr(car, cfg);
+  tr.round();
+  const TensorFile state = tr.state();
+  TrainConfig other = cfg;
+  other.updates = 5;
+  Trainer b(car, other);
+  auto st = b.restore(state, "s.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("updates = 3 but the config now says 5"), std::string::npos) << st.error().message;
+  EXPECT_EQ(b.episode(), 0);
+  TensorFile damaged = state;
+  damaged.tensors.erase("adam.m.004");
+  st = Trainer(car, cfg).restore(damaged, "s.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("s.safetensors: key 'adam.m.004'"), std::string::npos) << st.error().message;
+  damaged = state;
+  damaged.tensors["free.offset"].ints.back() += 1;
+  st = Trainer(car, cfg).restore(damaged, "s.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("key 'free."), std::string::npos) << st.error().message;
+  damaged = state;
+  damaged.metadata["episode"] = "four";
+  st = Trainer(car, cfg).restore(damaged, "s.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("metadata 'episode'"), std::string::npos) << st.error().message;
+  // and an intact state restores
+  EXPECT_TRUE(Trainer(car, cfg).restore(state, "s.safetensors").ok());
 }
 
 }  // namespace camx
