@@ -69,8 +69,8 @@ add_library(camx_envs
 target_link_libraries(camx_envs PUBLIC camx_core)
 
 # cli: the camx command
-add_executable(camx cli/main.cc cli/eval.cc cli/bench.cc cli/train.cc)
-target_link_libraries(camx PRIVATE camx_envs camx_core cxxopts::cxxopts nlohmann_json::nlohmann_json)
+add_executable(camx cli/main.cc cli/common.cc cli/eval.cc cli/bench.cc cli/train.cc cli/sweep_file.cc cli/sweep.cc)
+target_link_libraries(camx PRIVATE camx_envs camx_core cxxopts::cxxopts nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

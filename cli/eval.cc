@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/common.h"
 #include "core/cam_model.h"
 #include "core/engine.h"
 #include "core/scenario.h"
@@ -36,90 +37,6 @@ int bad(const std::string& msg) {
   std::cerr << "camx eval: " << msg << "\n";
   return 2;
 }
-
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
-
-std::string human_time(double s) {
-  if (!std::isfinite(s) || s < 0) return "--";
-  const long t = static_cast<long>(s + 0.5);
-  char buf[32];
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", t);
-  return buf;
-}
-
-// writes text to path through a temporary file and a rename, so a reader never sees half a file
-bool write_atomic(const fs::path& path, const std::string& text, std::string& err) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      err = tmp.string() + ": write failed";
-      return false;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    err = path.string() + ": " + ec.message();
-    return false;
-  }
-  return true;
-}
-
-// the progress line: cases done, agent-steps/s, ETA (on a terminal redrawn in place)
-class ProgressLine {
- public:
-  ProgressLine(const EngineProgress& p, int total, bool enabled)
-      : p_(p), total_(total), enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0) {
-    if (enabled_) thread_ = std::thread([this] { loop(); });
-  }
-  ~ProgressLine() { stop(); }
-  void stop() {
-    if (!thread_.joinable()) return;
-    done_ = true;
-    thread_.join();
-    print(true);
-  }
-
- private:
-  void loop() {
-    const auto period = std::chrono::milliseconds(tty_ ? 500 : 10000);
-    auto next = std::chrono::steady_clock::now() + period;
-    while (!done_) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      if (std::chrono::steady_clock::now() >= next) {
-        print(false);
-        next += period;
-      }
-    }
-  }
-  void print(bool final) {
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    const int done = p_.cases_done.load();
-    const double rate = el > 0 ? static_cast<double>(p_.agent_steps.load()) / el : 0.0;
-    const double eta = done > 0 ? el * (total_ - done) / done : NAN;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "cases %d/%d  %.0f agent-steps/s  elapsed %s  ETA %s", done,
-                  total_, rate, human_time(el).c_str(), final ? "0s" : human_time(eta).c_str());
-    if (tty_) std::cerr << "\r" << buf << "\033[K" << (final ? "\n" : "") << std::flush;
-    else std::cerr << buf << "\n";
-  }
-
-  const EngineProgress& p_;
-  int total_;
-  bool enabled_, tty_;
-  std::atomic<bool> done_{false};
-  std::thread thread_;
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
-};
 
 }  // namespace
 
@@ -168,7 +85,7 @@ int run_eval(const EvalArgs& a) {
   if (auto st = validate_scene_params(*params); !st) return bad(st.error().message);
 
   CamModel cam;
-  const bool needs_model = *m != Method::kGreedy;
+  const bool needs_model = *m == Method::kCam || *m == Method::kCamNoDecomp;
   if (needs_model) {
     if (!o.model) {
       r.model = "scenarios/models/" + r.env + ".safetensors";
@@ -236,9 +153,9 @@ int run_eval(const EvalArgs& a) {
   int64_t agent_steps = 0;
   for (const auto& x : *results) {
     ep << r.env << ',' << r.setting << ',' << x.agents << ',' << x.obstacles << ',' << x.case_seed
-       << ',' << r.method << ',' << x.steps << ',' << fmt(x.metrics.safety_rate) << ','
-       << fmt(x.metrics.reward) << ',' << fmt(x.metrics.success_rate) << ','
-       << x.metrics.collisions << ',' << fmt(x.wall_seconds) << '\n';
+       << ',' << r.method << ',' << x.steps << ',' << fmt6(x.metrics.safety_rate) << ','
+       << fmt6(x.metrics.reward) << ',' << fmt6(x.metrics.success_rate) << ','
+       << x.metrics.collisions << ',' << fmt6(x.wall_seconds) << '\n';
     safety.push_back(x.metrics.safety_rate);
     reward.push_back(x.metrics.reward);
     success.push_back(x.metrics.success_rate);
@@ -254,9 +171,9 @@ int run_eval(const EvalArgs& a) {
   const MeanStd s = mean_std(safety), rw = mean_std(reward), sc = mean_std(success),
                 c = mean_std(collisions);
   sm << r.env << ',' << r.setting << ',' << params->agents << ',' << r.method << ','
-     << results->size() << ',' << fmt(s.mean) << ',' << fmt(s.std) << ',' << fmt(rw.mean) << ','
-     << fmt(rw.std) << ',' << fmt(sc.mean) << ',' << fmt(sc.std) << ',' << fmt(c.mean) << ','
-     << fmt(c.std) << ',' << fmt(mean_std(steps).mean) << ',' << fmt(mean_std(obstacles_n).mean)
+     << results->size() << ',' << fmt6(s.mean) << ',' << fmt6(s.std) << ',' << fmt6(rw.mean) << ','
+     << fmt6(rw.std) << ',' << fmt6(sc.mean) << ',' << fmt6(sc.std) << ',' << fmt6(c.mean) << ','
+     << fmt6(c.std) << ',' << fmt6(mean_std(steps).mean) << ',' << fmt6(mean_std(obstacles_n).mean)
      << '\n';
   std::string err;
   if (!write_atomic(fs::path(r.out) / "episodes.csv", ep.str(), err) ||

@@ -10,6 +10,7 @@
 
 #include "cli/bench.h"
 #include "cli/eval.h"
+#include "cli/sweep.h"
 #include "cli/train.h"
 
 namespace {
@@ -23,6 +24,10 @@ const char* kUsage =
     "  train CONFIG.yaml --out DIR [--resume]\n"
     "                                 train a CAM (Algorithm 1): model.safetensors (best\n"
     "                                 validation), checkpoints, train_log.csv\n"
+    "  sweep FILE.yaml [--out DIR] [--shard i/n] [--force]\n"
+    "                                 run a scenario sweep (resumable, shardable)\n"
+    "  check FILE.yaml                validate a sweep file without running it\n"
+    "  merge DIR... --out DIR         combine shard directories of one sweep\n"
     "  bench [--json] [--quick]       performance figures measured in one run\n"
     "  version                        print the version\n"
     "\n"
@@ -153,6 +158,69 @@ int train_main(int argc, char** argv) {
   return camx::cli::run_train(a);
 }
 
+int sweep_main(int argc, char** argv) {
+  cxxopts::Options opts("camx sweep", "Run a scenario sweep: resumable, shardable.");
+  opts.positional_help("FILE.yaml");
+  opts.add_options()("file", "sweep file (YAML)", cxxopts::value<std::string>())(
+      "out", "output directory (default: the file's 'out')", cxxopts::value<std::string>())(
+      "shard", "run the i-th of n deterministic parts of the episodes", cxxopts::value<std::string>())(
+      "force", "move results of another version of the file aside and start over")(
+      "quiet", "no progress line")("h,help", "show this help");
+  opts.parse_positional({"file"});
+  cxxopts::ParseResult r;
+  if (const int code = parse_or_exit(opts, "sweep", argc, argv, r)) return code < 0 ? 0 : code;
+  if (!r.count("file")) {
+    std::cerr << "camx sweep: usage: camx sweep FILE.yaml [--out DIR] [--shard i/n]\n";
+    return 2;
+  }
+  camx::cli::SweepArgs a;
+  a.file = r["file"].as<std::string>();
+  if (r.count("out")) a.out = r["out"].as<std::string>();
+  if (r.count("shard")) {
+    const std::string s = r["shard"].as<std::string>();
+    int i = 0, n = 0;
+    char tail = 0;
+    if (std::sscanf(s.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n) {
+      std::cerr << "camx sweep: --shard: expected i/n with 1 <= i <= n, got '" << s << "'\n";
+      return 2;
+    }
+    a.shard = i;
+    a.shards = n;
+  }
+  a.force = r.count("force") > 0;
+  a.quiet = r.count("quiet") > 0;
+  return camx::cli::run_sweep(a);
+}
+
+int check_main(int argc, char** argv) {
+  cxxopts::Options opts("camx check", "Validate a sweep file without running it.");
+  opts.positional_help("FILE.yaml");
+  opts.add_options()("file", "sweep file (YAML)", cxxopts::value<std::string>())("h,help", "show this help");
+  opts.parse_positional({"file"});
+  cxxopts::ParseResult r;
+  if (const int code = parse_or_exit(opts, "check", argc, argv, r)) return code < 0 ? 0 : code;
+  if (!r.count("file")) {
+    std::cerr << "camx check: usage: camx check FILE.yaml\n";
+    return 2;
+  }
+  return camx::cli::run_check(r["file"].as<std::string>());
+}
+
+int merge_main(int argc, char** argv) {
+  cxxopts::Options opts("camx merge", "Combine the shard directories of one sweep.");
+  opts.positional_help("DIR...");
+  opts.add_options()("dirs", "shard directories", cxxopts::value<std::vector<std::string>>())(
+      "out", "output directory", cxxopts::value<std::string>())("h,help", "show this help");
+  opts.parse_positional({"dirs"});
+  cxxopts::ParseResult r;
+  if (const int code = parse_or_exit(opts, "merge", argc, argv, r)) return code < 0 ? 0 : code;
+  if (!r.count("dirs") || !r.count("out")) {
+    std::cerr << "camx merge: usage: camx merge DIR... --out DIR\n";
+    return 2;
+  }
+  return camx::cli::run_merge(r["dirs"].as<std::vector<std::string>>(), r["out"].as<std::string>());
+}
+
 int bench_main(int argc, char** argv) {
   cxxopts::Options opts("camx bench", "Performance figures, measured in one run, as ratios.");
   opts.add_options()("model", "Car CAM file (default: camx's, else the reference one)",
@@ -191,6 +259,9 @@ int main(int argc, char** argv) {
   if (cmd == "eval") return eval_main(argc - 1, argv + 1);
   if (cmd == "bench") return bench_main(argc - 1, argv + 1);
   if (cmd == "train") return train_main(argc - 1, argv + 1);
+  if (cmd == "sweep") return sweep_main(argc - 1, argv + 1);
+  if (cmd == "check") return check_main(argc - 1, argv + 1);
+  if (cmd == "merge") return merge_main(argc - 1, argv + 1);
   if (cmd == "version" || cmd == "--version") {
     std::cout << "camx " << CAMX_VERSION << "\n";
     return 0;

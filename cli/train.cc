@@ -64,6 +64,8 @@ int run_train(const TrainArgs& a) {
            check(f, "threshold", o.threshold, o.threshold && std::isfinite(*o.threshold), "a finite number"),
            check(f, "validate_every", o.validate_every, o.validate_every && *o.validate_every > 0, "a positive integer"),
            check(f, "validation_scenes", o.validation_scenes, o.validation_scenes && *o.validation_scenes > 0 && *o.validation_scenes <= 100000, "an integer in [1, 100000]"),
+           check(f, "validation_agents", o.validation_agents, o.validation_agents && *o.validation_agents > 0, "a positive integer"),
+           check(f, "validation_max_steps", o.validation_max_steps, o.validation_max_steps && *o.validation_max_steps > 0, "a positive integer"),
            check(f, "plateau_patience", o.plateau_patience, o.plateau_patience && *o.plateau_patience >= 0, "a non-negative integer"),
            check(f, "plateau_factor", o.plateau_factor, o.plateau_factor && *o.plateau_factor > 0 && *o.plateau_factor <= 1, "a number in (0, 1]"),
            check(f, "min_lr", o.min_lr, o.min_lr && *o.min_lr >= 0, "a non-negative number")}) {
@@ -97,6 +99,14 @@ int run_train(const TrainArgs& a) {
   cfg.threshold = static_cast<float>(o.threshold.value_or(cfg.threshold));
   cfg.validate_every = o.validate_every.value_or(cfg.validate_every);
   cfg.validation_scenes = o.validation_scenes.value_or(cfg.validation_scenes);
+  cfg.validation_max_steps = o.validation_max_steps.value_or(cfg.validation_max_steps);
+  {
+    const std::string vs = o.validation_setting.value_or("train");
+    auto vp = setting_params(env->spec(), vs, o.validation_agents.value_or(vs == "train" || vs == "static" ? 3 : 64), -1);
+    if (!vp) return bad(f + ": key 'validation_setting': " + vp.error().message);
+    if (auto st = validate_scene_params(*vp); !st) return bad(f + ": key 'validation_agents': " + st.error().message);
+    cfg.validation_scene = *vp;
+  }
   cfg.plateau_patience = o.plateau_patience.value_or(cfg.plateau_patience);
   cfg.plateau_factor = o.plateau_factor.value_or(cfg.plateau_factor);
   cfg.min_lr = o.min_lr.value_or(cfg.min_lr);

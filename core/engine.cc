@@ -9,7 +9,9 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 
 namespace camx {
@@ -92,6 +94,7 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   bool done = tally.observe(danger.data(), at_goal.data());
   int steps = 0;
   while (!done && steps < cfg.max_steps) {
+    if (progress && progress->stop.load(std::memory_order_relaxed)) break;
     // state => graphs => actions (agents in parallel) => next state => checks
     env.build_graph(ep, graph, env_scratch);
     const int blocks = (N + kAgentBlock - 1) / kAgentBlock;
@@ -155,6 +158,32 @@ std::vector<EpisodeResult> run_scenes(const Env& env, const CamModel* model,
     if (progress) progress->cases_done.fetch_add(1, std::memory_order_relaxed);
   });
   return results;
+}
+
+Status run_cases(const Env& env, const CamModel* model, const EvalConfig& cfg,
+                 const std::vector<uint64_t>& seeds,
+                 const std::function<void(size_t, const EpisodeResult&)>& done,
+                 EngineProgress* progress) {
+  ThreadLimit limit(cfg.threads);
+  PolicyArenas arenas(worker_capacity());
+  std::mutex report;
+  std::string error;
+  for_each_index(static_cast<int>(seeds.size()), [&](int k, int) {
+    if (progress && progress->stop.load(std::memory_order_relaxed)) return;
+    auto scene = env.make_scene(cfg.scene, seeds[k]);
+    if (!scene) {
+      std::lock_guard<std::mutex> lock(report);
+      if (error.empty()) error = "case seed " + std::to_string(seeds[k]) + ": " + scene.error().message;
+      return;
+    }
+    const EpisodeResult r = run_one(env, model, cfg, std::move(*scene), seeds[k], progress, arenas);
+    if (progress && progress->stop.load(std::memory_order_relaxed)) return;  // cut short: not a result
+    std::lock_guard<std::mutex> lock(report);
+    done(static_cast<size_t>(k), r);
+    if (progress) progress->cases_done.fetch_add(1, std::memory_order_relaxed);
+  });
+  if (!error.empty()) return Error{error};
+  return Ok{};
 }
 
 void parallel_indices(int n, int threads, const std::function<void(int)>& f) {

@@ -33,10 +33,12 @@ struct EpisodeResult {
   double wall_seconds = 0;
 };
 
-// counters the caller may read from another thread while the engine runs
+// counters the caller may read from another thread while the engine runs, and a stop flag it
+// may set: episodes in flight then end within one step and are not reported
 struct EngineProgress {
   std::atomic<int64_t> agent_steps{0};
   std::atomic<int> cases_done{0};
+  std::atomic<bool> stop{false};
 };
 
 // Generates every scene first (a scene that cannot be generated is an error before any episode
@@ -49,6 +51,15 @@ Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* 
 std::vector<EpisodeResult> run_scenes(const Env& env, const CamModel* model,
                                       const EvalConfig& config, std::vector<Episode> scenes,
                                       uint64_t first_case_seed, EngineProgress* progress = nullptr);
+
+// Runs the episodes of the given case seeds (each scene generated when its episode starts) and
+// calls done(k, result) as episode k of the list finishes, from the worker that ran it, one
+// call at a time. Returns an error naming the case when a scene cannot be generated (episodes
+// already reported stay reported); stops early, without error, when progress->stop is set.
+Status run_cases(const Env& env, const CamModel* model, const EvalConfig& config,
+                 const std::vector<uint64_t>& case_seeds,
+                 const std::function<void(size_t, const EpisodeResult&)>& done,
+                 EngineProgress* progress = nullptr);
 
 // f(i) for i in [0, n) on up to `threads` workers (0: all cores); for benchmarks and tools that
 // need plain data parallelism outside the engine.

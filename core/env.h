@@ -23,6 +23,7 @@ struct EnvSpec {
   float danger_dist = 0.3f;  // collision: distance < danger_dist
   float goal_dist = 0.45f;   // goal reached: distance < goal_dist
   int min_goal_dist = 1;     // goal distance lower bound in cells
+  float field_radius = 0.4f; // D of the potential-field baseline (0.4 car, 0.5 drone)
 };
 
 // What a scene is drawn from; every scene is a pure function of (SceneParams, case seed).
@@ -76,6 +77,11 @@ class Env {
   // candidate actions (n x A) of one agent => preference costs (n), lower is better
   virtual void preference(const Episode& ep, int agent, const float* actions, int n,
                           float* cost) const = 0;
+
+  // candidate actions (n x A) of one agent => its next positions (n x pos_dim); state
+  // variables 0 .. pos_dim-1 of every env are the position
+  virtual void next_positions(const Episode& ep, int agent, const float* actions, int n,
+                              float* pos) const = 0;
 
   // actions (n_agents x A) => the next state
   virtual void step(Episode& ep, const float* actions) const = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -14,15 +15,16 @@ const char* method_name(Method m) {
     case Method::kCam: return "cam";
     case Method::kCamNoDecomp: return "cam-nodecomp";
     case Method::kGreedy: return "greedy";
+    case Method::kPotentialField: return "potential-field";
   }
   return "?";
 }
 
 Result<Method> parse_method(const std::string& name) {
-  for (Method m : {Method::kCam, Method::kCamNoDecomp, Method::kGreedy}) {
+  for (Method m : {Method::kCam, Method::kCamNoDecomp, Method::kGreedy, Method::kPotentialField}) {
     if (name == method_name(m)) return m;
   }
-  return Error{"unknown method '" + name + "' (expected cam, cam-nodecomp or greedy)"};
+  return Error{"unknown method '" + name + "' (expected cam, cam-nodecomp, greedy or potential-field)"};
 }
 
 void sample_candidates(uint64_t case_seed, int agent, int step, int n, int action_dim,
@@ -246,7 +248,42 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
     if (choices) choices[b] = c;
   };
 
-  if (cfg.method == Method::kGreedy) {
+  if (cfg.method == Method::kPotentialField) {
+    // the reference's non-learned baseline: 0.03 x the preference cost plus
+    // 0.1 (1/d - 1/D)^2 for every neighbour (agent or obstacle) within D of the next position
+    const int P = env.spec().pos_dim;
+    const float D = env.spec().field_radius;
+    const int obstacle_rows = ep.n_obstacles > 0 ? static_cast<int>(ep.obstacle.size()) / ep.n_obstacles : 0;
+    s.next_pos.resize(static_cast<size_t>(nc) * P);
+    for (int b = 0; b < n; ++b) {
+      const int i = first + b;
+      float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
+      env.next_positions(ep, i, s.cand.data() + static_cast<size_t>(b) * nc * A, nc, s.next_pos.data());
+      for (int j = 0; j < nc; ++j) cost[j] *= 0.03f;
+      for (int e = graph.offset[i]; e < graph.offset[i + 1]; ++e) {
+        const int src = graph.source[e];
+        // an obstacle has fewer rows than the position when it is a vertical cylinder
+        const bool agent = graph.type[e] == kAgentEdge;
+        const int dims = agent ? P : std::min(P, obstacle_rows);
+        float q[3] = {0, 0, 0};
+        for (int d = 0; d < dims; ++d) {
+          q[d] = agent ? ep.var(d)[src] : ep.obstacle[static_cast<size_t>(d) * ep.n_obstacles + src];
+        }
+        for (int j = 0; j < nc; ++j) {
+          float d2 = 0;
+          for (int d = 0; d < dims; ++d) {
+            const float v = s.next_pos[static_cast<size_t>(j) * P + d] - q[d];
+            d2 += v * v;
+          }
+          if (d2 < D * D) {
+            const float w = 1.0f / std::max(std::sqrt(d2), 1e-6f) - 1.0f / D;
+            cost[j] += 0.1f * w * w;
+          }
+        }
+      }
+    }
+  }
+  if (cfg.method == Method::kGreedy || cfg.method == Method::kPotentialField) {
     for (int b = 0; b < n; ++b) {
       const float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
       ActionChoice c;

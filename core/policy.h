@@ -15,7 +15,7 @@
 
 namespace camx {
 
-enum class Method { kCam, kCamNoDecomp, kGreedy };
+enum class Method { kCam, kCamNoDecomp, kGreedy, kPotentialField };
 
 const char* method_name(Method m);
 Result<Method> parse_method(const std::string& name);
@@ -38,6 +38,7 @@ inline constexpr int kAgentBlock = 16;
 struct PolicyScratch {
   std::vector<float> cand;      // (n_agents x n_cand x A) candidate actions
   std::vector<float> cost;      // (n_agents x n_cand) preference costs
+  std::vector<float> next_pos;  // (n_cand x pos_dim) next positions (potential field)
   std::vector<int> order;       // (n_cand) candidate indices of the block being scored
   std::vector<uint64_t> keys;   // (n_cand) (cost, index) order keys
   std::vector<float> bound;     // (n_cand) upper bounds of composed phi from partial scoring

@@ -11,7 +11,7 @@ namespace camx {
 namespace {
 
 std::string where(const std::string& path, const YAML::Mark& mark) {
-  return path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  return file_position(path, mark.line, mark.column);
 }
 
 size_t edit_distance(const std::string& a, const std::string& b) {
@@ -54,6 +54,10 @@ std::vector<std::string> keys_of() {
 }
 
 }  // namespace
+
+std::string file_position(const std::string& path, int line, int column) {
+  return path + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1);
+}
 
 void EvalOptions::merge(const EvalOptions& over) {
   visit([](const char*, const char*, auto& dst, const auto& src) {

@@ -30,7 +30,7 @@ struct EvalOptions {
     f("density", "obstacle candidates per unit area, overrides the setting's", o.density...);
     f("cases", "number of episodes (case seeds seed .. seed+cases-1)", o.cases...);
     f("seed", "base case seed", o.seed...);
-    f("method", "cam, cam-nodecomp or greedy", o.method...);
+    f("method", "cam, cam-nodecomp, greedy or potential-field", o.method...);
     f("model", "CAM model file (.safetensors)", o.model...);
     f("candidates", "candidate actions per agent and step", o.candidates...);
     f("max_steps", "step limit per episode", o.max_steps...);
@@ -47,7 +47,9 @@ struct TrainOptions {
   std::optional<std::string> env;
   std::optional<uint64_t> seed;
   std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
-      buffer, threads, validate_every, validation_scenes, plateau_patience;
+      buffer, threads, validate_every, validation_scenes, validation_agents, validation_max_steps,
+      plateau_patience;
+  std::optional<std::string> validation_setting;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
       lambda, threshold, plateau_factor, min_lr;
 
@@ -75,7 +77,10 @@ struct TrainOptions {
     f("threads", "worker threads (0: all cores)", o.threads...);
     f("threshold", "admissibility threshold written into the model for evaluation", o.threshold...);
     f("validate_every", "episodes between validations and checkpoints", o.validate_every...);
-    f("validation_scenes", "fixed training-distribution scenes of a validation", o.validation_scenes...);
+    f("validation_scenes", "fixed scenes of a validation", o.validation_scenes...);
+    f("validation_setting", "their setting: train (default), static, dynamic or mixed", o.validation_setting...);
+    f("validation_agents", "their agents (default: the setting's)", o.validation_agents...);
+    f("validation_max_steps", "step limit of a validation episode", o.validation_max_steps...);
     f("plateau_patience", "validations without improvement before the lr drops", o.plateau_patience...);
     f("plateau_factor", "factor of an lr drop", o.plateau_factor...);
     f("min_lr", "lowest learning rate", o.min_lr...);
@@ -101,6 +106,9 @@ const char* expected_kind() {
 // errors are reported with file, line and column. A relative model path is resolved against
 // the scenario file's directory, a relative out path against the working directory.
 Result<EvalOptions> read_scenario(const std::string& path);
+
+// "file:line:column" of a position given 0-based, for messages
+std::string file_position(const std::string& path, int line, int column);
 
 // the valid key closest to `key` by edit distance, or "" when none is close
 std::string nearest_key(const std::string& key, const std::vector<std::string>& valid);

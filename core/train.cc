@@ -86,15 +86,18 @@ Status get_params(const TensorFile& file, const std::string& path, const std::st
   return Ok{};
 }
 
+std::string scene_text(const SceneParams& s) {
+  return s.setting + ": " + std::to_string(s.agents) + " agents, side " + std::to_string(s.size) + ", density " +
+         exact(s.density) + (s.random_density ? " (random)" : "") + ", min obstacles " +
+         std::to_string(s.min_obstacles) + ", goal distance " + std::to_string(s.min_dist) + ".." +
+         std::to_string(s.max_dist);
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainConfig& c) {
-  const SceneParams& s = c.scene;
   return {{"env", c.env},
-          {"scene", s.setting + ": " + std::to_string(s.agents) + " agents, side " + std::to_string(s.size) +
-                        ", density " + exact(s.density) + (s.random_density ? " (random)" : "") +
-                        ", min obstacles " + std::to_string(s.min_obstacles) + ", goal distance " +
-                        std::to_string(s.min_dist) + ".." + std::to_string(s.max_dist)},
+          {"scene", scene_text(c.scene)},
           {"hidden", std::to_string(c.hidden)},
           {"layers", std::to_string(c.layers)},
           {"seed", std::to_string(c.seed)},
@@ -115,6 +118,8 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
           {"threshold", exact(c.threshold)},
           {"validate_every", std::to_string(c.validate_every)},
           {"validation_scenes", std::to_string(c.validation_scenes)},
+          {"validation_scene", scene_text(c.validation_scene)},
+          {"validation_max_steps", std::to_string(c.validation_max_steps)},
           {"plateau_patience", std::to_string(c.plateau_patience)},
           {"plateau_factor", exact(c.plateau_factor)},
           {"min_lr", exact(c.min_lr)}};
@@ -216,12 +221,12 @@ Validation Trainer::validate() const {
   CamModel m = model_;
   m.threshold = cfg_.threshold;
   EvalConfig ec;
-  ec.scene = cfg_.scene;
+  ec.scene = cfg_.validation_scene.agents > 0 ? cfg_.validation_scene : cfg_.scene;
   ec.policy.method = Method::kCam;
   ec.policy.candidates = cfg_.candidates;
   ec.cases = cfg_.validation_scenes;
   ec.seed = Stream(cfg_.seed, 0, 0, 0, StreamPurpose::kValidation).next();
-  ec.max_steps = cfg_.max_steps;
+  ec.max_steps = cfg_.validation_max_steps;
   ec.threads = cfg_.threads;
   Validation v;
   v.episode = episode_;

@@ -34,7 +34,9 @@ struct TrainConfig {
   float threshold = 0.02f;    // admissible at evaluation (validation, the written model);
                               // rollouts use 0
   int validate_every = 400;   // episodes between validations (and checkpoints)
-  int validation_scenes = 50; // fixed training-distribution scenes
+  int validation_scenes = 50; // fixed scenes, case seeds drawn from the training seed
+  SceneParams validation_scene;  // their distribution (the cli: the training one by default)
+  int validation_max_steps = 512;
   int plateau_patience = 2;   // validations without a lower unsafe rate before the lr drops
   double plateau_factor = 0.5, min_lr = 1e-5;
   int threads = 0;

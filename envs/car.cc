@@ -115,6 +115,15 @@ void CarEnv::preference(const Episode& ep, int i, const float* a, int n, float* 
   }
 }
 
+void CarEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {
+  const float x = ep.var(kX)[i], y = ep.var(kY)[i], th = ep.var(kTheta)[i];
+  for (int j = 0; j < n; ++j) {
+    const float t = th + kTurnRate * std::clamp(a[j], -1.0f, 1.0f);
+    pos[2 * j] = x + kSpeed * std::cos(t);
+    pos[2 * j + 1] = y + kSpeed * std::sin(t);
+  }
+}
+
 void CarEnv::step(Episode& ep, const float* a) const {
   float* x = ep.var(kX);
   float* y = ep.var(kY);

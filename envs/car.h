@@ -18,6 +18,8 @@ class CarEnv : public Env {
   void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
+  void next_positions(const Episode& ep, int agent, const float* actions, int n,
+                      float* pos) const override;
   void step(Episode& ep, const float* actions) const override;
   void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
              EnvScratch& scratch) const override;

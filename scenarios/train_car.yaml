@@ -1,8 +1,8 @@
 # Training the Car CAM (SPEC section 7): 3 agents on 3x3 maps, obstacle density ~ U(0, 30),
-# exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes.
+# exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes, 14000 episodes.
 env: car
 seed: 0
-episodes: 4000
+episodes: 14000
 hidden: 128
 layers: 3
 max_steps: 256
@@ -21,3 +21,15 @@ gamma_pair: 0.01
 lambda: 0.1
 # admissible at evaluation: phi > threshold (rollouts during training use 0)
 threshold: 0.02
+# validation on 50 fixed scenes of the mixed setting with 64 agents (~10^6 agent-states, so the
+# unsafe rate separates checkpoints; 50 training scenes hold ~10^4) every 400 episodes, with a
+# checkpoint; the model written is the best validation's; the lr halves after 2 validations
+# without a new best
+validate_every: 400
+validation_scenes: 50
+validation_setting: mixed
+validation_agents: 64
+validation_max_steps: 512
+plateau_patience: 2
+plateau_factor: 0.5
+min_lr: 1.0e-5

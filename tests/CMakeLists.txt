@@ -24,6 +24,7 @@ add_executable(camx_tests
   envs/swarm_scene_test.cc
   cli/eval_test.cc
   cli/train_test.cc
+  cli/sweep_test.cc
   test_util.cc
 )
 target_include_directories(camx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

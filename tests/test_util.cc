@@ -44,4 +44,19 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+int spawn(const std::vector<std::string>& argv) {
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  FILE* null = std::fopen("/dev/null", "w");
+  if (null) {
+    dup2(fileno(null), STDOUT_FILENO);
+    dup2(fileno(null), STDERR_FILENO);
+  }
+  execv(args[0], args.data());
+  _exit(127);
+}
+
 }  // namespace camx::test

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 namespace camx::test {
 
@@ -17,6 +18,9 @@ std::string temp_dir(const std::string& tag);
 int run(const std::string& cmd, std::string* out = nullptr);
 
 std::string read_text(const std::string& path);
+
+// starts a program (argv[0] is its path) with stdout and stderr to /dev/null; returns its pid
+int spawn(const std::vector<std::string>& argv);
 
 }  // namespace camx::test
 

@@ -1,0 +1,391 @@
+#include "cli/sweep_file.h"
+
+#include "cli/common.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/cam_model.h"
+#include "core/scenario.h"
+#include "envs/registry.h"
+#include "envs/swarm_scene.h"
+
+namespace camx::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kTopKeys = {"env",     "setting",  "methods", "model",      "models",
+                                           "grid",    "cases",    "seed",    "max_steps",  "candidates",
+                                           "threads", "out"};
+const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  Error at(const YAML::Node& node, const std::string& what) const {
+    return Error{file_position(path_, node.Mark().line, node.Mark().column) + ": " + what};
+  }
+
+  template <class T>
+  Result<T> scalar(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) return at(node, "key '" + key + "': expected " + expected_kind<T>());
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      return at(node, "key '" + key + "': expected " + expected_kind<T>() + ", got '" + node.Scalar() + "'");
+    }
+  }
+
+  // a scalar or a list of scalars => a list
+  template <class T>
+  Result<std::vector<T>> list(const YAML::Node& node, const std::string& key) const {
+    std::vector<T> out;
+    if (node.IsScalar()) {
+      auto v = scalar<T>(node, key);
+      if (!v) return v.error();
+      out.push_back(*v);
+      return out;
+    }
+    if (!node.IsSequence() || node.size() == 0) {
+      return at(node, "key '" + key + "': expected " + expected_kind<T>() + " or a non-empty list of them");
+    }
+    for (const auto& item : node) {
+      auto v = scalar<T>(item, key);
+      if (!v) return v.error();
+      out.push_back(*v);
+    }
+    return out;
+  }
+
+  Status unknown(const YAML::Node& key_node, const std::vector<std::string>& valid) const {
+    const std::string key = key_node.as<std::string>();
+    for (const auto& v : valid) {
+      if (v == key) return Ok{};
+    }
+    const std::string near = nearest_key(key, valid);
+    return at(key_node, "unknown key '" + key + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// a density as it is printed in rows (shortest form that reads back the same)
+std::string fmt_g(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      f.push_back(cur);
+      cur.clear();
+    } else {
+      cur.push_back(c);
+    }
+  }
+  f.push_back(cur);
+  return f;
+}
+
+constexpr int kRowFields = 17;
+
+}  // namespace
+
+const std::vector<std::string>& sweep_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = kTopKeys;
+    for (const auto& g : kGridKeys) k.push_back("grid." + g);
+    return k;
+  }();
+  return keys;
+}
+
+Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
+  if (!std::ifstream(path)) return Error{path + ": cannot open sweep file"};
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    return Error{file_position(path, e.mark.line, e.mark.column) + ": YAML syntax error: " + e.msg};
+  } catch (const YAML::Exception& e) {
+    return Error{path + ": " + e.what()};
+  }
+  if (!root.IsMap()) return Error{path + ": expected a mapping of keys at the top level"};
+  const Reader r(path);
+  SweepSpec s;
+  s.path = path;
+  for (const auto& kv : root) {
+    if (auto st = r.unknown(kv.first, kTopKeys); !st) return st.error();
+  }
+  // scalars
+  auto get = [&](const char* key, auto& dst) -> Status {
+    using T = std::decay_t<decltype(dst)>;
+    if (!root[key]) return Ok{};
+    auto v = r.scalar<T>(root[key], key);
+    if (!v) return v.error();
+    dst = *v;
+    return Ok{};
+  };
+  s.env = "car";
+  s.setting = "mixed";
+  for (Status st : {get("env", s.env), get("setting", s.setting), get("cases", s.cases), get("seed", s.seed),
+                    get("max_steps", s.max_steps), get("candidates", s.candidates), get("threads", s.threads),
+                    get("out", s.out)}) {
+    if (!st) return st.error();
+  }
+  const Env* env = find_env(s.env);
+  if (!env) {
+    std::string names;
+    for (const auto& n : env_names()) names += (names.empty() ? "" : ", ") + n;
+    return r.at(root["env"], "key 'env': unknown env '" + s.env + "' (available: " + names + ")");
+  }
+  auto range = [&](const char* key, long long v, long long lo, long long hi) -> Status {
+    if (v >= lo && v <= hi) return Ok{};
+    return r.at(root[key], std::string("key '") + key + "': expected an integer in [" + std::to_string(lo) + ", " +
+                               std::to_string(hi) + "], got " + std::to_string(v));
+  };
+  for (Status st : {range("cases", s.cases, 1, 1000000), range("max_steps", s.max_steps, 1, 1000000),
+                    range("candidates", s.candidates, 1, 1000000), range("threads", s.threads, 0, 4096)}) {
+    if (!st) return st.error();
+  }
+  if (!s.out.empty() && fs::path(s.out).is_relative()) s.out = fs::path(s.out).lexically_normal().string();
+
+  // models: `model: PATH` (named after the file) or `models: {name: PATH, ...}`
+  const fs::path base = fs::path(path).parent_path();
+  auto resolve = [&](const std::string& p) { return fs::path(p).is_relative() ? (base / p).lexically_normal().string() : p; };
+  std::vector<YAML::Node> model_nodes;
+  if (root["model"] && root["models"]) return r.at(root["models"], "give either 'model' or 'models', not both");
+  if (root["model"]) {
+    auto p = r.scalar<std::string>(root["model"], "model");
+    if (!p) return p.error();
+    s.models.push_back({fs::path(*p).stem().string(), resolve(*p)});
+    model_nodes.push_back(root["model"]);
+  } else if (root["models"]) {
+    if (!root["models"].IsMap() || root["models"].size() == 0) {
+      return r.at(root["models"], "key 'models': expected a mapping of names to model files");
+    }
+    for (const auto& kv : root["models"]) {
+      auto name = r.scalar<std::string>(kv.first, "models");
+      auto p = r.scalar<std::string>(kv.second, "models." + (name ? *name : std::string("?")));
+      if (!name) return name.error();
+      if (!p) return p.error();
+      if (name->empty() || name->find_first_of(",\"\n") != std::string::npos) {
+        return r.at(kv.first, "key 'models': a model name must be non-empty without commas or quotes");
+      }
+      s.models.push_back({*name, resolve(*p)});
+      model_nodes.push_back(kv.second);
+    }
+  }
+  // methods
+  std::vector<std::string> methods = {"cam"};
+  if (root["methods"]) {
+    auto m = r.list<std::string>(root["methods"], "methods");
+    if (!m) return m.error();
+    methods = *m;
+  }
+  for (size_t i = 0; i < methods.size(); ++i) {
+    auto m = parse_method(methods[i]);
+    const YAML::Node where = root["methods"] && root["methods"].IsSequence() ? root["methods"][i] : root["methods"];
+    if (!m) return r.at(where, "key 'methods': " + m.error().message);
+    for (const SweepRun& run : s.runs) {
+      if (run.method == *m) return r.at(where, "key 'methods': '" + methods[i] + "' is listed twice");
+    }
+    const bool learned = *m == Method::kCam || *m == Method::kCamNoDecomp;
+    if (learned && s.models.empty()) {
+      return r.at(where, "key 'methods': method '" + methods[i] + "' needs a model: add 'model: PATH' or 'models:'");
+    }
+    if (learned) {
+      for (const SweepModel& model : s.models) s.runs.push_back({*m, model.name});
+    } else {
+      s.runs.push_back({*m, ""});
+    }
+  }
+  if (check_models) {
+    for (size_t i = 0; i < s.models.size(); ++i) {
+      auto m = load_cam_model(s.models[i].path);
+      if (!m) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + m.error().message);
+      if (m->env != s.env || m->edge_dim != env->spec().edge_dim || m->action_dim != env->spec().action_dim) {
+        return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path + ") was trained for env '" +
+                                        m->env + "' (edge_dim " + std::to_string(m->edge_dim) + ", action_dim " +
+                                        std::to_string(m->action_dim) + "), not for '" + s.env + "'");
+      }
+    }
+  }
+  // the grid: the product of its axes, agents outermost
+  std::vector<int> agents = {s.setting == "static" || s.setting == "train" ? 3 : 64}, obstacles = {-1}, sizes = {0};
+  std::vector<double> densities = {-1.0};
+  const YAML::Node grid = root["grid"];
+  if (grid) {
+    if (!grid.IsMap()) return r.at(grid, "key 'grid': expected a mapping of axes (agents, obstacles, size, density)");
+    for (const auto& kv : grid) {
+      if (auto st = r.unknown(kv.first, kGridKeys); !st) return st.error();
+    }
+    auto axis = [&](const char* key, auto& dst, double lo, double hi) -> Status {
+      using T = typename std::decay_t<decltype(dst)>::value_type;
+      if (!grid[key]) return Ok{};
+      auto v = r.list<T>(grid[key], std::string("grid.") + key);
+      if (!v) return v.error();
+      for (size_t i = 0; i < v->size(); ++i) {
+        const double x = static_cast<double>((*v)[i]);
+        if (!(x >= lo && x <= hi)) {
+          const YAML::Node n = grid[key].IsSequence() ? grid[key][i] : grid[key];
+          return r.at(n, std::string("key 'grid.") + key + "': expected values in [" + fmt_g(lo) + ", " + fmt_g(hi) +
+                             "], got " + fmt_g(x));
+        }
+      }
+      dst = *v;
+      return Ok{};
+    };
+    for (Status st : {axis("agents", agents, 1, 1 << 20), axis("obstacles", obstacles, 0, 1 << 20),
+                      axis("size", sizes, 1, 1 << 16), axis("density", densities, 0, 1e4)}) {
+      if (!st) return st.error();
+    }
+    if (grid["obstacles"] && s.setting != "static") {
+      return r.at(grid["obstacles"], "key 'grid.obstacles': applies to the static setting only");
+    }
+  }
+  for (int n : agents) {
+    for (int d : obstacles) {
+      for (int size : sizes) {
+        for (double density : densities) {
+          auto p = setting_params(env->spec(), s.setting, n, d);
+          if (!p) return r.at(root["setting"] ? root["setting"] : root, p.error().message);
+          if (size > 0) p->size = size;
+          if (density >= 0) p->density = density;
+          if (auto st = validate_scene_params(*p); !st) {
+            return r.at(grid ? grid : root, "grid point (agents " + std::to_string(n) + ", obstacles " + std::to_string(d) +
+                                                ", size " + std::to_string(p->size) + ", density " + fmt_g(p->density) +
+                                                "): " + st.error().message);
+          }
+          SweepPoint pt;
+          pt.agents = p->agents;
+          pt.obstacles = d;
+          pt.size = p->size;
+          pt.density = p->density;
+          pt.scene = *p;
+          s.points.push_back(pt);
+        }
+      }
+    }
+  }
+  return s;
+}
+
+std::string sweep_episode_header() {
+  return "point,env,setting,agents,min_obstacles,size,density,method,model,case,case_seed,obstacles,steps,"
+         "safety_rate,reward,success_rate,collisions";
+}
+
+std::string sweep_episode_row(const SweepSpec& s, int point, int run, int case_index, uint64_t case_seed,
+                              int obstacles, int steps, const EpisodeMetrics& m) {
+  const SweepPoint& p = s.points[point];
+  const SweepRun& r = s.runs[run];
+  std::ostringstream o;
+  o << point << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ',' << p.size << ','
+    << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ',' << case_index << ',' << case_seed
+    << ',' << obstacles << ',' << steps << ',' << fmt6(m.safety_rate) << ',' << fmt6(m.reward) << ','
+    << fmt6(m.success_rate) << ',' << m.collisions;
+  return o.str();
+}
+
+Result<SweepRow> parse_sweep_row(const SweepSpec& s, const std::string& line) {
+  const std::vector<std::string> f = split_csv(line);
+  if (static_cast<int>(f.size()) != kRowFields) {
+    return Error{"expected " + std::to_string(kRowFields) + " fields, got " + std::to_string(f.size())};
+  }
+  SweepRow row;
+  row.line = line;
+  try {
+    row.point = std::stoi(f[0]);
+    row.case_index = std::stoi(f[9]);
+  } catch (const std::exception&) {
+    return Error{"the point and case fields must be integers"};
+  }
+  if (row.point < 0 || row.point >= static_cast<int>(s.points.size())) {
+    return Error{"point " + f[0] + " is not a point of this sweep"};
+  }
+  const SweepPoint& p = s.points[row.point];
+  if (f[1] != s.env || f[2] != s.setting || f[3] != std::to_string(p.agents) || f[4] != std::to_string(p.obstacles) ||
+      f[5] != std::to_string(p.size) || f[6] != fmt_g(p.density)) {
+    return Error{"its env, setting and grid values are not those of point " + f[0] + " of this sweep"};
+  }
+  row.run = -1;
+  for (size_t k = 0; k < s.runs.size(); ++k) {
+    if (f[7] == method_name(s.runs[k].method) && f[8] == s.runs[k].model) row.run = static_cast<int>(k);
+  }
+  if (row.run < 0) return Error{"method '" + f[7] + "' with model '" + f[8] + "' is not a run of this sweep"};
+  if (row.case_index < 0 || row.case_index >= s.cases || f[10] != std::to_string(s.seed + row.case_index)) {
+    return Error{"case " + f[9] + " (seed " + f[10] + ") is not a case of this sweep"};
+  }
+  for (int k = 11; k < kRowFields; ++k) {
+    char* end = nullptr;
+    std::strtod(f[k].c_str(), &end);
+    if (f[k].empty() || *end != '\0') return Error{"field " + std::to_string(k + 1) + " is not a number"};
+  }
+  return row;
+}
+
+std::string sweep_summary(const SweepSpec& s, const std::vector<SweepRow>& rows) {
+  // rows grouped by (point, run) in canonical order, values as printed
+  std::map<std::pair<int, int>, std::map<int, std::vector<double>>> groups;
+  for (const SweepRow& row : rows) {
+    const std::vector<std::string> f = split_csv(row.line);
+    std::vector<double> v;
+    for (int k = 11; k < kRowFields; ++k) v.push_back(std::strtod(f[k].c_str(), nullptr));
+    groups[{row.point, row.run}][row.case_index] = v;
+  }
+  std::ostringstream o;
+  o << "point,env,setting,agents,min_obstacles,size,density,method,model,episodes,safety_rate_mean,"
+       "safety_rate_std,reward_mean,reward_std,success_rate_mean,success_rate_std,collisions_mean,collisions_std,"
+       "steps_mean,obstacles_mean\n";
+  for (const auto& [key, cases] : groups) {
+    const SweepPoint& p = s.points[key.first];
+    const SweepRun& r = s.runs[key.second];
+    // value columns: 0 obstacles, 1 steps, 2 safety, 3 reward, 4 success, 5 collisions
+    std::vector<std::vector<double>> col(6);
+    for (const auto& [k, v] : cases) {
+      for (int c = 0; c < 6; ++c) col[c].push_back(v[c]);
+    }
+    const MeanStd sa = mean_std(col[2]), re = mean_std(col[3]), su = mean_std(col[4]), co = mean_std(col[5]);
+    o << key.first << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ',' << p.size << ','
+      << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ',' << cases.size() << ','
+      << fmt6(sa.mean) << ',' << fmt6(sa.std) << ',' << fmt6(re.mean) << ',' << fmt6(re.std) << ',' << fmt6(su.mean)
+      << ',' << fmt6(su.std) << ',' << fmt6(co.mean) << ',' << fmt6(co.std) << ',' << fmt6(mean_std(col[1]).mean)
+      << ',' << fmt6(mean_std(col[0]).mean) << '\n';
+  }
+  return o.str();
+}
+
+std::string file_fingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  uint64_t h = 0xcbf29ce484222325ull;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 0x100000001b3ull;
+    }
+  }
+  char out[24];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+}  // namespace camx::cli

@@ -1,0 +1,92 @@
+// Scenario sweeps (the paper's figures): one YAML file names an env, a setting, grids over agent
+// and obstacle counts (and map size / density), methods and models, cases and seeds. The sweep
+// is a fixed, ordered list of episodes ("jobs"); results are rows of episodes.csv keyed by job,
+// so runs can be resumed, sharded and merged and always summarise to the same numbers.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/env.h"
+#include "core/metrics.h"
+#include "core/policy.h"
+#include "core/result.h"
+
+namespace camx::cli {
+
+struct SweepModel {
+  std::string name, path;
+};
+
+// one (method, model) pair: CAM methods run once per model, the others once with model ""
+struct SweepRun {
+  Method method = Method::kCam;
+  std::string model;  // a SweepModel name, or "" for methods without a model
+};
+
+// one grid point: a scene distribution
+struct SweepPoint {
+  int agents = 0;
+  int obstacles = -1;  // static setting: at least this many; -1 elsewhere
+  int size = 0;
+  double density = 0;
+  SceneParams scene;
+};
+
+struct SweepSpec {
+  std::string path;  // the scenario file
+  std::string env, setting;
+  std::vector<SweepModel> models;
+  std::vector<SweepRun> runs;
+  std::vector<SweepPoint> points;
+  int cases = 100;
+  uint64_t seed = 0;  // case k of every point runs with case seed seed + k
+  int max_steps = 512;
+  int candidates = 2000;
+  int threads = 0;
+  std::string out;  // the output directory the file names ("" when none)
+  int64_t jobs() const { return static_cast<int64_t>(points.size()) * runs.size() * cases; }
+};
+
+// Reads and checks a sweep file: unknown keys (with the nearest valid key), wrong types,
+// out-of-range values, scenes that cannot exist, and (when check_models) model files that do not
+// load or do not match the env, all reported with file, line and column. Relative model paths
+// are resolved against the file's directory.
+Result<SweepSpec> read_sweep(const std::string& path, bool check_models = true);
+
+// the keys of a sweep file (top level, then grid)
+const std::vector<std::string>& sweep_keys();
+
+// One row of episodes.csv.
+struct SweepRow {
+  int point = 0;
+  int run = 0;
+  int case_index = 0;
+  std::string line;  // the row as written, without the newline
+};
+
+// the header of episodes.csv
+std::string sweep_episode_header();
+// the row of a finished episode
+std::string sweep_episode_row(const SweepSpec& spec, int point, int run, int case_index,
+                              uint64_t case_seed, int obstacles, int steps,
+                              const EpisodeMetrics& m);
+// a row of episodes.csv => its job; an error when it does not belong to this sweep
+Result<SweepRow> parse_sweep_row(const SweepSpec& spec, const std::string& line);
+// the job index of (point, run, case): the canonical order of rows
+inline int64_t sweep_job(const SweepSpec& s, int point, int run, int case_index) {
+  return (static_cast<int64_t>(point) * static_cast<int64_t>(s.runs.size()) + run) * s.cases + case_index;
+}
+
+// summary.csv of rows (one per (point, run) that has rows): the mean and population standard
+// deviation of every metric, computed from the rows' printed values so that any set of runs
+// holding the same rows gives the same bytes
+std::string sweep_summary(const SweepSpec& spec, const std::vector<SweepRow>& rows);
+
+// FNV-1a 64 of a file's bytes, as 16 hex digits ("" when it cannot be read)
+std::string file_fingerprint(const std::string& path);
+
+}  // namespace camx::cli
