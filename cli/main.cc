@@ -164,6 +164,7 @@ int sweep_main(int argc, char** argv) {
   opts.add_options()("file", "sweep file (YAML)", cxxopts::value<std::string>())(
       "out", "output directory (default: the file's 'out')", cxxopts::value<std::string>())(
       "shard", "run the i-th of n deterministic parts of the episodes", cxxopts::value<std::string>())(
+      "threads", "worker threads (0: all cores; overrides the file's)", cxxopts::value<std::string>())(
       "force", "move results of another version of the file aside and start over")(
       "quiet", "no progress line")("h,help", "show this help");
   opts.parse_positional({"file"});
@@ -186,6 +187,16 @@ int sweep_main(int argc, char** argv) {
     }
     a.shard = i;
     a.shards = n;
+  }
+  try {
+    take(r, "threads", a.threads);
+  } catch (const FlagError& e) {
+    std::cerr << "camx sweep: " << e.message << "\n";
+    return 2;
+  }
+  if (a.threads && *a.threads < 0) {
+    std::cerr << "camx sweep: --threads must be >= 0, got " << *a.threads << "\n";
+    return 2;
   }
   a.force = r.count("force") > 0;
   a.quiet = r.count("quiet") > 0;

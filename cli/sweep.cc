@@ -169,6 +169,7 @@ int run_sweep(const SweepArgs& a) {
   auto loaded = read_sweep(a.file, true);
   if (!loaded) return bad("sweep", loaded.error().message);
   SweepSpec spec = std::move(*loaded);
+  if (a.threads) spec.threads = *a.threads;
   if (a.shards < 1 || a.shard < 1 || a.shard > a.shards) {
     return bad("sweep", "--shard must be i/n with 1 <= i <= n, got " + std::to_string(a.shard) + "/" + std::to_string(a.shards));
   }
@@ -199,7 +200,7 @@ int run_sweep(const SweepArgs& a) {
       if (!a.force) return bad("sweep", out_dir + " holds " + why + "; pass --force to move them aside and start over");
       const fs::path aside = out / ("replaced-" + utc_now());
       fs::create_directories(aside, ec);
-      for (const fs::path& p : {episodes, summary, manifest_path, scenario_copy}) {
+      for (const fs::path& p : {episodes, summary, out / "summary.md", manifest_path, scenario_copy}) {
         if (fs::exists(p)) fs::rename(p, aside / p.filename(), ec);
       }
       if (ec) return bad("sweep", "cannot move the old results into " + aside.string() + ": " + ec.message());
@@ -354,7 +355,8 @@ int run_sweep(const SweepArgs& a) {
     return 130;
   }
   std::string err;
-  if (!write_atomic(episodes, episodes_text(spec, rows), err) || !write_atomic(summary, sweep_summary(spec, rows), err)) {
+  if (!write_atomic(episodes, episodes_text(spec, rows), err) || !write_atomic(summary, sweep_summary(spec, rows), err) ||
+      !write_atomic(out / "summary.md", sweep_summary_markdown(spec, rows), err)) {
     std::cerr << "camx sweep: " << err << "\n";
     return 1;
   }
@@ -427,6 +429,7 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out_dir) 
   for (size_t p = 0; p < spec->points.size(); ++p) manifest["points"].push_back(point_json(*spec, static_cast<int>(p), wall[p]));
   if (ec || !write_atomic(out / "episodes.csv", episodes_text(*spec, rows), err) ||
       !write_atomic(out / "summary.csv", sweep_summary(*spec, rows), err) ||
+      !write_atomic(out / "summary.md", sweep_summary_markdown(*spec, rows), err) ||
       !write_atomic(out / "scenario.yaml", read_all(fs::path(dirs[0]) / "scenario.yaml"), err) ||
       !write_atomic(out / "manifest.json", manifest.dump(2) + "\n", err)) {
     std::cerr << "camx merge: " << (err.empty() ? "cannot create " + out_dir : err) << "\n";

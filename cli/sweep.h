@@ -11,6 +11,7 @@ struct SweepArgs {
   std::string file;
   std::optional<std::string> out;  // else the file's `out`
   int shard = 1, shards = 1;       // run the jobs j with j % shards == shard - 1
+  std::optional<int> threads;      // else the file's (results do not depend on it)
   bool force = false;              // move results of another scenario version aside
   bool quiet = false;
 };

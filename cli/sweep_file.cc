@@ -341,8 +341,18 @@ Result<SweepRow> parse_sweep_row(const SweepSpec& s, const std::string& line) {
   return row;
 }
 
-std::string sweep_summary(const SweepSpec& s, const std::vector<SweepRow>& rows) {
-  // rows grouped by (point, run) in canonical order, values as printed
+namespace {
+
+// one (point, run) of a summary
+struct SummaryGroup {
+  int point = 0, run = 0;
+  size_t episodes = 0;
+  MeanStd safety, reward, success, collisions;
+  double steps = 0, obstacles = 0;
+};
+
+// rows grouped by (point, run) in canonical order, from the values as printed
+std::vector<SummaryGroup> summarise(const std::vector<SweepRow>& rows) {
   std::map<std::pair<int, int>, std::map<int, std::vector<double>>> groups;
   for (const SweepRow& row : rows) {
     const std::vector<std::string> f = split_csv(row.line);
@@ -350,24 +360,54 @@ std::string sweep_summary(const SweepSpec& s, const std::vector<SweepRow>& rows)
     for (int k = 11; k < kRowFields; ++k) v.push_back(std::strtod(f[k].c_str(), nullptr));
     groups[{row.point, row.run}][row.case_index] = v;
   }
-  std::ostringstream o;
-  o << "point,env,setting,agents,min_obstacles,size,density,method,model,episodes,safety_rate_mean,"
-       "safety_rate_std,reward_mean,reward_std,success_rate_mean,success_rate_std,collisions_mean,collisions_std,"
-       "steps_mean,obstacles_mean\n";
+  std::vector<SummaryGroup> out;
   for (const auto& [key, cases] : groups) {
-    const SweepPoint& p = s.points[key.first];
-    const SweepRun& r = s.runs[key.second];
     // value columns: 0 obstacles, 1 steps, 2 safety, 3 reward, 4 success, 5 collisions
     std::vector<std::vector<double>> col(6);
     for (const auto& [k, v] : cases) {
       for (int c = 0; c < 6; ++c) col[c].push_back(v[c]);
     }
-    const MeanStd sa = mean_std(col[2]), re = mean_std(col[3]), su = mean_std(col[4]), co = mean_std(col[5]);
-    o << key.first << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ',' << p.size << ','
-      << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ',' << cases.size() << ','
-      << fmt6(sa.mean) << ',' << fmt6(sa.std) << ',' << fmt6(re.mean) << ',' << fmt6(re.std) << ',' << fmt6(su.mean)
-      << ',' << fmt6(su.std) << ',' << fmt6(co.mean) << ',' << fmt6(co.std) << ',' << fmt6(mean_std(col[1]).mean)
-      << ',' << fmt6(mean_std(col[0]).mean) << '\n';
+    out.push_back({key.first, key.second, cases.size(), mean_std(col[2]), mean_std(col[3]), mean_std(col[4]),
+                   mean_std(col[5]), mean_std(col[1]).mean, mean_std(col[0]).mean});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string sweep_summary(const SweepSpec& s, const std::vector<SweepRow>& rows) {
+  std::ostringstream o;
+  o << "point,env,setting,agents,min_obstacles,size,density,method,model,episodes,safety_rate_mean,"
+       "safety_rate_std,reward_mean,reward_std,success_rate_mean,success_rate_std,collisions_mean,collisions_std,"
+       "steps_mean,obstacles_mean\n";
+  for (const SummaryGroup& g : summarise(rows)) {
+    const SweepPoint& p = s.points[g.point];
+    const SweepRun& r = s.runs[g.run];
+    o << g.point << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ',' << p.size << ','
+      << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ',' << g.episodes << ','
+      << fmt6(g.safety.mean) << ',' << fmt6(g.safety.std) << ',' << fmt6(g.reward.mean) << ',' << fmt6(g.reward.std)
+      << ',' << fmt6(g.success.mean) << ',' << fmt6(g.success.std) << ',' << fmt6(g.collisions.mean) << ','
+      << fmt6(g.collisions.std) << ',' << fmt6(g.steps) << ',' << fmt6(g.obstacles) << '\n';
+  }
+  return o.str();
+}
+
+std::string sweep_summary_markdown(const SweepSpec& s, const std::vector<SweepRow>& rows) {
+  std::ostringstream o;
+  o << "# " << s.env << ", " << s.setting << " setting\n\n"
+    << "| agents | min obstacles | map | method | model | episodes | safety rate | reward | success rate | collisions | steps | obstacles |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  char buf[512];
+  for (const SummaryGroup& g : summarise(rows)) {
+    const SweepPoint& p = s.points[g.point];
+    const SweepRun& r = s.runs[g.run];
+    std::snprintf(buf, sizeof buf,
+                  "| %d | %s | %dx%d | %s | %s | %zu | %.5f +- %.5f | %.3f +- %.3f | %.3f +- %.3f | %.2f | %.1f | %.1f |\n",
+                  p.agents, p.obstacles >= 0 ? std::to_string(p.obstacles).c_str() : "-", p.size, p.size,
+                  method_name(r.method), r.model.empty() ? "-" : r.model.c_str(), g.episodes, g.safety.mean,
+                  g.safety.std, g.reward.mean, g.reward.std, g.success.mean, g.success.std, g.collisions.mean, g.steps,
+                  g.obstacles);
+    o << buf;
   }
   return o.str();
 }

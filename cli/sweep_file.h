@@ -86,6 +86,9 @@ inline int64_t sweep_job(const SweepSpec& s, int point, int run, int case_index)
 // holding the same rows gives the same bytes
 std::string sweep_summary(const SweepSpec& spec, const std::vector<SweepRow>& rows);
 
+// the same numbers as a Markdown table (summary.md)
+std::string sweep_summary_markdown(const SweepSpec& spec, const std::vector<SweepRow>& rows);
+
 // FNV-1a 64 of a file's bytes, as 16 hex digits ("" when it cannot be read)
 std::string file_fingerprint(const std::string& path);
 

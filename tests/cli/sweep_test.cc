@@ -172,10 +172,33 @@ TEST(SweepCli, ShardsMergedEqualTheUnshardedRunByteForByte) {
   EXPECT_NE(out.find("results of shard 1/3, not 2/3"), std::string::npos) << out;
   ASSERT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s2 " + dir + "/s3 --out " + dir + "/merged", &out), 0) << out;
   EXPECT_EQ(test::read_text(dir + "/merged/summary.csv"), test::read_text(dir + "/whole/summary.csv"));
+  EXPECT_EQ(test::read_text(dir + "/merged/summary.md"), test::read_text(dir + "/whole/summary.md"));
+  EXPECT_NE(test::read_text(dir + "/whole/summary.md").find("| 12 | - | 32x32 | greedy | - | 5 | "), std::string::npos);
   EXPECT_EQ(test::read_text(dir + "/merged/episodes.csv"), test::read_text(dir + "/whole/episodes.csv"));
   // an incomplete merge says what is missing
   ASSERT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s3 --out " + dir + "/part", &out), 0) << out;
   EXPECT_NE(out.find("10 of 30 episodes are still missing"), std::string::npos) << out;
+}
+
+TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
+  const std::string dir = test::temp_dir("sweep");
+  const std::string file = small_sweep(dir);
+  std::string out;
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/whole", &out), 0) << out;
+  const std::string script = std::string(CAMX_SOURCE_DIR) + "/scripts/slurm_sweep.sh";
+  for (int i = 1; i <= 2; ++i) {
+    ASSERT_EQ(test::run("CAMX=" + kCamx + " SLURM_ARRAY_TASK_ID=" + std::to_string(i) +
+                            " SLURM_ARRAY_TASK_COUNT=2 bash " + script + " " + file + " " + dir + "/array",
+                        &out),
+              0)
+        << out;
+    EXPECT_NE(out.find("shard " + std::to_string(i) + "/2"), std::string::npos) << out;
+  }
+  ASSERT_EQ(test::run(kCamx + " merge " + dir + "/array/shard-1 " + dir + "/array/shard-2 --out " + dir + "/m", &out), 0) << out;
+  EXPECT_EQ(test::read_text(dir + "/m/summary.csv"), test::read_text(dir + "/whole/summary.csv"));
+  // outside a job array it says so
+  EXPECT_NE(test::run("bash " + script + " " + file + " " + dir + "/array", &out), 0);
+  EXPECT_NE(out.find("not running as a Slurm array task"), std::string::npos) << out;
 }
 
 TEST(SweepCli, AChangedScenarioIntoAnOldDirectoryIsRefusedUnlessForced) {

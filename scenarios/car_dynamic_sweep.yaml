@@ -1,0 +1,14 @@
+# The paper's Car dynamic sweep: N agents on a floor(sqrt(16 N)) map at obstacle density 10
+# (saturated), 100 cases per point, CAM, the potential-field baseline and greedy.
+#   build/camx sweep scenarios/car_dynamic_sweep.yaml
+env: car
+setting: dynamic
+methods: [cam, potential-field, greedy]
+model: models/car.safetensors
+grid:
+  agents: [1, 3, 8, 16, 32, 64, 128, 256]
+cases: 100
+seed: 0
+max_steps: 512
+candidates: 2000
+out: runs/car_dynamic_sweep
