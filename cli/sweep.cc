@@ -144,6 +144,56 @@ Status check_scenes(const SweepSpec& spec, const Env& env) {
   return Ok{};
 }
 
+// DIR/traces/<file> of an episode
+std::string trace_name(const SweepSpec& spec, int point, int run, int case_index) {
+  const SweepRun& r = spec.runs[run];
+  std::ostringstream name;
+  name << 'p' << point << '-' << method_name(r.method) << (r.model.empty() ? "" : "-") << r.model << "-case" << case_index
+       << ".json";
+  return name.str();
+}
+
+// every state of an episode as JSON: the scene, then per state the agents' variables
+// (position first) and danger / goal flags
+json trace_json(const SweepSpec& spec, int point, int run, int case_index, const EpisodeResult& res) {
+  const EpisodeTrace& t = *res.trace;
+  const int N = t.n_agents, S = t.state_dim, P = t.pos_dim;
+  json obstacles = json::array(), goals = json::array(), states = json::array(), danger = json::array(),
+       at_goal = json::array();
+  const int rows = t.n_obstacles > 0 ? static_cast<int>(t.obstacle.size()) / t.n_obstacles : 0;
+  for (int o = 0; o < t.n_obstacles; ++o) {
+    json q = json::array();
+    for (int d = 0; d < rows; ++d) q.push_back(t.obstacle[static_cast<size_t>(d) * t.n_obstacles + o]);
+    obstacles.push_back(q);
+  }
+  for (int i = 0; i < N; ++i) {
+    json g = json::array();
+    for (int d = 0; d < P; ++d) g.push_back(t.goal[static_cast<size_t>(d) * N + i]);
+    goals.push_back(g);
+  }
+  for (int k = 0; k < t.states(); ++k) {
+    json frame = json::array(), dk = json::array(), gk = json::array();
+    const float* x = t.state.data() + static_cast<size_t>(k) * S * N;
+    for (int i = 0; i < N; ++i) {
+      json a = json::array();
+      for (int v = 0; v < S; ++v) a.push_back(x[static_cast<size_t>(v) * N + i]);
+      frame.push_back(a);
+      dk.push_back(t.danger[static_cast<size_t>(k) * N + i]);
+      gk.push_back(t.at_goal[static_cast<size_t>(k) * N + i]);
+    }
+    states.push_back(frame);
+    danger.push_back(dk);
+    at_goal.push_back(gk);
+  }
+  const SweepRun& r = spec.runs[run];
+  return {{"format", "camx-trace-1"}, {"env", spec.env}, {"setting", spec.setting}, {"point", point},
+          {"method", method_name(r.method)}, {"model", r.model}, {"case", case_index}, {"case_seed", res.case_seed},
+          {"agents", N}, {"map_size", t.map_size}, {"state_dim", S}, {"pos_dim", P},
+          {"safety_rate", res.metrics.safety_rate}, {"reward", res.metrics.reward},
+          {"success_rate", res.metrics.success_rate}, {"obstacles", obstacles}, {"goals", goals},
+          {"states", states}, {"danger", danger}, {"at_goal", at_goal}};
+}
+
 std::atomic<bool>* g_stop = nullptr;
 
 extern "C" void on_interrupt(int) {
@@ -296,16 +346,6 @@ int run_sweep(const SweepArgs& a) {
     for (int p = 0; p < static_cast<int>(spec.points.size()) && failure.empty() && !progress.stop; ++p) {
       const auto t0 = std::chrono::steady_clock::now();
       for (int r = 0; r < static_cast<int>(spec.runs.size()) && failure.empty() && !progress.stop; ++r) {
-        std::vector<uint64_t> seeds;
-        std::vector<int> case_of;
-        for (int k = 0; k < spec.cases; ++k) {
-          const int64_t j = sweep_job(spec, p, r, k);
-          if (j % a.shards == a.shard - 1 && !done.count(j)) {
-            seeds.push_back(spec.seed + k);
-            case_of.push_back(k);
-          }
-        }
-        if (seeds.empty()) continue;
         const SweepRun& run = spec.runs[r];
         const CamModel* model = nullptr;
         if (!run.model.empty()) {
@@ -316,13 +356,37 @@ int run_sweep(const SweepArgs& a) {
           }
           model = &cams[run.model];
         }
+        // the traced episodes first (they keep every state), then the others
+        for (const bool traced : {true, false}) {
+        std::vector<uint64_t> seeds;
+        std::vector<int> case_of;
+        for (int k = 0; k < spec.cases; ++k) {
+          const int64_t j = sweep_job(spec, p, r, k);
+          if (j % a.shards == a.shard - 1 && !done.count(j) && spec.traced(p, k) == traced) {
+            seeds.push_back(spec.seed + k);
+            case_of.push_back(k);
+          }
+        }
+        if (seeds.empty() || progress.stop || !failure.empty()) continue;
         EvalConfig cfg;
         cfg.scene = spec.points[p].scene;
         cfg.policy.method = run.method;
         cfg.policy.candidates = spec.candidates;
         cfg.max_steps = spec.max_steps;
         cfg.threads = spec.threads;
+        cfg.record = traced;
         auto st = run_cases(env, model, cfg, seeds, [&](size_t i, const EpisodeResult& res) {
+          if (res.trace) {
+            // the trace before the row: a row on disk always has its trace
+            std::error_code tec;
+            fs::create_directories(out / "traces", tec);
+            std::string terr;
+            if (!write_atomic(out / "traces" / trace_name(spec, p, r, case_of[i]), trace_json(spec, p, r, case_of[i], res).dump() + "\n", terr)) {
+              if (failure.empty()) failure = terr;
+              progress.stop = true;
+              return;
+            }
+          }
           SweepRow row{p, r, case_of[i], sweep_episode_row(spec, p, r, case_of[i], res.case_seed, res.obstacles, res.steps, res.metrics)};
           // one complete row per write, flushed: a kill leaves at most one torn line
           const std::string text = row.line + "\n";
@@ -332,6 +396,7 @@ int run_sweep(const SweepArgs& a) {
           ++ran;
         }, &progress);
         if (!st) failure = st.error().message;
+        }
       }
       wall[p] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!progress.stop) write_manifest(ran, "running");
@@ -348,7 +413,7 @@ int run_sweep(const SweepArgs& a) {
     std::cerr << "camx sweep: " << failure << "\n";
     return 1;
   }
-  if (progress.stop) {
+  if (progress.stop && failure.empty()) {
     write_manifest(ran, "interrupted");
     std::cerr << "camx sweep: interrupted; " << rows.size() << " finished episodes kept in " << episodes.string()
               << "; run the same command again to continue\n";

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,7 +25,8 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kTopKeys = {"env",     "setting",  "methods", "model",      "models",
                                            "grid",    "cases",    "seed",    "max_steps",  "candidates",
-                                           "threads", "out"};
+                                           "threads", "out",      "traces"};
+const std::vector<std::string> kTraceKeys = {"cases", "agents"};
 const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
 
 class Reader {
@@ -111,6 +113,7 @@ const std::vector<std::string>& sweep_keys() {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> k = kTopKeys;
     for (const auto& g : kGridKeys) k.push_back("grid." + g);
+    for (const auto& t : kTraceKeys) k.push_back("traces." + t);
     return k;
   }();
   return keys;
@@ -260,6 +263,32 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
       return r.at(grid["obstacles"], "key 'grid.obstacles': applies to the static setting only");
     }
   }
+  if (const YAML::Node traces = root["traces"]) {
+    if (!traces.IsMap() || !traces["cases"]) {
+      return r.at(traces, "key 'traces': expected a mapping with 'cases' (and optionally 'agents')");
+    }
+    for (const auto& kv : traces) {
+      if (auto st = r.unknown(kv.first, kTraceKeys); !st) return st.error();
+    }
+    auto tc = r.list<int>(traces["cases"], "traces.cases");
+    if (!tc) return tc.error();
+    for (int k : *tc) {
+      if (k < 0 || k >= s.cases) {
+        return r.at(traces["cases"], "key 'traces.cases': case " + std::to_string(k) + " is not in [0, cases)");
+      }
+    }
+    s.trace_cases = *tc;
+    if (traces["agents"]) {
+      auto ta = r.list<int>(traces["agents"], "traces.agents");
+      if (!ta) return ta.error();
+      for (int n : *ta) {
+        if (std::find(agents.begin(), agents.end(), n) == agents.end()) {
+          return r.at(traces["agents"], "key 'traces.agents': " + std::to_string(n) + " is not an agent count of the grid");
+        }
+      }
+      s.trace_agents = *ta;
+    }
+  }
   for (int n : agents) {
     for (int d : obstacles) {
       for (int size : sizes) {
@@ -285,6 +314,12 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     }
   }
   return s;
+}
+
+bool SweepSpec::traced(int point, int case_index) const {
+  if (std::find(trace_cases.begin(), trace_cases.end(), case_index) == trace_cases.end()) return false;
+  return trace_agents.empty() ||
+         std::find(trace_agents.begin(), trace_agents.end(), points[point].agents) != trace_agents.end();
 }
 
 std::string sweep_episode_header() {

@@ -48,6 +48,10 @@ struct SweepSpec {
   int candidates = 2000;
   int threads = 0;
   std::string out;  // the output directory the file names ("" when none)
+  // episodes whose every state is written to DIR/traces/ (for rendering): these case indices
+  // at the grid points with these agent counts (all points when empty)
+  std::vector<int> trace_cases, trace_agents;
+  bool traced(int point, int case_index) const;
   int64_t jobs() const { return static_cast<int64_t>(points.size()) * runs.size() * cases; }
 };
 

@@ -90,8 +90,26 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   EnvScratch env_scratch;
   EpisodeTally tally(N);
 
+  std::shared_ptr<EpisodeTrace> trace;
+  if (cfg.record) {
+    trace = std::make_shared<EpisodeTrace>();
+    trace->n_agents = N;
+    trace->n_obstacles = ep.n_obstacles;
+    trace->state_dim = ep.state_dim;
+    trace->pos_dim = ep.pos_dim;
+    trace->map_size = ep.map_size;
+    trace->goal = ep.goal;
+    trace->obstacle = ep.obstacle;
+  }
+  auto keep = [&] {
+    if (!trace) return;
+    trace->state.insert(trace->state.end(), ep.state.begin(), ep.state.end());
+    trace->danger.insert(trace->danger.end(), danger.begin(), danger.end());
+    trace->at_goal.insert(trace->at_goal.end(), at_goal.begin(), at_goal.end());
+  };
   env.check(ep, danger.data(), at_goal.data(), env_scratch);
   bool done = tally.observe(danger.data(), at_goal.data());
+  keep();
   int steps = 0;
   while (!done && steps < cfg.max_steps) {
     if (progress && progress->stop.load(std::memory_order_relaxed)) break;
@@ -107,6 +125,7 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     ++steps;
     env.check(ep, danger.data(), at_goal.data(), env_scratch);
     done = tally.observe(danger.data(), at_goal.data());
+    keep();
     if (progress) progress->agent_steps.fetch_add(N, std::memory_order_relaxed);
   }
 
@@ -117,6 +136,7 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   r.steps = steps;
   r.metrics = tally.finish();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.trace = std::move(trace);
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "core/cam_model.h"
@@ -22,6 +23,19 @@ struct EvalConfig {
   uint64_t seed = 0;   // case k runs with case seed (seed + k)
   int max_steps = 512;
   int threads = 0;     // 0: all cores
+  bool record = false; // keep every state of each episode (EpisodeResult::trace)
+};
+
+// Every state of one episode (for rendering): the scene, then per state the agents' variables
+// and flags. State t is the one after t steps; the last is the final state.
+struct EpisodeTrace {
+  int n_agents = 0, n_obstacles = 0, state_dim = 0, pos_dim = 0;
+  float map_size = 0;
+  std::vector<float> goal;      // (pos_dim x n_agents)
+  std::vector<float> obstacle;  // as Episode::obstacle
+  std::vector<float> state;     // (states x state_dim x n_agents)
+  std::vector<uint8_t> danger, at_goal;  // (states x n_agents)
+  int states() const { return n_agents > 0 ? static_cast<int>(danger.size()) / n_agents : 0; }
 };
 
 struct EpisodeResult {
@@ -31,6 +45,7 @@ struct EpisodeResult {
   int steps = 0;
   EpisodeMetrics metrics;
   double wall_seconds = 0;
+  std::shared_ptr<const EpisodeTrace> trace;  // with EvalConfig::record
 };
 
 // counters the caller may read from another thread while the engine runs, and a stop flag it

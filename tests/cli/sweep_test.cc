@@ -5,10 +5,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "core/cam_model.h"
@@ -199,6 +203,52 @@ TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
   // outside a job array it says so
   EXPECT_NE(test::run("bash " + script + " " + file + " " + dir + "/array", &out), 0);
   EXPECT_NE(out.find("not running as a Slurm array task"), std::string::npos) << out;
+}
+
+TEST(SweepCli, TracesHoldEveryStateOfTheChosenEpisodes) {
+  const std::string dir = test::temp_dir("sweep");
+  const std::string file = write_sweep(dir, "env: car\nsetting: mixed\nmethods: [cam, greedy]\nmodel: " + kModel +
+                                                "\ngrid:\n  agents: [2, 6]\ncases: 3\nmax_steps: 30\ncandidates: 64\n"
+                                                "traces:\n  cases: [1]\n  agents: [6]\n");
+  std::string out;
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/o", &out), 0) << out;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir + "/o/traces")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names, (std::vector<std::string>{"p1-cam-car-case1.json", "p1-greedy-case1.json"}));
+  const auto t = nlohmann::json::parse(test::read_text(dir + "/o/traces/p1-greedy-case1.json"));
+  EXPECT_EQ(t["format"], "camx-trace-1");
+  EXPECT_EQ(t["agents"], 6);
+  EXPECT_EQ(t["case_seed"], 1);
+  ASSERT_EQ(t["goals"].size(), 6u);
+  // the row of that episode: steps + 1 states, and the trace's collisions are the row's
+  const std::string csv = test::read_text(dir + "/o/episodes.csv");
+  const std::string key = "1,car,mixed,6,-1,32,1,greedy,,1,1,";
+  const size_t at = csv.find(key);
+  ASSERT_NE(at, std::string::npos) << csv;
+  std::stringstream row(csv.substr(at + key.size()));
+  std::string obstacles, steps, safety, reward, success, collisions;
+  std::getline(row, obstacles, ',');
+  std::getline(row, steps, ',');
+  std::getline(row, safety, ',');
+  std::getline(row, reward, ',');
+  std::getline(row, success, ',');
+  std::getline(row, collisions, '\n');
+  ASSERT_EQ(t["states"].size(), static_cast<size_t>(std::stoi(steps) + 1));
+  EXPECT_EQ(t["obstacles"].size(), static_cast<size_t>(std::stoi(obstacles)));
+  int dangers = 0;
+  for (const auto& d : t["danger"]) {
+    for (const auto& v : d) dangers += v.get<int>();
+  }
+  EXPECT_EQ(dangers, std::stoi(collisions));
+  // consecutive states of an agent are one car step apart (speed 0.05)
+  const auto& s0 = t["states"][0][2];
+  const auto& s1 = t["states"][1][2];
+  EXPECT_NEAR(std::hypot(s1[0].get<double>() - s0[0].get<double>(), s1[1].get<double>() - s0[1].get<double>()), 0.05, 1e-5);
+  // a trace key that names no grid agent count is refused
+  const std::string badf = write_sweep(dir, "env: car\nsetting: mixed\nmethods: [greedy]\ngrid:\n  agents: [2]\ntraces:\n  cases: [0]\n  agents: [5]\n", "bad.yaml");
+  EXPECT_EQ(test::run(kCamx + " check " + badf, &out), 2);
+  EXPECT_NE(out.find("bad.yaml:8:11: key 'traces.agents': 5 is not an agent count of the grid"), std::string::npos) << out;
 }
 
 TEST(SweepCli, AChangedScenarioIntoAnOldDirectoryIsRefusedUnlessForced) {
