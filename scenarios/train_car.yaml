@@ -21,15 +21,15 @@ gamma_pair: 0.01
 lambda: 0.1
 # admissible at evaluation: phi > threshold (rollouts during training use 0)
 threshold: 0.02
-# validation on 50 fixed scenes of the mixed setting with 64 agents (~10^6 agent-states, so the
-# unsafe rate separates checkpoints; 50 training scenes hold ~10^4) every 400 episodes, with a
-# checkpoint; the model written is the best validation's; the lr halves after 2 validations
-# without a new best
+# validation on 50 fixed training-distribution scenes every 400 episodes (and a checkpoint);
+# model.safetensors is the best validation's weights, checkpoint.safetensors the final ones
+# (camx's shipped Car model; see the README); the lr halves after 2 validations without a new
+# best. `validation_setting: mixed` with `validation_agents: 64` and `validation_max_steps: 512`
+# ranks checkpoints on ~10^6 agent-states instead of ~10^4 (see the README).
 validate_every: 400
 validation_scenes: 50
-validation_setting: mixed
-validation_agents: 64
-validation_max_steps: 512
+validation_setting: train
+validation_max_steps: 256
 plateau_patience: 2
 plateau_factor: 0.5
 min_lr: 1.0e-5
