@@ -216,4 +216,16 @@ TEST(EvalCli, ReferenceModelIsSafeWhereGreedyIsNot) {
   EXPECT_GT(summary_value(dir + "/cam", "success_rate_mean"), 0.9);
 }
 
+TEST(EvalCli, PotentialFieldBaselineNeedsNoModelAndAvoidsWhatGreedyHits) {
+  const std::string dir = test::temp_dir("cli");
+  const std::string common = " --setting mixed --agents 32 --cases 3 --max-steps 120 --candidates 200 --quiet";
+  ASSERT_EQ(camx("eval --method potential-field --model /nonexistent.safetensors" + common + " --out " + dir + "/pf"), 0);
+  ASSERT_EQ(camx("eval --method greedy" + common + " --out " + dir + "/greedy"), 0);
+  const double pf = summary_value(dir + "/pf", "safety_rate_mean");
+  const double greedy = summary_value(dir + "/greedy", "safety_rate_mean");
+  // the repulsive term keeps agents off obstacles and each other that greedy drives into
+  EXPECT_GT(pf, greedy + 0.05);
+  EXPECT_GT(pf, 0.99);
+}
+
 }  // namespace camx

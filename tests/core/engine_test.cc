@@ -15,6 +15,9 @@ thread_local bool g_counting = false;
 thread_local long g_allocations = 0;
 }  // namespace
 
+// The replacement operator new below takes its memory from malloc, so free is the matching
+// release; GCC cannot see that once it inlines both into a caller.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   if (g_counting) ++g_allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -95,6 +98,50 @@ TEST(Engine, ResultsDoNotDependOnTheThreadCount) {
       EXPECT_EQ((*r)[k].metrics.reward, base[k].metrics.reward);
     }
   }
+}
+
+TEST(Engine, RunCasesReportsEachListedCaseAsRunEpisodesComputesIt) {
+  CarEnv car;
+  const CamModel model = make_random_cam_model(16, 3, 9, 1, 9, "car", 0.0f);
+  EvalConfig cfg;
+  cfg.scene = *setting_params(car.spec(), "mixed", 12, -1);
+  cfg.scene.size = 8;
+  cfg.cases = 6;
+  cfg.max_steps = 40;
+  cfg.threads = 2;
+  auto all = run_episodes(car, &model, cfg);
+  ASSERT_TRUE(all.ok());
+  // cases 4, 1 and 5 only, in that order; with the states recorded
+  const std::vector<uint64_t> seeds = {4, 1, 5};
+  cfg.record = true;
+  std::vector<int> reported(seeds.size(), 0);
+  auto st = run_cases(car, &model, cfg, seeds, [&](size_t k, const EpisodeResult& r) {
+    ++reported[k];
+    const EpisodeResult& want = (*all)[seeds[k]];
+    EXPECT_EQ(r.case_seed, seeds[k]);
+    EXPECT_EQ(r.steps, want.steps);
+    EXPECT_EQ(r.metrics.collisions, want.metrics.collisions);
+    EXPECT_EQ(r.metrics.reward, want.metrics.reward);
+    ASSERT_TRUE(r.trace);
+    EXPECT_EQ(r.trace->states(), r.steps + 1);
+    int64_t dangers = 0;
+    for (uint8_t d : r.trace->danger) dangers += d;
+    EXPECT_EQ(dangers, r.metrics.collisions);
+  });
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(reported, (std::vector<int>{1, 1, 1}));
+  // with the stop flag set, nothing is reported
+  EngineProgress progress;
+  progress.stop = true;
+  int after_stop = 0;
+  ASSERT_TRUE(run_cases(car, &model, cfg, seeds, [&](size_t, const EpisodeResult&) { ++after_stop; }, &progress).ok());
+  EXPECT_EQ(after_stop, 0);
+  // a scene that cannot be generated is an error naming its case seed
+  EvalConfig bad = cfg;
+  bad.scene = *setting_params(car.spec(), "static", 3, 500);
+  auto err = run_cases(car, &model, bad, {7}, [](size_t, const EpisodeResult&) {});
+  ASSERT_FALSE(err.ok());
+  EXPECT_NE(err.error().message.find("case seed 7"), std::string::npos) << err.error().message;
 }
 
 }  // namespace camx
