@@ -85,7 +85,7 @@ int run_eval(const EvalArgs& a) {
   if (auto st = validate_scene_params(*params); !st) return bad(st.error().message);
 
   CamModel cam;
-  const bool needs_model = *m == Method::kCam || *m == Method::kCamNoDecomp;
+  const bool needs_model = uses_model(*m);
   if (needs_model) {
     if (!o.model) {
       r.model = "scenarios/models/" + r.env + ".safetensors";

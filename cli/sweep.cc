@@ -66,7 +66,8 @@ json machine() {
   std::string cpu;
   std::ifstream info("/proc/cpuinfo");
   for (std::string line; cpu.empty() && std::getline(info, line);) {
-    if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) cpu = line.substr(line.find(':') + 2);
+    if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos)
+      cpu = line.substr(line.find(':') + 2);
   }
   return {{"hostname", host}, {"cpus", std::thread::hardware_concurrency()}, {"cpu_model", cpu}};
 }
@@ -83,7 +84,9 @@ Result<std::vector<SweepRow>> read_rows(const SweepSpec& spec, const fs::path& p
       std::error_code ec;
       fs::resize_file(path, keep, ec);
       if (ec) return Error{path.string() + ": cannot cut its torn last line: " + ec.message()};
-      std::cerr << "camx sweep: " << path.string() << ": removed a torn last line (an episode cut by an interruption; it runs again)\n";
+      std::cerr
+          << "camx sweep: " << path.string()
+          << ": removed a torn last line (an episode cut by an interruption; it runs again)\n";
     }
     text.resize(keep);
   }
@@ -95,7 +98,8 @@ Result<std::vector<SweepRow>> read_rows(const SweepSpec& spec, const fs::path& p
     ++n;
     if (n == 1) {
       if (line != sweep_episode_header()) {
-        return Error{path.string() + ":1: not the header of a sweep's episodes.csv (expected '" + sweep_episode_header() + "')"};
+        return Error{path.string() + ":1: not the header of a sweep's episodes.csv (expected '" +
+                     sweep_episode_header() + "')"};
       }
       continue;
     }
@@ -112,7 +116,8 @@ Result<std::vector<SweepRow>> read_rows(const SweepSpec& spec, const fs::path& p
 // rows in canonical (job) order, as a whole file
 std::string episodes_text(const SweepSpec& spec, std::vector<SweepRow> rows) {
   std::sort(rows.begin(), rows.end(), [&](const SweepRow& a, const SweepRow& b) {
-    return sweep_job(spec, a.point, a.run, a.case_index) < sweep_job(spec, b.point, b.run, b.case_index);
+    return sweep_job(spec, a.point, a.run, a.case_index) <
+           sweep_job(spec, b.point, b.run, b.case_index);
   });
   std::string text = sweep_episode_header() + "\n";
   for (const SweepRow& r : rows) text += r.line + "\n";
@@ -121,8 +126,8 @@ std::string episodes_text(const SweepSpec& spec, std::vector<SweepRow> rows) {
 
 json point_json(const SweepSpec& spec, int p, double wall) {
   const SweepPoint& pt = spec.points[p];
-  return {{"point", p}, {"agents", pt.agents}, {"min_obstacles", pt.obstacles}, {"size", pt.size},
-          {"density", pt.density}, {"wall_s", wall}};
+  return {{"point", p},      {"agents", pt.agents},   {"min_obstacles", pt.obstacles},
+          {"size", pt.size}, {"density", pt.density}, {"wall_s", wall}};
 }
 
 // every scene of the sweep can be generated (before any episode runs)
@@ -132,8 +137,9 @@ Status check_scenes(const SweepSpec& spec, const Env& env) {
     for (int k = 0; k < spec.cases && errors[p].empty(); ++k) {
       auto scene = env.make_scene(spec.points[p].scene, spec.seed + k);
       if (!scene) {
-        errors[p] = spec.path + ": grid point " + std::to_string(p) + " (agents " + std::to_string(spec.points[p].agents) +
-                    ", obstacles " + std::to_string(spec.points[p].obstacles) + "), case seed " +
+        errors[p] = spec.path + ": grid point " + std::to_string(p) + " (agents " +
+                    std::to_string(spec.points[p].agents) + ", obstacles " +
+                    std::to_string(spec.points[p].obstacles) + "), case seed " +
                     std::to_string(spec.seed + k) + ": " + scene.error().message;
       }
     }
@@ -148,22 +154,24 @@ Status check_scenes(const SweepSpec& spec, const Env& env) {
 std::string trace_name(const SweepSpec& spec, int point, int run, int case_index) {
   const SweepRun& r = spec.runs[run];
   std::ostringstream name;
-  name << 'p' << point << '-' << method_name(r.method) << (r.model.empty() ? "" : "-") << r.model << "-case" << case_index
-       << ".json";
+  name << 'p' << point << '-' << method_name(r.method) << (r.model.empty() ? "" : "-") << r.model
+       << "-case" << case_index << ".json";
   return name.str();
 }
 
 // every state of an episode as JSON: the scene, then per state the agents' variables
 // (position first) and danger / goal flags
-json trace_json(const SweepSpec& spec, int point, int run, int case_index, const EpisodeResult& res) {
+json trace_json(const SweepSpec& spec, int point, int run, int case_index,
+                const EpisodeResult& res) {
   const EpisodeTrace& t = *res.trace;
   const int N = t.n_agents, S = t.state_dim, P = t.pos_dim;
-  json obstacles = json::array(), goals = json::array(), states = json::array(), danger = json::array(),
-       at_goal = json::array();
+  json obstacles = json::array(), goals = json::array(), states = json::array(),
+       danger = json::array(), at_goal = json::array();
   const int rows = t.n_obstacles > 0 ? static_cast<int>(t.obstacle.size()) / t.n_obstacles : 0;
   for (int o = 0; o < t.n_obstacles; ++o) {
     json q = json::array();
-    for (int d = 0; d < rows; ++d) q.push_back(t.obstacle[static_cast<size_t>(d) * t.n_obstacles + o]);
+    for (int d = 0; d < rows; ++d)
+      q.push_back(t.obstacle[static_cast<size_t>(d) * t.n_obstacles + o]);
     obstacles.push_back(q);
   }
   for (int i = 0; i < N; ++i) {
@@ -186,12 +194,26 @@ json trace_json(const SweepSpec& spec, int point, int run, int case_index, const
     at_goal.push_back(gk);
   }
   const SweepRun& r = spec.runs[run];
-  return {{"format", "camx-trace-1"}, {"env", spec.env}, {"setting", spec.setting}, {"point", point},
-          {"method", method_name(r.method)}, {"model", r.model}, {"case", case_index}, {"case_seed", res.case_seed},
-          {"agents", N}, {"map_size", t.map_size}, {"state_dim", S}, {"pos_dim", P},
-          {"safety_rate", res.metrics.safety_rate}, {"reward", res.metrics.reward},
-          {"success_rate", res.metrics.success_rate}, {"obstacles", obstacles}, {"goals", goals},
-          {"states", states}, {"danger", danger}, {"at_goal", at_goal}};
+  return {{"format", "camx-trace-1"},
+          {"env", spec.env},
+          {"setting", spec.setting},
+          {"point", point},
+          {"method", method_name(r.method)},
+          {"model", r.model},
+          {"case", case_index},
+          {"case_seed", res.case_seed},
+          {"agents", N},
+          {"map_size", t.map_size},
+          {"state_dim", S},
+          {"pos_dim", P},
+          {"safety_rate", res.metrics.safety_rate},
+          {"reward", res.metrics.reward},
+          {"success_rate", res.metrics.success_rate},
+          {"obstacles", obstacles},
+          {"goals", goals},
+          {"states", states},
+          {"danger", danger},
+          {"at_goal", at_goal}};
 }
 
 std::atomic<bool>* g_stop = nullptr;
@@ -208,10 +230,11 @@ extern "C" void on_interrupt(int) {
 int run_check(const std::string& file) {
   auto spec = read_sweep(file, true);
   if (!spec) return bad("check", spec.error().message);
-  if (auto st = check_scenes(*spec, *find_env(spec->env)); !st) return bad("check", st.error().message);
-  std::cout << file << ": ok; env " << spec->env << ", setting " << spec->setting << ", " << spec->points.size()
-            << " grid points x " << spec->runs.size() << " runs x " << spec->cases << " cases = " << spec->jobs()
-            << " episodes\n";
+  if (auto st = check_scenes(*spec, *find_env(spec->env)); !st)
+    return bad("check", st.error().message);
+  std::cout << file << ": ok; env " << spec->env << ", setting " << spec->setting << ", "
+            << spec->points.size() << " grid points x " << spec->runs.size() << " runs x "
+            << spec->cases << " cases = " << spec->jobs() << " episodes\n";
   return 0;
 }
 
@@ -221,18 +244,22 @@ int run_sweep(const SweepArgs& a) {
   SweepSpec spec = std::move(*loaded);
   if (a.threads) spec.threads = *a.threads;
   if (a.shards < 1 || a.shard < 1 || a.shard > a.shards) {
-    return bad("sweep", "--shard must be i/n with 1 <= i <= n, got " + std::to_string(a.shard) + "/" + std::to_string(a.shards));
+    return bad("sweep", "--shard must be i/n with 1 <= i <= n, got " + std::to_string(a.shard) +
+                            "/" + std::to_string(a.shards));
   }
   const std::string out_dir = a.out ? *a.out : spec.out;
-  if (out_dir.empty()) return bad("sweep", a.file + ": no output directory: pass --out DIR or add 'out:' to the file");
+  if (out_dir.empty())
+    return bad("sweep", a.file + ": no output directory: pass --out DIR or add 'out:' to the file");
   const Env& env = *find_env(spec.env);
   if (auto st = check_scenes(spec, env); !st) return bad("sweep", st.error().message);
 
   const fs::path out(out_dir), episodes = out / "episodes.csv", summary = out / "summary.csv",
-                 manifest_path = out / "manifest.json", scenario_copy = out / "scenario.yaml";
+                               manifest_path = out / "manifest.json",
+                               scenario_copy = out / "scenario.yaml";
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) return bad("sweep", "cannot create the output directory " + out_dir + ": " + ec.message());
+  if (ec)
+    return bad("sweep", "cannot create the output directory " + out_dir + ": " + ec.message());
   const std::string hash = file_fingerprint(a.file);
   const std::string shard = std::to_string(a.shard) + "/" + std::to_string(a.shards);
   json manifest = json::object();
@@ -245,20 +272,29 @@ int run_sweep(const SweepArgs& a) {
     const std::string old_hash = manifest.value("/scenario/fnv1a64"_json_pointer, std::string());
     const std::string old_shard = manifest.value("shard", std::string("1/1"));
     if (old_hash != hash || old_shard != shard) {
-      const std::string why = old_hash != hash ? "results of another version of the scenario file (fingerprint " + old_hash + ", now " + hash + ")"
-                                               : "results of shard " + old_shard + ", not " + shard;
-      if (!a.force) return bad("sweep", out_dir + " holds " + why + "; pass --force to move them aside and start over");
+      const std::string why =
+          old_hash != hash ? "results of another version of the scenario file (fingerprint " +
+                                 old_hash + ", now " + hash + ")"
+                           : "results of shard " + old_shard + ", not " + shard;
+      if (!a.force)
+        return bad("sweep",
+                   out_dir + " holds " + why + "; pass --force to move them aside and start over");
       const fs::path aside = out / ("replaced-" + utc_now());
       fs::create_directories(aside, ec);
-      for (const fs::path& p : {episodes, summary, out / "summary.md", manifest_path, scenario_copy}) {
+      for (const fs::path& p :
+           {episodes, summary, out / "summary.md", manifest_path, scenario_copy}) {
         if (fs::exists(p)) fs::rename(p, aside / p.filename(), ec);
       }
-      if (ec) return bad("sweep", "cannot move the old results into " + aside.string() + ": " + ec.message());
+      if (ec)
+        return bad("sweep",
+                   "cannot move the old results into " + aside.string() + ": " + ec.message());
       std::cerr << "camx sweep: moved the old results into " << aside.string() << "\n";
       manifest = json::object();
     }
   } else if (fs::exists(episodes)) {
-    return bad("sweep", episodes.string() + " exists without a manifest.json; refusing to mix results (move it away)");
+    return bad("sweep",
+               episodes.string() +
+                   " exists without a manifest.json; refusing to mix results (move it away)");
   }
   auto old_rows = read_rows(spec, episodes, true);
   if (!old_rows) return bad("sweep", old_rows.error().message);
@@ -275,13 +311,16 @@ int run_sweep(const SweepArgs& a) {
     }
   }
   json models = json::object();
-  for (const SweepModel& m : spec.models) models[m.name] = {{"path", m.path}, {"fnv1a64", file_fingerprint(m.path)}};
+  for (const SweepModel& m : spec.models)
+    models[m.name] = {{"path", m.path}, {"fnv1a64", file_fingerprint(m.path)}};
   json sessions = manifest.value("sessions", json::array());
-  json session = {{"start", utc_now()}, {"threads", spec.threads}, {"episodes_run", 0}, {"status", "running"}};
+  json session = {
+      {"start", utc_now()}, {"threads", spec.threads}, {"episodes_run", 0}, {"status", "running"}};
   auto write_manifest = [&](int64_t run_now, const std::string& status) {
     json m = {{"camx_version", CAMX_VERSION},
               {"git_revision", git_revision()},
-              {"scenario", {{"path", fs::absolute(a.file).lexically_normal().string()}, {"fnv1a64", hash}}},
+              {"scenario",
+               {{"path", fs::absolute(a.file).lexically_normal().string()}, {"fnv1a64", hash}}},
               {"models", models},
               {"machine", machine()},
               {"threads", spec.threads},
@@ -303,7 +342,8 @@ int run_sweep(const SweepArgs& a) {
     }
     m["wall_s"] = total;
     std::string err;
-    if (!write_atomic(manifest_path, m.dump(2) + "\n", err)) std::cerr << "camx sweep: " << err << "\n";
+    if (!write_atomic(manifest_path, m.dump(2) + "\n", err))
+      std::cerr << "camx sweep: " << err << "\n";
   };
   {
     std::string err;
@@ -312,13 +352,14 @@ int run_sweep(const SweepArgs& a) {
   write_manifest(0, "running");
 
   // this shard's missing episodes
+  auto pending = [&](int p, int r, int k) {
+    const int64_t j = sweep_job(spec, p, r, k);
+    return j % a.shards == a.shard - 1 && !done.count(j);
+  };
   int64_t todo = 0;
   for (int p = 0; p < static_cast<int>(spec.points.size()); ++p) {
     for (int r = 0; r < static_cast<int>(spec.runs.size()); ++r) {
-      for (int k = 0; k < spec.cases; ++k) {
-        const int64_t j = sweep_job(spec, p, r, k);
-        todo += j % a.shards == a.shard - 1 && !done.count(j);
-      }
+      for (int k = 0; k < spec.cases; ++k) todo += pending(p, r, k);
     }
   }
   const bool fresh = !fs::exists(episodes);
@@ -329,73 +370,75 @@ int run_sweep(const SweepArgs& a) {
     std::fflush(f);
   }
   if (!a.quiet) {
-    std::cerr << "camx sweep: " << a.file << ": " << spec.points.size() << " grid points x " << spec.runs.size()
-              << " runs x " << spec.cases << " cases; shard " << shard << ": " << todo << " episodes to run, "
-              << done.size() << " already in " << episodes.string() << "\n";
+    std::cerr << "camx sweep: " << a.file << ": " << spec.points.size() << " grid points x "
+              << spec.runs.size() << " runs x " << spec.cases << " cases; shard " << shard << ": "
+              << todo << " episodes to run, " << done.size() << " already in " << episodes.string()
+              << "\n";
   }
 
   EngineProgress progress;
   g_stop = &progress.stop;
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
-  std::map<std::string, CamModel> cams;
   std::string failure;
   int64_t ran = 0;
   {
     ProgressLine line(progress, todo, !a.quiet, "episodes");
-    for (int p = 0; p < static_cast<int>(spec.points.size()) && failure.empty() && !progress.stop; ++p) {
+    for (int p = 0; p < static_cast<int>(spec.points.size()) && failure.empty() && !progress.stop;
+         ++p) {
       const auto t0 = std::chrono::steady_clock::now();
-      for (int r = 0; r < static_cast<int>(spec.runs.size()) && failure.empty() && !progress.stop; ++r) {
+      for (int r = 0; r < static_cast<int>(spec.runs.size()) && failure.empty() && !progress.stop;
+           ++r) {
         const SweepRun& run = spec.runs[r];
         const CamModel* model = nullptr;
-        if (!run.model.empty()) {
-          if (!cams.count(run.model)) {
-            for (const SweepModel& m : spec.models) {
-              if (m.name == run.model) cams[run.model] = *load_cam_model(m.path);
-            }
-          }
-          model = &cams[run.model];
+        for (const SweepModel& m : spec.models) {
+          if (m.name == run.model) model = m.model.get();
         }
         // the traced episodes first (they keep every state), then the others
         for (const bool traced : {true, false}) {
-        std::vector<uint64_t> seeds;
-        std::vector<int> case_of;
-        for (int k = 0; k < spec.cases; ++k) {
-          const int64_t j = sweep_job(spec, p, r, k);
-          if (j % a.shards == a.shard - 1 && !done.count(j) && spec.traced(p, k) == traced) {
-            seeds.push_back(spec.seed + k);
-            case_of.push_back(k);
-          }
-        }
-        if (seeds.empty() || progress.stop || !failure.empty()) continue;
-        EvalConfig cfg;
-        cfg.scene = spec.points[p].scene;
-        cfg.policy.method = run.method;
-        cfg.policy.candidates = spec.candidates;
-        cfg.max_steps = spec.max_steps;
-        cfg.threads = spec.threads;
-        cfg.record = traced;
-        auto st = run_cases(env, model, cfg, seeds, [&](size_t i, const EpisodeResult& res) {
-          if (res.trace) {
-            // the trace before the row: a row on disk always has its trace
-            std::error_code tec;
-            fs::create_directories(out / "traces", tec);
-            std::string terr;
-            if (!write_atomic(out / "traces" / trace_name(spec, p, r, case_of[i]), trace_json(spec, p, r, case_of[i], res).dump() + "\n", terr)) {
-              if (failure.empty()) failure = terr;
-              progress.stop = true;
-              return;
+          std::vector<uint64_t> seeds;
+          std::vector<int> case_of;
+          for (int k = 0; k < spec.cases; ++k) {
+            if (pending(p, r, k) && spec.traced(p, k) == traced) {
+              seeds.push_back(spec.seed + k);
+              case_of.push_back(k);
             }
           }
-          SweepRow row{p, r, case_of[i], sweep_episode_row(spec, p, r, case_of[i], res.case_seed, res.obstacles, res.steps, res.metrics)};
-          // one complete row per write, flushed: a kill leaves at most one torn line
-          const std::string text = row.line + "\n";
-          std::fwrite(text.data(), 1, text.size(), f);
-          std::fflush(f);
-          rows.push_back(std::move(row));
-          ++ran;
-        }, &progress);
-        if (!st) failure = st.error().message;
+          if (seeds.empty() || progress.stop || !failure.empty()) continue;
+          EvalConfig cfg;
+          cfg.scene = spec.points[p].scene;
+          cfg.policy.method = run.method;
+          cfg.policy.candidates = spec.candidates;
+          cfg.max_steps = spec.max_steps;
+          cfg.threads = spec.threads;
+          cfg.record = traced;
+          auto st = run_cases(
+              env, model, cfg, seeds,
+              [&](size_t i, const EpisodeResult& res) {
+                if (res.trace) {
+                  // the trace before the row: a row on disk always has its trace
+                  std::error_code tec;
+                  fs::create_directories(out / "traces", tec);
+                  std::string terr;
+                  if (!write_atomic(out / "traces" / trace_name(spec, p, r, case_of[i]),
+                                    trace_json(spec, p, r, case_of[i], res).dump() + "\n", terr)) {
+                    if (failure.empty()) failure = terr;
+                    progress.stop = true;
+                    return;
+                  }
+                }
+                SweepRow row{p, r, case_of[i],
+                             sweep_episode_row(spec, p, r, case_of[i], res.case_seed, res.obstacles,
+                                               res.steps, res.metrics)};
+                // one complete row per write, flushed: a kill leaves at most one torn line
+                const std::string text = row.line + "\n";
+                std::fwrite(text.data(), 1, text.size(), f);
+                std::fflush(f);
+                rows.push_back(std::move(row));
+                ++ran;
+              },
+              &progress);
+          if (!st) failure = st.error().message;
         }
       }
       wall[p] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -415,12 +458,13 @@ int run_sweep(const SweepArgs& a) {
   }
   if (progress.stop && failure.empty()) {
     write_manifest(ran, "interrupted");
-    std::cerr << "camx sweep: interrupted; " << rows.size() << " finished episodes kept in " << episodes.string()
-              << "; run the same command again to continue\n";
+    std::cerr << "camx sweep: interrupted; " << rows.size() << " finished episodes kept in "
+              << episodes.string() << "; run the same command again to continue\n";
     return 130;
   }
   std::string err;
-  if (!write_atomic(episodes, episodes_text(spec, rows), err) || !write_atomic(summary, sweep_summary(spec, rows), err) ||
+  if (!write_atomic(episodes, episodes_text(spec, rows), err) ||
+      !write_atomic(summary, sweep_summary(spec, rows), err) ||
       !write_atomic(out / "summary.md", sweep_summary_markdown(spec, rows), err)) {
     std::cerr << "camx sweep: " << err << "\n";
     return 1;
@@ -445,7 +489,8 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out_dir) 
     try {
       m = json::parse(read_all(dir / "manifest.json"));
     } catch (const json::exception& e) {
-      return bad("merge", (dir / "manifest.json").string() + ": missing or not valid JSON (" + e.what() + ")");
+      return bad("merge", (dir / "manifest.json").string() + ": missing or not valid JSON (" +
+                              e.what() + ")");
     }
     const std::string h = m.value("/scenario/fnv1a64"_json_pointer, std::string());
     if (!spec) {
@@ -455,7 +500,8 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out_dir) 
       hash = h;
       wall.assign(spec->points.size(), 0.0);
     } else if (h != hash) {
-      return bad("merge", d + " holds results of another scenario (fingerprint " + h + ", not " + hash + ")");
+      return bad("merge", d + " holds results of another scenario (fingerprint " + h + ", not " +
+                              hash + ")");
     }
     for (const auto& s : m.value("sessions", json::array())) {
       json t = s;
@@ -473,7 +519,10 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out_dir) 
       const int64_t j = sweep_job(*spec, r.point, r.run, r.case_index);
       auto it = by_job.find(j);
       if (it != by_job.end()) {
-        if (it->second != r.line) return bad("merge", d + ": a row differs from another directory's row of the same episode: " + r.line);
+        if (it->second != r.line)
+          return bad(
+              "merge",
+              d + ": a row differs from another directory's row of the same episode: " + r.line);
         continue;
       }
       by_job[j] = r.line;
@@ -486,12 +535,19 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out_dir) 
   std::string err;
   json models = json::object();
   for (const SweepModel& m : spec->models) models[m.name] = {{"path", m.path}};
-  json manifest = {{"camx_version", CAMX_VERSION}, {"git_revision", git_revision()},
-                   {"scenario", {{"fnv1a64", hash}}}, {"models", models}, {"machine", machine()},
-                   {"shard", "1/1"}, {"merged_from", dirs}, {"episodes_total", spec->jobs()},
-                   {"episodes_done", static_cast<int64_t>(rows.size())}, {"sessions", sessions}};
+  json manifest = {{"camx_version", CAMX_VERSION},
+                   {"git_revision", git_revision()},
+                   {"scenario", {{"fnv1a64", hash}}},
+                   {"models", models},
+                   {"machine", machine()},
+                   {"shard", "1/1"},
+                   {"merged_from", dirs},
+                   {"episodes_total", spec->jobs()},
+                   {"episodes_done", static_cast<int64_t>(rows.size())},
+                   {"sessions", sessions}};
   manifest["points"] = json::array();
-  for (size_t p = 0; p < spec->points.size(); ++p) manifest["points"].push_back(point_json(*spec, static_cast<int>(p), wall[p]));
+  for (size_t p = 0; p < spec->points.size(); ++p)
+    manifest["points"].push_back(point_json(*spec, static_cast<int>(p), wall[p]));
   if (ec || !write_atomic(out / "episodes.csv", episodes_text(*spec, rows), err) ||
       !write_atomic(out / "summary.csv", sweep_summary(*spec, rows), err) ||
       !write_atomic(out / "summary.md", sweep_summary_markdown(*spec, rows), err) ||
@@ -501,8 +557,10 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out_dir) 
     return 1;
   }
   const int64_t missing = spec->jobs() - static_cast<int64_t>(rows.size());
-  std::cout << "camx merge: " << rows.size() << " episodes from " << dirs.size() << " directories into " << out_dir;
-  if (missing > 0) std::cout << "; " << missing << " of " << spec->jobs() << " episodes are still missing";
+  std::cout << "camx merge: " << rows.size() << " episodes from " << dirs.size()
+            << " directories into " << out_dir;
+  if (missing > 0)
+    std::cout << "; " << missing << " of " << spec->jobs() << " episodes are still missing";
   std::cout << "\n";
   return 0;
 }

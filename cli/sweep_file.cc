@@ -177,7 +177,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   if (root["model"]) {
     auto p = r.scalar<std::string>(root["model"], "model");
     if (!p) return p.error();
-    s.models.push_back({fs::path(*p).stem().string(), resolve(*p)});
+    s.models.push_back({fs::path(*p).stem().string(), resolve(*p), nullptr});
     model_nodes.push_back(root["model"]);
   } else if (root["models"]) {
     if (!root["models"].IsMap() || root["models"].size() == 0) {
@@ -191,7 +191,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
       if (name->empty() || name->find_first_of(",\"\n") != std::string::npos) {
         return r.at(kv.first, "key 'models': a model name must be non-empty without commas or quotes");
       }
-      s.models.push_back({*name, resolve(*p)});
+      s.models.push_back({*name, resolve(*p), nullptr});
       model_nodes.push_back(kv.second);
     }
   }
@@ -209,7 +209,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     for (const SweepRun& run : s.runs) {
       if (run.method == *m) return r.at(where, "key 'methods': '" + methods[i] + "' is listed twice");
     }
-    const bool learned = *m == Method::kCam || *m == Method::kCamNoDecomp;
+    const bool learned = uses_model(*m);
     if (learned && s.models.empty()) {
       return r.at(where, "key 'methods': method '" + methods[i] + "' needs a model: add 'model: PATH' or 'models:'");
     }
@@ -228,6 +228,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
                                         m->env + "' (edge_dim " + std::to_string(m->edge_dim) + ", action_dim " +
                                         std::to_string(m->action_dim) + "), not for '" + s.env + "'");
       }
+      s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
     }
   }
   // the grid: the product of its axes, agents outermost

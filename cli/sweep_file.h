@@ -6,10 +6,12 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/cam_model.h"
 #include "core/env.h"
 #include "core/metrics.h"
 #include "core/policy.h"
@@ -19,6 +21,7 @@ namespace camx::cli {
 
 struct SweepModel {
   std::string name, path;
+  std::shared_ptr<const CamModel> model;  // loaded and checked by read_sweep (check_models)
 };
 
 // one (method, model) pair: CAM methods run once per model, the others once with model ""

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "cli/common.h"
 #include "core/scenario.h"
 #include "core/train.h"
 #include "envs/registry.h"
@@ -131,11 +132,8 @@ int run_train(const TrainArgs& a) {
       if (n > 0 && std::atol(line.c_str()) > trainer.episode()) break;
       kept += line + "\n";
     }
-    std::ofstream tmp(log_path.string() + ".tmp", std::ios::trunc);
-    tmp << kept;
-    tmp.close();
-    fs::rename(log_path.string() + ".tmp", log_path, ec);
-    if (!tmp || ec) return bad("--resume: cannot rewrite " + log_path.string());
+    std::string err;
+    if (!write_atomic(log_path, kept, err)) return bad("--resume: cannot rewrite the log: " + err);
     if (!a.quiet) std::cerr << "resuming " << state_path.string() << " at episode " << trainer.episode() << "\n";
   } else {
     if (fs::exists(state_path) && !a.force) {

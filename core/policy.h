@@ -19,6 +19,8 @@ enum class Method { kCam, kCamNoDecomp, kGreedy, kPotentialField };
 
 const char* method_name(Method m);
 Result<Method> parse_method(const std::string& name);
+// the method scores candidates with a CAM (and so needs a model)
+inline bool uses_model(Method m) { return m == Method::kCam || m == Method::kCamNoDecomp; }
 
 struct PolicyConfig {
   Method method = Method::kCam;
