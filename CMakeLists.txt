@@ -68,9 +68,24 @@ add_library(camx_envs
 )
 target_link_libraries(camx_envs PUBLIC camx_core)
 
+# render: off-screen GL (OSMesa, no libGL), fonts, PNG and MP4 writers, views
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RENDER_DEPS REQUIRED IMPORTED_TARGET
+  osmesa freetype2 libpng libavcodec libavformat libavutil libswscale)
+add_library(camx_render
+  render/image.cc
+  render/font.cc
+  render/scene.cc
+  render/renderer.cc
+  render/video.cc
+  render/trace_file.cc
+  render/swarm_view.cc
+)
+target_link_libraries(camx_render PUBLIC camx_envs camx_core PRIVATE PkgConfig::RENDER_DEPS nlohmann_json::nlohmann_json)
+
 # cli: the camx command
-add_executable(camx cli/main.cc cli/common.cc cli/eval.cc cli/bench.cc cli/train.cc cli/sweep_file.cc cli/sweep.cc)
-target_link_libraries(camx PRIVATE camx_envs camx_core cxxopts::cxxopts nlohmann_json::nlohmann_json yaml-cpp)
+add_executable(camx cli/main.cc cli/common.cc cli/eval.cc cli/bench.cc cli/train.cc cli/sweep_file.cc cli/sweep.cc cli/render.cc)
+target_link_libraries(camx PRIVATE camx_render camx_envs camx_core cxxopts::cxxopts nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

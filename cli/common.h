@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -20,6 +21,10 @@ std::string human_time(double seconds);
 
 // "%.6f"
 std::string fmt6(double v);
+
+// progress(done, total) of frames for long renders: "<who>: frame 37/121" on stderr, redrawn in
+// place on a terminal, at every tenth otherwise; nothing when quiet
+std::function<void(int, int)> frame_progress(const std::string& who, bool quiet);
 
 // The progress line on stderr: episodes done / total, agent-steps/s, elapsed, ETA; redrawn in
 // place on a terminal, every 10 s otherwise.

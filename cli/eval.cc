@@ -40,12 +40,12 @@ int bad(const std::string& msg) {
 
 }  // namespace
 
-int run_eval(const EvalArgs& a) {
+Result<EvalPlan> plan_eval(const EvalArgs& a) {
   // defaults <- scenario file <- flags
   EvalOptions o;
   if (a.scenario) {
     auto f = read_scenario(*a.scenario);
-    if (!f) return bad(f.error().message);
+    if (!f) return f.error();
     o = std::move(*f);
   }
   o.merge(a.flags);
@@ -66,25 +66,46 @@ int run_eval(const EvalArgs& a) {
   if (!e) {
     std::string names;
     for (const auto& n : env_names()) names += (names.empty() ? "" : ", ") + n;
-    return bad("unknown env '" + r.env + "' (available: " + names + ")");
+    return Error{"unknown env '" + r.env + "' (available: " + names + ")"};
   }
   auto m = parse_method(r.method);
-  if (!m) return bad(m.error().message);
-  if (r.agents <= 0) return bad("--agents must be a positive integer, got " + std::to_string(r.agents));
-  if (r.cases <= 0) return bad("--cases must be a positive integer, got " + std::to_string(r.cases));
+  if (!m) return m.error();
+  if (r.agents <= 0)
+    return Error{"--agents must be a positive integer, got " + std::to_string(r.agents)};
+  if (r.cases <= 0)
+    return Error{"--cases must be a positive integer, got " + std::to_string(r.cases)};
   if (r.candidates <= 0 || r.candidates > 1000000) {
-    return bad("--candidates must be in [1, 1000000], got " + std::to_string(r.candidates));
+    return Error{"--candidates must be in [1, 1000000], got " + std::to_string(r.candidates)};
   }
-  if (r.max_steps <= 0) return bad("--max-steps must be a positive integer, got " + std::to_string(r.max_steps));
-  if (r.threads < 0) return bad("--threads must be >= 0, got " + std::to_string(r.threads));
-  if (o.obstacles && r.setting != "static") return bad("--obstacles applies to the static setting only");
+  if (r.max_steps <= 0)
+    return Error{"--max-steps must be a positive integer, got " + std::to_string(r.max_steps)};
+  if (r.threads < 0) return Error{"--threads must be >= 0, got " + std::to_string(r.threads)};
+  if (o.obstacles && r.setting != "static")
+    return Error{"--obstacles applies to the static setting only"};
+  const int video_case = o.video_case.value_or(0);
+  if (video_case < 0 || video_case >= r.cases)
+    return Error{"--video-case must be in [0, " + std::to_string(r.cases - 1) +
+                 "] (a case of the run), got " + std::to_string(video_case)};
+  const render::FrameOptions& fo = a.frames;
+  if (fo.width < 16 || fo.height < 16 || fo.width > 8192 || fo.height > 8192 || fo.width % 2 ||
+      fo.height % 2)
+    return Error{"--width and --height must be even and in [16, 8192], got " +
+                 std::to_string(fo.width) + "x" + std::to_string(fo.height)};
+  if (fo.fps < 1 || fo.fps > 240)
+    return Error{"--fps must be in [1, 240], got " + std::to_string(fo.fps)};
+  if (o.video && !o.video->empty()) {
+    const fs::path parent = fs::path(*o.video).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent) && fs::exists(parent))
+      return Error{"--video " + *o.video + ": " + parent.string() + " is not a directory"};
+  }
   auto params = setting_params(e->spec(), r.setting, r.agents, r.obstacles);
-  if (!params) return bad(params.error().message);
+  if (!params) return params.error();
   if (o.size) params->size = *o.size;
   if (o.density) params->density = *o.density;
-  if (auto st = validate_scene_params(*params); !st) return bad(st.error().message);
+  if (auto st = validate_scene_params(*params); !st) return st.error();
 
-  CamModel cam;
+  EvalPlan plan;
+  CamModel& cam = plan.cam;
   const bool needs_model = uses_model(*m);
   if (needs_model) {
     if (!o.model) {
@@ -94,24 +115,82 @@ int run_eval(const EvalArgs& a) {
       r.model = *o.model;
     }
     if (r.model_is_default && !fs::exists(r.model)) {
-      return bad("the default model " + r.model + " is not there (camx's own " + r.env +
-                 " model comes from `camx train`); pass --model PATH, e.g. --model "
-                 "../shared/reference/models/car_v125.safetensors");
+      return Error{"the default model " + r.model + " is not there (camx's own " + r.env +
+                   " model comes from `camx train`); pass --model PATH, e.g. --model "
+                   "../shared/reference/models/car_v125.safetensors"};
     }
     auto loaded = load_cam_model(r.model);
-    if (!loaded) return bad(loaded.error().message);
+    if (!loaded) return loaded.error();
     cam = std::move(*loaded);
     if (cam.env != r.env) {
-      return bad(r.model + ": the model was trained for env '" + cam.env + "', not '" + r.env + "'");
+      return Error{r.model + ": the model was trained for env '" + cam.env + "', not '" + r.env +
+                   "'"};
     }
     if (cam.edge_dim != e->spec().edge_dim || cam.action_dim != e->spec().action_dim) {
-      return bad(r.model + ": edge_dim " + std::to_string(cam.edge_dim) + " / action_dim " +
-                 std::to_string(cam.action_dim) + " do not match env '" + r.env + "' (" +
-                 std::to_string(e->spec().edge_dim) + " / " +
-                 std::to_string(e->spec().action_dim) + ")");
+      return Error{r.model + ": edge_dim " + std::to_string(cam.edge_dim) + " / action_dim " +
+                   std::to_string(cam.action_dim) + " do not match env '" + r.env + "' (" +
+                   std::to_string(e->spec().edge_dim) + " / " +
+                   std::to_string(e->spec().action_dim) + ")"};
     }
   }
   r.out = o.out.value_or("runs/eval-" + r.env + "-" + r.setting + "-" + std::to_string(r.agents));
+  plan.env_name = r.env;
+  plan.setting = r.setting;
+  plan.method = r.method;
+  plan.model = needs_model ? r.model : "";
+  plan.out = r.out;
+  plan.video = o.video.value_or("");
+  plan.video_case = video_case;
+  plan.env = e;
+  plan.needs_model = needs_model;
+  EvalConfig& cfg = plan.config;
+  cfg.scene = *params;
+  cfg.policy.method = *m;
+  cfg.policy.candidates = r.candidates;
+  cfg.cases = r.cases;
+  cfg.seed = r.seed;
+  cfg.max_steps = r.max_steps;
+  cfg.threads = r.threads;
+  return plan;
+}
+
+Result<render::TraceFile> record_case(const EvalPlan& plan, int k) {
+  EvalConfig cfg = plan.config;
+  cfg.record = true;
+  render::TraceFile f;
+  Status st =
+      run_cases(*plan.env, plan.needs_model ? &plan.cam : nullptr, cfg,
+                {cfg.seed + static_cast<uint64_t>(k)}, [&](size_t, const EpisodeResult& res) {
+                  f.trace = *res.trace;
+                  f.info.metrics = res.metrics;
+                  f.info.case_seed = res.case_seed;
+                });
+  if (!st) return st.error();
+  f.info.env = plan.env_name;
+  f.info.setting = plan.setting;
+  f.info.method = plan.method;
+  f.info.model = plan.model;
+  f.info.case_index = k;
+  return f;
+}
+
+int run_eval(const EvalArgs& a) {
+  auto planned = plan_eval(a);
+  if (!planned) return bad(planned.error().message);
+  const EvalPlan& plan = *planned;
+  const EvalConfig& cfg = plan.config;
+  const Env* e = plan.env;
+  const CamModel& cam = plan.cam;
+  const bool needs_model = plan.needs_model;
+  const SceneParams* params = &cfg.scene;
+  Resolved r;
+  r.env = plan.env_name;
+  r.setting = plan.setting;
+  r.method = plan.method;
+  r.model = plan.model;
+  r.out = plan.out;
+  r.cases = cfg.cases;
+  r.candidates = cfg.policy.candidates;
   {
     std::error_code ec;
     fs::create_directories(r.out, ec);
@@ -121,15 +200,6 @@ int run_eval(const EvalArgs& a) {
     t.close();
     fs::remove(probe, ec);
   }
-
-  EvalConfig cfg;
-  cfg.scene = *params;
-  cfg.policy.method = *m;
-  cfg.policy.candidates = r.candidates;
-  cfg.cases = r.cases;
-  cfg.seed = r.seed;
-  cfg.max_steps = r.max_steps;
-  cfg.threads = r.threads;
 
   if (!a.quiet) {
     std::cerr << "camx eval: env " << r.env << ", setting " << r.setting << ", " << params->agents
@@ -190,6 +260,23 @@ int run_eval(const EvalArgs& a) {
                 static_cast<long long>(agent_steps), wall);
   std::cout << line << "\nwrote " << (fs::path(r.out) / "episodes.csv").string() << " and "
             << (fs::path(r.out) / "summary.csv").string() << "\n";
+  if (!plan.video.empty()) {
+    if (!a.quiet)
+      std::cerr << "camx eval: recording case " << plan.video_case << " for " << plan.video << "\n";
+    auto trace = record_case(plan, plan.video_case);
+    if (!trace) return bad(trace.error().message);
+    const auto v0 = std::chrono::steady_clock::now();
+    Status st = render::write_swarm_video(*trace, plan.video, a.frames,
+                                          frame_progress("camx eval", a.quiet));
+    if (!st) {
+      std::cerr << "camx eval: " << st.error().message << "\n";
+      return 1;
+    }
+    const double vs = std::chrono::duration<double>(std::chrono::steady_clock::now() - v0).count();
+    std::printf("wrote %s (%d frames, %dx%d, %d fps; rendered and encoded in %.1f s)\n",
+                plan.video.c_str(), trace->trace.states(), a.frames.width, a.frames.height,
+                a.frames.fps, vs);
+  }
   return 0;
 }
 

@@ -2,14 +2,15 @@
 #include <malloc.h>
 
 #include <cxxopts.hpp>
+#include <iostream>
 #include <limits>
 #include <stdexcept>
-#include <type_traits>
-#include <iostream>
 #include <string>
+#include <type_traits>
 
 #include "cli/bench.h"
 #include "cli/eval.h"
+#include "cli/render.h"
 #include "cli/sweep.h"
 #include "cli/train.h"
 
@@ -21,6 +22,7 @@ const char* kUsage =
     "commands:\n"
     "  eval [SCENARIO.yaml] [flags]   evaluate a CAM or a baseline, write episodes.csv and "
     "summary.csv\n"
+    "                                 (--video FILE: and an MP4 of one case)\n"
     "  train CONFIG.yaml --out DIR [--resume]\n"
     "                                 train a CAM (Algorithm 1): model.safetensors (best\n"
     "                                 validation), checkpoints, train_log.csv\n"
@@ -28,6 +30,8 @@ const char* kUsage =
     "                                 run a scenario sweep (resumable, shardable)\n"
     "  check FILE.yaml                validate a sweep file without running it\n"
     "  merge DIR... --out DIR         combine shard directories of one sweep\n"
+    "  render EPISODE.json|SCENARIO.yaml --video FILE | --frames DIR\n"
+    "                                 draw one episode as an MP4 video or PNG frames\n"
     "  bench [--json] [--quick]       performance figures measured in one run\n"
     "  version                        print the version\n"
     "\n"
@@ -95,17 +99,33 @@ int parse_or_exit(cxxopts::Options& opts, const char* name, int argc, char** arg
   return 0;
 }
 
+// --width, --height, --fps of rendered frames
+void add_frame_flags(cxxopts::OptionAdder& add) {
+  add("width", "frame width in pixels, even (default 1280)", cxxopts::value<std::string>());
+  add("height", "frame height in pixels, even (default 720)", cxxopts::value<std::string>());
+  add("fps", "video frames per second (default 10)", cxxopts::value<std::string>());
+}
+
+void take_frame_flags(const cxxopts::ParseResult& r, camx::render::FrameOptions& o) {
+  std::optional<int> w, h, fps;
+  take(r, "width", w);
+  take(r, "height", h);
+  take(r, "fps", fps);
+  o.width = w.value_or(o.width);
+  o.height = h.value_or(o.height);
+  o.fps = fps.value_or(o.fps);
+}
+
 int eval_main(int argc, char** argv) {
   cxxopts::Options opts("camx eval", "Evaluate a CAM on generated scenes.");
   opts.positional_help("[SCENARIO.yaml]");
   auto add = opts.add_options();
   add("scenario", "scenario YAML file (flags override its keys)", cxxopts::value<std::string>());
   camx::EvalOptions none;
-  camx::EvalOptions::visit(
-      [&](const char* key, const char* help, auto&) {
-        add(flag_name(key), help, cxxopts::value<std::string>());
-      },
-      none);
+  camx::EvalOptions::visit([&](const char* key, const char* help,
+                               auto&) { add(flag_name(key), help, cxxopts::value<std::string>()); },
+                           none);
+  add_frame_flags(add);
   add("quiet", "no progress line");
   add("h,help", "show this help");
   opts.parse_positional({"scenario"});
@@ -117,6 +137,7 @@ int eval_main(int argc, char** argv) {
     camx::EvalOptions::visit(
         [&](const char* key, const char*, auto& field) { take(r, flag_name(key), field); },
         a.flags);
+    take_frame_flags(r, a.frames);
   } catch (const FlagError& e) {
     std::cerr << "camx eval: " << e.message << "\n";
     return 2;
@@ -163,8 +184,10 @@ int sweep_main(int argc, char** argv) {
   opts.positional_help("FILE.yaml");
   opts.add_options()("file", "sweep file (YAML)", cxxopts::value<std::string>())(
       "out", "output directory (default: the file's 'out')", cxxopts::value<std::string>())(
-      "shard", "run the i-th of n deterministic parts of the episodes", cxxopts::value<std::string>())(
-      "threads", "worker threads (0: all cores; overrides the file's)", cxxopts::value<std::string>())(
+      "shard", "run the i-th of n deterministic parts of the episodes",
+      cxxopts::value<std::string>())("threads",
+                                     "worker threads (0: all cores; overrides the file's)",
+                                     cxxopts::value<std::string>())(
       "force", "move results of another version of the file aside and start over")(
       "quiet", "no progress line")("h,help", "show this help");
   opts.parse_positional({"file"});
@@ -206,7 +229,8 @@ int sweep_main(int argc, char** argv) {
 int check_main(int argc, char** argv) {
   cxxopts::Options opts("camx check", "Validate a sweep file without running it.");
   opts.positional_help("FILE.yaml");
-  opts.add_options()("file", "sweep file (YAML)", cxxopts::value<std::string>())("h,help", "show this help");
+  opts.add_options()("file", "sweep file (YAML)", cxxopts::value<std::string>())("h,help",
+                                                                                 "show this help");
   opts.parse_positional({"file"});
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "check", argc, argv, r)) return code < 0 ? 0 : code;
@@ -232,12 +256,59 @@ int merge_main(int argc, char** argv) {
   return camx::cli::run_merge(r["dirs"].as<std::vector<std::string>>(), r["out"].as<std::string>());
 }
 
+int render_main(int argc, char** argv) {
+  cxxopts::Options opts("camx render",
+                        "Draw one episode (top-down swarm frames) as a video or PNG frames.");
+  opts.positional_help("EPISODE.json|SCENARIO.yaml");
+  auto add = opts.add_options();
+  add("input", "an episode trace (camx-trace-1 JSON, from sweeps) or a scenario file",
+      cxxopts::value<std::string>());
+  add("video", "write an H.264 MP4 video", cxxopts::value<std::string>());
+  add("frames", "write frame_00000.png ... into this directory", cxxopts::value<std::string>());
+  add("case", "with a scenario: the case to run and draw (default 0)",
+      cxxopts::value<std::string>());
+  add("trail", "states of trail behind each agent (default 10)", cxxopts::value<std::string>());
+  add_frame_flags(add);
+  add("quiet", "no progress");
+  add("h,help", "show this help");
+  opts.parse_positional({"input"});
+  cxxopts::ParseResult r;
+  if (const int code = parse_or_exit(opts, "render", argc, argv, r)) return code < 0 ? 0 : code;
+  if (!r.count("input")) {
+    std::cerr << "camx render: usage: camx render EPISODE.json|SCENARIO.yaml --video FILE | "
+                 "--frames DIR\n";
+    return 2;
+  }
+  camx::cli::RenderArgs a;
+  a.input = r["input"].as<std::string>();
+  try {
+    take(r, "video", a.video);
+    take(r, "frames", a.frames);
+    std::optional<int> k, trail;
+    take(r, "case", k);
+    take(r, "trail", trail);
+    a.case_index = k.value_or(0);
+    a.options.trail = trail.value_or(a.options.trail);
+    take_frame_flags(r, a.options);
+  } catch (const FlagError& e) {
+    std::cerr << "camx render: " << e.message << "\n";
+    return 2;
+  }
+  if (a.case_index < 0) {
+    std::cerr << "camx render: --case must be >= 0, got " << a.case_index << "\n";
+    return 2;
+  }
+  a.quiet = r.count("quiet") > 0;
+  return camx::cli::run_render(a);
+}
+
 int bench_main(int argc, char** argv) {
   cxxopts::Options opts("camx bench", "Performance figures, measured in one run, as ratios.");
   opts.add_options()("model", "Car CAM file (default: camx's, else the reference one)",
                      cxxopts::value<std::string>())("json", "print one JSON object")(
       "quick", "fewer steps and sizes (a smoke test, not a measurement)")(
-      "threads", "worker threads (0: all cores)", cxxopts::value<std::string>())("h,help", "show this help");
+      "threads", "worker threads (0: all cores)", cxxopts::value<std::string>())("h,help",
+                                                                                 "show this help");
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "bench", argc, argv, r)) return code < 0 ? 0 : code;
   camx::cli::BenchArgs a;
@@ -269,6 +340,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "eval") return eval_main(argc - 1, argv + 1);
   if (cmd == "bench") return bench_main(argc - 1, argv + 1);
+  if (cmd == "render") return render_main(argc - 1, argv + 1);
   if (cmd == "train") return train_main(argc - 1, argv + 1);
   if (cmd == "sweep") return sweep_main(argc - 1, argv + 1);
   if (cmd == "check") return check_main(argc - 1, argv + 1);

@@ -20,6 +20,7 @@
 #include "core/cam_model.h"
 #include "core/engine.h"
 #include "envs/registry.h"
+#include "render/trace_file.h"
 
 namespace camx::cli {
 
@@ -159,61 +160,20 @@ std::string trace_name(const SweepSpec& spec, int point, int run, int case_index
   return name.str();
 }
 
-// every state of an episode as JSON: the scene, then per state the agents' variables
-// (position first) and danger / goal flags
-json trace_json(const SweepSpec& spec, int point, int run, int case_index,
-                const EpisodeResult& res) {
-  const EpisodeTrace& t = *res.trace;
-  const int N = t.n_agents, S = t.state_dim, P = t.pos_dim;
-  json obstacles = json::array(), goals = json::array(), states = json::array(),
-       danger = json::array(), at_goal = json::array();
-  const int rows = t.n_obstacles > 0 ? static_cast<int>(t.obstacle.size()) / t.n_obstacles : 0;
-  for (int o = 0; o < t.n_obstacles; ++o) {
-    json q = json::array();
-    for (int d = 0; d < rows; ++d)
-      q.push_back(t.obstacle[static_cast<size_t>(d) * t.n_obstacles + o]);
-    obstacles.push_back(q);
-  }
-  for (int i = 0; i < N; ++i) {
-    json g = json::array();
-    for (int d = 0; d < P; ++d) g.push_back(t.goal[static_cast<size_t>(d) * N + i]);
-    goals.push_back(g);
-  }
-  for (int k = 0; k < t.states(); ++k) {
-    json frame = json::array(), dk = json::array(), gk = json::array();
-    const float* x = t.state.data() + static_cast<size_t>(k) * S * N;
-    for (int i = 0; i < N; ++i) {
-      json a = json::array();
-      for (int v = 0; v < S; ++v) a.push_back(x[static_cast<size_t>(v) * N + i]);
-      frame.push_back(a);
-      dk.push_back(t.danger[static_cast<size_t>(k) * N + i]);
-      gk.push_back(t.at_goal[static_cast<size_t>(k) * N + i]);
-    }
-    states.push_back(frame);
-    danger.push_back(dk);
-    at_goal.push_back(gk);
-  }
+// every state of an episode as JSON (the renderer's trace format)
+std::string sweep_trace_json(const SweepSpec& spec, int point, int run, int case_index,
+                             const EpisodeResult& res) {
   const SweepRun& r = spec.runs[run];
-  return {{"format", "camx-trace-1"},
-          {"env", spec.env},
-          {"setting", spec.setting},
-          {"point", point},
-          {"method", method_name(r.method)},
-          {"model", r.model},
-          {"case", case_index},
-          {"case_seed", res.case_seed},
-          {"agents", N},
-          {"map_size", t.map_size},
-          {"state_dim", S},
-          {"pos_dim", P},
-          {"safety_rate", res.metrics.safety_rate},
-          {"reward", res.metrics.reward},
-          {"success_rate", res.metrics.success_rate},
-          {"obstacles", obstacles},
-          {"goals", goals},
-          {"states", states},
-          {"danger", danger},
-          {"at_goal", at_goal}};
+  render::TraceInfo info;
+  info.env = spec.env;
+  info.setting = spec.setting;
+  info.point = point;
+  info.method = method_name(r.method);
+  info.model = r.model;
+  info.case_index = case_index;
+  info.case_seed = res.case_seed;
+  info.metrics = res.metrics;
+  return render::trace_json(info, *res.trace);
 }
 
 std::atomic<bool>* g_stop = nullptr;
@@ -421,7 +381,7 @@ int run_sweep(const SweepArgs& a) {
                   fs::create_directories(out / "traces", tec);
                   std::string terr;
                   if (!write_atomic(out / "traces" / trace_name(spec, p, r, case_of[i]),
-                                    trace_json(spec, p, r, case_of[i], res).dump() + "\n", terr)) {
+                                    sweep_trace_json(spec, p, r, case_of[i], res), terr)) {
                     if (failure.empty()) failure = terr;
                     progress.stop = true;
                     return;

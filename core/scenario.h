@@ -13,8 +13,8 @@ namespace camx {
 
 // What an evaluation may be told, by a scenario file or by flags; unset fields take defaults.
 struct EvalOptions {
-  std::optional<std::string> env, setting, method, model, out;
-  std::optional<int> agents, obstacles, size, cases, candidates, max_steps, threads;
+  std::optional<std::string> env, setting, method, model, out, video;
+  std::optional<int> agents, obstacles, size, cases, candidates, max_steps, threads, video_case;
   std::optional<double> density;
   std::optional<uint64_t> seed;
 
@@ -36,6 +36,8 @@ struct EvalOptions {
     f("max_steps", "step limit per episode", o.max_steps...);
     f("threads", "worker threads (0: all cores)", o.threads...);
     f("out", "output directory", o.out...);
+    f("video", "also render one episode as an H.264 MP4 video to this file", o.video...);
+    f("video_case", "the case of the video (0 .. cases-1)", o.video_case...);
   }
 
   // the fields set in `over` replace those of this

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev libosmesa6-dev libassimp-dev liburdfdom-dev libfcl-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  libfreetype-dev fonts-dejavu-core
 )
 
 missing=()

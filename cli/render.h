@@ -1,0 +1,21 @@
+// `camx render`: frames or a video of one episode, from a trace file or a scenario's case.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "render/swarm_view.h"
+
+namespace camx::cli {
+
+struct RenderArgs {
+  std::string input;                         // episode.json (camx-trace-1) or scenario.yaml
+  std::optional<std::string> video, frames;  // an MP4 file, or a directory of PNG frames
+  int case_index = 0;                        // the scenario's case to run
+  render::FrameOptions options;
+  bool quiet = false;
+};
+
+int run_render(const RenderArgs& args);
+
+}  // namespace camx::cli

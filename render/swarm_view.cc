@@ -1,0 +1,162 @@
+#include "render/swarm_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "render/video.h"
+
+namespace camx::render {
+
+namespace {
+
+constexpr float kAgentRadius = 0.15f, kObstacleRadius = 0.15f, kGoalRadius = 0.3f;
+const Rgba kObstacle{0.11f, 0.20f, 0.50f, 1}, kBlack{0, 0, 0, 1}, kWhite{1, 1, 1, 1},
+    kCollision{0.90f, 0.05f, 0.05f, 1}, kBorder{0.55f, 0.55f, 0.55f, 1};
+
+// the state variable holding the heading of an env's agents, -1 for none
+int heading_var(const std::string& env, int state_dim) {
+  if ((env == "car" || env == "dubins" || env == "dynamic-dubins") && state_dim >= 3) return 2;
+  return -1;
+}
+
+}  // namespace
+
+void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
+  const EpisodeTrace& t = f.trace;
+  const int N = t.n_agents, S = t.state_dim, K = t.states();
+  k = std::clamp(k, 0, K - 1);
+  s = Scene(o.width, o.height);
+  s.background = kWhite;
+
+  // the map [0, size]^2 fitted below the title band, y up
+  const float title_h = std::max(24.0f, static_cast<float>(o.height) * 0.06f);
+  const float margin = std::max(6.0f, static_cast<float>(o.height) * 0.015f);
+  const float avail_w = static_cast<float>(o.width) - 2 * margin;
+  const float avail_h = static_cast<float>(o.height) - title_h - 2 * margin;
+  const float scale = std::min(avail_w, avail_h) / t.map_size;
+  const float ox = (static_cast<float>(o.width) - scale * t.map_size) / 2;
+  const float oy = title_h + margin + (avail_h - scale * t.map_size) / 2;
+  auto sx = [&](float x) { return ox + x * scale; };
+  auto sy = [&](float y) { return oy + (t.map_size - y) * scale; };
+  auto px = [&](float r, float min_px) { return std::max(r * scale, min_px); };
+
+  s.rect_outline(sx(0) - 1, sy(t.map_size) - 1, scale * t.map_size + 2, scale * t.map_size + 2,
+                 1.0f, kBorder);
+
+  const float* x = t.state.data() + static_cast<size_t>(k) * S * N;
+  const float* y = x + N;
+  auto agent_color = [&](int i) {
+    return hue_color(static_cast<float>(i) / static_cast<float>(N));
+  };
+
+  // goals underneath everything
+  for (int i = 0; i < N; ++i)
+    s.disc(sx(t.goal[i]), sy(t.goal[static_cast<size_t>(N) + i]), px(kGoalRadius, 2.0f),
+           mix(agent_color(i), kWhite, 0.72f));
+
+  // obstacles
+  const float rim = std::max(1.0f, 0.02f * scale);
+  for (int j = 0; j < t.n_obstacles; ++j) {
+    const float cx = sx(t.obstacle[j]), cy = sy(t.obstacle[static_cast<size_t>(t.n_obstacles) + j]);
+    s.disc(cx, cy, px(kObstacleRadius, 1.5f), kBlack);
+    s.disc(cx, cy, px(kObstacleRadius, 1.5f) - rim, kObstacle);
+  }
+
+  // trails of the last states
+  if (o.trail > 0 && k > 0) {
+    const int first = std::max(0, k - o.trail);
+    std::vector<float> pts;
+    for (int i = 0; i < N; ++i) {
+      pts.clear();
+      for (int q = first; q <= k; ++q) {
+        const float* xq = t.state.data() + static_cast<size_t>(q) * S * N;
+        pts.push_back(sx(xq[i]));
+        pts.push_back(sy(xq[N + i]));
+      }
+      s.polyline(pts.data(), static_cast<int>(pts.size() / 2), std::max(1.0f, 0.04f * scale),
+                 mix(agent_color(i), kWhite, 0.35f));
+    }
+  }
+
+  // agents, heading arrows, collisions
+  const int hv = heading_var(f.info.env, S);
+  const uint8_t* danger = t.danger.data() + static_cast<size_t>(k) * N;
+  const float r = px(kAgentRadius, 2.0f);
+  for (int i = 0; i < N; ++i) {
+    const float cx = sx(x[i]), cy = sy(y[i]);
+    if (danger[i])
+      s.ring(cx, cy, r + std::max(1.0f, 0.03f * scale), r + std::max(2.5f, 0.09f * scale),
+             kCollision);
+    s.disc(cx, cy, r, kBlack);
+    s.disc(cx, cy, r - rim, agent_color(i));
+    if (hv >= 0) {
+      const float th = x[static_cast<size_t>(hv) * N + i];
+      const float len = r * 1.35f;
+      s.arrow(cx, cy, cx + len * std::cos(th), cy - len * std::sin(th),
+              std::max(1.0f, 0.025f * scale), std::max(3.0f, r * 0.55f), kBlack);
+    }
+  }
+
+  // title: env, method, step, agents, safety so far (the metric's rule over states 0 .. k)
+  int64_t collisions = 0;
+  for (size_t q = 0; q < static_cast<size_t>(k + 1) * N; ++q) collisions += t.danger[q] ? 1 : 0;
+  const double safety = 1.0 - static_cast<double>(collisions) / (static_cast<double>(k + 1) * N);
+  char title[256];
+  std::snprintf(title, sizeof title,
+                "%s \xc2\xb7 %s \xc2\xb7 step %d/%d \xc2\xb7 %d agents \xc2\xb7 safety so far %.4f",
+                f.info.env.c_str(), f.info.method.empty() ? "?" : f.info.method.c_str(), k, K - 1,
+                N, safety);
+  s.text(static_cast<float>(o.width) / 2, title_h * 0.55f, title, title_h * 0.55f, kBlack,
+         HAlign::kCenter, VAlign::kMiddle);
+}
+
+namespace {
+
+Status each_frame(const TraceFile& f, const FrameOptions& o,
+                  const std::function<Status(const Image&, int)>& sink,
+                  const std::function<void(int, int)>& progress) {
+  // discs and lines carry their own anti-aliasing; top-down frames need no multisampling
+  auto r = Renderer::create(o.width, o.height, 0);
+  if (!r) return r.error();
+  Scene scene(o.width, o.height);
+  Image img;
+  const int K = f.trace.states();
+  for (int k = 0; k < K; ++k) {
+    swarm_frame(f, k, o, scene);
+    (*r)->render(scene, img);
+    if (Status st = sink(img, k); !st) return st;
+    if (progress) progress(k + 1, K);
+  }
+  return Ok{};
+}
+
+}  // namespace
+
+Status write_swarm_video(const TraceFile& f, const std::string& path, const FrameOptions& o,
+                         const std::function<void(int, int)>& progress) {
+  auto v = VideoWriter::open(path, o.width, o.height, o.fps);
+  if (!v) return v.error();
+  Status st = each_frame(
+      f, o, [&](const Image& img, int) { return (*v)->add(img); }, progress);
+  if (!st) return st;
+  return (*v)->close();
+}
+
+Status write_swarm_frames(const TraceFile& f, const std::string& dir, const FrameOptions& o,
+                          const std::function<void(int, int)>& progress) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Error{"cannot create the frame directory " + dir + ": " + ec.message()};
+  return each_frame(
+      f, o,
+      [&](const Image& img, int k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", k);
+        return write_png(img, (std::filesystem::path(dir) / name).string());
+      },
+      progress);
+}
+
+}  // namespace camx::render

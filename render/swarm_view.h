@@ -1,0 +1,33 @@
+// Top-down swarm frames (SPEC section 8): obstacles as dark-blue discs with black rims, goals as
+// pale discs underneath, agents in hue i/N with black heading arrows and trails of their last
+// steps, agents in collision ringed in red, and a title line (env, method, step, agents, safety
+// so far).
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "render/renderer.h"
+#include "render/trace_file.h"
+
+namespace camx::render {
+
+struct FrameOptions {
+  int width = 1280, height = 720;
+  int fps = 10;
+  int trail = 10;  // states of trail behind each agent (0: none)
+};
+
+// the scene of state k of a trace
+void swarm_frame(const TraceFile& trace, int state, const FrameOptions& options, Scene& out);
+
+// every state of a trace as frames: a video (H.264 MP4) or PNG files frame_00000.png ... in a
+// directory; progress(done, total) after each frame
+Status write_swarm_video(const TraceFile& trace, const std::string& path,
+                         const FrameOptions& options,
+                         const std::function<void(int, int)>& progress = {});
+Status write_swarm_frames(const TraceFile& trace, const std::string& dir,
+                          const FrameOptions& options,
+                          const std::function<void(int, int)>& progress = {});
+
+}  // namespace camx::render
