@@ -62,64 +62,75 @@ KernelFigures bench_kernel(const CamModel& m, int S, int C, int threads, double 
   std::vector<float> u(static_cast<size_t>(blocks) * H * kScoreBlock);
   MatR act_t = act.transpose();  // (A x C): blocks of candidates are column ranges
   std::vector<float> phi(static_cast<size_t>(S) * C);
-  f.ours = pairs / seconds_per_call([&] {
-    parallel_indices(blocks, threads, [&](int b) {
-      float at[64 * kScoreBlock];
-      for (int c = 0; c < A; ++c) {
-        for (int j = 0; j < kScoreBlock; ++j) at[c * kScoreBlock + j] = act_t(c, b * kScoreBlock + j);
-      }
-      project_actions(m.field_wa.data(), H, A, at, kScoreBlock,
-                      u.data() + static_cast<size_t>(b) * H * kScoreBlock);
-    });
-    parallel_indices(S, threads, [&](int s) {
-      for (int b = 0; b < blocks; ++b) {
-        score_block(z.data() + static_cast<size_t>(s) * H, u.data() + static_cast<size_t>(b) * H * kScoreBlock,
-                    m.field_w2.data(), m.field_b2, H, kScoreBlock,
-                    phi.data() + static_cast<size_t>(s) * C + b * kScoreBlock);
-      }
-    });
-  }, secs);
+  f.ours = pairs / seconds_per_call(
+                       [&] {
+                         parallel_indices(blocks, threads, [&](int b) {
+                           float at[64 * kScoreBlock];
+                           for (int c = 0; c < A; ++c) {
+                             for (int j = 0; j < kScoreBlock; ++j)
+                               at[c * kScoreBlock + j] = act_t(c, b * kScoreBlock + j);
+                           }
+                           project_actions(m.field_wa.data(), H, A, at, kScoreBlock,
+                                           u.data() + static_cast<size_t>(b) * H * kScoreBlock);
+                         });
+                         parallel_indices(S, threads, [&](int s) {
+                           for (int b = 0; b < blocks; ++b) {
+                             score_block(z.data() + static_cast<size_t>(s) * H,
+                                         u.data() + static_cast<size_t>(b) * H * kScoreBlock,
+                                         m.field_w2.data(), m.field_b2, H, kScoreBlock,
+                                         phi.data() + static_cast<size_t>(s) * C + b * kScoreBlock);
+                           }
+                         });
+                       },
+                       secs);
 
   // naive: X = [h, a] for every pair, relu(X W1^T + b1) w2 + b2, rows split over workers
   {
     const int chunk = (S + workers - 1) / workers;
     std::vector<MatR> x(workers), y(workers);
-    f.naive_eigen = pairs / seconds_per_call([&] {
-      parallel_indices(workers, threads, [&](int w) {
-        const int s0 = w * chunk, s1 = std::min(S, s0 + chunk);
-        if (s0 >= s1) return;
-        MatR& X = x[w];
-        MatR& Y = y[w];
-        X.resize(static_cast<Eigen::Index>(s1 - s0) * C, H + A);
-        for (int s = s0; s < s1; ++s) {
-          for (int j = 0; j < C; ++j) {
-            const Eigen::Index r = static_cast<Eigen::Index>(s - s0) * C + j;
-            X.row(r).head(H) = h.row(s);
-            X.row(r).tail(A) = act.row(j);
-          }
-        }
-        Y.noalias() = X * m.field.l0.wt;
-        Y.rowwise() += m.field.l0.b.transpose();
-        Eigen::VectorXf out = Y.cwiseMax(0.0f) * m.field_w2;
-        out.array() += m.field_b2;
-        phi[static_cast<size_t>(s0) * C] = out[0];
-      });
-    }, secs);
+    f.naive_eigen = pairs / seconds_per_call(
+                                [&] {
+                                  parallel_indices(workers, threads, [&](int w) {
+                                    const int s0 = w * chunk, s1 = std::min(S, s0 + chunk);
+                                    if (s0 >= s1) return;
+                                    MatR& X = x[w];
+                                    MatR& Y = y[w];
+                                    X.resize(static_cast<Eigen::Index>(s1 - s0) * C, H + A);
+                                    for (int s = s0; s < s1; ++s) {
+                                      for (int j = 0; j < C; ++j) {
+                                        const Eigen::Index r =
+                                            static_cast<Eigen::Index>(s - s0) * C + j;
+                                        X.row(r).head(H) = h.row(s);
+                                        X.row(r).tail(A) = act.row(j);
+                                      }
+                                    }
+                                    Y.noalias() = X * m.field.l0.wt;
+                                    Y.rowwise() += m.field.l0.b.transpose();
+                                    Eigen::VectorXf out = Y.cwiseMax(0.0f) * m.field_w2;
+                                    out.array() += m.field_b2;
+                                    phi[static_cast<size_t>(s0) * C] = out[0];
+                                  });
+                                },
+                                secs);
   }
 
   // best plain Eigen: U = A W_a^T once, per row (U + z).relu() w2 as one GEMV
   {
     MatR ua = act * m.field_wa.transpose();  // (C x H)
     std::vector<MatR> tmp(S);
-    f.best_eigen = pairs / seconds_per_call([&] {
-      ua.noalias() = act * m.field_wa.transpose();
-      parallel_indices(S, threads, [&](int s) {
-        MatR& t = tmp[s];
-        t = (ua.rowwise() + z.row(s)).cwiseMax(0.0f);
-        Eigen::Map<Eigen::VectorXf>(phi.data() + static_cast<size_t>(s) * C, C).noalias() =
-            t * m.field_w2;
-      });
-    }, secs);
+    f.best_eigen =
+        pairs /
+        seconds_per_call(
+            [&] {
+              ua.noalias() = act * m.field_wa.transpose();
+              parallel_indices(S, threads, [&](int s) {
+                MatR& t = tmp[s];
+                t = (ua.rowwise() + z.row(s)).cwiseMax(0.0f);
+                Eigen::Map<Eigen::VectorXf>(phi.data() + static_cast<size_t>(s) * C, C).noalias() =
+                    t * m.field_w2;
+              });
+            },
+            secs);
   }
   return f;
 }
@@ -158,7 +169,8 @@ EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
     b.sg.clear();
     for (int a = first; a < first + n; ++a) {
       Stream rng(0, 0, a, 0, StreamPurpose::kDecompose);
-      decompose_random(g.type.data() + g.offset[a], g.edges_of(a), DecomposeLimits{}, rng, one, scratch);
+      decompose_random(g.type.data() + g.offset[a], g.edges_of(a), DecomposeLimits{}, rng, one,
+                       scratch);
       append_subgraphs(b.sg, one, g.offset[a] - b.first_edge);
     }
     flops += encoder_flops(m, b.n_edges, b.sg);
@@ -168,13 +180,15 @@ EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
   f.rows_per_block = rows / blocks.size();
   EncoderScratch es2;
   std::vector<float> h;
-  const double t = seconds_per_call([&] {
-    for (const Block& b : blocks) {
-      h.resize(static_cast<size_t>(b.sg.count) * m.hidden);
-      encode_subgraphs(m, g.feature.data() + static_cast<size_t>(b.first_edge) * g.edge_dim,
-                       g.type.data() + b.first_edge, b.n_edges, b.sg, es2, h.data());
-    }
-  }, secs);
+  const double t = seconds_per_call(
+      [&] {
+        for (const Block& b : blocks) {
+          h.resize(static_cast<size_t>(b.sg.count) * m.hidden);
+          encode_subgraphs(m, g.feature.data() + static_cast<size_t>(b.first_edge) * g.edge_dim,
+                           g.type.data() + b.first_edge, b.n_edges, b.sg, es2, h.data());
+        }
+      },
+      secs);
   f.gflops = flops / t * 1e-9;
   return f;
 }
@@ -186,10 +200,11 @@ struct E2E {
 
 // the mixed setting (32x32 up to 1024 agents, beyond that 512 agents' density) or, with
 // fixed_density, every count at the density of 512 agents on 32x32 (side sqrt(2 N))
-E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int steps,
-              int threads, bool fixed_density = false) {
+E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int steps, int threads,
+              bool fixed_density = false) {
   auto params = setting_params(env.spec(), "mixed", agents, -1);
-  if (agents > 1024 || fixed_density) params->size = static_cast<int>(std::lround(std::sqrt(agents * 2.0)));
+  if (agents > 1024 || fixed_density)
+    params->size = static_cast<int>(std::lround(std::sqrt(agents * 2.0)));
   EvalConfig cfg;
   cfg.scene = *params;
   cfg.policy.candidates = candidates;
@@ -278,9 +293,10 @@ int run_bench(const BenchArgs& a) {
   if (a.model) {
     model_path = *a.model;
   } else {
-    for (const std::string& p : {std::string("scenarios/models/car.safetensors"),
-                                std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors",
-                                std::string(CAMX_SOURCE_DIR) + "/../shared/reference/models/car_v125.safetensors"}) {
+    for (const std::string& p :
+         {std::string("scenarios/models/car.safetensors"),
+          std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors",
+          std::string(CAMX_SOURCE_DIR) + "/../shared/reference/models/car_v125.safetensors"}) {
       if (fs::exists(p)) {
         model_path = fs::weakly_canonical(p).string();
         break;
@@ -306,10 +322,12 @@ int run_bench(const BenchArgs& a) {
     m = std::move(*loaded);
   }
   if (m.env != "car") {
-    std::cerr << "camx bench: " << model_path << ": a Car model is needed, this one is for '" << m.env << "'\n";
+    std::cerr << "camx bench: " << model_path << ": a Car model is needed, this one is for '"
+              << m.env << "'\n";
     return 2;
   }
-  const int cores = a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const int cores =
+      a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
   const double secs = a.quick ? 0.02 : 1.0;
   auto say = [&](const std::string& s) {
     if (!a.json) std::cout << s << std::flush;
@@ -338,9 +356,10 @@ int run_bench(const BenchArgs& a) {
                          {"best_eigen_pairs_per_s", k.best_eigen},
                          {"kernel_vs_naive_eigen", k.ours / k.naive_eigen},
                          {"kernel_vs_best_eigen", k.ours / k.best_eigen}};
-    say("   threads " + std::to_string(t) + ": kernel " + num("%.3g", k.ours) + ", naive concat-GEMM " +
-        num("%.3g", k.naive_eigen) + " (x" + num("%.1f", k.ours / k.naive_eigen) + "), best plain Eigen " +
-        num("%.3g", k.best_eigen) + " (x" + num("%.1f", k.ours / k.best_eigen) + ")");
+    say("   threads " + std::to_string(t) + ": kernel " + num("%.3g", k.ours) +
+        ", naive concat-GEMM " + num("%.3g", k.naive_eigen) + " (x" +
+        num("%.1f", k.ours / k.naive_eigen) + "), best plain Eigen " + num("%.3g", k.best_eigen) +
+        " (x" + num("%.1f", k.ours / k.best_eigen) + ")");
     if (torch.contains("error")) {
       kj["torch"] = torch["error"];
       say(", torch skipped: " + torch["error"].get<std::string>() + "\n");
@@ -372,16 +391,18 @@ int run_bench(const BenchArgs& a) {
 
   // 3. end to end
   say("\n3. end to end, Car mixed setting, decomposition on (ms per agent-step)\n");
-  std::vector<int> counts = a.quick ? std::vector<int>{8, 64, 256} : std::vector<int>{8, 64, 512, 2048};
-  const std::vector<int> cand_counts = a.quick ? std::vector<int>{2000} : std::vector<int>{2000, 10000};
+  std::vector<int> counts =
+      a.quick ? std::vector<int>{8, 64, 256} : std::vector<int>{8, 64, 512, 2048};
+  const std::vector<int> cand_counts =
+      a.quick ? std::vector<int>{2000} : std::vector<int>{2000, 10000};
   std::vector<double> xs, ys;
   for (int c : cand_counts) {
     for (int n : counts) {
       const int steps = a.quick ? 3 : (n >= 2048 ? 20 : 40);
       const E2E r = bench_e2e(*env, m, n, c, steps, a.threads);
       j["ms_per_agent_step"][std::to_string(c)][std::to_string(n)] = r.ms_per_agent_step;
-      say("   " + std::to_string(n) + " agents, " + std::to_string(c) + " candidates: " +
-          num("%.4f", r.ms_per_agent_step) + "\n");
+      say("   " + std::to_string(n) + " agents, " + std::to_string(c) +
+          " candidates: " + num("%.4f", r.ms_per_agent_step) + "\n");
       if (c == 2000 && n >= 64) {
         xs.push_back(n);
         ys.push_back(r.ms_per_agent_step * n);
@@ -392,11 +413,13 @@ int run_bench(const BenchArgs& a) {
     const double slope = loglog_slope(xs, ys);
     j["mixed_scaling_exponent"] = slope;
     say("   mixed setting: time per step ~ agents^" + num("%.3f", slope) + " from 64 to " +
-        std::to_string(counts.back()) + " agents (the 32x32 map gets denser as agents are added)\n");
+        std::to_string(counts.back()) +
+        " agents (the 32x32 map gets denser as agents are added)\n");
   }
   {
     // time per step at fixed agent and obstacle density: the linear-scaling figure
-    std::vector<int> series = a.quick ? std::vector<int>{64, 128} : std::vector<int>{64, 128, 256, 512, 1024, 2048};
+    std::vector<int> series =
+        a.quick ? std::vector<int>{64, 128} : std::vector<int>{64, 128, 256, 512, 1024, 2048};
     std::vector<double> fx, fy;
     std::string line;
     for (int n : series) {
@@ -409,15 +432,15 @@ int run_bench(const BenchArgs& a) {
     const double slope = loglog_slope(fx, fy);
     j["scaling_exponent"] = slope;
     say("   fixed density (map side sqrt(2 N), 2000 candidates), ms per agent-step:" + line +
-        "\n   time per step ~ agents^" + num("%.3f", slope) + " from " + std::to_string(series.front()) +
-        " to " + std::to_string(series.back()) + " agents\n");
+        "\n   time per step ~ agents^" + num("%.3f", slope) + " from " +
+        std::to_string(series.front()) + " to " + std::to_string(series.back()) + " agents\n");
   }
 
   // 4. environment alone
   const double env_rate = bench_env(*env, a.quick ? 20 : 200);
   j["env_agent_steps_per_s"] = env_rate;
-  say("\n4. environment alone (512 agents: dynamics, neighbour search, checks): " + num("%.3g", env_rate) +
-      " agent-steps/s\n");
+  say("\n4. environment alone (512 agents: dynamics, neighbour search, checks): " +
+      num("%.3g", env_rate) + " agent-steps/s\n");
 
   if (a.json) std::cout << j.dump(1) << "\n";
   return 0;

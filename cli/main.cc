@@ -10,6 +10,8 @@
 
 #include "cli/bench.h"
 #include "cli/eval.h"
+#include "cli/landscape.h"
+#include "cli/plot.h"
 #include "cli/render.h"
 #include "cli/sweep.h"
 #include "cli/train.h"
@@ -30,6 +32,9 @@ const char* kUsage =
     "                                 run a scenario sweep (resumable, shardable)\n"
     "  check FILE.yaml                validate a sweep file without running it\n"
     "  merge DIR... --out DIR         combine shard directories of one sweep\n"
+    "  plot DIR [--out FIGURE.png]    a sweep's safety rate and reward versus agents\n"
+    "  landscape SCENARIO.yaml --out FILE.png [--case K --step T --agent I]\n"
+    "                                 phi of one agent over a 2-D slice, as a 3-D surface\n"
     "  render EPISODE.json|SCENARIO.yaml --video FILE | --frames DIR\n"
     "                                 draw one episode as an MP4 video or PNG frames\n"
     "  bench [--json] [--quick]       performance figures measured in one run\n"
@@ -302,6 +307,116 @@ int render_main(int argc, char** argv) {
   return camx::cli::run_render(a);
 }
 
+int plot_main(int argc, char** argv) {
+  cxxopts::Options opts("camx plot",
+                        "Plot a sweep: safety rate and reward versus agents (or obstacles).");
+  opts.positional_help("DIR");
+  opts.add_options()("dir", "a sweep's output directory", cxxopts::value<std::string>())(
+      "out", "PNG file (default DIR/figure.png)", cxxopts::value<std::string>())(
+      "x", "x axis: agents, obstacles, size or density (default: the one that varies)",
+      cxxopts::value<std::string>())("width", "image width (default 1600)",
+                                     cxxopts::value<std::string>())(
+      "height", "image height (default 640)", cxxopts::value<std::string>())("h,help",
+                                                                             "show this help");
+  opts.parse_positional({"dir"});
+  cxxopts::ParseResult r;
+  if (const int code = parse_or_exit(opts, "plot", argc, argv, r)) return code < 0 ? 0 : code;
+  if (!r.count("dir")) {
+    std::cerr << "camx plot: usage: camx plot DIR [--out FIGURE.png]\n";
+    return 2;
+  }
+  camx::cli::PlotArgs a;
+  a.dir = r["dir"].as<std::string>();
+  try {
+    take(r, "out", a.out);
+    take(r, "x", a.x);
+    std::optional<int> w, h;
+    take(r, "width", w);
+    take(r, "height", h);
+    a.width = w.value_or(a.width);
+    a.height = h.value_or(a.height);
+  } catch (const FlagError& e) {
+    std::cerr << "camx plot: " << e.message << "\n";
+    return 2;
+  }
+  return camx::cli::run_plot(a);
+}
+
+// "lo,hi" => the pair
+std::optional<std::pair<float, float>> take_range(const cxxopts::ParseResult& r,
+                                                  const std::string& name) {
+  if (!r.count(name)) return std::nullopt;
+  const std::string t = r[name].as<std::string>();
+  float lo = 0, hi = 0;
+  char tail = 0;
+  if (std::sscanf(t.c_str(), "%f,%f%c", &lo, &hi, &tail) != 2 || !(hi > lo))
+    throw FlagError{"--" + name + ": expected lo,hi with lo < hi, got '" + t + "'"};
+  return std::pair{lo, hi};
+}
+
+int landscape_main(int argc, char** argv) {
+  cxxopts::Options opts("camx landscape",
+                        "Draw phi of one agent over a 2-D slice of actions or its state.");
+  opts.positional_help("SCENARIO.yaml");
+  opts.add_options()("scenario", "an eval scenario file (env, setting, agents, model, seed)",
+                     cxxopts::value<std::string>())(
+      "out", "PNG file", cxxopts::value<std::string>())("case", "the scenario's case (default 0)",
+                                                        cxxopts::value<std::string>())(
+      "step", "the step of the episode (default 0)", cxxopts::value<std::string>())(
+      "agent", "the agent (default 0)", cxxopts::value<std::string>())(
+      "x", "x axis: an action (a0, or its name) or a state variable (default the first action)",
+      cxxopts::value<std::string>())("y", "y axis (default the second action, else the heading)",
+                                     cxxopts::value<std::string>())(
+      "x-range", "lo,hi of the x axis", cxxopts::value<std::string>())(
+      "y-range", "lo,hi of the y axis", cxxopts::value<std::string>())(
+      "grid", "points per axis (default 101)", cxxopts::value<std::string>())(
+      "level", "the contour drawn (default 0)", cxxopts::value<std::string>())(
+      "no-decomp", "score the whole graph as one subgraph")("csv", "also write the grid as CSV",
+                                                            cxxopts::value<std::string>())(
+      "width", "image width (default 1200)", cxxopts::value<std::string>())(
+      "height", "image height (default 900)", cxxopts::value<std::string>())(
+      "quiet", "no messages")("h,help", "show this help");
+  opts.parse_positional({"scenario"});
+  cxxopts::ParseResult r;
+  if (const int code = parse_or_exit(opts, "landscape", argc, argv, r)) return code < 0 ? 0 : code;
+  if (!r.count("scenario") || !r.count("out")) {
+    std::cerr << "camx landscape: usage: camx landscape SCENARIO.yaml --out FILE.png\n";
+    return 2;
+  }
+  camx::cli::LandscapeArgs a;
+  a.scenario = r["scenario"].as<std::string>();
+  a.out = r["out"].as<std::string>();
+  try {
+    std::optional<int> k, step, agent, grid, w, h;
+    std::optional<double> level;
+    take(r, "case", k);
+    take(r, "step", step);
+    take(r, "agent", agent);
+    take(r, "grid", grid);
+    take(r, "width", w);
+    take(r, "height", h);
+    take(r, "level", level);
+    take(r, "x", a.x);
+    take(r, "y", a.y);
+    take(r, "csv", a.csv);
+    a.x_range = take_range(r, "x-range");
+    a.y_range = take_range(r, "y-range");
+    a.case_index = k.value_or(0);
+    a.step = step.value_or(0);
+    a.agent = agent.value_or(0);
+    a.grid = grid.value_or(101);
+    a.width = w.value_or(a.width);
+    a.height = h.value_or(a.height);
+    a.level = static_cast<float>(level.value_or(0.0));
+  } catch (const FlagError& e) {
+    std::cerr << "camx landscape: " << e.message << "\n";
+    return 2;
+  }
+  a.decompose = r.count("no-decomp") == 0;
+  a.quiet = r.count("quiet") > 0;
+  return camx::cli::run_landscape(a);
+}
+
 int bench_main(int argc, char** argv) {
   cxxopts::Options opts("camx bench", "Performance figures, measured in one run, as ratios.");
   opts.add_options()("model", "Car CAM file (default: camx's, else the reference one)",
@@ -341,6 +456,8 @@ int main(int argc, char** argv) {
   if (cmd == "eval") return eval_main(argc - 1, argv + 1);
   if (cmd == "bench") return bench_main(argc - 1, argv + 1);
   if (cmd == "render") return render_main(argc - 1, argv + 1);
+  if (cmd == "plot") return plot_main(argc - 1, argv + 1);
+  if (cmd == "landscape") return landscape_main(argc - 1, argv + 1);
   if (cmd == "train") return train_main(argc - 1, argv + 1);
   if (cmd == "sweep") return sweep_main(argc - 1, argv + 1);
   if (cmd == "check") return check_main(argc - 1, argv + 1);

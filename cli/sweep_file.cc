@@ -1,7 +1,5 @@
 #include "cli/sweep_file.h"
 
-#include "cli/common.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "cli/common.h"
 #include "core/cam_model.h"
 #include "core/scenario.h"
 #include "envs/registry.h"
@@ -23,9 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kTopKeys = {"env",     "setting",  "methods", "model",      "models",
-                                           "grid",    "cases",    "seed",    "max_steps",  "candidates",
-                                           "threads", "out",      "traces"};
+const std::vector<std::string> kTopKeys = {
+    "env",  "setting",   "methods",    "model",   "models", "grid",  "cases",
+    "seed", "max_steps", "candidates", "threads", "out",    "traces"};
 const std::vector<std::string> kTraceKeys = {"cases", "agents"};
 const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
 
@@ -43,7 +42,8 @@ class Reader {
     try {
       return node.as<T>();
     } catch (const YAML::Exception&) {
-      return at(node, "key '" + key + "': expected " + expected_kind<T>() + ", got '" + node.Scalar() + "'");
+      return at(node, "key '" + key + "': expected " + expected_kind<T>() + ", got '" +
+                          node.Scalar() + "'");
     }
   }
 
@@ -58,7 +58,8 @@ class Reader {
       return out;
     }
     if (!node.IsSequence() || node.size() == 0) {
-      return at(node, "key '" + key + "': expected " + expected_kind<T>() + " or a non-empty list of them");
+      return at(node, "key '" + key + "': expected " + expected_kind<T>() +
+                          " or a non-empty list of them");
     }
     for (const auto& item : node) {
       auto v = scalar<T>(item, key);
@@ -74,7 +75,8 @@ class Reader {
       if (v == key) return Ok{};
     }
     const std::string near = nearest_key(key, valid);
-    return at(key_node, "unknown key '" + key + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+    return at(key_node, "unknown key '" + key + "'" +
+                            (near.empty() ? "" : " (did you mean '" + near + "'?)"));
   }
 
   const std::string& path() const { return path_; }
@@ -147,9 +149,10 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   };
   s.env = "car";
   s.setting = "mixed";
-  for (Status st : {get("env", s.env), get("setting", s.setting), get("cases", s.cases), get("seed", s.seed),
-                    get("max_steps", s.max_steps), get("candidates", s.candidates), get("threads", s.threads),
-                    get("out", s.out)}) {
+  for (Status st :
+       {get("env", s.env), get("setting", s.setting), get("cases", s.cases), get("seed", s.seed),
+        get("max_steps", s.max_steps), get("candidates", s.candidates), get("threads", s.threads),
+        get("out", s.out)}) {
     if (!st) return st.error();
   }
   const Env* env = find_env(s.env);
@@ -160,20 +163,26 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   }
   auto range = [&](const char* key, long long v, long long lo, long long hi) -> Status {
     if (v >= lo && v <= hi) return Ok{};
-    return r.at(root[key], std::string("key '") + key + "': expected an integer in [" + std::to_string(lo) + ", " +
-                               std::to_string(hi) + "], got " + std::to_string(v));
+    return r.at(root[key], std::string("key '") + key + "': expected an integer in [" +
+                               std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                               std::to_string(v));
   };
-  for (Status st : {range("cases", s.cases, 1, 1000000), range("max_steps", s.max_steps, 1, 1000000),
-                    range("candidates", s.candidates, 1, 1000000), range("threads", s.threads, 0, 4096)}) {
+  for (Status st :
+       {range("cases", s.cases, 1, 1000000), range("max_steps", s.max_steps, 1, 1000000),
+        range("candidates", s.candidates, 1, 1000000), range("threads", s.threads, 0, 4096)}) {
     if (!st) return st.error();
   }
-  if (!s.out.empty() && fs::path(s.out).is_relative()) s.out = fs::path(s.out).lexically_normal().string();
+  if (!s.out.empty() && fs::path(s.out).is_relative())
+    s.out = fs::path(s.out).lexically_normal().string();
 
   // models: `model: PATH` (named after the file) or `models: {name: PATH, ...}`
   const fs::path base = fs::path(path).parent_path();
-  auto resolve = [&](const std::string& p) { return fs::path(p).is_relative() ? (base / p).lexically_normal().string() : p; };
+  auto resolve = [&](const std::string& p) {
+    return fs::path(p).is_relative() ? (base / p).lexically_normal().string() : p;
+  };
   std::vector<YAML::Node> model_nodes;
-  if (root["model"] && root["models"]) return r.at(root["models"], "give either 'model' or 'models', not both");
+  if (root["model"] && root["models"])
+    return r.at(root["models"], "give either 'model' or 'models', not both");
   if (root["model"]) {
     auto p = r.scalar<std::string>(root["model"], "model");
     if (!p) return p.error();
@@ -189,7 +198,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
       if (!name) return name.error();
       if (!p) return p.error();
       if (name->empty() || name->find_first_of(",\"\n") != std::string::npos) {
-        return r.at(kv.first, "key 'models': a model name must be non-empty without commas or quotes");
+        return r.at(kv.first,
+                    "key 'models': a model name must be non-empty without commas or quotes");
       }
       s.models.push_back({*name, resolve(*p), nullptr});
       model_nodes.push_back(kv.second);
@@ -204,14 +214,17 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   }
   for (size_t i = 0; i < methods.size(); ++i) {
     auto m = parse_method(methods[i]);
-    const YAML::Node where = root["methods"] && root["methods"].IsSequence() ? root["methods"][i] : root["methods"];
+    const YAML::Node where =
+        root["methods"] && root["methods"].IsSequence() ? root["methods"][i] : root["methods"];
     if (!m) return r.at(where, "key 'methods': " + m.error().message);
     for (const SweepRun& run : s.runs) {
-      if (run.method == *m) return r.at(where, "key 'methods': '" + methods[i] + "' is listed twice");
+      if (run.method == *m)
+        return r.at(where, "key 'methods': '" + methods[i] + "' is listed twice");
     }
     const bool learned = uses_model(*m);
     if (learned && s.models.empty()) {
-      return r.at(where, "key 'methods': method '" + methods[i] + "' needs a model: add 'model: PATH' or 'models:'");
+      return r.at(where, "key 'methods': method '" + methods[i] +
+                             "' needs a model: add 'model: PATH' or 'models:'");
     }
     if (learned) {
       for (const SweepModel& model : s.models) s.runs.push_back({*m, model.name});
@@ -223,20 +236,26 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     for (size_t i = 0; i < s.models.size(); ++i) {
       auto m = load_cam_model(s.models[i].path);
       if (!m) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + m.error().message);
-      if (m->env != s.env || m->edge_dim != env->spec().edge_dim || m->action_dim != env->spec().action_dim) {
-        return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path + ") was trained for env '" +
-                                        m->env + "' (edge_dim " + std::to_string(m->edge_dim) + ", action_dim " +
-                                        std::to_string(m->action_dim) + "), not for '" + s.env + "'");
+      if (m->env != s.env || m->edge_dim != env->spec().edge_dim ||
+          m->action_dim != env->spec().action_dim) {
+        return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path +
+                                        ") was trained for env '" + m->env + "' (edge_dim " +
+                                        std::to_string(m->edge_dim) + ", action_dim " +
+                                        std::to_string(m->action_dim) + "), not for '" + s.env +
+                                        "'");
       }
       s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
     }
   }
   // the grid: the product of its axes, agents outermost
-  std::vector<int> agents = {s.setting == "static" || s.setting == "train" ? 3 : 64}, obstacles = {-1}, sizes = {0};
+  std::vector<int> agents = {s.setting == "static" || s.setting == "train" ? 3 : 64},
+                   obstacles = {-1}, sizes = {0};
   std::vector<double> densities = {-1.0};
   const YAML::Node grid = root["grid"];
   if (grid) {
-    if (!grid.IsMap()) return r.at(grid, "key 'grid': expected a mapping of axes (agents, obstacles, size, density)");
+    if (!grid.IsMap())
+      return r.at(grid,
+                  "key 'grid': expected a mapping of axes (agents, obstacles, size, density)");
     for (const auto& kv : grid) {
       if (auto st = r.unknown(kv.first, kGridKeys); !st) return st.error();
     }
@@ -249,8 +268,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
         const double x = static_cast<double>((*v)[i]);
         if (!(x >= lo && x <= hi)) {
           const YAML::Node n = grid[key].IsSequence() ? grid[key][i] : grid[key];
-          return r.at(n, std::string("key 'grid.") + key + "': expected values in [" + fmt_g(lo) + ", " + fmt_g(hi) +
-                             "], got " + fmt_g(x));
+          return r.at(n, std::string("key 'grid.") + key + "': expected values in [" + fmt_g(lo) +
+                             ", " + fmt_g(hi) + "], got " + fmt_g(x));
         }
       }
       dst = *v;
@@ -266,7 +285,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   }
   if (const YAML::Node traces = root["traces"]) {
     if (!traces.IsMap() || !traces["cases"]) {
-      return r.at(traces, "key 'traces': expected a mapping with 'cases' (and optionally 'agents')");
+      return r.at(traces,
+                  "key 'traces': expected a mapping with 'cases' (and optionally 'agents')");
     }
     for (const auto& kv : traces) {
       if (auto st = r.unknown(kv.first, kTraceKeys); !st) return st.error();
@@ -275,7 +295,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     if (!tc) return tc.error();
     for (int k : *tc) {
       if (k < 0 || k >= s.cases) {
-        return r.at(traces["cases"], "key 'traces.cases': case " + std::to_string(k) + " is not in [0, cases)");
+        return r.at(traces["cases"],
+                    "key 'traces.cases': case " + std::to_string(k) + " is not in [0, cases)");
       }
     }
     s.trace_cases = *tc;
@@ -284,7 +305,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
       if (!ta) return ta.error();
       for (int n : *ta) {
         if (std::find(agents.begin(), agents.end(), n) == agents.end()) {
-          return r.at(traces["agents"], "key 'traces.agents': " + std::to_string(n) + " is not an agent count of the grid");
+          return r.at(traces["agents"], "key 'traces.agents': " + std::to_string(n) +
+                                            " is not an agent count of the grid");
         }
       }
       s.trace_agents = *ta;
@@ -299,9 +321,10 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
           if (size > 0) p->size = size;
           if (density >= 0) p->density = density;
           if (auto st = validate_scene_params(*p); !st) {
-            return r.at(grid ? grid : root, "grid point (agents " + std::to_string(n) + ", obstacles " + std::to_string(d) +
-                                                ", size " + std::to_string(p->size) + ", density " + fmt_g(p->density) +
-                                                "): " + st.error().message);
+            return r.at(grid ? grid : root, "grid point (agents " + std::to_string(n) +
+                                                ", obstacles " + std::to_string(d) + ", size " +
+                                                std::to_string(p->size) + ", density " +
+                                                fmt_g(p->density) + "): " + st.error().message);
           }
           SweepPoint pt;
           pt.agents = p->agents;
@@ -318,32 +341,37 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
 }
 
 bool SweepSpec::traced(int point, int case_index) const {
-  if (std::find(trace_cases.begin(), trace_cases.end(), case_index) == trace_cases.end()) return false;
-  return trace_agents.empty() ||
-         std::find(trace_agents.begin(), trace_agents.end(), points[point].agents) != trace_agents.end();
+  if (std::find(trace_cases.begin(), trace_cases.end(), case_index) == trace_cases.end())
+    return false;
+  return trace_agents.empty() || std::find(trace_agents.begin(), trace_agents.end(),
+                                           points[point].agents) != trace_agents.end();
 }
 
 std::string sweep_episode_header() {
-  return "point,env,setting,agents,min_obstacles,size,density,method,model,case,case_seed,obstacles,steps,"
+  return "point,env,setting,agents,min_obstacles,size,density,method,model,case,case_seed,"
+         "obstacles,steps,"
          "safety_rate,reward,success_rate,collisions";
 }
 
-std::string sweep_episode_row(const SweepSpec& s, int point, int run, int case_index, uint64_t case_seed,
-                              int obstacles, int steps, const EpisodeMetrics& m) {
+std::string sweep_episode_row(const SweepSpec& s, int point, int run, int case_index,
+                              uint64_t case_seed, int obstacles, int steps,
+                              const EpisodeMetrics& m) {
   const SweepPoint& p = s.points[point];
   const SweepRun& r = s.runs[run];
   std::ostringstream o;
-  o << point << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ',' << p.size << ','
-    << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ',' << case_index << ',' << case_seed
-    << ',' << obstacles << ',' << steps << ',' << fmt6(m.safety_rate) << ',' << fmt6(m.reward) << ','
-    << fmt6(m.success_rate) << ',' << m.collisions;
+  o << point << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ','
+    << p.size << ',' << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ','
+    << case_index << ',' << case_seed << ',' << obstacles << ',' << steps << ','
+    << fmt6(m.safety_rate) << ',' << fmt6(m.reward) << ',' << fmt6(m.success_rate) << ','
+    << m.collisions;
   return o.str();
 }
 
 Result<SweepRow> parse_sweep_row(const SweepSpec& s, const std::string& line) {
   const std::vector<std::string> f = split_csv(line);
   if (static_cast<int>(f.size()) != kRowFields) {
-    return Error{"expected " + std::to_string(kRowFields) + " fields, got " + std::to_string(f.size())};
+    return Error{"expected " + std::to_string(kRowFields) + " fields, got " +
+                 std::to_string(f.size())};
   }
   SweepRow row;
   row.line = line;
@@ -357,22 +385,28 @@ Result<SweepRow> parse_sweep_row(const SweepSpec& s, const std::string& line) {
     return Error{"point " + f[0] + " is not a point of this sweep"};
   }
   const SweepPoint& p = s.points[row.point];
-  if (f[1] != s.env || f[2] != s.setting || f[3] != std::to_string(p.agents) || f[4] != std::to_string(p.obstacles) ||
-      f[5] != std::to_string(p.size) || f[6] != fmt_g(p.density)) {
-    return Error{"its env, setting and grid values are not those of point " + f[0] + " of this sweep"};
+  if (f[1] != s.env || f[2] != s.setting || f[3] != std::to_string(p.agents) ||
+      f[4] != std::to_string(p.obstacles) || f[5] != std::to_string(p.size) ||
+      f[6] != fmt_g(p.density)) {
+    return Error{"its env, setting and grid values are not those of point " + f[0] +
+                 " of this sweep"};
   }
   row.run = -1;
   for (size_t k = 0; k < s.runs.size(); ++k) {
-    if (f[7] == method_name(s.runs[k].method) && f[8] == s.runs[k].model) row.run = static_cast<int>(k);
+    if (f[7] == method_name(s.runs[k].method) && f[8] == s.runs[k].model)
+      row.run = static_cast<int>(k);
   }
-  if (row.run < 0) return Error{"method '" + f[7] + "' with model '" + f[8] + "' is not a run of this sweep"};
-  if (row.case_index < 0 || row.case_index >= s.cases || f[10] != std::to_string(s.seed + row.case_index)) {
+  if (row.run < 0)
+    return Error{"method '" + f[7] + "' with model '" + f[8] + "' is not a run of this sweep"};
+  if (row.case_index < 0 || row.case_index >= s.cases ||
+      f[10] != std::to_string(s.seed + row.case_index)) {
     return Error{"case " + f[9] + " (seed " + f[10] + ") is not a case of this sweep"};
   }
   for (int k = 11; k < kRowFields; ++k) {
     char* end = nullptr;
     std::strtod(f[k].c_str(), &end);
-    if (f[k].empty() || *end != '\0') return Error{"field " + std::to_string(k + 1) + " is not a number"};
+    if (f[k].empty() || *end != '\0')
+      return Error{"field " + std::to_string(k + 1) + " is not a number"};
   }
   return row;
 }
@@ -403,8 +437,9 @@ std::vector<SummaryGroup> summarise(const std::vector<SweepRow>& rows) {
     for (const auto& [k, v] : cases) {
       for (int c = 0; c < 6; ++c) col[c].push_back(v[c]);
     }
-    out.push_back({key.first, key.second, cases.size(), mean_std(col[2]), mean_std(col[3]), mean_std(col[4]),
-                   mean_std(col[5]), mean_std(col[1]).mean, mean_std(col[0]).mean});
+    out.push_back({key.first, key.second, cases.size(), mean_std(col[2]), mean_std(col[3]),
+                   mean_std(col[4]), mean_std(col[5]), mean_std(col[1]).mean,
+                   mean_std(col[0]).mean});
   }
   return out;
 }
@@ -414,16 +449,18 @@ std::vector<SummaryGroup> summarise(const std::vector<SweepRow>& rows) {
 std::string sweep_summary(const SweepSpec& s, const std::vector<SweepRow>& rows) {
   std::ostringstream o;
   o << "point,env,setting,agents,min_obstacles,size,density,method,model,episodes,safety_rate_mean,"
-       "safety_rate_std,reward_mean,reward_std,success_rate_mean,success_rate_std,collisions_mean,collisions_std,"
+       "safety_rate_std,reward_mean,reward_std,success_rate_mean,success_rate_std,collisions_mean,"
+       "collisions_std,"
        "steps_mean,obstacles_mean\n";
   for (const SummaryGroup& g : summarise(rows)) {
     const SweepPoint& p = s.points[g.point];
     const SweepRun& r = s.runs[g.run];
-    o << g.point << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ',' << p.size << ','
-      << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ',' << g.episodes << ','
-      << fmt6(g.safety.mean) << ',' << fmt6(g.safety.std) << ',' << fmt6(g.reward.mean) << ',' << fmt6(g.reward.std)
-      << ',' << fmt6(g.success.mean) << ',' << fmt6(g.success.std) << ',' << fmt6(g.collisions.mean) << ','
-      << fmt6(g.collisions.std) << ',' << fmt6(g.steps) << ',' << fmt6(g.obstacles) << '\n';
+    o << g.point << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ','
+      << p.size << ',' << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ','
+      << g.episodes << ',' << fmt6(g.safety.mean) << ',' << fmt6(g.safety.std) << ','
+      << fmt6(g.reward.mean) << ',' << fmt6(g.reward.std) << ',' << fmt6(g.success.mean) << ','
+      << fmt6(g.success.std) << ',' << fmt6(g.collisions.mean) << ',' << fmt6(g.collisions.std)
+      << ',' << fmt6(g.steps) << ',' << fmt6(g.obstacles) << '\n';
   }
   return o.str();
 }
@@ -431,18 +468,20 @@ std::string sweep_summary(const SweepSpec& s, const std::vector<SweepRow>& rows)
 std::string sweep_summary_markdown(const SweepSpec& s, const std::vector<SweepRow>& rows) {
   std::ostringstream o;
   o << "# " << s.env << ", " << s.setting << " setting\n\n"
-    << "| agents | min obstacles | map | method | model | episodes | safety rate | reward | success rate | collisions | steps | obstacles |\n"
+    << "| agents | min obstacles | map | method | model | episodes | safety rate | reward | "
+       "success rate | collisions | steps | obstacles |\n"
     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const SummaryGroup& g : summarise(rows)) {
     const SweepPoint& p = s.points[g.point];
     const SweepRun& r = s.runs[g.run];
     std::snprintf(buf, sizeof buf,
-                  "| %d | %s | %dx%d | %s | %s | %zu | %.5f +- %.5f | %.3f +- %.3f | %.3f +- %.3f | %.2f | %.1f | %.1f |\n",
-                  p.agents, p.obstacles >= 0 ? std::to_string(p.obstacles).c_str() : "-", p.size, p.size,
-                  method_name(r.method), r.model.empty() ? "-" : r.model.c_str(), g.episodes, g.safety.mean,
-                  g.safety.std, g.reward.mean, g.reward.std, g.success.mean, g.success.std, g.collisions.mean, g.steps,
-                  g.obstacles);
+                  "| %d | %s | %dx%d | %s | %s | %zu | %.5f +- %.5f | %.3f +- %.3f | %.3f +- %.3f "
+                  "| %.2f | %.1f | %.1f |\n",
+                  p.agents, p.obstacles >= 0 ? std::to_string(p.obstacles).c_str() : "-", p.size,
+                  p.size, method_name(r.method), r.model.empty() ? "-" : r.model.c_str(),
+                  g.episodes, g.safety.mean, g.safety.std, g.reward.mean, g.reward.std,
+                  g.success.mean, g.success.std, g.collisions.mean, g.steps, g.obstacles);
     o << buf;
   }
   return o.str();

@@ -85,7 +85,8 @@ std::string sweep_episode_row(const SweepSpec& spec, int point, int run, int cas
 Result<SweepRow> parse_sweep_row(const SweepSpec& spec, const std::string& line);
 // the job index of (point, run, case): the canonical order of rows
 inline int64_t sweep_job(const SweepSpec& s, int point, int run, int case_index) {
-  return (static_cast<int64_t>(point) * static_cast<int64_t>(s.runs.size()) + run) * s.cases + case_index;
+  return (static_cast<int64_t>(point) * static_cast<int64_t>(s.runs.size()) + run) * s.cases +
+         case_index;
 }
 
 // summary.csv of rows (one per (point, run) that has rows): the mean and population standard

@@ -43,33 +43,52 @@ int run_train(const TrainArgs& a) {
   if (a.episodes) o.episodes = a.episodes;
   if (a.threads) o.threads = a.threads;
   const std::string& f = a.config;
-  for (const std::string& msg : {
-           check(f, "episodes", o.episodes, o.episodes && *o.episodes > 0, "a positive integer"),
-           check(f, "hidden", o.hidden, o.hidden && *o.hidden > 0 && *o.hidden <= 4096, "an integer in [1, 4096]"),
-           check(f, "layers", o.layers, o.layers && *o.layers > 0 && *o.layers <= 16, "an integer in [1, 16]"),
-           check(f, "max_steps", o.max_steps, o.max_steps && *o.max_steps > 0, "a positive integer"),
-           check(f, "candidates", o.candidates, o.candidates && *o.candidates > 0 && *o.candidates <= 1000000, "an integer in [1, 1000000]"),
-           check(f, "update_every", o.update_every, o.update_every && *o.update_every > 0, "a positive integer"),
-           check(f, "updates", o.updates, o.updates && *o.updates >= 0, "a non-negative integer"),
-           check(f, "batch", o.batch, o.batch && *o.batch > 0, "a positive integer"),
-           check(f, "buffer", o.buffer, o.buffer && *o.buffer > 0, "a positive integer"),
-           check(f, "threads", o.threads, o.threads && *o.threads >= 0, "a non-negative integer"),
-           check(f, "explore", o.explore, o.explore && *o.explore >= 0 && *o.explore <= 1, "a probability in [0, 1]"),
-           check(f, "lr", o.lr, o.lr && *o.lr > 0, "a positive number"),
-           check(f, "weight_decay", o.weight_decay, o.weight_decay && *o.weight_decay >= 0, "a non-negative number"),
-           check(f, "clip", o.clip, o.clip && *o.clip > 0, "a positive number"),
-           check(f, "gamma_free", o.gamma_free, o.gamma_free && *o.gamma_free >= 0, "a non-negative number"),
-           check(f, "gamma_danger", o.gamma_danger, o.gamma_danger && *o.gamma_danger >= 0, "a non-negative number"),
-           check(f, "gamma_pair", o.gamma_pair, o.gamma_pair && *o.gamma_pair >= 0, "a non-negative number"),
-           check(f, "lambda", o.lambda, o.lambda && *o.lambda >= 0, "a non-negative number"),
-           check(f, "threshold", o.threshold, o.threshold && std::isfinite(*o.threshold), "a finite number"),
-           check(f, "validate_every", o.validate_every, o.validate_every && *o.validate_every > 0, "a positive integer"),
-           check(f, "validation_scenes", o.validation_scenes, o.validation_scenes && *o.validation_scenes > 0 && *o.validation_scenes <= 100000, "an integer in [1, 100000]"),
-           check(f, "validation_agents", o.validation_agents, o.validation_agents && *o.validation_agents > 0, "a positive integer"),
-           check(f, "validation_max_steps", o.validation_max_steps, o.validation_max_steps && *o.validation_max_steps > 0, "a positive integer"),
-           check(f, "plateau_patience", o.plateau_patience, o.plateau_patience && *o.plateau_patience >= 0, "a non-negative integer"),
-           check(f, "plateau_factor", o.plateau_factor, o.plateau_factor && *o.plateau_factor > 0 && *o.plateau_factor <= 1, "a number in (0, 1]"),
-           check(f, "min_lr", o.min_lr, o.min_lr && *o.min_lr >= 0, "a non-negative number")}) {
+  for (const std::string& msg :
+       {check(f, "episodes", o.episodes, o.episodes && *o.episodes > 0, "a positive integer"),
+        check(f, "hidden", o.hidden, o.hidden && *o.hidden > 0 && *o.hidden <= 4096,
+              "an integer in [1, 4096]"),
+        check(f, "layers", o.layers, o.layers && *o.layers > 0 && *o.layers <= 16,
+              "an integer in [1, 16]"),
+        check(f, "max_steps", o.max_steps, o.max_steps && *o.max_steps > 0, "a positive integer"),
+        check(f, "candidates", o.candidates,
+              o.candidates && *o.candidates > 0 && *o.candidates <= 1000000,
+              "an integer in [1, 1000000]"),
+        check(f, "update_every", o.update_every, o.update_every && *o.update_every > 0,
+              "a positive integer"),
+        check(f, "updates", o.updates, o.updates && *o.updates >= 0, "a non-negative integer"),
+        check(f, "batch", o.batch, o.batch && *o.batch > 0, "a positive integer"),
+        check(f, "buffer", o.buffer, o.buffer && *o.buffer > 0, "a positive integer"),
+        check(f, "threads", o.threads, o.threads && *o.threads >= 0, "a non-negative integer"),
+        check(f, "explore", o.explore, o.explore && *o.explore >= 0 && *o.explore <= 1,
+              "a probability in [0, 1]"),
+        check(f, "lr", o.lr, o.lr && *o.lr > 0, "a positive number"),
+        check(f, "weight_decay", o.weight_decay, o.weight_decay && *o.weight_decay >= 0,
+              "a non-negative number"),
+        check(f, "clip", o.clip, o.clip && *o.clip > 0, "a positive number"),
+        check(f, "gamma_free", o.gamma_free, o.gamma_free && *o.gamma_free >= 0,
+              "a non-negative number"),
+        check(f, "gamma_danger", o.gamma_danger, o.gamma_danger && *o.gamma_danger >= 0,
+              "a non-negative number"),
+        check(f, "gamma_pair", o.gamma_pair, o.gamma_pair && *o.gamma_pair >= 0,
+              "a non-negative number"),
+        check(f, "lambda", o.lambda, o.lambda && *o.lambda >= 0, "a non-negative number"),
+        check(f, "threshold", o.threshold, o.threshold && std::isfinite(*o.threshold),
+              "a finite number"),
+        check(f, "validate_every", o.validate_every, o.validate_every && *o.validate_every > 0,
+              "a positive integer"),
+        check(f, "validation_scenes", o.validation_scenes,
+              o.validation_scenes && *o.validation_scenes > 0 && *o.validation_scenes <= 100000,
+              "an integer in [1, 100000]"),
+        check(f, "validation_agents", o.validation_agents,
+              o.validation_agents && *o.validation_agents > 0, "a positive integer"),
+        check(f, "validation_max_steps", o.validation_max_steps,
+              o.validation_max_steps && *o.validation_max_steps > 0, "a positive integer"),
+        check(f, "plateau_patience", o.plateau_patience,
+              o.plateau_patience && *o.plateau_patience >= 0, "a non-negative integer"),
+        check(f, "plateau_factor", o.plateau_factor,
+              o.plateau_factor && *o.plateau_factor > 0 && *o.plateau_factor <= 1,
+              "a number in (0, 1]"),
+        check(f, "min_lr", o.min_lr, o.min_lr && *o.min_lr >= 0, "a non-negative number")}) {
     if (!msg.empty()) return bad(msg);
   }
   const std::string env_name = o.env.value_or("car");
@@ -103,9 +122,12 @@ int run_train(const TrainArgs& a) {
   cfg.validation_max_steps = o.validation_max_steps.value_or(cfg.validation_max_steps);
   {
     const std::string vs = o.validation_setting.value_or("train");
-    auto vp = setting_params(env->spec(), vs, o.validation_agents.value_or(vs == "train" || vs == "static" ? 3 : 64), -1);
+    auto vp =
+        setting_params(env->spec(), vs,
+                       o.validation_agents.value_or(vs == "train" || vs == "static" ? 3 : 64), -1);
     if (!vp) return bad(f + ": key 'validation_setting': " + vp.error().message);
-    if (auto st = validate_scene_params(*vp); !st) return bad(f + ": key 'validation_agents': " + st.error().message);
+    if (auto st = validate_scene_params(*vp); !st)
+      return bad(f + ": key 'validation_agents': " + st.error().message);
     cfg.validation_scene = *vp;
   }
   cfg.plateau_patience = o.plateau_patience.value_or(cfg.plateau_patience);
@@ -134,7 +156,9 @@ int run_train(const TrainArgs& a) {
     }
     std::string err;
     if (!write_atomic(log_path, kept, err)) return bad("--resume: cannot rewrite the log: " + err);
-    if (!a.quiet) std::cerr << "resuming " << state_path.string() << " at episode " << trainer.episode() << "\n";
+    if (!a.quiet)
+      std::cerr << "resuming " << state_path.string() << " at episode " << trainer.episode()
+                << "\n";
   } else {
     if (fs::exists(state_path) && !a.force) {
       return bad(a.out + " already holds a training run (" + state_path.string() +
@@ -177,9 +201,10 @@ int run_train(const TrainArgs& a) {
   while (!trainer.done()) {
     const TrainLogRow r = trainer.round();
     char line[320];
-    int len = std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,", r.episode,
-                            r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(), r.lr, r.unsafe_rate,
-                            r.success_rate, static_cast<long long>(r.relabelled), r.admissible_ratio);
+    int len = std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,",
+                            r.episode, r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(),
+                            r.lr, r.unsafe_rate, r.success_rate,
+                            static_cast<long long>(r.relabelled), r.admissible_ratio);
     if (r.validation) {
       std::snprintf(line + len, sizeof line - len, "%.6f,%.6f,%.6f,%d\n", r.validation->unsafe_rate,
                     r.validation->success_rate, r.validation->reward, r.validation->best ? 1 : 0);
@@ -192,7 +217,9 @@ int run_train(const TrainArgs& a) {
       // checkpoint: the best model, the latest weights, then the state that resumes the run
       CamModel last = trainer.model();
       last.threshold = cfg.threshold;
-      if (r.validation->best && !write_model(model_path, described(trainer.best_model(), trainer.best_validation()))) return 1;
+      if (r.validation->best &&
+          !write_model(model_path, described(trainer.best_model(), trainer.best_validation())))
+        return 1;
       if (!write_model(last_path, described(last, r.validation))) return 1;
       TensorFile state = trainer.state();
       state.metadata["wall_s"] = std::to_string(wall_before + el);
@@ -205,25 +232,34 @@ int run_train(const TrainArgs& a) {
       last_print = el;
       const double rate = (r.episode - first_episode) / std::max(el, 1e-9);
       len = std::snprintf(line, sizeof line,
-                          "episodes %d/%d  %.1f episodes/s  unsafe %.4f  success %.3f  loss %.4f  lr %.2g  ETA %.0fs",
-                          r.episode, cfg.episodes, rate, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr,
-                          (cfg.episodes - r.episode) / std::max(rate, 1e-9));
+                          "episodes %d/%d  %.1f episodes/s  unsafe %.4f  success %.3f  loss %.4f  "
+                          "lr %.2g  ETA %.0fs",
+                          r.episode, cfg.episodes, rate, r.unsafe_rate, r.success_rate,
+                          r.loss.total(), r.lr, (cfg.episodes - r.episode) / std::max(rate, 1e-9));
       if (r.validation) {
         std::snprintf(line + len, sizeof line - len, "  | validation unsafe %.4f success %.3f%s",
-                      r.validation->unsafe_rate, r.validation->success_rate, r.validation->best ? " (best)" : "");
+                      r.validation->unsafe_rate, r.validation->success_rate,
+                      r.validation->best ? " (best)" : "");
       }
-      if (tty) std::cerr << "\r" << line << "\033[K" << (trainer.done() || r.validation ? "\n" : "") << std::flush;
-      else std::cerr << line << "\n";
+      if (tty)
+        std::cerr << "\r" << line << "\033[K" << (trainer.done() || r.validation ? "\n" : "")
+                  << std::flush;
+      else
+        std::cerr << line << "\n";
     }
   }
-  const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall =
+      wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // the final model is the best validation's checkpoint (it was written when it became best)
-  if (!trainer.best_validation() && !write_model(model_path, described(trainer.best_model(), std::nullopt))) return 1;
+  if (!trainer.best_validation() &&
+      !write_model(model_path, described(trainer.best_model(), std::nullopt)))
+    return 1;
   const auto& b = trainer.best_validation();
-  std::cout << "trained " << trainer.episode() << " episodes in " << static_cast<long>(wall + 0.5) << " s; "
-            << model_path.string();
-  if (b) std::cout << " is the checkpoint of episode " << b->episode << " (validation safety " << 1.0 - b->unsafe_rate
-                   << ", success " << b->success_rate << ")";
+  std::cout << "trained " << trainer.episode() << " episodes in " << static_cast<long>(wall + 0.5)
+            << " s; " << model_path.string();
+  if (b)
+    std::cout << " is the checkpoint of episode " << b->episode << " (validation safety "
+              << 1.0 - b->unsafe_rate << ", success " << b->success_rate << ")";
   std::cout << "; log " << log_path.string() << "\n";
   return 0;
 }

@@ -10,8 +10,8 @@ struct TrainArgs {
   std::string config;
   std::string out;
   std::optional<int> episodes, threads;  // override the config's
-  bool resume = false;  // continue the run in `out` from its last checkpoint
-  bool force = false;   // start over in an `out` that holds a run
+  bool resume = false;                   // continue the run in `out` from its last checkpoint
+  bool force = false;                    // start over in an `out` that holds a run
   bool quiet = false;
 };
 

@@ -24,6 +24,8 @@ struct EnvSpec {
   float goal_dist = 0.45f;   // goal reached: distance < goal_dist
   int min_goal_dist = 1;     // goal distance lower bound in cells
   float field_radius = 0.4f; // D of the potential-field baseline (0.4 car, 0.5 drone)
+  std::vector<std::string> state_names;  // (state_dim) for labels and landscape axes
+  std::vector<std::string> action_names;  // (action_dim)
 };
 
 // What a scene is drawn from; every scene is a pure function of (SceneParams, case seed).

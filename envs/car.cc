@@ -16,6 +16,8 @@ CarEnv::CarEnv() {
   spec_.action_dim = 1;
   spec_.edge_dim = 9;
   spec_.min_goal_dist = 2;
+  spec_.state_names = {"x", "y", "theta"};
+  spec_.action_names = {"turn"};
 }
 
 Episode CarEnv::make_episode(const std::vector<float>& x, const std::vector<float>& y,

@@ -1,0 +1,25 @@
+// CAM landscape figures: phi over a 2-D slice as a lit 3-D surface in viridis, the level set
+// phi = level (the admissibility boundary) on the surface and on the floor, axes with tick
+// labels and a colour bar.
+#pragma once
+
+#include <string>
+
+#include "core/landscape.h"
+#include "render/renderer.h"
+
+namespace camx::render {
+
+struct LandscapeLabels {
+  std::string title, subtitle, xlabel, ylabel;
+  float level = 0.0f;  // the contour drawn
+};
+
+// marching squares on a (ny x nx) grid: segments (x0 y0 x1 y1, grid index units) where the
+// bilinear field crosses `level`
+std::vector<float> level_set(const std::vector<float>& v, int nx, int ny, float level);
+
+void landscape_scene(const Landscape& landscape, const LandscapeLabels& labels, Renderer& renderer,
+                     Scene& out);
+
+}  // namespace camx::render
