@@ -83,12 +83,12 @@ int run_landscape(const LandscapeArgs& a) {
 
   LandscapeSpec ls;
   auto xa = axis_named(spec, a.x.value_or(spec.action_names.empty() ? "a0" : spec.action_names[0]));
-  if (!xa) return bad("--x: " + xa.error().message);
+  if (!xa) return bad("--x-axis: " + xa.error().message);
   std::string ydefault = spec.action_dim >= 2            ? "a1"
                          : spec.state_dim > spec.pos_dim ? spec.state_names.at(spec.pos_dim)
                                                          : "";
   auto ya = axis_named(spec, a.y.value_or(ydefault));
-  if (!ya) return bad("--y: " + ya.error().message);
+  if (!ya) return bad("--y-axis: " + ya.error().message);
   ls.x = *xa;
   ls.y = *ya;
   if (a.x_range) std::tie(ls.x.lo, ls.x.hi) = *a.x_range;
@@ -132,10 +132,11 @@ int run_landscape(const LandscapeArgs& a) {
                 a.agent, state);
   std::snprintf(
       sub, sizeof sub,
-      "%s, %d agents, case %d (seed %llu); %d edges, min over %d subgraph%s; %d x %d grid",
+      "%s, %d agents, case %d (seed %llu); %d edges, min over %d subgraph%s; %d x %d grid; "
+      "admissible: \xcf\x86 > %g",
       plan.setting.c_str(), plan.config.scene.agents, a.case_index,
       static_cast<unsigned long long>(ls.case_seed), land->edges, land->subgraphs,
-      land->subgraphs == 1 ? "" : "s", land->nx, land->ny);
+      land->subgraphs == 1 ? "" : "s", land->nx, land->ny, static_cast<double>(plan.cam.threshold));
   lab.title = title;
   lab.subtitle = sub;
   lab.xlabel = axis_label(ls.x);

@@ -313,7 +313,7 @@ int plot_main(int argc, char** argv) {
   opts.positional_help("DIR");
   opts.add_options()("dir", "a sweep's output directory", cxxopts::value<std::string>())(
       "out", "PNG file (default DIR/figure.png)", cxxopts::value<std::string>())(
-      "x", "x axis: agents, obstacles, size or density (default: the one that varies)",
+      "x-axis", "x axis: agents, obstacles, size or density (default: the one that varies)",
       cxxopts::value<std::string>())("width", "image width (default 1600)",
                                      cxxopts::value<std::string>())(
       "height", "image height (default 640)", cxxopts::value<std::string>())("h,help",
@@ -329,7 +329,7 @@ int plot_main(int argc, char** argv) {
   a.dir = r["dir"].as<std::string>();
   try {
     take(r, "out", a.out);
-    take(r, "x", a.x);
+    take(r, "x-axis", a.x);
     std::optional<int> w, h;
     take(r, "width", w);
     take(r, "height", h);
@@ -364,8 +364,10 @@ int landscape_main(int argc, char** argv) {
                                                         cxxopts::value<std::string>())(
       "step", "the step of the episode (default 0)", cxxopts::value<std::string>())(
       "agent", "the agent (default 0)", cxxopts::value<std::string>())(
-      "x", "x axis: an action (a0, or its name) or a state variable (default the first action)",
-      cxxopts::value<std::string>())("y", "y axis (default the second action, else the heading)",
+      "x-axis",
+      "x axis: an action (a0, or its name) or a state variable (default the first action)",
+      cxxopts::value<std::string>())("y-axis",
+                                     "y axis (default the second action, else the heading)",
                                      cxxopts::value<std::string>())(
       "x-range", "lo,hi of the x axis", cxxopts::value<std::string>())(
       "y-range", "lo,hi of the y axis", cxxopts::value<std::string>())(
@@ -396,8 +398,8 @@ int landscape_main(int argc, char** argv) {
     take(r, "width", w);
     take(r, "height", h);
     take(r, "level", level);
-    take(r, "x", a.x);
-    take(r, "y", a.y);
+    take(r, "x-axis", a.x);
+    take(r, "y-axis", a.y);
     take(r, "csv", a.csv);
     a.x_range = take_range(r, "x-range");
     a.y_range = take_range(r, "y-range");

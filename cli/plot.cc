@@ -85,7 +85,7 @@ int run_plot(const PlotArgs& a) {
   if (a.x) {
     for (const Axis& ax : kAxes)
       if (*a.x == ax.key) x = &ax;
-    if (!x) return bad("--x must be agents, obstacles, size or density, got '" + *a.x + "'");
+    if (!x) return bad("--x-axis must be agents, obstacles, size or density, got '" + *a.x + "'");
   } else {
     for (const Axis& ax : kAxes)
       if (!x && varies(ax)) x = &ax;

@@ -50,7 +50,8 @@ std::vector<float> level_set(const std::vector<float>& v, int nx, int ny, float 
   return seg;
 }
 
-void landscape_scene(const Landscape& L, const LandscapeLabels& lab, Renderer& ren, Scene& s) {
+LandscapeGeometry landscape_scene(const Landscape& L, const LandscapeLabels& lab, Renderer& ren,
+                                  Scene& s) {
   s = Scene(ren.width(), ren.height());
   const float W = static_cast<float>(ren.width()), H = static_cast<float>(ren.height());
   const float fs = std::clamp(H / 40.0f, 11.0f, 28.0f);
@@ -62,7 +63,8 @@ void landscape_scene(const Landscape& L, const LandscapeLabels& lab, Renderer& r
   const float z0 = static_cast<float>(std::min<double>(zt.front(), lo));
   const float z1 = static_cast<float>(std::max<double>(zt.back(), hi));
   const float zh = 1.1f;  // height of the box in world units (x, y span 2)
-  auto Z = [&](float phi) { return (phi - z0) / (z1 - z0) * zh; };
+  const LandscapeGeometry geo{z0, z1, zh};
+  auto Z = [&](float phi) { return geo.z(phi); };
   auto X = [&](float i) { return -1.0f + 2.0f * i / static_cast<float>(L.nx - 1); };
   auto Y = [&](float j) { return -1.0f + 2.0f * j / static_cast<float>(L.ny - 1); };
   auto color = [&](float phi) { return viridis((phi - L.min) / std::max(1e-12f, L.max - L.min)); };
@@ -211,9 +213,9 @@ void landscape_scene(const Landscape& L, const LandscapeLabels& lab, Renderer& r
   s.text(W / 2, fs * 2.4f, lab.subtitle, fs * 0.85f, kAxis, HAlign::kCenter, VAlign::kTop);
   s.line(fs, H - fs * 1.2f, fs * 3, H - fs * 1.2f, 3.0f, kContour);
   char level[64];
-  std::snprintf(level, sizeof level, "\xcf\x86 = %g (admissible above)",
-                static_cast<double>(lab.level));
+  std::snprintf(level, sizeof level, "level set \xcf\x86 = %g", static_cast<double>(lab.level));
   s.text(fs * 3.5f, H - fs * 1.2f, level, fs * 0.85f, kBlack, HAlign::kLeft, VAlign::kMiddle);
+  return geo;
 }
 
 }  // namespace camx::render

@@ -19,7 +19,13 @@ struct LandscapeLabels {
 // bilinear field crosses `level`
 std::vector<float> level_set(const std::vector<float>& v, int nx, int ny, float level);
 
-void landscape_scene(const Landscape& landscape, const LandscapeLabels& labels, Renderer& renderer,
-                     Scene& out);
+// where phi sits in the figure's world: grid x, y span [-1, 1]; phi maps to heights
+struct LandscapeGeometry {
+  float z0 = 0, z1 = 1, height = 1;  // phi z0 at the floor, z1 at the top of the box
+  float z(float phi) const { return (phi - z0) / (z1 - z0) * height; }
+};
+
+LandscapeGeometry landscape_scene(const Landscape& landscape, const LandscapeLabels& labels,
+                                  Renderer& renderer, Scene& out);
 
 }  // namespace camx::render

@@ -19,18 +19,22 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
     lo -= pad;
     hi += pad;
   }
-  const double raw = (hi - lo) / std::max(1, target);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
-    }
-  std::vector<double> t;
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step)
-    t.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
-  return t;
+  // the step of 1, 2 or 5 x 10^k whose tick count inside [lo, hi] is nearest the target
+  auto ticks = [&](double step) {
+    std::vector<double> t;
+    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step)
+      t.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+    return t;
+  };
+  const double mag = std::pow(10.0, std::floor(std::log10((hi - lo) / std::max(1, target))));
+  std::vector<double> best;
+  for (double m : {0.5, 1.0, 2.0, 5.0, 10.0, 20.0}) {
+    std::vector<double> t = ticks(m * mag);
+    if (t.size() >= 2 && (best.empty() || std::abs(static_cast<int>(t.size()) - target) <
+                                              std::abs(static_cast<int>(best.size()) - target)))
+      best = std::move(t);
+  }
+  return best.empty() ? std::vector<double>{lo, hi} : best;
 }
 
 std::string tick_label(double v, double step) {

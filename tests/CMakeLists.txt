@@ -20,15 +20,21 @@ add_executable(camx_tests
   core/engine_test.cc
   core/metrics_test.cc
   core/scenario_test.cc
+  core/landscape_test.cc
   envs/car_test.cc
   envs/swarm_scene_test.cc
+  render/renderer_test.cc
+  render/image_test.cc
+  render/video_test.cc
+  render/views_test.cc
   cli/eval_test.cc
   cli/train_test.cc
   cli/sweep_test.cc
+  cli/render_test.cc
   test_util.cc
 )
 target_include_directories(camx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(camx_tests PRIVATE camx_envs camx_core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(camx_tests PRIVATE camx_render camx_envs camx_core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(camx_tests PRIVATE
   CAMX_SHARED_DIR="${CAMX_SHARED_DIR}"
   CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
