@@ -13,9 +13,13 @@
 #include "core/cam_model.h"
 #include "core/cam_net.h"
 #include "core/engine.h"
+#include "core/landscape.h"
 #include "core/score_kernel.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
+#include "render/landscape_view.h"
+#include "render/swarm_view.h"
+#include "render/video.h"
 
 namespace camx::cli {
 
@@ -287,6 +291,84 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) 
 
 }  // namespace
 
+struct RenderFigures {
+  int agents = 0, frames = 0;
+  double render_fps = 0, video_fps = 0;  // frames/s: scene + GL only; scene + GL + H.264
+  double landscape_ms = 0, landscape_draw_ms = 0;
+  int landscape_subgraphs = 0, landscape_edges = 0;
+  std::string error;
+};
+
+// 1280x720 frames of a recorded mixed episode (rendered only, and rendered + encoded to MP4),
+// and a 101 x 101 landscape (turn x heading, all subgraphs) of its most connected agent
+RenderFigures bench_render(const Env& env, const CamModel& m, int agents, int steps, int threads) {
+  RenderFigures f;
+  f.agents = agents;
+  EvalConfig cfg;
+  auto params = setting_params(env.spec(), "mixed", agents, -1);
+  cfg.scene = *params;
+  cfg.max_steps = steps;
+  cfg.threads = threads;
+  cfg.record = true;
+  render::TraceFile trace;
+  trace.info.env = "car";
+  trace.info.method = "cam";
+  Status st =
+      run_cases(env, &m, cfg, {0}, [&](size_t, const EpisodeResult& r) { trace.trace = *r.trace; });
+  if (!st) return {.error = st.error().message};
+  render::tune_malloc_for_rendering();
+  const render::FrameOptions o;
+  auto ren = render::Renderer::create(o.width, o.height, 0);
+  if (!ren) return {.error = ren.error().message};
+  render::Scene scene(o.width, o.height);
+  render::Image img;
+  const int K = trace.trace.states();
+  f.frames = K;
+  auto t0 = Clock::now();
+  for (int k = 0; k < K; ++k) {
+    render::swarm_frame(trace, k, o, scene);
+    (*ren)->render(scene, img);
+  }
+  f.render_fps = K / std::chrono::duration<double>(Clock::now() - t0).count();
+  const std::string tmp = (fs::temp_directory_path() / "camx-bench-frames.mp4").string();
+  t0 = Clock::now();
+  if (Status v = render::write_swarm_video(trace, tmp, o); !v) return {.error = v.error().message};
+  f.video_fps = K / std::chrono::duration<double>(Clock::now() - t0).count();
+  std::error_code ec;
+  fs::remove(tmp, ec);
+
+  // the landscape of the agent with the most edges at the last state
+  auto ep = env.make_scene(cfg.scene, 0);
+  if (!ep) return {.error = ep.error().message};
+  std::copy_n(trace.trace.state.end() - static_cast<ptrdiff_t>(ep->state.size()), ep->state.size(),
+              ep->state.begin());
+  SwarmGraph g;
+  EnvScratch scratch;
+  env.build_graph(*ep, g, scratch);
+  LandscapeSpec ls;
+  for (int i = 0; i < agents; ++i)
+    if (g.edges_of(i) > g.edges_of(ls.agent)) ls.agent = i;
+  ls.x = {true, 0, -1, 1, "turn"};
+  ls.y = {false, 2, -3.14159f, 3.14159f, "theta"};
+  ls.action = {0.0f};
+  ls.step = K - 1;
+  t0 = Clock::now();
+  auto land = cam_landscape(env, m, *ep, ls);
+  if (!land) return {.error = land.error().message};
+  const auto t1 = Clock::now();
+  auto lren = render::Renderer::create(1200, 900, 4);
+  if (!lren) return {.error = lren.error().message};
+  render::Scene ls_scene(1200, 900);
+  render::landscape_scene(*land, {"landscape", "", "turn", "theta", 0.0f}, **lren, ls_scene);
+  (*lren)->render(ls_scene, img);
+  const auto t2 = Clock::now();
+  f.landscape_ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
+  f.landscape_draw_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  f.landscape_subgraphs = land->subgraphs;
+  f.landscape_edges = land->edges;
+  return f;
+}
+
 int run_bench(const BenchArgs& a) {
   const Env* env = find_env("car");
   std::string model_path;
@@ -441,6 +523,33 @@ int run_bench(const BenchArgs& a) {
   j["env_agent_steps_per_s"] = env_rate;
   say("\n4. environment alone (512 agents: dynamics, neighbour search, checks): " +
       num("%.3g", env_rate) + " agent-steps/s\n");
+
+  // 5. rendering
+  {
+    const RenderFigures r = bench_render(*env, m, a.quick ? 64 : 512, a.quick ? 8 : 100, a.threads);
+    if (!r.error.empty()) {
+      j["render"] = {{"error", r.error}};
+      say("\n5. rendering skipped: " + r.error + "\n");
+    } else {
+      j["render"] = {{"agents", r.agents},
+                     {"frames", r.frames},
+                     {"render_frames_per_s", r.render_fps},
+                     {"video_frames_per_s", r.video_fps},
+                     {"video_vs_target_30", r.video_fps / 30.0},
+                     {"landscape_ms", r.landscape_ms},
+                     {"landscape_draw_ms", r.landscape_draw_ms},
+                     {"landscape_subgraphs", r.landscape_subgraphs}};
+      say("\n5. rendering (OSMesa llvmpipe, 1280x720): " + std::to_string(r.agents) +
+          "-agent frames " + num("%.1f", r.render_fps) + " frames/s drawn, " +
+          num("%.1f", r.video_fps) + " frames/s drawn and H.264-encoded (x" +
+          num("%.2f", r.video_fps / 30.0) +
+          " the 30 frames/s target)\n   101 x 101 landscape (turn x heading, " +
+          std::to_string(r.landscape_edges) + " edges, " + std::to_string(r.landscape_subgraphs) +
+          " subgraphs, 1200x900): " + num("%.0f", r.landscape_ms) + " ms (" +
+          num("%.0f", r.landscape_draw_ms) + " ms of it drawing; x" +
+          num("%.1f", 1000.0 / r.landscape_ms) + " under the 1 s target)\n");
+    }
+  }
 
   if (a.json) std::cout << j.dump(1) << "\n";
   return 0;

@@ -263,6 +263,11 @@ int run_eval(const EvalArgs& a) {
   if (!plan.video.empty()) {
     if (!a.quiet)
       std::cerr << "camx eval: recording case " << plan.video_case << " for " << plan.video << "\n";
+    const fs::path parent = fs::path(plan.video).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) fs::create_directories(parent, ec);
+    if (ec)
+      return bad("cannot create the directory of --video " + plan.video + ": " + ec.message());
     auto trace = record_case(plan, plan.video_case);
     if (!trace) return bad(trace.error().message);
     const auto v0 = std::chrono::steady_clock::now();

@@ -273,6 +273,7 @@ int render_main(int argc, char** argv) {
   add("case", "with a scenario: the case to run and draw (default 0)",
       cxxopts::value<std::string>());
   add("trail", "states of trail behind each agent (default 10)", cxxopts::value<std::string>());
+  add("state", "with --frames: only this state (frame_<state>.png)", cxxopts::value<std::string>());
   add_frame_flags(add);
   add("quiet", "no progress");
   add("h,help", "show this help");
@@ -292,6 +293,7 @@ int render_main(int argc, char** argv) {
     std::optional<int> k, trail;
     take(r, "case", k);
     take(r, "trail", trail);
+    take(r, "state", a.state);
     a.case_index = k.value_or(0);
     a.options.trail = trail.value_or(a.options.trail);
     take_frame_flags(r, a.options);

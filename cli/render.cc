@@ -55,14 +55,20 @@ int run_render(const RenderArgs& a) {
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto progress = frame_progress("camx render", a.quiet);
+  const int n_states = trace.trace.states();
+  if (a.state && (*a.state < 0 || *a.state >= n_states))
+    return bad("--state must be in [0, " + std::to_string(n_states - 1) +
+               "] (the episode's states), got " + std::to_string(*a.state));
+  if (a.state && a.video) return bad("--state applies to --frames only");
   Status st = a.video ? render::write_swarm_video(trace, *a.video, o, progress)
-                      : render::write_swarm_frames(trace, *a.frames, o, progress);
+                      : render::write_swarm_frames(trace, *a.frames, o, progress,
+                                                   a.state.value_or(0), a.state.value_or(-1));
   if (!st) {
     std::cerr << "camx render: " << st.error().message << "\n";
     return 1;
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const int n = trace.trace.states();
+  const int n = a.state ? 1 : n_states;
   std::printf("wrote %s (%d frames, %dx%d, %.1f frames/s)\n",
               (a.video ? *a.video : *a.frames).c_str(), n, o.width, o.height,
               secs > 0 ? n / secs : 0.0);

@@ -12,6 +12,7 @@ struct RenderArgs {
   std::string input;                         // episode.json (camx-trace-1) or scenario.yaml
   std::optional<std::string> video, frames;  // an MP4 file, or a directory of PNG frames
   int case_index = 0;                        // the scenario's case to run
+  std::optional<int> state;                  // with frames: only this state
   render::FrameOptions options;
   bool quiet = false;
 };

@@ -116,18 +116,19 @@ namespace {
 
 Status each_frame(const TraceFile& f, const FrameOptions& o,
                   const std::function<Status(const Image&, int)>& sink,
-                  const std::function<void(int, int)>& progress) {
+                  const std::function<void(int, int)>& progress, int first = 0, int last = -1) {
   // discs and lines carry their own anti-aliasing; top-down frames need no multisampling
   auto r = Renderer::create(o.width, o.height, 0);
   if (!r) return r.error();
   Scene scene(o.width, o.height);
   Image img;
   const int K = f.trace.states();
-  for (int k = 0; k < K; ++k) {
+  const int lo = std::clamp(first, 0, K - 1), hi = last < 0 ? K - 1 : std::clamp(last, lo, K - 1);
+  for (int k = lo; k <= hi; ++k) {
     swarm_frame(f, k, o, scene);
     (*r)->render(scene, img);
     if (Status st = sink(img, k); !st) return st;
-    if (progress) progress(k + 1, K);
+    if (progress) progress(k - lo + 1, hi - lo + 1);
   }
   return Ok{};
 }
@@ -145,7 +146,7 @@ Status write_swarm_video(const TraceFile& f, const std::string& path, const Fram
 }
 
 Status write_swarm_frames(const TraceFile& f, const std::string& dir, const FrameOptions& o,
-                          const std::function<void(int, int)>& progress) {
+                          const std::function<void(int, int)>& progress, int first, int last) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{"cannot create the frame directory " + dir + ": " + ec.message()};
@@ -156,7 +157,7 @@ Status write_swarm_frames(const TraceFile& f, const std::string& dir, const Fram
         std::snprintf(name, sizeof name, "frame_%05d.png", k);
         return write_png(img, (std::filesystem::path(dir) / name).string());
       },
-      progress);
+      progress, first, last);
 }
 
 }  // namespace camx::render

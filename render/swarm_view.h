@@ -26,8 +26,10 @@ void swarm_frame(const TraceFile& trace, int state, const FrameOptions& options,
 Status write_swarm_video(const TraceFile& trace, const std::string& path,
                          const FrameOptions& options,
                          const std::function<void(int, int)>& progress = {});
+// (only states [first, last] when given)
 Status write_swarm_frames(const TraceFile& trace, const std::string& dir,
                           const FrameOptions& options,
-                          const std::function<void(int, int)>& progress = {});
+                          const std::function<void(int, int)>& progress = {}, int first = 0,
+                          int last = -1);
 
 }  // namespace camx::render

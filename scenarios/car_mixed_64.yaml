@@ -9,3 +9,5 @@ candidates: 2000
 max_steps: 512
 model: models/car.safetensors
 out: runs/car_mixed_64
+video: runs/car_mixed_64/case0.mp4   # one case drawn top-down (H.264 MP4)
+video_case: 0

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # demo.sh: install and build, then run the main job: the shipped default scenario
 # (scenarios/car_mixed_64.yaml: the Car CAM, mixed setting, 64 agents, 100 cases), writing
-# runs/car_mixed_64/episodes.csv and summary.csv.
+# runs/car_mixed_64/episodes.csv, summary.csv and case0.mp4 (case 0 drawn top-down).
 # usage: scripts/demo.sh [extra camx eval flags, e.g. --model PATH --cases 20]
 set -euo pipefail
 cd "$(dirname "$0")/.."

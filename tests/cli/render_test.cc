@@ -102,6 +102,21 @@ TEST(RenderCli, RendersASweepTraceAsFramesAndRefusesBadTraces) {
   EXPECT_EQ(img->width, 160);
   EXPECT_EQ(img->height, 120);
 
+  // one state only
+  ASSERT_EQ(camx("render " + trace + " --frames " + dir +
+                     "/one --state 3 --width 160 --height 120 --quiet",
+                 &out),
+            0)
+      << out;
+  EXPECT_TRUE(fs::exists(dir + "/one/frame_00003.png"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/one"), fs::directory_iterator()), 1);
+  EXPECT_EQ(camx("render " + trace + " --frames " + dir + "/none --state " + std::to_string(states),
+                 &out),
+            2);
+  EXPECT_NE(out.find("--state must be in [0, " + std::to_string(states - 1) + "]"),
+            std::string::npos)
+      << out;
+
   // a scenario's case straight to video
   const std::string scen = write_file(dir + "/e.yaml",
                                       "env: car\nsetting: mixed\nagents: 4\nsize: 6\nmax_steps: 9\n"
