@@ -20,6 +20,7 @@
 #include "core/cam_model.h"
 #include "core/engine.h"
 #include "envs/registry.h"
+#include "render/swarm_view.h"
 #include "render/trace_file.h"
 
 namespace camx::cli {
@@ -428,6 +429,26 @@ int run_sweep(const SweepArgs& a) {
       !write_atomic(out / "summary.md", sweep_summary_markdown(spec, rows), err)) {
     std::cerr << "camx sweep: " << err << "\n";
     return 1;
+  }
+  // videos of the traced episodes that have none yet (also those traced by an earlier session)
+  if (spec.trace_video) {
+    std::error_code vec;
+    fs::create_directories(out / "videos", vec);
+    for (const SweepRow& row : rows) {
+      if (!spec.traced(row.point, row.case_index)) continue;
+      const std::string name = trace_name(spec, row.point, row.run, row.case_index);
+      const fs::path video = out / "videos" / (fs::path(name).stem().string() + ".mp4");
+      if (fs::exists(video)) continue;
+      auto trace = render::read_trace((out / "traces" / name).string());
+      Status st = trace ? render::write_swarm_video(*trace, video.string(), render::FrameOptions{})
+                        : Status(trace.error());
+      if (!st) {
+        write_manifest(ran, "failed");
+        std::cerr << "camx sweep: " << st.error().message << "\n";
+        return 1;
+      }
+      if (!a.quiet) std::cerr << "camx sweep: wrote " << video.string() << "\n";
+    }
   }
   write_manifest(ran, "finished");
   std::cout << "camx sweep: " << rows.size() << " episodes in " << episodes.string() << " (" << ran

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kTopKeys = {
     "env",  "setting",   "methods",    "model",   "models", "grid",  "cases",
     "seed", "max_steps", "candidates", "threads", "out",    "traces"};
-const std::vector<std::string> kTraceKeys = {"cases", "agents"};
+const std::vector<std::string> kTraceKeys = {"cases", "agents", "video"};
 const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
 
 class Reader {
@@ -285,8 +285,9 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   }
   if (const YAML::Node traces = root["traces"]) {
     if (!traces.IsMap() || !traces["cases"]) {
-      return r.at(traces,
-                  "key 'traces': expected a mapping with 'cases' (and optionally 'agents')");
+      return r.at(
+          traces,
+          "key 'traces': expected a mapping with 'cases' (and optionally 'agents', 'video')");
     }
     for (const auto& kv : traces) {
       if (auto st = r.unknown(kv.first, kTraceKeys); !st) return st.error();
@@ -310,6 +311,11 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
         }
       }
       s.trace_agents = *ta;
+    }
+    if (traces["video"]) {
+      auto v = r.scalar<bool>(traces["video"], "traces.video");
+      if (!v) return v.error();
+      s.trace_video = *v;
     }
   }
   for (int n : agents) {

@@ -54,6 +54,7 @@ struct SweepSpec {
   // episodes whose every state is written to DIR/traces/ (for rendering): these case indices
   // at the grid points with these agent counts (all points when empty)
   std::vector<int> trace_cases, trace_agents;
+  bool trace_video = false;  // and each drawn as DIR/videos/<trace name>.mp4
   bool traced(int point, int case_index) const;
   int64_t jobs() const { return static_cast<int64_t>(points.size()) * runs.size() * cases; }
 };

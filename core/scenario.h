@@ -99,6 +99,7 @@ const std::vector<std::string>& scenario_keys();
 template <class T>
 const char* expected_kind() {
   if constexpr (std::is_same_v<T, std::string>) return "a string";
+  else if constexpr (std::is_same_v<T, bool>) return "true or false";
   else if constexpr (std::is_floating_point_v<T>) return "a number";
   else if constexpr (std::is_signed_v<T>) return "an integer";
   else return "a non-negative integer";

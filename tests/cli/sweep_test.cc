@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "core/cam_model.h"
+#include "render/video.h"
 #include "test_util.h"
 
 namespace camx {
@@ -26,7 +27,8 @@ namespace fs = std::filesystem;
 const std::string kCamx = CAMX_BINARY;
 const std::string kModel = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors";
 
-std::string write_sweep(const std::string& dir, const std::string& body, const std::string& name = "sweep.yaml") {
+std::string write_sweep(const std::string& dir, const std::string& body,
+                        const std::string& name = "sweep.yaml") {
   const std::string path = dir + "/" + name;
   std::ofstream(path) << body;
   return path;
@@ -53,23 +55,36 @@ int rows_of(const std::string& path) {
 TEST(SweepCli, BadFilesAreRefusedWithFileLineAndColumn) {
   const std::string dir = test::temp_dir("sweep");
   const std::string wrong_env = dir + "/drone.safetensors";
-  ASSERT_TRUE(write_safetensors(wrong_env, cam_model_to_tensors(make_random_cam_model(8, 3, 20, 4, 1, "drone"))).ok());
+  ASSERT_TRUE(write_safetensors(
+                  wrong_env, cam_model_to_tensors(make_random_cam_model(8, 3, 20, 4, 1, "drone")))
+                  .ok());
   struct Case {
     std::string body, needle;
   };
   const std::string head = "env: car\nsetting: mixed\n";
   for (const Case& c : {
-           Case{head + "methds: [greedy]\n", "sweep.yaml:3:1: unknown key 'methds' (did you mean 'methods'?)"},
-           Case{head + "methods: [greedy]\ncases: many\n", "sweep.yaml:4:8: key 'cases': expected an integer, got 'many'"},
-           Case{head + "methods: [greedy]\ncases: 0\n", "sweep.yaml:4:8: key 'cases': expected an integer in [1, 1000000], got 0"},
-           Case{head + "methods: [greedy, teleport]\n", "sweep.yaml:3:19: key 'methods': unknown method 'teleport'"},
+           Case{head + "methds: [greedy]\n",
+                "sweep.yaml:3:1: unknown key 'methds' (did you mean 'methods'?)"},
+           Case{head + "methods: [greedy]\ncases: many\n",
+                "sweep.yaml:4:8: key 'cases': expected an integer, got 'many'"},
+           Case{head + "methods: [greedy]\ncases: 0\n",
+                "sweep.yaml:4:8: key 'cases': expected an integer in [1, 1000000], got 0"},
+           Case{head + "methods: [greedy, teleport]\n",
+                "sweep.yaml:3:19: key 'methods': unknown method 'teleport'"},
            Case{head + "methods: [cam]\n", "method 'cam' needs a model"},
-           Case{head + "methods: [cam]\nmodel: " + wrong_env + "\n", "sweep.yaml:4:8: model 'drone' (" + wrong_env + ") was trained for env 'drone'"},
-           Case{head + "methods: [cam]\nmodel: missing.safetensors\n", "sweep.yaml:4:8: model 'missing': "},
-           Case{head + "methods: [greedy]\ngrid:\n  agents: [4, -2]\n", "sweep.yaml:5:15: key 'grid.agents': expected values in [1, "},
-           Case{head + "methods: [greedy]\ngrid:\n  agent: [4]\n", "sweep.yaml:5:3: unknown key 'agent' (did you mean 'agents'?)"},
-           Case{head + "methods: [greedy]\ngrid:\n  obstacles: [4]\n", "key 'grid.obstacles': applies to the static setting only"},
-           Case{"env: car\nsetting: static\nmethods: [greedy]\ngrid:\n  obstacles: [1000]\ncases: 2\n", "case seed 0: "},
+           Case{head + "methods: [cam]\nmodel: " + wrong_env + "\n",
+                "sweep.yaml:4:8: model 'drone' (" + wrong_env + ") was trained for env 'drone'"},
+           Case{head + "methods: [cam]\nmodel: missing.safetensors\n",
+                "sweep.yaml:4:8: model 'missing': "},
+           Case{head + "methods: [greedy]\ngrid:\n  agents: [4, -2]\n",
+                "sweep.yaml:5:15: key 'grid.agents': expected values in [1, "},
+           Case{head + "methods: [greedy]\ngrid:\n  agent: [4]\n",
+                "sweep.yaml:5:3: unknown key 'agent' (did you mean 'agents'?)"},
+           Case{head + "methods: [greedy]\ngrid:\n  obstacles: [4]\n",
+                "key 'grid.obstacles': applies to the static setting only"},
+           Case{"env: car\nsetting: static\nmethods: [greedy]\ngrid:\n  obstacles: [1000]\ncases: "
+                "2\n",
+                "case seed 0: "},
            Case{head + "methods: [greedy\n", "sweep.yaml:4:1: YAML syntax error"},
        }) {
     const std::string f = write_sweep(dir, c.body);
@@ -100,11 +115,13 @@ TEST(SweepCli, ResumeAfterKill9AtRandomMomentsEqualsAnUninterruptedRun) {
     // the others a random moment after the run has written a new row (often mid-row)
     if (i % 4 != 0) {
       const auto t0 = std::chrono::steady_clock::now();
-      while (rows_of(run + "/episodes.csv") <= before && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+      while (rows_of(run + "/episodes.csv") <= before &&
+             std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, i % 4 ? 3000 : 30000)(rng)));
+    std::this_thread::sleep_for(std::chrono::microseconds(
+        std::uniform_int_distribution<int>(0, i % 4 ? 3000 : 30000)(rng)));
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -142,11 +159,14 @@ TEST(SweepCli, ATornLastLineIsRepairedAndItsEpisodeRunsAgain) {
 
 TEST(SweepCli, CtrlCStopsKeepsFinishedEpisodesAndExits130) {
   const std::string dir = test::temp_dir("sweep");
-  const std::string file = write_sweep(dir, "env: car\nsetting: mixed\nmethods: [greedy]\ngrid:\n  agents: [64]\n"
-                                            "cases: 400\nmax_steps: 200\ncandidates: 64\nthreads: 1\n");
+  const std::string file =
+      write_sweep(dir,
+                  "env: car\nsetting: mixed\nmethods: [greedy]\ngrid:\n  agents: [64]\n"
+                  "cases: 400\nmax_steps: 200\ncandidates: 64\nthreads: 1\n");
   const int pid = test::spawn({kCamx, "sweep", file, "--out", dir + "/o", "--quiet"});
   const auto t0 = std::chrono::steady_clock::now();
-  while (rows_of(dir + "/o/episodes.csv") < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+  while (rows_of(dir + "/o/episodes.csv") < 3 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   kill(pid, SIGINT);
@@ -167,20 +187,34 @@ TEST(SweepCli, ShardsMergedEqualTheUnshardedRunByteForByte) {
   ASSERT_EQ(run_sweep(file + " --out " + dir + "/whole", &out), 0) << out;
   int total = 0;
   for (int i = 1; i <= 3; ++i) {
-    ASSERT_EQ(run_sweep(file + " --out " + dir + "/s" + std::to_string(i) + " --shard " + std::to_string(i) + "/3", &out), 0) << out;
+    ASSERT_EQ(run_sweep(file + " --out " + dir + "/s" + std::to_string(i) + " --shard " +
+                            std::to_string(i) + "/3",
+                        &out),
+              0)
+        << out;
     total += rows_of(dir + "/s" + std::to_string(i) + "/episodes.csv");
   }
   EXPECT_EQ(total, 30);
   // a shard directory resumed as another shard is refused
   EXPECT_EQ(run_sweep(file + " --out " + dir + "/s1 --shard 2/3", &out), 2) << out;
   EXPECT_NE(out.find("results of shard 1/3, not 2/3"), std::string::npos) << out;
-  ASSERT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s2 " + dir + "/s3 --out " + dir + "/merged", &out), 0) << out;
-  EXPECT_EQ(test::read_text(dir + "/merged/summary.csv"), test::read_text(dir + "/whole/summary.csv"));
-  EXPECT_EQ(test::read_text(dir + "/merged/summary.md"), test::read_text(dir + "/whole/summary.md"));
-  EXPECT_NE(test::read_text(dir + "/whole/summary.md").find("| 12 | - | 32x32 | greedy | - | 5 | "), std::string::npos);
-  EXPECT_EQ(test::read_text(dir + "/merged/episodes.csv"), test::read_text(dir + "/whole/episodes.csv"));
+  ASSERT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s2 " + dir + "/s3 --out " + dir +
+                          "/merged",
+                      &out),
+            0)
+      << out;
+  EXPECT_EQ(test::read_text(dir + "/merged/summary.csv"),
+            test::read_text(dir + "/whole/summary.csv"));
+  EXPECT_EQ(test::read_text(dir + "/merged/summary.md"),
+            test::read_text(dir + "/whole/summary.md"));
+  EXPECT_NE(test::read_text(dir + "/whole/summary.md").find("| 12 | - | 32x32 | greedy | - | 5 | "),
+            std::string::npos);
+  EXPECT_EQ(test::read_text(dir + "/merged/episodes.csv"),
+            test::read_text(dir + "/whole/episodes.csv"));
   // an incomplete merge says what is missing
-  ASSERT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s3 --out " + dir + "/part", &out), 0) << out;
+  ASSERT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s3 --out " + dir + "/part", &out),
+            0)
+      << out;
   EXPECT_NE(out.find("10 of 30 episodes are still missing"), std::string::npos) << out;
 }
 
@@ -192,13 +226,18 @@ TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
   const std::string script = std::string(CAMX_SOURCE_DIR) + "/scripts/slurm_sweep.sh";
   for (int i = 1; i <= 2; ++i) {
     ASSERT_EQ(test::run("CAMX=" + kCamx + " SLURM_ARRAY_TASK_ID=" + std::to_string(i) +
-                            " SLURM_ARRAY_TASK_COUNT=2 bash " + script + " " + file + " " + dir + "/array",
+                            " SLURM_ARRAY_TASK_COUNT=2 bash " + script + " " + file + " " + dir +
+                            "/array",
                         &out),
               0)
         << out;
     EXPECT_NE(out.find("shard " + std::to_string(i) + "/2"), std::string::npos) << out;
   }
-  ASSERT_EQ(test::run(kCamx + " merge " + dir + "/array/shard-1 " + dir + "/array/shard-2 --out " + dir + "/m", &out), 0) << out;
+  ASSERT_EQ(test::run(kCamx + " merge " + dir + "/array/shard-1 " + dir + "/array/shard-2 --out " +
+                          dir + "/m",
+                      &out),
+            0)
+      << out;
   EXPECT_EQ(test::read_text(dir + "/m/summary.csv"), test::read_text(dir + "/whole/summary.csv"));
   // outside a job array it says so
   EXPECT_NE(test::run("bash " + script + " " + file + " " + dir + "/array", &out), 0);
@@ -207,13 +246,24 @@ TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
 
 TEST(SweepCli, TracesHoldEveryStateOfTheChosenEpisodes) {
   const std::string dir = test::temp_dir("sweep");
-  const std::string file = write_sweep(dir, "env: car\nsetting: mixed\nmethods: [cam, greedy]\nmodel: " + kModel +
-                                                "\ngrid:\n  agents: [2, 6]\ncases: 3\nmax_steps: 30\ncandidates: 64\n"
-                                                "traces:\n  cases: [1]\n  agents: [6]\n");
+  const std::string file =
+      write_sweep(dir, "env: car\nsetting: mixed\nmethods: [cam, greedy]\nmodel: " + kModel +
+                           "\ngrid:\n  agents: [2, 6]\ncases: 3\nmax_steps: 30\ncandidates: 64\n"
+                           "traces:\n  cases: [1]\n  agents: [6]\n  video: true\n");
   std::string out;
   ASSERT_EQ(run_sweep(file + " --out " + dir + "/o", &out), 0) << out;
+  // a video of each traced episode, one frame per state
+  const auto states =
+      nlohmann::json::parse(test::read_text(dir + "/o/traces/p1-cam-car-case1.json"))["states"]
+          .size();
+  auto video = render::probe_video(dir + "/o/videos/p1-cam-car-case1.mp4");
+  ASSERT_TRUE(video.ok()) << video.error().message;
+  EXPECT_EQ(video->frames, static_cast<int64_t>(states));
+  EXPECT_TRUE(fs::exists(dir + "/o/videos/p1-greedy-case1.mp4"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/o/videos"), fs::directory_iterator()), 2);
   std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir + "/o/traces")) names.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir + "/o/traces"))
+    names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   ASSERT_EQ(names, (std::vector<std::string>{"p1-cam-car-case1.json", "p1-greedy-case1.json"}));
   const auto t = nlohmann::json::parse(test::read_text(dir + "/o/traces/p1-greedy-case1.json"));
@@ -244,11 +294,25 @@ TEST(SweepCli, TracesHoldEveryStateOfTheChosenEpisodes) {
   // consecutive states of an agent are one car step apart (speed 0.05)
   const auto& s0 = t["states"][0][2];
   const auto& s1 = t["states"][1][2];
-  EXPECT_NEAR(std::hypot(s1[0].get<double>() - s0[0].get<double>(), s1[1].get<double>() - s0[1].get<double>()), 0.05, 1e-5);
+  EXPECT_NEAR(std::hypot(s1[0].get<double>() - s0[0].get<double>(),
+                         s1[1].get<double>() - s0[1].get<double>()),
+              0.05, 1e-5);
   // a trace key that names no grid agent count is refused
-  const std::string badf = write_sweep(dir, "env: car\nsetting: mixed\nmethods: [greedy]\ngrid:\n  agents: [2]\ntraces:\n  cases: [0]\n  agents: [5]\n", "bad.yaml");
+  const std::string badf = write_sweep(dir,
+                                       "env: car\nsetting: mixed\nmethods: [greedy]\ngrid:\n  "
+                                       "agents: [2]\ntraces:\n  cases: [0]\n  agents: [5]\n",
+                                       "bad.yaml");
   EXPECT_EQ(test::run(kCamx + " check " + badf, &out), 2);
-  EXPECT_NE(out.find("bad.yaml:8:11: key 'traces.agents': 5 is not an agent count of the grid"), std::string::npos) << out;
+  EXPECT_NE(out.find("bad.yaml:8:11: key 'traces.agents': 5 is not an agent count of the grid"),
+            std::string::npos)
+      << out;
+  const std::string badv = write_sweep(dir,
+                                       "env: car\nsetting: mixed\nmethods: [greedy]\ngrid:\n  "
+                                       "agents: [2]\ntraces:\n  cases: [0]\n  video: maybe\n",
+                                       "badv.yaml");
+  EXPECT_EQ(test::run(kCamx + " check " + badv, &out), 2);
+  EXPECT_NE(out.find("badv.yaml:8:10: key 'traces.video'"), std::string::npos) << out;
+  EXPECT_NE(out.find("true or false"), std::string::npos) << out;
 }
 
 TEST(SweepCli, AChangedScenarioIntoAnOldDirectoryIsRefusedUnlessForced) {
@@ -265,7 +329,8 @@ TEST(SweepCli, AChangedScenarioIntoAnOldDirectoryIsRefusedUnlessForced) {
   // the old results were moved aside, not lost; the results do not depend on threads
   bool kept = false;
   for (const auto& e : fs::directory_iterator(dir + "/o")) {
-    if (e.path().filename().string().rfind("replaced-", 0) == 0) kept = test::read_text((e.path() / "episodes.csv").string()) == before;
+    if (e.path().filename().string().rfind("replaced-", 0) == 0)
+      kept = test::read_text((e.path() / "episodes.csv").string()) == before;
   }
   EXPECT_TRUE(kept);
   EXPECT_EQ(test::read_text(dir + "/o/episodes.csv"), before);
