@@ -92,7 +92,8 @@ int run_plot(const PlotArgs& a) {
     if (!x) x = &kAxes[0];
   }
   std::set<std::string> models;
-  for (const auto& r : rows) models.insert(r[col["model"]]);
+  for (const auto& r : rows)
+    if (!r[col["model"]].empty()) models.insert(r[col["model"]]);
 
   // series: method (and model when several), plus the other axes that vary
   std::map<std::string, std::pair<render::Series, render::Series>> series;

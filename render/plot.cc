@@ -110,6 +110,12 @@ void plot_scene(const Figure& fig, Renderer& ren, Scene& s) {
     const double apad = (a1 - a0) * 0.06;
     a0 -= apad;
     a1 += apad;
+    if (y1 > y0) {
+      // a margin so that markers and error bars stay clear of the frame
+      const double pad = (y1 - y0) * 0.04;
+      y0 -= pad;
+      y1 += pad;
+    }
     std::vector<double> yt = nice_ticks(y0, y1, 5);
     const double ystep = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
     const double b0 = std::min(yt.front(), y0), b1 = std::max(yt.back(), y1);
