@@ -65,6 +65,8 @@ target_compile_definitions(camx_core PUBLIC CAMX_VERSION="${PROJECT_VERSION}")
 add_library(camx_envs
   envs/swarm_scene.cc
   envs/car.cc
+  envs/planar.cc
+  envs/dubins.cc
   envs/registry.cc
 )
 target_link_libraries(camx_envs PUBLIC camx_core)

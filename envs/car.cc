@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/fastmath.h"
+#include "envs/planar.h"
 #include "envs/swarm_scene.h"
 
 namespace camx {
@@ -48,59 +49,39 @@ Result<Episode> CarEnv::make_scene(const SceneParams& params, uint64_t case_seed
   // headings uniform in [-pi, pi)
   std::vector<float> theta(params.agents);
   for (float& t : theta) t = rng.uniform(-std::numbers::pi_v<float>, std::numbers::pi_v<float>);
-  Episode ep = make_episode(layout->start_x, layout->start_y, theta, layout->obs_x,
-                            layout->obs_y, static_cast<float>(params.size), spec_.radius);
+  Episode ep = make_episode(layout->start_x, layout->start_y, theta, layout->obs_x, layout->obs_y,
+                            static_cast<float>(params.size), spec_.radius);
   std::copy(layout->goal_x.begin(), layout->goal_x.end(), ep.goal.begin());
   std::copy(layout->goal_y.begin(), layout->goal_y.end(), ep.goal.begin() + ep.n_agents);
   return ep;
 }
 
 void CarEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
-  const int N = ep.n_agents, E = spec_.edge_dim;
   const float* x = ep.var(kX);
   const float* y = ep.var(kY);
   const float* th = ep.var(kTheta);
   const float* ox = ep.obstacle_x();
   const float* oy = ep.obstacle_y();
-  const float r2 = spec_.radius * spec_.radius;
-  s.agent_grid.build(x, y, N, spec_.radius);
-  g.n_agents = N;
-  g.edge_dim = E;
-  g.offset.assign(N + 1, 0);
-  g.source.clear();
-  g.type.clear();
-  g.feature.clear();
-  for (int i = 0; i < N; ++i) {
-    const float si = std::sin(th[i]), ci = std::cos(th[i]);
-    // agent -> agent edges, senders ascending
-    s.neighbours.clear();
-    s.agent_grid.for_each_near(x[i], y[i], [&](int j) {
-      const float dx = x[j] - x[i], dy = y[j] - y[i];
-      if (j != i && dx * dx + dy * dy < r2) s.neighbours.push_back(j);
-    });
-    std::sort(s.neighbours.begin(), s.neighbours.end());
-    for (int j : s.neighbours) {
-      g.source.push_back(j);
-      g.type.push_back(kAgentEdge);
-      g.feature.insert(g.feature.end(), {1.0f, 0.0f, 0.0f, std::sin(th[j]), std::cos(th[j]), si,
-                                         ci, x[j] - x[i], y[j] - y[i]});
-    }
-    // obstacle -> agent edges, senders ascending
-    s.neighbours.clear();
-    ep.obstacle_grid.for_each_near(x[i], y[i], [&](int j) {
-      const float dx = ox[j] - x[i], dy = oy[j] - y[i];
-      if (dx * dx + dy * dy < r2) s.neighbours.push_back(j);
-    });
-    std::sort(s.neighbours.begin(), s.neighbours.end());
-    for (int j : s.neighbours) {
-      g.source.push_back(j);
-      g.type.push_back(kObstacleEdge);
-      g.feature.insert(g.feature.end(),
-                       {0.0f, 1.0f, 0.0f, si, ci, ox[j] - x[i], oy[j] - y[i], 0.0f, 0.0f});
-    }
-    g.offset[i + 1] = static_cast<int>(g.source.size());
-  }
-  g.n_edges = g.offset[N];
+  build_planar_graph(
+      spec_, ep, x, y, g, s,
+      [&](int i, int j, float* f) {
+        const float v[9] = {1.0f,
+                            0.0f,
+                            0.0f,
+                            std::sin(th[j]),
+                            std::cos(th[j]),
+                            std::sin(th[i]),
+                            std::cos(th[i]),
+                            x[j] - x[i],
+                            y[j] - y[i]};
+        std::copy_n(v, 9, f);
+      },
+      [&](int i, int j, float* f) {
+        const float v[9] = {
+            0.0f,         1.0f, 0.0f, std::sin(th[i]), std::cos(th[i]), ox[j] - x[i],
+            oy[j] - y[i], 0.0f, 0.0f};
+        std::copy_n(v, 9, f);
+      });
 }
 
 void CarEnv::preference(const Episode& ep, int i, const float* a, int n, float* cost) const {
@@ -133,35 +114,15 @@ void CarEnv::step(Episode& ep, const float* a) const {
   for (int i = 0; i < ep.n_agents; ++i) {
     // headings stay in [-pi, pi): only their sine and cosine matter, and small angles keep
     // full float precision however long the episode
-    th[i] = std::remainder(th[i] + kTurnRate * std::clamp(a[i], -1.0f, 1.0f), 2.0f * std::numbers::pi_v<float>);
+    th[i] = std::remainder(th[i] + kTurnRate * std::clamp(a[i], -1.0f, 1.0f),
+                           2.0f * std::numbers::pi_v<float>);
     x[i] += kSpeed * std::cos(th[i]);
     y[i] += kSpeed * std::sin(th[i]);
   }
 }
 
 void CarEnv::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
-  const int N = ep.n_agents;
-  const float* x = ep.var(kX);
-  const float* y = ep.var(kY);
-  const float* ox = ep.obstacle_x();
-  const float* oy = ep.obstacle_y();
-  const float d2 = spec_.danger_dist * spec_.danger_dist;
-  const float g2 = spec_.goal_dist * spec_.goal_dist;
-  s.agent_grid.build(x, y, N, spec_.radius);
-  for (int i = 0; i < N; ++i) {
-    bool hit = false;
-    s.agent_grid.for_each_near(x[i], y[i], [&](int j) {
-      const float dx = x[j] - x[i], dy = y[j] - y[i];
-      hit = hit || (j != i && dx * dx + dy * dy < d2);
-    });
-    ep.obstacle_grid.for_each_near(x[i], y[i], [&](int j) {
-      const float dx = ox[j] - x[i], dy = oy[j] - y[i];
-      hit = hit || dx * dx + dy * dy < d2;
-    });
-    danger[i] = hit ? 1 : 0;
-    const float gx = x[i] - ep.goal_dim(0)[i], gy = y[i] - ep.goal_dim(1)[i];
-    at_goal[i] = gx * gx + gy * gy < g2 ? 1 : 0;
-  }
+  check_planar(spec_, ep, ep.var(kX), ep.var(kY), danger, at_goal, s);
 }
 
 }  // namespace camx

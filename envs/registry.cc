@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "envs/car.h"
+#include "envs/dubins.h"
 
 namespace camx {
 
@@ -12,6 +13,7 @@ const std::vector<std::unique_ptr<Env>>& table() {
   static const std::vector<std::unique_ptr<Env>> envs = [] {
     std::vector<std::unique_ptr<Env>> v;
     v.push_back(std::make_unique<CarEnv>());
+    v.push_back(std::make_unique<DubinsEnv>());
     return v;
   }();
   return envs;

@@ -20,8 +20,10 @@ class ObstacleSet {
     n_ = static_cast<int>(std::ceil(size / kObstacleSpacing)) + 1;
     buckets_.assign(static_cast<size_t>(n_) * n_, {});
     flags_.assign(static_cast<size_t>(size) * size, 0);
-    for (size_t i = 0; i < layout.goal_x.size(); ++i) flags_[cell(layout.goal_x[i], layout.goal_y[i])] |= 1;
-    for (size_t i = 0; i < layout.start_x.size(); ++i) flags_[cell(layout.start_x[i], layout.start_y[i])] |= 2;
+    for (size_t i = 0; i < layout.goal_x.size(); ++i)
+      flags_[cell(layout.goal_x[i], layout.goal_y[i])] |= 1;
+    for (size_t i = 0; i < layout.start_x.size(); ++i)
+      flags_[cell(layout.start_x[i], layout.start_y[i])] |= 2;
   }
 
   // one candidate point => accepted or not
@@ -33,7 +35,8 @@ class ObstacleSet {
     const float d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
     if ((flags_[c] & 1) && d2 < kGoalClearance * kGoalClearance) return false;
     if ((flags_[c] & 2) && d2 < kStartClearance * kStartClearance) return false;
-    const int bx = static_cast<int>(x / kObstacleSpacing), by = static_cast<int>(y / kObstacleSpacing);
+    const int bx = static_cast<int>(x / kObstacleSpacing),
+              by = static_cast<int>(y / kObstacleSpacing);
     for (int gy = std::max(by - 1, 0); gy <= std::min(by + 1, n_ - 1); ++gy) {
       for (int gx = std::max(bx - 1, 0); gx <= std::min(bx + 1, n_ - 1); ++gx) {
         for (int k : buckets_[static_cast<size_t>(gy) * n_ + gx]) {
@@ -92,8 +95,10 @@ Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setti
 }
 
 Status validate_scene_params(const SceneParams& p) {
-  if (p.agents <= 0) return Error{"agents must be a positive integer, got " + std::to_string(p.agents)};
-  if (p.size <= 0) return Error{"map size must be a positive integer, got " + std::to_string(p.size)};
+  if (p.agents <= 0)
+    return Error{"agents must be a positive integer, got " + std::to_string(p.agents)};
+  if (p.size <= 0)
+    return Error{"map size must be a positive integer, got " + std::to_string(p.size)};
   if (static_cast<int64_t>(p.size) * p.size < p.agents) {
     return Error{"a " + std::to_string(p.size) + "x" + std::to_string(p.size) + " map has " +
                  std::to_string(p.size * p.size) + " cells, too few for " +
@@ -103,7 +108,8 @@ Status validate_scene_params(const SceneParams& p) {
     return Error{"obstacle density must be in [0, 1000], got " + std::to_string(p.density)};
   }
   if (p.min_dist < 0) return Error{"min goal distance must be >= 0"};
-  if (p.max_dist >= 0 && p.max_dist < p.min_dist) return Error{"max goal distance is below the min"};
+  if (p.max_dist >= 0 && p.max_dist < p.min_dist)
+    return Error{"max goal distance is below the min"};
   return Ok{};
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "envs/registry.h"
 #include "render/video.h"
 
 namespace camx::render {
@@ -15,10 +16,13 @@ constexpr float kAgentRadius = 0.15f, kObstacleRadius = 0.15f, kGoalRadius = 0.3
 const Rgba kObstacle{0.11f, 0.20f, 0.50f, 1}, kBlack{0, 0, 0, 1}, kWhite{1, 1, 1, 1},
     kCollision{0.90f, 0.05f, 0.05f, 1}, kBorder{0.55f, 0.55f, 0.55f, 1};
 
-// the state variable holding the heading of an env's agents, -1 for none
-int heading_var(const std::string& env, int state_dim) {
-  if ((env == "car" || env == "dubins" || env == "dynamic-dubins") && state_dim >= 3) return 2;
-  return -1;
+// the state variable holding the heading of an env's agents ("theta"), -1 for none
+int heading_var(const std::string& env) {
+  const Env* e = find_env(env);
+  if (!e) return -1;
+  const auto& names = e->spec().state_names;
+  const auto it = std::find(names.begin(), names.end(), "theta");
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
 }
 
 }  // namespace
@@ -81,7 +85,7 @@ void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   }
 
   // agents, heading arrows, collisions
-  const int hv = heading_var(f.info.env, S);
+  const int hv = heading_var(f.info.env);
   const uint8_t* danger = t.danger.data() + static_cast<size_t>(k) * N;
   const float r = px(kAgentRadius, 2.0f);
   for (int i = 0; i < N; ++i) {

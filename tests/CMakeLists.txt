@@ -22,6 +22,7 @@ add_executable(camx_tests
   core/scenario_test.cc
   core/landscape_test.cc
   envs/car_test.cc
+  envs/dubins_test.cc
   envs/swarm_scene_test.cc
   render/renderer_test.cc
   render/image_test.cc

@@ -1,0 +1,148 @@
+#include "envs/dubins.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/fastmath.h"
+#include "envs/planar.h"
+#include "envs/swarm_scene.h"
+
+namespace camx {
+
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+float clamp1(float a) { return a < -1.0f ? -1.0f : (a > 1.0f ? 1.0f : a); }
+
+}  // namespace
+
+DubinsEnv::DubinsEnv() {
+  spec_.name = "dubins";
+  spec_.state_dim = 4;
+  spec_.pos_dim = 2;
+  spec_.action_dim = 2;
+  spec_.edge_dim = 11;
+  spec_.min_goal_dist = 1;
+  spec_.state_names = {"x", "y", "v", "theta"};
+  spec_.action_names = {"accel", "turn"};
+}
+
+Episode DubinsEnv::make_episode(const std::vector<float>& x, const std::vector<float>& y,
+                                const std::vector<float>& v, const std::vector<float>& theta,
+                                const std::vector<float>& ox, const std::vector<float>& oy,
+                                float map_size, float radius) {
+  Episode ep;
+  ep.n_agents = static_cast<int>(x.size());
+  ep.n_obstacles = static_cast<int>(ox.size());
+  ep.state_dim = 4;
+  ep.pos_dim = 2;
+  ep.map_size = map_size;
+  for (const auto* row : {&x, &y, &v, &theta})
+    ep.state.insert(ep.state.end(), row->begin(), row->end());
+  ep.goal.insert(ep.goal.end(), x.begin(), x.end());
+  ep.goal.insert(ep.goal.end(), y.begin(), y.end());
+  ep.obstacle.insert(ep.obstacle.end(), ox.begin(), ox.end());
+  ep.obstacle.insert(ep.obstacle.end(), oy.begin(), oy.end());
+  ep.obstacle_grid.build(ep.obstacle_x(), ep.obstacle_y(), ep.n_obstacles, radius);
+  return ep;
+}
+
+Result<Episode> DubinsEnv::make_scene(const SceneParams& params, uint64_t case_seed) const {
+  if (auto st = validate_scene_params(params); !st) return st.error();
+  Stream rng(case_seed, 0, 0, 0, StreamPurpose::kScene);
+  auto layout = generate_swarm_layout(params, rng);
+  if (!layout) return layout.error();
+  // at rest, headings uniform in [-pi, pi)
+  std::vector<float> theta(params.agents), v(params.agents, 0.0f);
+  for (float& t : theta) t = rng.uniform(-kPi, kPi);
+  Episode ep = make_episode(layout->start_x, layout->start_y, v, theta, layout->obs_x,
+                            layout->obs_y, static_cast<float>(params.size), spec_.radius);
+  std::copy(layout->goal_x.begin(), layout->goal_x.end(), ep.goal.begin());
+  std::copy(layout->goal_y.begin(), layout->goal_y.end(), ep.goal.begin() + ep.n_agents);
+  return ep;
+}
+
+void DubinsEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
+  const float* x = ep.var(kX);
+  const float* y = ep.var(kY);
+  const float* v = ep.var(kV);
+  const float* th = ep.var(kTheta);
+  const float* ox = ep.obstacle_x();
+  const float* oy = ep.obstacle_y();
+  build_planar_graph(
+      spec_, ep, x, y, g, s,
+      [&](int i, int j, float* f) {
+        const float e[11] = {1.0f,
+                             0.0f,
+                             0.0f,
+                             v[j],
+                             std::sin(th[j]),
+                             std::cos(th[j]),
+                             v[i],
+                             std::sin(th[i]),
+                             std::cos(th[i]),
+                             x[j] - x[i],
+                             y[j] - y[i]};
+        std::copy_n(e, 11, f);
+      },
+      [&](int i, int j, float* f) {
+        const float e[11] = {
+            0.0f,         1.0f, 0.0f, v[i], std::sin(th[i]), std::cos(th[i]), ox[j] - x[i],
+            oy[j] - y[i], 0.0f, 0.0f, 0.0f};
+        std::copy_n(e, 11, f);
+      });
+}
+
+// candidate => next position (and heading), as step() moves the agent
+static inline void dubins_next(float x, float y, float v, float th, const float* a, float& nx,
+                               float& ny, float& nth) {
+  nth = th + DubinsEnv::kTurn * clamp1(a[1]);
+  float nv = v + DubinsEnv::kAccel * clamp1(a[0]);
+  nv = nv < 0.0f ? 0.0f : (nv > 1.0f ? 1.0f : nv);
+  float st, ct;
+  sincos_fast(nth, st, ct);
+  nx = x + DubinsEnv::kDt * nv * ct;
+  ny = y + DubinsEnv::kDt * nv * st;
+}
+
+void DubinsEnv::preference(const Episode& ep, int i, const float* a, int n, float* cost) const {
+  const float x = ep.var(kX)[i], y = ep.var(kY)[i], v = ep.var(kV)[i], th = ep.var(kTheta)[i];
+  const float gx = ep.goal_dim(0)[i], gy = ep.goal_dim(1)[i];
+  for (int j = 0; j < n; ++j) {
+    float nx, ny, nth;
+    dubins_next(x, y, v, th, a + 2 * j, nx, ny, nth);
+    const float dx = nx - gx, dy = ny - gy;
+    // |wrap(theta' - bearing to the goal)|
+    const float off = std::remainder(nth - std::atan2(gy - ny, gx - nx), 2.0f * kPi);
+    cost[j] = dx * dx + dy * dy + kHeadingWeight * std::abs(off);
+  }
+}
+
+void DubinsEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {
+  const float x = ep.var(kX)[i], y = ep.var(kY)[i], v = ep.var(kV)[i], th = ep.var(kTheta)[i];
+  for (int j = 0; j < n; ++j) {
+    float nth;
+    dubins_next(x, y, v, th, a + 2 * j, pos[2 * j], pos[2 * j + 1], nth);
+  }
+}
+
+void DubinsEnv::step(Episode& ep, const float* a) const {
+  float* x = ep.var(kX);
+  float* y = ep.var(kY);
+  float* v = ep.var(kV);
+  float* th = ep.var(kTheta);
+  for (int i = 0; i < ep.n_agents; ++i) {
+    th[i] = std::remainder(th[i] + kTurn * clamp1(a[2 * i + 1]), 2.0f * kPi);
+    v[i] = std::clamp(v[i] + kAccel * clamp1(a[2 * i]), 0.0f, 1.0f);
+    x[i] += kDt * v[i] * std::cos(th[i]);
+    y[i] += kDt * v[i] * std::sin(th[i]);
+  }
+}
+
+void DubinsEnv::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
+  check_planar(spec_, ep, ep.var(kX), ep.var(kY), danger, at_goal, s);
+}
+
+}  // namespace camx

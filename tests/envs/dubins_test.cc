@@ -1,0 +1,87 @@
+#include "envs/dubins.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "envs/swarm_scene.h"
+
+namespace camx {
+
+TEST(Dubins, StepTurnsThenAcceleratesThenMovesAndClipsTheSpeed) {
+  DubinsEnv env;
+  Episode ep = DubinsEnv::make_episode({1.0f, 2.0f}, {1.0f, 2.0f}, {0.5f, 0.99f}, {0.0f, 1.0f}, {},
+                                       {}, 4, 1.5f);
+  const float a[4] = {1.0f, 0.5f, 1.0f, -2.0f};  // agent 1's turn is clipped to -1
+  env.step(ep, a);
+  EXPECT_NEAR(ep.var(DubinsEnv::kTheta)[0], 0.1f, 1e-6);
+  EXPECT_NEAR(ep.var(DubinsEnv::kV)[0], 0.55f, 1e-6);
+  EXPECT_NEAR(ep.var(DubinsEnv::kX)[0], 1.0f + 0.05f * 0.55f * std::cos(0.1f), 1e-6);
+  EXPECT_NEAR(ep.var(DubinsEnv::kY)[0], 1.0f + 0.05f * 0.55f * std::sin(0.1f), 1e-6);
+  EXPECT_NEAR(ep.var(DubinsEnv::kTheta)[1], 0.8f, 1e-6);
+  EXPECT_FLOAT_EQ(ep.var(DubinsEnv::kV)[1], 1.0f);  // 0.99 + 0.05 clipped to 1
+  // braking stops at 0
+  const float brake[4] = {-1.0f, 0.0f, -1.0f, 0.0f};
+  for (int k = 0; k < 30; ++k) env.step(ep, brake);
+  EXPECT_EQ(ep.var(DubinsEnv::kV)[0], 0.0f);
+}
+
+TEST(Dubins, EdgesCarrySpeedAndHeadingInTheCarsLayout) {
+  DubinsEnv env;
+  Episode ep = DubinsEnv::make_episode({1.0f, 1.5f}, {1.0f, 1.2f}, {0.3f, 0.7f}, {0.2f, -1.0f},
+                                       {1.4f}, {0.6f}, 4, 1.5f);
+  SwarmGraph g;
+  EnvScratch s;
+  env.build_graph(ep, g, s);
+  ASSERT_EQ(g.edges_of(0), 2);
+  const float* a = g.feature.data();  // agent 1 -> agent 0
+  const float want_a[11] = {
+      1,    0,   0, 0.7f, std::sin(-1.0f), std::cos(-1.0f), 0.3f, std::sin(0.2f), std::cos(0.2f),
+      0.5f, 0.2f};
+  for (int k = 0; k < 11; ++k) EXPECT_NEAR(a[k], want_a[k], 1e-6) << k;
+  const float* o = g.feature.data() + 11;  // obstacle -> agent 0
+  const float want_o[11] = {0, 1, 0, 0.3f, std::sin(0.2f), std::cos(0.2f), 0.4f, -0.4f, 0, 0, 0};
+  for (int k = 0; k < 11; ++k) EXPECT_NEAR(o[k], want_o[k], 1e-6) << k;
+  EXPECT_EQ(g.type[0], kAgentEdge);
+  EXPECT_EQ(g.type[1], kObstacleEdge);
+}
+
+TEST(Dubins, PreferenceIsTheDistanceToTheGoalPlusTheHeadingTerm) {
+  DubinsEnv env;
+  Episode ep = DubinsEnv::make_episode({1.0f}, {1.0f}, {1.0f}, {0.0f}, {}, {}, 4, 1.5f);
+  ep.goal = {3.0f, 1.0f};  // straight ahead
+  const float a[6] = {0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 0.0f};
+  float cost[3];
+  env.preference(ep, 0, a, 3, cost);
+  // straight at speed 1: next x = 1.05, heading error 0
+  EXPECT_NEAR(cost[0], 1.95f * 1.95f, 1e-4);
+  // turning away costs more, and the heading term is 0.1 |0.2 - bearing|
+  const float nx = 1.0f + 0.05f * std::cos(0.2f), ny = 1.0f + 0.05f * std::sin(0.2f);
+  const float want = (nx - 3) * (nx - 3) + (ny - 1) * (ny - 1) +
+                     0.1f * std::abs(0.2f - std::atan2(1 - ny, 3 - nx));
+  EXPECT_NEAR(cost[1], want, 1e-5);
+  EXPECT_GT(cost[1], cost[0]);
+  EXPECT_NEAR(cost[2], 1.95f * 1.95f, 1e-4);  // speed is already at its limit
+  float pos[6];
+  env.next_positions(ep, 0, a, 3, pos);
+  EXPECT_NEAR(pos[2], nx, 1e-6);
+  EXPECT_NEAR(pos[3], ny, 1e-6);
+}
+
+TEST(Dubins, ScenesStartAtRestInDistinctCellsAndRepeat) {
+  DubinsEnv env;
+  auto p = setting_params(env.spec(), "mixed", 64, -1);
+  ASSERT_TRUE(p.ok());
+  auto a = env.make_scene(*p, 3), b = env.make_scene(*p, 3);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->state, b->state);
+  for (int i = 0; i < 64; ++i) EXPECT_EQ(a->var(DubinsEnv::kV)[i], 0.0f);
+  std::set<std::pair<float, float>> cells;
+  for (int i = 0; i < 64; ++i) cells.insert({a->var(0)[i], a->var(1)[i]});
+  EXPECT_EQ(cells.size(), 64u);
+  EXPECT_EQ(a->state_dim, 4);
+}
+
+}  // namespace camx
