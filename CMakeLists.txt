@@ -55,6 +55,7 @@ add_library(camx_core
   core/engine.cc
   core/metrics.cc
   core/landscape.cc
+  core/lqr.cc
   core/scenario.cc
 )
 target_include_directories(camx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -67,6 +68,7 @@ add_library(camx_envs
   envs/car.cc
   envs/planar.cc
   envs/dubins.cc
+  envs/drone.cc
   envs/registry.cc
 )
 target_link_libraries(camx_envs PUBLIC camx_core)

@@ -63,7 +63,7 @@ void CarEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const 
   const float* ox = ep.obstacle_x();
   const float* oy = ep.obstacle_y();
   build_planar_graph(
-      spec_, ep, x, y, g, s,
+      spec_, ep, x, y, nullptr, g, s,
       [&](int i, int j, float* f) {
         const float v[9] = {1.0f,
                             0.0f,
@@ -122,7 +122,7 @@ void CarEnv::step(Episode& ep, const float* a) const {
 }
 
 void CarEnv::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
-  check_planar(spec_, ep, ep.var(kX), ep.var(kY), danger, at_goal, s);
+  check_planar(spec_, ep, ep.var(kX), ep.var(kY), nullptr, danger, at_goal, s);
 }
 
 }  // namespace camx

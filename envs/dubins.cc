@@ -72,7 +72,7 @@ void DubinsEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) con
   const float* ox = ep.obstacle_x();
   const float* oy = ep.obstacle_y();
   build_planar_graph(
-      spec_, ep, x, y, g, s,
+      spec_, ep, x, y, nullptr, g, s,
       [&](int i, int j, float* f) {
         const float e[11] = {1.0f,
                              0.0f,
@@ -142,7 +142,7 @@ void DubinsEnv::step(Episode& ep, const float* a) const {
 }
 
 void DubinsEnv::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
-  check_planar(spec_, ep, ep.var(kX), ep.var(kY), danger, at_goal, s);
+  check_planar(spec_, ep, ep.var(kX), ep.var(kY), nullptr, danger, at_goal, s);
 }
 
 }  // namespace camx

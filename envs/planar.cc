@@ -3,7 +3,7 @@
 namespace camx {
 
 void check_planar(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
-                  uint8_t* danger, uint8_t* at_goal, EnvScratch& s) {
+                  const float* z, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) {
   const int N = ep.n_agents;
   const float* ox = ep.obstacle_x();
   const float* oy = ep.obstacle_y();
@@ -13,8 +13,8 @@ void check_planar(const EnvSpec& spec, const Episode& ep, const float* x, const 
   for (int i = 0; i < N; ++i) {
     bool hit = false;
     s.agent_grid.for_each_near(x[i], y[i], [&](int j) {
-      const float dx = x[j] - x[i], dy = y[j] - y[i];
-      hit = hit || (j != i && dx * dx + dy * dy < d2);
+      const float dx = x[j] - x[i], dy = y[j] - y[i], dz = z ? z[j] - z[i] : 0.0f;
+      hit = hit || (j != i && dx * dx + dy * dy + dz * dz < d2);
     });
     ep.obstacle_grid.for_each_near(x[i], y[i], [&](int j) {
       const float dx = ox[j] - x[i], dy = oy[j] - y[i];
@@ -22,7 +22,8 @@ void check_planar(const EnvSpec& spec, const Episode& ep, const float* x, const 
     });
     danger[i] = hit ? 1 : 0;
     const float gx = x[i] - ep.goal_dim(0)[i], gy = y[i] - ep.goal_dim(1)[i];
-    at_goal[i] = gx * gx + gy * gy < g2 ? 1 : 0;
+    const float gz = z ? z[i] - ep.goal_dim(2)[i] : 0.0f;
+    at_goal[i] = gx * gx + gy * gy + gz * gz < g2 ? 1 : 0;
   }
 }
 

@@ -10,10 +10,11 @@ namespace camx {
 
 // Every agent's incoming edges from agents and obstacles within spec.radius (strict), sorted by
 // type then sender; agent_edge(i, j, out) and obstacle_edge(i, j, out) write the E features of
-// the edge j -> i.
+// the edge j -> i. With z, agents are neighbours by 3-D distance (obstacles are vertical
+// cylinders: distance in the plane).
 template <class AgentEdge, class ObstacleEdge>
 void build_planar_graph(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
-                        SwarmGraph& g, EnvScratch& s, AgentEdge agent_edge,
+                        const float* z, SwarmGraph& g, EnvScratch& s, AgentEdge agent_edge,
                         ObstacleEdge obstacle_edge) {
   const int N = ep.n_agents, E = spec.edge_dim;
   const float* ox = ep.obstacle_x();
@@ -35,8 +36,8 @@ void build_planar_graph(const EnvSpec& spec, const Episode& ep, const float* x, 
   for (int i = 0; i < N; ++i) {
     s.neighbours.clear();
     s.agent_grid.for_each_near(x[i], y[i], [&](int j) {
-      const float dx = x[j] - x[i], dy = y[j] - y[i];
-      if (j != i && dx * dx + dy * dy < r2) s.neighbours.push_back(j);
+      const float dx = x[j] - x[i], dy = y[j] - y[i], dz = z ? z[j] - z[i] : 0.0f;
+      if (j != i && dx * dx + dy * dy + dz * dz < r2) s.neighbours.push_back(j);
     });
     std::sort(s.neighbours.begin(), s.neighbours.end());
     for (int j : s.neighbours) agent_edge(i, j, add(j, kAgentEdge));
@@ -53,8 +54,9 @@ void build_planar_graph(const EnvSpec& spec, const Episode& ep, const float* x, 
 }
 
 // danger: within spec.danger_dist of another agent or an obstacle; at_goal: within
-// spec.goal_dist of the goal (both strict, in the plane)
+// spec.goal_dist of the goal (both strict; with z, agents and goals by 3-D distance, obstacles
+// in the plane)
 void check_planar(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
-                  uint8_t* danger, uint8_t* at_goal, EnvScratch& s);
+                  const float* z, uint8_t* danger, uint8_t* at_goal, EnvScratch& s);
 
 }  // namespace camx

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "envs/car.h"
+#include "envs/drone.h"
 #include "envs/dubins.h"
 
 namespace camx {
@@ -14,6 +15,7 @@ const std::vector<std::unique_ptr<Env>>& table() {
     std::vector<std::unique_ptr<Env>> v;
     v.push_back(std::make_unique<CarEnv>());
     v.push_back(std::make_unique<DubinsEnv>());
+    v.push_back(std::make_unique<DroneEnv>());
     return v;
   }();
   return envs;

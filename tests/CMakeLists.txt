@@ -21,8 +21,10 @@ add_executable(camx_tests
   core/metrics_test.cc
   core/scenario_test.cc
   core/landscape_test.cc
+  core/lqr_test.cc
   envs/car_test.cc
   envs/dubins_test.cc
+  envs/drone_test.cc
   envs/swarm_scene_test.cc
   render/renderer_test.cc
   render/image_test.cc

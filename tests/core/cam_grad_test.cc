@@ -38,22 +38,28 @@ GraphBatch make_batch(int E, int A, uint64_t seed) {
 }  // namespace
 
 TEST(CamGrad, TrainingForwardEqualsTheInferenceNetwork) {
-  const CamModel m = make_random_cam_model(16, 3, 9, 1, 21);
-  const GraphBatch b = make_batch(9, 1, 3);
-  const VecT<float> phi = cam_forward(params_of(m), b);
-  EncoderScratch scratch;
-  for (int g = 0; g < b.n_graphs; ++g) {
-    const int off = b.offset[g], n = b.offset[g + 1] - off;
-    Subgraphs full;
-    decompose_none(n, full);
-    std::vector<float> h(16), z(16), u(16 * kScoreBlock), at(kScoreBlock, 0.0f);
-    encode_subgraphs(m, b.feature.data() + off * 9, b.type.data() + off, n, full, scratch, h.data());
-    project_head(m, h.data(), 1, z.data());
-    at[0] = b.action[g];
-    project_actions(m.field_wa.data(), 16, 1, at.data(), 1, u.data());
-    float want = 0;
-    score_block(z.data(), u.data(), m.field_w2.data(), m.field_b2, 16, 1, &want);
-    EXPECT_NEAR(phi[g], want, 2e-5) << "graph " << g;
+  // one action (the car) and several (dynamic Dubins 2, drone 4)
+  for (const int A : {1, 2, 4}) {
+    const CamModel m = make_random_cam_model(16, 3, 9, A, 21);
+    const GraphBatch b = make_batch(9, A, 3);
+    const VecT<float> phi = cam_forward(params_of(m), b);
+    EncoderScratch scratch;
+    for (int g = 0; g < b.n_graphs; ++g) {
+      const int off = b.offset[g], n = b.offset[g + 1] - off;
+      Subgraphs full;
+      decompose_none(n, full);
+      std::vector<float> h(16), z(16), u(16 * kScoreBlock),
+          at(static_cast<size_t>(A) * kScoreBlock, 0.0f);
+      encode_subgraphs(m, b.feature.data() + off * 9, b.type.data() + off, n, full, scratch,
+                       h.data());
+      project_head(m, h.data(), 1, z.data());
+      for (int c = 0; c < A; ++c)
+        at[static_cast<size_t>(c) * kScoreBlock] = b.action[static_cast<size_t>(g) * A + c];
+      project_actions(m.field_wa.data(), 16, A, at.data(), 1, u.data());
+      float want = 0;
+      score_block(z.data(), u.data(), m.field_w2.data(), m.field_b2, 16, 1, &want);
+      EXPECT_NEAR(phi[g], want, 2e-5) << "graph " << g << ", " << A << " actions";
+    }
   }
 }
 

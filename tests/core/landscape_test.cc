@@ -7,6 +7,7 @@
 #include "core/cam_net.h"
 #include "core/rng.h"
 #include "envs/car.h"
+#include "envs/dubins.h"
 
 namespace camx {
 
@@ -98,6 +99,43 @@ TEST(Landscape, BadAxesAndAgentsAreRefusedByName) {
   r = cam_landscape(car, m, ep, spec);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("the same"), std::string::npos);
+}
+
+}  // namespace camx
+
+namespace camx {
+
+TEST(Landscape, TwoActionDimensionsMatchThePlainReference) {
+  DubinsEnv env;
+  const CamModel m = make_random_cam_model(16, 2, 11, 2, 9);
+  const Episode ep =
+      DubinsEnv::make_episode({2.0f, 2.6f, 1.5f}, {2.0f, 2.3f, 2.8f}, {0.5f, 0.2f, 0.9f},
+                              {0.3f, -2.0f, 1.0f}, {1.2f, 2.9f}, {1.6f, 1.9f}, 5.0f, 1.5f);
+  LandscapeSpec spec;
+  spec.nx = 7;
+  spec.ny = 5;
+  spec.x = {true, 0, -1.0f, 1.0f, "accel"};
+  spec.y = {true, 1, -1.0f, 1.0f, "turn"};
+  spec.action = {0.0f, 0.0f};
+  spec.decompose = false;
+  auto L = cam_landscape(env, m, ep, spec);
+  ASSERT_TRUE(L.ok()) << L.error().message;
+  SwarmGraph g;
+  EnvScratch scratch;
+  env.build_graph(ep, g, scratch);
+  std::vector<int> all(g.edges_of(0));
+  for (int k = 0; k < g.edges_of(0); ++k) all[k] = k;
+  const auto h = encode_reference(m, g.feature.data(), g.type.data(), all.data(), g.edges_of(0));
+  double worst = 0;
+  for (int j = 0; j < spec.ny; ++j)
+    for (int i = 0; i < spec.nx; ++i) {
+      const float a[2] = {L->xs[i], L->ys[j]};
+      worst = std::max(worst,
+                       std::abs(static_cast<double>(L->phi[static_cast<size_t>(j) * spec.nx + i]) -
+                                phi_reference(m, h, a)));
+    }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(L->max - L->min, 1e-3f);
 }
 
 }  // namespace camx

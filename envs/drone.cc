@@ -1,0 +1,189 @@
+#include "envs/drone.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/lqr.h"
+#include "envs/planar.h"
+#include "envs/swarm_scene.h"
+
+namespace camx {
+
+namespace {
+
+constexpr float kHalfPi = std::numbers::pi_v<float> / 2;
+
+float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+}  // namespace
+
+DroneEnv::DroneEnv() {
+  spec_.name = "drone";
+  spec_.state_dim = 9;
+  spec_.pos_dim = 3;
+  spec_.action_dim = 4;
+  spec_.edge_dim = 20;
+  spec_.min_goal_dist = 1;
+  spec_.field_radius = 0.5f;
+  spec_.state_names = {"x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw"};
+  spec_.action_names = {"thrust", "roll_rate", "pitch_rate", "yaw_rate"};
+
+  // the dynamics linearised at hover, discretised with dt 0.01 (SPEC section 4)
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(9, 9), B = Eigen::MatrixXd::Zero(9, 4);
+  A(0, 3) = A(1, 4) = A(2, 5) = 1.0;
+  A(3, 7) = -0.98;
+  A(4, 6) = 0.98;
+  B(5, 0) = -1.0;
+  B(6, 1) = B(7, 2) = B(8, 3) = 1.0;
+  const Eigen::MatrixXd Ad = Eigen::MatrixXd::Identity(9, 9) + 0.01 * A, Bd = 0.01 * B;
+  auto lqr = solve_dlqr(Ad, Bd, Eigen::MatrixXd::Identity(9, 9), Eigen::MatrixXd::Identity(4, 4));
+  // the problem is fixed and stabilisable; a failure here is a defect in camx
+  if (!lqr) throw std::logic_error(lqr.error().message);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 9; ++c)
+      k_[static_cast<size_t>(r) * 9 + c] = static_cast<float>(lqr->K(r, c));
+  residual_ = lqr->residual;
+}
+
+Episode DroneEnv::make_episode(const std::vector<std::vector<float>>& rows,
+                               const std::vector<float>& ox, const std::vector<float>& oy,
+                               float map_size, float radius) {
+  Episode ep;
+  ep.n_agents = static_cast<int>(rows.at(0).size());
+  ep.n_obstacles = static_cast<int>(ox.size());
+  ep.state_dim = 9;
+  ep.pos_dim = 3;
+  ep.map_size = map_size;
+  for (const auto& r : rows) ep.state.insert(ep.state.end(), r.begin(), r.end());
+  ep.goal.assign(ep.state.begin(), ep.state.begin() + 3 * ep.n_agents);
+  ep.obstacle.insert(ep.obstacle.end(), ox.begin(), ox.end());
+  ep.obstacle.insert(ep.obstacle.end(), oy.begin(), oy.end());
+  ep.obstacle_grid.build(ep.obstacle_x(), ep.obstacle_y(), ep.n_obstacles, radius);
+  return ep;
+}
+
+Result<Episode> DroneEnv::make_scene(const SceneParams& params, uint64_t case_seed) const {
+  if (auto st = validate_scene_params(params); !st) return st.error();
+  Stream rng(case_seed, 0, 0, 0, StreamPurpose::kScene);
+  auto layout = generate_swarm_layout(params, rng);
+  if (!layout) return layout.error();
+  const int N = params.agents;
+  std::vector<std::vector<float>> rows(9, std::vector<float>(N, 0.0f));
+  rows[kX] = layout->start_x;
+  rows[kY] = layout->start_y;
+  std::vector<float> goal_z(N);
+  for (int i = 0; i < N; ++i) {
+    rows[kZ][i] = rng.uniform(0.0f, 2.0f);
+    goal_z[i] = rng.uniform(0.0f, 2.0f);
+  }
+  // training starts moving and tilted; evaluation starts at rest and level
+  if (params.setting == "train") {
+    for (int v = kVx; v <= kVz; ++v)
+      for (float& x : rows[v]) x = rng.uniform(-1.0f, 1.0f);
+    for (int v = kRoll; v <= kYaw; ++v)
+      for (float& x : rows[v]) x = rng.uniform(-kHalfPi, kHalfPi);
+  }
+  Episode ep = make_episode(rows, layout->obs_x, layout->obs_y, static_cast<float>(params.size),
+                            spec_.radius);
+  std::copy(layout->goal_x.begin(), layout->goal_x.end(), ep.goal.begin());
+  std::copy(layout->goal_y.begin(), layout->goal_y.end(), ep.goal.begin() + N);
+  std::copy(goal_z.begin(), goal_z.end(), ep.goal.begin() + 2 * N);
+  return ep;
+}
+
+void DroneEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
+  const int N = ep.n_agents;
+  const float* st = ep.state.data();
+  auto var = [&](int v, int i) { return st[static_cast<size_t>(v) * N + i]; };
+  // the non-position part of a node: v (3), sin / cos roll, sin / cos pitch
+  auto node = [&](int i, float* f) {
+    f[0] = var(kVx, i), f[1] = var(kVy, i), f[2] = var(kVz, i);
+    f[3] = std::sin(var(kRoll, i)), f[4] = std::cos(var(kRoll, i));
+    f[5] = std::sin(var(kPitch, i)), f[6] = std::cos(var(kPitch, i));
+  };
+  const float* ox = ep.obstacle_x();
+  const float* oy = ep.obstacle_y();
+  build_planar_graph(
+      spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), g, s,
+      [&](int i, int j, float* f) {
+        f[0] = 1.0f;
+        node(j, f + 3);
+        node(i, f + 10);
+        f[17] = var(kX, j) - var(kX, i), f[18] = var(kY, j) - var(kY, i),
+        f[19] = var(kZ, j) - var(kZ, i);
+      },
+      [&](int i, int j, float* f) {
+        f[1] = 1.0f;
+        f[3] = ox[j] - var(kX, i), f[4] = oy[j] - var(kY, i);
+        node(i, f + 6);
+      });
+}
+
+std::array<float, 4> DroneEnv::lqr_action(const Episode& ep, int i) const {
+  float e[9];
+  for (int v = 0; v < 9; ++v) e[v] = ep.var(v)[i];
+  for (int d = 0; d < 3; ++d) e[d] = clamp(e[d] - ep.goal_dim(d)[i], -4.0f, 4.0f);
+  static constexpr float kHover[4] = {0.98f, 0, 0, 0}, kLimit[4] = {100, 50, 50, 50};
+  std::array<float, 4> u{};
+  for (int r = 0; r < 4; ++r) {
+    float acc = kHover[r];
+    for (int c = 0; c < 9; ++c) acc -= k_[static_cast<size_t>(r) * 9 + c] * e[c];
+    u[r] = clamp(clamp(acc, -kLimit[r], kLimit[r]) / 4.0f, -1.0f, 1.0f);
+  }
+  return u;
+}
+
+void DroneEnv::preference(const Episode& ep, int i, const float* a, int n, float* cost) const {
+  const std::array<float, 4> u = lqr_action(ep, i);
+  for (int j = 0; j < n; ++j) {
+    const float* aj = a + 4 * j;
+    const float d0 = aj[0] - u[0], d1 = aj[1] - u[1], d2 = aj[2] - u[2], d3 = aj[3] - u[3];
+    cost[j] = d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3;
+  }
+}
+
+void DroneEnv::integrate(float* s, const float* a) {
+  const float f = 4.0f * clamp(a[0], -1, 1);
+  const float rates[3] = {4.0f * clamp(a[1], -1, 1), 4.0f * clamp(a[2], -1, 1),
+                          4.0f * clamp(a[3], -1, 1)};
+  for (int k = 0; k < kSubsteps; ++k) {
+    const float sr = std::sin(s[kRoll]), cr = std::cos(s[kRoll]);
+    const float sp = std::sin(s[kPitch]), cp = std::cos(s[kPitch]);
+    const float acc[3] = {-sp * f, cp * sr * f, kGravity - cp * cr * f};
+    for (int d = 0; d < 3; ++d) s[kX + d] += kDt * s[kVx + d];
+    // velocities clipped to +-1 and angles to +-pi/2 after every substep
+    for (int d = 0; d < 3; ++d) s[kVx + d] = clamp(s[kVx + d] + kDt * acc[d], -1.0f, 1.0f);
+    for (int d = 0; d < 3; ++d)
+      s[kRoll + d] = clamp(s[kRoll + d] + kDt * rates[d], -kHalfPi, kHalfPi);
+  }
+}
+
+void DroneEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {
+  float s0[9];
+  for (int v = 0; v < 9; ++v) s0[v] = ep.var(v)[i];
+  for (int j = 0; j < n; ++j) {
+    float s[9];
+    std::copy_n(s0, 9, s);
+    integrate(s, a + 4 * j);
+    std::copy_n(s, 3, pos + 3 * j);
+  }
+}
+
+void DroneEnv::step(Episode& ep, const float* a) const {
+  const int N = ep.n_agents;
+  for (int i = 0; i < N; ++i) {
+    float s[9];
+    for (int v = 0; v < 9; ++v) s[v] = ep.var(v)[i];
+    integrate(s, a + 4 * i);
+    for (int v = 0; v < 9; ++v) ep.var(v)[i] = s[v];
+  }
+}
+
+void DroneEnv::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
+  check_planar(spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), danger, at_goal, s);
+}
+
+}  // namespace camx

@@ -1,0 +1,53 @@
+// Quadrotor swarm (SPEC sections 4 and 5): state (position, velocity, roll, pitch, yaw), four
+// actions (thrust and three angle rates, u = 4 a), ten Euler substeps per step, vertical
+// cylinder obstacles, 20-float edges; the preference is the distance to the LQR action.
+#pragma once
+
+#include <array>
+
+#include "core/env.h"
+
+namespace camx {
+
+class DroneEnv : public Env {
+ public:
+  enum Var { kX, kY, kZ, kVx, kVy, kVz, kRoll, kPitch, kYaw };
+  static constexpr int kSubsteps = 10;
+  static constexpr float kDt = 0.01f;
+  static constexpr float kGravity = 0.98f;
+
+  DroneEnv();
+  const EnvSpec& spec() const override { return spec_; }
+  Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
+  void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
+  void preference(const Episode& ep, int agent, const float* actions, int n,
+                  float* cost) const override;
+  void next_positions(const Episode& ep, int agent, const float* actions, int n,
+                      float* pos) const override;
+  void step(Episode& ep, const float* actions) const override;
+  void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
+             EnvScratch& scratch) const override;
+
+  // the LQR action of an agent: -K (x - x_goal) (position error clipped to +-4) plus hover,
+  // clipped, divided by 4, clipped to [-1, 1]
+  std::array<float, 4> lqr_action(const Episode& ep, int agent) const;
+  // the gain K (4 x 9), row-major, and the DARE residual it was solved to
+  const std::array<float, 36>& gain() const { return k_; }
+  double riccati_residual() const { return residual_; }
+
+  // one agent's state (9) under action a (4) for one step
+  static void integrate(float* s, const float* a);
+
+  // an episode from explicit agents (9 state rows of n values each) and obstacles, goals at
+  // the starts
+  static Episode make_episode(const std::vector<std::vector<float>>& rows,
+                              const std::vector<float>& ox, const std::vector<float>& oy,
+                              float map_size, float radius);
+
+ private:
+  EnvSpec spec_;
+  std::array<float, 36> k_{};
+  double residual_ = 0;
+};
+
+}  // namespace camx
