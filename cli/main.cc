@@ -109,6 +109,7 @@ void add_frame_flags(cxxopts::OptionAdder& add) {
   add("width", "frame width in pixels, even (default 1280)", cxxopts::value<std::string>());
   add("height", "frame height in pixels, even (default 720)", cxxopts::value<std::string>());
   add("fps", "video frames per second (default 10)", cxxopts::value<std::string>());
+  add("top-down", "draw 3-D worlds (drone) top-down");
 }
 
 void take_frame_flags(const cxxopts::ParseResult& r, camx::render::FrameOptions& o) {
@@ -119,6 +120,7 @@ void take_frame_flags(const cxxopts::ParseResult& r, camx::render::FrameOptions&
   o.width = w.value_or(o.width);
   o.height = h.value_or(o.height);
   o.fps = fps.value_or(o.fps);
+  o.top_down = r.count("top-down") > 0;
 }
 
 int eval_main(int argc, char** argv) {

@@ -1,5 +1,6 @@
 #include "render/swarm_view.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +26,66 @@ int heading_var(const std::string& env) {
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
 }
 
+// the title line: env, method, step, agents, safety so far (the metric's rule over states
+// 0 .. k)
+void title_line(const TraceFile& f, int k, const FrameOptions& o, float title_h, Scene& s) {
+  const EpisodeTrace& t = f.trace;
+  const int N = t.n_agents, K = t.states();
+  int64_t collisions = 0;
+  for (size_t q = 0; q < static_cast<size_t>(k + 1) * N; ++q) collisions += t.danger[q] ? 1 : 0;
+  const double safety = 1.0 - static_cast<double>(collisions) / (static_cast<double>(k + 1) * N);
+  char title[256];
+  std::snprintf(title, sizeof title,
+                "%s \xc2\xb7 %s \xc2\xb7 step %d/%d \xc2\xb7 %d agents \xc2\xb7 safety so far %.4f",
+                f.info.env.c_str(), f.info.method.empty() ? "?" : f.info.method.c_str(), k, K - 1,
+                N, safety);
+  s.text(static_cast<float>(o.width) / 2, title_h * 0.55f, title, title_h * 0.55f, kBlack,
+         HAlign::kCenter, VAlign::kMiddle);
+}
+
+// a near top-down 3-D view (drone): obstacles as vertical cylinders, agents as spheres in
+// their hues, goals as translucent spheres, agents in danger ringed in red
+void swarm_frame_3d(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
+  const EpisodeTrace& t = f.trace;
+  const int N = t.n_agents, S = t.state_dim;
+  const float title_h = std::max(24.0f, static_cast<float>(o.height) * 0.06f);
+  const float L = t.map_size, height = 2.2f;
+  const Eigen::Vector3f centre(L / 2, L / 2, 0.6f);
+  // looking down from the south, 20 degrees off vertical, far enough to hold the map
+  const float fov = 35.0f, tilt = 20.0f * 3.14159265f / 180.0f;
+  const float dist = 0.62f * L / std::tan(fov * 3.14159265f / 360.0f) + 2.0f;
+  s.look_at(centre + dist * Eigen::Vector3f(0, -std::sin(tilt), std::cos(tilt)), centre, {0, 1, 0},
+            fov, 0.1f, 4 * dist + 10);
+  s.light = Eigen::Vector3f(0.3f, -0.4f, 1.0f);
+  // the floor
+  const Eigen::Vector3f up(0, 0, 1);
+  const Rgba floor{0.97f, 0.97f, 0.97f, 1};
+  s.lit_triangle({0, 0, 0}, {L, 0, 0}, {L, L, 0}, up, up, up, floor, floor, floor);
+  s.lit_triangle({0, 0, 0}, {L, L, 0}, {0, L, 0}, up, up, up, floor, floor, floor);
+  const int seg = N > 128 ? 8 : 16;
+  for (int j = 0; j < t.n_obstacles; ++j)
+    s.cylinder({t.obstacle[j], t.obstacle[static_cast<size_t>(t.n_obstacles) + j], 0},
+               {0, 0, height}, kObstacleRadius, kObstacle, seg);
+  const float* x = t.state.data() + static_cast<size_t>(k) * S * N;
+  const uint8_t* danger = t.danger.data() + static_cast<size_t>(k) * N;
+  for (int i = 0; i < N; ++i) {
+    const Rgba c = hue_color(static_cast<float>(i) / static_cast<float>(N));
+    s.sphere({x[i], x[N + i], x[2 * N + i]}, kAgentRadius, c, seg);
+    if (danger[i])
+      s.sphere({x[i], x[N + i], x[2 * N + i]}, kAgentRadius * 1.7f, {0.9f, 0.05f, 0.05f, 0.45f},
+               seg);
+  }
+  // translucent goals last, over the opaque scene
+  for (int i = 0; i < N; ++i) {
+    Rgba c = mix(hue_color(static_cast<float>(i) / static_cast<float>(N)), kWhite, 0.4f);
+    c.a = 0.35f;
+    s.sphere(
+        {t.goal[i], t.goal[static_cast<size_t>(N) + i], t.goal[static_cast<size_t>(2 * N) + i]},
+        kGoalRadius, c, seg);
+  }
+  title_line(f, k, o, title_h, s);
+}
+
 }  // namespace
 
 void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
@@ -33,6 +94,7 @@ void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   k = std::clamp(k, 0, K - 1);
   s = Scene(o.width, o.height);
   s.background = kWhite;
+  if (t.pos_dim == 3 && !o.top_down) return swarm_frame_3d(f, k, o, s);
 
   // the map [0, size]^2 fitted below the title band, y up
   const float title_h = std::max(24.0f, static_cast<float>(o.height) * 0.06f);
@@ -103,17 +165,7 @@ void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
     }
   }
 
-  // title: env, method, step, agents, safety so far (the metric's rule over states 0 .. k)
-  int64_t collisions = 0;
-  for (size_t q = 0; q < static_cast<size_t>(k + 1) * N; ++q) collisions += t.danger[q] ? 1 : 0;
-  const double safety = 1.0 - static_cast<double>(collisions) / (static_cast<double>(k + 1) * N);
-  char title[256];
-  std::snprintf(title, sizeof title,
-                "%s \xc2\xb7 %s \xc2\xb7 step %d/%d \xc2\xb7 %d agents \xc2\xb7 safety so far %.4f",
-                f.info.env.c_str(), f.info.method.empty() ? "?" : f.info.method.c_str(), k, K - 1,
-                N, safety);
-  s.text(static_cast<float>(o.width) / 2, title_h * 0.55f, title, title_h * 0.55f, kBlack,
-         HAlign::kCenter, VAlign::kMiddle);
+  title_line(f, k, o, title_h, s);
 }
 
 namespace {

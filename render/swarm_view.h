@@ -16,6 +16,7 @@ struct FrameOptions {
   int width = 1280, height = 720;
   int fps = 10;
   int trail = 10;  // states of trail behind each agent (0: none)
+  bool top_down = false;  // 3-D worlds (drone) drawn top-down instead of in 3-D
 };
 
 // the scene of state k of a trace

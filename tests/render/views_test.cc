@@ -167,3 +167,50 @@ TEST(Plot, SeriesAreDrawnInTheirColoursAtTheirPoints) {
 }
 
 }  // namespace camx::render
+
+namespace camx::render {
+
+TEST(SwarmView, DroneFramesAre3DWithCylindersSpheresAndTranslucentGoals) {
+  TraceFile f;
+  f.info.env = "drone";
+  EpisodeTrace& t = f.trace;
+  t.n_agents = 2, t.n_obstacles = 1, t.state_dim = 9, t.pos_dim = 3, t.map_size = 4;
+  t.goal = {3.0f, 1.0f, 3.0f, 3.0f, 1.0f, 1.5f};  // x row, y row, z row
+  t.obstacle = {2.0f, 2.0f};
+  t.state.assign(9 * 2, 0.0f);
+  t.state[0] = 1.0f, t.state[1] = 3.0f;  // x
+  t.state[2] = 1.0f, t.state[3] = 3.0f;  // y
+  t.state[4] = 1.0f, t.state[5] = 0.5f;  // z
+  t.danger = {0, 0};
+  t.at_goal = {0, 0};
+  FrameOptions o;
+  o.width = 320, o.height = 240;
+  auto r = Renderer::create(o.width, o.height, 4);
+  ASSERT_TRUE(r.ok());
+  Scene s(o.width, o.height);
+  Image img;
+  swarm_frame(f, 0, o, s);
+  (*r)->render(s, img);
+  float x, y, d;
+  // agent 0 (hue 0, red) at (1, 1, 1): its sphere's centre is reddish
+  ASSERT_TRUE(s.project({1.0f, 1.0f, 1.0f}, x, y, d));
+  const uint8_t* p = img.at(std::lround(x), std::lround(y));
+  EXPECT_GT(p[0], p[1] + 40) << int(p[0]) << " " << int(p[1]) << " " << int(p[2]);
+  // the cylinder's top at (2, 2, 2.2) is dark blue
+  ASSERT_TRUE(s.project({2.0f, 2.0f, 2.2f}, x, y, d));
+  p = img.at(std::lround(x), std::lround(y));
+  EXPECT_LT(p[0], 80);
+  EXPECT_GT(p[2], p[0]);
+  // agent 1's translucent goal at (1, 3, 1.5) over the floor: a pale blend, neither white nor
+  // the full hue
+  ASSERT_TRUE(s.project({1.0f, 3.0f, 1.5f}, x, y, d));
+  p = img.at(std::lround(x), std::lround(y));
+  EXPECT_LT(p[0], 245);
+  EXPECT_GT(p[0], 120);
+  // top-down on request: the 2-D layout (the title band, then the map square)
+  o.top_down = true;
+  swarm_frame(f, 0, o, s);
+  EXPECT_TRUE(s.batches.size() >= 1 && s.batches[0].kind == Batch::kFlat);
+}
+
+}  // namespace camx::render
