@@ -57,7 +57,7 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
   r.obstacles = o.obstacles.value_or(-1);
   r.cases = o.cases.value_or(100);
   r.candidates = o.candidates.value_or(2000);
-  r.max_steps = o.max_steps.value_or(512);
+  r.max_steps = o.max_steps.value_or(r.setting == "chase" ? 256 : 512);
   r.threads = o.threads.value_or(0);
   r.seed = o.seed.value_or(0);
 
@@ -151,6 +151,7 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
   cfg.seed = r.seed;
   cfg.max_steps = r.max_steps;
   cfg.threads = r.threads;
+  cfg.chase = r.setting == "chase";
   return plan;
 }
 

@@ -372,6 +372,7 @@ int run_sweep(const SweepArgs& a) {
           cfg.policy.candidates = spec.candidates;
           cfg.max_steps = spec.max_steps;
           cfg.threads = spec.threads;
+          cfg.chase = spec.setting == "chase";
           cfg.record = traced;
           auto st = run_cases(
               env, model, cfg, seeds,

@@ -155,6 +155,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
         get("out", s.out)}) {
     if (!st) return st.error();
   }
+  if (!root["max_steps"] && s.setting == "chase") s.max_steps = 256;  // the chasing game's T
   const Env* env = find_env(s.env);
   if (!env) {
     std::string names;

@@ -52,7 +52,9 @@ void for_each_index(int n, F&& f) {
 }
 
 struct ThreadLimit {
-  explicit ThreadLimit(int threads) : saved(g_threads) { g_threads = threads > 0 ? threads : g_threads; }
+  explicit ThreadLimit(int threads) : saved(g_threads) {
+    g_threads = threads > 0 ? threads : g_threads;
+  }
   ~ThreadLimit() { g_threads = saved; }
   int saved;
 };
@@ -70,7 +72,8 @@ void for_each_index(int n, F&& f) {
 // limits TBB's workers while it lives (threads <= 0: no limit)
 struct ThreadLimit {
   explicit ThreadLimit(int threads) {
-    if (threads > 0) control.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+    if (threads > 0)
+      control.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
   }
   std::optional<tbb::global_control> control;
 };
@@ -85,7 +88,7 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   const auto t0 = std::chrono::steady_clock::now();
   const int N = ep.n_agents, A = env.spec().action_dim;
   std::vector<float> actions(static_cast<size_t>(N) * A);  // (N x A)
-  std::vector<uint8_t> danger(N), at_goal(N);             // (N)
+  std::vector<uint8_t> danger(N), at_goal(N);              // (N)
   SwarmGraph graph;
   EnvScratch env_scratch;
   EpisodeTally tally(N);
@@ -107,8 +110,32 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     trace->danger.insert(trace->danger.end(), danger.begin(), danger.end());
     trace->at_goal.insert(trace->at_goal.end(), at_goal.begin(), at_goal.end());
   };
+  // chasing: goals follow the chased agents; d = each agent's distance to its target
+  const int P = ep.pos_dim;
+  std::vector<float> dist(cfg.chase ? N : 0);
+  double chase_reward = 0;
+  int64_t chase_dangers = 0;
+  auto chase_goals = [&] {
+    for (int d = 0; d < P; ++d)
+      for (int i = 0; i < N; ++i)
+        ep.goal[static_cast<size_t>(d) * N + i] = ep.var(d)[(i + N - 1) % N];
+  };
+  auto chase_dist = [&](int i) {
+    float s2 = 0;
+    for (int d = 0; d < P; ++d) {
+      const float e = ep.var(d)[i] - ep.goal_dim(d)[i];
+      s2 += e * e;
+    }
+    return std::sqrt(s2);
+  };
+  if (cfg.chase) {
+    chase_goals();
+    for (int i = 0; i < N; ++i) dist[i] = chase_dist(i);
+    if (trace) trace->chase = true;
+  }
   env.check(ep, danger.data(), at_goal.data(), env_scratch);
   bool done = tally.observe(danger.data(), at_goal.data());
+  if (cfg.chase) done = false;
   keep();
   int steps = 0;
   while (!done && steps < cfg.max_steps) {
@@ -118,13 +145,28 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     const int blocks = (N + kAgentBlock - 1) / kAgentBlock;
     for_each_index(blocks, [&](int b, int worker) {
       const int first = b * kAgentBlock, n = std::min(kAgentBlock, N - first);
-      select_actions(env, model, cfg.policy, ep, graph, first, n, case_seed, steps,
-                     arenas[worker], actions.data() + static_cast<size_t>(first) * A);
+      select_actions(env, model, cfg.policy, ep, graph, first, n, case_seed, steps, arenas[worker],
+                     actions.data() + static_cast<size_t>(first) * A);
     });
     env.step(ep, actions.data());
     ++steps;
+    if (cfg.chase) chase_goals();
     env.check(ep, danger.data(), at_goal.data(), env_scratch);
     done = tally.observe(danger.data(), at_goal.data());
+    if (cfg.chase) {
+      // the step's progress towards the targets, clipped to [0, 2], less its dangers per agent
+      double progress_sum = 0;
+      int dangers = 0;
+      for (int i = 0; i < N; ++i) {
+        const float d = chase_dist(i);
+        progress_sum += std::clamp(dist[i] - d, 0.0f, 2.0f);
+        dist[i] = d;
+        dangers += danger[i];
+      }
+      chase_reward += progress_sum / N - static_cast<double>(dangers) / N;
+      chase_dangers += dangers;
+      done = false;
+    }
     keep();
     if (progress) progress->agent_steps.fetch_add(N, std::memory_order_relaxed);
   }
@@ -135,6 +177,13 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   r.obstacles = ep.n_obstacles;
   r.steps = steps;
   r.metrics = tally.finish();
+  if (cfg.chase && steps > 0) {
+    // safety over steps 1 .. T, the chase reward (SPEC section 6)
+    r.metrics.collisions = chase_dangers;
+    r.metrics.safety_rate =
+        1.0 - static_cast<double>(chase_dangers) / (static_cast<double>(steps) * N);
+    r.metrics.reward = chase_reward;
+  }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.trace = std::move(trace);
   return r;
@@ -142,20 +191,20 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
 
 }  // namespace
 
-EpisodeResult run_episode(const Env& env, const CamModel* model, const EvalConfig& cfg,
-                          Episode ep, uint64_t case_seed, EngineProgress* progress) {
+EpisodeResult run_episode(const Env& env, const CamModel* model, const EvalConfig& cfg, Episode ep,
+                          uint64_t case_seed, EngineProgress* progress) {
   ThreadLimit limit(cfg.threads);
   PolicyArenas arenas(worker_capacity());
   return run_one(env, model, cfg, std::move(ep), case_seed, progress, arenas);
 }
 
 Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* model,
-                                                const EvalConfig& cfg,
-                                                EngineProgress* progress) {
+                                                const EvalConfig& cfg, EngineProgress* progress) {
   ThreadLimit limit(cfg.threads);
   const int n = cfg.cases;
   std::vector<std::optional<Result<Episode>>> scenes(n);
-  for_each_index(n, [&](int k, int) { scenes[k].emplace(env.make_scene(cfg.scene, cfg.seed + k)); });
+  for_each_index(n,
+                 [&](int k, int) { scenes[k].emplace(env.make_scene(cfg.scene, cfg.seed + k)); });
   for (int k = 0; k < n; ++k) {
     if (!scenes[k]->ok()) return scenes[k]->error();
   }
@@ -166,15 +215,16 @@ Result<std::vector<EpisodeResult>> run_episodes(const Env& env, const CamModel* 
   return run_scenes(env, model, cfg, std::move(eps), cfg.seed, progress);
 }
 
-std::vector<EpisodeResult> run_scenes(const Env& env, const CamModel* model,
-                                      const EvalConfig& cfg, std::vector<Episode> scenes,
-                                      uint64_t first_case_seed, EngineProgress* progress) {
+std::vector<EpisodeResult> run_scenes(const Env& env, const CamModel* model, const EvalConfig& cfg,
+                                      std::vector<Episode> scenes, uint64_t first_case_seed,
+                                      EngineProgress* progress) {
   ThreadLimit limit(cfg.threads);
   const int n = static_cast<int>(scenes.size());
   std::vector<EpisodeResult> results(n);
   PolicyArenas arenas(worker_capacity());
   for_each_index(n, [&](int k, int) {
-    results[k] = run_one(env, model, cfg, std::move(scenes[k]), first_case_seed + k, progress, arenas);
+    results[k] =
+        run_one(env, model, cfg, std::move(scenes[k]), first_case_seed + k, progress, arenas);
     if (progress) progress->cases_done.fetch_add(1, std::memory_order_relaxed);
   });
   return results;
@@ -193,11 +243,13 @@ Status run_cases(const Env& env, const CamModel* model, const EvalConfig& cfg,
     auto scene = env.make_scene(cfg.scene, seeds[k]);
     if (!scene) {
       std::lock_guard<std::mutex> lock(report);
-      if (error.empty()) error = "case seed " + std::to_string(seeds[k]) + ": " + scene.error().message;
+      if (error.empty())
+        error = "case seed " + std::to_string(seeds[k]) + ": " + scene.error().message;
       return;
     }
     const EpisodeResult r = run_one(env, model, cfg, std::move(*scene), seeds[k], progress, arenas);
-    if (progress && progress->stop.load(std::memory_order_relaxed)) return;  // cut short: not a result
+    if (progress && progress->stop.load(std::memory_order_relaxed))
+      return;  // cut short: not a result
     std::lock_guard<std::mutex> lock(report);
     done(static_cast<size_t>(k), r);
     if (progress) progress->cases_done.fetch_add(1, std::memory_order_relaxed);

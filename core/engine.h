@@ -20,10 +20,13 @@ struct EvalConfig {
   SceneParams scene;
   PolicyConfig policy;
   int cases = 100;
-  uint64_t seed = 0;   // case k runs with case seed (seed + k)
+  uint64_t seed = 0;  // case k runs with case seed (seed + k)
   int max_steps = 512;
-  int threads = 0;     // 0: all cores
-  bool record = false; // keep every state of each episode (EpisodeResult::trace)
+  int threads = 0;      // 0: all cores
+  bool record = false;  // keep every state of each episode (EpisodeResult::trace)
+  // the chasing game (SPEC sections 5 and 6): agent i's goal is agent (i - 1) mod N's position,
+  // re-set before and after every step; exactly max_steps steps; chase metrics
+  bool chase = false;
 };
 
 // Every state of one episode (for rendering): the scene, then per state the agents' variables
@@ -31,10 +34,11 @@ struct EvalConfig {
 struct EpisodeTrace {
   int n_agents = 0, n_obstacles = 0, state_dim = 0, pos_dim = 0;
   float map_size = 0;
-  std::vector<float> goal;      // (pos_dim x n_agents)
-  std::vector<float> obstacle;  // as Episode::obstacle
-  std::vector<float> state;     // (states x state_dim x n_agents)
+  std::vector<float> goal;               // (pos_dim x n_agents)
+  std::vector<float> obstacle;           // as Episode::obstacle
+  std::vector<float> state;              // (states x state_dim x n_agents)
   std::vector<uint8_t> danger, at_goal;  // (states x n_agents)
+  bool chase = false;                    // goals are the chased agents (the goal rows are not used)
   int states() const { return n_agents > 0 ? static_cast<int>(danger.size()) / n_agents : 0; }
 };
 

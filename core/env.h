@@ -30,7 +30,7 @@ struct EnvSpec {
 
 // What a scene is drawn from; every scene is a pure function of (SceneParams, case seed).
 struct SceneParams {
-  std::string setting;         // "train", "static", "dynamic", "mixed" or "custom"
+  std::string setting;         // "train", "static", "dynamic", "mixed", "chase" or "custom"
   int agents = 0;
   int size = 0;                // map side (cells), the map is [0, size]^2
   double density = 0.0;        // obstacle candidates = int(density * size^2)

@@ -23,7 +23,7 @@ struct EvalOptions {
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
     f("env", "environment (car)", o.env...);
-    f("setting", "train, static, dynamic or mixed", o.setting...);
+    f("setting", "train, static, dynamic, mixed or chase", o.setting...);
     f("agents", "number of agents", o.agents...);
     f("obstacles", "static setting: at least this many obstacles", o.obstacles...);
     f("size", "map side, overrides the setting's", o.size...);

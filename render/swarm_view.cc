@@ -76,7 +76,7 @@ void swarm_frame_3d(const TraceFile& f, int k, const FrameOptions& o, Scene& s) 
                seg);
   }
   // translucent goals last, over the opaque scene
-  for (int i = 0; i < N; ++i) {
+  for (int i = 0; i < (t.chase ? 0 : N); ++i) {
     Rgba c = mix(hue_color(static_cast<float>(i) / static_cast<float>(N)), kWhite, 0.4f);
     c.a = 0.35f;
     s.sphere(
@@ -117,8 +117,8 @@ void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
     return hue_color(static_cast<float>(i) / static_cast<float>(N));
   };
 
-  // goals underneath everything
-  for (int i = 0; i < N; ++i)
+  // goals underneath everything (in the chasing game the goals are the chased agents)
+  for (int i = 0; i < (t.chase ? 0 : N); ++i)
     s.disc(sx(t.goal[i]), sy(t.goal[static_cast<size_t>(N) + i]), px(kGoalRadius, 2.0f),
            mix(agent_color(i), kWhite, 0.72f));
 

@@ -57,7 +57,8 @@ std::string trace_json(const TraceInfo& info, const EpisodeTrace& t) {
             {"goals", goals},
             {"states", states},
             {"danger", danger},
-            {"at_goal", at_goal}};
+            {"at_goal", at_goal},
+            {"chase", t.chase}};
   return j.dump() + "\n";
 }
 
@@ -148,6 +149,7 @@ Result<TraceFile> read_trace(const std::string& path) {
   t.state_dim = sd->get<int>();
   t.pos_dim = pd->get<int>();
   t.map_size = size->get<float>();
+  t.chase = j.value("chase", false);
   if (t.n_agents < 1 || t.state_dim < 2 || t.pos_dim < 2 || t.pos_dim > t.state_dim)
     return Error{
         "trace " + path +

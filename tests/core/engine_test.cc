@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
@@ -134,7 +136,10 @@ TEST(Engine, RunCasesReportsEachListedCaseAsRunEpisodesComputesIt) {
   EngineProgress progress;
   progress.stop = true;
   int after_stop = 0;
-  ASSERT_TRUE(run_cases(car, &model, cfg, seeds, [&](size_t, const EpisodeResult&) { ++after_stop; }, &progress).ok());
+  ASSERT_TRUE(
+      run_cases(
+          car, &model, cfg, seeds, [&](size_t, const EpisodeResult&) { ++after_stop; }, &progress)
+          .ok());
   EXPECT_EQ(after_stop, 0);
   // a scene that cannot be generated is an error naming its case seed
   EvalConfig bad = cfg;
@@ -142,6 +147,55 @@ TEST(Engine, RunCasesReportsEachListedCaseAsRunEpisodesComputesIt) {
   auto err = run_cases(car, &model, bad, {7}, [](size_t, const EpisodeResult&) {});
   ASSERT_FALSE(err.ok());
   EXPECT_NE(err.error().message.find("case seed 7"), std::string::npos) << err.error().message;
+}
+
+}  // namespace camx
+
+namespace camx {
+
+TEST(Engine, TheChasingGameFollowsTheChasedAgentsAndScoresProgress) {
+  CarEnv car;
+  auto p = setting_params(car.spec(), "chase", 9, -1);
+  ASSERT_TRUE(p.ok());
+  EXPECT_EQ(p->size, 3);  // max(3, floor(sqrt 9))
+  EXPECT_EQ(p->density, 0.0);
+  EvalConfig cfg;
+  cfg.scene = *p;
+  cfg.policy.method = Method::kGreedy;
+  cfg.max_steps = 40;
+  cfg.chase = true;
+  cfg.record = true;
+  cfg.threads = 1;
+  auto ep = car.make_scene(*p, 4);
+  ASSERT_TRUE(ep.ok());
+  const EpisodeResult r = run_episode(car, nullptr, cfg, *ep, 4);
+  EXPECT_EQ(r.steps, 40);  // always the full length
+  const EpisodeTrace& t = *r.trace;
+  ASSERT_TRUE(t.chase);
+  ASSERT_EQ(t.states(), 41);
+  // safety over steps 1..T and the progress reward, recomputed from the states
+  const int N = 9;
+  int64_t dangers = 0;
+  double reward = 0;
+  auto dist = [&](int k, int i) {
+    const float* x = t.state.data() + static_cast<size_t>(k) * 3 * N;
+    const int j = (i + N - 1) % N;
+    return std::hypot(x[i] - x[j], x[N + i] - x[N + j]);
+  };
+  for (int k = 1; k <= 40; ++k) {
+    double prog = 0;
+    int dk = 0;
+    for (int i = 0; i < N; ++i) {
+      prog += std::clamp(dist(k - 1, i) - dist(k, i), 0.0f, 2.0f);
+      dk += t.danger[static_cast<size_t>(k) * N + i];
+    }
+    reward += prog / N - static_cast<double>(dk) / N;
+    dangers += dk;
+  }
+  EXPECT_EQ(r.metrics.collisions, dangers);
+  EXPECT_NEAR(r.metrics.safety_rate, 1.0 - dangers / (40.0 * N), 1e-12);
+  EXPECT_NEAR(r.metrics.reward, reward, 1e-4);
+  EXPECT_GT(reward + static_cast<double>(dangers) / N, 0.1);  // greedy chasers make progress
 }
 
 }  // namespace camx
