@@ -84,9 +84,11 @@ int run_landscape(const LandscapeArgs& a) {
   LandscapeSpec ls;
   auto xa = axis_named(spec, a.x.value_or(spec.action_names.empty() ? "a0" : spec.action_names[0]));
   if (!xa) return bad("--x-axis: " + xa.error().message);
-  std::string ydefault = spec.action_dim >= 2            ? "a1"
-                         : spec.state_dim > spec.pos_dim ? spec.state_names.at(spec.pos_dim)
-                                                         : "";
+  std::string ydefault =
+      spec.action_dim >= 2
+          ? (spec.action_names.size() > 1 ? spec.action_names[1] : action_index_name(1))
+      : spec.state_dim > spec.pos_dim ? spec.state_names.at(spec.pos_dim)
+                                      : "";
   auto ya = axis_named(spec, a.y.value_or(ydefault));
   if (!ya) return bad("--y-axis: " + ya.error().message);
   ls.x = *xa;

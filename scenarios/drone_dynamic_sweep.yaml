@@ -1,0 +1,13 @@
+# The paper's dynamic setting for the drone with camx's drone model, 100 cases per point.
+#   build/camx sweep scenarios/drone_dynamic_sweep.yaml
+env: drone
+setting: dynamic
+methods: [cam, cam-nodecomp, greedy]
+model: models/drone.safetensors
+grid:
+  agents: [1, 3, 8, 16, 32, 64, 128, 256]
+cases: 100
+seed: 0
+max_steps: 512
+candidates: 2000
+out: runs/drone_dynamic_sweep

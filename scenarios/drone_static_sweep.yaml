@@ -1,0 +1,13 @@
+# The paper's static setting for the drone with camx's drone model, 100 cases per point.
+#   build/camx sweep scenarios/drone_static_sweep.yaml
+env: drone
+setting: static
+methods: [cam, cam-nodecomp, greedy]
+model: models/drone.safetensors
+grid:
+  obstacles: [0, 5, 10, 15, 20]
+cases: 100
+seed: 0
+max_steps: 512
+candidates: 2000
+out: runs/drone_static_sweep

@@ -1,0 +1,13 @@
+# The paper's mixed setting for the dubins with camx's dubins model, 100 cases per point.
+#   build/camx sweep scenarios/dubins_mixed_sweep.yaml
+env: dubins
+setting: mixed
+methods: [cam, cam-nodecomp, greedy]
+model: models/dubins.safetensors
+grid:
+  agents: [1, 3, 8, 16, 32, 64, 128, 256, 512]
+cases: 100
+seed: 0
+max_steps: 512
+candidates: 2000
+out: runs/dubins_mixed_sweep

@@ -1,0 +1,13 @@
+# The paper's static setting for the dubins with camx's dubins model, 100 cases per point.
+#   build/camx sweep scenarios/dubins_static_sweep.yaml
+env: dubins
+setting: static
+methods: [cam, cam-nodecomp, greedy]
+model: models/dubins.safetensors
+grid:
+  obstacles: [0, 5, 10, 15, 20]
+cases: 100
+seed: 0
+max_steps: 512
+candidates: 2000
+out: runs/dubins_static_sweep
