@@ -13,7 +13,11 @@ case "$kind" in
     echo "sanitize: ASan + UBSan build in $dir"
     cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMX_SANITIZE=address,undefined >/dev/null
     cmake --build "$dir" -j "$jobs" >/dev/null
-    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --test-dir "$dir" -j "$jobs" --output-on-failure
+    # libLLVM (llvmpipe's shader JIT inside OSMesa) frees with free() what it allocated with
+    # operator new(nothrow), and OSMesa keeps a few hundred bytes until exit: neither is camx's
+    # code, so the mismatch check is off and OSMesa's leak is suppressed (scripts/lsan.supp)
+    ASAN_OPTIONS=alloc_dealloc_mismatch=0 LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp" \
+      UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --test-dir "$dir" -j "$jobs" --output-on-failure
     ;;
   thread)
     dir=build-tsan
