@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "cli/common.h"
 #include "cli/eval.h"
 #include "core/landscape.h"
 #include "render/landscape_view.h"
@@ -153,19 +154,16 @@ int run_landscape(const LandscapeArgs& a) {
     return 1;
   }
   if (a.csv) {
-    std::ofstream c(*a.csv + ".tmp");
-    c << ls.x.name << ',' << ls.y.name << ",phi\n";
+    std::string text = ls.x.name + "," + ls.y.name + ",phi\n", err;
     char row[96];
     for (int j = 0; j < land->ny; ++j)
       for (int i = 0; i < land->nx; ++i) {
         std::snprintf(row, sizeof row, "%.6f,%.6f,%.6f\n", land->xs[i], land->ys[j],
                       land->phi[static_cast<size_t>(j) * land->nx + i]);
-        c << row;
+        text += row;
       }
-    c.close();
-    std::error_code ec;
-    if (!c || (std::filesystem::rename(*a.csv + ".tmp", *a.csv, ec), ec)) {
-      std::cerr << "camx landscape: cannot write " << *a.csv << "\n";
+    if (!write_atomic(*a.csv, text, err)) {
+      std::cerr << "camx landscape: " << err << "\n";
       return 1;
     }
   }

@@ -91,6 +91,10 @@ int run_plot(const PlotArgs& a) {
       if (!x && varies(ax)) x = &ax;
     if (!x) x = &kAxes[0];
   }
+  // the axes that vary, once (labels name them)
+  std::set<const Axis*> varying;
+  for (const Axis& ax : kAxes)
+    if (varies(ax)) varying.insert(&ax);
   std::set<std::string> models;
   for (const auto& r : rows)
     if (!r[col["model"]].empty()) models.insert(r[col["model"]]);
@@ -102,7 +106,8 @@ int run_plot(const PlotArgs& a) {
     std::string label = r[col["method"]];
     if (models.size() > 1 && !r[col["model"]].empty()) label += " (" + r[col["model"]] + ")";
     for (const Axis& ax : kAxes)
-      if (&ax != x && varies(ax)) label += ", " + std::string(ax.key) + " " + r[col[ax.column]];
+      if (&ax != x && varying.count(&ax))
+        label += ", " + std::string(ax.key) + " " + r[col[ax.column]];
     if (!series.count(label)) order.push_back(label);
     auto& [safety, reward] = series[label];
     safety.label = reward.label = label;

@@ -24,21 +24,10 @@ CarEnv::CarEnv() {
 Episode CarEnv::make_episode(const std::vector<float>& x, const std::vector<float>& y,
                              const std::vector<float>& theta, const std::vector<float>& ox,
                              const std::vector<float>& oy, float map_size, float radius) {
-  Episode ep;
-  ep.n_agents = static_cast<int>(x.size());
-  ep.n_obstacles = static_cast<int>(ox.size());
-  ep.state_dim = 3;
-  ep.pos_dim = 2;
-  ep.map_size = map_size;
-  ep.state.insert(ep.state.end(), x.begin(), x.end());
-  ep.state.insert(ep.state.end(), y.begin(), y.end());
-  ep.state.insert(ep.state.end(), theta.begin(), theta.end());
-  ep.goal.insert(ep.goal.end(), x.begin(), x.end());
-  ep.goal.insert(ep.goal.end(), y.begin(), y.end());
-  ep.obstacle.insert(ep.obstacle.end(), ox.begin(), ox.end());
-  ep.obstacle.insert(ep.obstacle.end(), oy.begin(), oy.end());
-  ep.obstacle_grid.build(ep.obstacle_x(), ep.obstacle_y(), ep.n_obstacles, radius);
-  return ep;
+  std::vector<float> state(x);
+  state.insert(state.end(), y.begin(), y.end());
+  state.insert(state.end(), theta.begin(), theta.end());
+  return assemble_episode(3, 2, std::move(state), ox, oy, map_size, radius);
 }
 
 Result<Episode> CarEnv::make_scene(const SceneParams& params, uint64_t case_seed) const {

@@ -51,18 +51,9 @@ DroneEnv::DroneEnv() {
 Episode DroneEnv::make_episode(const std::vector<std::vector<float>>& rows,
                                const std::vector<float>& ox, const std::vector<float>& oy,
                                float map_size, float radius) {
-  Episode ep;
-  ep.n_agents = static_cast<int>(rows.at(0).size());
-  ep.n_obstacles = static_cast<int>(ox.size());
-  ep.state_dim = 9;
-  ep.pos_dim = 3;
-  ep.map_size = map_size;
-  for (const auto& r : rows) ep.state.insert(ep.state.end(), r.begin(), r.end());
-  ep.goal.assign(ep.state.begin(), ep.state.begin() + 3 * ep.n_agents);
-  ep.obstacle.insert(ep.obstacle.end(), ox.begin(), ox.end());
-  ep.obstacle.insert(ep.obstacle.end(), oy.begin(), oy.end());
-  ep.obstacle_grid.build(ep.obstacle_x(), ep.obstacle_y(), ep.n_obstacles, radius);
-  return ep;
+  std::vector<float> state;
+  for (const auto& r : rows) state.insert(state.end(), r.begin(), r.end());
+  return assemble_episode(9, 3, std::move(state), ox, oy, map_size, radius);
 }
 
 Result<Episode> DroneEnv::make_scene(const SceneParams& params, uint64_t case_seed) const {

@@ -33,20 +33,9 @@ Episode DubinsEnv::make_episode(const std::vector<float>& x, const std::vector<f
                                 const std::vector<float>& v, const std::vector<float>& theta,
                                 const std::vector<float>& ox, const std::vector<float>& oy,
                                 float map_size, float radius) {
-  Episode ep;
-  ep.n_agents = static_cast<int>(x.size());
-  ep.n_obstacles = static_cast<int>(ox.size());
-  ep.state_dim = 4;
-  ep.pos_dim = 2;
-  ep.map_size = map_size;
-  for (const auto* row : {&x, &y, &v, &theta})
-    ep.state.insert(ep.state.end(), row->begin(), row->end());
-  ep.goal.insert(ep.goal.end(), x.begin(), x.end());
-  ep.goal.insert(ep.goal.end(), y.begin(), y.end());
-  ep.obstacle.insert(ep.obstacle.end(), ox.begin(), ox.end());
-  ep.obstacle.insert(ep.obstacle.end(), oy.begin(), oy.end());
-  ep.obstacle_grid.build(ep.obstacle_x(), ep.obstacle_y(), ep.n_obstacles, radius);
-  return ep;
+  std::vector<float> state;
+  for (const auto* row : {&x, &y, &v, &theta}) state.insert(state.end(), row->begin(), row->end());
+  return assemble_episode(4, 2, std::move(state), ox, oy, map_size, radius);
 }
 
 Result<Episode> DubinsEnv::make_scene(const SceneParams& params, uint64_t case_seed) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numeric>
 
 namespace camx {
@@ -103,6 +104,24 @@ Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setti
                  "' (expected train, static, dynamic, mixed or chase)"};
   }
   return p;
+}
+
+Episode assemble_episode(int state_dim, int pos_dim, std::vector<float> state,
+                         const std::vector<float>& ox, const std::vector<float>& oy, float map_size,
+                         float radius) {
+  Episode ep;
+  ep.state_dim = state_dim;
+  ep.pos_dim = pos_dim;
+  ep.n_agents = static_cast<int>(state.size()) / state_dim;
+  ep.n_obstacles = static_cast<int>(ox.size());
+  ep.map_size = map_size;
+  ep.state = std::move(state);
+  ep.goal.assign(ep.state.begin(),
+                 ep.state.begin() + static_cast<ptrdiff_t>(pos_dim) * ep.n_agents);
+  ep.obstacle = ox;
+  ep.obstacle.insert(ep.obstacle.end(), oy.begin(), oy.end());
+  ep.obstacle_grid.build(ep.obstacle_x(), ep.obstacle_y(), ep.n_obstacles, radius);
+  return ep;
 }
 
 Status validate_scene_params(const SceneParams& p) {

@@ -25,6 +25,12 @@ Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setti
 // Checks params against the map (agents fit, sizes positive) before any scene is drawn.
 Status validate_scene_params(const SceneParams& p);
 
+// An episode from SoA state rows (state_dim x N, the first pos_dim rows the position) and
+// obstacles; goals at the starts, the obstacle grid built.
+Episode assemble_episode(int state_dim, int pos_dim, std::vector<float> state,
+                         const std::vector<float>& ox, const std::vector<float>& oy, float map_size,
+                         float radius);
+
 // The layout of one scene, drawn from rng; an error when a static scene cannot reach its
 // obstacle count.
 Result<SwarmLayout> generate_swarm_layout(const SceneParams& p, Stream& rng);
