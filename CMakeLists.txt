@@ -56,6 +56,8 @@ add_library(camx_core
   core/metrics.cc
   core/landscape.cc
   core/lqr.cc
+  core/mlp_cam.cc
+  core/single_cam.cc
   core/scenario.cc
 )
 target_include_directories(camx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -69,6 +71,7 @@ add_library(camx_envs
   envs/planar.cc
   envs/dubins.cc
   envs/drone.cc
+  envs/single_worlds.cc
   envs/registry.cc
 )
 target_link_libraries(camx_envs PUBLIC camx_core)
@@ -87,11 +90,12 @@ add_library(camx_render
   render/swarm_view.cc
   render/plot.cc
   render/landscape_view.cc
+  render/single_view.cc
 )
 target_link_libraries(camx_render PUBLIC camx_envs camx_core PRIVATE PkgConfig::RENDER_DEPS nlohmann_json::nlohmann_json)
 
 # cli: the camx command
-add_executable(camx cli/main.cc cli/common.cc cli/eval.cc cli/bench.cc cli/train.cc cli/sweep_file.cc cli/sweep.cc cli/render.cc cli/plot.cc cli/landscape.cc)
+add_executable(camx cli/main.cc cli/common.cc cli/eval.cc cli/bench.cc cli/train.cc cli/sweep_file.cc cli/sweep.cc cli/render.cc cli/plot.cc cli/landscape.cc cli/single.cc)
 target_link_libraries(camx PRIVATE camx_render camx_envs camx_core cxxopts::cxxopts nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cli/common.h"
+#include "cli/single.h"
 #include "core/cam_model.h"
 #include "core/engine.h"
 #include "core/scenario.h"
@@ -40,8 +41,7 @@ int bad(const std::string& msg) {
 
 }  // namespace
 
-Result<EvalPlan> plan_eval(const EvalArgs& a) {
-  // defaults <- scenario file <- flags
+Result<EvalOptions> merged_options(const EvalArgs& a) {
   EvalOptions o;
   if (a.scenario) {
     auto f = read_scenario(*a.scenario);
@@ -49,6 +49,14 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
     o = std::move(*f);
   }
   o.merge(a.flags);
+  return o;
+}
+
+Result<EvalPlan> plan_eval(const EvalArgs& a) {
+  // defaults <- scenario file <- flags
+  auto merged = merged_options(a);
+  if (!merged) return merged.error();
+  const EvalOptions& o = *merged;
   Resolved r;
   r.env = o.env.value_or("car");
   r.setting = o.setting.value_or("mixed");
@@ -176,6 +184,7 @@ Result<render::TraceFile> record_case(const EvalPlan& plan, int k) {
 }
 
 int run_eval(const EvalArgs& a) {
+  if (const SingleWorld* w = single_world_of(a)) return run_single_eval(a, *w);
   auto planned = plan_eval(a);
   if (!planned) return bad(planned.error().message);
   const EvalPlan& plan = *planned;

@@ -30,6 +30,9 @@ struct EvalPlan {
   EvalConfig config;
 };
 
+// the scenario file's keys with the flags over them (nothing checked beyond the file's syntax)
+Result<EvalOptions> merged_options(const EvalArgs& args);
+
 // defaults <- scenario file <- flags, every value checked and the model loaded; nothing is run
 // or written
 Result<EvalPlan> plan_eval(const EvalArgs& args);

@@ -9,6 +9,7 @@
 
 #include "cli/common.h"
 #include "cli/eval.h"
+#include "cli/single.h"
 #include "core/landscape.h"
 #include "render/landscape_view.h"
 
@@ -75,6 +76,7 @@ int run_landscape(const LandscapeArgs& a) {
   EvalArgs ea;
   ea.scenario = a.scenario;
   ea.flags.cases = a.case_index + 1;
+  if (const SingleWorld* w = single_world_of(ea)) return run_single_maps(a, *w);
   auto planned = plan_eval(ea);
   if (!planned) return bad(planned.error().message);
   EvalPlan& plan = *planned;

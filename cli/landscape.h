@@ -14,6 +14,7 @@ struct LandscapeArgs {
   std::optional<std::string> x, y;  // axis names: an action or a state variable
   std::optional<std::pair<float, float>> x_range, y_range;
   float level = 0.0f;
+  bool step_given = false, level_given = false;  // the single-agent maps have other defaults
   bool decompose = true;
   int width = 1200, height = 900;
   bool quiet = false;

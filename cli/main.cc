@@ -409,6 +409,8 @@ int landscape_main(int argc, char** argv) {
     a.y_range = take_range(r, "y-range");
     a.case_index = k.value_or(0);
     a.step = step.value_or(0);
+    a.step_given = step.has_value();
+    a.level_given = level.has_value();
     a.agent = agent.value_or(0);
     a.grid = grid.value_or(101);
     a.width = w.value_or(a.width);

@@ -10,7 +10,9 @@
 #include <iostream>
 
 #include "cli/common.h"
+#include "cli/single.h"
 #include "core/scenario.h"
+#include "core/single_world.h"
 #include "core/train.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
@@ -35,6 +37,24 @@ std::string check(const std::string& file, const char* key, const std::optional<
 }
 
 }  // namespace
+
+std::string train_progress_text(int episode, int episodes, double rate, double unsafe,
+                                double success, double loss, double lr) {
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "episodes %d/%d  %.1f episodes/s  unsafe %.4f  success %.3f  loss %.4f  lr %.2g  "
+                "ETA %.0fs",
+                episode, episodes, rate, unsafe, success, loss, lr,
+                (episodes - episode) / std::max(rate, 1e-9));
+  return line;
+}
+
+void print_train_progress(const std::string& text, bool tty, bool end_line) {
+  if (tty)
+    std::cerr << "\r" << text << "\033[K" << (end_line ? "\n" : "") << std::flush;
+  else
+    std::cerr << text << "\n";
+}
 
 int run_train(const TrainArgs& a) {
   auto loaded = read_train_config(a.config);
@@ -93,11 +113,16 @@ int run_train(const TrainArgs& a) {
   }
   const std::string env_name = o.env.value_or("car");
   const Env* env = find_env(env_name);
-  if (!env) return bad(f + ": key 'env': unknown env '" + env_name + "'");
+  const SingleWorld* world = find_single_world(env_name);
+  if (!env && !world) {
+    std::string names;
+    for (const std::string& n : env_names()) names += (names.empty() ? "" : ", ") + n;
+    for (const std::string& n : single_world_names()) names += ", " + n;
+    return bad(f + ": key 'env': unknown env '" + env_name + "' (expected one of " + names + ")");
+  }
 
   TrainConfig cfg;
   cfg.env = env_name;
-  cfg.scene = *setting_params(env->spec(), "train", 3, -1);
   cfg.seed = o.seed.value_or(cfg.seed);
   cfg.episodes = o.episodes.value_or(cfg.episodes);
   cfg.hidden = o.hidden.value_or(cfg.hidden);
@@ -120,6 +145,18 @@ int run_train(const TrainArgs& a) {
   cfg.validate_every = o.validate_every.value_or(cfg.validate_every);
   cfg.validation_scenes = o.validation_scenes.value_or(cfg.validation_scenes);
   cfg.validation_max_steps = o.validation_max_steps.value_or(cfg.validation_max_steps);
+  cfg.plateau_patience = o.plateau_patience.value_or(cfg.plateau_patience);
+  cfg.plateau_factor = o.plateau_factor.value_or(cfg.plateau_factor);
+  cfg.min_lr = o.min_lr.value_or(cfg.min_lr);
+  cfg.threads = o.threads.value_or(0);
+  if (world) {
+    if (o.validation_setting || o.validation_agents)
+      return bad(f + ": key '" + (o.validation_setting ? "validation_setting" : "validation_agents") +
+                 "': the single-agent world " + env_name +
+                 " validates on its evaluation starts (there are no settings)");
+    return run_single_train(a, cfg, *world);
+  }
+  cfg.scene = *setting_params(env->spec(), "train", 3, -1);
   {
     const std::string vs = o.validation_setting.value_or("train");
     auto vp =
@@ -130,10 +167,6 @@ int run_train(const TrainArgs& a) {
       return bad(f + ": key 'validation_agents': " + st.error().message);
     cfg.validation_scene = *vp;
   }
-  cfg.plateau_patience = o.plateau_patience.value_or(cfg.plateau_patience);
-  cfg.plateau_factor = o.plateau_factor.value_or(cfg.plateau_factor);
-  cfg.min_lr = o.min_lr.value_or(cfg.min_lr);
-  cfg.threads = o.threads.value_or(0);
 
   const fs::path out(a.out);
   const fs::path state_path = out / "state.safetensors", log_path = out / "train_log.csv";
@@ -231,21 +264,15 @@ int run_train(const TrainArgs& a) {
     if (!a.quiet && (el - last_print >= (tty ? 0.5 : 10.0) || trainer.done() || r.validation)) {
       last_print = el;
       const double rate = (r.episode - first_episode) / std::max(el, 1e-9);
-      len = std::snprintf(line, sizeof line,
-                          "episodes %d/%d  %.1f episodes/s  unsafe %.4f  success %.3f  loss %.4f  "
-                          "lr %.2g  ETA %.0fs",
-                          r.episode, cfg.episodes, rate, r.unsafe_rate, r.success_rate,
-                          r.loss.total(), r.lr, (cfg.episodes - r.episode) / std::max(rate, 1e-9));
+      std::string text = train_progress_text(r.episode, cfg.episodes, rate, r.unsafe_rate,
+                                             r.success_rate, r.loss.total(), r.lr);
       if (r.validation) {
-        std::snprintf(line + len, sizeof line - len, "  | validation unsafe %.4f success %.3f%s",
+        std::snprintf(line, sizeof line, "  | validation unsafe %.4f success %.3f%s",
                       r.validation->unsafe_rate, r.validation->success_rate,
                       r.validation->best ? " (best)" : "");
+        text += line;
       }
-      if (tty)
-        std::cerr << "\r" << line << "\033[K" << (trainer.done() || r.validation ? "\n" : "")
-                  << std::flush;
-      else
-        std::cerr << line << "\n";
+      print_train_progress(text, tty, trainer.done() || r.validation.has_value());
     }
   }
   const double wall =

@@ -12,11 +12,6 @@ namespace {
 const char* kAgentType = "agent__a_near_a__agent";
 const char* kObstacleType = "obstacle__o_near_a__agent";
 
-struct TensorSpec {
-  std::string key;
-  std::vector<int64_t> shape;
-};
-
 std::string shape_str(const std::vector<int64_t>& s) {
   std::string r = "[";
   for (size_t i = 0; i < s.size(); ++i) r += (i ? ", " : "") + std::to_string(s[i]);
@@ -47,21 +42,6 @@ std::vector<TensorSpec> expected_tensors(int H, int K, int E, int A) {
   }
   push_mlp(specs, "field", H + A, H, 1);
   return specs;
-}
-
-Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
-                               const std::string& key) {
-  auto it = f.metadata.find(key);
-  if (it == f.metadata.end()) {
-    return Error{path + ": metadata key '" + key + "' is missing (expected a positive integer)"};
-  }
-  char* end = nullptr;
-  long v = std::strtol(it->second.c_str(), &end, 10);
-  if (it->second.empty() || *end != '\0' || v <= 0 || v > 65536) {
-    return Error{path + ": metadata key '" + key + "' is '" + it->second +
-                 "', expected a positive integer"};
-  }
-  return static_cast<int>(v);
 }
 
 void fill_linear(Linear& l, const Tensor& w, const Tensor& b) {
@@ -108,6 +88,71 @@ void init_mlp(Mlp2& m, int in, int hid, int out, Stream& rng) {
 void transpose_once(Linear& l) { l.wt = l.w.transpose(); }
 
 }  // namespace
+
+Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
+                               const std::string& key) {
+  auto it = f.metadata.find(key);
+  if (it == f.metadata.end()) {
+    return Error{path + ": metadata key '" + key + "' is missing (expected a positive integer)"};
+  }
+  char* end = nullptr;
+  long v = std::strtol(it->second.c_str(), &end, 10);
+  if (it->second.empty() || *end != '\0' || v <= 0 || v > 65536) {
+    return Error{path + ": metadata key '" + key + "' is '" + it->second +
+                 "', expected a positive integer"};
+  }
+  return static_cast<int>(v);
+}
+
+Status parse_threshold_and_env(const TensorFile& f, const std::string& path, float& threshold,
+                              std::string& env) {
+  auto thr = f.metadata.find("threshold");
+  if (thr == f.metadata.end()) {
+    return Error{path + ": metadata key 'threshold' is missing (expected a number)"};
+  }
+  char* end = nullptr;
+  threshold = std::strtof(thr->second.c_str(), &end);
+  if (thr->second.empty() || *end != '\0' || !std::isfinite(threshold)) {
+    return Error{path + ": metadata key 'threshold' is '" + thr->second +
+                 "', expected a finite number"};
+  }
+  auto e = f.metadata.find("env");
+  if (e == f.metadata.end() || e->second.empty()) {
+    return Error{path + ": metadata key 'env' is missing (expected the environment name)"};
+  }
+  env = e->second;
+  return Ok{};
+}
+
+Status check_tensor_set(const TensorFile& f, const std::string& path,
+                        const std::vector<TensorSpec>& specs, const std::string& network) {
+  for (const auto& s : specs) {
+    auto it = f.tensors.find(s.key);
+    if (it == f.tensors.end()) {
+      return Error{path + ": key '" + s.key + "' is missing (expected F32 " + shape_str(s.shape) +
+                   ")"};
+    }
+    const Tensor& t = it->second;
+    if (t.dtype != "F32") {
+      return Error{path + ": key '" + s.key + "' has dtype " + t.dtype + ", expected F32"};
+    }
+    if (t.shape != s.shape) {
+      return Error{path + ": key '" + s.key + "' has shape " + shape_str(t.shape) +
+                   ", expected " + shape_str(s.shape) + " for the metadata's sizes"};
+    }
+    for (float v : t.data) {
+      if (!std::isfinite(v)) return Error{path + ": key '" + s.key + "' holds NaN or Inf weights"};
+    }
+  }
+  if (f.tensors.size() != specs.size()) {
+    for (const auto& [key, t] : f.tensors) {
+      bool known = false;
+      for (const auto& s : specs) known = known || s.key == key;
+      if (!known) return Error{path + ": key '" + key + "' is not part of the " + network};
+    }
+  }
+  return Ok{};
+}
 
 int64_t CamModel::parameter_count() const {
   auto lin = [](const Linear& l) { return static_cast<int64_t>(l.w.size() + l.b.size()); };
@@ -158,49 +203,10 @@ Result<CamModel> cam_model_from_tensors(const TensorFile& f, const std::string& 
   m.layers = *K;
   m.edge_dim = *E;
   m.action_dim = *A;
-  auto thr = f.metadata.find("threshold");
-  if (thr == f.metadata.end()) {
-    return Error{path + ": metadata key 'threshold' is missing (expected a number)"};
-  }
-  char* end = nullptr;
-  m.threshold = std::strtof(thr->second.c_str(), &end);
-  if (thr->second.empty() || *end != '\0' || !std::isfinite(m.threshold)) {
-    return Error{path + ": metadata key 'threshold' is '" + thr->second +
-                 "', expected a finite number"};
-  }
-  auto env = f.metadata.find("env");
-  if (env == f.metadata.end() || env->second.empty()) {
-    return Error{path + ": metadata key 'env' is missing (expected the environment name)"};
-  }
-  m.env = env->second;
+  if (auto st = parse_threshold_and_env(f, path, m.threshold, m.env); !st) return st.error();
   m.metadata = f.metadata;
-
   const auto specs = expected_tensors(m.hidden, m.layers, m.edge_dim, m.action_dim);
-  for (const auto& s : specs) {
-    auto it = f.tensors.find(s.key);
-    if (it == f.tensors.end()) {
-      return Error{path + ": key '" + s.key + "' is missing (expected F32 " + shape_str(s.shape) +
-                   ")"};
-    }
-    const Tensor& t = it->second;
-    if (t.dtype != "F32") {
-      return Error{path + ": key '" + s.key + "' has dtype " + t.dtype + ", expected F32"};
-    }
-    if (t.shape != s.shape) {
-      return Error{path + ": key '" + s.key + "' has shape " + shape_str(t.shape) +
-                   ", expected " + shape_str(s.shape) + " for the metadata's sizes"};
-    }
-    for (float v : t.data) {
-      if (!std::isfinite(v)) return Error{path + ": key '" + s.key + "' holds NaN or Inf weights"};
-    }
-  }
-  if (f.tensors.size() != specs.size()) {
-    for (const auto& [key, t] : f.tensors) {
-      bool known = false;
-      for (const auto& s : specs) known = known || s.key == key;
-      if (!known) return Error{path + ": key '" + key + "' is not part of the CAM network"};
-    }
-  }
+  if (auto st = check_tensor_set(f, path, specs, "CAM network"); !st) return st.error();
   // one fx network serves both edge types; the file stores it twice and the copies must agree
   for (int k = 0; k < m.layers; ++k) {
     for (const char* suffix : {".0.weight", ".0.bias", ".2.weight", ".2.bias"}) {

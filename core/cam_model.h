@@ -60,6 +60,20 @@ struct CamModel {
   void finalize();
 };
 
+// Shared by the model files: one expected tensor, the metadata checks, the tensor set check
+// (every key present, F32, the shape, finite; no key outside the network), errors naming the
+// file and key.
+struct TensorSpec {
+  std::string key;
+  std::vector<int64_t> shape;
+};
+Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
+                               const std::string& key);
+Status parse_threshold_and_env(const TensorFile& f, const std::string& path, float& threshold,
+                              std::string& env);
+Status check_tensor_set(const TensorFile& f, const std::string& path,
+                        const std::vector<TensorSpec>& specs, const std::string& network);
+
 // Loads and validates a CAM file: every key, dtype and shape against the metadata (hidden,
 // layers, edge_dim, action_dim, threshold), finite weights, identical fx copies.
 Result<CamModel> load_cam_model(const std::string& path);

@@ -4,18 +4,20 @@
 
 namespace camx {
 
-int relabel(AgentTrajectory& t) {
-  const int n = static_cast<int>(t.danger.size());
-  assert(static_cast<int>(t.feasible.size()) == n);
+int relabel(std::vector<uint8_t>& danger, const std::vector<uint8_t>& feasible) {
+  const int n = static_cast<int>(danger.size());
+  assert(static_cast<int>(feasible.size()) == n);
   int changed = 0;
   for (int s = n - 1; s >= 1; --s) {
-    if (t.danger[s] && !t.feasible[s] && !t.danger[s - 1]) {
-      t.danger[s - 1] = 1;
+    if (danger[s] && !feasible[s] && !danger[s - 1]) {
+      danger[s - 1] = 1;
       ++changed;
     }
   }
   return changed;
 }
+
+int relabel(AgentTrajectory& t) { return relabel(t.danger, t.feasible); }
 
 void ReplayBuffer::push(GraphSample s) {
   if (capacity_ == 0) return;

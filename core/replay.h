@@ -31,6 +31,8 @@ struct AgentTrajectory {
 // danger and x_t had no admissible candidate, the transition into x_t becomes danger too;
 // this chains. Returns how many transitions were relabelled.
 int relabel(AgentTrajectory& traj);
+// the same on bare labels (danger and feasible of equal length)
+int relabel(std::vector<uint8_t>& danger, const std::vector<uint8_t>& feasible);
 
 // A bounded first-in first-out store of samples; the oldest are dropped when full.
 class ReplayBuffer {

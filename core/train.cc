@@ -125,6 +125,23 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
           {"min_lr", exact(c.min_lr)}};
 }
 
+int choose_candidate(const float* phi, const float* cost, int nc, float tau, double explore,
+                     Stream& rng, std::vector<int>& admissible) {
+  admissible.clear();
+  for (int j = 0; j < nc; ++j) {
+    if (phi[j] > tau) admissible.push_back(j);
+  }
+  const bool random = rng.uniform_double() < explore;
+  if (!admissible.empty()) {
+    return random ? admissible[rng.below(static_cast<uint32_t>(admissible.size()))]
+                  : *std::min_element(admissible.begin(), admissible.end(), [&](int a, int b) {
+                      return cost[a] < cost[b] || (cost[a] == cost[b] && a < b);
+                    });
+  }
+  return random ? static_cast<int>(rng.below(static_cast<uint32_t>(nc)))
+                : static_cast<int>(std::max_element(phi, phi + nc) - phi);
+}
+
 std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const TrainConfig& cfg,
                                      int episode, RolloutStats& st) {
   const EnvSpec& spec = env.spec();
@@ -154,22 +171,8 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
       sample_candidates(case_seed, i, t, nc, A, cand.data());
       env.preference(ep, i, cand.data(), nc, cost.data());
       score_all(m, g.feature.data() + static_cast<size_t>(off) * E, g.type.data() + off, n, cand.data(), nc, score_scratch, phi);
-      admissible.clear();
-      for (int j = 0; j < nc; ++j) {
-        if (phi[j] > tau) admissible.push_back(j);
-      }
       Stream rng(case_seed, 0, i, t, StreamPurpose::kExplore);
-      const bool explore = rng.uniform_double() < cfg.explore;
-      int pick;
-      if (!admissible.empty()) {
-        pick = explore ? admissible[rng.below(static_cast<uint32_t>(admissible.size()))]
-                       : *std::min_element(admissible.begin(), admissible.end(), [&](int a, int b) {
-                           return cost[a] < cost[b] || (cost[a] == cost[b] && a < b);
-                         });
-      } else {
-        pick = explore ? static_cast<int>(rng.below(static_cast<uint32_t>(nc)))
-                       : static_cast<int>(std::max_element(phi.begin(), phi.end()) - phi.begin());
-      }
+      const int pick = choose_candidate(phi.data(), cost.data(), nc, tau, cfg.explore, rng, admissible);
       std::memcpy(actions.data() + static_cast<size_t>(i) * A, cand.data() + static_cast<size_t>(pick) * A, sizeof(float) * A);
       GraphSample s;
       s.feature.assign(g.feature.begin() + static_cast<size_t>(off) * E, g.feature.begin() + static_cast<size_t>(off + n) * E);

@@ -12,6 +12,7 @@
 #include "core/cam_model.h"
 #include "core/env.h"
 #include "core/replay.h"
+#include "core/rng.h"
 #include "core/train_loss.h"
 
 namespace camx {
@@ -76,6 +77,13 @@ struct TrainLogRow {
   double admissible_ratio = 0;  // feasible states / states
   std::optional<Validation> validation;  // when the round ended with one
 };
+
+// The action choice of a training rollout (SPEC section 7) among nc scored candidates: with
+// probability `explore` a random admissible one (phi > tau), else the admissible one with the
+// lowest cost (ties to the lower index); when none is admissible, with probability `explore` a
+// random one, else the argmax of phi. `admissible` is filled with the admissible indices.
+int choose_candidate(const float* phi, const float* cost, int nc, float tau, double explore,
+                     Stream& rng, std::vector<int>& admissible);
 
 // Rolls out one training episode with the given model (full graphs, exploration) and returns
 // every agent's trajectory, labelled and relabelled. Pure function of (model, config, episode).

@@ -43,9 +43,13 @@ Result<Episode> DubinsEnv::make_scene(const SceneParams& params, uint64_t case_s
   Stream rng(case_seed, 0, 0, 0, StreamPurpose::kScene);
   auto layout = generate_swarm_layout(params, rng);
   if (!layout) return layout.error();
-  // at rest, headings uniform in [-pi, pi)
+  // headings uniform in [-pi, pi); evaluation starts at rest, training at speeds U(0, 1) so
+  // that the model sees fast approaches (braking from full speed takes 0.525) on the small
+  // training maps
   std::vector<float> theta(params.agents), v(params.agents, 0.0f);
   for (float& t : theta) t = rng.uniform(-kPi, kPi);
+  if (params.setting == "train")
+    for (float& s : v) s = rng.uniform(0.0f, 1.0f);
   Episode ep = make_episode(layout->start_x, layout->start_y, v, theta, layout->obs_x,
                             layout->obs_y, static_cast<float>(params.size), spec_.radius);
   std::copy(layout->goal_x.begin(), layout->goal_x.end(), ep.goal.begin());

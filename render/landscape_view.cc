@@ -50,6 +50,29 @@ std::vector<float> level_set(const std::vector<float>& v, int nx, int ny, float 
   return seg;
 }
 
+void colour_bar(Scene& s, float bx, float by0, float by1, float bw, float lo, float hi, float fs,
+                const std::string& label, const float* mark) {
+  const int strips = 96;
+  for (int k = 0; k < strips; ++k) {
+    const float t0 = static_cast<float>(k) / strips, t1 = static_cast<float>(k + 1) / strips;
+    s.rect(bx, by1 - (by1 - by0) * t1, bw, (by1 - by0) * (t1 - t0) + 0.5f, viridis((t0 + t1) / 2));
+  }
+  s.rect_outline(bx, by0, bw, by1 - by0, 1.0f, kAxis);
+  const std::vector<double> bt = nice_ticks(lo, hi, 5);
+  const double bs = bt.size() > 1 ? bt[1] - bt[0] : 1;
+  auto bar_y = [&](double v) {
+    return by1 - static_cast<float>((v - lo) / std::max(1e-12f, hi - lo)) * (by1 - by0);
+  };
+  for (double v : bt) {
+    if (v < lo - 1e-9 || v > hi + 1e-9) continue;
+    s.line(bx + bw, bar_y(v), bx + bw + fs * 0.3f, bar_y(v), 1.0f, kAxis);
+    s.text(bx + bw + fs * 0.45f, bar_y(v), tick_label(v, bs), fs * 0.8f, kBlack, HAlign::kLeft,
+           VAlign::kMiddle);
+  }
+  if (mark) s.line(bx - fs * 0.3f, bar_y(*mark), bx + bw + fs * 0.3f, bar_y(*mark), 2.5f, kContour);
+  s.text(bx + bw / 2, by0 - fs * 0.6f, label, fs * 1.1f, kBlack, HAlign::kCenter, VAlign::kBottom);
+}
+
 LandscapeGeometry landscape_scene(const Landscape& L, const LandscapeLabels& lab, Renderer& ren,
                                   Scene& s) {
   s = Scene(ren.width(), ren.height());
@@ -185,28 +208,9 @@ LandscapeGeometry landscape_scene(const Landscape& L, const LandscapeLabels& lab
           VAlign::kBottom);
 
   // colour bar: data range in viridis, the level marked
-  const float bx = W - fs * 6.5f, bw = fs * 1.3f, by0 = H * 0.22f, by1 = H * 0.78f;
-  const int strips = 96;
-  for (int k = 0; k < strips; ++k) {
-    const float t0 = static_cast<float>(k) / strips, t1 = static_cast<float>(k + 1) / strips;
-    s.rect(bx, by1 - (by1 - by0) * t1, bw, (by1 - by0) * (t1 - t0) + 0.5f, viridis((t0 + t1) / 2));
-  }
-  s.rect_outline(bx, by0, bw, by1 - by0, 1.0f, kAxis);
-  const std::vector<double> bt = nice_ticks(L.min, L.max, 5);
-  const double bs = bt.size() > 1 ? bt[1] - bt[0] : 1;
-  auto bar_y = [&](double v) {
-    return by1 - static_cast<float>((v - L.min) / std::max(1e-12f, L.max - L.min)) * (by1 - by0);
-  };
-  for (double v : bt) {
-    if (v < L.min - 1e-9 || v > L.max + 1e-9) continue;
-    s.line(bx + bw, bar_y(v), bx + bw + fs * 0.3f, bar_y(v), 1.0f, kAxis);
-    s.text(bx + bw + fs * 0.45f, bar_y(v), tick_label(v, bs), fs * 0.8f, kBlack, HAlign::kLeft,
-           VAlign::kMiddle);
-  }
-  if (lab.level >= L.min && lab.level <= L.max)
-    s.line(bx - fs * 0.3f, bar_y(lab.level), bx + bw + fs * 0.3f, bar_y(lab.level), 2.5f, kContour);
-  s.text(bx + bw / 2, by0 - fs * 0.6f, "\xcf\x86", fs * 1.1f, kBlack, HAlign::kCenter,
-         VAlign::kBottom);
+  const bool marked = lab.level >= L.min && lab.level <= L.max;
+  colour_bar(s, W - fs * 6.5f, H * 0.22f, H * 0.78f, fs * 1.3f, L.min, L.max, fs, "\xcf\x86",
+             marked ? &lab.level : nullptr);
 
   // title, subtitle, legend of the contour
   s.text(W / 2, fs * 0.7f, lab.title, fs * 1.2f, kBlack, HAlign::kCenter, VAlign::kTop);

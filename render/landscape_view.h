@@ -25,6 +25,11 @@ struct LandscapeGeometry {
   float z(float phi) const { return (phi - z0) / (z1 - z0) * height; }
 };
 
+// a vertical viridis colour bar at x = bx (width bw) from y = by1 (value lo) up to by0 (hi), tick
+// labels on its right, `label` above, a red mark at *mark when given
+void colour_bar(Scene& s, float bx, float by0, float by1, float bw, float lo, float hi, float fs,
+                const std::string& label, const float* mark);
+
 LandscapeGeometry landscape_scene(const Landscape& landscape, const LandscapeLabels& labels,
                                   Renderer& renderer, Scene& out);
 

@@ -1,5 +1,6 @@
 # Training the dynamic Dubins CAM (SPEC section 7): 3 agents on 3x3 maps, obstacle density ~ U(0, 30),
-# exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes, 14000 episodes.
+# exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes, 14000 episodes. Training
+# scenes start at speeds U(0, 1) (evaluation scenes at rest), see envs/dubins.cc.
 env: dubins
 seed: 0
 episodes: 14000

@@ -22,6 +22,7 @@ add_executable(camx_tests
   core/scenario_test.cc
   core/landscape_test.cc
   core/lqr_test.cc
+  core/single_cam_test.cc
   envs/car_test.cc
   envs/dubins_test.cc
   envs/drone_test.cc
@@ -34,6 +35,7 @@ add_executable(camx_tests
   cli/train_test.cc
   cli/sweep_test.cc
   cli/render_test.cc
+  cli/single_test.cc
   test_util.cc
 )
 target_include_directories(camx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

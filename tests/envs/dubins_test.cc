@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -82,6 +83,25 @@ TEST(Dubins, ScenesStartAtRestInDistinctCellsAndRepeat) {
   for (int i = 0; i < 64; ++i) cells.insert({a->var(0)[i], a->var(1)[i]});
   EXPECT_EQ(cells.size(), 64u);
   EXPECT_EQ(a->state_dim, 4);
+}
+
+TEST(Dubins, TrainingScenesStartMovingAtSpeedsBetweenZeroAndOne) {
+  DubinsEnv env;
+  auto p = setting_params(env.spec(), "train", 3, -1);
+  ASSERT_TRUE(p.ok());
+  float lo = 1.0f, hi = 0.0f;
+  for (uint64_t seed = 0; seed < 50; ++seed) {
+    auto ep = env.make_scene(*p, seed);
+    ASSERT_TRUE(ep.ok());
+    for (int i = 0; i < 3; ++i) {
+      lo = std::min(lo, ep->var(DubinsEnv::kV)[i]);
+      hi = std::max(hi, ep->var(DubinsEnv::kV)[i]);
+    }
+  }
+  EXPECT_GE(lo, 0.0f);
+  EXPECT_LT(lo, 0.1f);
+  EXPECT_LE(hi, 1.0f);
+  EXPECT_GT(hi, 0.9f);
 }
 
 }  // namespace camx
