@@ -72,9 +72,17 @@ add_library(camx_envs
   envs/dubins.cc
   envs/drone.cc
   envs/single_worlds.cc
+  envs/robot.cc
+  envs/arm_collision.cc
+  envs/ur5.cc
   envs/registry.cc
 )
-target_link_libraries(camx_envs PUBLIC camx_core)
+find_package(urdfdom REQUIRED)
+find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)
+target_include_directories(camx_envs PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_compile_definitions(camx_envs PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(camx_envs PUBLIC camx_core PRIVATE ${urdfdom_LIBRARIES} fcl assimp::assimp)
 
 # render: off-screen GL (OSMesa, no libGL), fonts, PNG and MP4 writers, views
 find_package(PkgConfig REQUIRED)
