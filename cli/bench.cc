@@ -16,6 +16,8 @@
 #include "core/landscape.h"
 #include "core/score_kernel.h"
 #include "envs/registry.h"
+#include "envs/robot.h"
+#include "envs/ur5.h"
 #include "envs/swarm_scene.h"
 #include "render/landscape_view.h"
 #include "render/swarm_view.h"
@@ -369,6 +371,53 @@ RenderFigures bench_render(const Env& env, const CamModel& m, int agents, int st
   return f;
 }
 
+struct UrFigures {
+  std::string error, mesh_note;
+  int checks = 0;
+  double primitive_us = 0, mesh_us = 0, primitive_narrow = 0, mesh_narrow = 0;
+};
+
+// mean time of one check of the four arms against each other and the cubes over random
+// configurations (the same configurations for both descriptions)
+UrFigures bench_ur5_collision(int checks) {
+  UrFigures f;
+  f.checks = checks;
+  std::vector<double> q(static_cast<size_t>(checks) * 4 * ur5::kDof);
+  Stream rng(5, 0, 0, 0, StreamPurpose::kScene);
+  for (double& v : q) v = rng.uniform(-3.14159265f, 3.14159265f);
+  auto time = [&](const Robot& robot, double& us, double& narrow) {
+    ArmCollision c(std::make_shared<const Robot>(robot), ur5::bases(), ur5::cubes());
+    const int arms[4] = {0, 1, 2, 3};
+    uint8_t hit[4];
+    int64_t pairs = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < checks; ++k) {
+      c.check(arms, 4, q.data() + static_cast<size_t>(k) * 4 * ur5::kDof, hit);
+      pairs += c.narrow_tests();
+    }
+    us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / checks;
+    narrow = static_cast<double>(pairs) / checks;
+  };
+  auto prim = load_robot(ur5::builtin_urdf(), {}, ur5::kDof);
+  if (!prim) {
+    f.error = prim.error().message;
+    return f;
+  }
+  time(*prim, f.primitive_us, f.primitive_narrow);
+  const std::string mesh_path = std::string(CAMX_SOURCE_DIR) + "/../shared/reference/ur5/ur5.urdf";
+  if (!std::filesystem::exists(mesh_path)) {
+    f.mesh_note = "no ../shared/reference/ur5/ur5.urdf";
+    return f;
+  }
+  auto mesh = load_robot(mesh_path, {}, ur5::kDof);
+  if (!mesh) {
+    f.mesh_note = mesh.error().message;
+    return f;
+  }
+  time(*mesh, f.mesh_us, f.mesh_narrow);
+  return f;
+}
+
 int run_bench(const BenchArgs& a) {
   const Env* env = find_env("car");
   std::string model_path;
@@ -548,6 +597,30 @@ int run_bench(const BenchArgs& a) {
           " subgraphs, 1200x900): " + num("%.0f", r.landscape_ms) + " ms (" +
           num("%.0f", r.landscape_draw_ms) + " ms of it drawing; x" +
           num("%.1f", 1000.0 / r.landscape_ms) + " under the 1 s target)\n");
+    }
+  }
+
+  // 6. UR5 collision checks
+  {
+    const UrFigures u = bench_ur5_collision(a.quick ? 500 : 20000);
+    if (!u.error.empty()) {
+      j["ur5_collision"] = {{"error", u.error}};
+      say("\n6. UR5 collision skipped: " + u.error + "\n");
+    } else {
+      j["ur5_collision"] = {{"checks", u.checks},
+                            {"primitive_us", u.primitive_us},
+                            {"primitive_vs_target_50us", 50.0 / u.primitive_us},
+                            {"primitive_narrow_tests", u.primitive_narrow},
+                            {"mesh_us", u.mesh_us},
+                            {"mesh_narrow_tests", u.mesh_narrow}};
+      say("\n6. UR5 collision check, 4 arms + 4 cubes, random joint angles in [-pi, pi]^5: "
+          "built-in primitives " + num("%.1f", u.primitive_us) + " us per check (x" +
+          num("%.1f", 50.0 / u.primitive_us) + " under the 50 us target; " +
+          num("%.1f", u.primitive_narrow) + " narrow-phase pairs per check)" +
+          (u.mesh_us > 0 ? ", reference meshes " + num("%.1f", u.mesh_us) + " us (" +
+                               num("%.1f", u.mesh_narrow) + " pairs)"
+                         : std::string(", meshes skipped (") + u.mesh_note + ")") +
+          "\n");
     }
   }
 

@@ -59,13 +59,15 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
   const EvalOptions& o = *merged;
   Resolved r;
   r.env = o.env.value_or("car");
-  r.setting = o.setting.value_or("mixed");
+  // the UR5 has its own setting, 4 arms, 20000 candidates and 256 steps by default (SPEC 5, 6)
+  const bool arms = r.env == "ur5";
+  r.setting = o.setting.value_or(arms ? "ur5" : "mixed");
   r.method = o.method.value_or("cam");
-  r.agents = o.agents.value_or(r.setting == "static" || r.setting == "train" ? 3 : 64);
+  r.agents = o.agents.value_or(arms ? 4 : r.setting == "static" || r.setting == "train" ? 3 : 64);
   r.obstacles = o.obstacles.value_or(-1);
   r.cases = o.cases.value_or(100);
-  r.candidates = o.candidates.value_or(2000);
-  r.max_steps = o.max_steps.value_or(r.setting == "chase" ? 256 : 512);
+  r.candidates = o.candidates.value_or(arms ? 20000 : 2000);
+  r.max_steps = o.max_steps.value_or(arms || r.setting == "chase" ? 256 : 512);
   r.threads = o.threads.value_or(0);
   r.seed = o.seed.value_or(0);
 

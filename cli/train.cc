@@ -156,12 +156,14 @@ int run_train(const TrainArgs& a) {
                  " validates on its evaluation starts (there are no settings)");
     return run_single_train(a, cfg, *world);
   }
-  cfg.scene = *setting_params(env->spec(), "train", 3, -1);
+  cfg.scene = *setting_params(env->spec(), "train", -1, -1);
   {
-    const std::string vs = o.validation_setting.value_or("train");
-    auto vp =
-        setting_params(env->spec(), vs,
-                       o.validation_agents.value_or(vs == "train" || vs == "static" ? 3 : 64), -1);
+    // the UR5 validates on its fixed test starts with 4 arms, the swarms on training scenes
+    const bool arms = env_name == "ur5";
+    const std::string vs = o.validation_setting.value_or(arms ? "ur5" : "train");
+    auto vp = setting_params(
+        env->spec(), vs,
+        o.validation_agents.value_or(arms ? 4 : vs == "train" || vs == "static" ? 3 : 64), -1);
     if (!vp) return bad(f + ": key 'validation_setting': " + vp.error().message);
     if (auto st = validate_scene_params(*vp); !st)
       return bad(f + ": key 'validation_agents': " + st.error().message);

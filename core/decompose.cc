@@ -21,6 +21,18 @@ void append_subgraphs(Subgraphs& dst, const Subgraphs& src, int shift) {
 void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& limits,
                       Stream& rng, Subgraphs& out, std::vector<int>& scratch) {
   out.clear();
+  if (limits.one_agent_each) {
+    for (int e = 0; e < n_edges; ++e) {
+      out.edge.push_back(e);
+      out.offset.push_back(static_cast<int>(out.edge.size()));
+    }
+    out.count = n_edges;
+    if (n_edges == 0) {
+      out.offset.push_back(0);
+      out.count = 1;
+    }
+    return;
+  }
   // scratch layout: agent edges | obstacle edges | covered flags | picked
   scratch.assign(3 * static_cast<size_t>(n_edges), 0);
   int* agents = scratch.data();

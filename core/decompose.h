@@ -14,6 +14,7 @@ enum class Decomposition { kRandom, kNone };
 struct DecomposeLimits {
   int max_agents = 2;     // k_a ~ U{0..max_agents}
   int max_obstacles = 9;  // k_o ~ U{1..max_obstacles}
+  bool one_agent_each = false;  // instead: one subgraph per agent edge (UR5), no draws
 };
 
 // Random decomposition: subgraphs are drawn until every edge appears in at least one.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct EnvSpec {
   float field_radius = 0.4f; // D of the potential-field baseline (0.4 car, 0.5 drone)
   std::vector<std::string> state_names;  // (state_dim) for labels and landscape axes
   std::vector<std::string> action_names;  // (action_dim)
+  bool one_agent_per_subgraph = false;     // decomposition keeps one agent edge per subgraph
+                                           // (UR5: one other arm)
 };
 
 // What a scene is drawn from; every scene is a pure function of (SceneParams, case seed).
@@ -50,6 +53,8 @@ struct Episode {
   std::vector<float> goal;      // (pos_dim x n_agents)
   std::vector<float> obstacle;  // (2 x n_obstacles): x row then y row
   SpatialGrid obstacle_grid;    // obstacles are static: binned once per episode
+  std::vector<int> slot;        // (n_agents) the fixed place of each agent (UR5: its arm
+                                // base), empty for the swarm envs
 
   float* var(int s) { return state.data() + static_cast<size_t>(s) * n_agents; }
   const float* var(int s) const { return state.data() + static_cast<size_t>(s) * n_agents; }
@@ -62,6 +67,7 @@ struct Episode {
 struct EnvScratch {
   SpatialGrid agent_grid;
   std::vector<int> neighbours;
+  std::shared_ptr<void> env_state;  // what an env keeps per worker (UR5: collision objects)
 };
 
 class Env {

@@ -26,7 +26,9 @@ void encode_agent(const Env& env, const CamModel& model, const Episode& ep,
   if (spec.decompose) {
     std::vector<int> tmp;
     Stream rng(spec.case_seed, 0, a, spec.step, StreamPurpose::kDecompose);
-    decompose_random(graph.type.data() + off, n, spec.limits, rng, subs, tmp);
+    DecomposeLimits limits = spec.limits;
+    limits.one_agent_each = limits.one_agent_each || env.spec().one_agent_per_subgraph;
+    decompose_random(graph.type.data() + off, n, limits, rng, subs, tmp);
   } else {
     decompose_none(n, subs);
   }

@@ -305,7 +305,9 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
     const int off = graph.offset[agent];
     if (cfg.method == Method::kCam) {
       Stream rng(case_seed, 0, agent, step, StreamPurpose::kDecompose);
-      decompose_random(graph.type.data() + off, graph.edges_of(agent), cfg.limits, rng, s.one,
+      DecomposeLimits limits = cfg.limits;
+      limits.one_agent_each = limits.one_agent_each || env.spec().one_agent_per_subgraph;
+      decompose_random(graph.type.data() + off, graph.edges_of(agent), limits, rng, s.one,
                        s.decompose_scratch);
     } else {
       decompose_none(graph.edges_of(agent), s.one);

@@ -50,6 +50,9 @@ struct ArmCollision::Impl {
   std::vector<std::vector<Part>> arms;                      // (bases) the parts of each arm
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> boxes;
   std::vector<Eigen::Isometry3d> poses;                     // link poses of one arm
+  // the broad phase's hierarchy: per listed arm and link, the union of its parts' boxes
+  std::vector<int> link_first;                              // (links + 1) parts of each link
+  std::vector<fcl::AABBd> arm_box, link_box;                // (n), (n x links)
 };
 
 ArmCollision::ArmCollision(std::shared_ptr<const Robot> robot, std::vector<Eigen::Isometry3d> bases,
@@ -60,6 +63,10 @@ ArmCollision::ArmCollision(std::shared_ptr<const Robot> robot, std::vector<Eigen
   for (size_t l = 0; l < robot_->links.size(); ++l)
     for (const RobotShape& s : robot_->links[l].collision)
       shapes.push_back({static_cast<int>(l), {s.origin, geometry_of(s)}});
+  // parts grouped by link (shapes are listed link by link)
+  impl_->link_first.assign(robot_->links.size() + 1, 0);
+  for (const auto& sh : shapes) ++impl_->link_first[sh.first + 1];
+  for (size_t l = 0; l < robot_->links.size(); ++l) impl_->link_first[l + 1] += impl_->link_first[l];
   impl_->arms.resize(bases_.size());
   for (auto& arm : impl_->arms)
     for (const auto& [link, og] : shapes)
@@ -81,12 +88,24 @@ ArmCollision::ArmCollision(ArmCollision&&) noexcept = default;
 ArmCollision& ArmCollision::operator=(ArmCollision&&) noexcept = default;
 
 void ArmCollision::check(const int* arms, int n, const double* q, uint8_t* collide) {
-  const int dof = robot_->dof();
+  const int dof = robot_->dof(), L = static_cast<int>(robot_->links.size());
+  Impl& im = *impl_;
+  im.arm_box.resize(n);
+  im.link_box.resize(static_cast<size_t>(n) * L);
   for (int k = 0; k < n; ++k) {
-    robot_->link_poses(bases_[arms[k]], q + static_cast<size_t>(k) * dof, impl_->poses.data());
-    for (Impl::Part& p : impl_->arms[arms[k]]) {
-      p.object->setTransform(impl_->poses[p.link] * p.origin);
-      p.object->computeAABB();
+    robot_->link_poses(bases_[arms[k]], q + static_cast<size_t>(k) * dof, im.poses.data());
+    const auto& parts = im.arms[arms[k]];
+    bool first_part = true;
+    for (int l = 0; l < L; ++l) {
+      fcl::AABBd& lb = im.link_box[static_cast<size_t>(k) * L + l];
+      lb = fcl::AABBd();
+      for (int p = im.link_first[l]; p < im.link_first[l + 1]; ++p) {
+        parts[p].object->setTransform(im.poses[l] * parts[p].origin);
+        parts[p].object->computeAABB();
+        lb = p == im.link_first[l] ? parts[p].object->getAABB() : lb + parts[p].object->getAABB();
+        im.arm_box[k] = first_part ? parts[p].object->getAABB() : im.arm_box[k] + parts[p].object->getAABB();
+        first_part = false;
+      }
     }
     collide[k] = 0;
   }
@@ -98,28 +117,34 @@ void ArmCollision::check(const int* arms, int n, const double* q, uint8_t* colli
     fcl::CollisionResultd result;
     return fcl::collide(&a, &b, request, result) > 0;
   };
+  auto has_parts = [&](int l) { return im.link_first[l + 1] > im.link_first[l]; };
   for (int k = 0; k < n; ++k) {
-    const auto& parts = impl_->arms[arms[k]];
+    const auto& pk = im.arms[arms[k]];
     for (int m = k + 1; m < n; ++m) {
-      if (collide[k] && collide[m]) continue;
+      if ((collide[k] && collide[m]) || !im.arm_box[k].overlap(im.arm_box[m])) continue;
+      const auto& pm = im.arms[arms[m]];
       bool hit = false;
-      for (const Impl::Part& a : parts) {
-        for (const Impl::Part& b : impl_->arms[arms[m]])
-          if (touch(*a.object, *b.object)) {
-            hit = true;
-            break;
-          }
-        if (hit) break;
+      for (int a = 0; a < L && !hit; ++a) {
+        if (!has_parts(a) || !im.link_box[static_cast<size_t>(k) * L + a].overlap(im.arm_box[m])) continue;
+        for (int b = 0; b < L && !hit; ++b) {
+          if (!has_parts(b) || !im.link_box[static_cast<size_t>(k) * L + a].overlap(
+                                   im.link_box[static_cast<size_t>(m) * L + b]))
+            continue;
+          for (int pa = im.link_first[a]; pa < im.link_first[a + 1] && !hit; ++pa)
+            for (int pb = im.link_first[b]; pb < im.link_first[b + 1] && !hit; ++pb)
+              hit = touch(*pk[pa].object, *pm[pb].object);
+        }
       }
       if (hit) collide[k] = collide[m] = 1;
     }
     if (collide[k]) continue;
-    for (const Impl::Part& a : parts) {
-      for (const auto& box : impl_->boxes)
-        if (touch(*a.object, *box)) {
-          collide[k] = 1;
-          break;
-        }
+    for (const auto& box : im.boxes) {
+      if (!im.arm_box[k].overlap(box->getAABB())) continue;
+      for (int a = 0; a < L && !collide[k]; ++a) {
+        if (!has_parts(a) || !im.link_box[static_cast<size_t>(k) * L + a].overlap(box->getAABB())) continue;
+        for (int pa = im.link_first[a]; pa < im.link_first[a + 1] && !collide[k]; ++pa)
+          collide[k] = touch(*pk[pa].object, *box);
+      }
       if (collide[k]) break;
     }
   }

@@ -5,6 +5,7 @@
 #include "envs/car.h"
 #include "envs/drone.h"
 #include "envs/dubins.h"
+#include "envs/ur5.h"
 
 namespace camx {
 
@@ -16,6 +17,7 @@ const std::vector<std::unique_ptr<Env>>& table() {
     v.push_back(std::make_unique<CarEnv>());
     v.push_back(std::make_unique<DubinsEnv>());
     v.push_back(std::make_unique<DroneEnv>());
+    v.push_back(std::make_unique<Ur5Env>());
     return v;
   }();
   return envs;

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <numeric>
 
+#include "envs/ur5.h"
+
 namespace camx {
 
 namespace {
@@ -67,6 +69,7 @@ class ObstacleSet {
 
 Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setting, int agents,
                                    int obstacles) {
+  if (spec.name == "ur5") return ur5::setting_params(setting, agents);
   SceneParams p;
   p.setting = setting;
   p.min_dist = spec.min_goal_dist;

@@ -1,6 +1,10 @@
 #include "envs/ur5.h"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
+
+#include "core/rng.h"
 
 namespace camx::ur5 {
 
@@ -50,3 +54,212 @@ const double (&goals())[kArms][kDof] {
 std::string builtin_urdf() { return std::string(CAMX_SOURCE_DIR) + "/scenarios/robots/ur5.urdf"; }
 
 }  // namespace camx::ur5
+
+namespace camx::ur5 {
+
+Result<SceneParams> setting_params(const std::string& setting, int agents) {
+  SceneParams p;
+  p.setting = setting;
+  p.size = 2;  // no map (the arms' bases are fixed); 2 x 2 "cells" pass the swarm checks
+  p.density = 0;
+  p.min_dist = 0;
+  p.max_dist = -1;
+  if (setting == "train") {
+    p.agents = agents > 0 ? agents : 2;
+    if (p.agents != 2) return Error{"the ur5 training setting has 2 arms, got " + std::to_string(p.agents)};
+  } else if (setting == "ur5") {
+    p.agents = agents > 0 ? agents : 4;
+    if (p.agents < 1 || p.agents > kArms)
+      return Error{"the ur5 setting has 1 to 4 arms, got " + std::to_string(p.agents)};
+  } else {
+    return Error{"unknown setting '" + setting + "' for the ur5 env (expected ur5 or train)"};
+  }
+  return p;
+}
+
+}  // namespace camx::ur5
+
+namespace camx {
+
+namespace {
+
+float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+std::shared_ptr<const Robot> builtin_robot(std::string& error) {
+  auto r = load_robot(ur5::builtin_urdf(), {}, ur5::kDof);
+  if (!r) {
+    error = r.error().message;
+    return nullptr;
+  }
+  return std::make_shared<const Robot>(std::move(*r));
+}
+
+}  // namespace
+
+Ur5Env::Ur5Env() {
+  robot_ = builtin_robot(error_);
+  setup();
+}
+
+Ur5Env::Ur5Env(std::shared_ptr<const Robot> robot) : robot_(std::move(robot)) { setup(); }
+
+void Ur5Env::setup() {
+  spec_.name = "ur5";
+  spec_.state_dim = ur5::kDof;
+  spec_.pos_dim = ur5::kDof;  // the goal is a joint configuration
+  spec_.action_dim = ur5::kDof;
+  spec_.edge_dim = 2 * (ur5::kArms + ur5::kDof);
+  spec_.goal_dist = 0.3f;
+  spec_.danger_dist = 0.0f;  // contact
+  spec_.state_names = {"pan", "lift", "elbow", "wrist_1", "wrist_2"};
+  spec_.action_names = {"pan rate", "lift rate", "elbow rate", "wrist_1 rate", "wrist_2 rate"};
+  spec_.one_agent_per_subgraph = true;
+  for (int k = 0; k < ur5::kDof; ++k) {
+    lower_[k] = -6.2831853f;
+    upper_[k] = 6.2831853f;
+  }
+  if (robot_)
+    for (int k = 0; k < ur5::kDof; ++k) {
+      const RobotJoint& j = robot_->joints[robot_->controlled[k]];
+      lower_[k] = static_cast<float>(std::max(j.lower, -1e6));
+      upper_[k] = static_cast<float>(std::min(j.upper, 1e6));
+    }
+}
+
+Episode Ur5Env::make_episode(const std::vector<int>& slots, const std::vector<float>& q,
+                             const std::vector<float>& g) {
+  Episode ep;
+  const int n = static_cast<int>(slots.size());
+  ep.n_agents = n;
+  ep.state_dim = ep.pos_dim = ur5::kDof;
+  ep.map_size = 0;
+  ep.slot = slots;
+  // SoA: row k is joint k of every arm
+  ep.state.resize(static_cast<size_t>(n) * ur5::kDof);
+  ep.goal.resize(ep.state.size());
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < ur5::kDof; ++k) {
+      ep.state[static_cast<size_t>(k) * n + i] = q[static_cast<size_t>(i) * ur5::kDof + k];
+      ep.goal[static_cast<size_t>(k) * n + i] = g[static_cast<size_t>(i) * ur5::kDof + k];
+    }
+  return ep;
+}
+
+Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) const {
+  if (!robot_) return Error{"the ur5 env has no robot description: " + error_};
+  Stream rng(case_seed, 0, 0, 0, StreamPurpose::kScene);
+  std::vector<int> slots;
+  std::vector<float> q, g;
+  if (p.setting == "ur5") {
+    if (p.agents < 1 || p.agents > ur5::kArms)
+      return Error{"the ur5 setting has 1 to 4 arms, got " + std::to_string(p.agents)};
+    std::vector<int> all = {0, 1, 2, 3};
+    if (p.agents < ur5::kArms)  // a random subset, kept in arm order
+      for (int i = 0; i < ur5::kArms; ++i) std::swap(all[i], all[i + rng.below(ur5::kArms - i)]);
+    slots.assign(all.begin(), all.begin() + p.agents);
+    std::sort(slots.begin(), slots.end());
+    for (int s : slots)
+      for (int k = 0; k < ur5::kDof; ++k) {
+        q.push_back(static_cast<float>(ur5::starts()[s][k]));
+        g.push_back(static_cast<float>(ur5::goals()[s][k]));
+      }
+    return make_episode(slots, q, g);
+  }
+  if (p.setting != "train" || p.agents != 2)
+    return Error{"the ur5 env has the settings ur5 (1 to 4 arms) and train (2 arms), got '" +
+                 p.setting + "' with " + std::to_string(p.agents)};
+  // one of the 12 ordered pairs of bases, then collision-free starts and goals
+  const int pair = static_cast<int>(rng.below(12));
+  const int a = pair / 3, b = (a + 1 + pair % 3) % ur5::kArms;
+  slots = {a, b};
+  ArmCollision coll(robot_, ur5::bases(), ur5::cubes());
+  auto draw = [&](std::vector<float>& out) -> bool {
+    double qd[2 * ur5::kDof];
+    for (int attempt = 0; attempt < 10000; ++attempt) {
+      for (double& v : qd) v = rng.uniform(-3.0f, 3.0f);
+      uint8_t hit[2];
+      coll.check(slots.data(), 2, qd, hit);
+      if (!hit[0] && !hit[1]) {
+        out.assign(qd, qd + 2 * ur5::kDof);
+        return true;
+      }
+    }
+    return false;
+  };
+  if (!draw(q) || !draw(g))
+    return Error{"no collision-free ur5 configuration found in 10000 draws (a description whose "
+                 "links always touch the cubes?)"};
+  return make_episode(slots, q, g);
+}
+
+void Ur5Env::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch&) const {
+  const int n = ep.n_agents, E = spec_.edge_dim, D = ur5::kDof, A = ur5::kArms;
+  g.n_agents = n;
+  g.edge_dim = E;
+  g.n_edges = n * (n - 1);
+  g.offset.resize(n + 1);
+  g.source.resize(g.n_edges);
+  g.type.assign(g.n_edges, kAgentEdge);
+  g.feature.assign(static_cast<size_t>(g.n_edges) * E, 0.0f);
+  int e = 0;
+  for (int i = 0; i < n; ++i) {
+    g.offset[i] = e;
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      float* f = g.feature.data() + static_cast<size_t>(e) * E;
+      f[ep.slot[j]] = 1.0f;
+      for (int k = 0; k < D; ++k) f[A + k] = ep.var(k)[j];
+      f[A + D + ep.slot[i]] = 1.0f;
+      for (int k = 0; k < D; ++k) f[2 * A + D + k] = ep.var(k)[i];
+      g.source[e++] = j;
+    }
+  }
+  g.offset[n] = e;
+}
+
+void Ur5Env::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < ur5::kDof; ++k)
+      pos[j * ur5::kDof + k] =
+          clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), lower_[k], upper_[k]);
+}
+
+void Ur5Env::preference(const Episode& ep, int i, const float* a, int n, float* cost) const {
+  float next[ur5::kDof];
+  for (int j = 0; j < n; ++j) {
+    float c = 0;
+    for (int k = 0; k < ur5::kDof; ++k) {
+      next[k] = clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), lower_[k], upper_[k]);
+      const float d = next[k] - ep.goal_dim(k)[i];
+      c += d * d;
+    }
+    cost[j] = c;
+  }
+}
+
+void Ur5Env::step(Episode& ep, const float* a) const {
+  for (int i = 0; i < ep.n_agents; ++i)
+    for (int k = 0; k < ur5::kDof; ++k) {
+      float& q = ep.var(k)[i];
+      q = clampf(q + kRate * clampf(a[i * ur5::kDof + k], -1, 1), lower_[k], upper_[k]);
+    }
+}
+
+void Ur5Env::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
+  const int n = ep.n_agents;
+  if (!s.env_state) s.env_state = std::make_shared<ArmCollision>(robot_, ur5::bases(), ur5::cubes());
+  auto& coll = *static_cast<ArmCollision*>(s.env_state.get());
+  std::vector<double> q(static_cast<size_t>(n) * ur5::kDof);
+  for (int i = 0; i < n; ++i) {
+    float d2 = 0;
+    for (int k = 0; k < ur5::kDof; ++k) {
+      q[static_cast<size_t>(i) * ur5::kDof + k] = ep.var(k)[i];
+      const float d = ep.var(k)[i] - ep.goal_dim(k)[i];
+      d2 += d * d;
+    }
+    at_goal[i] = std::sqrt(d2) < spec_.goal_dist;
+  }
+  coll.check(ep.slot.data(), n, q.data(), danger);
+}
+
+}  // namespace camx

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/env.h"
 #include "envs/arm_collision.h"
 
 namespace camx::ur5 {
@@ -22,4 +23,49 @@ const double (&goals())[kArms][kDof];
 // the path of the built-in description in the source tree
 std::string builtin_urdf();
 
+// the settings: "ur5" (2, 3 or 4 arms from the fixed starts to the fixed goals; 2 and 3 are
+// random subsets of the arms drawn from the case seed) and "train" (2 arms on a random ordered
+// pair of bases, random collision-free starts and goals in U(-3, 3)^5)
+Result<SceneParams> setting_params(const std::string& setting, int agents);
+
 }  // namespace camx::ur5
+
+namespace camx {
+
+// Four UR5 arms and four cubes (SPEC section 5): state = 5 joint angles per arm, action = joint
+// rates (q += 0.1 a clipped to the joint limits), the complete graph of arms with 18-float edges
+// [onehot arm_j, q_j, onehot arm_i, q_i], decomposition one other arm per subgraph, collision
+// = any contact with another arm or a cube, goal = joint distance below 0.3.
+class Ur5Env : public Env {
+ public:
+  static constexpr float kRate = 0.1f;
+  // the built-in primitive description, or a loaded one
+  Ur5Env();
+  explicit Ur5Env(std::shared_ptr<const Robot> robot);
+  const EnvSpec& spec() const override { return spec_; }
+  const Robot* robot() const { return robot_.get(); }
+  const std::shared_ptr<const Robot>& robot_ptr() const { return robot_; }
+  const std::string& robot_error() const { return error_; }
+  Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
+  void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
+  void preference(const Episode& ep, int agent, const float* actions, int n,
+                  float* cost) const override;
+  void next_positions(const Episode& ep, int agent, const float* actions, int n,
+                      float* pos) const override;
+  void step(Episode& ep, const float* actions) const override;
+  void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
+             EnvScratch& scratch) const override;
+
+  // an episode of arms on the given bases (slots) at angles q (n x 5, arm-major), goals g
+  static Episode make_episode(const std::vector<int>& slots, const std::vector<float>& q,
+                              const std::vector<float>& g);
+
+ private:
+  void setup();
+  EnvSpec spec_;
+  std::shared_ptr<const Robot> robot_;
+  std::string error_;
+  float lower_[ur5::kDof], upper_[ur5::kDof];
+};
+
+}  // namespace camx

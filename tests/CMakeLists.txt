@@ -28,6 +28,7 @@ add_executable(camx_tests
   envs/drone_test.cc
   envs/swarm_scene_test.cc
   envs/robot_test.cc
+  envs/ur5_test.cc
   render/renderer_test.cc
   render/image_test.cc
   render/video_test.cc

@@ -1,0 +1,33 @@
+# Training the UR5 CAM (SPEC sections 5 and 7): 2 arms on a random ordered pair of the 4 bases,
+# random collision-free starts and goals in U(-3, 3)^5, 256 steps, exploration 0.1, 20 updates of
+# mini-batches of 256 every 10 episodes; the car's loss margins. Validation: the fixed test
+# starts and goals with 4 arms.
+env: ur5
+seed: 0
+episodes: 6000
+hidden: 128
+layers: 3
+max_steps: 256
+candidates: 2000
+explore: 0.1
+update_every: 10
+updates: 20
+batch: 256
+buffer: 100000
+lr: 0.001
+weight_decay: 1.0e-8
+clip: 5.0
+gamma_free: 0.01
+gamma_danger: 0.01
+gamma_pair: 0.01
+lambda: 0.1
+# admissible at evaluation: phi > threshold (rollouts during training use 0)
+threshold: 0.02
+# validation every 400 episodes on 50 episodes of the 4 arms from the fixed test starts (they
+# differ by their candidate draws); model.safetensors is the best validation's weights
+validate_every: 400
+validation_scenes: 50
+validation_max_steps: 256
+plateau_patience: 2
+plateau_factor: 0.5
+min_lr: 1.0e-5

@@ -1,0 +1,127 @@
+// The UR5 env: scenes, the complete graph and its edges, dynamics, preference, checks.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/decompose.h"
+#include "envs/registry.h"
+#include "envs/swarm_scene.h"
+#include "envs/ur5.h"
+
+namespace camx {
+
+TEST(Ur5, EvaluationScenesStartAndEndAtTheFixedConfigurations) {
+  const Env* env = find_env("ur5");
+  ASSERT_NE(env, nullptr);
+  auto p = setting_params(env->spec(), "ur5", 4, -1);
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  auto ep = env->make_scene(*p, 0);
+  ASSERT_TRUE(ep.ok()) << ep.error().message;
+  ASSERT_EQ(ep->n_agents, 4);
+  for (int a = 0; a < 4; ++a) {
+    EXPECT_EQ(ep->slot[a], a);
+    for (int k = 0; k < 5; ++k) {
+      EXPECT_FLOAT_EQ(ep->var(k)[a], static_cast<float>(ur5::starts()[a][k]));
+      EXPECT_FLOAT_EQ(ep->goal_dim(k)[a], static_cast<float>(ur5::goals()[a][k]));
+    }
+  }
+  // the fixed starts and goals are free of contact with the built-in description
+  EnvScratch s;
+  uint8_t danger[4], goal[4];
+  env->check(*ep, danger, goal, s);
+  for (int a = 0; a < 4; ++a) EXPECT_FALSE(danger[a]) << a;
+  // 2 and 3 arms: subsets that differ between cases
+  std::set<std::vector<int>> subsets;
+  for (uint64_t seed = 0; seed < 30; ++seed) {
+    auto q = setting_params(env->spec(), "ur5", 2, -1);
+    auto e2 = env->make_scene(*q, seed);
+    ASSERT_TRUE(e2.ok());
+    EXPECT_LT(e2->slot[0], e2->slot[1]);
+    subsets.insert(e2->slot);
+  }
+  EXPECT_GT(subsets.size(), 3u);
+  EXPECT_FALSE(setting_params(env->spec(), "mixed", 4, -1).ok());
+  EXPECT_FALSE(setting_params(env->spec(), "ur5", 5, -1).ok());
+}
+
+TEST(Ur5, TrainingScenesUseOrderedPairsOfBasesWithCollisionFreeStartsAndGoals) {
+  const Env* env = find_env("ur5");
+  auto p = setting_params(env->spec(), "train", 2, -1);
+  ASSERT_TRUE(p.ok());
+  std::set<std::pair<int, int>> pairs;
+  EnvScratch s;
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    auto ep = env->make_scene(*p, seed);
+    ASSERT_TRUE(ep.ok()) << ep.error().message;
+    ASSERT_EQ(ep->n_agents, 2);
+    EXPECT_NE(ep->slot[0], ep->slot[1]);
+    pairs.insert({ep->slot[0], ep->slot[1]});
+    uint8_t danger[2], goal[2];
+    env->check(*ep, danger, goal, s);
+    EXPECT_FALSE(danger[0] || danger[1]);
+    for (int k = 0; k < 5; ++k)
+      for (int a = 0; a < 2; ++a) {
+        EXPECT_GE(ep->var(k)[a], -3.0f);
+        EXPECT_LE(ep->var(k)[a], 3.0f);
+      }
+    // goals are collision-free configurations too
+    Episode at_goal = *ep;
+    at_goal.state = ep->goal;
+    env->check(at_goal, danger, goal, s);
+    EXPECT_FALSE(danger[0] || danger[1]);
+    EXPECT_TRUE(goal[0] && goal[1]);
+  }
+  EXPECT_EQ(pairs.size(), 12u);
+}
+
+TEST(Ur5, CompleteGraphEdgesCarryArmIdsAndAnglesAndDecomposeOneArmEach) {
+  const Env* env = find_env("ur5");
+  std::vector<float> q(15), g(15, 0.0f);
+  for (int i = 0; i < 15; ++i) q[i] = 0.1f * i;
+  Episode ep = Ur5Env::make_episode({0, 2, 3}, q, g);
+  SwarmGraph graph;
+  EnvScratch s;
+  env->build_graph(ep, graph, s);
+  ASSERT_EQ(graph.n_edges, 6);
+  ASSERT_EQ(graph.edge_dim, 18);
+  // agent 1 (arm 2) receives from agents 0 (arm 0) and 2 (arm 3)
+  const float* f = graph.feature.data() + static_cast<size_t>(graph.offset[1]) * 18;
+  const float want0[18] = {1, 0, 0, 0, 0.0f, 0.1f, 0.2f, 0.3f, 0.4f,
+                           0, 0, 1, 0, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f};
+  for (int k = 0; k < 18; ++k) EXPECT_FLOAT_EQ(f[k], want0[k]) << k;
+  EXPECT_EQ(graph.source[graph.offset[1] + 1], 2);
+  EXPECT_FLOAT_EQ(f[18 + 3], 1.0f);  // second edge: from arm 3
+  EXPECT_TRUE(env->spec().one_agent_per_subgraph);
+  Subgraphs subs;
+  std::vector<int> tmp;
+  Stream rng(0, 0, 0, 0, StreamPurpose::kDecompose);
+  DecomposeLimits lim;
+  lim.one_agent_each = true;
+  decompose_random(graph.type.data() + graph.offset[1], 2, lim, rng, subs, tmp);
+  ASSERT_EQ(subs.count, 2);
+  EXPECT_EQ(subs.size(0), 1);
+  EXPECT_EQ(subs.size(1), 1);
+  decompose_random(graph.type.data(), 0, lim, rng, subs, tmp);
+  EXPECT_EQ(subs.count, 1);  // no other arm: one empty subgraph
+  EXPECT_EQ(subs.size(0), 0);
+}
+
+TEST(Ur5, StepMovesByATenthOfTheRateWithinTheJointLimitsAndPreferenceIsTheGoalDistance) {
+  const Env* env = find_env("ur5");
+  std::vector<float> q = {0.0f, 1.0f, 3.12f, -6.25f, 0.5f}, g = {1.0f, 1.0f, 0.0f, 0.0f, 0.5f};
+  Episode ep = Ur5Env::make_episode({1}, q, g);
+  const float a[5] = {1.0f, -0.5f, 1.0f, -1.0f, 3.0f};
+  float cost;
+  env->preference(ep, 0, a, 1, &cost);
+  env->step(ep, a);
+  EXPECT_FLOAT_EQ(ep.var(0)[0], 0.1f);
+  EXPECT_FLOAT_EQ(ep.var(1)[0], 0.95f);
+  EXPECT_NEAR(ep.var(2)[0], 3.14159265f, 1e-5);  // the elbow stops at +-pi
+  EXPECT_NEAR(ep.var(3)[0], -6.2831853f, 1e-5);  // the others at +-2 pi
+  EXPECT_FLOAT_EQ(ep.var(4)[0], 0.6f);           // the action is clipped to [-1, 1]
+  float want = 0;
+  for (int k = 0; k < 5; ++k) want += (ep.var(k)[0] - g[k]) * (ep.var(k)[0] - g[k]);
+  EXPECT_NEAR(cost, want, 1e-5);
+}
+
+}  // namespace camx
