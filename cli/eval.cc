@@ -20,6 +20,7 @@
 #include "core/scenario.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
+#include "envs/ur5.h"
 
 namespace camx::cli {
 
@@ -50,6 +51,26 @@ Result<EvalOptions> merged_options(const EvalArgs& a) {
   }
   o.merge(a.flags);
   return o;
+}
+
+Result<std::shared_ptr<const Robot>> load_arm(const std::string& urdf,
+                                               const std::string& package_path,
+                                               const std::string& who) {
+  std::vector<std::string> dirs, warnings;
+  for (size_t b = 0; b <= package_path.size();) {
+    const size_t e = std::min(package_path.find(':', b), package_path.size());
+    if (e > b) dirs.push_back(package_path.substr(b, e - b));
+    b = e + 1;
+  }
+  auto robot = load_robot(urdf, dirs, ur5::kDof, &warnings);
+  if (!robot) return robot.error();
+  for (const std::string& w : warnings) std::cerr << who << ": warning: " << w << "\n";
+  return std::shared_ptr<const Robot>(std::make_shared<Robot>(std::move(*robot)));
+}
+
+std::shared_ptr<const Robot> plan_robot(const EvalPlan& plan) {
+  const auto* arm = dynamic_cast<const Ur5Env*>(plan.env);
+  return arm ? arm->robot_ptr() : nullptr;
 }
 
 Result<EvalPlan> plan_eval(const EvalArgs& a) {
@@ -108,6 +129,16 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
     if (!parent.empty() && !fs::is_directory(parent) && fs::exists(parent))
       return Error{"--video " + *o.video + ": " + parent.string() + " is not a directory"};
   }
+  std::shared_ptr<const Env> owned;
+  if (o.urdf || o.package_path) {
+    if (r.env != "ur5")
+      return Error{"--urdf and --package-path apply to the ur5 env only (env '" + r.env + "')"};
+    if (!o.urdf) return Error{"--package-path needs --urdf"};
+    auto robot = load_arm(*o.urdf, o.package_path.value_or(""), "camx eval");
+    if (!robot) return robot.error();
+    owned = std::make_shared<Ur5Env>(*robot);
+    e = owned.get();
+  }
   auto params = setting_params(e->spec(), r.setting, r.agents, r.obstacles);
   if (!params) return params.error();
   if (o.size) params->size = *o.size;
@@ -152,6 +183,7 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
   plan.video = o.video.value_or("");
   plan.video_case = video_case;
   plan.env = e;
+  plan.owned_env = owned;
   plan.needs_model = needs_model;
   EvalConfig& cfg = plan.config;
   cfg.scene = *params;
@@ -283,7 +315,9 @@ int run_eval(const EvalArgs& a) {
     auto trace = record_case(plan, plan.video_case);
     if (!trace) return bad(trace.error().message);
     const auto v0 = std::chrono::steady_clock::now();
-    Status st = render::write_swarm_video(*trace, plan.video, a.frames,
+    render::FrameOptions fo = a.frames;
+    fo.robot = plan_robot(plan);
+    Status st = render::write_swarm_video(*trace, plan.video, fo,
                                           frame_progress("camx eval", a.quiet));
     if (!st) {
       std::cerr << "camx eval: " << st.error().message << "\n";

@@ -25,6 +25,7 @@ struct EvalPlan {
   std::string env_name, setting, method, model, out, video;
   int video_case = 0;
   const Env* env = nullptr;
+  std::shared_ptr<const Env> owned_env;  // an env built for this run (ur5 with --urdf)
   CamModel cam;
   bool needs_model = false;
   EvalConfig config;
@@ -42,5 +43,13 @@ Result<render::TraceFile> record_case(const EvalPlan& plan, int k);
 
 // returns the process exit code: 0 done, 2 bad input (nothing run), 1 a failure while writing
 int run_eval(const EvalArgs& args);
+
+// the UR5 description a run draws (null for the other envs)
+std::shared_ptr<const Robot> plan_robot(const EvalPlan& plan);
+
+// a robot description from --urdf and --package-path (':'-separated), its warnings on stderr
+Result<std::shared_ptr<const Robot>> load_arm(const std::string& urdf,
+                                               const std::string& package_path,
+                                               const std::string& who);
 
 }  // namespace camx::cli

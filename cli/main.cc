@@ -276,6 +276,10 @@ int render_main(int argc, char** argv) {
       cxxopts::value<std::string>());
   add("trail", "states of trail behind each agent (default 10)", cxxopts::value<std::string>());
   add("state", "with --frames: only this state (frame_<state>.png)", cxxopts::value<std::string>());
+  add("urdf", "ur5: draw this robot description (URDF with meshes) instead of the built-in one",
+      cxxopts::value<std::string>());
+  add("package-path", "ur5: directories for package:// mesh URIs, ':'-separated",
+      cxxopts::value<std::string>());
   add_frame_flags(add);
   add("quiet", "no progress");
   add("h,help", "show this help");
@@ -296,6 +300,8 @@ int render_main(int argc, char** argv) {
     take(r, "case", k);
     take(r, "trail", trail);
     take(r, "state", a.state);
+    take(r, "urdf", a.urdf);
+    take(r, "package-path", a.package_path);
     a.case_index = k.value_or(0);
     a.options.trail = trail.value_or(a.options.trail);
     take_frame_flags(r, a.options);

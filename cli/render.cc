@@ -22,7 +22,7 @@ int bad(const std::string& msg) {
 int run_render(const RenderArgs& a) {
   if (a.video.has_value() == a.frames.has_value())
     return bad("give exactly one of --video FILE and --frames DIR");
-  const render::FrameOptions& o = a.options;
+  render::FrameOptions o = a.options;
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192 || o.width % 2 ||
       o.height % 2)
     return bad("--width and --height must be even and in [16, 8192], got " +
@@ -32,6 +32,12 @@ int run_render(const RenderArgs& a) {
   if (o.trail < 0) return bad("--trail must be >= 0, got " + std::to_string(o.trail));
   if (!std::filesystem::exists(a.input)) return bad(a.input + " does not exist");
 
+  if (a.package_path && !a.urdf) return bad("--package-path needs --urdf");
+  if (a.urdf) {
+    auto robot = load_arm(*a.urdf, a.package_path.value_or(""), "camx render");
+    if (!robot) return bad(robot.error().message);
+    o.robot = *robot;
+  }
   const std::string ext = std::filesystem::path(a.input).extension().string();
   render::TraceFile trace;
   if (ext == ".json") {
@@ -42,8 +48,11 @@ int run_render(const RenderArgs& a) {
     EvalArgs ea;
     ea.scenario = a.input;
     ea.flags.cases = std::max(1, a.case_index + 1);
+    ea.flags.urdf = a.urdf;
+    ea.flags.package_path = a.package_path;
     auto plan = plan_eval(ea);
     if (!plan) return bad(plan.error().message);
+    if (!o.robot) o.robot = plan_robot(*plan);
     if (!a.quiet)
       std::cerr << "camx render: running case " << a.case_index << " of " << a.input << "\n";
     auto t = record_case(*plan, a.case_index);

@@ -14,6 +14,7 @@ struct RenderArgs {
   int case_index = 0;                        // the scenario's case to run
   std::optional<int> state;                  // with frames: only this state
   render::FrameOptions options;
+  std::optional<std::string> urdf, package_path;  // ur5: the description to draw
   bool quiet = false;
 };
 

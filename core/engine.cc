@@ -103,6 +103,7 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     trace->map_size = ep.map_size;
     trace->goal = ep.goal;
     trace->obstacle = ep.obstacle;
+    trace->slot = ep.slot;
   }
   auto keep = [&] {
     if (!trace) return;

@@ -39,6 +39,7 @@ struct EpisodeTrace {
   std::vector<float> state;              // (states x state_dim x n_agents)
   std::vector<uint8_t> danger, at_goal;  // (states x n_agents)
   bool chase = false;                    // goals are the chased agents (the goal rows are not used)
+  std::vector<int> slot;                 // as Episode::slot (UR5: each arm's base)
   int states() const { return n_agents > 0 ? static_cast<int>(danger.size()) / n_agents : 0; }
 };
 

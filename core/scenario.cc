@@ -124,9 +124,10 @@ Result<EvalOptions> read_scenario(const std::string& path) {
   auto r = read_options<EvalOptions>(path, "scenario file");
   if (!r) return r.error();
   EvalOptions& s = *r;
-  if (s.model && !s.model->empty() && std::filesystem::path(*s.model).is_relative()) {
-    s.model = (std::filesystem::path(path).parent_path() / *s.model).lexically_normal().string();
-  }
+  // paths in the file are relative to the file
+  for (std::optional<std::string>* f : {&s.model, &s.urdf})
+    if (*f && !(*f)->empty() && std::filesystem::path(**f).is_relative())
+      *f = (std::filesystem::path(path).parent_path() / **f).lexically_normal().string();
   return s;
 }
 

@@ -13,7 +13,7 @@ namespace camx {
 
 // What an evaluation may be told, by a scenario file or by flags; unset fields take defaults.
 struct EvalOptions {
-  std::optional<std::string> env, setting, method, model, out, video;
+  std::optional<std::string> env, setting, method, model, out, video, urdf, package_path;
   std::optional<int> agents, obstacles, size, cases, candidates, max_steps, threads, video_case;
   std::optional<double> density;
   std::optional<uint64_t> seed;
@@ -38,6 +38,10 @@ struct EvalOptions {
     f("out", "output directory", o.out...);
     f("video", "also render one episode as an H.264 MP4 video to this file", o.video...);
     f("video_case", "the case of the video (0 .. cases-1)", o.video_case...);
+    f("urdf", "ur5: a robot description (URDF with meshes) instead of the built-in one",
+      o.urdf...);
+    f("package_path", "ur5: directories for package:// mesh URIs, ':'-separated",
+      o.package_path...);
   }
 
   // the fields set in `over` replace those of this

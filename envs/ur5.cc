@@ -132,7 +132,7 @@ Episode Ur5Env::make_episode(const std::vector<int>& slots, const std::vector<fl
   const int n = static_cast<int>(slots.size());
   ep.n_agents = n;
   ep.state_dim = ep.pos_dim = ur5::kDof;
-  ep.map_size = 0;
+  ep.map_size = 2;  // no map; the traces' readers want a positive size
   ep.slot = slots;
   // SoA: row k is joint k of every arm
   ep.state.resize(static_cast<size_t>(n) * ur5::kDof);

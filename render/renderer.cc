@@ -266,6 +266,8 @@ void Renderer::render(const Scene& scene, Image& out) {
   glViewport(0, 0, g.width, g.height);
   glClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
   glClearDepth(1.0);
+  // a translucent batch of the last frame left depth writes off, and glClear obeys the mask
+  glDepthMask(GL_TRUE);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_BLEND);
   // the destination alpha starts at 1 and stays 1: frames are opaque

@@ -210,14 +210,26 @@ void Scene::mesh(const float* vertices, const float* normals, int n, const uint3
   Batch& b = batch(Batch::kLit, true, c.a < 1.0f);
   const Eigen::Matrix3f r = m.block<3, 3>(0, 0);
   const Eigen::Vector3f o = m.block<3, 1>(0, 3);
-  b.v.reserve(b.v.size() + static_cast<size_t>(t) * 3 * Batch::kLitFloats);
+  // every vertex once (shared by ~6 triangles), then the triangles copy their vertices
+  thread_local std::vector<float> moved;
+  moved.resize(static_cast<size_t>(n) * Batch::kLitFloats);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3f p = r * Eigen::Map<const Eigen::Vector3f>(vertices + 3 * i) + o;
+    const Eigen::Vector3f nn = r * Eigen::Map<const Eigen::Vector3f>(normals + 3 * i);
+    float* d = moved.data() + static_cast<size_t>(i) * Batch::kLitFloats;
+    d[0] = p.x(), d[1] = p.y(), d[2] = p.z(), d[3] = nn.x(), d[4] = nn.y(), d[5] = nn.z();
+    d[6] = c.r, d[7] = c.g, d[8] = c.b, d[9] = c.a;
+  }
+  size_t at = b.v.size();
+  b.v.resize(at + static_cast<size_t>(t) * 3 * Batch::kLitFloats);
   for (int k = 0; k < t * 3; ++k) {
     const uint32_t i = tri[k];
     if (i >= static_cast<uint32_t>(n)) continue;
-    const Eigen::Vector3f p = r * Eigen::Map<const Eigen::Vector3f>(vertices + 3 * i) + o;
-    const Eigen::Vector3f nn = r * Eigen::Map<const Eigen::Vector3f>(normals + 3 * i);
-    lit(p, nn, c, b);
+    std::copy_n(moved.data() + static_cast<size_t>(i) * Batch::kLitFloats, Batch::kLitFloats,
+                b.v.data() + at);
+    at += Batch::kLitFloats;
   }
+  b.v.resize(at);
 }
 
 void Scene::cylinder(const Eigen::Vector3f& base, const Eigen::Vector3f& axis, float radius, Rgba c,

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "envs/registry.h"
+#include "envs/ur5.h"
 #include "render/video.h"
 
 namespace camx::render {
@@ -86,6 +87,106 @@ void swarm_frame_3d(const TraceFile& f, int k, const FrameOptions& o, Scene& s) 
   title_line(f, k, o, title_h, s);
 }
 
+// the end effector: ee_link, else tool0, else the last link
+int effector_link(const Robot& r) {
+  for (const char* name : {"ee_link", "tool0"})
+    for (size_t l = 0; l < r.links.size(); ++l)
+      if (r.links[l].name == name) return static_cast<int>(l);
+  return static_cast<int>(r.links.size()) - 1;
+}
+
+const Robot* builtin_arm() {
+  static const std::shared_ptr<const Robot> r = [] {
+    auto loaded = load_robot(ur5::builtin_urdf(), {}, ur5::kDof);
+    return loaded ? std::make_shared<const Robot>(std::move(*loaded)) : nullptr;
+  }();
+  return r.get();
+}
+
+void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
+  const EpisodeTrace& t = f.trace;
+  const int N = t.n_agents, D = t.state_dim;
+  const float title_h = std::max(24.0f, static_cast<float>(o.height) * 0.06f);
+  const Robot* robot = o.robot ? o.robot.get() : builtin_arm();
+  // the paper's camera: PyBullet's yaw / pitch convention with z up
+  const float d2r = 3.14159265f / 180.0f, dist = 1.1f, yaw = 12.0f * d2r, pitch = -37.6f * d2r;
+  const Eigen::Vector3f target(0, 0, 0.7f);
+  const Eigen::Vector3f eye = target + dist * Eigen::Vector3f(std::cos(pitch) * std::sin(yaw),
+                                                              -std::cos(pitch) * std::cos(yaw),
+                                                              -std::sin(pitch));
+  s.look_at(eye, target, {0, 0, 1}, 75.0f, 0.05f, 20.0f);
+  s.light = Eigen::Vector3f(0.4f, -0.6f, 1.0f);
+  const Eigen::Vector3f up(0, 0, 1);
+  const Rgba floor{0.86f, 0.86f, 0.88f, 1};
+  const float fx0 = -2.0f, fx1 = 1.4f, fy0 = -1.2f, fy1 = 2.0f;
+  s.lit_triangle({fx0, fy0, 0}, {fx1, fy0, 0}, {fx1, fy1, 0}, up, up, up, floor, floor, floor);
+  s.lit_triangle({fx0, fy0, 0}, {fx1, fy1, 0}, {fx0, fy1, 0}, up, up, up, floor, floor, floor);
+  const Rgba cube{0.86f, 0.6f, 0.3f, 1};
+  for (const ArmBox& b : ur5::cubes())
+    s.box(b.center.cast<float>(), b.half.cast<float>(), Eigen::Matrix3f::Identity(), cube);
+  if (!robot) {
+    title_line(f, k, o, title_h, s);
+    return;
+  }
+  const int ee = effector_link(*robot);
+  std::vector<Eigen::Isometry3d> poses(robot->links.size());
+  auto slot = [&](int i) { return i < static_cast<int>(t.slot.size()) ? t.slot[i] : i % ur5::kArms; };
+  // hues between red and each other, so that the red of a collision stands out
+  auto arm_hue = [&](int i) { return hue_color((slot(i) + 0.5f) / ur5::kArms); };
+  auto pose_at = [&](int i, int state, const float* goal) {
+    double q[ur5::kDof];
+    for (int c = 0; c < ur5::kDof; ++c)
+      q[c] = goal ? goal[static_cast<size_t>(c) * N + i]
+                  : t.state[(static_cast<size_t>(state) * D + c) * N + i];
+    robot->link_poses(ur5::bases()[slot(i)], q, poses.data());
+  };
+  const uint8_t* danger = t.danger.data() + static_cast<size_t>(k) * N;
+  for (int i = 0; i < N; ++i) {
+    // the end effector's path up to this state, then the arm
+    std::vector<Eigen::Vector3f> path;
+    for (int q = 0; q <= k; ++q) {
+      pose_at(i, q, nullptr);
+      path.push_back(poses[ee].translation().cast<float>());
+    }
+    for (size_t p = 1; p < path.size(); ++p) s.line3(path[p - 1], path[p], 3.0f, arm_hue(i));
+    pose_at(i, k, nullptr);
+    for (size_t l = 0; l < robot->links.size(); ++l)
+      for (const RobotShape& v : robot->links[l].visual) {
+        // the arm's hue, lightened or darkened by the link's material
+        Rgba c = mix(arm_hue(i), {v.rgba[0], v.rgba[1], v.rgba[2], 1}, 0.4f);
+        if (danger[i]) c = mix(c, kCollision, 0.65f);
+        const Eigen::Isometry3d w = poses[l] * v.origin;
+        const Eigen::Matrix4f m = w.matrix().cast<float>();
+        switch (v.kind) {
+          case RobotShape::kBox:
+            s.box(w.translation().cast<float>(), (0.5 * v.size).cast<float>(),
+                  w.linear().cast<float>(), c);
+            break;
+          case RobotShape::kCylinder:
+            s.cylinder((w * Eigen::Vector3d(0, 0, -v.size.z() / 2)).cast<float>(),
+                       (w.linear() * Eigen::Vector3d(0, 0, v.size.z())).cast<float>(),
+                       static_cast<float>(v.size.x()), c);
+            break;
+          case RobotShape::kSphere:
+            s.sphere(w.translation().cast<float>(), static_cast<float>(v.size.x()), c);
+            break;
+          case RobotShape::kMesh:
+            s.mesh(v.mesh->vertices.data(), v.mesh->normals.data(), v.mesh->vertex_count(),
+                   v.mesh->triangles.data(), v.mesh->triangle_count(), m, c);
+            break;
+        }
+      }
+  }
+  // translucent goals (the end effector at the goal configuration) over the opaque scene
+  for (int i = 0; i < (t.chase ? 0 : N); ++i) {
+    pose_at(i, 0, t.goal.data());
+    Rgba c = mix(arm_hue(i), kWhite, 0.3f);
+    c.a = 0.45f;
+    s.sphere(poses[ee].translation().cast<float>(), 0.035f, c);
+  }
+  title_line(f, k, o, title_h, s);
+}
+
 }  // namespace
 
 void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
@@ -94,6 +195,7 @@ void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   k = std::clamp(k, 0, K - 1);
   s = Scene(o.width, o.height);
   s.background = kWhite;
+  if (f.info.env == "ur5") return arm_frame(f, k, o, s);
   if (t.pos_dim == 3 && !o.top_down) return swarm_frame_3d(f, k, o, s);
 
   // the map [0, size]^2 fitted below the title band, y up
@@ -173,8 +275,9 @@ namespace {
 Status each_frame(const TraceFile& f, const FrameOptions& o,
                   const std::function<Status(const Image&, int)>& sink,
                   const std::function<void(int, int)>& progress, int first = 0, int last = -1) {
-  // discs and lines carry their own anti-aliasing; top-down frames need no multisampling
-  auto r = Renderer::create(o.width, o.height, 0);
+  // discs and lines carry their own anti-aliasing; top-down frames need no multisampling, the
+  // arms' lit meshes do
+  auto r = Renderer::create(o.width, o.height, f.info.env == "ur5" ? 4 : 0);
   if (!r) return r.error();
   Scene scene(o.width, o.height);
   Image img;

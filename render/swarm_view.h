@@ -5,8 +5,10 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "envs/robot.h"
 #include "render/renderer.h"
 #include "render/trace_file.h"
 
@@ -17,9 +19,14 @@ struct FrameOptions {
   int fps = 10;
   int trail = 10;  // states of trail behind each agent (0: none)
   bool top_down = false;  // 3-D worlds (drone) drawn top-down instead of in 3-D
+  // the arms' description for UR5 traces (null: the built-in one); its visual geometry is drawn
+  std::shared_ptr<const Robot> robot;
 };
 
-// the scene of state k of a trace
+// the scene of state k of a trace; UR5 traces are drawn as the paper's figure: the arms (their
+// visual meshes or primitives, Phong-lit), the cubes, end-effector traces in the arms' colours
+// and their goals, from a fixed camera (target (0, 0, 0.7), distance 1.1, yaw 12, pitch -37.6
+// degrees)
 void swarm_frame(const TraceFile& trace, int state, const FrameOptions& options, Scene& out);
 
 // every state of a trace as frames: a video (H.264 MP4) or PNG files frame_00000.png ... in a

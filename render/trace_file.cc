@@ -59,6 +59,7 @@ std::string trace_json(const TraceInfo& info, const EpisodeTrace& t) {
             {"danger", danger},
             {"at_goal", at_goal},
             {"chase", t.chase}};
+  if (!t.slot.empty()) j["slot"] = t.slot;
   return j.dump() + "\n";
 }
 
@@ -189,6 +190,15 @@ Result<TraceFile> read_trace(const std::string& path) {
     }
   }
   if (!r.bad.empty()) return Error{"trace " + path + ": " + r.bad};
+  if (j.contains("slot")) {
+    const json& sl = j["slot"];
+    bool ok = sl.is_array() && static_cast<int>(sl.size()) == N;
+    for (size_t i = 0; ok && i < sl.size(); ++i) ok = sl[i].is_number_integer() && sl[i].get<int>() >= 0;
+    if (!ok)
+      return Error{"trace " + path + ": key 'slot' must hold " + std::to_string(N) +
+                   " non-negative integers (each agent's place)"};
+    t.slot = sl.get<std::vector<int>>();
+  }
   return f;
 }
 

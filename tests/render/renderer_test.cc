@@ -115,6 +115,31 @@ TEST(Renderer, ALitMeshCoversTheProjectedBoundingBoxOfItsVertices) {
   EXPECT_LT(img.at(static_cast<int>((x0 + x1) / 2), static_cast<int>((y0 + y1) / 2))[2], 200);
 }
 
+TEST(Renderer, EveryFrameStartsWithAClearDepthBufferAfterTranslucentBatches) {
+  for (int samples : {0, 4}) {
+    auto r = make(64, 64, samples);
+    ASSERT_TRUE(r);
+    Image img;
+    // frame 1: a near opaque box, then a translucent sphere (it leaves depth writes off)
+    Scene a(64, 64);
+    a.look_at({0, -3, 0}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.1f, 20.0f);
+    a.box({0, -1, 0}, {0.5f, 0.1f, 0.5f}, Eigen::Matrix3f::Identity(), {0, 0, 1, 1});
+    a.sphere({0.8f, 0, 0.8f}, 0.1f, {0, 1, 0, 0.5f});
+    r->render(a, img);
+    EXPECT_GT(img.at(32, 32)[2], 60) << samples;  // the blue box (dimly lit from behind)
+    EXPECT_LT(img.at(32, 32)[0], 30) << samples;
+    // frame 2: only a box behind where the first one was; it must show
+    Scene b(64, 64);
+    b.look_at({0, -3, 0}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.1f, 20.0f);
+    b.box({0, 1, 0}, {0.5f, 0.1f, 0.5f}, Eigen::Matrix3f::Identity(), {1, 0, 0, 1});
+    r->render(b, img);
+    const uint8_t* p = img.at(32, 32);
+    EXPECT_GT(p[0], 80) << samples;
+    EXPECT_LT(p[1], 40) << samples;
+    EXPECT_LT(p[2], 40) << samples;  // red, not the white background
+  }
+}
+
 TEST(Renderer, RefusesSizesOutOfRangeAndAMissingFont) {
   auto r = Renderer::create(8, 8);
   ASSERT_FALSE(r.ok());
