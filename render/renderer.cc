@@ -55,6 +55,24 @@ out vec4 col;
 void main() { gl_Position = m * vec4(p, 1.0); wp = p; wn = n; col = c; })";
 
 // Blinn-Phong, two-sided (a normal facing away from the eye is flipped)
+// a persistent mesh: its vertices in mesh coordinates, one transform and colour per draw
+constexpr const char* kInstanceVs = R"(#version 330 core
+layout(location = 0) in vec3 p;
+layout(location = 1) in vec3 n;
+uniform mat4 m;
+uniform mat4 model;
+uniform vec4 color;
+out vec3 wp;
+out vec3 wn;
+out vec4 col;
+void main() {
+  vec4 w = model * vec4(p, 1.0);
+  gl_Position = m * w;
+  wp = w.xyz;
+  wn = mat3(model) * n;
+  col = color;
+})";
+
 constexpr const char* kLitFs = R"(#version 330 core
 in vec3 wp;
 in vec3 wn;
@@ -126,7 +144,12 @@ struct Renderer::Gl {
   std::vector<uint8_t>
       buffer;  // (height x width x 4) the default framebuffer until a frame is drawn
   GLuint fbo = 0, color = 0, depth = 0, vao = 0, vbo = 0;
-  GLuint flat = 0, lit = 0, text = 0;
+  GLuint flat = 0, lit = 0, text = 0, instance = 0;
+  struct GpuMesh {
+    GLuint vao = 0, vbo = 0, ebo = 0;
+    GLsizei indices = 0;
+  };
+  std::map<const void*, GpuMesh> meshes;  // persistent meshes by key
   std::unique_ptr<Font> font;
   std::map<int, GLuint> textures;  // pixel size => atlas texture
   std::vector<float> quads;        // text vertices of one atlas (n x 8)
@@ -135,6 +158,12 @@ struct Renderer::Gl {
     if (!ctx) return;
     make_current();
     for (auto& [px, t] : textures) glDeleteTextures(1, &t);
+    for (auto& [key, m] : meshes) {
+      glDeleteBuffers(1, &m.vbo);
+      glDeleteBuffers(1, &m.ebo);
+      glDeleteVertexArrays(1, &m.vao);
+    }
+    glDeleteProgram(instance);
     glDeleteBuffers(1, &vbo);
     glDeleteVertexArrays(1, &vao);
     glDeleteRenderbuffers(1, &color);
@@ -165,6 +194,36 @@ struct Renderer::Gl {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     textures[px] = t;
     return t;
+  }
+  // the GPU copy of a persistent mesh, uploaded on first use (positions and normals
+  // interleaved, 32-bit indices)
+  const GpuMesh& mesh(const MeshRef& r) {
+    auto it = meshes.find(r.key);
+    if (it != meshes.end()) return it->second;
+    GpuMesh m;
+    std::vector<float> pn(static_cast<size_t>(r.n) * 6);
+    for (int i = 0; i < r.n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        pn[static_cast<size_t>(i) * 6 + c] = r.vertices[3 * i + c];
+        pn[static_cast<size_t>(i) * 6 + 3 + c] = r.normals[3 * i + c];
+      }
+    glGenVertexArrays(1, &m.vao);
+    glBindVertexArray(m.vao);
+    glGenBuffers(1, &m.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pn.size() * sizeof(float)), pn.data(),
+                 GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 24, nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 24, reinterpret_cast<const void*>(12));
+    glGenBuffers(1, &m.ebo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(r.t) * 3 * sizeof(uint32_t),
+                 r.triangles, GL_STATIC_DRAW);
+    m.indices = static_cast<GLsizei>(r.t) * 3;
+    glBindVertexArray(vao);
+    return meshes.emplace(r.key, m).first->second;
   }
   void draw(const std::vector<float>& v, int floats, const int* sizes, int attribs, GLenum mode) {
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
@@ -217,7 +276,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width, int height, int sa
 
   for (auto [prog, vs, fs, name] :
        {std::tuple{&g.flat, kFlatVs, kFlatFs, "flat"}, std::tuple{&g.lit, kLitVs, kLitFs, "lit"},
-        std::tuple{&g.text, kTextVs, kTextFs, "text"}}) {
+        std::tuple{&g.text, kTextVs, kTextFs, "text"},
+        std::tuple{&g.instance, kInstanceVs, kLitFs, "instance"}}) {
     auto p = compile(vs, fs, name);
     if (!p) return p.error();
     *prog = *p;
@@ -283,14 +343,30 @@ void Renderer::render(const Scene& scene, Image& out) {
 
   const int flat_sizes[] = {3, 4, 4}, lit_sizes[] = {3, 3, 4}, text_sizes[] = {2, 2, 4};
   for (const Batch& b : scene.batches) {
-    if (b.v.empty()) continue;
+    if (b.v.empty() && b.instances.empty()) continue;
     if (b.depth_test) {
       glEnable(GL_DEPTH_TEST);
       glDepthMask(b.translucent ? GL_FALSE : GL_TRUE);
     } else {
       glDisable(GL_DEPTH_TEST);
     }
-    if (b.kind == Batch::kFlat) {
+    if (b.kind == Batch::kInstances) {
+      glUseProgram(g.instance);
+      glUniformMatrix4fv(glGetUniformLocation(g.instance, "m"), 1, GL_FALSE,
+                         scene.world_to_clip.data());
+      glUniform3fv(glGetUniformLocation(g.instance, "eye"), 1, scene.eye.data());
+      glUniform3fv(glGetUniformLocation(g.instance, "light"), 1, scene.light.data());
+      const GLint model = glGetUniformLocation(g.instance, "model");
+      const GLint color = glGetUniformLocation(g.instance, "color");
+      for (const MeshInstance& inst : b.instances) {
+        const Gl::GpuMesh& m = g.mesh(inst.mesh);
+        glBindVertexArray(m.vao);
+        glUniformMatrix4fv(model, 1, GL_FALSE, inst.transform.data());
+        glUniform4f(color, inst.color.r, inst.color.g, inst.color.b, inst.color.a);
+        glDrawElements(GL_TRIANGLES, m.indices, GL_UNSIGNED_INT, nullptr);
+      }
+      glBindVertexArray(g.vao);
+    } else if (b.kind == Batch::kFlat) {
       glUseProgram(g.flat);
       glUniformMatrix4fv(glGetUniformLocation(g.flat, "m"), 1, GL_FALSE, pixels.data());
       g.draw(b.v, Batch::kFlatFloats, flat_sizes, 3, GL_TRIANGLES);

@@ -92,7 +92,7 @@ bool Scene::project(const Eigen::Vector3f& p, float& x, float& y, float& depth) 
 Batch& Scene::batch(Batch::Kind kind, bool depth_test, bool translucent) {
   if (batches.empty() || batches.back().kind != kind || batches.back().depth_test != depth_test ||
       batches.back().translucent != translucent) {
-    batches.push_back(Batch{kind, depth_test, translucent, {}});
+    batches.push_back(Batch{kind, depth_test, translucent, {}, {}});
   }
   return batches.back();
 }
@@ -230,6 +230,10 @@ void Scene::mesh(const float* vertices, const float* normals, int n, const uint3
     at += Batch::kLitFloats;
   }
   b.v.resize(at);
+}
+
+void Scene::mesh_instance(const MeshRef& mesh, const Eigen::Matrix4f& transform, Rgba c) {
+  batch(Batch::kInstances, true, c.a < 1.0f).instances.push_back({mesh, transform, c});
 }
 
 void Scene::cylinder(const Eigen::Vector3f& base, const Eigen::Vector3f& axis, float radius, Rgba c,

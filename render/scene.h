@@ -38,8 +38,26 @@ struct TextItem {
   bool vertical = false;  // rotated 90 degrees counter-clockwise about the anchor
 };
 
+// A mesh the renderer keeps on the GPU across frames, known by its key (for instance the address
+// of the mesh's data): the arrays behind a key must stay alive and unchanged while a renderer
+// that drew them lives. Drawing one again costs a transform and a colour, not its vertices.
+struct MeshRef {
+  const void* key = nullptr;
+  const float* vertices = nullptr;  // (n x 3)
+  const float* normals = nullptr;   // (n x 3)
+  int n = 0;
+  const uint32_t* triangles = nullptr;  // (t x 3)
+  int t = 0;
+};
+
+struct MeshInstance {
+  MeshRef mesh;
+  Eigen::Matrix4f transform;  // mesh => world, rigid
+  Rgba color;
+};
+
 struct Batch {
-  enum Kind : uint8_t { kFlat, kLit };
+  enum Kind : uint8_t { kFlat, kLit, kInstances };
   Kind kind = kFlat;
   bool depth_test = false;   // test (and, unless translucent, write) the depth buffer
   bool translucent = false;  // blend without writing depth
@@ -48,6 +66,7 @@ struct Batch {
   // where r_in <= |(lx, ly)| <= r_out, with a one-pixel smooth edge (analytic anti-aliasing).
   // kLit: (n x 10) x y z, nx ny nz, r g b a
   std::vector<float> v;
+  std::vector<MeshInstance> instances;  // kInstances
   static constexpr int kFlatFloats = 11, kLitFloats = 10;
 };
 
@@ -94,6 +113,8 @@ class Scene {
   // vertices (n x 3), normals (n x 3) and triangles (t x 3) under a rigid transform
   void mesh(const float* vertices, const float* normals, int n, const uint32_t* triangles, int t,
             const Eigen::Matrix4f& transform, Rgba c);
+  // a persistent mesh (see MeshRef) under a rigid transform, lit
+  void mesh_instance(const MeshRef& mesh, const Eigen::Matrix4f& transform, Rgba c);
   void cylinder(const Eigen::Vector3f& base, const Eigen::Vector3f& axis, float radius, Rgba c,
                 int segments = 32);
   void sphere(const Eigen::Vector3f& center, float radius, Rgba c, int segments = 24);

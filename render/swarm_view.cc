@@ -170,10 +170,13 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
           case RobotShape::kSphere:
             s.sphere(w.translation().cast<float>(), static_cast<float>(v.size.x()), c);
             break;
-          case RobotShape::kMesh:
-            s.mesh(v.mesh->vertices.data(), v.mesh->normals.data(), v.mesh->vertex_count(),
-                   v.mesh->triangles.data(), v.mesh->triangle_count(), m, c);
+          case RobotShape::kMesh: {
+            const MeshData& md = *v.mesh;
+            s.mesh_instance({&md, md.vertices.data(), md.normals.data(), md.vertex_count(),
+                             md.triangles.data(), md.triangle_count()},
+                            m, c);
             break;
+          }
         }
       }
   }

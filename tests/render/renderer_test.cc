@@ -115,6 +115,38 @@ TEST(Renderer, ALitMeshCoversTheProjectedBoundingBoxOfItsVertices) {
   EXPECT_LT(img.at(static_cast<int>((x0 + x1) / 2), static_cast<int>((y0 + y1) / 2))[2], 200);
 }
 
+TEST(Renderer, APersistentMeshInstanceDrawsLikeTheSameMeshExpanded) {
+  auto r = make(128, 96, 4);
+  ASSERT_TRUE(r);
+  const float v[] = {-0.4f, -0.3f, -0.2f, 0.4f, -0.3f, -0.2f, 0.4f, 0.3f, -0.2f, -0.4f, 0.3f, -0.2f,
+                     -0.4f, -0.3f, 0.5f,  0.4f, -0.3f, 0.5f,  0.4f, 0.3f, 0.5f,  -0.4f, 0.3f, 0.5f};
+  const std::vector<float> n(v, v + 24);
+  const uint32_t t[] = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                        1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  Image expanded, instanced;
+  for (int frame = 0; frame < 3; ++frame) {  // the GPU copy is made once and reused
+    Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+    m.block<3, 3>(0, 0) =
+        Eigen::AngleAxisf(0.5f + 0.3f * frame, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    m(0, 3) = 0.1f * frame;
+    Scene a(128, 96), b(128, 96);
+    for (Scene* s : {&a, &b}) s->look_at({2.0f, -2.5f, 1.8f}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.1f, 20.0f);
+    a.mesh(v, n.data(), 8, t, 12, m, {0.8f, 0.4f, 0.1f, 1});
+    b.mesh_instance({v, v, n.data(), 8, t, 12}, m, {0.8f, 0.4f, 0.1f, 1});
+    r->render(a, expanded);
+    r->render(b, instanced);
+    int differ = 0, covered = 0;
+    for (int y = 0; y < 96; ++y)
+      for (int x = 0; x < 128; ++x) {
+        const uint8_t *p = expanded.at(x, y), *q = instanced.at(x, y);
+        covered += p[2] < 200;
+        for (int c = 0; c < 3; ++c) differ += std::abs(p[c] - q[c]) > 2;
+      }
+    EXPECT_GT(covered, 500) << frame;
+    EXPECT_EQ(differ, 0) << frame;
+  }
+}
+
 TEST(Renderer, EveryFrameStartsWithAClearDepthBufferAfterTranslucentBatches) {
   for (int samples : {0, 4}) {
     auto r = make(64, 64, samples);

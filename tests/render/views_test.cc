@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "render/landscape_view.h"
 #include "render/plot.h"
+#include "envs/ur5.h"
 #include "render/swarm_view.h"
 
 namespace camx::render {
@@ -211,6 +213,57 @@ TEST(SwarmView, DroneFramesAre3DWithCylindersSpheresAndTranslucentGoals) {
   o.top_down = true;
   swarm_frame(f, 0, o, s);
   EXPECT_TRUE(s.batches.size() >= 1 && s.batches[0].kind == Batch::kFlat);
+}
+
+TEST(ArmView, TheArmCoversItsLinksProjectionsAndTurnsRedInCollision) {
+  // one arm (base 0) at its test start over two states, in collision at state 1
+  TraceFile f;
+  f.info.env = "ur5";
+  f.info.method = "cam";
+  EpisodeTrace& t = f.trace;
+  t.n_agents = 1, t.state_dim = 5, t.pos_dim = 5, t.map_size = 2;
+  t.slot = {0};
+  for (int k = 0; k < 2; ++k)
+    for (int c = 0; c < 5; ++c) t.state.push_back(static_cast<float>(ur5::starts()[0][c]));
+  t.goal.assign(t.state.begin(), t.state.begin() + 5);
+  t.danger = {0, 1};
+  t.at_goal = {0, 0};
+  auto robot = load_robot(ur5::builtin_urdf(), {}, 5);
+  ASSERT_TRUE(robot.ok()) << robot.error().message;
+  FrameOptions o;
+  o.width = 320, o.height = 240;
+  auto r = Renderer::create(o.width, o.height, 0);
+  ASSERT_TRUE(r.ok());
+  Scene s(o.width, o.height);
+  Image free_img, hit_img;
+  swarm_frame(f, 0, o, s);
+  (*r)->render(s, free_img);
+  // the projections of the forearm's and upper arm's link origins lie on the arm
+  std::vector<Eigen::Isometry3d> poses(robot->links.size());
+  double q[5];
+  for (int c = 0; c < 5; ++c) q[c] = ur5::starts()[0][c];
+  robot->link_poses(ur5::bases()[0], q, poses.data());
+  int checked = 0;
+  for (size_t l = 0; l < robot->links.size(); ++l) {
+    if (robot->links[l].name != "forearm_link" && robot->links[l].name != "upper_arm_link") continue;
+    // the middle of the link's first box, in the world
+    const RobotShape& box = robot->links[l].collision.at(robot->links[l].collision.size() / 2);
+    const Eigen::Vector3f c = (poses[l] * box.origin).translation().cast<float>();
+    float x, y, d;
+    ASSERT_TRUE(s.project(c, x, y, d));
+    const uint8_t* p = free_img.at(static_cast<int>(x), static_cast<int>(y));
+    // not the white background, not the grey floor: an arm colour (saturated)
+    const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+    EXPECT_GT(hi - lo, 40) << robot->links[l].name << " at " << x << "," << y;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+  swarm_frame(f, 1, o, s);
+  (*r)->render(s, hit_img);
+  int red = 0;
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) red += reddish(hit_img.at(x, y)) && !reddish(free_img.at(x, y));
+  EXPECT_GT(red, 100);  // the arm in collision is drawn red
 }
 
 }  // namespace camx::render
