@@ -106,20 +106,6 @@ CamTape<T> record(const CamParams<T>& p, const GraphBatch& b) {
 
 }  // namespace
 
-template <class T>
-CamParams<T> CamParams<T>::zeros_like() const {
-  CamParams<T> z = *this;
-  z.for_each([](auto& a) { a.setZero(); });
-  return z;
-}
-
-template <class T>
-int64_t CamParams<T>::size() const {
-  int64_t n = 0;
-  for_each([&](const auto& a) { n += a.size(); });
-  return n;
-}
-
 namespace {
 
 // a model or a parameter set (both name their networks alike) => parameters of scalar T

@@ -22,6 +22,21 @@ struct LinearP {
   VecT<T> b;  // (out)
 };
 
+// any parameter set with for_each over its arrays: a copy with every array zero, and the number
+// of values
+template <class P>
+P zeros_of(const P& p) {
+  P z = p;
+  z.for_each([](auto& a) { a.setZero(); });
+  return z;
+}
+template <class P>
+int64_t value_count(const P& p) {
+  int64_t n = 0;
+  p.for_each([&](const auto& a) { n += a.size(); });
+  return n;
+}
+
 template <class T>
 struct Mlp2P {
   LinearP<T> l0, l2;
@@ -35,7 +50,7 @@ struct CamParams {
   std::vector<Mlp2P<T>> fx, edge_mlp;  // (layers)
 
   // the same shapes, all zero
-  CamParams zeros_like() const;
+  CamParams zeros_like() const { return zeros_of(*this); }
   // calls f(w) for every weight and bias array (a fixed order: the flat parameter layout)
   template <class F>
   void for_each(F&& f) {
@@ -45,7 +60,7 @@ struct CamParams {
   void for_each(F&& f) const {
     visit(*this, f);
   }
-  int64_t size() const;
+  int64_t size() const { return value_count(*this); }
 
  private:
   template <class P, class F>

@@ -12,11 +12,6 @@ namespace {
 const char* const kKeys[3] = {"net.0", "net.2", "net.4"};
 
 template <class T>
-LinearP<T> zero_linear(const LinearP<T>& l) {
-  return {MatT<T>::Zero(l.w.rows(), l.w.cols()), VecT<T>::Zero(l.b.size())};
-}
-
-template <class T>
 LinearP<T> cast_linear(const LinearP<float>& l) {
   return {l.w.template cast<T>(), l.b.template cast<T>()};
 }
@@ -35,25 +30,6 @@ void relu_in_place(MatR& z) {
 }
 
 }  // namespace
-
-template <class T>
-MlpParams<T> MlpParams<T>::zeros_like() const {
-  MlpParams<T> z;
-  z.input_dim = input_dim;
-  z.action_dim = action_dim;
-  z.hidden = hidden;
-  z.l0 = zero_linear(l0);
-  z.l1 = zero_linear(l1);
-  z.l2 = zero_linear(l2);
-  return z;
-}
-
-template <class T>
-int64_t MlpParams<T>::size() const {
-  int64_t n = 0;
-  for_each([&](const auto& a) { n += a.size(); });
-  return n;
-}
 
 template <class T>
 MlpParams<T> cast_params(const MlpParams<float>& p) {

@@ -20,7 +20,7 @@ struct MlpParams {
   int input_dim = 0, action_dim = 0, hidden = 0;  // F, A, H
   LinearP<T> l0, l1, l2;  // (H x (F+A)), (H x H), (1 x H)
 
-  MlpParams zeros_like() const;
+  MlpParams zeros_like() const { return zeros_of(*this); }
   template <class F>
   void for_each(F&& f) {
     visit(*this, f);
@@ -29,7 +29,7 @@ struct MlpParams {
   void for_each(F&& f) const {
     visit(*this, f);
   }
-  int64_t size() const;
+  int64_t size() const { return value_count(*this); }
 
  private:
   template <class P, class F>
