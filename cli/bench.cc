@@ -371,6 +371,60 @@ RenderFigures bench_render(const Env& env, const CamModel& m, int agents, int st
   return f;
 }
 
+struct UrRenderFigures {
+  std::string error, mesh_note;
+  int frames = 0;
+  double primitive_fps = 0, mesh_fps = 0;  // drawn and H.264-encoded, 1280x720
+};
+
+// a greedy 4-arm episode from the fixed starts, drawn and encoded as the videos are
+UrRenderFigures bench_ur5_render() {
+  UrRenderFigures f;
+  const Env* env = find_env("ur5");
+  EvalConfig cfg;
+  cfg.scene = *setting_params(env->spec(), "ur5", 4, -1);
+  cfg.policy.method = Method::kGreedy;
+  cfg.max_steps = 40;
+  cfg.record = true;
+  render::TraceFile trace;
+  trace.info.env = "ur5";
+  trace.info.method = "greedy";
+  Status st =
+      run_cases(*env, nullptr, cfg, {0}, [&](size_t, const EpisodeResult& r) { trace.trace = *r.trace; });
+  if (!st) {
+    f.error = st.error().message;
+    return f;
+  }
+  f.frames = trace.trace.states();
+  const std::string tmp = (std::filesystem::temp_directory_path() / "camx-bench-ur5.mp4").string();
+  auto time = [&](std::shared_ptr<const Robot> robot, double& fps) -> Status {
+    render::FrameOptions o;
+    o.robot = std::move(robot);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (Status v = render::write_swarm_video(trace, tmp, o); !v) return v;
+    fps = f.frames / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return Ok{};
+  };
+  if (Status v = time(nullptr, f.primitive_fps); !v) {
+    f.error = v.error().message;
+    return f;
+  }
+  const std::string mesh_path = std::string(CAMX_SOURCE_DIR) + "/../shared/reference/ur5/ur5.urdf";
+  if (std::filesystem::exists(mesh_path)) {
+    auto mesh = load_robot(mesh_path, {}, ur5::kDof);
+    if (!mesh) {
+      f.mesh_note = mesh.error().message;
+    } else if (Status v = time(std::make_shared<const Robot>(std::move(*mesh)), f.mesh_fps); !v) {
+      f.mesh_note = v.error().message;
+    }
+  } else {
+    f.mesh_note = "no ../shared/reference/ur5/ur5.urdf";
+  }
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);
+  return f;
+}
+
 struct UrFigures {
   std::string error, mesh_note;
   int checks = 0;
@@ -597,6 +651,26 @@ int run_bench(const BenchArgs& a) {
           " subgraphs, 1200x900): " + num("%.0f", r.landscape_ms) + " ms (" +
           num("%.0f", r.landscape_draw_ms) + " ms of it drawing; x" +
           num("%.1f", 1000.0 / r.landscape_ms) + " under the 1 s target)\n");
+    }
+  }
+
+  // 5b. UR5 frames
+  {
+    const UrRenderFigures u = bench_ur5_render();
+    if (!u.error.empty()) {
+      j["ur5_render"] = {{"error", u.error}};
+      say("   UR5 frames skipped: " + u.error + "\n");
+    } else {
+      j["ur5_render"] = {{"frames", u.frames},
+                         {"primitive_frames_per_s", u.primitive_fps},
+                         {"mesh_frames_per_s", u.mesh_fps},
+                         {"mesh_vs_target_10", u.mesh_fps / 10.0}};
+      say("   UR5 frames (4 arms, cubes, paths, 1280x720, drawn and H.264-encoded): built-in boxes " +
+          num("%.1f", u.primitive_fps) + " frames/s, reference meshes " +
+          (u.mesh_fps > 0 ? num("%.1f", u.mesh_fps) + " frames/s (x" + num("%.2f", u.mesh_fps / 10.0) +
+                                " the 10 frames/s target)"
+                          : "skipped (" + u.mesh_note + ")") +
+          "\n");
     }
   }
 

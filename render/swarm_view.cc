@@ -2,9 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "envs/registry.h"
 #include "envs/ur5.h"
@@ -95,6 +98,73 @@ int effector_link(const Robot& r) {
   return static_cast<int>(r.links.size()) - 1;
 }
 
+// A mesh for drawing at video resolution: vertices clustered on a grid of `cell` (their mean
+// position and normal), triangles that collapse dropped. At the UR5 camera a pixel spans about
+// 2.3 mm, so a 3 mm grid changes no silhouette by more than a pixel and cuts the reference
+// meshes' triangles several-fold. Cached per mesh (the cache holds the mesh, so its address
+// stays its own).
+std::shared_ptr<const MeshData> drawing_mesh(const std::shared_ptr<const MeshData>& m, float cell) {
+  static std::mutex mu;
+  static std::map<const MeshData*, std::pair<std::shared_ptr<const MeshData>, std::shared_ptr<const MeshData>>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(m.get());
+  if (it != cache.end()) return it->second.second;
+  auto out = std::make_shared<MeshData>();
+  if (m->triangle_count() < 2000) {
+    *out = *m;
+  } else {
+    std::map<std::array<int64_t, 3>, uint32_t> ids;
+    std::vector<uint32_t> remap(m->vertex_count());
+    std::vector<double> sum;  // (clusters x 7): position, normal, count
+    for (int i = 0; i < m->vertex_count(); ++i) {
+      const float* p = m->vertices.data() + 3 * i;
+      const std::array<int64_t, 3> key = {static_cast<int64_t>(std::floor(p[0] / cell)),
+                                          static_cast<int64_t>(std::floor(p[1] / cell)),
+                                          static_cast<int64_t>(std::floor(p[2] / cell))};
+      auto [pos, added] = ids.try_emplace(key, static_cast<uint32_t>(ids.size()));
+      if (added) sum.resize(sum.size() + 7, 0.0);
+      remap[i] = pos->second;
+      double* c = sum.data() + static_cast<size_t>(pos->second) * 7;
+      for (int k = 0; k < 3; ++k) {
+        c[k] += p[k];
+        c[3 + k] += m->normals[3 * i + k];
+      }
+      c[6] += 1;
+    }
+    const size_t n = ids.size();
+    out->vertices.resize(3 * n);
+    out->normals.resize(3 * n);
+    for (size_t v = 0; v < n; ++v) {
+      const double* c = sum.data() + v * 7;
+      const double len = std::max(1e-12, std::sqrt(c[3] * c[3] + c[4] * c[4] + c[5] * c[5]));
+      for (int k = 0; k < 3; ++k) {
+        out->vertices[3 * v + k] = static_cast<float>(c[k] / c[6]);
+        out->normals[3 * v + k] = static_cast<float>(c[3 + k] / len);
+      }
+    }
+    for (int t = 0; t < m->triangle_count(); ++t) {
+      const uint32_t a = remap[m->triangles[3 * t]], b = remap[m->triangles[3 * t + 1]],
+                     c = remap[m->triangles[3 * t + 2]];
+      if (a != b && b != c && a != c) out->triangles.insert(out->triangles.end(), {a, b, c});
+    }
+    // normals of the new surface: area-weighted face normals (averaging the old vertex normals
+    // across a cluster smears them over edges)
+    std::vector<Eigen::Vector3f> acc(n, Eigen::Vector3f::Zero());
+    auto vert = [&](uint32_t i) { return Eigen::Map<const Eigen::Vector3f>(out->vertices.data() + 3 * i); };
+    for (size_t t = 0; t + 2 < out->triangles.size(); t += 3) {
+      const uint32_t a = out->triangles[t], b = out->triangles[t + 1], c = out->triangles[t + 2];
+      const Eigen::Vector3f fn = (vert(b) - vert(a)).cross(vert(c) - vert(a));
+      acc[a] += fn, acc[b] += fn, acc[c] += fn;
+    }
+    for (size_t v = 0; v < n; ++v) {
+      const Eigen::Vector3f nn = acc[v].norm() > 0 ? acc[v].normalized() : Eigen::Vector3f::UnitZ();
+      for (int k = 0; k < 3; ++k) out->normals[3 * v + k] = nn[k];
+    }
+  }
+  cache.emplace(m.get(), std::pair{m, out});
+  return out;
+}
+
 const Robot* builtin_arm() {
   static const std::shared_ptr<const Robot> r = [] {
     auto loaded = load_robot(ur5::builtin_urdf(), {}, ur5::kDof);
@@ -171,7 +241,8 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
             s.sphere(w.translation().cast<float>(), static_cast<float>(v.size.x()), c);
             break;
           case RobotShape::kMesh: {
-            const MeshData& md = *v.mesh;
+            const std::shared_ptr<const MeshData> drawn = drawing_mesh(v.mesh, 0.003f);
+            const MeshData& md = *drawn;
             s.mesh_instance({&md, md.vertices.data(), md.normals.data(), md.vertex_count(),
                              md.triangles.data(), md.triangle_count()},
                             m, c);

@@ -4,7 +4,7 @@
 # starts and goals with 4 arms.
 env: ur5
 seed: 0
-episodes: 20000
+episodes: 6000
 hidden: 128
 layers: 3
 max_steps: 256
@@ -23,11 +23,11 @@ gamma_pair: 0.01
 lambda: 0.1
 # admissible at evaluation: phi > threshold (rollouts during training use 0)
 threshold: 0.02
-# validation every 1000 episodes on 50 episodes of the 4 arms from the fixed test starts (they
+# validation every 400 episodes on 50 episodes of the 4 arms from the fixed test starts (they
 # differ by their candidate draws); model.safetensors is the best validation's weights
-validate_every: 1000
+validate_every: 400
 validation_scenes: 50
 validation_max_steps: 256
-plateau_patience: 3
+plateau_patience: 2
 plateau_factor: 0.5
 min_lr: 1.0e-5
