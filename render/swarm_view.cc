@@ -186,11 +186,6 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
                                                               -std::sin(pitch));
   s.look_at(eye, target, {0, 0, 1}, 75.0f, 0.05f, 20.0f);
   s.light = Eigen::Vector3f(0.4f, -0.6f, 1.0f);
-  const Eigen::Vector3f up(0, 0, 1);
-  const Rgba floor{0.86f, 0.86f, 0.88f, 1};
-  const float fx0 = -2.0f, fx1 = 1.4f, fy0 = -1.2f, fy1 = 2.0f;
-  s.lit_triangle({fx0, fy0, 0}, {fx1, fy0, 0}, {fx1, fy1, 0}, up, up, up, floor, floor, floor);
-  s.lit_triangle({fx0, fy0, 0}, {fx1, fy1, 0}, {fx0, fy1, 0}, up, up, up, floor, floor, floor);
   const Rgba cube{0.86f, 0.6f, 0.3f, 1};
   for (const ArmBox& b : ur5::cubes())
     s.box(b.center.cast<float>(), b.half.cast<float>(), Eigen::Matrix3f::Identity(), cube);
@@ -251,6 +246,12 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
         }
       }
   }
+  // the plane z = 0, translucent: there is no ground (SPEC), arms may reach below it
+  const Eigen::Vector3f up(0, 0, 1);
+  const Rgba floor{0.80f, 0.80f, 0.83f, 0.55f};
+  const float fx0 = -2.0f, fx1 = 1.4f, fy0 = -1.2f, fy1 = 2.0f;
+  s.lit_triangle({fx0, fy0, 0}, {fx1, fy0, 0}, {fx1, fy1, 0}, up, up, up, floor, floor, floor);
+  s.lit_triangle({fx0, fy0, 0}, {fx1, fy1, 0}, {fx0, fy1, 0}, up, up, up, floor, floor, floor);
   // translucent goals (the end effector at the goal configuration) over the opaque scene
   for (int i = 0; i < (t.chase ? 0 : N); ++i) {
     pose_at(i, 0, t.goal.data());

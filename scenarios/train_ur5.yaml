@@ -1,10 +1,11 @@
 # Training the UR5 CAM (SPEC sections 5 and 7): 2 arms on a random ordered pair of the 4 bases,
 # random collision-free starts and goals in U(-3, 3)^5, 256 steps, exploration 0.1, 20 updates of
-# mini-batches of 256 every 10 episodes; the car's loss margins. Validation: the fixed test
-# starts and goals with 4 arms.
+# mini-batches of 256 every 10 episodes, 8000 episodes; the drone's loss margins (free 0,
+# danger 0.1, pairs 0.01; with the car's 0.01 / 0.01 / 0.01 the 2-arm safety stayed near 0.97).
+# Validation: the fixed test starts and goals with 2 arms (random subsets).
 env: ur5
 seed: 0
-episodes: 6000
+episodes: 8000
 hidden: 128
 layers: 3
 max_steps: 256
@@ -17,17 +18,19 @@ buffer: 100000
 lr: 0.001
 weight_decay: 1.0e-8
 clip: 5.0
-gamma_free: 0.01
-gamma_danger: 0.01
+gamma_free: 0.0
+gamma_danger: 0.1
 gamma_pair: 0.01
 lambda: 0.1
 # admissible at evaluation: phi > threshold (rollouts during training use 0)
 threshold: 0.02
-# validation every 400 episodes on 50 episodes of the 4 arms from the fixed test starts (they
-# differ by their candidate draws); model.safetensors is the best validation's weights
-validate_every: 400
+# validation every 500 episodes on 50 episodes of 2 arms from the fixed test starts (random
+# pairs of arms, and their candidate draws); model.safetensors is the best validation's weights
+validate_every: 500
 validation_scenes: 50
 validation_max_steps: 256
-plateau_patience: 2
+plateau_patience: 3
 plateau_factor: 0.5
 min_lr: 1.0e-5
+validation_setting: ur5
+validation_agents: 2
