@@ -38,6 +38,7 @@ add_executable(camx_tests
   cli/sweep_test.cc
   cli/render_test.cc
   cli/single_test.cc
+  cli/ur5_cli_test.cc
   test_util.cc
 )
 target_include_directories(camx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
