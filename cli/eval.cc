@@ -101,6 +101,9 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
   }
   auto m = parse_method(r.method);
   if (!m) return m.error();
+  if (*m == Method::kPotentialField && r.env == "ur5")
+    return Error{"the potential-field baseline works on positions; the ur5 env's state is joint "
+                 "angles (use greedy or a CAM)"};
   if (r.agents <= 0)
     return Error{"--agents must be a positive integer, got " + std::to_string(r.agents)};
   if (r.cases <= 0)

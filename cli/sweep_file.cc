@@ -218,6 +218,9 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     const YAML::Node where =
         root["methods"] && root["methods"].IsSequence() ? root["methods"][i] : root["methods"];
     if (!m) return r.at(where, "key 'methods': " + m.error().message);
+    if (*m == Method::kPotentialField && s.env == "ur5")
+      return r.at(where, "key 'methods': the potential-field baseline works on positions; the "
+                         "ur5 env's state is joint angles");
     for (const SweepRun& run : s.runs) {
       if (run.method == *m)
         return r.at(where, "key 'methods': '" + methods[i] + "' is listed twice");

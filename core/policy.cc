@@ -265,7 +265,7 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
         // an obstacle has fewer rows than the position when it is a vertical cylinder
         const bool agent = graph.type[e] == kAgentEdge;
         const int dims = agent ? P : std::min(P, obstacle_rows);
-        float q[3] = {0, 0, 0};
+        float q[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // P <= 8 (checked by the planners)
         for (int d = 0; d < dims; ++d) {
           q[d] = agent ? ep.var(d)[src] : ep.obstacle[static_cast<size_t>(d) * ep.n_obstacles + src];
         }

@@ -34,6 +34,8 @@ TEST(Ur5Cli, GreedyArmsWriteTheirCsvAndVideoAndBadDescriptionsAreRefused) {
   EXPECT_NE(out.find("apply to the ur5 env only"), std::string::npos) << out;
   EXPECT_EQ(camx("eval --env ur5 --setting mixed --method greedy --out " + dir + "/p", &out), 2);
   EXPECT_NE(out.find("expected ur5 or train"), std::string::npos) << out;
+  EXPECT_EQ(camx("eval --env ur5 --method potential-field --out " + dir + "/p", &out), 2);
+  EXPECT_NE(out.find("joint angles"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir + "/p/summary.csv"));
   ASSERT_EQ(camx("check " + std::string(CAMX_SOURCE_DIR) + "/scenarios/ur5_sweep.yaml", &out), 0) << out;
 }
