@@ -371,6 +371,19 @@ RenderFigures bench_render(const Env& env, const CamModel& m, int agents, int st
   return f;
 }
 
+// the reference mesh description beside the source tree, loaded once for sections 5b and 6
+struct MeshArm {
+  std::shared_ptr<const Robot> robot;
+  std::string note;  // why there is none
+};
+MeshArm reference_arm() {
+  const std::string path = std::string(CAMX_SOURCE_DIR) + "/../shared/reference/ur5/ur5.urdf";
+  if (!std::filesystem::exists(path)) return {nullptr, "no ../shared/reference/ur5/ur5.urdf"};
+  auto mesh = load_robot(path, {}, ur5::kDof);
+  if (!mesh) return {nullptr, mesh.error().message};
+  return {std::make_shared<const Robot>(std::move(*mesh)), ""};
+}
+
 struct UrRenderFigures {
   std::string error, mesh_note;
   int frames = 0;
@@ -378,7 +391,7 @@ struct UrRenderFigures {
 };
 
 // a greedy 4-arm episode from the fixed starts, drawn and encoded as the videos are
-UrRenderFigures bench_ur5_render() {
+UrRenderFigures bench_ur5_render(const MeshArm& mesh) {
   UrRenderFigures f;
   const Env* env = find_env("ur5");
   EvalConfig cfg;
@@ -409,17 +422,9 @@ UrRenderFigures bench_ur5_render() {
     f.error = v.error().message;
     return f;
   }
-  const std::string mesh_path = std::string(CAMX_SOURCE_DIR) + "/../shared/reference/ur5/ur5.urdf";
-  if (std::filesystem::exists(mesh_path)) {
-    auto mesh = load_robot(mesh_path, {}, ur5::kDof);
-    if (!mesh) {
-      f.mesh_note = mesh.error().message;
-    } else if (Status v = time(std::make_shared<const Robot>(std::move(*mesh)), f.mesh_fps); !v) {
-      f.mesh_note = v.error().message;
-    }
-  } else {
-    f.mesh_note = "no ../shared/reference/ur5/ur5.urdf";
-  }
+  f.mesh_note = mesh.note;
+  if (mesh.robot)
+    if (Status v = time(mesh.robot, f.mesh_fps); !v) f.mesh_note = v.error().message;
   std::error_code ec;
   std::filesystem::remove(tmp, ec);
   return f;
@@ -433,14 +438,14 @@ struct UrFigures {
 
 // mean time of one check of the four arms against each other and the cubes over random
 // configurations (the same configurations for both descriptions)
-UrFigures bench_ur5_collision(int checks) {
+UrFigures bench_ur5_collision(int checks, const MeshArm& mesh) {
   UrFigures f;
   f.checks = checks;
   std::vector<double> q(static_cast<size_t>(checks) * 4 * ur5::kDof);
   Stream rng(5, 0, 0, 0, StreamPurpose::kScene);
   for (double& v : q) v = rng.uniform(-3.14159265f, 3.14159265f);
-  auto time = [&](const Robot& robot, double& us, double& narrow) {
-    ArmCollision c(std::make_shared<const Robot>(robot), ur5::bases(), ur5::cubes());
+  auto time = [&](std::shared_ptr<const Robot> robot, double& us, double& narrow) {
+    ArmCollision c(std::move(robot), ur5::bases(), ur5::cubes());
     const int arms[4] = {0, 1, 2, 3};
     uint8_t hit[4];
     int64_t pairs = 0;
@@ -452,23 +457,15 @@ UrFigures bench_ur5_collision(int checks) {
     us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / checks;
     narrow = static_cast<double>(pairs) / checks;
   };
-  auto prim = load_robot(ur5::builtin_urdf(), {}, ur5::kDof);
-  if (!prim) {
-    f.error = prim.error().message;
+  // the built-in description, as the ur5 env loaded it
+  const auto* arm = dynamic_cast<const Ur5Env*>(find_env("ur5"));
+  if (!arm || !arm->robot()) {
+    f.error = arm ? arm->robot_error() : "no ur5 env";
     return f;
   }
-  time(*prim, f.primitive_us, f.primitive_narrow);
-  const std::string mesh_path = std::string(CAMX_SOURCE_DIR) + "/../shared/reference/ur5/ur5.urdf";
-  if (!std::filesystem::exists(mesh_path)) {
-    f.mesh_note = "no ../shared/reference/ur5/ur5.urdf";
-    return f;
-  }
-  auto mesh = load_robot(mesh_path, {}, ur5::kDof);
-  if (!mesh) {
-    f.mesh_note = mesh.error().message;
-    return f;
-  }
-  time(*mesh, f.mesh_us, f.mesh_narrow);
+  time(arm->robot_ptr(), f.primitive_us, f.primitive_narrow);
+  f.mesh_note = mesh.note;
+  if (mesh.robot) time(mesh.robot, f.mesh_us, f.mesh_narrow);
   return f;
 }
 
@@ -654,9 +651,10 @@ int run_bench(const BenchArgs& a) {
     }
   }
 
-  // 5b. UR5 frames
+  // 5b. UR5 frames (and 6. below), with the reference meshes when they are there
+  const MeshArm mesh_arm = reference_arm();
   {
-    const UrRenderFigures u = bench_ur5_render();
+    const UrRenderFigures u = bench_ur5_render(mesh_arm);
     if (!u.error.empty()) {
       j["ur5_render"] = {{"error", u.error}};
       say("   UR5 frames skipped: " + u.error + "\n");
@@ -676,7 +674,7 @@ int run_bench(const BenchArgs& a) {
 
   // 6. UR5 collision checks
   {
-    const UrFigures u = bench_ur5_collision(a.quick ? 500 : 20000);
+    const UrFigures u = bench_ur5_collision(a.quick ? 500 : 20000, mesh_arm);
     if (!u.error.empty()) {
       j["ur5_collision"] = {{"error", u.error}};
       say("\n6. UR5 collision skipped: " + u.error + "\n");

@@ -33,17 +33,17 @@ int run_render(const RenderArgs& a) {
   if (!std::filesystem::exists(a.input)) return bad(a.input + " does not exist");
 
   if (a.package_path && !a.urdf) return bad("--package-path needs --urdf");
-  if (a.urdf) {
-    auto robot = load_arm(*a.urdf, a.package_path.value_or(""), "camx render");
-    if (!robot) return bad(robot.error().message);
-    o.robot = *robot;
-  }
   const std::string ext = std::filesystem::path(a.input).extension().string();
   render::TraceFile trace;
   if (ext == ".json") {
     auto t = render::read_trace(a.input);
     if (!t) return bad(t.error().message);
     trace = std::move(*t);
+    if (a.urdf) {  // (a scenario's plan loads its own)
+      auto robot = load_arm(*a.urdf, a.package_path.value_or(""), "camx render");
+      if (!robot) return bad(robot.error().message);
+      o.robot = *robot;
+    }
   } else if (ext == ".yaml" || ext == ".yml") {
     EvalArgs ea;
     ea.scenario = a.input;
@@ -52,7 +52,7 @@ int run_render(const RenderArgs& a) {
     ea.flags.package_path = a.package_path;
     auto plan = plan_eval(ea);
     if (!plan) return bad(plan.error().message);
-    if (!o.robot) o.robot = plan_robot(*plan);
+    o.robot = plan_robot(*plan);
     if (!a.quiet)
       std::cerr << "camx render: running case " << a.case_index << " of " << a.input << "\n";
     auto t = record_case(*plan, a.case_index);

@@ -27,11 +27,12 @@ int bad(const std::string& who, const std::string& msg) {
   return 2;
 }
 
-std::string default_model(const SingleWorld& w) {
+// the world's name as file names write it: dubins-single => dubins_single
+std::string file_stem(const SingleWorld& w) {
   std::string name = w.name;
   for (char& c : name)
     if (c == '-') c = '_';
-  return "scenarios/models/" + name + ".safetensors";
+  return name;
 }
 
 }  // namespace
@@ -74,10 +75,10 @@ Result<SinglePlan> plan_single(const EvalArgs& a, const SingleWorld& w) {
     return Error{"--max-steps must be a positive integer, got " + std::to_string(p.options.max_steps)};
   if (p.threads < 0) return Error{"--threads must be >= 0, got " + std::to_string(p.threads)};
   const bool is_default = !o.model;
-  p.model_path = o.model.value_or(default_model(w));
+  p.model_path = o.model.value_or("scenarios/models/" + file_stem(w) + ".safetensors");
   if (is_default && !fs::exists(p.model_path))
     return Error{"the default model " + p.model_path + " is not there (it comes from `camx train " +
-                 "scenarios/train_" + default_model(w).substr(17) + "`, as .yaml); pass --model PATH"};
+                 "scenarios/train_" + file_stem(w) + ".yaml`); pass --model PATH"};
   auto m = load_mlp_cam(p.model_path);
   if (!m) return m.error();
   if (m->env != w.name)

@@ -14,32 +14,6 @@ void zero_like(LinearP<T>& z, const LinearP<T>& l) {
 }
 
 template <class T>
-MatT<T> lin(const LinearP<T>& l, const MatT<T>& x) {
-  MatT<T> y = x * l.w.transpose();
-  y.rowwise() += l.b.transpose();
-  return y;
-}
-
-template <class T>
-MatT<T> relu(const MatT<T>& x) {
-  return x.cwiseMax(T(0));
-}
-
-// y = lin(x): dy => grads of l, and dx (when wanted)
-template <class T>
-void lin_back(const LinearP<T>& l, const MatT<T>& x, const MatT<T>& dy, LinearP<T>& g,
-              MatT<T>* dx) {
-  g.w.noalias() += dy.transpose() * x;
-  g.b += dy.colwise().sum().transpose();
-  if (dx) *dx = dy * l.w;
-}
-
-template <class T>
-MatT<T> relu_back(const MatT<T>& pre, const MatT<T>& dy) {
-  return (pre.array() > T(0)).select(dy, T(0));
-}
-
-template <class T>
 CamTape<T> record(const CamParams<T>& p, const GraphBatch& b) {
   CamTape<T> f;
   f.G = b.n_graphs;

@@ -22,6 +22,34 @@ struct LinearP {
   VecT<T> b;  // (out)
 };
 
+// the layer pieces of the forward and reverse passes (also the MLP CAM's): y = x W^T + b over
+// the rows of x
+template <class T>
+inline MatT<T> lin(const LinearP<T>& l, const MatT<T>& x) {
+  MatT<T> y = x * l.w.transpose();
+  y.rowwise() += l.b.transpose();
+  return y;
+}
+
+template <class T>
+inline MatT<T> relu(const MatT<T>& x) {
+  return x.cwiseMax(T(0));
+}
+
+// y = lin(x): dy => grads of l, and dx (when wanted)
+template <class T>
+inline void lin_back(const LinearP<T>& l, const MatT<T>& x, const MatT<T>& dy, LinearP<T>& g,
+              MatT<T>* dx) {
+  g.w.noalias() += dy.transpose() * x;
+  g.b += dy.colwise().sum().transpose();
+  if (dx) *dx = dy * l.w;
+}
+
+template <class T>
+inline MatT<T> relu_back(const MatT<T>& pre, const MatT<T>& dy) {
+  return (pre.array() > T(0)).select(dy, T(0));
+}
+
 // any parameter set with for_each over its arrays: a copy with every array zero, and the number
 // of values
 template <class P>

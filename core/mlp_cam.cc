@@ -44,18 +44,6 @@ MlpParams<T> cast_params(const MlpParams<float>& p) {
 }
 
 template <class T>
-MatT<T> relu(const MatT<T>& x) {
-  return x.cwiseMax(T(0));
-}
-
-template <class T>
-MatT<T> lin(const LinearP<T>& l, const MatT<T>& x) {
-  MatT<T> y = x * l.w.transpose();
-  y.rowwise() += l.b.transpose();
-  return y;
-}
-
-template <class T>
 MlpTape<T> mlp_record(const MlpParams<T>& p, const MatT<T>& x) {
   MlpTape<T> t;
   t.x = x;
@@ -68,18 +56,11 @@ MlpTape<T> mlp_record(const MlpParams<T>& p, const MatT<T>& x) {
 template <class T>
 void mlp_backward(const MlpParams<T>& p, const MlpTape<T>& t, const VecT<T>& dphi,
                   MlpParams<T>& g) {
-  const MatT<T> h1 = relu(t.z1), h0 = relu(t.z0);
   const MatT<T> dout = dphi;  // (n x 1)
-  g.l2.w.noalias() += dout.transpose() * h1;
-  g.l2.b += dout.colwise().sum().transpose();
-  const MatT<T> dh1 = dout * p.l2.w;
-  const MatT<T> dz1 = (t.z1.array() > T(0)).select(dh1, T(0));
-  g.l1.w.noalias() += dz1.transpose() * h0;
-  g.l1.b += dz1.colwise().sum().transpose();
-  const MatT<T> dh0 = dz1 * p.l1.w;
-  const MatT<T> dz0 = (t.z0.array() > T(0)).select(dh0, T(0));
-  g.l0.w.noalias() += dz0.transpose() * t.x;
-  g.l0.b += dz0.colwise().sum().transpose();
+  MatT<T> dh1, dh0;
+  lin_back(p.l2, relu(t.z1), dout, g.l2, &dh1);
+  lin_back(p.l1, relu(t.z0), relu_back(t.z1, dh1), g.l1, &dh0);
+  lin_back<T>(p.l0, t.x, relu_back(t.z0, dh0), g.l0, nullptr);
 }
 
 void mlp_cam_phi(const MlpParams<float>& p, const float* f, const float* actions, int n,

@@ -246,20 +246,26 @@ void Ur5Env::step(Episode& ep, const float* a) const {
 }
 
 void Ur5Env::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
+  // per worker: the collision objects and the angles in double, kept across steps
+  struct Worker {
+    ArmCollision coll;
+    std::vector<double> q;
+  };
   const int n = ep.n_agents;
-  if (!s.env_state) s.env_state = std::make_shared<ArmCollision>(robot_, ur5::bases(), ur5::cubes());
-  auto& coll = *static_cast<ArmCollision*>(s.env_state.get());
-  std::vector<double> q(static_cast<size_t>(n) * ur5::kDof);
+  if (!s.env_state)
+    s.env_state = std::make_shared<Worker>(Worker{ArmCollision(robot_, ur5::bases(), ur5::cubes()), {}});
+  auto& w = *static_cast<Worker*>(s.env_state.get());
+  w.q.resize(static_cast<size_t>(n) * ur5::kDof);
   for (int i = 0; i < n; ++i) {
     float d2 = 0;
     for (int k = 0; k < ur5::kDof; ++k) {
-      q[static_cast<size_t>(i) * ur5::kDof + k] = ep.var(k)[i];
+      w.q[static_cast<size_t>(i) * ur5::kDof + k] = ep.var(k)[i];
       const float d = ep.var(k)[i] - ep.goal_dim(k)[i];
       d2 += d * d;
     }
     at_goal[i] = std::sqrt(d2) < spec_.goal_dist;
   }
-  coll.check(ep.slot.data(), n, q.data(), danger);
+  w.coll.check(ep.slot.data(), n, w.q.data(), danger);
 }
 
 }  // namespace camx
