@@ -142,6 +142,7 @@ int run_train(const TrainArgs& a) {
   cfg.loss.gamma_pair = static_cast<float>(o.gamma_pair.value_or(cfg.loss.gamma_pair));
   cfg.loss.lambda = static_cast<float>(o.lambda.value_or(cfg.loss.lambda));
   cfg.threshold = static_cast<float>(o.threshold.value_or(cfg.threshold));
+  cfg.recovery = o.recovery.value_or(false);
   cfg.validate_every = o.validate_every.value_or(cfg.validate_every);
   cfg.validation_scenes = o.validation_scenes.value_or(cfg.validation_scenes);
   cfg.validation_max_steps = o.validation_max_steps.value_or(cfg.validation_max_steps);
@@ -157,6 +158,16 @@ int run_train(const TrainArgs& a) {
     return run_single_train(a, cfg, *world);
   }
   cfg.scene = *setting_params(env->spec(), "train", -1, -1);
+  if (cfg.recovery) {
+    std::vector<float> depth;
+    EnvScratch es;
+    auto scene = env->make_scene(cfg.scene, 0);
+    if (scene) depth.resize(static_cast<size_t>(scene->n_agents));
+    if (!scene || !env->penetration(*scene, depth.data(), es))
+      return bad(f + ": key 'recovery': the " + env_name +
+                 " env does not measure penetration (recovery labels need it; car, dubins and "
+                 "drone do)");
+  }
   {
     // the UR5 validates on its fixed test starts with 4 arms, the swarms on training scenes
     const bool arms = env_name == "ur5";

@@ -97,6 +97,13 @@ class Env {
   // state => danger (n_agents) and at_goal (n_agents) flags
   virtual void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
                      EnvScratch& scratch) const = 0;
+
+  // state => each agent's total penetration into the danger zones it is in (sum over the
+  // hazards in danger range of danger_dist - distance; 0 out of danger), for recovery labels in
+  // training; false when the env does not measure it
+  virtual bool penetration(const Episode& /*ep*/, float* /*depth*/, EnvScratch& /*scratch*/) const {
+    return false;
+  }
 };
 
 }  // namespace camx

@@ -27,6 +27,14 @@ struct AgentTrajectory {
   std::vector<uint8_t> feasible;  // some candidate at x_t was admissible
 };
 
+// The label of transition x_t -> x_{t+1}, 1 for danger: x_{t+1} is in danger. With recovery
+// labels (a camx option, off in SPEC section 7), a transition from a danger state to one with a
+// strictly lower total penetration (Env::penetration) is free: the agent is getting out.
+inline uint8_t transition_label(bool next_danger, bool recovery, float depth_now, float depth_next) {
+  if (!next_danger) return 0;
+  return recovery && depth_now > 0.0f && depth_next < depth_now ? 0 : 1;
+}
+
 // Relabelling through backpropagation, walking backwards: when the transition out of x_t is
 // danger and x_t had no admissible candidate, the transition into x_t becomes danger too;
 // this chains. Returns how many transitions were relabelled.

@@ -56,6 +56,7 @@ struct TrainOptions {
       buffer, threads, validate_every, validation_scenes, validation_agents, validation_max_steps,
       plateau_patience;
   std::optional<std::string> validation_setting;
+  std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
       lambda, threshold, plateau_factor, min_lr;
 
@@ -80,6 +81,9 @@ struct TrainOptions {
     f("gamma_danger", "loss margin of danger states", o.gamma_danger...);
     f("gamma_pair", "loss margin of consecutive free pairs", o.gamma_pair...);
     f("lambda", "the pair term's lambda", o.lambda...);
+    f("recovery", "label a transition that lowers an agent's penetration free (default false)", o.recovery...);
+    f("recovery", "label a transition that lowers an agent's penetration free (default false)",
+      o.recovery...);
     f("threads", "worker threads (0: all cores)", o.threads...);
     f("threshold", "admissibility threshold written into the model for evaluation", o.threshold...);
     f("validate_every", "episodes between validations and checkpoints", o.validate_every...);

@@ -96,7 +96,7 @@ std::string scene_text(const SceneParams& s) {
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainConfig& c) {
-  return {{"env", c.env},
+  std::vector<std::pair<std::string, std::string>> f = {{"env", c.env},
           {"scene", scene_text(c.scene)},
           {"hidden", std::to_string(c.hidden)},
           {"layers", std::to_string(c.layers)},
@@ -123,6 +123,9 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
           {"plateau_patience", std::to_string(c.plateau_patience)},
           {"plateau_factor", exact(c.plateau_factor)},
           {"min_lr", exact(c.min_lr)}};
+  // recovery labels came later: runs without them keep their fingerprint
+  if (c.recovery) f.emplace_back("recovery", "true");
+  return f;
 }
 
 int choose_candidate(const float* phi, const float* cost, int nc, float tau, double explore,
@@ -154,12 +157,14 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   std::vector<AgentTrajectory> traj(N);
   std::vector<float> actions(static_cast<size_t>(N) * A), cand(static_cast<size_t>(nc) * A), cost(nc), phi;
   std::vector<uint8_t> danger(N), at_goal(N);
+  std::vector<float> depth(N, 0.0f), depth_next(N, 0.0f);
   std::vector<int> admissible;
   SwarmGraph g;
   EnvScratch es;
   ScoreScratch score_scratch;
   EpisodeTally tally(N);
   env.check(ep, danger.data(), at_goal.data(), es);
+  if (cfg.recovery) env.penetration(ep, depth.data(), es);
   bool done = tally.observe(danger.data(), at_goal.data());
   st = RolloutStats{};
   st.agents = N;
@@ -185,11 +190,13 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
     env.step(ep, actions.data());
     env.check(ep, danger.data(), at_goal.data(), es);
     done = tally.observe(danger.data(), at_goal.data());
-    // label of each transition: the next state is in danger
+    // label of each transition: the next state is in danger (unless a recovery)
+    if (cfg.recovery) env.penetration(ep, depth_next.data(), es);
     for (int i = 0; i < N; ++i) {
-      traj[i].danger.push_back(danger[i]);
+      traj[i].danger.push_back(transition_label(danger[i], cfg.recovery, depth[i], depth_next[i]));
       st.danger += danger[i];
     }
+    depth.swap(depth_next);
     ++st.steps;
   }
   for (auto& tr : traj) {

@@ -32,6 +32,8 @@ struct TrainConfig {
   double lr = 1e-3, weight_decay = 1e-8, clip = 5.0;
   size_t buffer = 100000;     // samples per replay buffer
   LossConfig loss;
+  bool recovery = false;      // recovery labels (transition_label); the env must measure
+                              // penetration
   float threshold = 0.02f;    // admissible at evaluation (validation, the written model);
                               // rollouts use 0
   int validate_every = 400;   // episodes between validations (and checkpoints)

@@ -23,6 +23,7 @@ class CarEnv : public Env {
   void step(Episode& ep, const float* actions) const override;
   void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
              EnvScratch& scratch) const override;
+  bool penetration(const Episode& ep, float* depth, EnvScratch& scratch) const override;
 
   // Builds an episode from explicit agents (x, y, theta) and obstacles, goals at the starts.
   static Episode make_episode(const std::vector<float>& x, const std::vector<float>& y,

@@ -177,4 +177,9 @@ void DroneEnv::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvSc
   check_planar(spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), danger, at_goal, s);
 }
 
+bool DroneEnv::penetration(const Episode& ep, float* depth, EnvScratch& s) const {
+  penetration_planar(spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), depth, s);
+  return true;
+}
+
 }  // namespace camx

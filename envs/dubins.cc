@@ -138,4 +138,9 @@ void DubinsEnv::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvS
   check_planar(spec_, ep, ep.var(kX), ep.var(kY), nullptr, danger, at_goal, s);
 }
 
+bool DubinsEnv::penetration(const Episode& ep, float* depth, EnvScratch& s) const {
+  penetration_planar(spec_, ep, ep.var(kX), ep.var(kY), nullptr, depth, s);
+  return true;
+}
+
 }  // namespace camx

@@ -25,6 +25,7 @@ class DubinsEnv : public Env {
   void step(Episode& ep, const float* actions) const override;
   void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
              EnvScratch& scratch) const override;
+  bool penetration(const Episode& ep, float* depth, EnvScratch& scratch) const override;
 
   // an episode from explicit agents (x, y, v, theta) and obstacles, goals at the starts
   static Episode make_episode(const std::vector<float>& x, const std::vector<float>& y,

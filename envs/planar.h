@@ -59,4 +59,9 @@ void build_planar_graph(const EnvSpec& spec, const Episode& ep, const float* x, 
 void check_planar(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
                   const float* z, uint8_t* danger, uint8_t* at_goal, EnvScratch& s);
 
+// depth: each agent's total penetration, the sum over the hazards of check_planar's danger of
+// (spec.danger_dist - distance); 0 out of danger
+void penetration_planar(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
+                        const float* z, float* depth, EnvScratch& s);
+
 }  // namespace camx

@@ -1,6 +1,8 @@
 # Training the dynamic Dubins CAM (SPEC section 7): 3 agents on 3x3 maps, obstacle density ~ U(0, 30),
 # exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes, 14000 episodes. Training
-# scenes start at speeds U(0, 1) (evaluation scenes at rest), see envs/dubins.cc.
+# scenes start at speeds U(0, 1) (evaluation scenes at rest), see envs/dubins.cc. Recovery labels
+# (a camx option, see the README): a step that lowers an agent's penetration into the danger
+# zones is labelled free, so that a stopped agent in contact learns how to get out.
 env: dubins
 seed: 0
 episodes: 14000
@@ -20,6 +22,7 @@ gamma_free: 0.01
 gamma_danger: 0.01
 gamma_pair: 0.01
 lambda: 0.1
+recovery: true
 # admissible at evaluation: phi > threshold (rollouts during training use 0)
 threshold: 0.02
 # validation on 50 fixed training-distribution scenes every 400 episodes (and a checkpoint);

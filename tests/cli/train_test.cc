@@ -38,8 +38,11 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
                         Case{"batch: 0\n", "key 'batch': expected a positive integer"},
                         Case{"explore: 1.5\n", "key 'explore': expected a probability in [0, 1]"},
                         Case{"gama_free: 0.1\n", "unknown key 'gama_free' (did you mean 'gamma_free'?)"},
-                        Case{"episodes: many\n", "key 'episodes': expected an integer"}}) {
-    std::ofstream(dir + "/bad.yaml") << "env: car\n" << c.extra;
+                        Case{"episodes: many\n", "key 'episodes': expected an integer"},
+                        Case{"recovery: maybe\n", "key 'recovery': expected true or false"},
+                        Case{"env: ur5\nrecovery: true\n",
+                             "key 'recovery': the ur5 env does not measure penetration"}}) {
+    std::ofstream(dir + "/bad.yaml") << (c.extra.rfind("env:", 0) == 0 ? "" : "env: car\n") << c.extra;
     std::string out;
     EXPECT_EQ(test::run(kCamx + " train " + dir + "/bad.yaml --out " + dir + "/o --quiet", &out), 2) << out;
     EXPECT_NE(out.find(c.needle), std::string::npos) << out;

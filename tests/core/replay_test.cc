@@ -27,6 +27,20 @@ TEST(Replay, RelabellingChainsBackThroughInfeasibleStates) {
   EXPECT_EQ(relabel(v), 0);
 }
 
+TEST(Replay, RecoveryLabelsFreeOnlyStepsThatLowerThePenetrationOutOfDanger) {
+  // without recovery labels: the next state's danger
+  EXPECT_EQ(transition_label(false, false, 0.2f, 0.0f), 0);
+  EXPECT_EQ(transition_label(true, false, 0.2f, 0.1f), 1);
+  EXPECT_EQ(transition_label(true, false, 0.0f, 0.1f), 1);
+  // with them: out of danger and less deep => free
+  EXPECT_EQ(transition_label(true, true, 0.2f, 0.1f), 0);
+  // entering danger, standing still or going deeper stays danger
+  EXPECT_EQ(transition_label(true, true, 0.0f, 0.1f), 1);
+  EXPECT_EQ(transition_label(true, true, 0.2f, 0.2f), 1);
+  EXPECT_EQ(transition_label(true, true, 0.2f, 0.25f), 1);
+  EXPECT_EQ(transition_label(false, true, 0.2f, 0.0f), 0);
+}
+
 TEST(Replay, BuffersDropTheOldestAndBatchesKeepEveryGraph) {
   ReplayBuffer buf(3);
   for (int i = 0; i < 5; ++i) {

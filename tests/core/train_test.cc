@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "envs/car.h"
+#include "envs/dubins.h"
 #include "envs/swarm_scene.h"
 
 namespace camx {
@@ -66,6 +67,39 @@ TEST(Train, RolloutLabelsAreTheNextStatesDangerAndRelabellingOnlyAddsDanger) {
   // a random network in dense training scenes collides: both labels occur
   EXPECT_GT(danger, 0);
   EXPECT_LT(danger, transitions);
+}
+
+TEST(Train, RecoveryLabelsFreeSomeDangerStepsAndChangeNothingElse) {
+  DubinsEnv env;
+  TrainConfig cfg = tiny_config(1);
+  cfg.scene = *setting_params(env.spec(), "train", 3, -1);
+  const CamModel m = make_random_cam_model(16, 3, 11, 2, 3, "dubins", 0.0f);
+  int64_t plain_labels = 0, recovery_labels = 0;
+  for (int e = 0; e < 12; ++e) {
+    RolloutStats st, sr;
+    cfg.recovery = false;
+    auto plain = rollout(env, m, cfg, e, st);
+    cfg.recovery = true;
+    auto rec = rollout(env, m, cfg, e, sr);
+    // the same episode (labels do not steer the rollout)
+    ASSERT_EQ(st.steps, sr.steps);
+    ASSERT_EQ(st.danger, sr.danger);
+    for (size_t i = 0; i < plain.size(); ++i) {
+      ASSERT_EQ(plain[i].samples.size(), rec[i].samples.size());
+      for (size_t t = 0; t < plain[i].samples.size(); ++t) {
+        ASSERT_EQ(plain[i].samples[t].action, rec[i].samples[t].action);
+        // a recovery label is danger only where the plain one is (relabelling included)
+        if (rec[i].danger[t]) {
+          ASSERT_TRUE(plain[i].danger[t]) << e << " " << i << " " << t;
+        }
+      }
+      for (uint8_t d : plain[i].danger) plain_labels += d;
+      for (uint8_t d : rec[i].danger) recovery_labels += d;
+    }
+  }
+  // random dubins agents collide and some steps in contact get out
+  EXPECT_GT(recovery_labels, 0);
+  EXPECT_LT(recovery_labels, plain_labels);
 }
 
 TEST(Train, SameSeedSameModelForAnyThreadCount) {

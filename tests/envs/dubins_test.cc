@@ -49,6 +49,29 @@ TEST(Dubins, EdgesCarrySpeedAndHeadingInTheCarsLayout) {
   EXPECT_EQ(g.type[1], kObstacleEdge);
 }
 
+TEST(Dubins, PenetrationSumsTheDepthIntoEveryDangerZoneAndIsZeroOutOfDanger) {
+  DubinsEnv env;
+  // agents 0 and 1 0.1 apart, an obstacle 0.2 from agent 0 (0.3 from agent 1: not in danger
+  // range, strict), agent 2 alone
+  Episode ep = DubinsEnv::make_episode({1.0f, 1.1f, 3.0f}, {1.0f, 1.0f, 3.0f}, {0, 0, 0},
+                                       {0, 0, 0}, {0.8f}, {1.0f}, 4, 1.5f);
+  std::vector<float> depth(3, -1.0f);
+  std::vector<uint8_t> danger(3), at_goal(3);
+  EnvScratch s;
+  ASSERT_TRUE(env.penetration(ep, depth.data(), s));
+  EXPECT_NEAR(depth[0], (0.3f - 0.1f) + (0.3f - 0.2f), 1e-5);
+  EXPECT_NEAR(depth[1], 0.3f - 0.1f, 1e-5);
+  EXPECT_EQ(depth[2], 0.0f);
+  env.check(ep, danger.data(), at_goal.data(), s);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(danger[i] != 0, depth[i] > 0.0f) << i;
+  // moving agent 1 away lowers both agents' depths
+  ep.var(DubinsEnv::kX)[1] = 1.2f;
+  std::vector<float> after(3);
+  env.penetration(ep, after.data(), s);
+  EXPECT_LT(after[0], depth[0]);
+  EXPECT_LT(after[1], depth[1]);
+}
+
 TEST(Dubins, PreferenceIsTheDistanceToTheGoalPlusTheHeadingTerm) {
   DubinsEnv env;
   Episode ep = DubinsEnv::make_episode({1.0f}, {1.0f}, {1.0f}, {0.0f}, {}, {}, 4, 1.5f);
