@@ -151,6 +151,10 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
   EvalPlan plan;
   CamModel& cam = plan.cam;
   const bool needs_model = uses_model(*m);
+  if (o.threshold && !needs_model)
+    return Error{"--threshold applies to the CAM methods (cam, cam-nodecomp), not '" + r.method + "'"};
+  if (o.threshold && !std::isfinite(*o.threshold))
+    return Error{"--threshold must be a finite number"};
   if (needs_model) {
     if (!o.model) {
       r.model = "scenarios/models/" + r.env + ".safetensors";
@@ -176,6 +180,7 @@ Result<EvalPlan> plan_eval(const EvalArgs& a) {
                    std::to_string(e->spec().edge_dim) + " / " +
                    std::to_string(e->spec().action_dim) + ")"};
     }
+    if (o.threshold) cam.threshold = static_cast<float>(*o.threshold);
   }
   r.out = o.out.value_or("runs/eval-" + r.env + "-" + r.setting + "-" + std::to_string(r.agents));
   plan.env_name = r.env;
@@ -298,11 +303,12 @@ int run_eval(const EvalArgs& a) {
     std::cerr << "camx eval: " << err << "\n";
     return 1;
   }
-  char line[256];
+  const std::string tau = plan.needs_model ? " (threshold " + fmt6(plan.cam.threshold) + ")" : "";
+  char line[320];
   std::snprintf(line, sizeof line,
-                "%s %s %d agents, %s: safety %.4f +- %.4f, reward %.3f +- %.3f, success %.3f; "
+                "%s %s %d agents, %s%s: safety %.4f +- %.4f, reward %.3f +- %.3f, success %.3f; "
                 "%.3f ms per agent-step (%lld agent-steps in %.1f s)",
-                r.env.c_str(), r.setting.c_str(), params->agents, r.method.c_str(), s.mean, s.std,
+                r.env.c_str(), r.setting.c_str(), params->agents, r.method.c_str(), tau.c_str(), s.mean, s.std,
                 rw.mean, rw.std, sc.mean, agent_steps > 0 ? 1000.0 * wall / agent_steps : 0.0,
                 static_cast<long long>(agent_steps), wall);
   std::cout << line << "\nwrote " << (fs::path(r.out) / "episodes.csv").string() << " and "

@@ -88,6 +88,8 @@ Result<SinglePlan> plan_single(const EvalArgs& a, const SingleWorld& w) {
                  std::to_string(m->p.action_dim) + " do not match env '" + w.name + "' (" +
                  std::to_string(w.feature_dim) + " / " + std::to_string(w.action_dim) + ")"};
   p.model = std::move(*m);
+  if (o.threshold && !std::isfinite(*o.threshold)) return Error{"--threshold must be a finite number"};
+  if (o.threshold) p.model.threshold = static_cast<float>(*o.threshold);
   p.options.threshold = p.model.threshold;
   p.out = o.out.value_or("runs/eval-" + w.name);
   return p;

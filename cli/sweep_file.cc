@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kTopKeys = {
     "env",  "setting",   "methods",    "model",   "models", "grid",  "cases",
-    "seed", "max_steps", "candidates", "threads", "out",    "traces"};
+    "seed", "max_steps", "candidates", "threads", "out",    "traces", "threshold"};
 const std::vector<std::string> kTraceKeys = {"cases", "agents", "video"};
 const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
 
@@ -155,6 +155,12 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
         get("out", s.out)}) {
     if (!st) return st.error();
   }
+  if (root["threshold"]) {
+    auto v = r.scalar<double>(root["threshold"], "threshold");
+    if (!v) return v.error();
+    if (!std::isfinite(*v)) return r.at(root["threshold"], "key 'threshold': expected a finite number");
+    s.threshold = *v;
+  }
   if (!root["max_steps"] && s.setting == "chase") s.max_steps = 256;  // the chasing game's T
   const Env* env = find_env(s.env);
   if (!env) {
@@ -236,6 +242,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
       s.runs.push_back({*m, ""});
     }
   }
+  if (s.threshold && s.models.empty())
+    return r.at(root["threshold"], "key 'threshold': applies to the CAM methods; the sweep has no model");
   if (check_models) {
     for (size_t i = 0; i < s.models.size(); ++i) {
       auto m = load_cam_model(s.models[i].path);
@@ -248,6 +256,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
                                         std::to_string(m->action_dim) + "), not for '" + s.env +
                                         "'");
       }
+      if (s.threshold) m->threshold = static_cast<float>(*s.threshold);
       s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
     }
   }

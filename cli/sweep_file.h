@@ -49,6 +49,8 @@ struct SweepSpec {
   uint64_t seed = 0;  // case k of every point runs with case seed seed + k
   int max_steps = 512;
   int candidates = 2000;
+  std::optional<double> threshold;  // admissible: phi > threshold for every model (default: each
+                                    // model's own)
   int threads = 0;
   std::string out;  // the output directory the file names ("" when none)
   // episodes whose every state is written to DIR/traces/ (for rendering): these case indices

@@ -15,7 +15,7 @@ namespace camx {
 struct EvalOptions {
   std::optional<std::string> env, setting, method, model, out, video, urdf, package_path;
   std::optional<int> agents, obstacles, size, cases, candidates, max_steps, threads, video_case;
-  std::optional<double> density;
+  std::optional<double> density, threshold;
   std::optional<uint64_t> seed;
 
   // Calls f(key, help, field_of_o...) for every field, once, for any number of EvalOptions.
@@ -33,6 +33,7 @@ struct EvalOptions {
     f("method", "cam, cam-nodecomp, greedy or potential-field", o.method...);
     f("model", "CAM model file (.safetensors)", o.model...);
     f("candidates", "candidate actions per agent and step", o.candidates...);
+    f("threshold", "admissible: phi > threshold (default: the model's)", o.threshold...);
     f("max_steps", "step limit per episode", o.max_steps...);
     f("threads", "worker threads (0: all cores)", o.threads...);
     f("out", "output directory", o.out...);

@@ -86,6 +86,8 @@ TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
   expect_refused("eval --model " + dir + "/none.safetensors" + out, "cannot open model file");
   expect_refused("eval --model " + small_model(dir, "drone") + out, "trained for env 'drone'");
   expect_refused("eval --method greedy --out /proc/camx-cannot-write", "cannot write to the output directory");
+  expect_refused("eval --method greedy --threshold 0.1" + out, "--threshold applies to the CAM methods");
+  expect_refused("eval --model " + small_model(dir, "car") + " --threshold nan" + out, "--threshold must be a finite number");
   {
     std::ofstream(dir + "/bad.yaml") << "env: car\nagnts: 5\n";
     expect_refused("eval " + dir + "/bad.yaml" + out, "bad.yaml:2:1: unknown key 'agnts' (did you mean 'agents'?)");
@@ -201,6 +203,19 @@ TEST(EvalCli, TheShippedModelIsTheDefaultAndSafe) {
   const double cam = summary_value(dir + "/cam", "safety_rate_mean");
   EXPECT_GE(cam, 0.99);
   EXPECT_LT(summary_value(dir + "/greedy", "safety_rate_mean"), cam - 0.03);
+}
+
+TEST(EvalCli, ThresholdOverridesTheModelsAndIsNamedInTheSummaryLine) {
+  const std::string model = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors";
+  const std::string dir = test::temp_dir("cli");
+  const std::string run = "eval --model " + model + " --setting mixed --agents 16 --cases 2 --max-steps 60 --quiet";
+  std::string own, never;
+  ASSERT_EQ(camx(run + " --out " + dir + "/own", &own), 0) << own;
+  // nothing is admissible at a huge threshold: every agent takes its argmax phi, not the goal
+  ASSERT_EQ(camx(run + " --threshold 1e9 --out " + dir + "/never", &never), 0) << never;
+  EXPECT_NE(own.find("cam (threshold 0.020000)"), std::string::npos) << own;
+  EXPECT_NE(never.find("cam (threshold 1000000000.000000)"), std::string::npos) << never;
+  EXPECT_GT(summary_value(dir + "/own", "reward_mean"), summary_value(dir + "/never", "reward_mean") + 0.5);
 }
 
 TEST(EvalCli, ReferenceModelIsSafeWhereGreedyIsNot) {
