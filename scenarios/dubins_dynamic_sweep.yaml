@@ -10,4 +10,7 @@ cases: 100
 seed: 0
 max_steps: 512
 candidates: 2000
+# admissible: phi > 0.05 (the model file says 0.02, its training validation's threshold; see the
+# README's Environments section)
+threshold: 0.05
 out: runs/dubins_dynamic_sweep

@@ -218,6 +218,23 @@ TEST(EvalCli, ThresholdOverridesTheModelsAndIsNamedInTheSummaryLine) {
   EXPECT_GT(summary_value(dir + "/own", "reward_mean"), summary_value(dir + "/never", "reward_mean") + 0.5);
 }
 
+TEST(EvalCli, TheShippedDubinsModelIsSafeAtItsEvaluationThreshold) {
+  const std::string dir = test::temp_dir("cli");
+  std::string out;
+  // the shipped scenario (threshold 0.05) at 32 agents, a few cases
+  ASSERT_EQ(test::run("cd " + std::string(CAMX_SOURCE_DIR) + " && " + kCamx +
+                          " eval scenarios/dubins_mixed_64.yaml --agents 32 --cases 3 --quiet --out " + dir + "/cam",
+                      &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("(threshold 0.050000)"), std::string::npos) << out;
+  ASSERT_EQ(camx("eval --env dubins --method greedy --setting mixed --agents 32 --cases 3 --quiet --out " + dir + "/greedy"), 0);
+  const double cam = summary_value(dir + "/cam", "safety_rate_mean");
+  EXPECT_GE(cam, 0.99);
+  EXPECT_GE(summary_value(dir + "/cam", "success_rate_mean"), 0.95);
+  EXPECT_LT(summary_value(dir + "/greedy", "safety_rate_mean"), cam - 0.03);
+}
+
 TEST(EvalCli, ReferenceModelIsSafeWhereGreedyIsNot) {
   CAMX_REQUIRE_REFERENCE(model, "models/car_v125.safetensors");
   const std::string dir = test::temp_dir("cli");
