@@ -1,11 +1,11 @@
 # Training the dynamic Dubins CAM (SPEC section 7): 3 agents on 3x3 maps, obstacle density ~ U(0, 30),
-# exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes, 14000 episodes. Training
+# exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes, 6000 episodes. Training
 # scenes start at speeds U(0, 1) (evaluation scenes at rest), see envs/dubins.cc. Recovery labels
 # (a camx option, see the README): a step that lowers an agent's penetration into the danger
 # zones is labelled free, so that a stopped agent in contact learns how to get out.
 env: dubins
 seed: 0
-episodes: 14000
+episodes: 6000
 hidden: 128
 layers: 3
 max_steps: 256
@@ -23,17 +23,20 @@ gamma_danger: 0.01
 gamma_pair: 0.01
 lambda: 0.1
 recovery: true
-# admissible at evaluation: phi > threshold (rollouts during training use 0)
+# admissible at evaluation: phi > threshold (rollouts during training use 0); the dubins
+# evaluation scenarios use 0.05 (`threshold:` / `--threshold`, see the README)
 threshold: 0.02
-# validation on 50 fixed training-distribution scenes every 400 episodes (and a checkpoint);
-# model.safetensors is the best validation's weights, checkpoint.safetensors the final ones
-# (camx's shipped Car model; see the README); the lr halves after 2 validations without a new
-# best. `validation_setting: mixed` with `validation_agents: 64` and `validation_max_steps: 512`
-# ranks checkpoints on ~10^6 agent-states instead of ~10^4 (see the README).
+# validation every 400 episodes (and a checkpoint) on 2 fixed mixed scenes of 512 agents (~5 10^5
+# agent-states; their case seeds come from the training seed, not the evaluation's 0..99): 50
+# training-distribution scenes did not rank checkpoints for the swarm (their best, episode 2000
+# with unsafe 0.008, had 512-agent safety 0.988, later ones 0.985). model.safetensors, the best
+# validation's weights, is the shipped model; the lr halves after 2 validations without a new
+# best.
 validate_every: 400
-validation_scenes: 50
-validation_setting: train
-validation_max_steps: 256
+validation_scenes: 2
+validation_setting: mixed
+validation_agents: 512
+validation_max_steps: 512
 plateau_patience: 2
 plateau_factor: 0.5
 min_lr: 1.0e-5
