@@ -159,11 +159,8 @@ int run_train(const TrainArgs& a) {
   }
   cfg.scene = *setting_params(env->spec(), "train", -1, -1);
   if (cfg.recovery) {
-    std::vector<float> depth;
-    EnvScratch es;
-    auto scene = env->make_scene(cfg.scene, 0);
-    if (scene) depth.resize(static_cast<size_t>(scene->n_agents));
-    if (!scene || !env->penetration(*scene, depth.data(), es))
+    EnvScratch es;  // an env that measures penetration says so on an empty episode
+    if (!env->penetration(Episode{}, nullptr, es))
       return bad(f + ": key 'recovery': the " + env_name +
                  " env does not measure penetration (recovery labels need it; car, dubins and "
                  "drone do)");

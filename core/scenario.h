@@ -82,7 +82,6 @@ struct TrainOptions {
     f("gamma_danger", "loss margin of danger states", o.gamma_danger...);
     f("gamma_pair", "loss margin of consecutive free pairs", o.gamma_pair...);
     f("lambda", "the pair term's lambda", o.lambda...);
-    f("recovery", "label a transition that lowers an agent's penetration free (default false)", o.recovery...);
     f("recovery", "label a transition that lowers an agent's penetration free (default false)",
       o.recovery...);
     f("threads", "worker threads (0: all cores)", o.threads...);
