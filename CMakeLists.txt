@@ -59,6 +59,9 @@ add_library(camx_core
   core/mlp_cam.cc
   core/single_cam.cc
   core/scenario.cc
+  core/task.cc
+  core/navigation_task.cc
+  core/chase_task.cc
 )
 target_include_directories(camx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(camx_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json yaml-cpp)
@@ -102,9 +105,28 @@ add_library(camx_render
 )
 target_link_libraries(camx_render PUBLIC camx_envs camx_core PRIVATE PkgConfig::RENDER_DEPS nlohmann_json::nlohmann_json)
 
-# cli: the camx command
-add_executable(camx cli/main.cc cli/common.cc cli/eval.cc cli/bench.cc cli/train.cc cli/sweep_file.cc cli/sweep.cc cli/render.cc cli/plot.cc cli/landscape.cc cli/single.cc)
-target_link_libraries(camx PRIVATE camx_render camx_envs camx_core cxxopts::cxxopts nlohmann_json::nlohmann_json yaml-cpp)
+# run: the orchestration of every subcommand (eval plans, sweeps with manifest, resume and
+# shards, training runs with checkpoints, figures, benchmarks), a library the tests link
+add_library(camx_run
+  cli/run/output.cc
+  cli/run/eval_plan.cc
+  cli/run/eval_run.cc
+  cli/run/single_run.cc
+  cli/run/train_run.cc
+  cli/run/sweep_file.cc
+  cli/run/sweep_run.cc
+  cli/run/landscape_run.cc
+  cli/run/render_run.cc
+  cli/run/plot_run.cc
+  cli/run/bench.cc
+)
+target_link_libraries(camx_run PUBLIC camx_render camx_envs camx_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+target_compile_definitions(camx_run PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# cli: the camx command, one file per subcommand (flags -> one call -> print)
+add_executable(camx cli/main.cc cli/flags.cc cli/eval.cc cli/train.cc cli/sweep.cc cli/render.cc
+  cli/plot.cc cli/landscape.cc cli/bench.cc)
+target_link_libraries(camx PRIVATE camx_run cxxopts::cxxopts)
 target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -1,181 +1,88 @@
-#include "cli/landscape.h"
-
-#include <chrono>
-#include <cmath>
+// `camx landscape SCENARIO.yaml --out FILE.png`: phi of one agent over a 2-D slice of its
+// actions or state (cli/run/landscape_run.h).
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 
-#include "cli/common.h"
-#include "cli/eval.h"
-#include "cli/single.h"
-#include "core/landscape.h"
-#include "render/landscape_view.h"
+#include "cli/commands.h"
+#include "cli/flags.h"
+#include "cli/run/landscape_run.h"
 
 namespace camx::cli {
 
 namespace {
 
-int bad(const std::string& msg) {
-  std::cerr << "camx landscape: " << msg << "\n";
-  return 2;
-}
-
-// "a3", built by appending (GCC 12 warns falsely about "a" + std::to_string(i))
-std::string action_index_name(int i) {
-  std::string s = "a";
-  s += std::to_string(i);
-  return s;
-}
-
-// an axis by name: an action ("turn" or "a0") or a state variable ("theta"), with its default
-// range (actions over [-1, 1]; state offsets of +-pi for angles, +-0.5 otherwise)
-Result<LandscapeAxis> axis_named(const EnvSpec& spec, const std::string& name) {
-  LandscapeAxis ax;
-  ax.name = name;
-  for (int i = 0; i < spec.action_dim; ++i)
-    if (name == action_index_name(i) ||
-        (i < static_cast<int>(spec.action_names.size()) && name == spec.action_names[i])) {
-      ax.action = true;
-      ax.index = i;
-      return ax;
-    }
-  for (int i = 0; i < static_cast<int>(spec.state_names.size()); ++i)
-    if (name == spec.state_names[i]) {
-      ax.action = false;
-      ax.index = i;
-      const bool angle = name == "theta" || name == "psi" || name == "phi";
-      ax.lo = angle ? -3.14159265f : -0.5f;
-      ax.hi = -ax.lo;
-      return ax;
-    }
-  std::string names;
-  for (int i = 0; i < spec.action_dim; ++i)
-    names += (names.empty() ? "" : ", ") + (i < static_cast<int>(spec.action_names.size())
-                                                ? spec.action_names[i]
-                                                : action_index_name(i));
-  for (const auto& n : spec.state_names) names += ", " + n;
-  return Error{"'" + name + "' is not an action or state variable of env '" + spec.name + "' (" +
-               names + ")"};
-}
-
-std::string axis_label(const LandscapeAxis& ax) {
-  return ax.action ? ax.name + " (action)" : ax.name + " offset";
+// "lo,hi" => the pair
+std::optional<std::pair<float, float>> take_range(const cxxopts::ParseResult& r,
+                                                  const std::string& name) {
+  if (!r.count(name)) return std::nullopt;
+  const std::string t = r[name].as<std::string>();
+  float lo = 0, hi = 0;
+  char tail = 0;
+  if (std::sscanf(t.c_str(), "%f,%f%c", &lo, &hi, &tail) != 2 || !(hi > lo))
+    throw FlagError{"--" + name + ": expected lo,hi with lo < hi, got '" + t + "'"};
+  return std::pair{lo, hi};
 }
 
 }  // namespace
 
-int run_landscape(const LandscapeArgs& a) {
-  if (a.grid < 2 || a.grid > 2001)
-    return bad("--grid must be in [2, 2001], got " + std::to_string(a.grid));
-  if (a.step < 0 || a.agent < 0 || a.case_index < 0)
-    return bad("--case, --step and --agent must be >= 0");
-  if (a.width < 200 || a.height < 150 || a.width > 8192 || a.height > 8192)
-    return bad("--width/--height must be in [200, 8192] x [150, 8192]");
-  EvalArgs ea;
-  ea.scenario = a.scenario;
-  ea.flags.cases = a.case_index + 1;
-  if (const SingleWorld* w = single_world_of(ea)) return run_single_maps(a, *w);
-  auto planned = plan_eval(ea);
-  if (!planned) return bad(planned.error().message);
-  EvalPlan& plan = *planned;
-  if (!plan.needs_model)
-    return bad(a.scenario + ": the method '" + plan.method + "' has no CAM to draw");
-  const EnvSpec& spec = plan.env->spec();
-
-  LandscapeSpec ls;
-  auto xa = axis_named(spec, a.x.value_or(spec.action_names.empty() ? "a0" : spec.action_names[0]));
-  if (!xa) return bad("--x-axis: " + xa.error().message);
-  std::string ydefault =
-      spec.action_dim >= 2
-          ? (spec.action_names.size() > 1 ? spec.action_names[1] : action_index_name(1))
-      : spec.state_dim > spec.pos_dim ? spec.state_names.at(spec.pos_dim)
-                                      : "";
-  auto ya = axis_named(spec, a.y.value_or(ydefault));
-  if (!ya) return bad("--y-axis: " + ya.error().message);
-  ls.x = *xa;
-  ls.y = *ya;
-  if (a.x_range) std::tie(ls.x.lo, ls.x.hi) = *a.x_range;
-  if (a.y_range) std::tie(ls.y.lo, ls.y.hi) = *a.y_range;
-  ls.nx = ls.ny = a.grid;
-  ls.agent = a.agent;
-  ls.action.assign(spec.action_dim, 0.0f);
-  ls.decompose = a.decompose && plan.config.policy.method == Method::kCam;
-  ls.limits = plan.config.policy.limits;
-  ls.case_seed = plan.config.seed + static_cast<uint64_t>(a.case_index);
-  if (a.agent >= plan.config.scene.agents)
-    return bad("--agent " + std::to_string(a.agent) + " is not in the scene (" +
-               std::to_string(plan.config.scene.agents) + " agents)");
-
-  // the state at the step: the episode run to it (or its last state, if it ends before)
-  plan.config.max_steps = std::max(1, a.step);
-  auto trace = record_case(plan, a.case_index);
-  if (!trace) return bad(trace.error().message);
-  const EpisodeTrace& t = trace->trace;
-  const int state = std::min(a.step, t.states() - 1);
-  if (state < a.step && !a.quiet)
-    std::cerr << "camx landscape: the episode ends at step " << state << "; drawing that state\n";
-  auto scene = plan.env->make_scene(plan.config.scene, ls.case_seed);
-  if (!scene) return bad(scene.error().message);
-  Episode ep = std::move(*scene);
-  std::copy_n(t.state.begin() + static_cast<ptrdiff_t>(state) * t.state_dim * t.n_agents,
-              static_cast<size_t>(t.state_dim) * t.n_agents, ep.state.begin());
-  ls.step = state;
-
-  const auto t0 = std::chrono::steady_clock::now();
-  auto land = cam_landscape(*plan.env, plan.cam, ep, ls);
-  if (!land) return bad(land.error().message);
-  const auto t1 = std::chrono::steady_clock::now();
-
-  auto ren = render::Renderer::create(a.width, a.height, 4);
-  if (!ren) return bad(ren.error().message);
-  render::LandscapeLabels lab;
-  lab.level = a.level;
-  char title[256], sub[256];
-  std::snprintf(title, sizeof title, "%s CAM landscape: agent %d at step %d", spec.name.c_str(),
-                a.agent, state);
-  std::snprintf(
-      sub, sizeof sub,
-      "%s, %d agents, case %d (seed %llu); %d edges, min over %d subgraph%s; %d x %d grid; "
-      "admissible: \xcf\x86 > %g",
-      plan.setting.c_str(), plan.config.scene.agents, a.case_index,
-      static_cast<unsigned long long>(ls.case_seed), land->edges, land->subgraphs,
-      land->subgraphs == 1 ? "" : "s", land->nx, land->ny, static_cast<double>(plan.cam.threshold));
-  lab.title = title;
-  lab.subtitle = sub;
-  lab.xlabel = axis_label(ls.x);
-  lab.ylabel = axis_label(ls.y);
-  render::Scene s(a.width, a.height);
-  render::landscape_scene(*land, lab, **ren, s);
-  render::Image img;
-  (*ren)->render(s, img);
-  const auto t2 = std::chrono::steady_clock::now();
-  if (Status st = render::write_png(img, a.out); !st) {
-    std::cerr << "camx landscape: " << st.error().message << "\n";
-    return 1;
+int landscape_main(int argc, char** argv) {
+  cxxopts::Options opts("camx landscape",
+                        "Draw phi of one agent over a 2-D slice of actions or its state.");
+  opts.positional_help("SCENARIO.yaml");
+  opts.add_options()("scenario", "an eval scenario file (env, setting, agents, model, seed)",
+                     cxxopts::value<std::string>())(
+      "out", "PNG file", cxxopts::value<std::string>())("case", "the scenario's case (default 0)",
+                                                        cxxopts::value<std::string>())(
+      "step", "the step of the episode (default 0)", cxxopts::value<std::string>())(
+      "agent", "the agent (default 0)", cxxopts::value<std::string>())(
+      "x-axis",
+      "x axis: an action (a0, or its name) or a state variable (default the first action)",
+      cxxopts::value<std::string>())("y-axis",
+                                     "y axis (default the second action, else the heading)",
+                                     cxxopts::value<std::string>())(
+      "x-range", "lo,hi of the x axis", cxxopts::value<std::string>())(
+      "y-range", "lo,hi of the y axis", cxxopts::value<std::string>())(
+      "grid", "points per axis (default 101)", cxxopts::value<std::string>())(
+      "level", "the contour drawn (default 0)", cxxopts::value<std::string>())(
+      "no-decomp", "score the whole graph as one subgraph")("csv", "also write the grid as CSV",
+                                                            cxxopts::value<std::string>())(
+      "width", "image width (default 1200)", cxxopts::value<std::string>())(
+      "height", "image height (default 900)", cxxopts::value<std::string>())(
+      "quiet", "no messages")("h,help", "show this help");
+  opts.parse_positional({"scenario"});
+  cxxopts::ParseResult r;
+  if (const int code = parse_or_exit(opts, "landscape", argc, argv, r)) return code < 0 ? 0 : code;
+  if (!r.count("scenario") || !r.count("out"))
+    return fail("landscape", "usage: camx landscape SCENARIO.yaml --out FILE.png");
+  run::LandscapeRequest a;
+  a.scenario = r["scenario"].as<std::string>();
+  a.out = r["out"].as<std::string>();
+  try {
+    std::optional<int> step;
+    std::optional<double> level;
+    take(r, "step", step);
+    take(r, "level", level);
+    take(r, "x-axis", a.x);
+    take(r, "y-axis", a.y);
+    take(r, "csv", a.csv);
+    a.x_range = take_range(r, "x-range");
+    a.y_range = take_range(r, "y-range");
+    a.case_index = take_or(r, "case", 0);
+    a.step = step.value_or(0);
+    a.step_given = step.has_value();
+    a.level_given = level.has_value();
+    a.agent = take_or(r, "agent", 0);
+    a.grid = take_or(r, "grid", 101);
+    a.width = take_or(r, "width", a.width);
+    a.height = take_or(r, "height", a.height);
+    a.level = static_cast<float>(level.value_or(0.0));
+  } catch (const FlagError& e) {
+    return fail("landscape", e.message);
   }
-  if (a.csv) {
-    std::string text = ls.x.name + "," + ls.y.name + ",phi\n", err;
-    char row[96];
-    for (int j = 0; j < land->ny; ++j)
-      for (int i = 0; i < land->nx; ++i) {
-        std::snprintf(row, sizeof row, "%.6f,%.6f,%.6f\n", land->xs[i], land->ys[j],
-                      land->phi[static_cast<size_t>(j) * land->nx + i]);
-        text += row;
-      }
-    if (!write_atomic(*a.csv, text, err)) {
-      std::cerr << "camx landscape: " << err << "\n";
-      return 1;
-    }
-  }
-  const double ms_phi = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  const double ms_draw = std::chrono::duration<double, std::milli>(t2 - t1).count();
-  std::printf(
-      "wrote %s (phi in [%.3f, %.3f], %d subgraphs; %d actions scored in %.0f ms, drawn in %.0f "
-      "ms)\n",
-      a.out.c_str(), land->min, land->max, land->subgraphs, land->nx * land->ny, ms_phi, ms_draw);
-  return 0;
+  a.decompose = r.count("no-decomp") == 0;
+  Terminal term("landscape", r.count("quiet") > 0);
+  std::string report;
+  const run::RunStatus st = run::run_landscape(a, term.hooks(), report);
+  return term.finish(st, report);
 }
 
 }  // namespace camx::cli

@@ -91,7 +91,8 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   std::vector<uint8_t> danger(N), at_goal(N);              // (N)
   SwarmGraph graph;
   EnvScratch env_scratch;
-  EpisodeTally tally(N);
+  const Task& task = cfg.task ? *cfg.task : navigation_task();
+  std::unique_ptr<TaskEpisode> goal = task.start(ep);
 
   std::shared_ptr<EpisodeTrace> trace;
   if (cfg.record) {
@@ -104,6 +105,7 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     trace->goal = ep.goal;
     trace->obstacle = ep.obstacle;
     trace->slot = ep.slot;
+    trace->chase = task.goals_are_agents();
   }
   auto keep = [&] {
     if (!trace) return;
@@ -111,37 +113,14 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     trace->danger.insert(trace->danger.end(), danger.begin(), danger.end());
     trace->at_goal.insert(trace->at_goal.end(), at_goal.begin(), at_goal.end());
   };
-  // chasing: goals follow the chased agents; d = each agent's distance to its target
-  const int P = ep.pos_dim;
-  std::vector<float> dist(cfg.chase ? N : 0);
-  double chase_reward = 0;
-  int64_t chase_dangers = 0;
-  auto chase_goals = [&] {
-    for (int d = 0; d < P; ++d)
-      for (int i = 0; i < N; ++i)
-        ep.goal[static_cast<size_t>(d) * N + i] = ep.var(d)[(i + N - 1) % N];
-  };
-  auto chase_dist = [&](int i) {
-    float s2 = 0;
-    for (int d = 0; d < P; ++d) {
-      const float e = ep.var(d)[i] - ep.goal_dim(d)[i];
-      s2 += e * e;
-    }
-    return std::sqrt(s2);
-  };
-  if (cfg.chase) {
-    chase_goals();
-    for (int i = 0; i < N; ++i) dist[i] = chase_dist(i);
-    if (trace) trace->chase = true;
-  }
+  goal->place_goals(ep);
   env.check(ep, danger.data(), at_goal.data(), env_scratch);
-  bool done = tally.observe(danger.data(), at_goal.data());
-  if (cfg.chase) done = false;
+  bool done = goal->observe(ep, 0, danger.data(), at_goal.data());
   keep();
   int steps = 0;
   while (!done && steps < cfg.max_steps) {
     if (progress && progress->stop.load(std::memory_order_relaxed)) break;
-    // state => graphs => actions (agents in parallel) => next state => checks
+    // state => graphs => actions (agents in parallel) => next state => goals => checks
     env.build_graph(ep, graph, env_scratch);
     const int blocks = (N + kAgentBlock - 1) / kAgentBlock;
     for_each_index(blocks, [&](int b, int worker) {
@@ -151,23 +130,9 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     });
     env.step(ep, actions.data());
     ++steps;
-    if (cfg.chase) chase_goals();
+    goal->place_goals(ep);
     env.check(ep, danger.data(), at_goal.data(), env_scratch);
-    done = tally.observe(danger.data(), at_goal.data());
-    if (cfg.chase) {
-      // the step's progress towards the targets, clipped to [0, 2], less its dangers per agent
-      double progress_sum = 0;
-      int dangers = 0;
-      for (int i = 0; i < N; ++i) {
-        const float d = chase_dist(i);
-        progress_sum += std::clamp(dist[i] - d, 0.0f, 2.0f);
-        dist[i] = d;
-        dangers += danger[i];
-      }
-      chase_reward += progress_sum / N - static_cast<double>(dangers) / N;
-      chase_dangers += dangers;
-      done = false;
-    }
+    done = goal->observe(ep, steps, danger.data(), at_goal.data());
     keep();
     if (progress) progress->agent_steps.fetch_add(N, std::memory_order_relaxed);
   }
@@ -177,14 +142,7 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   r.agents = N;
   r.obstacles = ep.n_obstacles;
   r.steps = steps;
-  r.metrics = tally.finish();
-  if (cfg.chase && steps > 0) {
-    // safety over steps 1 .. T, the chase reward (SPEC section 6)
-    r.metrics.collisions = chase_dangers;
-    r.metrics.safety_rate =
-        1.0 - static_cast<double>(chase_dangers) / (static_cast<double>(steps) * N);
-    r.metrics.reward = chase_reward;
-  }
+  r.metrics = goal->finish(steps);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.trace = std::move(trace);
   return r;

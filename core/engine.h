@@ -13,6 +13,7 @@
 #include "core/metrics.h"
 #include "core/policy.h"
 #include "core/result.h"
+#include "core/task.h"
 
 namespace camx {
 
@@ -24,9 +25,9 @@ struct EvalConfig {
   int max_steps = 512;
   int threads = 0;      // 0: all cores
   bool record = false;  // keep every state of each episode (EpisodeResult::trace)
-  // the chasing game (SPEC sections 5 and 6): agent i's goal is agent (i - 1) mod N's position,
-  // re-set before and after every step; exactly max_steps steps; chase metrics
-  bool chase = false;
+  // what the agents are after: how goals move, the metrics, when an episode ends (null:
+  // navigation; task_of_setting(scene.setting) gives the setting's)
+  const Task* task = nullptr;
 };
 
 // Every state of one episode (for rendering): the scene, then per state the agents' variables

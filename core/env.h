@@ -14,6 +14,9 @@
 
 namespace camx {
 
+// how frames draw an env's episodes: agents in the plane, agents in a volume, robot arms
+enum class EnvView { kPlanar, kVolume, kArms };
+
 struct EnvSpec {
   std::string name;
   int state_dim = 0;   // per-agent state variables
@@ -29,6 +32,16 @@ struct EnvSpec {
   std::vector<std::string> action_names;  // (action_dim)
   bool one_agent_per_subgraph = false;     // decomposition keeps one agent edge per subgraph
                                            // (UR5: one other arm)
+  // what the rest of camx asks of an env instead of comparing its name
+  EnvView view = EnvView::kPlanar;
+  bool positions_as_state = true;     // state rows 0 .. pos_dim-1 are a position on the map, so
+                                      // baselines that work on positions apply
+  std::string state_kind = "positions";  // what the state is, for messages ("joint angles")
+  bool measures_penetration = false;  // penetration() is implemented (recovery labels)
+  bool robot_description = false;     // takes a robot description file (--urdf)
+  std::string default_setting = "mixed";     // of an evaluation
+  std::string validation_setting = "train";  // of a training run's validation
+  std::vector<std::string> settings;         // every setting it has, for messages
 };
 
 // What a scene is drawn from; every scene is a pure function of (SceneParams, case seed).
@@ -41,6 +54,13 @@ struct SceneParams {
   int min_obstacles = -1;      // >= 0: sample in doubling rounds until this many exist (static)
   int min_dist = 1;            // goal distance bounds in cell indices
   int max_dist = -1;           // < 0: unbounded
+};
+
+// what a run in a setting uses when it is not told otherwise
+struct RunDefaults {
+  int agents = 64;
+  int candidates = 2000;
+  int max_steps = 512;
 };
 
 struct Episode {
@@ -74,6 +94,14 @@ class Env {
  public:
   virtual ~Env() = default;
   virtual const EnvSpec& spec() const = 0;
+
+  // a setting's scene distribution (agents <= 0: the setting's default; obstacles: the static
+  // setting's count, -1 elsewhere), or why the env has no such setting
+  virtual Result<SceneParams> setting_params(const std::string& setting, int agents,
+                                             int obstacles) const = 0;
+
+  // a run's defaults in a setting (agents, candidates, step limit)
+  virtual RunDefaults defaults(const std::string& setting) const = 0;
 
   // (params, case seed) => a fresh episode, or why it cannot be generated
   virtual Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const = 0;

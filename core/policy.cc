@@ -27,6 +27,22 @@ Result<Method> parse_method(const std::string& name) {
   return Error{"unknown method '" + name + "' (expected cam, cam-nodecomp, greedy or potential-field)"};
 }
 
+Status method_applies(Method m, const EnvSpec& spec) {
+  if (m == Method::kPotentialField && !spec.positions_as_state)
+    return Error{"the potential-field baseline works on positions; the " + spec.name +
+                 " env's state is " + spec.state_kind + " (use greedy or a CAM)"};
+  return Ok{};
+}
+
+Status model_fits_env(const CamModel& m, const EnvSpec& spec) {
+  if (m.env == spec.name && m.edge_dim == spec.edge_dim && m.action_dim == spec.action_dim)
+    return Ok{};
+  return Error{"was trained for env '" + m.env + "' (edge_dim " + std::to_string(m.edge_dim) +
+               ", action_dim " + std::to_string(m.action_dim) + "), not for '" + spec.name +
+               "' (edge_dim " + std::to_string(spec.edge_dim) + ", action_dim " +
+               std::to_string(spec.action_dim) + ")"};
+}
+
 void sample_candidates(uint64_t case_seed, int agent, int step, int n, int action_dim,
                        float* out) {
   Stream rng(case_seed, 0, agent, step, StreamPurpose::kCandidates);

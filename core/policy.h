@@ -21,6 +21,11 @@ const char* method_name(Method m);
 Result<Method> parse_method(const std::string& name);
 // the method scores candidates with a CAM (and so needs a model)
 inline bool uses_model(Method m) { return m == Method::kCam || m == Method::kCamNoDecomp; }
+// whether a method works in an env (the potential field needs positions as state), else why not
+Status method_applies(Method m, const EnvSpec& spec);
+// whether a CAM was trained for an env (its name, edge and action dimensions), else
+// "was trained for env 'drone' (edge_dim 20, action_dim 4), not for 'car' (...)"
+Status model_fits_env(const CamModel& model, const EnvSpec& spec);
 
 struct PolicyConfig {
   Method method = Method::kCam;

@@ -1,6 +1,6 @@
 // The single-agent worlds (SPEC section 5): one agent among fixed axis-aligned rectangles on
 // the map [-2, 2]^2, no graph; the CAM is an MLP on the state's features and the action
-// (core/mlp_cam.h). Implementations live in envs/single_worlds.cc.
+// (core/mlp_cam.h). The worlds live in envs/single_worlds.h, their table in envs/registry.h.
 #pragma once
 
 #include <string>
@@ -48,9 +48,5 @@ class SingleWorld {
   // a uniform collision-free point of the map
   void free_point(Stream& rng, float* p) const;
 };
-
-// the world of that name ("point", "dubins-single"), or nullptr
-const SingleWorld* find_single_world(const std::string& name);
-const std::vector<std::string>& single_world_names();
 
 }  // namespace camx

@@ -11,6 +11,7 @@
 namespace camx {
 
 CarEnv::CarEnv() {
+  swarm_spec(spec_);
   spec_.name = "car";
   spec_.state_dim = 3;
   spec_.pos_dim = 2;

@@ -2,10 +2,11 @@
 #pragma once
 
 #include "core/env.h"
+#include "envs/swarm_scene.h"
 
 namespace camx {
 
-class CarEnv : public Env {
+class CarEnv : public SwarmEnv {
  public:
   // state variables (rows of Episode::state)
   enum Var { kX = 0, kY = 1, kTheta = 2 };

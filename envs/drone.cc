@@ -21,7 +21,9 @@ float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v
 }  // namespace
 
 DroneEnv::DroneEnv() {
+  swarm_spec(spec_);
   spec_.name = "drone";
+  spec_.view = EnvView::kVolume;
   spec_.state_dim = 9;
   spec_.pos_dim = 3;
   spec_.action_dim = 4;

@@ -6,10 +6,11 @@
 #include <array>
 
 #include "core/env.h"
+#include "envs/swarm_scene.h"
 
 namespace camx {
 
-class DroneEnv : public Env {
+class DroneEnv : public SwarmEnv {
  public:
   enum Var { kX, kY, kZ, kVx, kVy, kVz, kRoll, kPitch, kYaw };
   static constexpr int kSubsteps = 10;

@@ -19,6 +19,7 @@ float clamp1(float a) { return a < -1.0f ? -1.0f : (a > 1.0f ? 1.0f : a); }
 }  // namespace
 
 DubinsEnv::DubinsEnv() {
+  swarm_spec(spec_);
   spec_.name = "dubins";
   spec_.state_dim = 4;
   spec_.pos_dim = 2;

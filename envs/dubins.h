@@ -3,10 +3,11 @@
 #pragma once
 
 #include "core/env.h"
+#include "envs/swarm_scene.h"
 
 namespace camx {
 
-class DubinsEnv : public Env {
+class DubinsEnv : public SwarmEnv {
  public:
   enum Var { kX = 0, kY = 1, kV = 2, kTheta = 3 };
   static constexpr float kTurn = 0.2f;    // heading change per unit turn action

@@ -5,13 +5,14 @@
 #include "envs/car.h"
 #include "envs/drone.h"
 #include "envs/dubins.h"
+#include "envs/single_worlds.h"
 #include "envs/ur5.h"
 
 namespace camx {
 
 namespace {
 
-const std::vector<std::unique_ptr<Env>>& table() {
+const std::vector<std::unique_ptr<Env>>& swarm_table() {
   static const std::vector<std::unique_ptr<Env>> envs = [] {
     std::vector<std::unique_ptr<Env>> v;
     v.push_back(std::make_unique<CarEnv>());
@@ -25,17 +26,80 @@ const std::vector<std::unique_ptr<Env>>& table() {
 
 }  // namespace
 
-const Env* find_env(const std::string& name) {
-  for (const auto& e : table()) {
-    if (e->spec().name == name) return e.get();
-  }
+const std::vector<World>& worlds() {
+  static const std::vector<World> table = [] {
+    std::vector<World> t;
+    for (const auto& e : swarm_table()) t.push_back({e->spec().name, e.get(), nullptr});
+    for (const SingleWorld* w : {&point_world(), &dubins_single_world()})
+      t.push_back({w->name, nullptr, w});
+    return t;
+  }();
+  return table;
+}
+
+const World* find_world(const std::string& name) {
+  for (const World& w : worlds())
+    if (w.name == name) return &w;
   return nullptr;
+}
+
+std::string world_names_text() {
+  std::string names;
+  for (const World& w : worlds()) names += (names.empty() ? "" : ", ") + w.name;
+  return names;
+}
+
+const Env* find_env(const std::string& name) {
+  const World* w = find_world(name);
+  return w ? w->swarm : nullptr;
 }
 
 std::vector<std::string> env_names() {
   std::vector<std::string> names;
-  for (const auto& e : table()) names.push_back(e->spec().name);
+  for (const World& w : worlds())
+    if (w.swarm) names.push_back(w.name);
   return names;
+}
+
+const SingleWorld* find_single_world(const std::string& name) {
+  const World* w = find_world(name);
+  return w ? w->single : nullptr;
+}
+
+Result<std::shared_ptr<const Robot>> load_env_robot(const Env& env, const std::string& urdf,
+                                                    const std::string& package_path,
+                                                    std::vector<std::string>* warnings) {
+  if (!env.spec().robot_description) {
+    std::string with;
+    for (const auto& e : swarm_table())
+      if (e->spec().robot_description) with += (with.empty() ? "" : ", ") + e->spec().name;
+    return Error{"--urdf and --package-path apply to the " + with + " env only (env '" +
+                 env.spec().name + "')"};
+  }
+  std::vector<std::string> dirs;
+  for (size_t b = 0; b <= package_path.size();) {
+    const size_t e = std::min(package_path.find(':', b), package_path.size());
+    if (e > b) dirs.push_back(package_path.substr(b, e - b));
+    b = e + 1;
+  }
+  auto robot = load_robot(urdf, dirs, ur5::kDof, warnings);
+  if (!robot) return robot.error();
+  return std::shared_ptr<const Robot>(std::make_shared<Robot>(std::move(*robot)));
+}
+
+Result<std::shared_ptr<const Env>> env_with_robot(const Env& env, const std::string& urdf,
+                                                  const std::string& package_path,
+                                                  std::vector<std::string>* warnings) {
+  auto robot = load_env_robot(env, urdf, package_path, warnings);
+  if (!robot) return robot.error();
+  return std::shared_ptr<const Env>(std::make_shared<Ur5Env>(*robot));
+}
+
+std::shared_ptr<const Robot> env_robot(const Env& env) {
+  const auto* arms = dynamic_cast<const Ur5Env*>(&env);
+  if (!arms) return nullptr;
+  auto r = arms->robot();
+  return r ? *r : nullptr;
 }
 
 }  // namespace camx

@@ -1,15 +1,50 @@
-// The table of environments.
+// The one table of worlds camx runs: the swarm envs (egocentric graphs, a CAM GNN) and the
+// single-agent worlds (no graph, an MLP CAM). Everything else finds an env here by name and then
+// asks it (its spec and virtuals); nothing outside envs/ compares env names or casts envs.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/env.h"
+#include "core/result.h"
+#include "core/single_world.h"
+#include "envs/robot.h"
 
 namespace camx {
 
-// the env of that name, or null
+// one row of the table: exactly one of swarm and single is set
+struct World {
+  std::string name;
+  const Env* swarm = nullptr;
+  const SingleWorld* single = nullptr;
+};
+
+// every world, swarm envs first, in the order help texts list them
+const std::vector<World>& worlds();
+// the world of that name, or null
+const World* find_world(const std::string& name);
+// "car, dubins, drone, ur5, point, dubins-single"
+std::string world_names_text();
+
+// the swarm env of that name, or null
 const Env* find_env(const std::string& name);
 std::vector<std::string> env_names();
+// the single-agent world of that name, or null
+const SingleWorld* find_single_world(const std::string& name);
+
+// the env with the robot description of a URDF (package:// URIs searched in package_path,
+// ':'-separated) instead of its built-in one; warnings about the description are added to
+// `warnings`; an error for envs without a robot description (EnvSpec::robot_description)
+Result<std::shared_ptr<const Env>> env_with_robot(const Env& env, const std::string& urdf,
+                                                  const std::string& package_path,
+                                                  std::vector<std::string>* warnings);
+// a robot description for an env that takes one (loaded for drawing without an env)
+Result<std::shared_ptr<const Robot>> load_env_robot(const Env& env, const std::string& urdf,
+                                                    const std::string& package_path,
+                                                    std::vector<std::string>* warnings);
+// the description an env's frames draw (null for envs without one, or when it cannot load)
+std::shared_ptr<const Robot> env_robot(const Env& env);
 
 }  // namespace camx

@@ -1,4 +1,4 @@
-// The point world and the single-agent dynamic Dubins (core/single_world.h).
+// The point world and the single-agent dynamic Dubins (core/single_world.h, envs/single_worlds.h).
 //
 // SPEC gives the point world's start (0, -1.7), goal (0, 1.7) and "three rectangles" but not
 // their sizes; camx's layout: two bars at y = -0.5 leaving a gap of 0.5 around x = 0, and a
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/single_world.h"
+#include "envs/single_worlds.h"
 #include "envs/dubins.h"
 
 namespace camx {
@@ -135,17 +135,14 @@ void SingleWorld::free_point(Stream& rng, float* p) const {
   p[1] = x[1];
 }
 
-const SingleWorld* find_single_world(const std::string& name) {
-  static const PointWorld point;
-  static const DubinsSingleWorld dubins;
-  if (name == point.name) return &point;
-  if (name == dubins.name) return &dubins;
-  return nullptr;
+const SingleWorld& point_world() {
+  static const PointWorld w;
+  return w;
 }
 
-const std::vector<std::string>& single_world_names() {
-  static const std::vector<std::string> names = {"point", "dubins-single"};
-  return names;
+const SingleWorld& dubins_single_world() {
+  static const DubinsSingleWorld w;
+  return w;
 }
 
 }  // namespace camx

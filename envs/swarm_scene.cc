@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <numeric>
 
-#include "envs/ur5.h"
 
 namespace camx {
 
@@ -69,7 +68,6 @@ class ObstacleSet {
 
 Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setting, int agents,
                                    int obstacles) {
-  if (spec.name == "ur5") return ur5::setting_params(setting, agents);
   SceneParams p;
   p.setting = setting;
   p.min_dist = spec.min_goal_dist;
@@ -107,6 +105,18 @@ Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setti
                  "' (expected train, static, dynamic, mixed or chase)"};
   }
   return p;
+}
+
+RunDefaults SwarmEnv::defaults(const std::string& setting) const {
+  RunDefaults d;
+  d.agents = setting == "static" || setting == "train" ? 3 : 64;
+  d.max_steps = setting == "chase" ? 256 : 512;
+  return d;
+}
+
+void SwarmEnv::swarm_spec(EnvSpec& s) {
+  s.measures_penetration = true;
+  s.settings = {"train", "static", "dynamic", "mixed", "chase"};
 }
 
 Episode assemble_episode(int state_dim, int pos_dim, std::vector<float> state,

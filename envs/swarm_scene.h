@@ -18,9 +18,25 @@ struct SwarmLayout {
   std::vector<float> obs_x, obs_y;      // (M)
 };
 
-// the paper's settings for an env: train, static (obstacles = d), dynamic, mixed
+// the paper's settings of a swarm env: train, static (obstacles = d), dynamic, mixed, chase
 Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setting, int agents,
                                    int obstacles);
+
+// The swarm envs (car, dubins, drone): the settings above, their defaults, penetration measured.
+class SwarmEnv : public Env {
+ public:
+  Result<SceneParams> setting_params(const std::string& setting, int agents,
+                                     int obstacles) const override {
+    return camx::setting_params(spec(), setting, agents, obstacles);
+  }
+  // 3 agents in the static and training settings, else 64; 2000 candidates; 256 steps in the
+  // chasing game (its T), else 512
+  RunDefaults defaults(const std::string& setting) const override;
+
+ protected:
+  // the spec fields every swarm env shares
+  static void swarm_spec(EnvSpec& spec);
+};
 
 // Checks params against the map (agents fit, sizes positive) before any scene is drawn.
 Status validate_scene_params(const SceneParams& p);

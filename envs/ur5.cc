@@ -85,25 +85,22 @@ namespace {
 
 float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-std::shared_ptr<const Robot> builtin_robot(std::string& error) {
-  auto r = load_robot(ur5::builtin_urdf(), {}, ur5::kDof);
-  if (!r) {
-    error = r.error().message;
-    return nullptr;
+// the joint limits of a description (wide ones without it)
+void set_limits(const Robot* robot, float* lower, float* upper) {
+  for (int k = 0; k < ur5::kDof; ++k) {
+    lower[k] = -6.2831853f;
+    upper[k] = 6.2831853f;
   }
-  return std::make_shared<const Robot>(std::move(*r));
+  if (robot)
+    for (int k = 0; k < ur5::kDof; ++k) {
+      const RobotJoint& j = robot->joints[robot->controlled[k]];
+      lower[k] = static_cast<float>(std::max(j.lower, -1e6));
+      upper[k] = static_cast<float>(std::min(j.upper, 1e6));
+    }
 }
 
-}  // namespace
-
-Ur5Env::Ur5Env() {
-  robot_ = builtin_robot(error_);
-  setup();
-}
-
-Ur5Env::Ur5Env(std::shared_ptr<const Robot> robot) : robot_(std::move(robot)) { setup(); }
-
-void Ur5Env::setup() {
+EnvSpec ur5_spec() {
+  EnvSpec spec_;
   spec_.name = "ur5";
   spec_.state_dim = ur5::kDof;
   spec_.pos_dim = ur5::kDof;  // the goal is a joint configuration
@@ -114,16 +111,55 @@ void Ur5Env::setup() {
   spec_.state_names = {"pan", "lift", "elbow", "wrist_1", "wrist_2"};
   spec_.action_names = {"pan rate", "lift rate", "elbow rate", "wrist_1 rate", "wrist_2 rate"};
   spec_.one_agent_per_subgraph = true;
-  for (int k = 0; k < ur5::kDof; ++k) {
-    lower_[k] = -6.2831853f;
-    upper_[k] = 6.2831853f;
-  }
-  if (robot_)
-    for (int k = 0; k < ur5::kDof; ++k) {
-      const RobotJoint& j = robot_->joints[robot_->controlled[k]];
-      lower_[k] = static_cast<float>(std::max(j.lower, -1e6));
-      upper_[k] = static_cast<float>(std::min(j.upper, 1e6));
-    }
+  spec_.view = EnvView::kArms;
+  spec_.positions_as_state = false;
+  spec_.state_kind = "joint angles";
+  spec_.robot_description = true;
+  spec_.default_setting = "ur5";
+  spec_.validation_setting = "ur5";
+  spec_.settings = {"ur5", "train"};
+  return spec_;
+}
+
+}  // namespace
+
+Ur5Env::Ur5Env() : spec_(ur5_spec()) {}
+
+Ur5Env::Ur5Env(std::shared_ptr<const Robot> robot) : spec_(ur5_spec()) {
+  std::call_once(loaded_, [&] {
+    arm_.robot = std::move(robot);
+    set_limits(arm_.robot.get(), arm_.lower, arm_.upper);
+  });
+}
+
+const Ur5Env::Arm& Ur5Env::arm() const {
+  std::call_once(loaded_, [&] {
+    auto r = load_robot(ur5::builtin_urdf(), {}, ur5::kDof);
+    if (r)
+      arm_.robot = std::make_shared<const Robot>(std::move(*r));
+    else
+      arm_.error = r.error().message;
+    set_limits(arm_.robot.get(), arm_.lower, arm_.upper);
+  });
+  return arm_;
+}
+
+Result<std::shared_ptr<const Robot>> Ur5Env::robot() const {
+  const Arm& a = arm();
+  if (!a.robot) return Error{"the ur5 env has no robot description: " + a.error};
+  return a.robot;
+}
+
+Result<SceneParams> Ur5Env::setting_params(const std::string& setting, int agents, int) const {
+  return ur5::setting_params(setting, agents);
+}
+
+RunDefaults Ur5Env::defaults(const std::string& setting) const {
+  RunDefaults d;
+  d.agents = setting == "train" ? 2 : 4;
+  d.candidates = 20000;
+  d.max_steps = 256;
+  return d;
 }
 
 Episode Ur5Env::make_episode(const std::vector<int>& slots, const std::vector<float>& q,
@@ -146,7 +182,8 @@ Episode Ur5Env::make_episode(const std::vector<int>& slots, const std::vector<fl
 }
 
 Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) const {
-  if (!robot_) return Error{"the ur5 env has no robot description: " + error_};
+  auto desc = robot();
+  if (!desc) return desc.error();
   Stream rng(case_seed, 0, 0, 0, StreamPurpose::kScene);
   std::vector<int> slots;
   std::vector<float> q, g;
@@ -172,7 +209,7 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
   const int pair = static_cast<int>(rng.below(12));
   const int a = pair / 3, b = (a + 1 + pair % 3) % ur5::kArms;
   slots = {a, b};
-  ArmCollision coll(robot_, ur5::bases(), ur5::cubes());
+  ArmCollision coll(*desc, ur5::bases(), ur5::cubes());
   auto draw = [&](std::vector<float>& out) -> bool {
     double qd[2 * ur5::kDof];
     for (int attempt = 0; attempt < 10000; ++attempt) {
@@ -218,18 +255,20 @@ void Ur5Env::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch&) const {
 }
 
 void Ur5Env::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {
+  const Arm& m = arm();
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < ur5::kDof; ++k)
       pos[j * ur5::kDof + k] =
-          clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), lower_[k], upper_[k]);
+          clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), m.lower[k], m.upper[k]);
 }
 
 void Ur5Env::preference(const Episode& ep, int i, const float* a, int n, float* cost) const {
+  const Arm& m = arm();
   float next[ur5::kDof];
   for (int j = 0; j < n; ++j) {
     float c = 0;
     for (int k = 0; k < ur5::kDof; ++k) {
-      next[k] = clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), lower_[k], upper_[k]);
+      next[k] = clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), m.lower[k], m.upper[k]);
       const float d = next[k] - ep.goal_dim(k)[i];
       c += d * d;
     }
@@ -238,10 +277,11 @@ void Ur5Env::preference(const Episode& ep, int i, const float* a, int n, float* 
 }
 
 void Ur5Env::step(Episode& ep, const float* a) const {
+  const Arm& m = arm();
   for (int i = 0; i < ep.n_agents; ++i)
     for (int k = 0; k < ur5::kDof; ++k) {
       float& q = ep.var(k)[i];
-      q = clampf(q + kRate * clampf(a[i * ur5::kDof + k], -1, 1), lower_[k], upper_[k]);
+      q = clampf(q + kRate * clampf(a[i * ur5::kDof + k], -1, 1), m.lower[k], m.upper[k]);
     }
 }
 
@@ -253,7 +293,7 @@ void Ur5Env::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScra
   };
   const int n = ep.n_agents;
   if (!s.env_state)
-    s.env_state = std::make_shared<Worker>(Worker{ArmCollision(robot_, ur5::bases(), ur5::cubes()), {}});
+    s.env_state = std::make_shared<Worker>(Worker{ArmCollision(arm().robot, ur5::bases(), ur5::cubes()), {}});
   auto& w = *static_cast<Worker*>(s.env_state.get());
   w.q.resize(static_cast<size_t>(n) * ur5::kDof);
   for (int i = 0; i < n; ++i) {

@@ -2,6 +2,7 @@
 // and goals, and camx's built-in primitive description (scenarios/robots/ur5.urdf).
 #pragma once
 
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -39,13 +40,16 @@ namespace camx {
 class Ur5Env : public Env {
  public:
   static constexpr float kRate = 0.1f;
-  // the built-in primitive description, or a loaded one
+  // the built-in primitive description (loaded when first asked for), or a loaded one
   Ur5Env();
   explicit Ur5Env(std::shared_ptr<const Robot> robot);
   const EnvSpec& spec() const override { return spec_; }
-  const Robot* robot() const { return robot_.get(); }
-  const std::shared_ptr<const Robot>& robot_ptr() const { return robot_; }
-  const std::string& robot_error() const { return error_; }
+  // the arms' description, loaded on the first call (the built-in one from the source tree)
+  Result<std::shared_ptr<const Robot>> robot() const;
+  Result<SceneParams> setting_params(const std::string& setting, int agents,
+                                     int obstacles) const override;
+  // 4 arms (2 in training), 20000 candidates, 256 steps (SPEC sections 5 and 6)
+  RunDefaults defaults(const std::string& setting) const override;
   Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
   void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
@@ -61,11 +65,16 @@ class Ur5Env : public Env {
                               const std::vector<float>& g);
 
  private:
-  void setup();
+  // the description and the joint limits it gives, set once
+  struct Arm {
+    std::shared_ptr<const Robot> robot;
+    std::string error;
+    float lower[ur5::kDof], upper[ur5::kDof];
+  };
+  const Arm& arm() const;
   EnvSpec spec_;
-  std::shared_ptr<const Robot> robot_;
-  std::string error_;
-  float lower_[ur5::kDof], upper_[ur5::kDof];
+  mutable std::once_flag loaded_;
+  mutable Arm arm_;
 };
 
 }  // namespace camx

@@ -21,6 +21,13 @@ constexpr float kAgentRadius = 0.15f, kObstacleRadius = 0.15f, kGoalRadius = 0.3
 const Rgba kObstacle{0.11f, 0.20f, 0.50f, 1}, kBlack{0, 0, 0, 1}, kWhite{1, 1, 1, 1},
     kCollision{0.90f, 0.05f, 0.05f, 1}, kBorder{0.55f, 0.55f, 0.55f, 1};
 
+// how a trace's env is drawn (traces of an env camx does not know: by their dimensions)
+EnvView view_of(const EpisodeTrace& t, const std::string& env) {
+  const Env* e = find_env(env);
+  if (e) return e->spec().view;
+  return t.pos_dim == 3 ? EnvView::kVolume : EnvView::kPlanar;
+}
+
 // the state variable holding the heading of an env's agents ("theta"), -1 for none
 int heading_var(const std::string& env) {
   const Env* e = find_env(env);
@@ -165,19 +172,18 @@ std::shared_ptr<const MeshData> drawing_mesh(const std::shared_ptr<const MeshDat
   return out;
 }
 
-const Robot* builtin_arm() {
-  static const std::shared_ptr<const Robot> r = [] {
-    auto loaded = load_robot(ur5::builtin_urdf(), {}, ur5::kDof);
-    return loaded ? std::make_shared<const Robot>(std::move(*loaded)) : nullptr;
-  }();
-  return r.get();
+// the description the env draws by default (its built-in one)
+std::shared_ptr<const Robot> env_arm(const std::string& env) {
+  const Env* e = find_env(env);
+  return e ? env_robot(*e) : nullptr;
 }
 
 void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   const EpisodeTrace& t = f.trace;
   const int N = t.n_agents, D = t.state_dim;
   const float title_h = std::max(24.0f, static_cast<float>(o.height) * 0.06f);
-  const Robot* robot = o.robot ? o.robot.get() : builtin_arm();
+  const std::shared_ptr<const Robot> drawn = o.robot ? o.robot : env_arm(f.info.env);
+  const Robot* robot = drawn.get();
   // the paper's camera: PyBullet's yaw / pitch convention with z up
   const float d2r = 3.14159265f / 180.0f, dist = 1.1f, yaw = 12.0f * d2r, pitch = -37.6f * d2r;
   const Eigen::Vector3f target(0, 0, 0.7f);
@@ -270,8 +276,9 @@ void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   k = std::clamp(k, 0, K - 1);
   s = Scene(o.width, o.height);
   s.background = kWhite;
-  if (f.info.env == "ur5") return arm_frame(f, k, o, s);
-  if (t.pos_dim == 3 && !o.top_down) return swarm_frame_3d(f, k, o, s);
+  const EnvView view = view_of(t, f.info.env);
+  if (view == EnvView::kArms) return arm_frame(f, k, o, s);
+  if (view == EnvView::kVolume && !o.top_down) return swarm_frame_3d(f, k, o, s);
 
   // the map [0, size]^2 fitted below the title band, y up
   const float title_h = std::max(24.0f, static_cast<float>(o.height) * 0.06f);
@@ -352,7 +359,7 @@ Status each_frame(const TraceFile& f, const FrameOptions& o,
                   const std::function<void(int, int)>& progress, int first = 0, int last = -1) {
   // discs and lines carry their own anti-aliasing; top-down frames need no multisampling, the
   // arms' lit meshes do
-  auto r = Renderer::create(o.width, o.height, f.info.env == "ur5" ? 4 : 0);
+  auto r = Renderer::create(o.width, o.height, view_of(f.trace, f.info.env) == EnvView::kArms ? 4 : 0);
   if (!r) return r.error();
   Scene scene(o.width, o.height);
   Image img;

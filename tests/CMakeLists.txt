@@ -42,7 +42,7 @@ add_executable(camx_tests
   test_util.cc
 )
 target_include_directories(camx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(camx_tests PRIVATE camx_render camx_envs camx_core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(camx_tests PRIVATE camx_run camx_render camx_envs camx_core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(camx_tests PRIVATE
   CAMX_SHARED_DIR="${CAMX_SHARED_DIR}"
   CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -163,7 +163,7 @@ TEST(Engine, TheChasingGameFollowsTheChasedAgentsAndScoresProgress) {
   cfg.scene = *p;
   cfg.policy.method = Method::kGreedy;
   cfg.max_steps = 40;
-  cfg.chase = true;
+  cfg.task = &task_of_setting("chase");
   cfg.record = true;
   cfg.threads = 1;
   auto ep = car.make_scene(*p, 4);

@@ -9,6 +9,7 @@
 #include "core/single_cam.h"
 #include "core/single_world.h"
 #include "envs/dubins.h"
+#include "envs/registry.h"
 #include "test_util.h"
 
 namespace camx {

@@ -13,7 +13,7 @@ namespace camx {
 TEST(Ur5, EvaluationScenesStartAndEndAtTheFixedConfigurations) {
   const Env* env = find_env("ur5");
   ASSERT_NE(env, nullptr);
-  auto p = setting_params(env->spec(), "ur5", 4, -1);
+  auto p = env->setting_params("ur5", 4, -1);
   ASSERT_TRUE(p.ok()) << p.error().message;
   auto ep = env->make_scene(*p, 0);
   ASSERT_TRUE(ep.ok()) << ep.error().message;
@@ -33,20 +33,20 @@ TEST(Ur5, EvaluationScenesStartAndEndAtTheFixedConfigurations) {
   // 2 and 3 arms: subsets that differ between cases
   std::set<std::vector<int>> subsets;
   for (uint64_t seed = 0; seed < 30; ++seed) {
-    auto q = setting_params(env->spec(), "ur5", 2, -1);
+    auto q = env->setting_params("ur5", 2, -1);
     auto e2 = env->make_scene(*q, seed);
     ASSERT_TRUE(e2.ok());
     EXPECT_LT(e2->slot[0], e2->slot[1]);
     subsets.insert(e2->slot);
   }
   EXPECT_GT(subsets.size(), 3u);
-  EXPECT_FALSE(setting_params(env->spec(), "mixed", 4, -1).ok());
-  EXPECT_FALSE(setting_params(env->spec(), "ur5", 5, -1).ok());
+  EXPECT_FALSE(env->setting_params("mixed", 4, -1).ok());
+  EXPECT_FALSE(env->setting_params("ur5", 5, -1).ok());
 }
 
 TEST(Ur5, TrainingScenesUseOrderedPairsOfBasesWithCollisionFreeStartsAndGoals) {
   const Env* env = find_env("ur5");
-  auto p = setting_params(env->spec(), "train", 2, -1);
+  auto p = env->setting_params("train", 2, -1);
   ASSERT_TRUE(p.ok());
   std::set<std::pair<int, int>> pairs;
   EnvScratch s;

@@ -1,110 +1,31 @@
-#include "cli/single.h"
-
-#include <unistd.h>
+#include "cli/run/single_run.h"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 
-#include "cli/common.h"
+#include "cli/run/output.h"
 #include "core/scenario.h"
 #include "render/image.h"
 #include "render/renderer.h"
 #include "render/single_view.h"
 
-namespace camx::cli {
-
-namespace {
+namespace camx::run {
 
 namespace fs = std::filesystem;
 
-int bad(const std::string& who, const std::string& msg) {
-  std::cerr << "camx " << who << ": " << msg << "\n";
-  return 2;
-}
-
-// the world's name as file names write it: dubins-single => dubins_single
-std::string file_stem(const SingleWorld& w) {
-  std::string name = w.name;
-  for (char& c : name)
-    if (c == '-') c = '_';
-  return name;
-}
-
-}  // namespace
-
-const SingleWorld* single_world_of(const EvalArgs& a) {
-  auto o = merged_options(a);
-  return o && o->env ? find_single_world(*o->env) : nullptr;
-}
-
-Result<SinglePlan> plan_single(const EvalArgs& a, const SingleWorld& w) {
-  auto merged = merged_options(a);
-  if (!merged) return merged.error();
-  const EvalOptions& o = *merged;
-  const std::string where = a.scenario ? *a.scenario + ": " : "";
-  // the swarm keys have no meaning here: refuse them rather than ignore them
-  const std::pair<const char*, bool> swarm_keys[] = {
-      {"setting", o.setting.has_value()}, {"agents", o.agents.has_value()},
-      {"obstacles", o.obstacles.has_value()}, {"size", o.size.has_value()},
-      {"density", o.density.has_value()}, {"video", o.video.has_value()},
-      {"video_case", o.video_case.has_value()}};
-  for (const auto& [key, set] : swarm_keys)
-    if (set)
-      return Error{where + "key '" + key + "': the single-agent world " + w.name +
-                   " has one agent, a fixed map and no video (camx landscape draws its maps)"};
-  if (o.method && *o.method != "cam")
-    return Error{where + "key 'method': the single-agent world " + w.name +
-                 " runs its MLP CAM only (method cam), got '" + *o.method + "'"};
-  SinglePlan p;
-  p.world = &w;
-  p.cases = o.cases.value_or(100);
-  p.threads = o.threads.value_or(0);
-  p.options.candidates = o.candidates.value_or(2000);
-  p.options.max_steps = o.max_steps.value_or(256);
-  p.options.seed = o.seed.value_or(0);
-  p.options.invariance = true;
-  if (p.cases <= 0) return Error{"--cases must be a positive integer, got " + std::to_string(p.cases)};
-  if (p.options.candidates <= 0 || p.options.candidates > 1000000)
-    return Error{"--candidates must be in [1, 1000000], got " + std::to_string(p.options.candidates)};
-  if (p.options.max_steps <= 0)
-    return Error{"--max-steps must be a positive integer, got " + std::to_string(p.options.max_steps)};
-  if (p.threads < 0) return Error{"--threads must be >= 0, got " + std::to_string(p.threads)};
-  const bool is_default = !o.model;
-  p.model_path = o.model.value_or("scenarios/models/" + file_stem(w) + ".safetensors");
-  if (is_default && !fs::exists(p.model_path))
-    return Error{"the default model " + p.model_path + " is not there (it comes from `camx train " +
-                 "scenarios/train_" + file_stem(w) + ".yaml`); pass --model PATH"};
-  auto m = load_mlp_cam(p.model_path);
-  if (!m) return m.error();
-  if (m->env != w.name)
-    return Error{p.model_path + ": the model was trained for env '" + m->env + "', not '" + w.name + "'"};
-  if (m->p.input_dim != w.feature_dim || m->p.action_dim != w.action_dim)
-    return Error{p.model_path + ": input_dim " + std::to_string(m->p.input_dim) + " / action_dim " +
-                 std::to_string(m->p.action_dim) + " do not match env '" + w.name + "' (" +
-                 std::to_string(w.feature_dim) + " / " + std::to_string(w.action_dim) + ")"};
-  p.model = std::move(*m);
-  if (o.threshold && !std::isfinite(*o.threshold)) return Error{"--threshold must be a finite number"};
-  if (o.threshold) p.model.threshold = static_cast<float>(*o.threshold);
-  p.options.threshold = p.model.threshold;
-  p.out = o.out.value_or("runs/eval-" + w.name);
-  return p;
-}
-
-int run_single_eval(const EvalArgs& a, const SingleWorld& w) {
-  auto planned = plan_single(a, w);
-  if (!planned) return bad("eval", planned.error().message);
-  const SinglePlan& p = *planned;
+RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::string& report) {
+  const SingleEval& p = *plan.single;
+  const SingleWorld& w = *p.world;
   std::error_code ec;
-  fs::create_directories(p.out, ec);
-  if (ec) return bad("eval", "cannot create the output directory " + p.out + ": " + ec.message());
-  if (!a.quiet)
-    std::cerr << "camx eval: env " << w.name << " (single agent), model " << p.model_path << ", "
-              << p.cases << " trajectories, " << p.options.candidates << " candidates\n";
+  fs::create_directories(plan.out, ec);
+  if (ec) return bad_input("cannot create the output directory " + plan.out + ": " + ec.message());
+  hooks.say("env " + w.name + " (single agent), model " + p.model_path + ", " +
+            std::to_string(p.cases) + " trajectories, " + std::to_string(p.options.candidates) +
+            " candidates");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<SingleEpisode> eps = run_single_cases(w, p.model, p.options, p.cases, p.threads);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -131,34 +52,31 @@ int run_single_eval(const EvalArgs& a, const SingleWorld& w) {
      << fmt6(total.inadmissible_share()) << ','
      << fmt6(total.states ? static_cast<double>(total.infeasible) / total.states : 0.0) << '\n';
   std::string err;
-  if (!write_atomic(fs::path(p.out) / "episodes.csv", ep.str(), err) ||
-      !write_atomic(fs::path(p.out) / "summary.csv", sm.str(), err)) {
-    std::cerr << "camx eval: " << err << "\n";
-    return 1;
-  }
-  std::printf(
+  if (!write_atomic(fs::path(plan.out) / "episodes.csv", ep.str(), err) ||
+      !write_atomic(fs::path(plan.out) / "summary.csv", sm.str(), err))
+    return failed(err);
+  char text[1024];
+  std::snprintf(text, sizeof text, 
       "%s: %lld trajectories, reached %.3f, collision-free %.3f; boundary states %.2f%% of %lld, "
       "leaving the admissible set %.2f%% of boundary states, inadmissible transitions %.2f%% "
       "(%.1f s)\nwrote %s and %s\n",
       w.name.c_str(), static_cast<long long>(total.trajectories), total.reached / n,
       total.collision_free / n, 100 * total.boundary_share(), static_cast<long long>(total.states),
       100 * total.leaving_share(), 100 * total.inadmissible_share(), wall,
-      (fs::path(p.out) / "episodes.csv").c_str(), (fs::path(p.out) / "summary.csv").c_str());
-  return 0;
+      (fs::path(plan.out) / "episodes.csv").c_str(), (fs::path(plan.out) / "summary.csv").c_str());
+  report = text;
+  return {};
 }
 
-int run_single_maps(const LandscapeArgs& a, const SingleWorld& w) {
+RunStatus run_single_maps(const LandscapeRequest& a, const EvalPlan& plan, const RunHooks&,
+                          std::string& report) {
+  const SingleEval& p = *plan.single;
+  const SingleWorld& w = *p.world;
   if (a.x || a.y || a.x_range || a.y_range)
-    return bad("landscape", "the maps of " + w.name +
+    return bad_input("the maps of " + w.name +
                                 " span the positions x, y over the whole map; --x-axis/--y-axis "
                                 "and the ranges do not apply");
-  if (a.agent != 0) return bad("landscape", w.name + " has one agent (--agent 0)");
-  EvalArgs ea;
-  ea.scenario = a.scenario;
-  ea.flags.cases = a.case_index + 1;
-  auto planned = plan_single(ea, w);
-  if (!planned) return bad("landscape", planned.error().message);
-  const SinglePlan& p = *planned;
+  if (a.agent != 0) return bad_input(w.name + " has one agent (--agent 0)");
   // the trajectory of the case, and the state whose other variables the maps fix
   Stream rng(p.options.seed, static_cast<uint64_t>(a.case_index), 0, 0, StreamPurpose::kScene);
   float start[8];
@@ -174,7 +92,7 @@ int run_single_maps(const LandscapeArgs& a, const SingleWorld& w) {
       single_maps(w, model, e.state(step), a.grid, p.options.candidates, p.options.seed, p.threads);
   const auto t1 = std::chrono::steady_clock::now();
   auto ren = render::Renderer::create(a.width, a.height, 4);
-  if (!ren) return bad("landscape", ren.error().message);
+  if (!ren) return bad_input(ren.error().message);
   render::SingleMapsLabels lab;
   lab.threshold = level;
   char title[200], sub[320];
@@ -201,10 +119,7 @@ int run_single_maps(const LandscapeArgs& a, const SingleWorld& w) {
   render::single_maps_scene(maps, w, &e, lab, s);
   render::Image img;
   (*ren)->render(s, img);
-  if (Status st = render::write_png(img, a.out); !st) {
-    std::cerr << "camx landscape: " << st.error().message << "\n";
-    return 1;
-  }
+  if (Status st = render::write_png(img, a.out); !st) return failed(st.error().message);
   if (a.csv) {
     std::string text = "x,y,max_phi,min_phi,admissible_fraction\n", err;
     char row[128];
@@ -216,31 +131,32 @@ int run_single_maps(const LandscapeArgs& a, const SingleWorld& w) {
                       maps.y0 + r * cell, maps.max_phi[i], maps.min_phi[i], maps.admissible[i]);
         text += row;
       }
-    if (!write_atomic(*a.csv, text, err)) {
-      std::cerr << "camx landscape: " << err << "\n";
-      return 1;
-    }
+    if (!write_atomic(*a.csv, text, err)) return failed(err);
   }
-  std::printf("wrote %s (%d x %d positions x %d actions in %.0f ms)\n", a.out.c_str(), a.grid,
-              a.grid, p.options.candidates,
-              std::chrono::duration<double, std::milli>(t1 - t0).count());
-  return 0;
+  char text[512];
+  std::snprintf(text, sizeof text, "wrote %s (%d x %d positions x %d actions in %.0f ms)\n",
+                a.out.c_str(), a.grid, a.grid, p.options.candidates,
+                std::chrono::duration<double, std::milli>(t1 - t0).count());
+  report = text;
+  return {};
 }
 
-int run_single_train(const TrainArgs& a, const TrainConfig& cfg, const SingleWorld& w) {
-  const std::string who = "train";
+RunStatus run_single_train(const TrainPlan& plan, const RunHooks& hooks, std::string& report) {
+  const TrainRequest& a = plan.request;
+  const TrainConfig& cfg = plan.config;
+  const SingleWorld& w = *plan.world->single;
   if (a.resume)
-    return bad(who, "--resume: single-agent runs (" + w.name +
+    return bad_input("--resume: single-agent runs (" + w.name +
                         ") take minutes and are not checkpointed for resuming; start over with --force");
   const fs::path out(a.out), log_path = out / "train_log.csv", model_path = out / "model.safetensors",
       last_path = out / "checkpoint.safetensors";
   if (fs::exists(model_path) && !a.force)
-    return bad(who, a.out + " already holds a training run (" + model_path.string() +
+    return bad_input(a.out + " already holds a training run (" + model_path.string() +
                         "); pass --force to start over");
   std::error_code ec;
   fs::create_directories(out, ec);
   std::ofstream log(log_path, std::ios::trunc);
-  if (ec || !log) return bad(who, "cannot write to the output directory " + a.out);
+  if (ec || !log) return bad_input("cannot write to the output directory " + a.out);
   log << "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,"
          "val_unsafe_rate,val_success_rate,val_leaving_share,val_best\n";
   SingleTrainer trainer(w, cfg);
@@ -257,16 +173,15 @@ int run_single_train(const TrainArgs& a, const TrainConfig& cfg, const SingleWor
     }
     return m;
   };
+  std::string write_error;
   auto write_model = [&](const fs::path& path, const MlpCam& m) {
     if (auto st = write_safetensors(path.string(), mlp_cam_to_tensors(m)); !st) {
-      std::cerr << "camx train: " << st.error().message << "\n";
+      write_error = st.error().message;
       return false;
     }
     return true;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  double last_print = -1e9;
   while (!trainer.done()) {
     const SingleTrainer::Round r = trainer.round();
     char line[320];
@@ -285,12 +200,11 @@ int run_single_train(const TrainArgs& a, const TrainConfig& cfg, const SingleWor
       last.threshold = cfg.threshold;
       if (r.validation->best &&
           !write_model(model_path, described(trainer.best_model(), trainer.best_validation())))
-        return 1;
-      if (!write_model(last_path, described(last, r.validation))) return 1;
+        return failed(write_error);
+      if (!write_model(last_path, described(last, r.validation))) return failed(write_error);
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!a.quiet && (el - last_print >= (tty ? 0.5 : 10.0) || trainer.done() || r.validation)) {
-      last_print = el;
+    if (hooks.status) {
       std::string text = train_progress_text(r.episode, cfg.episodes, r.episode / std::max(el, 1e-9),
                                              r.unsafe_rate, r.success_rate, r.loss.total(), r.lr);
       if (r.validation) {
@@ -299,21 +213,23 @@ int run_single_train(const TrainArgs& a, const TrainConfig& cfg, const SingleWor
                       r.validation->leaving_share, r.validation->best ? " (best)" : "");
         text += line;
       }
-      print_train_progress(text, tty, trainer.done() || r.validation.has_value());
+      hooks.status(text, trainer.done() || r.validation.has_value());
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!trainer.best_validation() && !write_model(model_path, described(trainer.best_model(), std::nullopt)))
-    return 1;
+    return failed(write_error);
   const auto& b = trainer.best_validation();
-  std::cout << "trained " << cfg.episodes << " episodes in " << static_cast<long>(wall + 0.5)
+  std::ostringstream o;
+  o << "trained " << cfg.episodes << " episodes in " << static_cast<long>(wall + 0.5)
             << " s; " << model_path.string();
   if (b)
-    std::cout << " is the checkpoint of episode " << b->episode << " (validation safety "
+    o << " is the checkpoint of episode " << b->episode << " (validation safety "
               << 1.0 - b->unsafe_rate << ", success " << b->success_rate << ", leaving "
               << b->leaving_share << ")";
-  std::cout << "; log " << log_path.string() << "\n";
-  return 0;
+  o << "; log " << log_path.string() << "\n";
+  report = o.str();
+  return {};
 }
 
-}  // namespace camx::cli
+}  // namespace camx::run

@@ -1,23 +1,24 @@
-// `camx render`: frames or a video of one episode, from a trace file or a scenario's case.
+// `camx render` as a library call: frames or a video of one episode, from a trace file or a
+// scenario's case.
 #pragma once
 
 #include <optional>
 #include <string>
 
+#include "cli/run/hooks.h"
 #include "render/swarm_view.h"
 
-namespace camx::cli {
+namespace camx::run {
 
-struct RenderArgs {
+struct RenderRequest {
   std::string input;                         // episode.json (camx-trace-1) or scenario.yaml
   std::optional<std::string> video, frames;  // an MP4 file, or a directory of PNG frames
   int case_index = 0;                        // the scenario's case to run
   std::optional<int> state;                  // with frames: only this state
   render::FrameOptions options;
-  std::optional<std::string> urdf, package_path;  // ur5: the description to draw
-  bool quiet = false;
+  std::optional<std::string> urdf, package_path;  // a robot description to draw
 };
 
-int run_render(const RenderArgs& args);
+RunStatus run_render(const RenderRequest& request, const RunHooks& hooks, std::string& report);
 
-}  // namespace camx::cli
+}  // namespace camx::run

@@ -1,12 +1,17 @@
-// `camx landscape`: a CAM landscape figure of one agent at one step of a scenario's case.
+// `camx landscape` as a library call: phi of one agent at one step of a scenario's case over a
+// 2-D slice of its actions or state, drawn as a 3-D surface (single-agent worlds: their max-phi,
+// min-phi and admissible-fraction maps).
 #pragma once
 
 #include <optional>
 #include <string>
+#include <utility>
 
-namespace camx::cli {
+#include "cli/run/hooks.h"
 
-struct LandscapeArgs {
+namespace camx::run {
+
+struct LandscapeRequest {
   std::string scenario;            // an eval scenario file (env, setting, agents, model, seed)
   std::string out;                 // PNG
   std::optional<std::string> csv;  // the grid as CSV (x, y, phi)
@@ -17,9 +22,9 @@ struct LandscapeArgs {
   bool step_given = false, level_given = false;  // the single-agent maps have other defaults
   bool decompose = true;
   int width = 1200, height = 900;
-  bool quiet = false;
 };
 
-int run_landscape(const LandscapeArgs& args);
+RunStatus run_landscape(const LandscapeRequest& request, const RunHooks& hooks,
+                        std::string& report);
 
-}  // namespace camx::cli
+}  // namespace camx::run

@@ -1,4 +1,4 @@
-#include "cli/sweep_file.h"
+#include "cli/run/sweep_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -10,13 +10,13 @@
 #include <map>
 #include <sstream>
 
-#include "cli/common.h"
+#include "cli/run/output.h"
 #include "core/cam_model.h"
 #include "core/scenario.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 
-namespace camx::cli {
+namespace camx::run {
 
 namespace {
 
@@ -148,25 +148,29 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     return Ok{};
   };
   s.env = "car";
-  s.setting = "mixed";
+  if (Status st = get("env", s.env); !st) return st.error();
+  const Env* env = find_env(s.env);
+  if (!env)
+    return r.at(root["env"], "key 'env': unknown env '" + s.env + "' (available: " +
+                                 world_names_text() + "; sweeps run the swarm envs)");
+  // the env's defaults for what the file does not say
+  s.setting = env->spec().default_setting;
+  if (Status st = get("setting", s.setting); !st) return st.error();
+  const RunDefaults defaults = env->defaults(s.setting);
+  EvalConfig& b = s.base;
+  b.max_steps = defaults.max_steps;
+  b.policy.candidates = defaults.candidates;
   for (Status st :
-       {get("env", s.env), get("setting", s.setting), get("cases", s.cases), get("seed", s.seed),
-        get("max_steps", s.max_steps), get("candidates", s.candidates), get("threads", s.threads),
-        get("out", s.out)}) {
+       {get("cases", b.cases), get("seed", b.seed), get("max_steps", b.max_steps),
+        get("candidates", b.policy.candidates), get("threads", b.threads), get("out", s.out)}) {
     if (!st) return st.error();
   }
+  b.task = &task_of_setting(s.setting);
   if (root["threshold"]) {
     auto v = r.scalar<double>(root["threshold"], "threshold");
     if (!v) return v.error();
     if (!std::isfinite(*v)) return r.at(root["threshold"], "key 'threshold': expected a finite number");
     s.threshold = *v;
-  }
-  if (!root["max_steps"] && s.setting == "chase") s.max_steps = 256;  // the chasing game's T
-  const Env* env = find_env(s.env);
-  if (!env) {
-    std::string names;
-    for (const auto& n : env_names()) names += (names.empty() ? "" : ", ") + n;
-    return r.at(root["env"], "key 'env': unknown env '" + s.env + "' (available: " + names + ")");
   }
   auto range = [&](const char* key, long long v, long long lo, long long hi) -> Status {
     if (v >= lo && v <= hi) return Ok{};
@@ -175,8 +179,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
                                std::to_string(v));
   };
   for (Status st :
-       {range("cases", s.cases, 1, 1000000), range("max_steps", s.max_steps, 1, 1000000),
-        range("candidates", s.candidates, 1, 1000000), range("threads", s.threads, 0, 4096)}) {
+       {range("cases", b.cases, 1, 1000000), range("max_steps", b.max_steps, 1, 1000000),
+        range("candidates", b.policy.candidates, 1, 1000000), range("threads", b.threads, 0, 4096)}) {
     if (!st) return st.error();
   }
   if (!s.out.empty() && fs::path(s.out).is_relative())
@@ -224,9 +228,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     const YAML::Node where =
         root["methods"] && root["methods"].IsSequence() ? root["methods"][i] : root["methods"];
     if (!m) return r.at(where, "key 'methods': " + m.error().message);
-    if (*m == Method::kPotentialField && s.env == "ur5")
-      return r.at(where, "key 'methods': the potential-field baseline works on positions; the "
-                         "ur5 env's state is joint angles");
+    if (auto st = method_applies(*m, env->spec()); !st)
+      return r.at(where, "key 'methods': " + st.error().message);
     for (const SweepRun& run : s.runs) {
       if (run.method == *m)
         return r.at(where, "key 'methods': '" + methods[i] + "' is listed twice");
@@ -248,20 +251,15 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     for (size_t i = 0; i < s.models.size(); ++i) {
       auto m = load_cam_model(s.models[i].path);
       if (!m) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + m.error().message);
-      if (m->env != s.env || m->edge_dim != env->spec().edge_dim ||
-          m->action_dim != env->spec().action_dim) {
+      if (auto st = model_fits_env(*m, env->spec()); !st)
         return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path +
-                                        ") was trained for env '" + m->env + "' (edge_dim " +
-                                        std::to_string(m->edge_dim) + ", action_dim " +
-                                        std::to_string(m->action_dim) + "), not for '" + s.env +
-                                        "'");
-      }
+                                        ") " + st.error().message);
       if (s.threshold) m->threshold = static_cast<float>(*s.threshold);
       s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
     }
   }
   // the grid: the product of its axes, agents outermost
-  std::vector<int> agents = {s.setting == "static" || s.setting == "train" ? 3 : 64},
+  std::vector<int> agents = {defaults.agents},
                    obstacles = {-1}, sizes = {0};
   std::vector<double> densities = {-1.0};
   const YAML::Node grid = root["grid"];
@@ -308,7 +306,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     auto tc = r.list<int>(traces["cases"], "traces.cases");
     if (!tc) return tc.error();
     for (int k : *tc) {
-      if (k < 0 || k >= s.cases) {
+      if (k < 0 || k >= b.cases) {
         return r.at(traces["cases"],
                     "key 'traces.cases': case " + std::to_string(k) + " is not in [0, cases)");
       }
@@ -335,7 +333,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     for (int d : obstacles) {
       for (int size : sizes) {
         for (double density : densities) {
-          auto p = setting_params(env->spec(), s.setting, n, d);
+          auto p = env->setting_params(s.setting, n, d);
           if (!p) return r.at(root["setting"] ? root["setting"] : root, p.error().message);
           if (size > 0) p->size = size;
           if (density >= 0) p->density = density;
@@ -357,6 +355,13 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     }
   }
   return s;
+}
+
+EvalConfig SweepSpec::config(int point, int run) const {
+  EvalConfig cfg = base;
+  cfg.scene = points[point].scene;
+  cfg.policy.method = runs[run].method;
+  return cfg;
 }
 
 bool SweepSpec::traced(int point, int case_index) const {
@@ -417,8 +422,8 @@ Result<SweepRow> parse_sweep_row(const SweepSpec& s, const std::string& line) {
   }
   if (row.run < 0)
     return Error{"method '" + f[7] + "' with model '" + f[8] + "' is not a run of this sweep"};
-  if (row.case_index < 0 || row.case_index >= s.cases ||
-      f[10] != std::to_string(s.seed + row.case_index)) {
+  if (row.case_index < 0 || row.case_index >= s.base.cases ||
+      f[10] != std::to_string(s.base.seed + row.case_index)) {
     return Error{"case " + f[9] + " (seed " + f[10] + ") is not a case of this sweep"};
   }
   for (int k = 11; k < kRowFields; ++k) {
@@ -506,20 +511,5 @@ std::string sweep_summary_markdown(const SweepSpec& s, const std::vector<SweepRo
   return o.str();
 }
 
-std::string file_fingerprint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "";
-  uint64_t h = 0xcbf29ce484222325ull;
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      h ^= static_cast<unsigned char>(buf[i]);
-      h *= 0x100000001b3ull;
-    }
-  }
-  char out[24];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
 
-}  // namespace camx::cli
+}  // namespace camx::run

@@ -12,12 +12,13 @@
 #include <vector>
 
 #include "core/cam_model.h"
+#include "core/engine.h"
 #include "core/env.h"
 #include "core/metrics.h"
 #include "core/policy.h"
 #include "core/result.h"
 
-namespace camx::cli {
+namespace camx::run {
 
 struct SweepModel {
   std::string name, path;
@@ -30,7 +31,7 @@ struct SweepRun {
   std::string model;  // a SweepModel name, or "" for methods without a model
 };
 
-// one grid point: a scene distribution
+// one grid point: the sweep's run config with these grid values
 struct SweepPoint {
   int agents = 0;
   int obstacles = -1;  // static setting: at least this many; -1 elsewhere
@@ -45,20 +46,20 @@ struct SweepSpec {
   std::vector<SweepModel> models;
   std::vector<SweepRun> runs;
   std::vector<SweepPoint> points;
-  int cases = 100;
-  uint64_t seed = 0;  // case k of every point runs with case seed seed + k
-  int max_steps = 512;
-  int candidates = 2000;
+  // cases, seed (case k of every point runs with case seed seed + k), max_steps,
+  // policy.candidates, threads and the task; a point's engine config is this with its scene
+  EvalConfig base;
   std::optional<double> threshold;  // admissible: phi > threshold for every model (default: each
                                     // model's own)
-  int threads = 0;
   std::string out;  // the output directory the file names ("" when none)
   // episodes whose every state is written to DIR/traces/ (for rendering): these case indices
   // at the grid points with these agent counts (all points when empty)
   std::vector<int> trace_cases, trace_agents;
   bool trace_video = false;  // and each drawn as DIR/videos/<trace name>.mp4
   bool traced(int point, int case_index) const;
-  int64_t jobs() const { return static_cast<int64_t>(points.size()) * runs.size() * cases; }
+  int64_t jobs() const { return static_cast<int64_t>(points.size()) * runs.size() * base.cases; }
+  // the engine's config of a run at a point
+  EvalConfig config(int point, int run) const;
 };
 
 // Reads and checks a sweep file: unknown keys (with the nearest valid key), wrong types,
@@ -88,7 +89,8 @@ std::string sweep_episode_row(const SweepSpec& spec, int point, int run, int cas
 Result<SweepRow> parse_sweep_row(const SweepSpec& spec, const std::string& line);
 // the job index of (point, run, case): the canonical order of rows
 inline int64_t sweep_job(const SweepSpec& s, int point, int run, int case_index) {
-  return (static_cast<int64_t>(point) * static_cast<int64_t>(s.runs.size()) + run) * s.cases +
+  return (static_cast<int64_t>(point) * static_cast<int64_t>(s.runs.size()) + run) *
+             s.base.cases +
          case_index;
 }
 
@@ -100,7 +102,4 @@ std::string sweep_summary(const SweepSpec& spec, const std::vector<SweepRow>& ro
 // the same numbers as a Markdown table (summary.md)
 std::string sweep_summary_markdown(const SweepSpec& spec, const std::vector<SweepRow>& rows);
 
-// FNV-1a 64 of a file's bytes, as 16 hex digits ("" when it cannot be read)
-std::string file_fingerprint(const std::string& path);
-
-}  // namespace camx::cli
+}  // namespace camx::run

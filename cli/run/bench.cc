@@ -1,0 +1,699 @@
+#include "cli/run/bench.h"
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/cam_model.h"
+#include "core/cam_net.h"
+#include "core/engine.h"
+#include "core/landscape.h"
+#include "core/score_kernel.h"
+#include "envs/registry.h"
+#include "envs/robot.h"
+#include "envs/ur5.h"
+#include "envs/swarm_scene.h"
+#include "render/landscape_view.h"
+#include "render/swarm_view.h"
+#include "render/video.h"
+
+namespace camx::run {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// seconds per call of f, averaged over at least min_seconds (after one warm-up call)
+template <class F>
+double seconds_per_call(F&& f, double min_seconds) {
+  f();
+  int reps = 0;
+  const auto t0 = Clock::now();
+  double el = 0;
+  do {
+    f();
+    ++reps;
+    el = std::chrono::duration<double>(Clock::now() - t0).count();
+  } while (el < min_seconds || reps < 3);
+  return el / reps;
+}
+
+struct KernelFigures {
+  double ours = 0, naive_eigen = 0, best_eigen = 0;  // pairs/s
+};
+
+// scoring S subgraph rows against C candidates: the fused kernel, the naive concat-then-GEMM
+// form and the best plain-Eigen form (factored, broadcast add, GEMV), on `threads` workers
+KernelFigures bench_kernel(const CamModel& m, int S, int C, int threads, double secs) {
+  const int H = m.hidden, A = m.action_dim, blocks = C / kScoreBlock;
+  if (A > 64) return {};  // the stack block below holds up to 64 action dimensions
+  Stream rng(1, 0, 0, 0, StreamPurpose::kTrain);
+  MatR h(S, H), act(C, A);
+  for (int i = 0; i < h.size(); ++i) h.data()[i] = rng.uniform(-1.0f, 1.0f);
+  for (int i = 0; i < act.size(); ++i) act.data()[i] = rng.uniform(-1.0f, 1.0f);
+  MatR z(S, H);
+  project_head(m, h.data(), S, z.data());
+  const double pairs = static_cast<double>(S) * C;
+  const int workers = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+  KernelFigures f;
+
+  // ours: W_a a once per candidate, then the fused relu-dot per (row, candidate block)
+  std::vector<float> u(static_cast<size_t>(blocks) * H * kScoreBlock);
+  MatR act_t = act.transpose();  // (A x C): blocks of candidates are column ranges
+  std::vector<float> phi(static_cast<size_t>(S) * C);
+  f.ours = pairs / seconds_per_call(
+                       [&] {
+                         parallel_indices(blocks, threads, [&](int b) {
+                           float at[64 * kScoreBlock];
+                           for (int c = 0; c < A; ++c) {
+                             for (int j = 0; j < kScoreBlock; ++j)
+                               at[c * kScoreBlock + j] = act_t(c, b * kScoreBlock + j);
+                           }
+                           project_actions(m.field_wa.data(), H, A, at, kScoreBlock,
+                                           u.data() + static_cast<size_t>(b) * H * kScoreBlock);
+                         });
+                         parallel_indices(S, threads, [&](int s) {
+                           for (int b = 0; b < blocks; ++b) {
+                             score_block(z.data() + static_cast<size_t>(s) * H,
+                                         u.data() + static_cast<size_t>(b) * H * kScoreBlock,
+                                         m.field_w2.data(), m.field_b2, H, kScoreBlock,
+                                         phi.data() + static_cast<size_t>(s) * C + b * kScoreBlock);
+                           }
+                         });
+                       },
+                       secs);
+
+  // naive: X = [h, a] for every pair, relu(X W1^T + b1) w2 + b2, rows split over workers
+  {
+    const int chunk = (S + workers - 1) / workers;
+    std::vector<MatR> x(workers), y(workers);
+    f.naive_eigen = pairs / seconds_per_call(
+                                [&] {
+                                  parallel_indices(workers, threads, [&](int w) {
+                                    const int s0 = w * chunk, s1 = std::min(S, s0 + chunk);
+                                    if (s0 >= s1) return;
+                                    MatR& X = x[w];
+                                    MatR& Y = y[w];
+                                    X.resize(static_cast<Eigen::Index>(s1 - s0) * C, H + A);
+                                    for (int s = s0; s < s1; ++s) {
+                                      for (int j = 0; j < C; ++j) {
+                                        const Eigen::Index r =
+                                            static_cast<Eigen::Index>(s - s0) * C + j;
+                                        X.row(r).head(H) = h.row(s);
+                                        X.row(r).tail(A) = act.row(j);
+                                      }
+                                    }
+                                    Y.noalias() = X * m.field.l0.wt;
+                                    Y.rowwise() += m.field.l0.b.transpose();
+                                    Eigen::VectorXf out = Y.cwiseMax(0.0f) * m.field_w2;
+                                    out.array() += m.field_b2;
+                                    phi[static_cast<size_t>(s0) * C] = out[0];
+                                  });
+                                },
+                                secs);
+  }
+
+  // best plain Eigen: U = A W_a^T once, per row (U + z).relu() w2 as one GEMV
+  {
+    MatR ua = act * m.field_wa.transpose();  // (C x H)
+    std::vector<MatR> tmp(S);
+    f.best_eigen =
+        pairs /
+        seconds_per_call(
+            [&] {
+              ua.noalias() = act * m.field_wa.transpose();
+              parallel_indices(S, threads, [&](int s) {
+                MatR& t = tmp[s];
+                t = (ua.rowwise() + z.row(s)).cwiseMax(0.0f);
+                Eigen::Map<Eigen::VectorXf>(phi.data() + static_cast<size_t>(s) * C, C).noalias() =
+                    t * m.field_w2;
+              });
+            },
+            secs);
+  }
+  return f;
+}
+
+struct EncoderFigures {
+  double gflops = 0, peak_gflops = 0;
+  double rows_per_block = 0;
+};
+
+// the encoder over real block workloads of a mixed-setting scene, single thread, against the
+// GEMM peak of an Eigen (4096 x 128) x (128 x 128) float product on the same thread
+EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
+  EncoderFigures f;
+  {
+    MatR a = MatR::Random(4096, 128), b = MatR::Random(128, 128), c(4096, 128);
+    const double t = seconds_per_call([&] { c.noalias() = a * b; }, secs);
+    f.peak_gflops = 2.0 * 4096 * 128 * 128 / t * 1e-9;
+  }
+  auto params = setting_params(env.spec(), "mixed", 512, -1);
+  auto ep = env.make_scene(*params, 0);
+  SwarmGraph g;
+  EnvScratch es;
+  env.build_graph(*ep, g, es);
+  // the block workloads of one step: subgraphs of kAgentBlock agents each
+  struct Block {
+    int first_edge, n_edges;
+    Subgraphs sg;
+  };
+  std::vector<Block> blocks;
+  std::vector<int> scratch;
+  Subgraphs one;
+  double flops = 0, rows = 0;
+  for (int first = 0; first < ep->n_agents; first += kAgentBlock) {
+    const int n = std::min(kAgentBlock, ep->n_agents - first);
+    Block b{g.offset[first], g.offset[first + n] - g.offset[first], {}};
+    b.sg.clear();
+    for (int a = first; a < first + n; ++a) {
+      Stream rng(0, 0, a, 0, StreamPurpose::kDecompose);
+      decompose_random(g.type.data() + g.offset[a], g.edges_of(a), DecomposeLimits{}, rng, one,
+                       scratch);
+      append_subgraphs(b.sg, one, g.offset[a] - b.first_edge);
+    }
+    flops += encoder_flops(m, b.n_edges, b.sg);
+    rows += b.sg.offset[b.sg.count];
+    blocks.push_back(std::move(b));
+  }
+  f.rows_per_block = rows / blocks.size();
+  EncoderScratch es2;
+  std::vector<float> h;
+  const double t = seconds_per_call(
+      [&] {
+        for (const Block& b : blocks) {
+          h.resize(static_cast<size_t>(b.sg.count) * m.hidden);
+          encode_subgraphs(m, g.feature.data() + static_cast<size_t>(b.first_edge) * g.edge_dim,
+                           g.type.data() + b.first_edge, b.n_edges, b.sg, es2, h.data());
+        }
+      },
+      secs);
+  f.gflops = flops / t * 1e-9;
+  return f;
+}
+
+struct E2E {
+  int agents, candidates;
+  double ms_per_agent_step;
+};
+
+// the mixed setting (32x32 up to 1024 agents, beyond that 512 agents' density) or, with
+// fixed_density, every count at the density of 512 agents on 32x32 (side sqrt(2 N))
+E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int steps, int threads,
+              bool fixed_density = false) {
+  auto params = setting_params(env.spec(), "mixed", agents, -1);
+  if (agents > 1024 || fixed_density)
+    params->size = static_cast<int>(std::lround(std::sqrt(agents * 2.0)));
+  EvalConfig cfg;
+  cfg.scene = *params;
+  cfg.policy.candidates = candidates;
+  cfg.max_steps = steps;
+  cfg.threads = threads;
+  // enough episodes side by side to keep every core busy at small agent counts
+  const int cases = std::max(2, 1024 / agents);
+  std::vector<Episode> scenes;
+  for (int k = 0; k < cases; ++k) scenes.push_back(std::move(*env.make_scene(*params, k)));
+  const auto t0 = Clock::now();
+  auto results = run_scenes(env, &m, cfg, std::move(scenes), 0);
+  const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+  double agent_steps = 0;
+  for (const auto& r : results) agent_steps += static_cast<double>(r.agents) * r.steps;
+  return {agents, candidates, 1000.0 * el / agent_steps};
+}
+
+// dynamics + neighbour search + checks alone, 512 agents, random actions
+double bench_env(const Env& env, int steps) {
+  auto params = setting_params(env.spec(), "mixed", 512, -1);
+  auto ep = env.make_scene(*params, 0);
+  const int A = env.spec().action_dim, N = ep->n_agents;
+  std::vector<float> actions(static_cast<size_t>(N) * A);
+  std::vector<uint8_t> danger(N), at_goal(N);
+  SwarmGraph g;
+  EnvScratch es;
+  Stream rng(3, 0, 0, 0, StreamPurpose::kExplore);
+  const auto t0 = Clock::now();
+  for (int t = 0; t < steps; ++t) {
+    env.build_graph(*ep, g, es);
+    for (float& a : actions) a = rng.uniform(-1.0f, 1.0f);
+    env.step(*ep, actions.data());
+    env.check(*ep, danger.data(), at_goal.data(), es);
+  }
+  const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+  return N * static_cast<double>(steps) / el;
+}
+
+// PyTorch eager on the same weights and shapes (scripts/bench_torch.py), or why not
+nlohmann::json bench_torch(const std::string& model_path, int rows, int candidates, int threads) {
+  const std::string script = std::string(CAMX_SOURCE_DIR) + "/scripts/bench_torch.py";
+  if (!fs::exists("/usr/bin/python3") || !fs::exists(script)) {
+    return {{"error", "/usr/bin/python3 or scripts/bench_torch.py is missing"}};
+  }
+  // the baseline's best case: OpenBLAS's own kernel choice (the two variables unset)
+  const std::string cmd = "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE /usr/bin/python3 " +
+                          script + " '" + model_path + "' --rows " + std::to_string(rows) +
+                          " --candidates " + std::to_string(candidates) + " --threads " +
+                          std::to_string(threads) + " 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return {{"error", "cannot run python"}};
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  pclose(pipe);
+  try {
+    return nlohmann::json::parse(out);
+  } catch (const nlohmann::json::exception&) {
+    return {{"error", "the torch baseline printed no result"}};
+  }
+}
+
+// least-squares slope of log(y) against log(x)
+double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    mx += std::log(x[i]);
+    my += std::log(y[i]);
+  }
+  mx /= x.size();
+  my /= y.size();
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
+    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
+  }
+  return sxy / sxx;
+}
+
+}  // namespace
+
+struct RenderFigures {
+  int agents = 0, frames = 0;
+  double render_fps = 0, video_fps = 0;  // frames/s: scene + GL only; scene + GL + H.264
+  double landscape_ms = 0, landscape_draw_ms = 0;
+  int landscape_subgraphs = 0, landscape_edges = 0;
+  std::string error;
+};
+
+// 1280x720 frames of a recorded mixed episode (rendered only, and rendered + encoded to MP4),
+// and a 101 x 101 landscape (turn x heading, all subgraphs) of its most connected agent
+RenderFigures bench_render(const Env& env, const CamModel& m, int agents, int steps, int threads) {
+  RenderFigures f;
+  f.agents = agents;
+  EvalConfig cfg;
+  auto params = setting_params(env.spec(), "mixed", agents, -1);
+  cfg.scene = *params;
+  cfg.max_steps = steps;
+  cfg.threads = threads;
+  cfg.record = true;
+  render::TraceFile trace;
+  trace.info.env = "car";
+  trace.info.method = "cam";
+  Status st =
+      run_cases(env, &m, cfg, {0}, [&](size_t, const EpisodeResult& r) { trace.trace = *r.trace; });
+  if (!st) return {.error = st.error().message};
+  render::tune_malloc_for_rendering();
+  const render::FrameOptions o;
+  auto ren = render::Renderer::create(o.width, o.height, 0);
+  if (!ren) return {.error = ren.error().message};
+  render::Scene scene(o.width, o.height);
+  render::Image img;
+  const int K = trace.trace.states();
+  f.frames = K;
+  auto t0 = Clock::now();
+  for (int k = 0; k < K; ++k) {
+    render::swarm_frame(trace, k, o, scene);
+    (*ren)->render(scene, img);
+  }
+  f.render_fps = K / std::chrono::duration<double>(Clock::now() - t0).count();
+  const std::string tmp = (fs::temp_directory_path() / "camx-bench-frames.mp4").string();
+  t0 = Clock::now();
+  if (Status v = render::write_swarm_video(trace, tmp, o); !v) return {.error = v.error().message};
+  f.video_fps = K / std::chrono::duration<double>(Clock::now() - t0).count();
+  std::error_code ec;
+  fs::remove(tmp, ec);
+
+  // the landscape of the agent with the most edges at the last state
+  auto ep = env.make_scene(cfg.scene, 0);
+  if (!ep) return {.error = ep.error().message};
+  std::copy_n(trace.trace.state.end() - static_cast<ptrdiff_t>(ep->state.size()), ep->state.size(),
+              ep->state.begin());
+  SwarmGraph g;
+  EnvScratch scratch;
+  env.build_graph(*ep, g, scratch);
+  LandscapeSpec ls;
+  for (int i = 0; i < agents; ++i)
+    if (g.edges_of(i) > g.edges_of(ls.agent)) ls.agent = i;
+  ls.x = {true, 0, -1, 1, "turn"};
+  ls.y = {false, 2, -3.14159f, 3.14159f, "theta"};
+  ls.action = {0.0f};
+  ls.step = K - 1;
+  t0 = Clock::now();
+  auto land = cam_landscape(env, m, *ep, ls);
+  if (!land) return {.error = land.error().message};
+  const auto t1 = Clock::now();
+  auto lren = render::Renderer::create(1200, 900, 4);
+  if (!lren) return {.error = lren.error().message};
+  render::Scene ls_scene(1200, 900);
+  render::landscape_scene(*land, {"landscape", "", "turn", "theta", 0.0f}, **lren, ls_scene);
+  (*lren)->render(ls_scene, img);
+  const auto t2 = Clock::now();
+  f.landscape_ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
+  f.landscape_draw_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  f.landscape_subgraphs = land->subgraphs;
+  f.landscape_edges = land->edges;
+  return f;
+}
+
+// the reference mesh description beside the source tree, loaded once for sections 5b and 6
+struct MeshArm {
+  std::shared_ptr<const Robot> robot;
+  std::string note;  // why there is none
+};
+MeshArm reference_arm(const std::string& reference_dir) {
+  const std::string path = reference_dir + "/ur5/ur5.urdf";
+  if (!std::filesystem::exists(path)) return {nullptr, "no " + path};
+  auto mesh = load_robot(path, {}, ur5::kDof);
+  if (!mesh) return {nullptr, mesh.error().message};
+  return {std::make_shared<const Robot>(std::move(*mesh)), ""};
+}
+
+struct UrRenderFigures {
+  std::string error, mesh_note;
+  int frames = 0;
+  double primitive_fps = 0, mesh_fps = 0;  // drawn and H.264-encoded, 1280x720
+};
+
+// a greedy 4-arm episode from the fixed starts, drawn and encoded as the videos are
+UrRenderFigures bench_ur5_render(const MeshArm& mesh) {
+  UrRenderFigures f;
+  const Env* env = find_env("ur5");
+  EvalConfig cfg;
+  cfg.scene = *env->setting_params("ur5", 4, -1);
+  cfg.policy.method = Method::kGreedy;
+  cfg.max_steps = 40;
+  cfg.record = true;
+  render::TraceFile trace;
+  trace.info.env = "ur5";
+  trace.info.method = "greedy";
+  Status st =
+      run_cases(*env, nullptr, cfg, {0}, [&](size_t, const EpisodeResult& r) { trace.trace = *r.trace; });
+  if (!st) {
+    f.error = st.error().message;
+    return f;
+  }
+  f.frames = trace.trace.states();
+  const std::string tmp = (std::filesystem::temp_directory_path() / "camx-bench-ur5.mp4").string();
+  auto time = [&](std::shared_ptr<const Robot> robot, double& fps) -> Status {
+    render::FrameOptions o;
+    o.robot = std::move(robot);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (Status v = render::write_swarm_video(trace, tmp, o); !v) return v;
+    fps = f.frames / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return Ok{};
+  };
+  if (Status v = time(nullptr, f.primitive_fps); !v) {
+    f.error = v.error().message;
+    return f;
+  }
+  f.mesh_note = mesh.note;
+  if (mesh.robot)
+    if (Status v = time(mesh.robot, f.mesh_fps); !v) f.mesh_note = v.error().message;
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);
+  return f;
+}
+
+struct UrFigures {
+  std::string error, mesh_note;
+  int checks = 0;
+  double primitive_us = 0, mesh_us = 0, primitive_narrow = 0, mesh_narrow = 0;
+};
+
+// mean time of one check of the four arms against each other and the cubes over random
+// configurations (the same configurations for both descriptions)
+UrFigures bench_ur5_collision(int checks, const MeshArm& mesh) {
+  UrFigures f;
+  f.checks = checks;
+  std::vector<double> q(static_cast<size_t>(checks) * 4 * ur5::kDof);
+  Stream rng(5, 0, 0, 0, StreamPurpose::kScene);
+  for (double& v : q) v = rng.uniform(-3.14159265f, 3.14159265f);
+  auto time = [&](std::shared_ptr<const Robot> robot, double& us, double& narrow) {
+    ArmCollision c(std::move(robot), ur5::bases(), ur5::cubes());
+    const int arms[4] = {0, 1, 2, 3};
+    uint8_t hit[4];
+    int64_t pairs = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < checks; ++k) {
+      c.check(arms, 4, q.data() + static_cast<size_t>(k) * 4 * ur5::kDof, hit);
+      pairs += c.narrow_tests();
+    }
+    us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / checks;
+    narrow = static_cast<double>(pairs) / checks;
+  };
+  // the built-in description, as the ur5 env loads it
+  const Env* arm = find_env("ur5");
+  if (!arm) {
+    f.error = "no ur5 env";
+    return f;
+  }
+  const std::shared_ptr<const Robot> builtin = env_robot(*arm);
+  if (!builtin) {
+    f.error = "the ur5 env's built-in description does not load";
+    return f;
+  }
+  time(builtin, f.primitive_us, f.primitive_narrow);
+  f.mesh_note = mesh.note;
+  if (mesh.robot) time(mesh.robot, f.mesh_us, f.mesh_narrow);
+  return f;
+}
+
+RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::string&)>& text,
+                    nlohmann::json& j) {
+  const Env* env = find_env("car");
+  std::string model_path;
+  if (a.model) {
+    model_path = *a.model;
+  } else {
+    for (const std::string& p :
+         {std::string("scenarios/models/car.safetensors"),
+          std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors",
+          a.reference_dir + "/models/car_v125.safetensors"}) {
+      if (fs::exists(p)) {
+        model_path = fs::weakly_canonical(p).string();
+        break;
+      }
+    }
+  }
+  CamModel m;
+  std::string model_name = model_path;
+  if (model_path.empty()) {
+    m = make_random_cam_model(128, 3, 9, 1, 1, "car", 0.02f);
+    model_name = "random (no Car model file found)";
+    model_path = (fs::temp_directory_path() / "camx-bench-random.safetensors").string();
+    if (auto st = write_safetensors(model_path, cam_model_to_tensors(m)); !st)
+      return failed(st.error().message);
+  } else {
+    auto loaded = load_cam_model(model_path);
+    if (!loaded) return bad_input(loaded.error().message);
+    m = std::move(*loaded);
+  }
+  if (auto st = model_fits_env(m, env->spec()); !st)
+    return bad_input(model_path + ": a Car model is needed; this one " + st.error().message);
+  const int cores =
+      a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const double secs = a.quick ? 0.02 : 1.0;
+  auto say = [&](const std::string& s) {
+    if (text) text(s);
+  };
+  auto num = [](const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return std::string(buf);
+  };
+  j = nlohmann::json::object();
+  j["model"] = model_name;
+  j["threads"] = cores;
+  say("camx bench: model " + model_name + ", " + std::to_string(cores) + " threads\n");
+
+  // 1. scoring kernel
+  const int rows = 64, cands = 2048;
+  say("\n1. scoring kernel, " + std::to_string(rows) + " subgraph rows x " + std::to_string(cands) +
+      " candidates (pairs/s)\n");
+  for (int t : {1, cores}) {
+    const KernelFigures k = bench_kernel(m, rows, cands, t, secs);
+    nlohmann::json torch = a.quick ? nlohmann::json{{"error", "not run with --quick"}}
+                                   : bench_torch(model_path, rows, cands, t);
+    nlohmann::json kj = {{"threads", t},
+                         {"kernel_pairs_per_s", k.ours},
+                         {"naive_eigen_pairs_per_s", k.naive_eigen},
+                         {"best_eigen_pairs_per_s", k.best_eigen},
+                         {"kernel_vs_naive_eigen", k.ours / k.naive_eigen},
+                         {"kernel_vs_best_eigen", k.ours / k.best_eigen}};
+    say("   threads " + std::to_string(t) + ": kernel " + num("%.3g", k.ours) +
+        ", naive concat-GEMM " + num("%.3g", k.naive_eigen) + " (x" +
+        num("%.1f", k.ours / k.naive_eigen) + "), best plain Eigen " + num("%.3g", k.best_eigen) +
+        " (x" + num("%.1f", k.ours / k.best_eigen) + ")");
+    if (torch.contains("error")) {
+      kj["torch"] = torch["error"];
+      say(", torch skipped: " + torch["error"].get<std::string>() + "\n");
+    } else {
+      const double tn = torch["naive_pairs_per_s"], tf = torch["factored_pairs_per_s"];
+      const double best = std::max(tn, tf);
+      kj["torch_naive_pairs_per_s"] = tn;
+      kj["torch_factored_pairs_per_s"] = tf;
+      kj["kernel_vs_torch"] = k.ours / best;
+      kj["torch_version"] = torch["torch_version"];
+      say(", torch eager naive " + num("%.3g", tn) + " / factored " + num("%.3g", tf) + " (x" +
+          num("%.1f", k.ours / best) + " the better one)\n");
+    }
+    j["kernel"].push_back(kj);
+    if (t == cores && kj.contains("kernel_vs_torch")) j["kernel_vs_torch"] = kj["kernel_vs_torch"];
+    if (cores == 1) break;
+  }
+
+  // 2. encoder against the GEMM peak
+  const EncoderFigures e = bench_encoder(*env, m, secs);
+  j["encoder_gflops"] = e.gflops;
+  j["gemm_peak_gflops"] = e.peak_gflops;
+  j["encoder_peak_fraction"] = e.gflops / e.peak_gflops;
+  j["encoder_rows_per_block"] = e.rows_per_block;
+  say("\n2. encoder (one thread, mixed-512 blocks of " + std::to_string(kAgentBlock) + " agents, " +
+      num("%.0f", e.rows_per_block) + " subgraph-edge rows per block): " + num("%.1f", e.gflops) +
+      " GFLOP/s = " + num("%.0f", 100 * e.gflops / e.peak_gflops) + "% of the GEMM peak " +
+      num("%.1f", e.peak_gflops) + " GFLOP/s\n");
+
+  // 3. end to end
+  say("\n3. end to end, Car mixed setting, decomposition on (ms per agent-step)\n");
+  std::vector<int> counts =
+      a.quick ? std::vector<int>{8, 64, 256} : std::vector<int>{8, 64, 512, 2048};
+  const std::vector<int> cand_counts =
+      a.quick ? std::vector<int>{2000} : std::vector<int>{2000, 10000};
+  std::vector<double> xs, ys;
+  for (int c : cand_counts) {
+    for (int n : counts) {
+      const int steps = a.quick ? 3 : (n >= 2048 ? 20 : 40);
+      const E2E r = bench_e2e(*env, m, n, c, steps, a.threads);
+      j["ms_per_agent_step"][std::to_string(c)][std::to_string(n)] = r.ms_per_agent_step;
+      say("   " + std::to_string(n) + " agents, " + std::to_string(c) +
+          " candidates: " + num("%.4f", r.ms_per_agent_step) + "\n");
+      if (c == 2000 && n >= 64) {
+        xs.push_back(n);
+        ys.push_back(r.ms_per_agent_step * n);
+      }
+    }
+  }
+  if (xs.size() >= 2) {
+    const double slope = loglog_slope(xs, ys);
+    j["mixed_scaling_exponent"] = slope;
+    say("   mixed setting: time per step ~ agents^" + num("%.3f", slope) + " from 64 to " +
+        std::to_string(counts.back()) +
+        " agents (the 32x32 map gets denser as agents are added)\n");
+  }
+  {
+    // time per step at fixed agent and obstacle density: the linear-scaling figure
+    std::vector<int> series =
+        a.quick ? std::vector<int>{64, 128} : std::vector<int>{64, 128, 256, 512, 1024, 2048};
+    std::vector<double> fx, fy;
+    std::string line;
+    for (int n : series) {
+      const E2E r = bench_e2e(*env, m, n, 2000, a.quick ? 3 : 40, a.threads, true);
+      j["fixed_density_ms_per_agent_step"][std::to_string(n)] = r.ms_per_agent_step;
+      line += " " + std::to_string(n) + ":" + num("%.4f", r.ms_per_agent_step);
+      fx.push_back(n);
+      fy.push_back(r.ms_per_agent_step * n);
+    }
+    const double slope = loglog_slope(fx, fy);
+    j["scaling_exponent"] = slope;
+    say("   fixed density (map side sqrt(2 N), 2000 candidates), ms per agent-step:" + line +
+        "\n   time per step ~ agents^" + num("%.3f", slope) + " from " +
+        std::to_string(series.front()) + " to " + std::to_string(series.back()) + " agents\n");
+  }
+
+  // 4. environment alone
+  const double env_rate = bench_env(*env, a.quick ? 20 : 200);
+  j["env_agent_steps_per_s"] = env_rate;
+  say("\n4. environment alone (512 agents: dynamics, neighbour search, checks): " +
+      num("%.3g", env_rate) + " agent-steps/s\n");
+
+  // 5. rendering
+  {
+    const RenderFigures r = bench_render(*env, m, a.quick ? 64 : 512, a.quick ? 8 : 100, a.threads);
+    if (!r.error.empty()) {
+      j["render"] = {{"error", r.error}};
+      say("\n5. rendering skipped: " + r.error + "\n");
+    } else {
+      j["render"] = {{"agents", r.agents},
+                     {"frames", r.frames},
+                     {"render_frames_per_s", r.render_fps},
+                     {"video_frames_per_s", r.video_fps},
+                     {"video_vs_target_30", r.video_fps / 30.0},
+                     {"landscape_ms", r.landscape_ms},
+                     {"landscape_draw_ms", r.landscape_draw_ms},
+                     {"landscape_subgraphs", r.landscape_subgraphs}};
+      say("\n5. rendering (OSMesa llvmpipe, 1280x720): " + std::to_string(r.agents) +
+          "-agent frames " + num("%.1f", r.render_fps) + " frames/s drawn, " +
+          num("%.1f", r.video_fps) + " frames/s drawn and H.264-encoded (x" +
+          num("%.2f", r.video_fps / 30.0) +
+          " the 30 frames/s target)\n   101 x 101 landscape (turn x heading, " +
+          std::to_string(r.landscape_edges) + " edges, " + std::to_string(r.landscape_subgraphs) +
+          " subgraphs, 1200x900): " + num("%.0f", r.landscape_ms) + " ms (" +
+          num("%.0f", r.landscape_draw_ms) + " ms of it drawing; x" +
+          num("%.1f", 1000.0 / r.landscape_ms) + " under the 1 s target)\n");
+    }
+  }
+
+  // 5b. UR5 frames (and 6. below), with the reference meshes when they are there
+  const MeshArm mesh_arm = reference_arm(a.reference_dir);
+  {
+    const UrRenderFigures u = bench_ur5_render(mesh_arm);
+    if (!u.error.empty()) {
+      j["ur5_render"] = {{"error", u.error}};
+      say("   UR5 frames skipped: " + u.error + "\n");
+    } else {
+      j["ur5_render"] = {{"frames", u.frames},
+                         {"primitive_frames_per_s", u.primitive_fps},
+                         {"mesh_frames_per_s", u.mesh_fps},
+                         {"mesh_vs_target_10", u.mesh_fps / 10.0}};
+      say("   UR5 frames (4 arms, cubes, paths, 1280x720, drawn and H.264-encoded): built-in boxes " +
+          num("%.1f", u.primitive_fps) + " frames/s, reference meshes " +
+          (u.mesh_fps > 0 ? num("%.1f", u.mesh_fps) + " frames/s (x" + num("%.2f", u.mesh_fps / 10.0) +
+                                " the 10 frames/s target)"
+                          : "skipped (" + u.mesh_note + ")") +
+          "\n");
+    }
+  }
+
+  // 6. UR5 collision checks
+  {
+    const UrFigures u = bench_ur5_collision(a.quick ? 500 : 20000, mesh_arm);
+    if (!u.error.empty()) {
+      j["ur5_collision"] = {{"error", u.error}};
+      say("\n6. UR5 collision skipped: " + u.error + "\n");
+    } else {
+      j["ur5_collision"] = {{"checks", u.checks},
+                            {"primitive_us", u.primitive_us},
+                            {"primitive_vs_target_50us", 50.0 / u.primitive_us},
+                            {"primitive_narrow_tests", u.primitive_narrow},
+                            {"mesh_us", u.mesh_us},
+                            {"mesh_narrow_tests", u.mesh_narrow}};
+      say("\n6. UR5 collision check, 4 arms + 4 cubes, random joint angles in [-pi, pi]^5: "
+          "built-in primitives " + num("%.1f", u.primitive_us) + " us per check (x" +
+          num("%.1f", 50.0 / u.primitive_us) + " under the 50 us target; " +
+          num("%.1f", u.primitive_narrow) + " narrow-phase pairs per check)" +
+          (u.mesh_us > 0 ? ", reference meshes " + num("%.1f", u.mesh_us) + " us (" +
+                               num("%.1f", u.mesh_narrow) + " pairs)"
+                         : std::string(", meshes skipped (") + u.mesh_note + ")") +
+          "\n");
+    }
+  }
+
+  return {};
+}
+
+}  // namespace camx::run

@@ -1,0 +1,214 @@
+#include "cli/run/eval_plan.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/policy.h"
+#include "envs/registry.h"
+#include "envs/swarm_scene.h"
+
+namespace camx::run {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// the model file of a world when none is given: scenarios/models/<name with _ for ->.safetensors
+std::string default_model(const std::string& world) {
+  std::string stem = world;
+  for (char& c : stem)
+    if (c == '-') c = '_';
+  return "scenarios/models/" + stem + ".safetensors";
+}
+
+Status check_counts(int cases, int candidates, int max_steps, int threads) {
+  if (cases <= 0) return Error{"--cases must be a positive integer, got " + std::to_string(cases)};
+  if (candidates <= 0 || candidates > 1000000)
+    return Error{"--candidates must be in [1, 1000000], got " + std::to_string(candidates)};
+  if (max_steps <= 0)
+    return Error{"--max-steps must be a positive integer, got " + std::to_string(max_steps)};
+  if (threads < 0) return Error{"--threads must be >= 0, got " + std::to_string(threads)};
+  return Ok{};
+}
+
+Status check_frames(const render::FrameOptions& fo) {
+  if (fo.width < 16 || fo.height < 16 || fo.width > 8192 || fo.height > 8192 || fo.width % 2 ||
+      fo.height % 2)
+    return Error{"--width and --height must be even and in [16, 8192], got " +
+                 std::to_string(fo.width) + "x" + std::to_string(fo.height)};
+  if (fo.fps < 1 || fo.fps > 240)
+    return Error{"--fps must be in [1, 240], got " + std::to_string(fo.fps)};
+  return Ok{};
+}
+
+Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPlan& plan) {
+  SwarmEval s;
+  const Env* e = &registered;
+  const EnvSpec& spec0 = e->spec();
+  s.setting = o.setting.value_or(spec0.default_setting);
+  s.method = o.method.value_or("cam");
+  const RunDefaults d = e->defaults(s.setting);
+  const int agents = o.agents.value_or(d.agents);
+  EvalConfig& cfg = s.config;
+  cfg.cases = o.cases.value_or(100);
+  cfg.policy.candidates = o.candidates.value_or(d.candidates);
+  cfg.max_steps = o.max_steps.value_or(d.max_steps);
+  cfg.threads = o.threads.value_or(0);
+  cfg.seed = o.seed.value_or(0);
+
+  // validate everything before any work
+  auto m = parse_method(s.method);
+  if (!m) return m.error();
+  if (auto st = method_applies(*m, spec0); !st) return st.error();
+  if (agents <= 0) return Error{"--agents must be a positive integer, got " + std::to_string(agents)};
+  if (auto st = check_counts(cfg.cases, cfg.policy.candidates, cfg.max_steps, cfg.threads); !st)
+    return st.error();
+  if (o.obstacles && s.setting != "static")
+    return Error{"--obstacles applies to the static setting only"};
+  plan.video_case = o.video_case.value_or(0);
+  if (plan.video_case < 0 || plan.video_case >= cfg.cases)
+    return Error{"--video-case must be in [0, " + std::to_string(cfg.cases - 1) +
+                 "] (a case of the run), got " + std::to_string(plan.video_case)};
+  if (auto st = check_frames(plan.frames); !st) return st.error();
+  if (o.video && !o.video->empty()) {
+    const fs::path parent = fs::path(*o.video).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent) && fs::exists(parent))
+      return Error{"--video " + *o.video + ": " + parent.string() + " is not a directory"};
+  }
+  if (o.urdf || o.package_path) {
+    if (!spec0.robot_description) {
+      auto refused = env_with_robot(*e, "", "", nullptr);  // names the envs that take one
+      return refused.error();
+    }
+    if (!o.urdf) return Error{"--package-path needs --urdf"};
+    std::vector<std::string> warnings;
+    auto owned = env_with_robot(*e, *o.urdf, o.package_path.value_or(""), &warnings);
+    if (!owned) return owned.error();
+    for (const std::string& w : warnings) plan.warnings.push_back(w);
+    s.owned_env = *owned;
+    e = s.owned_env.get();
+  }
+  s.env = e;
+  auto params = e->setting_params(s.setting, agents, o.obstacles.value_or(-1));
+  if (!params) return params.error();
+  if (o.size) params->size = *o.size;
+  if (o.density) params->density = *o.density;
+  if (auto st = validate_scene_params(*params); !st) return st.error();
+  cfg.scene = *params;
+  cfg.policy.method = *m;
+  cfg.task = &task_of_setting(s.setting);
+
+  s.needs_model = uses_model(*m);
+  if (o.threshold && !s.needs_model)
+    return Error{"--threshold applies to the CAM methods (cam, cam-nodecomp), not '" + s.method +
+                 "'"};
+  if (o.threshold && !std::isfinite(*o.threshold))
+    return Error{"--threshold must be a finite number"};
+  if (s.needs_model) {
+    s.model = o.model.value_or(default_model(spec0.name));
+    if (!o.model && !fs::exists(s.model)) {
+      return Error{"the default model " + s.model + " is not there (camx's own " + spec0.name +
+                   " model comes from `camx train`); pass --model PATH, e.g. --model "
+                   "../shared/reference/models/car_v125.safetensors"};
+    }
+    auto loaded = load_cam_model(s.model);
+    if (!loaded) return loaded.error();
+    s.cam = std::move(*loaded);
+    if (auto st = model_fits_env(s.cam, spec0); !st)
+      return Error{s.model + ": the model " + st.error().message};
+    if (o.threshold) s.cam.threshold = static_cast<float>(*o.threshold);
+  }
+  plan.out = o.out.value_or("runs/eval-" + spec0.name + "-" + s.setting + "-" +
+                            std::to_string(cfg.scene.agents));
+  plan.video = o.video.value_or("");
+  return s;
+}
+
+Result<SingleEval> plan_single(const EvalOptions& o, const SingleWorld& w,
+                               const std::optional<std::string>& scenario, EvalPlan& plan) {
+  const std::string where = scenario ? *scenario + ": " : "";
+  // the swarm keys have no meaning here: refuse them rather than ignore them
+  const std::pair<const char*, bool> swarm_keys[] = {
+      {"setting", o.setting.has_value()},   {"agents", o.agents.has_value()},
+      {"obstacles", o.obstacles.has_value()}, {"size", o.size.has_value()},
+      {"density", o.density.has_value()},   {"video", o.video.has_value()},
+      {"video_case", o.video_case.has_value()}, {"urdf", o.urdf.has_value()},
+      {"package_path", o.package_path.has_value()}};
+  for (const auto& [key, set] : swarm_keys)
+    if (set)
+      return Error{where + "key '" + key + "': the single-agent world " + w.name +
+                   " has one agent, a fixed map and no video (camx landscape draws its maps)"};
+  if (o.method && *o.method != "cam")
+    return Error{where + "key 'method': the single-agent world " + w.name +
+                 " runs its MLP CAM only (method cam), got '" + *o.method + "'"};
+  SingleEval p;
+  p.world = &w;
+  p.cases = o.cases.value_or(100);
+  p.threads = o.threads.value_or(0);
+  p.options.candidates = o.candidates.value_or(2000);
+  p.options.max_steps = o.max_steps.value_or(256);
+  p.options.seed = o.seed.value_or(0);
+  p.options.invariance = true;
+  if (auto st = check_counts(p.cases, p.options.candidates, p.options.max_steps, p.threads); !st)
+    return st.error();
+  p.model_path = o.model.value_or(default_model(w.name));
+  if (!o.model && !fs::exists(p.model_path)) {
+    std::string stem = fs::path(p.model_path).stem().string();
+    return Error{"the default model " + p.model_path + " is not there (it comes from `camx train " +
+                 "scenarios/train_" + stem + ".yaml`); pass --model PATH"};
+  }
+  auto m = load_mlp_cam(p.model_path);
+  if (!m) return m.error();
+  if (m->env != w.name)
+    return Error{p.model_path + ": the model was trained for env '" + m->env + "', not '" +
+                 w.name + "'"};
+  if (m->p.input_dim != w.feature_dim || m->p.action_dim != w.action_dim)
+    return Error{p.model_path + ": input_dim " + std::to_string(m->p.input_dim) +
+                 " / action_dim " + std::to_string(m->p.action_dim) + " do not match env '" +
+                 w.name + "' (" + std::to_string(w.feature_dim) + " / " +
+                 std::to_string(w.action_dim) + ")"};
+  p.model = std::move(*m);
+  if (o.threshold && !std::isfinite(*o.threshold))
+    return Error{"--threshold must be a finite number"};
+  if (o.threshold) p.model.threshold = static_cast<float>(*o.threshold);
+  p.options.threshold = p.model.threshold;
+  plan.out = o.out.value_or("runs/eval-" + w.name);
+  return p;
+}
+
+}  // namespace
+
+Result<EvalOptions> merged_options(const EvalRequest& a) {
+  EvalOptions o;
+  if (a.scenario) {
+    auto f = read_scenario(*a.scenario);
+    if (!f) return f.error();
+    o = std::move(*f);
+  }
+  o.merge(a.flags);
+  return o;
+}
+
+Result<EvalPlan> plan_eval(const EvalRequest& a) {
+  auto merged = merged_options(a);
+  if (!merged) return merged.error();
+  const EvalOptions& o = *merged;
+  EvalPlan plan;
+  plan.env_name = o.env.value_or("car");
+  plan.frames = a.frames;
+  const World* w = find_world(plan.env_name);
+  if (!w)
+    return Error{"unknown env '" + plan.env_name + "' (available: " + world_names_text() + ")"};
+  if (w->single) {
+    auto p = plan_single(o, *w->single, a.scenario, plan);
+    if (!p) return p.error();
+    plan.single = std::move(*p);
+  } else {
+    auto p = plan_swarm(o, *w->swarm, plan);
+    if (!p) return p.error();
+    plan.swarm = std::move(*p);
+  }
+  return plan;
+}
+
+}  // namespace camx::run

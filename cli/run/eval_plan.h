@@ -1,0 +1,63 @@
+// An evaluation planned: a scenario file's keys with the flags over them, checked against the
+// world they name, the model loaded, nothing run. One plan for any world, dispatched once:
+// a swarm env's plan carries the engine's EvalConfig, a single-agent world's its run options.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/cam_model.h"
+#include "core/engine.h"
+#include "core/env.h"
+#include "core/mlp_cam.h"
+#include "core/scenario.h"
+#include "core/single_cam.h"
+#include "render/swarm_view.h"
+
+namespace camx::run {
+
+// what an evaluation is told: a scenario file, flags over its keys, the video's frames
+struct EvalRequest {
+  std::optional<std::string> scenario;  // YAML file; flags override its keys
+  EvalOptions flags;
+  render::FrameOptions frames;  // of the video
+};
+
+// a swarm env's evaluation: the env, the loaded model, the engine's config
+struct SwarmEval {
+  const Env* env = nullptr;
+  std::shared_ptr<const Env> owned_env;  // an env built for this run (a robot description)
+  std::string setting, method, model;    // model: the file ("" for methods without one)
+  CamModel cam;
+  bool needs_model = false;
+  EvalConfig config;
+};
+
+// a single-agent world's evaluation
+struct SingleEval {
+  const SingleWorld* world = nullptr;
+  std::string model_path;
+  MlpCam model;
+  SingleRunOptions options;
+  int cases = 100, threads = 0;
+};
+
+struct EvalPlan {
+  std::string env_name, out, video;
+  int video_case = 0;
+  render::FrameOptions frames;
+  std::vector<std::string> warnings;  // about a robot description
+  std::optional<SwarmEval> swarm;    // exactly one of the two
+  std::optional<SingleEval> single;
+};
+
+// the scenario file's keys with the flags over them (nothing checked beyond the file's syntax)
+Result<EvalOptions> merged_options(const EvalRequest& request);
+
+// defaults (the env's) <- scenario file <- flags, every value checked and the model loaded;
+// nothing is run or written
+Result<EvalPlan> plan_eval(const EvalRequest& request);
+
+}  // namespace camx::run

@@ -1,0 +1,175 @@
+#include "cli/run/landscape_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "cli/run/eval_run.h"
+#include "cli/run/output.h"
+#include "cli/run/single_run.h"
+#include "core/landscape.h"
+#include "render/landscape_view.h"
+
+namespace camx::run {
+
+namespace {
+
+RunStatus bad(const std::string& msg) { return bad_input(msg); }
+
+// "a3", built by appending (GCC 12 warns falsely about "a" + std::to_string(i))
+std::string action_index_name(int i) {
+  std::string s = "a";
+  s += std::to_string(i);
+  return s;
+}
+
+// an axis by name: an action ("turn" or "a0") or a state variable ("theta"), with its default
+// range (actions over [-1, 1]; state offsets of +-pi for angles, +-0.5 otherwise)
+Result<LandscapeAxis> axis_named(const EnvSpec& spec, const std::string& name) {
+  LandscapeAxis ax;
+  ax.name = name;
+  for (int i = 0; i < spec.action_dim; ++i)
+    if (name == action_index_name(i) ||
+        (i < static_cast<int>(spec.action_names.size()) && name == spec.action_names[i])) {
+      ax.action = true;
+      ax.index = i;
+      return ax;
+    }
+  for (int i = 0; i < static_cast<int>(spec.state_names.size()); ++i)
+    if (name == spec.state_names[i]) {
+      ax.action = false;
+      ax.index = i;
+      const bool angle = name == "theta" || name == "psi" || name == "phi";
+      ax.lo = angle ? -3.14159265f : -0.5f;
+      ax.hi = -ax.lo;
+      return ax;
+    }
+  std::string names;
+  for (int i = 0; i < spec.action_dim; ++i)
+    names += (names.empty() ? "" : ", ") + (i < static_cast<int>(spec.action_names.size())
+                                                ? spec.action_names[i]
+                                                : action_index_name(i));
+  for (const auto& n : spec.state_names) names += ", " + n;
+  return Error{"'" + name + "' is not an action or state variable of env '" + spec.name + "' (" +
+               names + ")"};
+}
+
+std::string axis_label(const LandscapeAxis& ax) {
+  return ax.action ? ax.name + " (action)" : ax.name + " offset";
+}
+
+}  // namespace
+
+RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::string& report) {
+  if (a.grid < 2 || a.grid > 2001)
+    return bad("--grid must be in [2, 2001], got " + std::to_string(a.grid));
+  if (a.step < 0 || a.agent < 0 || a.case_index < 0)
+    return bad("--case, --step and --agent must be >= 0");
+  if (a.width < 200 || a.height < 150 || a.width > 8192 || a.height > 8192)
+    return bad("--width/--height must be in [200, 8192] x [150, 8192]");
+  EvalRequest ea;
+  ea.scenario = a.scenario;
+  ea.flags.cases = a.case_index + 1;
+  auto planned = plan_eval(ea);
+  if (!planned) return bad(planned.error().message);
+  EvalPlan& plan = *planned;
+  if (plan.single) return run_single_maps(a, plan, hooks, report);
+  SwarmEval& sw = *plan.swarm;
+  if (!sw.needs_model)
+    return bad(a.scenario + ": the method '" + sw.method + "' has no CAM to draw");
+  const EnvSpec& spec = sw.env->spec();
+
+  LandscapeSpec ls;
+  auto xa = axis_named(spec, a.x.value_or(spec.action_names.empty() ? "a0" : spec.action_names[0]));
+  if (!xa) return bad("--x-axis: " + xa.error().message);
+  std::string ydefault =
+      spec.action_dim >= 2
+          ? (spec.action_names.size() > 1 ? spec.action_names[1] : action_index_name(1))
+      : spec.state_dim > spec.pos_dim ? spec.state_names.at(spec.pos_dim)
+                                      : "";
+  auto ya = axis_named(spec, a.y.value_or(ydefault));
+  if (!ya) return bad("--y-axis: " + ya.error().message);
+  ls.x = *xa;
+  ls.y = *ya;
+  if (a.x_range) std::tie(ls.x.lo, ls.x.hi) = *a.x_range;
+  if (a.y_range) std::tie(ls.y.lo, ls.y.hi) = *a.y_range;
+  ls.nx = ls.ny = a.grid;
+  ls.agent = a.agent;
+  ls.action.assign(spec.action_dim, 0.0f);
+  ls.decompose = a.decompose && sw.config.policy.method == Method::kCam;
+  ls.limits = sw.config.policy.limits;
+  ls.case_seed = sw.config.seed + static_cast<uint64_t>(a.case_index);
+  if (a.agent >= sw.config.scene.agents)
+    return bad("--agent " + std::to_string(a.agent) + " is not in the scene (" +
+               std::to_string(sw.config.scene.agents) + " agents)");
+
+  // the state at the step: the episode run to it (or its last state, if it ends before)
+  sw.config.max_steps = std::max(1, a.step);
+  auto trace = record_case(plan, a.case_index);
+  if (!trace) return bad(trace.error().message);
+  const EpisodeTrace& t = trace->trace;
+  const int state = std::min(a.step, t.states() - 1);
+  if (state < a.step)
+    hooks.say("the episode ends at step " + std::to_string(state) + "; drawing that state");
+  auto scene = sw.env->make_scene(sw.config.scene, ls.case_seed);
+  if (!scene) return bad(scene.error().message);
+  Episode ep = std::move(*scene);
+  std::copy_n(t.state.begin() + static_cast<ptrdiff_t>(state) * t.state_dim * t.n_agents,
+              static_cast<size_t>(t.state_dim) * t.n_agents, ep.state.begin());
+  ls.step = state;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto land = cam_landscape(*sw.env, sw.cam, ep, ls);
+  if (!land) return bad(land.error().message);
+  const auto t1 = std::chrono::steady_clock::now();
+
+  auto ren = render::Renderer::create(a.width, a.height, 4);
+  if (!ren) return bad(ren.error().message);
+  render::LandscapeLabels lab;
+  lab.level = a.level;
+  char title[256], sub[256];
+  std::snprintf(title, sizeof title, "%s CAM landscape: agent %d at step %d", spec.name.c_str(),
+                a.agent, state);
+  std::snprintf(
+      sub, sizeof sub,
+      "%s, %d agents, case %d (seed %llu); %d edges, min over %d subgraph%s; %d x %d grid; "
+      "admissible: \xcf\x86 > %g",
+      sw.setting.c_str(), sw.config.scene.agents, a.case_index,
+      static_cast<unsigned long long>(ls.case_seed), land->edges, land->subgraphs,
+      land->subgraphs == 1 ? "" : "s", land->nx, land->ny, static_cast<double>(sw.cam.threshold));
+  lab.title = title;
+  lab.subtitle = sub;
+  lab.xlabel = axis_label(ls.x);
+  lab.ylabel = axis_label(ls.y);
+  render::Scene s(a.width, a.height);
+  render::landscape_scene(*land, lab, **ren, s);
+  render::Image img;
+  (*ren)->render(s, img);
+  const auto t2 = std::chrono::steady_clock::now();
+  if (Status st = render::write_png(img, a.out); !st) return failed(st.error().message);
+  if (a.csv) {
+    std::string text = ls.x.name + "," + ls.y.name + ",phi\n", err;
+    char row[96];
+    for (int j = 0; j < land->ny; ++j)
+      for (int i = 0; i < land->nx; ++i) {
+        std::snprintf(row, sizeof row, "%.6f,%.6f,%.6f\n", land->xs[i], land->ys[j],
+                      land->phi[static_cast<size_t>(j) * land->nx + i]);
+        text += row;
+      }
+    if (!write_atomic(*a.csv, text, err)) return failed(err);
+  }
+  const double ms_phi = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  const double ms_draw = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  char text[512];
+  std::snprintf(
+      text, sizeof text, "wrote %s (phi in [%.3f, %.3f], %d subgraphs; %d actions scored in %.0f ms, drawn in %.0f "
+      "ms)\n",
+      a.out.c_str(), land->min, land->max, land->subgraphs, land->nx * land->ny, ms_phi, ms_draw);
+  report = text;
+  return {};
+}
+
+}  // namespace camx::run

@@ -1,0 +1,28 @@
+// Output pieces shared by the runs: atomic file writes, file fingerprints, number formats.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace camx::run {
+
+// writes text to path through a temporary file and a rename, so a reader never sees half a
+// file; false (and err) on failure
+bool write_atomic(const std::filesystem::path& path, const std::string& text, std::string& err);
+
+// the whole file ("" when it cannot be read)
+std::string read_all(const std::filesystem::path& path);
+
+// FNV-1a 64 of a file's bytes, as 16 hex digits ("" when it cannot be read)
+std::string file_fingerprint(const std::string& path);
+
+// 1h02m, 3m05s, 42s
+std::string human_time(double seconds);
+
+// "%.6f"
+std::string fmt6(double v);
+
+// a directory for outputs exists and takes files, else the message naming it
+bool writable_directory(const std::string& dir, std::string& err);
+
+}  // namespace camx::run

@@ -1,0 +1,31 @@
+// `camx sweep`, `camx check`, `camx merge` as library calls: a sweep file's episodes run into
+// OUT/episodes.csv with a manifest, resumable after any interruption, shardable into n
+// deterministic parts whose directories merge into the same bytes as one unsharded run.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/run/hooks.h"
+
+namespace camx::run {
+
+struct SweepRequest {
+  std::string file;
+  std::optional<std::string> out;  // else the file's `out`
+  int shard = 1, shards = 1;       // run the jobs j with j % shards == shard - 1
+  std::optional<int> threads;      // else the file's (results do not depend on it)
+  bool force = false;              // move results of another scenario version aside
+};
+
+// runs the request's missing episodes; stops (kInterrupted, every finished row kept) when
+// hooks.progress->stop is set
+RunStatus run_sweep(const SweepRequest& request, const RunHooks& hooks, std::string& report);
+// the file read and checked, its models loaded and every scene generated; nothing run
+RunStatus check_sweep(const std::string& file, std::string& report);
+// shard directories of one sweep => one directory
+RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& out,
+                       std::string& report);
+
+}  // namespace camx::run

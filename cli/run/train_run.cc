@@ -1,0 +1,272 @@
+#include "cli/run/train_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <type_traits>
+
+#include "cli/run/output.h"
+#include "cli/run/single_run.h"
+#include "core/scenario.h"
+#include "envs/swarm_scene.h"
+
+namespace camx::run {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// every config key that goes into TrainConfig: its field and the values it takes (lo <= v <=
+// hi, or lo < v when lo_open), with the words of the message when it is out of range
+template <class F>
+void each_train_key(TrainConfig& c, F&& f) {
+  f("seed", c.seed, 0, kInf, false, "");
+  f("episodes", c.episodes, 0, kInf, true, "a positive integer");
+  f("hidden", c.hidden, 1, 4096, false, "an integer in [1, 4096]");
+  f("layers", c.layers, 1, 16, false, "an integer in [1, 16]");
+  f("max_steps", c.max_steps, 0, kInf, true, "a positive integer");
+  f("candidates", c.candidates, 1, 1000000, false, "an integer in [1, 1000000]");
+  f("explore", c.explore, 0, 1, false, "a probability in [0, 1]");
+  f("update_every", c.update_every, 0, kInf, true, "a positive integer");
+  f("updates", c.updates, 0, kInf, false, "a non-negative integer");
+  f("batch", c.batch, 0, kInf, true, "a positive integer");
+  f("buffer", c.buffer, 0, kInf, true, "a positive integer");
+  f("lr", c.lr, 0, kInf, true, "a positive number");
+  f("weight_decay", c.weight_decay, 0, kInf, false, "a non-negative number");
+  f("clip", c.clip, 0, kInf, true, "a positive number");
+  f("gamma_free", c.loss.gamma_free, 0, kInf, false, "a non-negative number");
+  f("gamma_danger", c.loss.gamma_danger, 0, kInf, false, "a non-negative number");
+  f("gamma_pair", c.loss.gamma_pair, 0, kInf, false, "a non-negative number");
+  f("lambda", c.loss.lambda, 0, kInf, false, "a non-negative number");
+  f("recovery", c.recovery, 0, 1, false, "");
+  f("threads", c.threads, 0, kInf, false, "a non-negative integer");
+  f("threshold", c.threshold, -kInf, kInf, true, "a finite number");
+  f("validate_every", c.validate_every, 0, kInf, true, "a positive integer");
+  f("validation_scenes", c.validation_scenes, 1, 100000, false, "an integer in [1, 100000]");
+  f("validation_max_steps", c.validation_max_steps, 0, kInf, true, "a positive integer");
+  f("plateau_patience", c.plateau_patience, 0, kInf, false, "a non-negative integer");
+  f("plateau_factor", c.plateau_factor, 0, 1, true, "a number in (0, 1]");
+  f("min_lr", c.min_lr, 0, kInf, false, "a non-negative number");
+}
+
+// the options' values moved into cfg, each checked against its range => "" or the message
+std::string apply_options(const std::string& file, const TrainOptions& o, TrainConfig& cfg) {
+  std::string error;
+  TrainOptions copy = o;
+  TrainOptions::visit(
+      [&](const char* key, const char*, auto& opt) {
+        using O = typename std::decay_t<decltype(opt)>::value_type;
+        if (!opt || !error.empty()) return;
+        each_train_key(cfg, [&](const char* k, auto& field, double lo, double hi, bool lo_open,
+                                const char* expected) {
+          using T = std::decay_t<decltype(field)>;
+          if (std::strcmp(k, key) != 0) return;
+          if constexpr (std::is_arithmetic_v<O> && std::is_arithmetic_v<T>) {
+            const double v = static_cast<double>(*opt);
+            const bool ok = std::isfinite(v) ? (lo_open ? v > lo : v >= lo) && v <= hi
+                                             : std::is_integral_v<O>;
+            if (!ok && *expected) {
+              error = file + ": key '" + key + "': expected " + expected + ", got " +
+                      std::to_string(*opt);
+              return;
+            }
+            field = static_cast<T>(*opt);
+          }
+        });
+      },
+      copy);
+  return error;
+}
+
+RunStatus bad(const std::string& msg) { return bad_input(msg); }
+
+}  // namespace
+
+std::string train_progress_text(int episode, int episodes, double rate, double unsafe,
+                                double success, double loss, double lr) {
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "episodes %d/%d  %.1f episodes/s  unsafe %.4f  success %.3f  loss %.4f  lr %.2g  "
+                "ETA %.0fs",
+                episode, episodes, rate, unsafe, success, loss, lr,
+                (episodes - episode) / std::max(rate, 1e-9));
+  return line;
+}
+
+Result<TrainPlan> plan_train(const TrainRequest& a) {
+  auto loaded = read_train_config(a.config);
+  if (!loaded) return loaded.error();
+  TrainOptions o = *loaded;
+  if (a.episodes) o.episodes = a.episodes;
+  if (a.threads) o.threads = a.threads;
+  const std::string& f = a.config;
+  TrainPlan plan;
+  plan.request = a;
+  TrainConfig& cfg = plan.config;
+  if (const std::string msg = apply_options(f, o, cfg); !msg.empty()) return Error{msg};
+  if (o.validation_agents && *o.validation_agents <= 0)
+    return Error{f + ": key 'validation_agents': expected a positive integer, got " +
+                 std::to_string(*o.validation_agents)};
+  cfg.env = o.env.value_or("car");
+  plan.world = find_world(cfg.env);
+  if (!plan.world)
+    return Error{f + ": key 'env': unknown env '" + cfg.env + "' (expected one of " +
+                 world_names_text() + ")"};
+  if (plan.world->single) {
+    if (o.validation_setting || o.validation_agents)
+      return Error{f + ": key '" +
+                   (o.validation_setting ? "validation_setting" : "validation_agents") +
+                   "': the single-agent world " + cfg.env +
+                   " validates on its evaluation starts (there are no settings)"};
+    return plan;
+  }
+  const Env& env = *plan.world->swarm;
+  cfg.scene = *env.setting_params("train", -1, -1);
+  if (cfg.recovery && !env.spec().measures_penetration) {
+    std::string which;
+    for (const std::string& n : env_names())
+      if (find_env(n)->spec().measures_penetration) which += (which.empty() ? "" : ", ") + n;
+    return Error{f + ": key 'recovery': the " + cfg.env +
+                 " env does not measure penetration (recovery labels need it; " + which +
+                 " do)"};
+  }
+  // the validation scenes: the env's validation setting by default
+  const std::string vs = o.validation_setting.value_or(env.spec().validation_setting);
+  auto vp = env.setting_params(vs, o.validation_agents.value_or(env.defaults(vs).agents), -1);
+  if (!vp) return Error{f + ": key 'validation_setting': " + vp.error().message};
+  if (auto st = validate_scene_params(*vp); !st)
+    return Error{f + ": key 'validation_agents': " + st.error().message};
+  cfg.validation_scene = *vp;
+  return plan;
+}
+
+RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& report) {
+  if (plan.world->single) return run_single_train(plan, hooks, report);
+  const TrainRequest& a = plan.request;
+  const TrainConfig& cfg = plan.config;
+  const fs::path out(a.out);
+  const fs::path state_path = out / "state.safetensors", log_path = out / "train_log.csv";
+  const fs::path model_path = out / "model.safetensors", last_path = out / "checkpoint.safetensors";
+  Trainer trainer(*plan.world->swarm, cfg);
+  double wall_before = 0;  // seconds spent by the run before this process (resumed runs)
+  std::error_code ec;
+  if (a.resume) {
+    auto state = read_safetensors(state_path.string());
+    if (!state) return bad("--resume: " + state.error().message);
+    if (auto st = trainer.restore(*state, state_path.string()); !st) return bad(st.error().message);
+    wall_before = std::strtod(state->metadata["wall_s"].c_str(), nullptr);
+    // rows written after the checkpoint are redone: keep the header and the rows up to it
+    std::ifstream in(log_path);
+    if (!in) return bad("--resume: cannot read " + log_path.string());
+    std::string kept, line;
+    for (int n = 0; std::getline(in, line); ++n) {
+      if (n > 0 && std::atol(line.c_str()) > trainer.episode()) break;
+      kept += line + "\n";
+    }
+    std::string err;
+    if (!write_atomic(log_path, kept, err)) return bad("--resume: cannot rewrite the log: " + err);
+    hooks.say("resuming " + state_path.string() + " at episode " +
+              std::to_string(trainer.episode()));
+  } else {
+    if (fs::exists(state_path) && !a.force) {
+      return bad(a.out + " already holds a training run (" + state_path.string() +
+                 "); pass --resume to continue it or --force to start over");
+    }
+    fs::create_directories(out, ec);
+    std::ofstream log(log_path, std::ios::trunc);
+    if (ec || !log) return bad("cannot write to the output directory " + a.out);
+    log << "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
+           "admissible_ratio,val_unsafe_rate,val_success_rate,val_reward,val_best\n";
+  }
+  std::ofstream log(log_path, std::ios::app);
+  if (!log) return bad("cannot append to " + log_path.string());
+
+  // a trained model with the metadata of SPEC / the issue: env, dims, threshold, seed, ...
+  auto described = [&](CamModel m, const std::optional<Validation>& v) {
+    m.metadata["arch"] = "cam-gnn";
+    m.metadata["seed"] = std::to_string(cfg.seed);
+    m.metadata["episodes"] = std::to_string(trainer.episode());
+    m.metadata["camx_version"] = CAMX_VERSION;
+    if (v) {
+      m.metadata["validation_episode"] = std::to_string(v->episode);
+      m.metadata["validation_safety_rate"] = std::to_string(1.0 - v->unsafe_rate);
+      m.metadata["validation_success_rate"] = std::to_string(v->success_rate);
+      m.metadata["validation_reward"] = std::to_string(v->reward);
+    }
+    return m;
+  };
+  auto write_model = [&](const fs::path& path, const CamModel& m) -> Status {
+    return write_safetensors(path.string(), cam_model_to_tensors(m));
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const int first_episode = trainer.episode();
+  while (!trainer.done()) {
+    const TrainLogRow r = trainer.round();
+    char line[320];
+    int len = std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,",
+                            r.episode, r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(),
+                            r.lr, r.unsafe_rate, r.success_rate,
+                            static_cast<long long>(r.relabelled), r.admissible_ratio);
+    if (r.validation) {
+      std::snprintf(line + len, sizeof line - len, "%.6f,%.6f,%.6f,%d\n", r.validation->unsafe_rate,
+                    r.validation->success_rate, r.validation->reward, r.validation->best ? 1 : 0);
+    } else {
+      std::snprintf(line + len, sizeof line - len, ",,,\n");
+    }
+    log << line << std::flush;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r.validation) {
+      // checkpoint: the best model, the latest weights, then the state that resumes the run
+      CamModel last = trainer.model();
+      last.threshold = cfg.threshold;
+      if (r.validation->best)
+        if (Status st = write_model(model_path, described(trainer.best_model(),
+                                                          trainer.best_validation()));
+            !st)
+          return failed(st.error().message);
+      if (Status st = write_model(last_path, described(last, r.validation)); !st)
+        return failed(st.error().message);
+      TensorFile state = trainer.state();
+      state.metadata["wall_s"] = std::to_string(wall_before + el);
+      if (auto st = write_safetensors(state_path.string(), state); !st)
+        return failed(st.error().message);
+    }
+    if (hooks.status) {
+      const double rate = (r.episode - first_episode) / std::max(el, 1e-9);
+      std::string text = train_progress_text(r.episode, cfg.episodes, rate, r.unsafe_rate,
+                                             r.success_rate, r.loss.total(), r.lr);
+      if (r.validation) {
+        std::snprintf(line, sizeof line, "  | validation unsafe %.4f success %.3f%s",
+                      r.validation->unsafe_rate, r.validation->success_rate,
+                      r.validation->best ? " (best)" : "");
+        text += line;
+      }
+      hooks.status(text, trainer.done() || r.validation.has_value());
+    }
+  }
+  const double wall =
+      wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // the final model is the best validation's checkpoint (it was written when it became best)
+  if (!trainer.best_validation())
+    if (Status st = write_model(model_path, described(trainer.best_model(), std::nullopt)); !st)
+      return failed(st.error().message);
+  const auto& b = trainer.best_validation();
+  std::ostringstream o;
+  o << "trained " << trainer.episode() << " episodes in " << static_cast<long>(wall + 0.5)
+    << " s; " << model_path.string();
+  if (b)
+    o << " is the checkpoint of episode " << b->episode << " (validation safety "
+      << 1.0 - b->unsafe_rate << ", success " << b->success_rate << ")";
+  o << "; log " << log_path.string() << "\n";
+  report = o.str();
+  return {};
+}
+
+}  // namespace camx::run
