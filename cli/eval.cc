@@ -14,11 +14,18 @@ int eval_main(int argc, char** argv) {
   opts.positional_help("[SCENARIO.yaml]");
   auto add = opts.add_options();
   add("scenario", "scenario YAML file (flags override its keys)", cxxopts::value<std::string>());
-  const std::string envs = world_names_text() + " (default car)";
+  // the envs and their settings as the registry lists them
+  const std::string envs = world_names_text() + " (default " + kDefaultWorld + ")";
+  std::string defaults;
+  for (const std::string& n : env_names())
+    defaults += (defaults.empty() ? "" : ", ") + n + " " + find_env(n)->spec().default_setting;
+  const std::string settings = settings_text() + " (default: " + defaults + ")";
   EvalOptions none;
   EvalOptions::visit(
       [&](const char* key, const char* help, auto&) {
-        add(flag_name(key), std::string(key) == "env" ? envs : help, cxxopts::value<std::string>());
+        const std::string k = key;
+        add(flag_name(key), k == "env" ? envs : k == "setting" ? settings : help,
+            cxxopts::value<std::string>());
       },
       none);
   add_frame_flags(add);

@@ -61,6 +61,7 @@ struct RunDefaults {
   int agents = 64;
   int candidates = 2000;
   int max_steps = 512;
+  bool obstacle_count = false;  // the setting takes a count of obstacles (--obstacles: static)
 };
 
 struct Episode {

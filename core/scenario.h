@@ -22,8 +22,8 @@ struct EvalOptions {
   // The key is the YAML key; the flag is the key with '-' for '_'.
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
-    f("env", "car, dubins, drone, ur5, point or dubins-single (default car)", o.env...);
-    f("setting", "train, static, dynamic, mixed or chase; ur5 or train for the arms", o.setting...);
+    f("env", "the world (camx eval --help lists them)", o.env...);
+    f("setting", "the scene distribution (camx eval --help lists each env's)", o.setting...);
     f("agents", "number of agents", o.agents...);
     f("obstacles", "static setting: at least this many obstacles", o.obstacles...);
     f("size", "map side, overrides the setting's", o.size...);
@@ -63,7 +63,7 @@ struct TrainOptions {
 
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
-    f("env", "car, dubins, drone, ur5, point or dubins-single (default car)", o.env...);
+    f("env", "the world (camx eval --help lists them)", o.env...);
     f("seed", "training seed", o.seed...);
     f("episodes", "training episodes", o.episodes...);
     f("hidden", "hidden width H", o.hidden...);

@@ -49,6 +49,24 @@ std::string world_names_text() {
   return names;
 }
 
+std::string settings_text() {
+  // envs with the same settings share one group
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+  for (const auto& e : swarm_table()) {
+    const EnvSpec& s = e->spec();
+    if (!groups.empty() && groups.back().second == s.settings)
+      groups.back().first += ", " + s.name;
+    else
+      groups.push_back({s.name, s.settings});
+  }
+  std::string text;
+  for (const auto& [names, settings] : groups) {
+    text += (text.empty() ? "" : "; ") + names + ":";
+    for (size_t i = 0; i < settings.size(); ++i) text += (i ? ", " : " ") + settings[i];
+  }
+  return text;
+}
+
 const Env* find_env(const std::string& name) {
   const World* w = find_world(name);
   return w ? w->swarm : nullptr;

@@ -21,12 +21,17 @@ struct World {
   const SingleWorld* single = nullptr;
 };
 
+// the world a run uses when none is named
+inline constexpr const char* kDefaultWorld = "car";
+
 // every world, swarm envs first, in the order help texts list them
 const std::vector<World>& worlds();
 // the world of that name, or null
 const World* find_world(const std::string& name);
 // "car, dubins, drone, ur5, point, dubins-single"
 std::string world_names_text();
+// the settings of the swarm envs, "car, dubins, drone: train, static, ...; ur5: ur5, train"
+std::string settings_text();
 
 // the swarm env of that name, or null
 const Env* find_env(const std::string& name);

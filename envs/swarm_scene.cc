@@ -111,6 +111,7 @@ RunDefaults SwarmEnv::defaults(const std::string& setting) const {
   RunDefaults d;
   d.agents = setting == "static" || setting == "train" ? 3 : 64;
   d.max_steps = setting == "chase" ? 256 : 512;
+  d.obstacle_count = setting == "static";
   return d;
 }
 

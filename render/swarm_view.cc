@@ -270,6 +270,17 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
 
 }  // namespace
 
+Status check_frame_options(const FrameOptions& o) {
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192 || o.width % 2 ||
+      o.height % 2)
+    return Error{"--width and --height must be even and in [16, 8192], got " +
+                 std::to_string(o.width) + "x" + std::to_string(o.height)};
+  if (o.fps < 1 || o.fps > 240)
+    return Error{"--fps must be in [1, 240], got " + std::to_string(o.fps)};
+  if (o.trail < 0) return Error{"--trail must be >= 0, got " + std::to_string(o.trail)};
+  return Ok{};
+}
+
 void swarm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   const EpisodeTrace& t = f.trace;
   const int N = t.n_agents, S = t.state_dim, K = t.states();

@@ -23,6 +23,10 @@ struct FrameOptions {
   std::shared_ptr<const Robot> robot;
 };
 
+// frame sizes are even and in [16, 8192], the rate in [1, 240] frames/s, the trail >= 0; else
+// the message naming the flag
+Status check_frame_options(const FrameOptions& options);
+
 // the scene of state k of a trace; UR5 traces are drawn as the paper's figure: the arms (their
 // visual meshes or primitives, Phong-lit), the cubes, end-effector traces in the arms' colours
 // and their goals, from a fixed camera (target (0, 0, 0.7), distance 1.1, yaw 12, pitch -37.6

@@ -23,22 +23,36 @@ add_executable(camx_tests
   core/landscape_test.cc
   core/lqr_test.cc
   core/single_cam_test.cc
+  core/task_test.cc
   envs/car_test.cc
   envs/dubins_test.cc
   envs/drone_test.cc
   envs/swarm_scene_test.cc
   envs/robot_test.cc
   envs/ur5_test.cc
+  envs/planar_test.cc
+  envs/single_worlds_test.cc
+  envs/registry_test.cc
   render/renderer_test.cc
   render/image_test.cc
   render/video_test.cc
   render/views_test.cc
+  render/font_test.cc
+  render/scene_test.cc
+  render/trace_file_test.cc
   cli/eval_test.cc
   cli/train_test.cc
   cli/sweep_test.cc
   cli/render_test.cc
   cli/single_test.cc
   cli/ur5_cli_test.cc
+  cli/run/output_test.cc
+  cli/run/eval_plan_test.cc
+  cli/run/eval_run_test.cc
+  cli/run/sweep_run_test.cc
+  cli/run/train_run_test.cc
+  cli/run/figures_test.cc
+  cli/run/scenarios_test.cc
   test_util.cc
 )
 target_include_directories(camx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

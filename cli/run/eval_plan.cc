@@ -31,16 +31,6 @@ Status check_counts(int cases, int candidates, int max_steps, int threads) {
   return Ok{};
 }
 
-Status check_frames(const render::FrameOptions& fo) {
-  if (fo.width < 16 || fo.height < 16 || fo.width > 8192 || fo.height > 8192 || fo.width % 2 ||
-      fo.height % 2)
-    return Error{"--width and --height must be even and in [16, 8192], got " +
-                 std::to_string(fo.width) + "x" + std::to_string(fo.height)};
-  if (fo.fps < 1 || fo.fps > 240)
-    return Error{"--fps must be in [1, 240], got " + std::to_string(fo.fps)};
-  return Ok{};
-}
-
 Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPlan& plan) {
   SwarmEval s;
   const Env* e = &registered;
@@ -63,13 +53,13 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   if (agents <= 0) return Error{"--agents must be a positive integer, got " + std::to_string(agents)};
   if (auto st = check_counts(cfg.cases, cfg.policy.candidates, cfg.max_steps, cfg.threads); !st)
     return st.error();
-  if (o.obstacles && s.setting != "static")
+  if (o.obstacles && !d.obstacle_count)
     return Error{"--obstacles applies to the static setting only"};
   plan.video_case = o.video_case.value_or(0);
   if (plan.video_case < 0 || plan.video_case >= cfg.cases)
     return Error{"--video-case must be in [0, " + std::to_string(cfg.cases - 1) +
                  "] (a case of the run), got " + std::to_string(plan.video_case)};
-  if (auto st = check_frames(plan.frames); !st) return st.error();
+  if (auto st = render::check_frame_options(plan.frames); !st) return st.error();
   if (o.video && !o.video->empty()) {
     const fs::path parent = fs::path(*o.video).parent_path();
     if (!parent.empty() && !fs::is_directory(parent) && fs::exists(parent))
@@ -194,7 +184,7 @@ Result<EvalPlan> plan_eval(const EvalRequest& a) {
   if (!merged) return merged.error();
   const EvalOptions& o = *merged;
   EvalPlan plan;
-  plan.env_name = o.env.value_or("car");
+  plan.env_name = o.env.value_or(kDefaultWorld);
   plan.frames = a.frames;
   const World* w = find_world(plan.env_name);
   if (!w)

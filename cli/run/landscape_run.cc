@@ -17,7 +17,6 @@ namespace camx::run {
 
 namespace {
 
-RunStatus bad(const std::string& msg) { return bad_input(msg); }
 
 // "a3", built by appending (GCC 12 warns falsely about "a" + std::to_string(i))
 std::string action_index_name(int i) {
@@ -65,33 +64,33 @@ std::string axis_label(const LandscapeAxis& ax) {
 
 RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::string& report) {
   if (a.grid < 2 || a.grid > 2001)
-    return bad("--grid must be in [2, 2001], got " + std::to_string(a.grid));
+    return bad_input("--grid must be in [2, 2001], got " + std::to_string(a.grid));
   if (a.step < 0 || a.agent < 0 || a.case_index < 0)
-    return bad("--case, --step and --agent must be >= 0");
+    return bad_input("--case, --step and --agent must be >= 0");
   if (a.width < 200 || a.height < 150 || a.width > 8192 || a.height > 8192)
-    return bad("--width/--height must be in [200, 8192] x [150, 8192]");
+    return bad_input("--width/--height must be in [200, 8192] x [150, 8192]");
   EvalRequest ea;
   ea.scenario = a.scenario;
   ea.flags.cases = a.case_index + 1;
   auto planned = plan_eval(ea);
-  if (!planned) return bad(planned.error().message);
+  if (!planned) return bad_input(planned.error().message);
   EvalPlan& plan = *planned;
   if (plan.single) return run_single_maps(a, plan, hooks, report);
   SwarmEval& sw = *plan.swarm;
   if (!sw.needs_model)
-    return bad(a.scenario + ": the method '" + sw.method + "' has no CAM to draw");
+    return bad_input(a.scenario + ": the method '" + sw.method + "' has no CAM to draw");
   const EnvSpec& spec = sw.env->spec();
 
   LandscapeSpec ls;
   auto xa = axis_named(spec, a.x.value_or(spec.action_names.empty() ? "a0" : spec.action_names[0]));
-  if (!xa) return bad("--x-axis: " + xa.error().message);
+  if (!xa) return bad_input("--x-axis: " + xa.error().message);
   std::string ydefault =
       spec.action_dim >= 2
           ? (spec.action_names.size() > 1 ? spec.action_names[1] : action_index_name(1))
       : spec.state_dim > spec.pos_dim ? spec.state_names.at(spec.pos_dim)
                                       : "";
   auto ya = axis_named(spec, a.y.value_or(ydefault));
-  if (!ya) return bad("--y-axis: " + ya.error().message);
+  if (!ya) return bad_input("--y-axis: " + ya.error().message);
   ls.x = *xa;
   ls.y = *ya;
   if (a.x_range) std::tie(ls.x.lo, ls.x.hi) = *a.x_range;
@@ -103,19 +102,19 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
   ls.limits = sw.config.policy.limits;
   ls.case_seed = sw.config.seed + static_cast<uint64_t>(a.case_index);
   if (a.agent >= sw.config.scene.agents)
-    return bad("--agent " + std::to_string(a.agent) + " is not in the scene (" +
+    return bad_input("--agent " + std::to_string(a.agent) + " is not in the scene (" +
                std::to_string(sw.config.scene.agents) + " agents)");
 
   // the state at the step: the episode run to it (or its last state, if it ends before)
   sw.config.max_steps = std::max(1, a.step);
   auto trace = record_case(plan, a.case_index);
-  if (!trace) return bad(trace.error().message);
+  if (!trace) return bad_input(trace.error().message);
   const EpisodeTrace& t = trace->trace;
   const int state = std::min(a.step, t.states() - 1);
   if (state < a.step)
     hooks.say("the episode ends at step " + std::to_string(state) + "; drawing that state");
   auto scene = sw.env->make_scene(sw.config.scene, ls.case_seed);
-  if (!scene) return bad(scene.error().message);
+  if (!scene) return bad_input(scene.error().message);
   Episode ep = std::move(*scene);
   std::copy_n(t.state.begin() + static_cast<ptrdiff_t>(state) * t.state_dim * t.n_agents,
               static_cast<size_t>(t.state_dim) * t.n_agents, ep.state.begin());
@@ -123,11 +122,11 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
 
   const auto t0 = std::chrono::steady_clock::now();
   auto land = cam_landscape(*sw.env, sw.cam, ep, ls);
-  if (!land) return bad(land.error().message);
+  if (!land) return bad_input(land.error().message);
   const auto t1 = std::chrono::steady_clock::now();
 
   auto ren = render::Renderer::create(a.width, a.height, 4);
-  if (!ren) return bad(ren.error().message);
+  if (!ren) return bad_input(ren.error().message);
   render::LandscapeLabels lab;
   lab.level = a.level;
   char title[256], sub[256];

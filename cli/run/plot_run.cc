@@ -17,7 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-RunStatus bad(const std::string& msg) { return bad_input(msg); }
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -46,10 +45,10 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   const fs::path csv = fs::path(a.dir) / "summary.csv";
   std::ifstream in(csv);
   if (!in)
-    return bad("cannot read " + csv.string() +
+    return bad_input("cannot read " + csv.string() +
                " (a directory written by `camx sweep` was expected)");
   if (a.width < 200 || a.height < 150 || a.width > 8192 || a.height > 8192)
-    return bad("--width/--height must be in [200, 8192] x [150, 8192], got " +
+    return bad_input("--width/--height must be in [200, 8192] x [150, 8192], got " +
                std::to_string(a.width) + "x" + std::to_string(a.height));
   std::string line;
   std::getline(in, line);
@@ -59,17 +58,17 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   for (const char* need :
        {"method", "model", "agents", "min_obstacles", "size", "density", "safety_rate_mean",
         "safety_rate_std", "reward_mean", "reward_std", "episodes"})
-    if (!col.count(need)) return bad(csv.string() + ":1: column '" + need + "' is missing");
+    if (!col.count(need)) return bad_input(csv.string() + ":1: column '" + need + "' is missing");
   std::vector<std::vector<std::string>> rows;
   for (int ln = 2; std::getline(in, line); ++ln) {
     if (line.empty()) continue;
     rows.push_back(split(line));
     if (rows.back().size() != header.size())
-      return bad(csv.string() + ":" + std::to_string(ln) + ": " +
+      return bad_input(csv.string() + ":" + std::to_string(ln) + ": " +
                  std::to_string(rows.back().size()) + " fields, the header has " +
                  std::to_string(header.size()));
   }
-  if (rows.empty()) return bad(csv.string() + " has no rows yet (run the sweep first)");
+  if (rows.empty()) return bad_input(csv.string() + " has no rows yet (run the sweep first)");
 
   // the x axis: the one asked for, else the first that varies
   const Axis* x = nullptr;
@@ -81,7 +80,7 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   if (a.x) {
     for (const Axis& ax : kAxes)
       if (*a.x == ax.key) x = &ax;
-    if (!x) return bad("--x-axis must be agents, obstacles, size or density, got '" + *a.x + "'");
+    if (!x) return bad_input("--x-axis must be agents, obstacles, size or density, got '" + *a.x + "'");
   } else {
     for (const Axis& ax : kAxes)
       if (!x && varies(ax)) x = &ax;
@@ -116,7 +115,7 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
       reward.y.push_back(std::stod(r[col["reward_mean"]]));
       reward.err.push_back(std::stod(r[col["reward_std"]]));
     } catch (const std::exception&) {
-      return bad(csv.string() + ": a row of '" + label + "' holds a field that is not a number");
+      return bad_input(csv.string() + ": a row of '" + label + "' holds a field that is not a number");
     }
   }
   render::Figure fig;
@@ -151,7 +150,7 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   fig.panels = {ps, pr};
 
   auto ren = render::Renderer::create(a.width, a.height, 4);
-  if (!ren) return bad(ren.error().message);
+  if (!ren) return bad_input(ren.error().message);
   render::Scene scene(a.width, a.height);
   render::plot_scene(fig, **ren, scene);
   render::Image img;

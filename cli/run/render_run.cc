@@ -9,38 +9,26 @@
 
 namespace camx::run {
 
-namespace {
-
-RunStatus bad(const std::string& msg) { return bad_input(msg); }
-
-}  // namespace
-
 RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string& report) {
   if (a.video.has_value() == a.frames.has_value())
-    return bad("give exactly one of --video FILE and --frames DIR");
+    return bad_input("give exactly one of --video FILE and --frames DIR");
   render::FrameOptions o = a.options;
-  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192 || o.width % 2 ||
-      o.height % 2)
-    return bad("--width and --height must be even and in [16, 8192], got " +
-               std::to_string(o.width) + "x" + std::to_string(o.height));
-  if (o.fps < 1 || o.fps > 240)
-    return bad("--fps must be in [1, 240], got " + std::to_string(o.fps));
-  if (o.trail < 0) return bad("--trail must be >= 0, got " + std::to_string(o.trail));
-  if (!std::filesystem::exists(a.input)) return bad(a.input + " does not exist");
+  if (Status st = render::check_frame_options(o); !st) return bad_input(st.error().message);
+  if (!std::filesystem::exists(a.input)) return bad_input(a.input + " does not exist");
 
-  if (a.package_path && !a.urdf) return bad("--package-path needs --urdf");
+  if (a.package_path && !a.urdf) return bad_input("--package-path needs --urdf");
   const std::string ext = std::filesystem::path(a.input).extension().string();
   render::TraceFile trace;
   if (ext == ".json") {
     auto t = render::read_trace(a.input);
-    if (!t) return bad(t.error().message);
+    if (!t) return bad_input(t.error().message);
     trace = std::move(*t);
     if (a.urdf) {  // (a scenario's plan loads its own)
       const Env* env = find_env(trace.info.env);
-      if (!env) return bad(a.input + ": --urdf: the trace's env '" + trace.info.env + "' is unknown");
+      if (!env) return bad_input(a.input + ": --urdf: the trace's env '" + trace.info.env + "' is unknown");
       std::vector<std::string> warnings;
       auto robot = load_env_robot(*env, *a.urdf, a.package_path.value_or(""), &warnings);
-      if (!robot) return bad(robot.error().message);
+      if (!robot) return bad_input(robot.error().message);
       for (const std::string& w : warnings) hooks.warn("warning: " + w);
       o.robot = *robot;
     }
@@ -51,25 +39,25 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
     ea.flags.urdf = a.urdf;
     ea.flags.package_path = a.package_path;
     auto plan = plan_eval(ea);
-    if (!plan) return bad(plan.error().message);
+    if (!plan) return bad_input(plan.error().message);
     for (const std::string& w : plan->warnings) hooks.warn("warning: " + w);
-    if (!plan->swarm) return bad(a.input + ": a single-agent world has no episode frames (camx landscape draws its maps)");
+    if (!plan->swarm) return bad_input(a.input + ": a single-agent world has no episode frames (camx landscape draws its maps)");
     o.robot = env_robot(*plan->swarm->env);
     hooks.say("running case " + std::to_string(a.case_index) + " of " + a.input);
     auto t = record_case(*plan, a.case_index);
-    if (!t) return bad(t.error().message);
+    if (!t) return bad_input(t.error().message);
     trace = std::move(*t);
   } else {
-    return bad(a.input + ": expected an episode trace (.json) or a scenario file (.yaml)");
+    return bad_input(a.input + ": expected an episode trace (.json) or a scenario file (.yaml)");
   }
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto& progress = hooks.frames;
   const int n_states = trace.trace.states();
   if (a.state && (*a.state < 0 || *a.state >= n_states))
-    return bad("--state must be in [0, " + std::to_string(n_states - 1) +
+    return bad_input("--state must be in [0, " + std::to_string(n_states - 1) +
                "] (the episode's states), got " + std::to_string(*a.state));
-  if (a.state && a.video) return bad("--state applies to --frames only");
+  if (a.state && a.video) return bad_input("--state applies to --frames only");
   Status st = a.video ? render::write_swarm_video(trace, *a.video, o, progress)
                       : render::write_swarm_frames(trace, *a.frames, o, progress,
                                                    a.state.value_or(0), a.state.value_or(-1));

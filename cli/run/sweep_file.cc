@@ -147,7 +147,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     dst = *v;
     return Ok{};
   };
-  s.env = "car";
+  s.env = kDefaultWorld;
   if (Status st = get("env", s.env); !st) return st.error();
   const Env* env = find_env(s.env);
   if (!env)
@@ -290,7 +290,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
                       axis("size", sizes, 1, 1 << 16), axis("density", densities, 0, 1e4)}) {
       if (!st) return st.error();
     }
-    if (grid["obstacles"] && s.setting != "static") {
+    if (grid["obstacles"] && !defaults.obstacle_count) {
       return r.at(grid["obstacles"], "key 'grid.obstacles': applies to the static setting only");
     }
   }

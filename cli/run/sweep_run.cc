@@ -28,7 +28,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-RunStatus bad(const char*, const std::string& msg) { return bad_input(msg); }
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -171,9 +170,9 @@ std::string sweep_trace_json(const SweepSpec& spec, int point, int run, int case
 
 RunStatus check_sweep(const std::string& file, std::string& report) {
   auto spec = read_sweep(file, true);
-  if (!spec) return bad("check", spec.error().message);
+  if (!spec) return bad_input(spec.error().message);
   if (auto st = check_scenes(*spec, *find_env(spec->env)); !st)
-    return bad("check", st.error().message);
+    return bad_input(st.error().message);
   report = file + ": ok; env " + spec->env + ", setting " + spec->setting + ", " +
            std::to_string(spec->points.size()) + " grid points x " +
            std::to_string(spec->runs.size()) + " runs x " + std::to_string(spec->base.cases) +
@@ -183,18 +182,18 @@ RunStatus check_sweep(const std::string& file, std::string& report) {
 
 RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& report) {
   auto loaded = read_sweep(a.file, true);
-  if (!loaded) return bad("sweep", loaded.error().message);
+  if (!loaded) return bad_input(loaded.error().message);
   SweepSpec spec = std::move(*loaded);
   if (a.threads) spec.base.threads = *a.threads;
   if (a.shards < 1 || a.shard < 1 || a.shard > a.shards) {
-    return bad("sweep", "--shard must be i/n with 1 <= i <= n, got " + std::to_string(a.shard) +
+    return bad_input("--shard must be i/n with 1 <= i <= n, got " + std::to_string(a.shard) +
                             "/" + std::to_string(a.shards));
   }
   const std::string out_dir = a.out ? *a.out : spec.out;
   if (out_dir.empty())
-    return bad("sweep", a.file + ": no output directory: pass --out DIR or add 'out:' to the file");
+    return bad_input(a.file + ": no output directory: pass --out DIR or add 'out:' to the file");
   const Env& env = *find_env(spec.env);
-  if (auto st = check_scenes(spec, env); !st) return bad("sweep", st.error().message);
+  if (auto st = check_scenes(spec, env); !st) return bad_input(st.error().message);
 
   const fs::path out(out_dir), episodes = out / "episodes.csv", summary = out / "summary.csv",
                                manifest_path = out / "manifest.json",
@@ -202,7 +201,7 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec)
-    return bad("sweep", "cannot create the output directory " + out_dir + ": " + ec.message());
+    return bad_input("cannot create the output directory " + out_dir + ": " + ec.message());
   const std::string hash = file_fingerprint(a.file);
   const std::string shard = std::to_string(a.shard) + "/" + std::to_string(a.shards);
   json manifest = json::object();
@@ -210,7 +209,7 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
     try {
       manifest = json::parse(read_all(manifest_path));
     } catch (const json::exception& e) {
-      return bad("sweep", manifest_path.string() + ": not valid JSON (" + e.what() + ")");
+      return bad_input(manifest_path.string() + ": not valid JSON (" + e.what() + ")");
     }
     const std::string old_hash = manifest.value("/scenario/fnv1a64"_json_pointer, std::string());
     const std::string old_shard = manifest.value("shard", std::string("1/1"));
@@ -220,8 +219,7 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
                                  old_hash + ", now " + hash + ")"
                            : "results of shard " + old_shard + ", not " + shard;
       if (!a.force)
-        return bad("sweep",
-                   out_dir + " holds " + why + "; pass --force to move them aside and start over");
+        return bad_input(out_dir + " holds " + why + "; pass --force to move them aside and start over");
       const fs::path aside = out / ("replaced-" + utc_now());
       fs::create_directories(aside, ec);
       for (const fs::path& p :
@@ -229,18 +227,16 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
         if (fs::exists(p)) fs::rename(p, aside / p.filename(), ec);
       }
       if (ec)
-        return bad("sweep",
-                   "cannot move the old results into " + aside.string() + ": " + ec.message());
+        return bad_input("cannot move the old results into " + aside.string() + ": " + ec.message());
       hooks.warn("moved the old results into " + aside.string());
       manifest = json::object();
     }
   } else if (fs::exists(episodes)) {
-    return bad("sweep",
-               episodes.string() +
+    return bad_input(episodes.string() +
                    " exists without a manifest.json; refusing to mix results (move it away)");
   }
   auto old_rows = read_rows(spec, episodes, true, &hooks);
-  if (!old_rows) return bad("sweep", old_rows.error().message);
+  if (!old_rows) return bad_input(old_rows.error().message);
   std::vector<SweepRow> rows = std::move(*old_rows);
   std::set<int64_t> done;
   for (const SweepRow& r : rows) done.insert(sweep_job(spec, r.point, r.run, r.case_index));
@@ -289,7 +285,7 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
   };
   {
     std::string err;
-    if (!write_atomic(scenario_copy, read_all(a.file), err)) return bad("sweep", err);
+    if (!write_atomic(scenario_copy, read_all(a.file), err)) return bad_input(err);
   }
   write_manifest(0, "running");
 
@@ -306,7 +302,7 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
   }
   const bool fresh = !fs::exists(episodes);
   FILE* f = std::fopen(episodes.c_str(), "a");
-  if (!f) return bad("sweep", "cannot append to " + episodes.string());
+  if (!f) return bad_input("cannot append to " + episodes.string());
   if (fresh) {
     std::fputs((sweep_episode_header() + "\n").c_str(), f);
     std::fflush(f);
@@ -423,7 +419,7 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
 
 RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
                        std::string& report) {
-  if (dirs.empty()) return bad("merge", "usage: camx merge DIR... --out DIR");
+  if (dirs.empty()) return bad_input("usage: camx merge DIR... --out DIR");
   std::optional<SweepSpec> spec;
   std::string hash;
   json sessions = json::array();
@@ -436,18 +432,18 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
     try {
       m = json::parse(read_all(dir / "manifest.json"));
     } catch (const json::exception& e) {
-      return bad("merge", (dir / "manifest.json").string() + ": missing or not valid JSON (" +
+      return bad_input((dir / "manifest.json").string() + ": missing or not valid JSON (" +
                               e.what() + ")");
     }
     const std::string h = m.value("/scenario/fnv1a64"_json_pointer, std::string());
     if (!spec) {
       auto s = read_sweep((dir / "scenario.yaml").string(), false);
-      if (!s) return bad("merge", s.error().message);
+      if (!s) return bad_input(s.error().message);
       spec = std::move(*s);
       hash = h;
       wall.assign(spec->points.size(), 0.0);
     } else if (h != hash) {
-      return bad("merge", d + " holds results of another scenario (fingerprint " + h + ", not " +
+      return bad_input(d + " holds results of another scenario (fingerprint " + h + ", not " +
                               hash + ")");
     }
     for (const auto& s : m.value("sessions", json::array())) {
@@ -461,15 +457,13 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
       if (i >= 0 && i < static_cast<int>(wall.size())) wall[i] += p.value("wall_s", 0.0);
     }
     auto got = read_rows(*spec, dir / "episodes.csv", false);
-    if (!got) return bad("merge", got.error().message);
+    if (!got) return bad_input(got.error().message);
     for (SweepRow& r : *got) {
       const int64_t j = sweep_job(*spec, r.point, r.run, r.case_index);
       auto it = by_job.find(j);
       if (it != by_job.end()) {
         if (it->second != r.line)
-          return bad(
-              "merge",
-              d + ": a row differs from another directory's row of the same episode: " + r.line);
+          return bad_input(d + ": a row differs from another directory's row of the same episode: " + r.line);
         continue;
       }
       by_job[j] = r.line;

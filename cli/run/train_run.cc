@@ -85,7 +85,6 @@ std::string apply_options(const std::string& file, const TrainOptions& o, TrainC
   return error;
 }
 
-RunStatus bad(const std::string& msg) { return bad_input(msg); }
 
 }  // namespace
 
@@ -114,7 +113,7 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (o.validation_agents && *o.validation_agents <= 0)
     return Error{f + ": key 'validation_agents': expected a positive integer, got " +
                  std::to_string(*o.validation_agents)};
-  cfg.env = o.env.value_or("car");
+  cfg.env = o.env.value_or(kDefaultWorld);
   plan.world = find_world(cfg.env);
   if (!plan.world)
     return Error{f + ": key 'env': unknown env '" + cfg.env + "' (expected one of " +
@@ -159,34 +158,34 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
   std::error_code ec;
   if (a.resume) {
     auto state = read_safetensors(state_path.string());
-    if (!state) return bad("--resume: " + state.error().message);
-    if (auto st = trainer.restore(*state, state_path.string()); !st) return bad(st.error().message);
+    if (!state) return bad_input("--resume: " + state.error().message);
+    if (auto st = trainer.restore(*state, state_path.string()); !st) return bad_input(st.error().message);
     wall_before = std::strtod(state->metadata["wall_s"].c_str(), nullptr);
     // rows written after the checkpoint are redone: keep the header and the rows up to it
     std::ifstream in(log_path);
-    if (!in) return bad("--resume: cannot read " + log_path.string());
+    if (!in) return bad_input("--resume: cannot read " + log_path.string());
     std::string kept, line;
     for (int n = 0; std::getline(in, line); ++n) {
       if (n > 0 && std::atol(line.c_str()) > trainer.episode()) break;
       kept += line + "\n";
     }
     std::string err;
-    if (!write_atomic(log_path, kept, err)) return bad("--resume: cannot rewrite the log: " + err);
+    if (!write_atomic(log_path, kept, err)) return bad_input("--resume: cannot rewrite the log: " + err);
     hooks.say("resuming " + state_path.string() + " at episode " +
               std::to_string(trainer.episode()));
   } else {
     if (fs::exists(state_path) && !a.force) {
-      return bad(a.out + " already holds a training run (" + state_path.string() +
+      return bad_input(a.out + " already holds a training run (" + state_path.string() +
                  "); pass --resume to continue it or --force to start over");
     }
     fs::create_directories(out, ec);
     std::ofstream log(log_path, std::ios::trunc);
-    if (ec || !log) return bad("cannot write to the output directory " + a.out);
+    if (ec || !log) return bad_input("cannot write to the output directory " + a.out);
     log << "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
            "admissible_ratio,val_unsafe_rate,val_success_rate,val_reward,val_best\n";
   }
   std::ofstream log(log_path, std::ios::app);
-  if (!log) return bad("cannot append to " + log_path.string());
+  if (!log) return bad_input("cannot append to " + log_path.string());
 
   // a trained model with the metadata of SPEC / the issue: env, dims, threshold, seed, ...
   auto described = [&](CamModel m, const std::optional<Validation>& v) {

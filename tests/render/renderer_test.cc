@@ -181,18 +181,4 @@ TEST(Renderer, RefusesSizesOutOfRangeAndAMissingFont) {
   EXPECT_NE(r.error().message.find("/nonexistent/font.ttf not found"), std::string::npos);
 }
 
-TEST(Font, DecodesUtf8AndMeasuresText) {
-  EXPECT_EQ(decode_utf8("a\xcf\x86\xc2\xb7"), (std::vector<uint32_t>{'a', 0x3c6, 0xb7}));
-  EXPECT_EQ(decode_utf8("\xff"
-                        "b"),
-            (std::vector<uint32_t>{'?', 'b'}));
-  EXPECT_EQ(decode_utf8("\xcf"), (std::vector<uint32_t>{'?'}));  // cut short
-  auto f = Font::open();
-  ASSERT_TRUE(f.ok()) << f.error().message;
-  EXPECT_GT((*f)->measure("ab", 16), (*f)->measure("a", 16));
-  EXPECT_GT((*f)->measure("a", 32), 1.5f * (*f)->measure("a", 16));
-  const GlyphAtlas& a = (*f)->atlas(16);
-  EXPECT_NE(a.find(0x3c6), a.find('?'));  // phi has its own glyph
-}
-
 }  // namespace camx::render

@@ -1,0 +1,128 @@
+#include "cli/run/eval_plan.h"
+
+#include <gtest/gtest.h>
+
+#include "core/policy.h"
+
+namespace camx::run {
+
+namespace {
+
+const std::string kModels = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/";
+
+EvalRequest request(const std::string& env, const std::string& model = "") {
+  EvalRequest r;
+  r.flags.env = env;
+  if (!model.empty()) r.flags.model = kModels + model;
+  return r;
+}
+
+std::string refusal(const EvalRequest& r) {
+  auto p = plan_eval(r);
+  return p.ok() ? "" : p.error().message;
+}
+
+}  // namespace
+
+TEST(EvalPlan, ASwarmEnvsDefaultsComeFromTheEnv) {
+  auto p = plan_eval(request("car", "car.safetensors"));
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  ASSERT_TRUE(p->swarm.has_value());
+  EXPECT_FALSE(p->single.has_value());
+  const SwarmEval& s = *p->swarm;
+  EXPECT_EQ(s.setting, "mixed");
+  EXPECT_EQ(s.config.scene.agents, 64);
+  EXPECT_EQ(s.config.scene.size, 32);
+  EXPECT_EQ(s.config.policy.candidates, 2000);
+  EXPECT_EQ(s.config.max_steps, 512);
+  EXPECT_EQ(s.config.cases, 100);
+  EXPECT_STREQ(s.config.task->name(), "navigation");
+  EXPECT_TRUE(s.needs_model);
+  EXPECT_EQ(s.cam.env, "car");
+  EXPECT_EQ(p->out, "runs/eval-car-mixed-64");
+
+  EvalRequest arms = request("ur5");
+  arms.flags.method = "greedy";
+  auto u = plan_eval(arms);
+  ASSERT_TRUE(u.ok()) << u.error().message;
+  EXPECT_EQ(u->swarm->setting, "ur5");
+  EXPECT_EQ(u->swarm->config.scene.agents, 4);
+  EXPECT_EQ(u->swarm->config.policy.candidates, 20000);
+  EXPECT_EQ(u->swarm->config.max_steps, 256);
+  EXPECT_FALSE(u->swarm->needs_model);
+
+  EvalRequest chase = request("drone", "drone.safetensors");
+  chase.flags.setting = "chase";
+  chase.flags.agents = 16;
+  auto c = plan_eval(chase);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_EQ(c->swarm->config.max_steps, 256);
+  EXPECT_EQ(c->swarm->config.scene.size, 8);  // max(3, floor(2 sqrt 16)) for 3-D worlds
+  EXPECT_TRUE(c->swarm->config.task->goals_are_agents());
+}
+
+TEST(EvalPlan, FlagsOverrideTheEnvsDefaults) {
+  EvalRequest r = request("car", "car.safetensors");
+  r.flags.setting = "static";
+  r.flags.obstacles = 7;
+  r.flags.cases = 3;
+  r.flags.candidates = 50;
+  r.flags.max_steps = 9;
+  r.flags.seed = 11;
+  r.flags.threshold = 0.25;
+  r.flags.out = "/tmp/x";
+  auto p = plan_eval(r);
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  const EvalConfig& cfg = p->swarm->config;
+  EXPECT_EQ(cfg.scene.agents, 3);  // the static setting's default
+  EXPECT_EQ(cfg.scene.min_obstacles, 7);
+  EXPECT_EQ(cfg.cases, 3);
+  EXPECT_EQ(cfg.policy.candidates, 50);
+  EXPECT_EQ(cfg.max_steps, 9);
+  EXPECT_EQ(cfg.seed, 11u);
+  EXPECT_FLOAT_EQ(p->swarm->cam.threshold, 0.25f);
+  EXPECT_EQ(p->out, "/tmp/x");
+}
+
+TEST(EvalPlan, ASingleAgentWorldGetsItsOwnPlan) {
+  EvalRequest r = request("point", "point.safetensors");
+  r.flags.cases = 4;
+  auto p = plan_eval(r);
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_FALSE(p->swarm.has_value());
+  ASSERT_TRUE(p->single.has_value());
+  EXPECT_EQ(p->single->world->name, "point");
+  EXPECT_EQ(p->single->cases, 4);
+  EXPECT_EQ(p->single->options.max_steps, 256);
+  EXPECT_EQ(p->out, "runs/eval-point");
+  EvalRequest swarm_key = request("point", "point.safetensors");
+  swarm_key.flags.agents = 3;
+  EXPECT_NE(refusal(swarm_key).find("key 'agents'"), std::string::npos);
+}
+
+TEST(EvalPlan, RefusalsNameWhatIsWrong) {
+  EXPECT_NE(refusal(request("nowhere")).find("car, dubins, drone, ur5, point, dubins-single"),
+            std::string::npos);
+  EvalRequest pf = request("ur5");
+  pf.flags.method = "potential-field";
+  EXPECT_NE(refusal(pf).find("joint angles"), std::string::npos) << refusal(pf);
+  EvalRequest urdf = request("car", "car.safetensors");
+  urdf.flags.urdf = "arm.urdf";
+  EXPECT_NE(refusal(urdf).find("apply to the ur5 env only"), std::string::npos) << refusal(urdf);
+  EXPECT_NE(refusal(request("car", "drone.safetensors")).find("trained for env 'drone'"),
+            std::string::npos);
+  EvalRequest tau = request("car");
+  tau.flags.method = "greedy";
+  tau.flags.threshold = 0.1;
+  EXPECT_NE(refusal(tau).find("--threshold applies to the CAM methods"), std::string::npos);
+  EvalRequest cases = request("car", "car.safetensors");
+  cases.flags.cases = 0;
+  EXPECT_NE(refusal(cases).find("--cases"), std::string::npos);
+  EvalRequest crowd = request("car", "car.safetensors");
+  crowd.flags.setting = "chase";
+  crowd.flags.size = 2;
+  crowd.flags.agents = 9;
+  EXPECT_FALSE(refusal(crowd).empty());
+}
+
+}  // namespace camx::run

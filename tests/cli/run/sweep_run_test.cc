@@ -1,0 +1,103 @@
+#include "cli/run/sweep_run.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli/run/plot_run.h"
+#include "cli/run/sweep_file.h"
+#include "test_util.h"
+
+namespace camx::run {
+
+namespace {
+
+std::string sweep_file(const std::string& dir) {
+  const std::string path = dir + "/sweep.yaml";
+  std::ofstream(path) << "env: car\nsetting: static\nmethods: [cam, greedy]\nmodel: " CAMX_SOURCE_DIR
+                         "/scenarios/models/car.safetensors\ngrid:\n  obstacles: [0, 4]\n"
+                         "cases: 3\nmax_steps: 60\n";
+  return path;
+}
+
+RunStatus sweep(const std::string& file, const std::string& out, int shard = 1, int shards = 1,
+                EngineProgress* progress = nullptr) {
+  SweepRequest r;
+  r.file = file;
+  r.out = out;
+  r.shard = shard;
+  r.shards = shards;
+  RunHooks hooks;
+  hooks.progress = progress;
+  std::string report;
+  return run_sweep(r, hooks, report);
+}
+
+}  // namespace
+
+TEST(SweepFile, AFilesGridIsItsPointsAndItsRunConfigTheEnvsDefaultsOverridden) {
+  const std::string dir = test::temp_dir("sweep-file");
+  auto spec = read_sweep(sweep_file(dir));
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  EXPECT_EQ(spec->points.size(), 2u);
+  EXPECT_EQ(spec->runs.size(), 2u);
+  EXPECT_EQ(spec->jobs(), 12);
+  EXPECT_EQ(spec->base.cases, 3);
+  EXPECT_EQ(spec->base.max_steps, 60);
+  EXPECT_EQ(spec->base.policy.candidates, 2000);  // the car's default
+  const EvalConfig c = spec->config(1, 1);
+  EXPECT_EQ(c.scene.min_obstacles, 4);
+  EXPECT_EQ(c.policy.method, Method::kGreedy);
+  EXPECT_EQ(c.cases, 3);
+  EXPECT_EQ(sweep_job(*spec, 1, 1, 2), 11);
+}
+
+TEST(SweepRun, ShardsRunThroughTheLibraryMergeIntoTheUnshardedBytes) {
+  const std::string dir = test::temp_dir("sweep-run");
+  const std::string file = sweep_file(dir);
+  ASSERT_TRUE(sweep(file, dir + "/all").ok());
+  ASSERT_TRUE(sweep(file, dir + "/s1", 1, 2).ok());
+  ASSERT_TRUE(sweep(file, dir + "/s2", 2, 2).ok());
+  std::string report;
+  ASSERT_TRUE(merge_sweeps({dir + "/s1", dir + "/s2"}, dir + "/merged", report).ok());
+  for (const char* f : {"episodes.csv", "summary.csv", "summary.md"})
+    EXPECT_EQ(test::read_text(dir + "/merged/" + f), test::read_text(dir + "/all/" + f)) << f;
+  // 12 episodes, a header and one row each
+  const std::string rows = test::read_text(dir + "/all/episodes.csv");
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 13);
+  // the plot of the sweep
+  PlotRequest p;
+  p.dir = dir + "/all";
+  ASSERT_TRUE(run_plot(p, report).ok());
+  EXPECT_TRUE(std::filesystem::exists(dir + "/all/figure.png"));
+  EXPECT_NE(report.find("x = obstacles"), std::string::npos) << report;
+}
+
+TEST(SweepRun, AStoppedSweepKeepsItsRowsAndItsRerunEndsWithTheSameBytes) {
+  const std::string dir = test::temp_dir("sweep-stop");
+  const std::string file = sweep_file(dir);
+  ASSERT_TRUE(sweep(file, dir + "/ref").ok());
+  EngineProgress stopped;
+  stopped.stop = true;
+  const RunStatus st = sweep(file, dir + "/run", 1, 1, &stopped);
+  EXPECT_EQ(st.code, kInterrupted);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/run/manifest.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run/summary.csv"));
+  ASSERT_TRUE(sweep(file, dir + "/run").ok());
+  EXPECT_EQ(test::read_text(dir + "/run/episodes.csv"), test::read_text(dir + "/ref/episodes.csv"));
+  EXPECT_EQ(test::read_text(dir + "/run/summary.csv"), test::read_text(dir + "/ref/summary.csv"));
+}
+
+TEST(SweepRun, CheckCountsTheEpisodesAndRefusesABadFile) {
+  const std::string dir = test::temp_dir("sweep-check");
+  std::string report;
+  ASSERT_TRUE(check_sweep(sweep_file(dir), report).ok());
+  EXPECT_NE(report.find("= 12 episodes"), std::string::npos) << report;
+  std::ofstream(dir + "/bad.yaml") << "env: car\ncases: 0\n";
+  const RunStatus st = check_sweep(dir + "/bad.yaml", report);
+  EXPECT_EQ(st.code, kBadInput);
+  EXPECT_NE(st.message.find("bad.yaml:2"), std::string::npos) << st.message;
+}
+
+}  // namespace camx::run

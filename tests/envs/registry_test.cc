@@ -1,0 +1,65 @@
+#include "envs/registry.h"
+
+#include <gtest/gtest.h>
+
+#include "envs/swarm_scene.h"
+
+namespace camx {
+
+TEST(Registry, OneTableHoldsEverySwarmEnvAndSingleAgentWorld) {
+  EXPECT_EQ(world_names_text(), "car, dubins, drone, ur5, point, dubins-single");
+  for (const World& w : worlds()) {
+    EXPECT_NE(w.swarm == nullptr, w.single == nullptr) << w.name;
+    EXPECT_EQ(find_world(w.name), &w);
+    EXPECT_EQ(w.swarm ? w.swarm->spec().name : w.single->name, w.name);
+  }
+  EXPECT_EQ(find_world("nowhere"), nullptr);
+  EXPECT_EQ(find_env("point"), nullptr);  // a single-agent world is not a swarm env
+  EXPECT_NE(find_single_world("point"), nullptr);
+  EXPECT_EQ(env_names(), (std::vector<std::string>{"car", "dubins", "drone", "ur5"}));
+}
+
+TEST(Registry, EverySettingAnEnvListsHasScenesAndDefaults) {
+  for (const std::string& name : env_names()) {
+    const Env& env = *find_env(name);
+    const EnvSpec& spec = env.spec();
+    ASSERT_FALSE(spec.settings.empty()) << name;
+    EXPECT_NE(std::find(spec.settings.begin(), spec.settings.end(), spec.default_setting),
+              spec.settings.end())
+        << name;
+    for (const std::string& setting : spec.settings) {
+      const RunDefaults d = env.defaults(setting);
+      auto p = env.setting_params(setting, d.agents, -1);
+      ASSERT_TRUE(p.ok()) << name << " " << setting << ": " << p.error().message;
+      EXPECT_EQ(p->agents, d.agents);
+      EXPECT_TRUE(validate_scene_params(*p).ok()) << name << " " << setting;
+      auto scene = env.make_scene(*p, 0);
+      ASSERT_TRUE(scene.ok()) << name << " " << setting << ": " << scene.error().message;
+      EXPECT_EQ(scene->n_agents, d.agents);
+    }
+    EXPECT_FALSE(env.setting_params("chaos", 3, -1).ok()) << name;
+  }
+}
+
+TEST(Registry, RobotDescriptionsBelongToTheEnvsThatTakeThem) {
+  const Env& car = *find_env("car");
+  const Env& arms = *find_env("ur5");
+  EXPECT_EQ(env_robot(car), nullptr);
+  ASSERT_NE(env_robot(arms), nullptr);  // the built-in one, loaded when first asked for
+  EXPECT_EQ(env_robot(arms), env_robot(arms));  // once
+  auto refused = env_with_robot(car, "x.urdf", "", nullptr);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("ur5"), std::string::npos) << refused.error().message;
+  auto missing = env_with_robot(arms, "/nonexistent/arm.urdf", "", nullptr);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("/nonexistent/arm.urdf"), std::string::npos);
+  // what the rest of camx asks instead of the name
+  EXPECT_EQ(arms.spec().view, EnvView::kArms);
+  EXPECT_EQ(find_env("drone")->spec().view, EnvView::kVolume);
+  EXPECT_EQ(car.spec().view, EnvView::kPlanar);
+  EXPECT_FALSE(arms.spec().measures_penetration);
+  EXPECT_TRUE(car.spec().measures_penetration);
+  EXPECT_FALSE(arms.spec().positions_as_state);
+}
+
+}  // namespace camx

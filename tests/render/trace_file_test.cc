@@ -1,0 +1,86 @@
+#include "render/trace_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "test_util.h"
+
+namespace camx::render {
+
+namespace {
+
+EpisodeTrace small_trace() {
+  EpisodeTrace t;
+  t.n_agents = 2;
+  t.n_obstacles = 1;
+  t.state_dim = 3;
+  t.pos_dim = 2;
+  t.map_size = 4;
+  t.goal = {1, 2, 3, 3.5f};
+  t.obstacle = {0.5f, 0.25f};
+  // two states
+  t.state = {0, 1, 2, 3, 0.1f, 0.2f, 0.5f, 1.5f, 2.5f, 3.5f, 0.3f, 0.4f};
+  t.danger = {0, 0, 1, 0};
+  t.at_goal = {0, 0, 0, 1};
+  return t;
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+}  // namespace
+
+TEST(TraceFile, WrittenAndReadBackIsTheSameEpisode) {
+  const std::string dir = test::temp_dir("trace");
+  TraceInfo info;
+  info.env = std::string("car");
+  info.setting = std::string("mixed");
+  info.method = std::string("cam");
+  info.model = std::string("m");
+  info.point = 3;
+  info.case_index = 7;
+  info.case_seed = 12;
+  info.metrics.collisions = 1;
+  info.metrics.safety_rate = 0.75;
+  const EpisodeTrace t = small_trace();
+  write(dir + "/t.json", trace_json(info, t));
+  auto r = read_trace(dir + "/t.json");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->info.env, "car");
+  EXPECT_EQ(r->info.point, 3);
+  EXPECT_EQ(r->info.case_index, 7);
+  EXPECT_EQ(r->info.case_seed, 12u);
+  EXPECT_DOUBLE_EQ(r->info.metrics.safety_rate, 0.75);
+  EXPECT_EQ(r->trace.states(), 2);
+  EXPECT_EQ(r->trace.state, t.state);
+  EXPECT_EQ(r->trace.goal, t.goal);
+  EXPECT_EQ(r->trace.obstacle, t.obstacle);
+  EXPECT_EQ(r->trace.danger, t.danger);
+  EXPECT_EQ(r->trace.at_goal, t.at_goal);
+}
+
+TEST(TraceFile, DamagedFilesAreRefusedNamingTheFileAndKey) {
+  const std::string dir = test::temp_dir("trace-bad");
+  TraceInfo info;
+  info.env = std::string("car");
+  const std::string good = trace_json(info, small_trace());
+  ASSERT_TRUE(read_trace((write(dir + "/ok.json", good), dir + "/ok.json")).ok());
+  auto refused = [&](const std::string& text, const std::string& words) {
+    write(dir + "/bad.json", text);
+    auto r = read_trace(dir + "/bad.json");
+    ASSERT_FALSE(r.ok()) << text.substr(0, 80);
+    EXPECT_NE(r.error().message.find(dir + "/bad.json"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find(words), std::string::npos) << r.error().message;
+  };
+  refused("not json", "");
+  refused(good.substr(0, good.size() / 2), "");
+  // a key removed
+  std::string no_state = good;
+  const size_t at = no_state.find("\"states\"");
+  ASSERT_NE(at, std::string::npos);
+  no_state.replace(at, 8, "\"stat_s\"");
+  refused(no_state, "states");
+  EXPECT_FALSE(read_trace(dir + "/missing.json").ok());
+}
+
+}  // namespace camx::render
