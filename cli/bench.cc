@@ -1,10 +1,11 @@
 // `camx bench [--json] [--quick]`: performance figures measured in one run, as ratios
 // (cli/run/bench.h).
+#include "cli/run/bench.h"
+
 #include <iostream>
 
 #include "cli/commands.h"
 #include "cli/flags.h"
-#include "cli/run/bench.h"
 
 namespace camx::cli {
 
@@ -32,7 +33,11 @@ int bench_main(int argc, char** argv) {
   const bool json = r.count("json") > 0;
   nlohmann::json figures;
   const run::RunStatus st = run::run_bench(
-      request, [&](const std::string& s) { if (!json) std::cout << s << std::flush; }, figures);
+      request,
+      [&](const std::string& s) {
+        if (!json) std::cout << s << std::flush;
+      },
+      figures);
   if (!st.ok()) return fail("bench", st.message, st.code);
   if (json) std::cout << figures.dump(1) << "\n";
   return 0;

@@ -24,7 +24,10 @@ int eval_main(int argc, char** argv) {
   EvalOptions::visit(
       [&](const char* key, const char* help, auto&) {
         const std::string k = key;
-        add(flag_name(key), k == "env" ? envs : k == "setting" ? settings : help,
+        add(flag_name(key),
+            k == "env"       ? envs
+            : k == "setting" ? settings
+                             : help,
             cxxopts::value<std::string>());
       },
       none);

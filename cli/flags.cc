@@ -42,16 +42,15 @@ class ProgressLine {
     }
   }
   void print(bool final) {
-    const double el =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
     const int64_t done = p_.cases_done.load();
     const double rate = el > 0 ? static_cast<double>(p_.agent_steps.load()) / el : 0.0;
     const double eta =
         done > 0 ? el * static_cast<double>(total_ - done) / static_cast<double>(done) : NAN;
     char buf[200];
     std::snprintf(buf, sizeof buf, "%s %lld/%lld  %.0f agent-steps/s  elapsed %s  ETA %s",
-                  unit_.c_str(), static_cast<long long>(done), static_cast<long long>(total_),
-                  rate, run::human_time(el).c_str(), final ? "0s" : run::human_time(eta).c_str());
+                  unit_.c_str(), static_cast<long long>(done), static_cast<long long>(total_), rate,
+                  run::human_time(el).c_str(), final ? "0s" : run::human_time(eta).c_str());
     if (tty_)
       std::cerr << "\r" << buf << "\033[K" << (final ? "\n" : "") << std::flush;
     else

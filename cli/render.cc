@@ -19,8 +19,9 @@ int render_main(int argc, char** argv) {
       cxxopts::value<std::string>());
   add("trail", "states of trail behind each agent (default 10)", cxxopts::value<std::string>());
   add("state", "with --frames: only this state (frame_<state>.png)", cxxopts::value<std::string>());
-  add("urdf", "envs with robots (ur5): draw this description (URDF with meshes) instead of the "
-              "built-in one",
+  add("urdf",
+      "envs with robots (ur5): draw this description (URDF with meshes) instead of the "
+      "built-in one",
       cxxopts::value<std::string>());
   add("package-path", "directories for package:// mesh URIs of --urdf, ':'-separated",
       cxxopts::value<std::string>());

@@ -22,7 +22,8 @@ int sweep_main(int argc, char** argv) {
   opts.parse_positional({"file"});
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "sweep", argc, argv, r)) return code < 0 ? 0 : code;
-  if (!r.count("file")) return fail("sweep", "usage: camx sweep FILE.yaml [--out DIR] [--shard i/n]");
+  if (!r.count("file"))
+    return fail("sweep", "usage: camx sweep FILE.yaml [--out DIR] [--shard i/n]");
   run::SweepRequest request;
   request.file = r["file"].as<std::string>();
   if (r.count("out")) request.out = r["out"].as<std::string>();
@@ -72,7 +73,8 @@ int merge_main(int argc, char** argv) {
   opts.parse_positional({"dirs"});
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "merge", argc, argv, r)) return code < 0 ? 0 : code;
-  if (!r.count("dirs") || !r.count("out")) return fail("merge", "usage: camx merge DIR... --out DIR");
+  if (!r.count("dirs") || !r.count("out"))
+    return fail("merge", "usage: camx merge DIR... --out DIR");
   Terminal term("merge", true);
   std::string report;
   const run::RunStatus st = run::merge_sweeps(r["dirs"].as<std::vector<std::string>>(),

@@ -19,41 +19,41 @@ enum class EnvView { kPlanar, kVolume, kArms };
 
 struct EnvSpec {
   std::string name;
-  int state_dim = 0;   // per-agent state variables
-  int pos_dim = 0;     // position (and goal) dimensions
-  int action_dim = 0;  // A, every action in [-1, 1]^A
-  int edge_dim = 0;    // E
-  float radius = 1.5f;       // observation radius (strict: distance < radius)
-  float danger_dist = 0.3f;  // collision: distance < danger_dist
-  float goal_dist = 0.45f;   // goal reached: distance < goal_dist
-  int min_goal_dist = 1;     // goal distance lower bound in cells
-  float field_radius = 0.4f; // D of the potential-field baseline (0.4 car, 0.5 drone)
-  std::vector<std::string> state_names;  // (state_dim) for labels and landscape axes
+  int state_dim = 0;                      // per-agent state variables
+  int pos_dim = 0;                        // position (and goal) dimensions
+  int action_dim = 0;                     // A, every action in [-1, 1]^A
+  int edge_dim = 0;                       // E
+  float radius = 1.5f;                    // observation radius (strict: distance < radius)
+  float danger_dist = 0.3f;               // collision: distance < danger_dist
+  float goal_dist = 0.45f;                // goal reached: distance < goal_dist
+  int min_goal_dist = 1;                  // goal distance lower bound in cells
+  float field_radius = 0.4f;              // D of the potential-field baseline (0.4 car, 0.5 drone)
+  std::vector<std::string> state_names;   // (state_dim) for labels and landscape axes
   std::vector<std::string> action_names;  // (action_dim)
-  bool one_agent_per_subgraph = false;     // decomposition keeps one agent edge per subgraph
-                                           // (UR5: one other arm)
+  bool one_agent_per_subgraph = false;    // decomposition keeps one agent edge per subgraph
+                                          // (UR5: one other arm)
   // what the rest of camx asks of an env instead of comparing its name
   EnvView view = EnvView::kPlanar;
-  bool positions_as_state = true;     // state rows 0 .. pos_dim-1 are a position on the map, so
-                                      // baselines that work on positions apply
-  std::string state_kind = "positions";  // what the state is, for messages ("joint angles")
-  bool measures_penetration = false;  // penetration() is implemented (recovery labels)
-  bool robot_description = false;     // takes a robot description file (--urdf)
-  std::string default_setting = "mixed";     // of an evaluation
+  bool positions_as_state = true;         // state rows 0 .. pos_dim-1 are a position on the map, so
+                                          // baselines that work on positions apply
+  std::string state_kind = "positions";   // what the state is, for messages ("joint angles")
+  bool measures_penetration = false;      // penetration() is implemented (recovery labels)
+  bool robot_description = false;         // takes a robot description file (--urdf)
+  std::string default_setting = "mixed";  // of an evaluation
   std::string validation_setting = "train";  // of a training run's validation
   std::vector<std::string> settings;         // every setting it has, for messages
 };
 
 // What a scene is drawn from; every scene is a pure function of (SceneParams, case seed).
 struct SceneParams {
-  std::string setting;         // "train", "static", "dynamic", "mixed", "chase" or "custom"
+  std::string setting;  // "train", "static", "dynamic", "mixed", "chase" or "custom"
   int agents = 0;
-  int size = 0;                // map side (cells), the map is [0, size]^2
-  double density = 0.0;        // obstacle candidates = int(density * size^2)
+  int size = 0;                 // map side (cells), the map is [0, size]^2
+  double density = 0.0;         // obstacle candidates = int(density * size^2)
   bool random_density = false;  // density ~ U(0, density) per scene (training)
-  int min_obstacles = -1;      // >= 0: sample in doubling rounds until this many exist (static)
-  int min_dist = 1;            // goal distance bounds in cell indices
-  int max_dist = -1;           // < 0: unbounded
+  int min_obstacles = -1;       // >= 0: sample in doubling rounds until this many exist (static)
+  int min_dist = 1;             // goal distance bounds in cell indices
+  int max_dist = -1;            // < 0: unbounded
 };
 
 // what a run in a setting uses when it is not told otherwise

@@ -12,10 +12,14 @@ namespace camx {
 
 const char* method_name(Method m) {
   switch (m) {
-    case Method::kCam: return "cam";
-    case Method::kCamNoDecomp: return "cam-nodecomp";
-    case Method::kGreedy: return "greedy";
-    case Method::kPotentialField: return "potential-field";
+    case Method::kCam:
+      return "cam";
+    case Method::kCamNoDecomp:
+      return "cam-nodecomp";
+    case Method::kGreedy:
+      return "greedy";
+    case Method::kPotentialField:
+      return "potential-field";
   }
   return "?";
 }
@@ -24,7 +28,8 @@ Result<Method> parse_method(const std::string& name) {
   for (Method m : {Method::kCam, Method::kCamNoDecomp, Method::kGreedy, Method::kPotentialField}) {
     if (name == method_name(m)) return m;
   }
-  return Error{"unknown method '" + name + "' (expected cam, cam-nodecomp, greedy or potential-field)"};
+  return Error{"unknown method '" + name +
+               "' (expected cam, cam-nodecomp, greedy or potential-field)"};
 }
 
 Status method_applies(Method m, const EnvSpec& spec) {
@@ -43,8 +48,7 @@ Status model_fits_env(const CamModel& m, const EnvSpec& spec) {
                std::to_string(spec.action_dim) + ")"};
 }
 
-void sample_candidates(uint64_t case_seed, int agent, int step, int n, int action_dim,
-                       float* out) {
+void sample_candidates(uint64_t case_seed, int agent, int step, int n, int action_dim, float* out) {
   Stream rng(case_seed, 0, agent, step, StreamPurpose::kCandidates);
   for (int i = 0; i < n * action_dim; ++i) out[i] = rng.uniform(-1.0f, 1.0f);
 }
@@ -69,15 +73,16 @@ bool score_candidates(const CamModel& m, const AgentView& v, const int* idx, int
   std::fill(s.ablock.begin(), s.ablock.end(), 0.0f);
   for (int j = 0; j < n; ++j) {
     for (int c = 0; c < A; ++c) {
-      s.ablock[static_cast<size_t>(c) * kScoreBlock + j] = v.cand[static_cast<size_t>(idx[j]) * A + c];
+      s.ablock[static_cast<size_t>(c) * kScoreBlock + j] =
+          v.cand[static_cast<size_t>(idx[j]) * A + c];
     }
   }
   project_actions(m.field_wa.data(), H, A, s.ablock.data(), n, s.u.data());
   std::fill(s.phi_min.begin(), s.phi_min.begin() + n, std::numeric_limits<float>::infinity());
   for (int t = 0; t < v.S; ++t) {
     const int g = s.sub_order[t];
-    score_block(v.z + static_cast<size_t>(g) * H, s.u.data(), m.field_w2.data(), m.field_b2, H,
-                n, s.phi.data());
+    score_block(v.z + static_cast<size_t>(g) * H, s.u.data(), m.field_w2.data(), m.field_b2, H, n,
+                s.phi.data());
     int alive = 0;
     for (int j = 0; j < n; ++j) {
       s.phi_min[j] = std::min(s.phi_min[j], s.phi[j]);
@@ -269,12 +274,14 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
     // 0.1 (1/d - 1/D)^2 for every neighbour (agent or obstacle) within D of the next position
     const int P = env.spec().pos_dim;
     const float D = env.spec().field_radius;
-    const int obstacle_rows = ep.n_obstacles > 0 ? static_cast<int>(ep.obstacle.size()) / ep.n_obstacles : 0;
+    const int obstacle_rows =
+        ep.n_obstacles > 0 ? static_cast<int>(ep.obstacle.size()) / ep.n_obstacles : 0;
     s.next_pos.resize(static_cast<size_t>(nc) * P);
     for (int b = 0; b < n; ++b) {
       const int i = first + b;
       float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
-      env.next_positions(ep, i, s.cand.data() + static_cast<size_t>(b) * nc * A, nc, s.next_pos.data());
+      env.next_positions(ep, i, s.cand.data() + static_cast<size_t>(b) * nc * A, nc,
+                         s.next_pos.data());
       for (int j = 0; j < nc; ++j) cost[j] *= 0.03f;
       for (int e = graph.offset[i]; e < graph.offset[i + 1]; ++e) {
         const int src = graph.source[e];
@@ -283,7 +290,8 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
         const int dims = agent ? P : std::min(P, obstacle_rows);
         float q[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // P <= 8 (checked by the planners)
         for (int d = 0; d < dims; ++d) {
-          q[d] = agent ? ep.var(d)[src] : ep.obstacle[static_cast<size_t>(d) * ep.n_obstacles + src];
+          q[d] =
+              agent ? ep.var(d)[src] : ep.obstacle[static_cast<size_t>(d) * ep.n_obstacles + src];
         }
         for (int j = 0; j < nc; ++j) {
           float d2 = 0;
@@ -339,8 +347,8 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
   s.phi.resize(kScoreBlock);
   s.phi_min.resize(kScoreBlock);
   encode_subgraphs(*model, graph.feature.data() + static_cast<size_t>(base) * graph.edge_dim,
-                   graph.type.data() + base, graph.offset[first + n] - base, s.subgraphs,
-                   s.encoder, s.h.data());
+                   graph.type.data() + base, graph.offset[first + n] - base, s.subgraphs, s.encoder,
+                   s.h.data());
   project_head(*model, s.h.data(), S, s.z.data());
   for (int b = 0; b < n; ++b) {
     const AgentView v{s.cand.data() + static_cast<size_t>(b) * nc * A,

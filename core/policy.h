@@ -43,21 +43,21 @@ inline constexpr int kAgentBlock = 16;
 
 // per-worker buffers, grown to the largest block and reused
 struct PolicyScratch {
-  std::vector<float> cand;      // (n_agents x n_cand x A) candidate actions
-  std::vector<float> cost;      // (n_agents x n_cand) preference costs
-  std::vector<float> next_pos;  // (n_cand x pos_dim) next positions (potential field)
-  std::vector<int> order;       // (n_cand) candidate indices of the block being scored
-  std::vector<uint64_t> keys;   // (n_cand) (cost, index) order keys
-  std::vector<float> bound;     // (n_cand) upper bounds of composed phi from partial scoring
+  std::vector<float> cand;       // (n_agents x n_cand x A) candidate actions
+  std::vector<float> cost;       // (n_agents x n_cand) preference costs
+  std::vector<float> next_pos;   // (n_cand x pos_dim) next positions (potential field)
+  std::vector<int> order;        // (n_cand) candidate indices of the block being scored
+  std::vector<uint64_t> keys;    // (n_cand) (cost, index) order keys
+  std::vector<float> bound;      // (n_cand) upper bounds of composed phi from partial scoring
   std::vector<uint64_t> sorted;  // (n_cand) keys past the first block, bucketed by cost
   std::vector<int> bucket_start, cursor;  // (n_buckets + 1), (n_buckets)
-  std::vector<float> h, z;      // (S x H) subgraph states, head projections, all agents
-  std::vector<int> agent_sub;   // (n_agents + 1) each agent's range of subgraphs
-  std::vector<int> sub_order;   // (S of one agent) the last subgraph that refused first
-  std::vector<float> ablock;    // (A x kScoreBlock) actions of one block of candidates
-  std::vector<float> u;         // (H x kScoreBlock) their projections
-  std::vector<float> phi, phi_min;  // (kScoreBlock) one subgraph's and the composed scores
-  Subgraphs subgraphs, one;     // the block's subgraphs; one agent's before shifting
+  std::vector<float> h, z;                // (S x H) subgraph states, head projections, all agents
+  std::vector<int> agent_sub;             // (n_agents + 1) each agent's range of subgraphs
+  std::vector<int> sub_order;             // (S of one agent) the last subgraph that refused first
+  std::vector<float> ablock;              // (A x kScoreBlock) actions of one block of candidates
+  std::vector<float> u;                   // (H x kScoreBlock) their projections
+  std::vector<float> phi, phi_min;        // (kScoreBlock) one subgraph's and the composed scores
+  Subgraphs subgraphs, one;               // the block's subgraphs; one agent's before shifting
   std::vector<int> decompose_scratch;
   EncoderScratch encoder;
 };
@@ -66,12 +66,11 @@ struct ActionChoice {
   int candidate = -1;       // index into the agent's candidates
   bool admissible = false;  // some candidate was admissible (the "feasible" flag)
   int subgraphs = 0;
-  float phi = 0.0f;         // composed phi of the chosen candidate (CAM methods)
+  float phi = 0.0f;  // composed phi of the chosen candidate (CAM methods)
 };
 
 // Candidates of (case seed, agent, step) drawn uniformly in [-1, 1]^A: (n x A).
-void sample_candidates(uint64_t case_seed, int agent, int step, int n, int action_dim,
-                       float* out);
+void sample_candidates(uint64_t case_seed, int agent, int step, int n, int action_dim, float* out);
 
 // Actions of the n consecutive agents first .. first + n - 1 => actions (n x A) and, when
 // choices is not null, what was chosen (n). model may be null for kGreedy. Early exit and full

@@ -3,8 +3,8 @@
 
 #include <cstdint>
 #include <optional>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/result.h"
@@ -39,8 +39,7 @@ struct EvalOptions {
     f("out", "output directory", o.out...);
     f("video", "also render one episode as an H.264 MP4 video to this file", o.video...);
     f("video_case", "the case of the video (0 .. cases-1)", o.video_case...);
-    f("urdf", "ur5: a robot description (URDF with meshes) instead of the built-in one",
-      o.urdf...);
+    f("urdf", "ur5: a robot description (URDF with meshes) instead of the built-in one", o.urdf...);
     f("package_path", "ur5: directories for package:// mesh URIs, ':'-separated",
       o.package_path...);
   }
@@ -88,10 +87,12 @@ struct TrainOptions {
     f("threshold", "admissibility threshold written into the model for evaluation", o.threshold...);
     f("validate_every", "episodes between validations and checkpoints", o.validate_every...);
     f("validation_scenes", "fixed scenes of a validation", o.validation_scenes...);
-    f("validation_setting", "their setting: train (default), static, dynamic or mixed", o.validation_setting...);
+    f("validation_setting", "their setting: train (default), static, dynamic or mixed",
+      o.validation_setting...);
     f("validation_agents", "their agents (default: the setting's)", o.validation_agents...);
     f("validation_max_steps", "step limit of a validation episode", o.validation_max_steps...);
-    f("plateau_patience", "validations without improvement before the lr drops", o.plateau_patience...);
+    f("plateau_patience", "validations without improvement before the lr drops",
+      o.plateau_patience...);
     f("plateau_factor", "factor of an lr drop", o.plateau_factor...);
     f("min_lr", "lowest learning rate", o.min_lr...);
   }
@@ -106,11 +107,16 @@ const std::vector<std::string>& scenario_keys();
 // what a value of a field's type must look like, for messages: "an integer", ...
 template <class T>
 const char* expected_kind() {
-  if constexpr (std::is_same_v<T, std::string>) return "a string";
-  else if constexpr (std::is_same_v<T, bool>) return "true or false";
-  else if constexpr (std::is_floating_point_v<T>) return "a number";
-  else if constexpr (std::is_signed_v<T>) return "an integer";
-  else return "a non-negative integer";
+  if constexpr (std::is_same_v<T, std::string>)
+    return "a string";
+  else if constexpr (std::is_same_v<T, bool>)
+    return "true or false";
+  else if constexpr (std::is_floating_point_v<T>)
+    return "a number";
+  else if constexpr (std::is_signed_v<T>)
+    return "an integer";
+  else
+    return "a non-negative integer";
 }
 
 // Reads a scenario; unknown keys (with the nearest valid key), wrong types and YAML syntax

@@ -26,9 +26,9 @@ class SingleWorld {
   int state_dim = 0, action_dim = 0, feature_dim = 0;
   std::vector<std::string> state_names, action_names;
   std::vector<Rect> rects;
-  float lo = -2.0f, hi = 2.0f;  // the map [lo, hi]^2 (no walls: training states lie inside)
-  float agent_radius = 0.05f;   // collision: distance to a rectangle below this
-  float goal_dist = 0.2f;       // goal reached: distance to the goal below this
+  float lo = -2.0f, hi = 2.0f;   // the map [lo, hi]^2 (no walls: training states lie inside)
+  float agent_radius = 0.05f;    // collision: distance to a rectangle below this
+  float goal_dist = 0.2f;        // goal reached: distance to the goal below this
   float goal[2] = {0.0f, 1.7f};  // the evaluation goal
 
   // state (state_dim) => the MLP's input (feature_dim)

@@ -23,8 +23,7 @@ class TaskEpisode {
   // episode's agents, say); the default leaves them
   virtual void place_goals(Episode& /*ep*/) {}
   // state t (0 the initial one; t steps taken) and its flags => true when the episode ends
-  virtual bool observe(const Episode& ep, int t, const uint8_t* danger,
-                       const uint8_t* at_goal) = 0;
+  virtual bool observe(const Episode& ep, int t, const uint8_t* danger, const uint8_t* at_goal) = 0;
   // the episode's metrics after `steps` steps
   virtual EpisodeMetrics finish(int steps) const = 0;
 };

@@ -4,10 +4,11 @@
 // their sizes; camx's layout: two bars at y = -0.5 leaving a gap of 0.5 around x = 0, and a
 // block above the gap to the left of the straight line, so that trajectories from the
 // dubins variant's starts x in U(-0.3, 0.3) meet the bars and must steer into the gap.
+#include "envs/single_worlds.h"
+
 #include <cmath>
 #include <numbers>
 
-#include "envs/single_worlds.h"
 #include "envs/dubins.h"
 
 namespace camx {

@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <numeric>
 
-
 namespace camx {
 
 namespace {

@@ -66,7 +66,8 @@ Result<SceneParams> setting_params(const std::string& setting, int agents) {
   p.max_dist = -1;
   if (setting == "train") {
     p.agents = agents > 0 ? agents : 2;
-    if (p.agents != 2) return Error{"the ur5 training setting has 2 arms, got " + std::to_string(p.agents)};
+    if (p.agents != 2)
+      return Error{"the ur5 training setting has 2 arms, got " + std::to_string(p.agents)};
   } else if (setting == "ur5") {
     p.agents = agents > 0 ? agents : 4;
     if (p.agents < 1 || p.agents > kArms)
@@ -224,8 +225,9 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
     return false;
   };
   if (!draw(q) || !draw(g))
-    return Error{"no collision-free ur5 configuration found in 10000 draws (a description whose "
-                 "links always touch the cubes?)"};
+    return Error{
+        "no collision-free ur5 configuration found in 10000 draws (a description whose "
+        "links always touch the cubes?)"};
   return make_episode(slots, q, g);
 }
 
@@ -258,8 +260,8 @@ void Ur5Env::next_positions(const Episode& ep, int i, const float* a, int n, flo
   const Arm& m = arm();
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < ur5::kDof; ++k)
-      pos[j * ur5::kDof + k] =
-          clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), m.lower[k], m.upper[k]);
+      pos[j * ur5::kDof + k] = clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1),
+                                      m.lower[k], m.upper[k]);
 }
 
 void Ur5Env::preference(const Episode& ep, int i, const float* a, int n, float* cost) const {
@@ -268,7 +270,8 @@ void Ur5Env::preference(const Episode& ep, int i, const float* a, int n, float* 
   for (int j = 0; j < n; ++j) {
     float c = 0;
     for (int k = 0; k < ur5::kDof; ++k) {
-      next[k] = clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), m.lower[k], m.upper[k]);
+      next[k] = clampf(ep.var(k)[i] + kRate * clampf(a[j * ur5::kDof + k], -1, 1), m.lower[k],
+                       m.upper[k]);
       const float d = next[k] - ep.goal_dim(k)[i];
       c += d * d;
     }
@@ -293,7 +296,8 @@ void Ur5Env::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScra
   };
   const int n = ep.n_agents;
   if (!s.env_state)
-    s.env_state = std::make_shared<Worker>(Worker{ArmCollision(arm().robot, ur5::bases(), ur5::cubes()), {}});
+    s.env_state =
+        std::make_shared<Worker>(Worker{ArmCollision(arm().robot, ur5::bases(), ur5::cubes()), {}});
   auto& w = *static_cast<Worker*>(s.env_state.get());
   w.q.resize(static_cast<size_t>(n) * ur5::kDof);
   for (int i = 0; i < n; ++i) {

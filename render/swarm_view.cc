@@ -112,7 +112,9 @@ int effector_link(const Robot& r) {
 // stays its own).
 std::shared_ptr<const MeshData> drawing_mesh(const std::shared_ptr<const MeshData>& m, float cell) {
   static std::mutex mu;
-  static std::map<const MeshData*, std::pair<std::shared_ptr<const MeshData>, std::shared_ptr<const MeshData>>> cache;
+  static std::map<const MeshData*,
+                  std::pair<std::shared_ptr<const MeshData>, std::shared_ptr<const MeshData>>>
+      cache;
   std::lock_guard<std::mutex> lock(mu);
   auto it = cache.find(m.get());
   if (it != cache.end()) return it->second.second;
@@ -157,7 +159,9 @@ std::shared_ptr<const MeshData> drawing_mesh(const std::shared_ptr<const MeshDat
     // normals of the new surface: area-weighted face normals (averaging the old vertex normals
     // across a cluster smears them over edges)
     std::vector<Eigen::Vector3f> acc(n, Eigen::Vector3f::Zero());
-    auto vert = [&](uint32_t i) { return Eigen::Map<const Eigen::Vector3f>(out->vertices.data() + 3 * i); };
+    auto vert = [&](uint32_t i) {
+      return Eigen::Map<const Eigen::Vector3f>(out->vertices.data() + 3 * i);
+    };
     for (size_t t = 0; t + 2 < out->triangles.size(); t += 3) {
       const uint32_t a = out->triangles[t], b = out->triangles[t + 1], c = out->triangles[t + 2];
       const Eigen::Vector3f fn = (vert(b) - vert(a)).cross(vert(c) - vert(a));
@@ -187,9 +191,9 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   // the paper's camera: PyBullet's yaw / pitch convention with z up
   const float d2r = 3.14159265f / 180.0f, dist = 1.1f, yaw = 12.0f * d2r, pitch = -37.6f * d2r;
   const Eigen::Vector3f target(0, 0, 0.7f);
-  const Eigen::Vector3f eye = target + dist * Eigen::Vector3f(std::cos(pitch) * std::sin(yaw),
-                                                              -std::cos(pitch) * std::cos(yaw),
-                                                              -std::sin(pitch));
+  const Eigen::Vector3f eye =
+      target + dist * Eigen::Vector3f(std::cos(pitch) * std::sin(yaw),
+                                      -std::cos(pitch) * std::cos(yaw), -std::sin(pitch));
   s.look_at(eye, target, {0, 0, 1}, 75.0f, 0.05f, 20.0f);
   s.light = Eigen::Vector3f(0.4f, -0.6f, 1.0f);
   const Rgba cube{0.86f, 0.6f, 0.3f, 1};
@@ -201,7 +205,9 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   }
   const int ee = effector_link(*robot);
   std::vector<Eigen::Isometry3d> poses(robot->links.size());
-  auto slot = [&](int i) { return i < static_cast<int>(t.slot.size()) ? t.slot[i] : i % ur5::kArms; };
+  auto slot = [&](int i) {
+    return i < static_cast<int>(t.slot.size()) ? t.slot[i] : i % ur5::kArms;
+  };
   // hues between red and each other, so that the red of a collision stands out
   auto arm_hue = [&](int i) { return hue_color((slot(i) + 0.5f) / ur5::kArms); };
   auto pose_at = [&](int i, int state, const float* goal) {
@@ -370,7 +376,8 @@ Status each_frame(const TraceFile& f, const FrameOptions& o,
                   const std::function<void(int, int)>& progress, int first = 0, int last = -1) {
   // discs and lines carry their own anti-aliasing; top-down frames need no multisampling, the
   // arms' lit meshes do
-  auto r = Renderer::create(o.width, o.height, view_of(f.trace, f.info.env) == EnvView::kArms ? 4 : 0);
+  auto r =
+      Renderer::create(o.width, o.height, view_of(f.trace, f.info.env) == EnvView::kArms ? 4 : 0);
   if (!r) return r.error();
   Scene scene(o.width, o.height);
   Image img;

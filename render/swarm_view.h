@@ -17,7 +17,7 @@ namespace camx::render {
 struct FrameOptions {
   int width = 1280, height = 720;
   int fps = 10;
-  int trail = 10;  // states of trail behind each agent (0: none)
+  int trail = 10;         // states of trail behind each agent (0: none)
   bool top_down = false;  // 3-D worlds (drone) drawn top-down instead of in 3-D
   // the arms' description for UR5 traces (null: the built-in one); its visual geometry is drawn
   std::shared_ptr<const Robot> robot;

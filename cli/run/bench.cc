@@ -16,8 +16,8 @@
 #include "core/score_kernel.h"
 #include "envs/registry.h"
 #include "envs/robot.h"
-#include "envs/ur5.h"
 #include "envs/swarm_scene.h"
+#include "envs/ur5.h"
 #include "render/landscape_view.h"
 #include "render/swarm_view.h"
 #include "render/video.h"
@@ -401,8 +401,8 @@ UrRenderFigures bench_ur5_render(const MeshArm& mesh) {
   render::TraceFile trace;
   trace.info.env = "ur5";
   trace.info.method = "greedy";
-  Status st =
-      run_cases(*env, nullptr, cfg, {0}, [&](size_t, const EpisodeResult& r) { trace.trace = *r.trace; });
+  Status st = run_cases(*env, nullptr, cfg, {0},
+                        [&](size_t, const EpisodeResult& r) { trace.trace = *r.trace; });
   if (!st) {
     f.error = st.error().message;
     return f;
@@ -453,7 +453,8 @@ UrFigures bench_ur5_collision(int checks, const MeshArm& mesh) {
       c.check(arms, 4, q.data() + static_cast<size_t>(k) * 4 * ur5::kDof, hit);
       pairs += c.narrow_tests();
     }
-    us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / checks;
+    us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+         checks;
     narrow = static_cast<double>(pairs) / checks;
   };
   // the built-in description, as the ur5 env loads it
@@ -480,10 +481,9 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
   if (a.model) {
     model_path = *a.model;
   } else {
-    for (const std::string& p :
-         {std::string("scenarios/models/car.safetensors"),
-          std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors",
-          a.reference_dir + "/models/car_v125.safetensors"}) {
+    for (const std::string& p : {std::string("scenarios/models/car.safetensors"),
+                                 std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors",
+                                 a.reference_dir + "/models/car_v125.safetensors"}) {
       if (fs::exists(p)) {
         model_path = fs::weakly_canonical(p).string();
         break;
@@ -660,10 +660,11 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
                          {"primitive_frames_per_s", u.primitive_fps},
                          {"mesh_frames_per_s", u.mesh_fps},
                          {"mesh_vs_target_10", u.mesh_fps / 10.0}};
-      say("   UR5 frames (4 arms, cubes, paths, 1280x720, drawn and H.264-encoded): built-in boxes " +
+      say("   UR5 frames (4 arms, cubes, paths, 1280x720, drawn and H.264-encoded): built-in "
+          "boxes " +
           num("%.1f", u.primitive_fps) + " frames/s, reference meshes " +
-          (u.mesh_fps > 0 ? num("%.1f", u.mesh_fps) + " frames/s (x" + num("%.2f", u.mesh_fps / 10.0) +
-                                " the 10 frames/s target)"
+          (u.mesh_fps > 0 ? num("%.1f", u.mesh_fps) + " frames/s (x" +
+                                num("%.2f", u.mesh_fps / 10.0) + " the 10 frames/s target)"
                           : "skipped (" + u.mesh_note + ")") +
           "\n");
     }
@@ -683,9 +684,10 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
                             {"mesh_us", u.mesh_us},
                             {"mesh_narrow_tests", u.mesh_narrow}};
       say("\n6. UR5 collision check, 4 arms + 4 cubes, random joint angles in [-pi, pi]^5: "
-          "built-in primitives " + num("%.1f", u.primitive_us) + " us per check (x" +
-          num("%.1f", 50.0 / u.primitive_us) + " under the 50 us target; " +
-          num("%.1f", u.primitive_narrow) + " narrow-phase pairs per check)" +
+          "built-in primitives " +
+          num("%.1f", u.primitive_us) + " us per check (x" + num("%.1f", 50.0 / u.primitive_us) +
+          " under the 50 us target; " + num("%.1f", u.primitive_narrow) +
+          " narrow-phase pairs per check)" +
           (u.mesh_us > 0 ? ", reference meshes " + num("%.1f", u.mesh_us) + " us (" +
                                num("%.1f", u.mesh_narrow) + " pairs)"
                          : std::string(", meshes skipped (") + u.mesh_note + ")") +

@@ -20,7 +20,7 @@ struct BenchRequest {
 };
 
 // every figure into `figures` (the JSON of `camx bench --json`), the readable lines to `text`
-RunStatus run_bench(const BenchRequest& request, const std::function<void(const std::string&)>& text,
-                    nlohmann::json& figures);
+RunStatus run_bench(const BenchRequest& request,
+                    const std::function<void(const std::string&)>& text, nlohmann::json& figures);
 
 }  // namespace camx::run

@@ -50,7 +50,8 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   auto m = parse_method(s.method);
   if (!m) return m.error();
   if (auto st = method_applies(*m, spec0); !st) return st.error();
-  if (agents <= 0) return Error{"--agents must be a positive integer, got " + std::to_string(agents)};
+  if (agents <= 0)
+    return Error{"--agents must be a positive integer, got " + std::to_string(agents)};
   if (auto st = check_counts(cfg.cases, cfg.policy.candidates, cfg.max_steps, cfg.threads); !st)
     return st.error();
   if (o.obstacles && !d.obstacle_count)
@@ -119,10 +120,10 @@ Result<SingleEval> plan_single(const EvalOptions& o, const SingleWorld& w,
   const std::string where = scenario ? *scenario + ": " : "";
   // the swarm keys have no meaning here: refuse them rather than ignore them
   const std::pair<const char*, bool> swarm_keys[] = {
-      {"setting", o.setting.has_value()},   {"agents", o.agents.has_value()},
-      {"obstacles", o.obstacles.has_value()}, {"size", o.size.has_value()},
-      {"density", o.density.has_value()},   {"video", o.video.has_value()},
-      {"video_case", o.video_case.has_value()}, {"urdf", o.urdf.has_value()},
+      {"setting", o.setting.has_value()},          {"agents", o.agents.has_value()},
+      {"obstacles", o.obstacles.has_value()},      {"size", o.size.has_value()},
+      {"density", o.density.has_value()},          {"video", o.video.has_value()},
+      {"video_case", o.video_case.has_value()},    {"urdf", o.urdf.has_value()},
       {"package_path", o.package_path.has_value()}};
   for (const auto& [key, set] : swarm_keys)
     if (set)
@@ -150,13 +151,12 @@ Result<SingleEval> plan_single(const EvalOptions& o, const SingleWorld& w,
   auto m = load_mlp_cam(p.model_path);
   if (!m) return m.error();
   if (m->env != w.name)
-    return Error{p.model_path + ": the model was trained for env '" + m->env + "', not '" +
-                 w.name + "'"};
+    return Error{p.model_path + ": the model was trained for env '" + m->env + "', not '" + w.name +
+                 "'"};
   if (m->p.input_dim != w.feature_dim || m->p.action_dim != w.action_dim)
-    return Error{p.model_path + ": input_dim " + std::to_string(m->p.input_dim) +
-                 " / action_dim " + std::to_string(m->p.action_dim) + " do not match env '" +
-                 w.name + "' (" + std::to_string(w.feature_dim) + " / " +
-                 std::to_string(w.action_dim) + ")"};
+    return Error{p.model_path + ": input_dim " + std::to_string(m->p.input_dim) + " / action_dim " +
+                 std::to_string(m->p.action_dim) + " do not match env '" + w.name + "' (" +
+                 std::to_string(w.feature_dim) + " / " + std::to_string(w.action_dim) + ")"};
   p.model = std::move(*m);
   if (o.threshold && !std::isfinite(*o.threshold))
     return Error{"--threshold must be a finite number"};

@@ -49,7 +49,7 @@ struct EvalPlan {
   int video_case = 0;
   render::FrameOptions frames;
   std::vector<std::string> warnings;  // about a robot description
-  std::optional<SwarmEval> swarm;    // exactly one of the two
+  std::optional<SwarmEval> swarm;     // exactly one of the two
   std::optional<SingleEval> single;
 };
 

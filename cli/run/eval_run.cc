@@ -35,10 +35,9 @@ RunStatus write_video(const EvalPlan& plan, const RunHooks& hooks, std::string& 
   Status st = render::write_swarm_video(*trace, plan.video, fo, hooks.frames);
   if (!st) return failed(st.error().message);
   char line[320];
-  std::snprintf(line, sizeof line,
-                "wrote %s (%d frames, %dx%d, %d fps; rendered and encoded in %.1f s)\n",
-                plan.video.c_str(), trace->trace.states(), fo.width, fo.height, fo.fps,
-                seconds_since(v0));
+  std::snprintf(
+      line, sizeof line, "wrote %s (%d frames, %dx%d, %d fps; rendered and encoded in %.1f s)\n",
+      plan.video.c_str(), trace->trace.states(), fo.width, fo.height, fo.fps, seconds_since(v0));
   report += line;
   return {};
 }
@@ -127,10 +126,10 @@ std::string eval_summary_csv(const EvalPlan& plan, const std::vector<EpisodeResu
   const MeanStd sf = mean_std(safety), rw = mean_std(reward), sc = mean_std(success),
                 c = mean_std(collisions);
   sm << plan.env_name << ',' << s.setting << ',' << s.config.scene.agents << ',' << s.method << ','
-     << results.size() << ',' << fmt6(sf.mean) << ',' << fmt6(sf.std) << ',' << fmt6(rw.mean)
-     << ',' << fmt6(rw.std) << ',' << fmt6(sc.mean) << ',' << fmt6(sc.std) << ',' << fmt6(c.mean)
-     << ',' << fmt6(c.std) << ',' << fmt6(mean_std(steps).mean) << ','
-     << fmt6(mean_std(obstacles_n).mean) << '\n';
+     << results.size() << ',' << fmt6(sf.mean) << ',' << fmt6(sf.std) << ',' << fmt6(rw.mean) << ','
+     << fmt6(rw.std) << ',' << fmt6(sc.mean) << ',' << fmt6(sc.std) << ',' << fmt6(c.mean) << ','
+     << fmt6(c.std) << ',' << fmt6(mean_std(steps).mean) << ',' << fmt6(mean_std(obstacles_n).mean)
+     << '\n';
   return sm.str();
 }
 
@@ -140,13 +139,13 @@ Result<render::TraceFile> record_case(const EvalPlan& plan, int k) {
   EvalConfig cfg = s.config;
   cfg.record = true;
   render::TraceFile f;
-  Status st = run_cases(*s.env, s.needs_model ? &s.cam : nullptr, cfg,
-                        {cfg.seed + static_cast<uint64_t>(k)},
-                        [&](size_t, const EpisodeResult& res) {
-                          f.trace = *res.trace;
-                          f.info.metrics = res.metrics;
-                          f.info.case_seed = res.case_seed;
-                        });
+  Status st =
+      run_cases(*s.env, s.needs_model ? &s.cam : nullptr, cfg,
+                {cfg.seed + static_cast<uint64_t>(k)}, [&](size_t, const EpisodeResult& res) {
+                  f.trace = *res.trace;
+                  f.info.metrics = res.metrics;
+                  f.info.case_seed = res.case_seed;
+                });
   if (!st) return st.error();
   f.info.env = plan.env_name;
   f.info.setting = s.setting;

@@ -17,7 +17,6 @@ namespace camx::run {
 
 namespace {
 
-
 // "a3", built by appending (GCC 12 warns falsely about "a" + std::to_string(i))
 std::string action_index_name(int i) {
   std::string s = "a";
@@ -103,7 +102,7 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
   ls.case_seed = sw.config.seed + static_cast<uint64_t>(a.case_index);
   if (a.agent >= sw.config.scene.agents)
     return bad_input("--agent " + std::to_string(a.agent) + " is not in the scene (" +
-               std::to_string(sw.config.scene.agents) + " agents)");
+                     std::to_string(sw.config.scene.agents) + " agents)");
 
   // the state at the step: the episode run to it (or its last state, if it ends before)
   sw.config.max_steps = std::max(1, a.step);
@@ -164,7 +163,8 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
   const double ms_draw = std::chrono::duration<double, std::milli>(t2 - t1).count();
   char text[512];
   std::snprintf(
-      text, sizeof text, "wrote %s (phi in [%.3f, %.3f], %d subgraphs; %d actions scored in %.0f ms, drawn in %.0f "
+      text, sizeof text,
+      "wrote %s (phi in [%.3f, %.3f], %d subgraphs; %d actions scored in %.0f ms, drawn in %.0f "
       "ms)\n",
       a.out.c_str(), land->min, land->max, land->subgraphs, land->nx * land->ny, ms_phi, ms_draw);
   report = text;

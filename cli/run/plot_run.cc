@@ -17,7 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
   std::stringstream ss(line);
@@ -46,10 +45,10 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   std::ifstream in(csv);
   if (!in)
     return bad_input("cannot read " + csv.string() +
-               " (a directory written by `camx sweep` was expected)");
+                     " (a directory written by `camx sweep` was expected)");
   if (a.width < 200 || a.height < 150 || a.width > 8192 || a.height > 8192)
     return bad_input("--width/--height must be in [200, 8192] x [150, 8192], got " +
-               std::to_string(a.width) + "x" + std::to_string(a.height));
+                     std::to_string(a.width) + "x" + std::to_string(a.height));
   std::string line;
   std::getline(in, line);
   const std::vector<std::string> header = split(line);
@@ -65,8 +64,8 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
     rows.push_back(split(line));
     if (rows.back().size() != header.size())
       return bad_input(csv.string() + ":" + std::to_string(ln) + ": " +
-                 std::to_string(rows.back().size()) + " fields, the header has " +
-                 std::to_string(header.size()));
+                       std::to_string(rows.back().size()) + " fields, the header has " +
+                       std::to_string(header.size()));
   }
   if (rows.empty()) return bad_input(csv.string() + " has no rows yet (run the sweep first)");
 
@@ -80,7 +79,8 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   if (a.x) {
     for (const Axis& ax : kAxes)
       if (*a.x == ax.key) x = &ax;
-    if (!x) return bad_input("--x-axis must be agents, obstacles, size or density, got '" + *a.x + "'");
+    if (!x)
+      return bad_input("--x-axis must be agents, obstacles, size or density, got '" + *a.x + "'");
   } else {
     for (const Axis& ax : kAxes)
       if (!x && varies(ax)) x = &ax;
@@ -115,7 +115,8 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
       reward.y.push_back(std::stod(r[col["reward_mean"]]));
       reward.err.push_back(std::stod(r[col["reward_std"]]));
     } catch (const std::exception&) {
-      return bad_input(csv.string() + ": a row of '" + label + "' holds a field that is not a number");
+      return bad_input(csv.string() + ": a row of '" + label +
+                       "' holds a field that is not a number");
     }
   }
   render::Figure fig;

@@ -25,7 +25,8 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
     trace = std::move(*t);
     if (a.urdf) {  // (a scenario's plan loads its own)
       const Env* env = find_env(trace.info.env);
-      if (!env) return bad_input(a.input + ": --urdf: the trace's env '" + trace.info.env + "' is unknown");
+      if (!env)
+        return bad_input(a.input + ": --urdf: the trace's env '" + trace.info.env + "' is unknown");
       std::vector<std::string> warnings;
       auto robot = load_env_robot(*env, *a.urdf, a.package_path.value_or(""), &warnings);
       if (!robot) return bad_input(robot.error().message);
@@ -41,7 +42,9 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
     auto plan = plan_eval(ea);
     if (!plan) return bad_input(plan.error().message);
     for (const std::string& w : plan->warnings) hooks.warn("warning: " + w);
-    if (!plan->swarm) return bad_input(a.input + ": a single-agent world has no episode frames (camx landscape draws its maps)");
+    if (!plan->swarm)
+      return bad_input(
+          a.input + ": a single-agent world has no episode frames (camx landscape draws its maps)");
     o.robot = env_robot(*plan->swarm->env);
     hooks.say("running case " + std::to_string(a.case_index) + " of " + a.input);
     auto t = record_case(*plan, a.case_index);
@@ -56,7 +59,7 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
   const int n_states = trace.trace.states();
   if (a.state && (*a.state < 0 || *a.state >= n_states))
     return bad_input("--state must be in [0, " + std::to_string(n_states - 1) +
-               "] (the episode's states), got " + std::to_string(*a.state));
+                     "] (the episode's states), got " + std::to_string(*a.state));
   if (a.state && a.video) return bad_input("--state applies to --frames only");
   Status st = a.video ? render::write_swarm_video(trace, *a.video, o, progress)
                       : render::write_swarm_frames(trace, *a.frames, o, progress,

@@ -27,7 +27,8 @@ RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::stri
             std::to_string(p.cases) + " trajectories, " + std::to_string(p.options.candidates) +
             " candidates");
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<SingleEpisode> eps = run_single_cases(w, p.model, p.options, p.cases, p.threads);
+  const std::vector<SingleEpisode> eps =
+      run_single_cases(w, p.model, p.options, p.cases, p.threads);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream ep;
   ep << "env,case,start_x,start_y,steps,reached,collisions,boundary_states,leaving_states,"
@@ -56,7 +57,8 @@ RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::stri
       !write_atomic(fs::path(plan.out) / "summary.csv", sm.str(), err))
     return failed(err);
   char text[1024];
-  std::snprintf(text, sizeof text, 
+  std::snprintf(
+      text, sizeof text,
       "%s: %lld trajectories, reached %.3f, collision-free %.3f; boundary states %.2f%% of %lld, "
       "leaving the admissible set %.2f%% of boundary states, inadmissible transitions %.2f%% "
       "(%.1f s)\nwrote %s and %s\n",
@@ -74,8 +76,8 @@ RunStatus run_single_maps(const LandscapeRequest& a, const EvalPlan& plan, const
   const SingleWorld& w = *p.world;
   if (a.x || a.y || a.x_range || a.y_range)
     return bad_input("the maps of " + w.name +
-                                " span the positions x, y over the whole map; --x-axis/--y-axis "
-                                "and the ranges do not apply");
+                     " span the positions x, y over the whole map; --x-axis/--y-axis "
+                     "and the ranges do not apply");
   if (a.agent != 0) return bad_input(w.name + " has one agent (--agent 0)");
   // the trajectory of the case, and the state whose other variables the maps fix
   Stream rng(p.options.seed, static_cast<uint64_t>(a.case_index), 0, 0, StreamPurpose::kScene);
@@ -112,7 +114,8 @@ RunStatus run_single_maps(const LandscapeRequest& a, const EvalPlan& plan, const
                 "%d candidate actions per position, %d x %d grid; admissible: \xcf\x86 > %g "
                 "(red: max \xcf\x86 = %g); trajectory of %d steps, %s",
                 p.options.candidates, a.grid, a.grid, static_cast<double>(level),
-                static_cast<double>(level), e.steps, e.reached ? "goal reached" : "goal not reached");
+                static_cast<double>(level), e.steps,
+                e.reached ? "goal reached" : "goal not reached");
   lab.title = title;
   lab.subtitle = subtitle + sub;
   render::Scene s(a.width, a.height);
@@ -146,13 +149,15 @@ RunStatus run_single_train(const TrainPlan& plan, const RunHooks& hooks, std::st
   const TrainConfig& cfg = plan.config;
   const SingleWorld& w = *plan.world->single;
   if (a.resume)
-    return bad_input("--resume: single-agent runs (" + w.name +
-                        ") take minutes and are not checkpointed for resuming; start over with --force");
-  const fs::path out(a.out), log_path = out / "train_log.csv", model_path = out / "model.safetensors",
-      last_path = out / "checkpoint.safetensors";
+    return bad_input(
+        "--resume: single-agent runs (" + w.name +
+        ") take minutes and are not checkpointed for resuming; start over with --force");
+  const fs::path out(a.out), log_path = out / "train_log.csv",
+                             model_path = out / "model.safetensors",
+                             last_path = out / "checkpoint.safetensors";
   if (fs::exists(model_path) && !a.force)
     return bad_input(a.out + " already holds a training run (" + model_path.string() +
-                        "); pass --force to start over");
+                     "); pass --force to start over");
   std::error_code ec;
   fs::create_directories(out, ec);
   std::ofstream log(log_path, std::ios::trunc);
@@ -205,8 +210,9 @@ RunStatus run_single_train(const TrainPlan& plan, const RunHooks& hooks, std::st
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (hooks.status) {
-      std::string text = train_progress_text(r.episode, cfg.episodes, r.episode / std::max(el, 1e-9),
-                                             r.unsafe_rate, r.success_rate, r.loss.total(), r.lr);
+      std::string text =
+          train_progress_text(r.episode, cfg.episodes, r.episode / std::max(el, 1e-9),
+                              r.unsafe_rate, r.success_rate, r.loss.total(), r.lr);
       if (r.validation) {
         std::snprintf(line, sizeof line, "  | validation unsafe %.4f success %.3f leaving %.4f%s",
                       r.validation->unsafe_rate, r.validation->success_rate,
@@ -217,16 +223,17 @@ RunStatus run_single_train(const TrainPlan& plan, const RunHooks& hooks, std::st
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!trainer.best_validation() && !write_model(model_path, described(trainer.best_model(), std::nullopt)))
+  if (!trainer.best_validation() &&
+      !write_model(model_path, described(trainer.best_model(), std::nullopt)))
     return failed(write_error);
   const auto& b = trainer.best_validation();
   std::ostringstream o;
-  o << "trained " << cfg.episodes << " episodes in " << static_cast<long>(wall + 0.5)
-            << " s; " << model_path.string();
+  o << "trained " << cfg.episodes << " episodes in " << static_cast<long>(wall + 0.5) << " s; "
+    << model_path.string();
   if (b)
     o << " is the checkpoint of episode " << b->episode << " (validation safety "
-              << 1.0 - b->unsafe_rate << ", success " << b->success_rate << ", leaving "
-              << b->leaving_share << ")";
+      << 1.0 - b->unsafe_rate << ", success " << b->success_rate << ", leaving " << b->leaving_share
+      << ")";
   o << "; log " << log_path.string() << "\n";
   report = o.str();
   return {};

@@ -23,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kTopKeys = {
-    "env",  "setting",   "methods",    "model",   "models", "grid",  "cases",
+    "env",  "setting",   "methods",    "model",   "models", "grid",   "cases",
     "seed", "max_steps", "candidates", "threads", "out",    "traces", "threshold"};
 const std::vector<std::string> kTraceKeys = {"cases", "agents", "video"};
 const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
@@ -109,36 +109,8 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 constexpr int kRowFields = 17;
 
-}  // namespace
-
-const std::vector<std::string>& sweep_keys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k = kTopKeys;
-    for (const auto& g : kGridKeys) k.push_back("grid." + g);
-    for (const auto& t : kTraceKeys) k.push_back("traces." + t);
-    return k;
-  }();
-  return keys;
-}
-
-Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
-  if (!std::ifstream(path)) return Error{path + ": cannot open sweep file"};
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    return Error{file_position(path, e.mark.line, e.mark.column) + ": YAML syntax error: " + e.msg};
-  } catch (const YAML::Exception& e) {
-    return Error{path + ": " + e.what()};
-  }
-  if (!root.IsMap()) return Error{path + ": expected a mapping of keys at the top level"};
-  const Reader r(path);
-  SweepSpec s;
-  s.path = path;
-  for (const auto& kv : root) {
-    if (auto st = r.unknown(kv.first, kTopKeys); !st) return st.error();
-  }
-  // scalars
+// the scalar keys, the env's defaults under them
+Status read_scalars(const Reader& r, const YAML::Node& root, SweepSpec& s) {
   auto get = [&](const char* key, auto& dst) -> Status {
     using T = std::decay_t<decltype(dst)>;
     if (!root[key]) return Ok{};
@@ -169,7 +141,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   if (root["threshold"]) {
     auto v = r.scalar<double>(root["threshold"], "threshold");
     if (!v) return v.error();
-    if (!std::isfinite(*v)) return r.at(root["threshold"], "key 'threshold': expected a finite number");
+    if (!std::isfinite(*v))
+      return r.at(root["threshold"], "key 'threshold': expected a finite number");
     s.threshold = *v;
   }
   auto range = [&](const char* key, long long v, long long lo, long long hi) -> Status {
@@ -180,18 +153,23 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   };
   for (Status st :
        {range("cases", b.cases, 1, 1000000), range("max_steps", b.max_steps, 1, 1000000),
-        range("candidates", b.policy.candidates, 1, 1000000), range("threads", b.threads, 0, 4096)}) {
+        range("candidates", b.policy.candidates, 1, 1000000),
+        range("threads", b.threads, 0, 4096)}) {
     if (!st) return st.error();
   }
   if (!s.out.empty() && fs::path(s.out).is_relative())
     s.out = fs::path(s.out).lexically_normal().string();
 
-  // models: `model: PATH` (named after the file) or `models: {name: PATH, ...}`
-  const fs::path base = fs::path(path).parent_path();
+  return Ok{};
+}
+
+// `model: PATH` (named after the file) or `models: {name: PATH, ...}`; where each was given
+Status read_models(const Reader& r, const YAML::Node& root, SweepSpec& s,
+                   std::vector<YAML::Node>& model_nodes) {
+  const fs::path base = fs::path(r.path()).parent_path();
   auto resolve = [&](const std::string& p) {
     return fs::path(p).is_relative() ? (base / p).lexically_normal().string() : p;
   };
-  std::vector<YAML::Node> model_nodes;
   if (root["model"] && root["models"])
     return r.at(root["models"], "give either 'model' or 'models', not both");
   if (root["model"]) {
@@ -216,6 +194,11 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
       model_nodes.push_back(kv.second);
     }
   }
+  return Ok{};
+}
+
+// the methods, each once per model when it scores with one
+Status read_methods(const Reader& r, const YAML::Node& root, const Env& env, SweepSpec& s) {
   // methods
   std::vector<std::string> methods = {"cam"};
   if (root["methods"]) {
@@ -228,7 +211,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     const YAML::Node where =
         root["methods"] && root["methods"].IsSequence() ? root["methods"][i] : root["methods"];
     if (!m) return r.at(where, "key 'methods': " + m.error().message);
-    if (auto st = method_applies(*m, env->spec()); !st)
+    if (auto st = method_applies(*m, env.spec()); !st)
       return r.at(where, "key 'methods': " + st.error().message);
     for (const SweepRun& run : s.runs) {
       if (run.method == *m)
@@ -246,21 +229,31 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     }
   }
   if (s.threshold && s.models.empty())
-    return r.at(root["threshold"], "key 'threshold': applies to the CAM methods; the sweep has no model");
-  if (check_models) {
-    for (size_t i = 0; i < s.models.size(); ++i) {
-      auto m = load_cam_model(s.models[i].path);
-      if (!m) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + m.error().message);
-      if (auto st = model_fits_env(*m, env->spec()); !st)
-        return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path +
-                                        ") " + st.error().message);
-      if (s.threshold) m->threshold = static_cast<float>(*s.threshold);
-      s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
-    }
+    return r.at(root["threshold"],
+                "key 'threshold': applies to the CAM methods; the sweep has no model");
+  return Ok{};
+}
+
+// every model file loaded and matched to the env
+Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, const Env& env,
+                   SweepSpec& s) {
+  for (size_t i = 0; i < s.models.size(); ++i) {
+    auto m = load_cam_model(s.models[i].path);
+    if (!m) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + m.error().message);
+    if (auto st = model_fits_env(*m, env.spec()); !st)
+      return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path + ") " +
+                                      st.error().message);
+    if (s.threshold) m->threshold = static_cast<float>(*s.threshold);
+    s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
   }
+  return Ok{};
+}
+
+// the grid's points (the product of its axes, agents outermost) and the traced episodes
+Status read_grid(const Reader& r, const YAML::Node& root, const Env& env, SweepSpec& s) {
+  const RunDefaults defaults = env.defaults(s.setting);
   // the grid: the product of its axes, agents outermost
-  std::vector<int> agents = {defaults.agents},
-                   obstacles = {-1}, sizes = {0};
+  std::vector<int> agents = {defaults.agents}, obstacles = {-1}, sizes = {0};
   std::vector<double> densities = {-1.0};
   const YAML::Node grid = root["grid"];
   if (grid) {
@@ -306,7 +299,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     auto tc = r.list<int>(traces["cases"], "traces.cases");
     if (!tc) return tc.error();
     for (int k : *tc) {
-      if (k < 0 || k >= b.cases) {
+      if (k < 0 || k >= s.base.cases) {
         return r.at(traces["cases"],
                     "key 'traces.cases': case " + std::to_string(k) + " is not in [0, cases)");
       }
@@ -333,7 +326,7 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
     for (int d : obstacles) {
       for (int size : sizes) {
         for (double density : densities) {
-          auto p = env->setting_params(s.setting, n, d);
+          auto p = env.setting_params(s.setting, n, d);
           if (!p) return r.at(root["setting"] ? root["setting"] : root, p.error().message);
           if (size > 0) p->size = size;
           if (density >= 0) p->density = density;
@@ -354,6 +347,46 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
       }
     }
   }
+  return Ok{};
+}
+
+}  // namespace
+
+const std::vector<std::string>& sweep_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = kTopKeys;
+    for (const auto& g : kGridKeys) k.push_back("grid." + g);
+    for (const auto& t : kTraceKeys) k.push_back("traces." + t);
+    return k;
+  }();
+  return keys;
+}
+
+Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
+  if (!std::ifstream(path)) return Error{path + ": cannot open sweep file"};
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    return Error{file_position(path, e.mark.line, e.mark.column) + ": YAML syntax error: " + e.msg};
+  } catch (const YAML::Exception& e) {
+    return Error{path + ": " + e.what()};
+  }
+  if (!root.IsMap()) return Error{path + ": expected a mapping of keys at the top level"};
+  const Reader r(path);
+  SweepSpec s;
+  s.path = path;
+  for (const auto& kv : root) {
+    if (auto st = r.unknown(kv.first, kTopKeys); !st) return st.error();
+  }
+  if (Status st = read_scalars(r, root, s); !st) return st.error();
+  const Env& env = *find_env(s.env);
+  std::vector<YAML::Node> model_nodes;
+  if (Status st = read_models(r, root, s, model_nodes); !st) return st.error();
+  if (Status st = read_methods(r, root, env, s); !st) return st.error();
+  if (check_models)
+    if (Status st = load_models(r, model_nodes, env, s); !st) return st.error();
+  if (Status st = read_grid(r, root, env, s); !st) return st.error();
   return s;
 }
 
@@ -510,6 +543,5 @@ std::string sweep_summary_markdown(const SweepSpec& s, const std::vector<SweepRo
   }
   return o.str();
 }
-
 
 }  // namespace camx::run

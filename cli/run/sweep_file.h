@@ -51,7 +51,7 @@ struct SweepSpec {
   EvalConfig base;
   std::optional<double> threshold;  // admissible: phi > threshold for every model (default: each
                                     // model's own)
-  std::string out;  // the output directory the file names ("" when none)
+  std::string out;                  // the output directory the file names ("" when none)
   // episodes whose every state is written to DIR/traces/ (for rendering): these case indices
   // at the grid points with these agent counts (all points when empty)
   std::vector<int> trace_cases, trace_agents;
@@ -89,8 +89,7 @@ std::string sweep_episode_row(const SweepSpec& spec, int point, int run, int cas
 Result<SweepRow> parse_sweep_row(const SweepSpec& spec, const std::string& line);
 // the job index of (point, run, case): the canonical order of rows
 inline int64_t sweep_job(const SweepSpec& s, int point, int run, int case_index) {
-  return (static_cast<int64_t>(point) * static_cast<int64_t>(s.runs.size()) + run) *
-             s.base.cases +
+  return (static_cast<int64_t>(point) * static_cast<int64_t>(s.runs.size()) + run) * s.base.cases +
          case_index;
 }
 

@@ -28,7 +28,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -37,7 +36,6 @@ std::string utc_now() {
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
-
 
 std::string git_revision() {
   std::string rev;
@@ -76,8 +74,9 @@ Result<std::vector<SweepRow>> read_rows(const SweepSpec& spec, const fs::path& p
       fs::resize_file(path, keep, ec);
       if (ec) return Error{path.string() + ": cannot cut its torn last line: " + ec.message()};
       if (hooks)
-        hooks->warn(path.string() +
-                    ": removed a torn last line (an episode cut by an interruption; it runs again)");
+        hooks->warn(
+            path.string() +
+            ": removed a torn last line (an episode cut by an interruption; it runs again)");
     }
     text.resize(keep);
   }
@@ -180,241 +179,295 @@ RunStatus check_sweep(const std::string& file, std::string& report) {
   return {};
 }
 
+namespace {
+
+// One run of a sweep into its directory: the manifest (what ran, where, from what), the rows
+// found there and those this run adds, the episodes file appended row by row.
+class SweepSession {
+ public:
+  SweepSession(const SweepRequest& a, const SweepSpec& spec, const RunHooks& hooks,
+               const fs::path& out)
+      : a_(a),
+        spec_(spec),
+        hooks_(hooks),
+        out_(out),
+        episodes_(out / "episodes.csv"),
+        manifest_path_(out / "manifest.json"),
+        hash_(file_fingerprint(a.file)),
+        shard_(std::to_string(a.shard) + "/" + std::to_string(a.shards)),
+        progress_(hooks.progress ? *hooks.progress : own_) {}
+
+  // the directory: its rows resumed, or another version's results refused (moved aside with
+  // --force); the manifest written as running
+  RunStatus open();
+  // this shard's missing episodes, point by point; every finished one a row on disk
+  RunStatus run();
+  // the canonical episodes.csv, the summaries, the traced episodes' videos
+  RunStatus finish(std::string& report);
+
+ private:
+  bool pending(int p, int r, int k) const {
+    const int64_t j = sweep_job(spec_, p, r, k);
+    return j % a_.shards == a_.shard - 1 && !done_.count(j);
+  }
+  // the pending cases of (point, run) that are traced (or not) through the engine
+  std::string run_cases_of(int p, int r, bool traced, FILE* f);
+  void write_manifest(const std::string& status);
+
+  const SweepRequest& a_;
+  const SweepSpec& spec_;
+  const RunHooks& hooks_;
+  const fs::path out_, episodes_, manifest_path_;
+  const std::string hash_, shard_;
+  EngineProgress own_;
+  EngineProgress& progress_;
+  std::vector<SweepRow> rows_;
+  std::set<int64_t> done_;
+  std::vector<double> wall_;  // (points) seconds spent on each, over every session
+  json sessions_, session_, models_;
+  int64_t ran_ = 0;
+};
+
+RunStatus SweepSession::open() {
+  const fs::path summary = out_ / "summary.csv", scenario_copy = out_ / "scenario.yaml";
+  std::error_code ec;
+  fs::create_directories(out_, ec);
+  if (ec)
+    return bad_input("cannot create the output directory " + out_.string() + ": " + ec.message());
+  json manifest = json::object();
+  if (fs::exists(manifest_path_)) {
+    try {
+      manifest = json::parse(read_all(manifest_path_));
+    } catch (const json::exception& e) {
+      return bad_input(manifest_path_.string() + ": not valid JSON (" + e.what() + ")");
+    }
+    const std::string old_hash = manifest.value("/scenario/fnv1a64"_json_pointer, std::string());
+    const std::string old_shard = manifest.value("shard", std::string("1/1"));
+    if (old_hash != hash_ || old_shard != shard_) {
+      const std::string why =
+          old_hash != hash_ ? "results of another version of the scenario file (fingerprint " +
+                                  old_hash + ", now " + hash_ + ")"
+                            : "results of shard " + old_shard + ", not " + shard_;
+      if (!a_.force)
+        return bad_input(out_.string() + " holds " + why +
+                         "; pass --force to move them aside and start over");
+      const fs::path aside = out_ / ("replaced-" + utc_now());
+      fs::create_directories(aside, ec);
+      for (const fs::path& p :
+           {episodes_, summary, out_ / "summary.md", manifest_path_, scenario_copy}) {
+        if (fs::exists(p)) fs::rename(p, aside / p.filename(), ec);
+      }
+      if (ec)
+        return bad_input("cannot move the old results into " + aside.string() + ": " +
+                         ec.message());
+      hooks_.warn("moved the old results into " + aside.string());
+      manifest = json::object();
+    }
+  } else if (fs::exists(episodes_)) {
+    return bad_input(episodes_.string() +
+                     " exists without a manifest.json; refusing to mix results (move it away)");
+  }
+  auto old_rows = read_rows(spec_, episodes_, true, &hooks_);
+  if (!old_rows) return bad_input(old_rows.error().message);
+  rows_ = std::move(*old_rows);
+  for (const SweepRow& r : rows_) done_.insert(sweep_job(spec_, r.point, r.run, r.case_index));
+
+  wall_.assign(spec_.points.size(), 0.0);
+  if (manifest.contains("points")) {
+    for (const auto& p : manifest["points"]) {
+      const int i = p.value("point", -1);
+      if (i >= 0 && i < static_cast<int>(wall_.size())) wall_[i] = p.value("wall_s", 0.0);
+    }
+  }
+  models_ = json::object();
+  for (const SweepModel& m : spec_.models)
+    models_[m.name] = {{"path", m.path}, {"fnv1a64", file_fingerprint(m.path)}};
+  sessions_ = manifest.value("sessions", json::array());
+  session_ = {{"start", utc_now()},
+              {"threads", spec_.base.threads},
+              {"episodes_run", 0},
+              {"status", "running"}};
+  std::string err;
+  if (!write_atomic(scenario_copy, read_all(a_.file), err)) return bad_input(err);
+  write_manifest("running");
+  return {};
+}
+
+void SweepSession::write_manifest(const std::string& status) {
+  json m = {{"camx_version", CAMX_VERSION},
+            {"git_revision", git_revision()},
+            {"scenario",
+             {{"path", fs::absolute(a_.file).lexically_normal().string()}, {"fnv1a64", hash_}}},
+            {"models", models_},
+            {"machine", machine()},
+            {"threads", spec_.base.threads},
+            {"shard", shard_},
+            {"episodes_total", spec_.jobs()},
+            {"episodes_done", static_cast<int64_t>(rows_.size())}};
+  json s = session_;
+  s["end"] = utc_now();
+  s["episodes_run"] = ran_;
+  s["status"] = status;
+  json all = sessions_;
+  all.push_back(s);
+  m["sessions"] = all;
+  double total = 0;
+  m["points"] = json::array();
+  for (size_t p = 0; p < spec_.points.size(); ++p) {
+    m["points"].push_back(point_json(spec_, static_cast<int>(p), wall_[p]));
+    total += wall_[p];
+  }
+  m["wall_s"] = total;
+  std::string err;
+  if (!write_atomic(manifest_path_, m.dump(2) + "\n", err)) hooks_.warn(err);
+}
+
+std::string SweepSession::run_cases_of(int p, int r, bool traced, FILE* f) {
+  std::vector<uint64_t> seeds;
+  std::vector<int> case_of;
+  for (int k = 0; k < spec_.base.cases; ++k) {
+    if (pending(p, r, k) && spec_.traced(p, k) == traced) {
+      seeds.push_back(spec_.base.seed + k);
+      case_of.push_back(k);
+    }
+  }
+  if (seeds.empty()) return "";
+  const CamModel* model = nullptr;
+  for (const SweepModel& m : spec_.models) {
+    if (m.name == spec_.runs[r].model) model = m.model.get();
+  }
+  EvalConfig cfg = spec_.config(p, r);
+  cfg.record = traced;
+  std::string failure;
+  auto st = run_cases(
+      *find_env(spec_.env), model, cfg, seeds,
+      [&](size_t i, const EpisodeResult& res) {
+        if (res.trace) {
+          // the trace before the row: a row on disk always has its trace
+          std::error_code tec;
+          fs::create_directories(out_ / "traces", tec);
+          std::string terr;
+          if (!write_atomic(out_ / "traces" / trace_name(spec_, p, r, case_of[i]),
+                            sweep_trace_json(spec_, p, r, case_of[i], res), terr)) {
+            if (failure.empty()) failure = terr;
+            progress_.stop = true;
+            return;
+          }
+        }
+        SweepRow row{p, r, case_of[i],
+                     sweep_episode_row(spec_, p, r, case_of[i], res.case_seed, res.obstacles,
+                                       res.steps, res.metrics)};
+        // one complete row per write, flushed: a kill leaves at most one torn line
+        const std::string text = row.line + "\n";
+        std::fwrite(text.data(), 1, text.size(), f);
+        std::fflush(f);
+        rows_.push_back(std::move(row));
+        ++ran_;
+      },
+      &progress_);
+  if (!st && failure.empty()) failure = st.error().message;
+  return failure;
+}
+
+RunStatus SweepSession::run() {
+  const int points = static_cast<int>(spec_.points.size()),
+            runs = static_cast<int>(spec_.runs.size());
+  int64_t todo = 0;
+  for (int p = 0; p < points; ++p)
+    for (int r = 0; r < runs; ++r)
+      for (int k = 0; k < spec_.base.cases; ++k) todo += pending(p, r, k);
+  const bool fresh = !fs::exists(episodes_);
+  FILE* f = std::fopen(episodes_.c_str(), "a");
+  if (!f) return bad_input("cannot append to " + episodes_.string());
+  if (fresh) {
+    std::fputs((sweep_episode_header() + "\n").c_str(), f);
+    std::fflush(f);
+  }
+  hooks_.say(a_.file + ": " + std::to_string(points) + " grid points x " + std::to_string(runs) +
+             " runs x " + std::to_string(spec_.base.cases) + " cases; shard " + shard_ + ": " +
+             std::to_string(todo) + " episodes to run, " + std::to_string(done_.size()) +
+             " already in " + episodes_.string());
+  std::string failure;
+  {
+    auto watching = hooks_.watching(progress_, todo, "episodes");
+    for (int p = 0; p < points && failure.empty() && !progress_.stop; ++p) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int r = 0; r < runs && failure.empty() && !progress_.stop; ++r) {
+        // the traced episodes first (they keep every state), then the others
+        for (const bool traced : {true, false})
+          if (failure.empty() && !progress_.stop) failure = run_cases_of(p, r, traced, f);
+      }
+      wall_[p] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!progress_.stop) write_manifest("running");
+    }
+  }
+  const bool write_error = std::ferror(f) != 0;
+  std::fclose(f);
+  if (write_error) failure = episodes_.string() + ": write failed";
+  if (!failure.empty()) {
+    write_manifest("failed");
+    return failed(failure);
+  }
+  if (progress_.stop) {
+    write_manifest("interrupted");
+    return {kInterrupted, "interrupted; " + std::to_string(rows_.size()) +
+                              " finished episodes kept in " + episodes_.string() +
+                              "; run the same command again to continue"};
+  }
+  return {};
+}
+
+RunStatus SweepSession::finish(std::string& report) {
+  const fs::path summary = out_ / "summary.csv";
+  std::string err;
+  if (!write_atomic(episodes_, episodes_text(spec_, rows_), err) ||
+      !write_atomic(summary, sweep_summary(spec_, rows_), err) ||
+      !write_atomic(out_ / "summary.md", sweep_summary_markdown(spec_, rows_), err))
+    return failed(err);
+  // videos of the traced episodes that have none yet (also those traced by an earlier session)
+  if (spec_.trace_video) {
+    std::error_code vec;
+    fs::create_directories(out_ / "videos", vec);
+    for (const SweepRow& row : rows_) {
+      if (!spec_.traced(row.point, row.case_index)) continue;
+      const std::string name = trace_name(spec_, row.point, row.run, row.case_index);
+      const fs::path video = out_ / "videos" / (fs::path(name).stem().string() + ".mp4");
+      if (fs::exists(video)) continue;
+      auto trace = render::read_trace((out_ / "traces" / name).string());
+      Status st = trace ? render::write_swarm_video(*trace, video.string(), render::FrameOptions{})
+                        : Status(trace.error());
+      if (!st) {
+        write_manifest("failed");
+        return failed(st.error().message);
+      }
+      hooks_.say("wrote " + video.string());
+    }
+  }
+  write_manifest("finished");
+  report = "camx sweep: " + std::to_string(rows_.size()) + " episodes in " + episodes_.string() +
+           " (" + std::to_string(ran_) + " run now); summary " + summary.string() + "\n";
+  return {};
+}
+
+}  // namespace
+
 RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& report) {
   auto loaded = read_sweep(a.file, true);
   if (!loaded) return bad_input(loaded.error().message);
   SweepSpec spec = std::move(*loaded);
   if (a.threads) spec.base.threads = *a.threads;
   if (a.shards < 1 || a.shard < 1 || a.shard > a.shards) {
-    return bad_input("--shard must be i/n with 1 <= i <= n, got " + std::to_string(a.shard) +
-                            "/" + std::to_string(a.shards));
+    return bad_input("--shard must be i/n with 1 <= i <= n, got " + std::to_string(a.shard) + "/" +
+                     std::to_string(a.shards));
   }
   const std::string out_dir = a.out ? *a.out : spec.out;
   if (out_dir.empty())
     return bad_input(a.file + ": no output directory: pass --out DIR or add 'out:' to the file");
-  const Env& env = *find_env(spec.env);
-  if (auto st = check_scenes(spec, env); !st) return bad_input(st.error().message);
-
-  const fs::path out(out_dir), episodes = out / "episodes.csv", summary = out / "summary.csv",
-                               manifest_path = out / "manifest.json",
-                               scenario_copy = out / "scenario.yaml";
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec)
-    return bad_input("cannot create the output directory " + out_dir + ": " + ec.message());
-  const std::string hash = file_fingerprint(a.file);
-  const std::string shard = std::to_string(a.shard) + "/" + std::to_string(a.shards);
-  json manifest = json::object();
-  if (fs::exists(manifest_path)) {
-    try {
-      manifest = json::parse(read_all(manifest_path));
-    } catch (const json::exception& e) {
-      return bad_input(manifest_path.string() + ": not valid JSON (" + e.what() + ")");
-    }
-    const std::string old_hash = manifest.value("/scenario/fnv1a64"_json_pointer, std::string());
-    const std::string old_shard = manifest.value("shard", std::string("1/1"));
-    if (old_hash != hash || old_shard != shard) {
-      const std::string why =
-          old_hash != hash ? "results of another version of the scenario file (fingerprint " +
-                                 old_hash + ", now " + hash + ")"
-                           : "results of shard " + old_shard + ", not " + shard;
-      if (!a.force)
-        return bad_input(out_dir + " holds " + why + "; pass --force to move them aside and start over");
-      const fs::path aside = out / ("replaced-" + utc_now());
-      fs::create_directories(aside, ec);
-      for (const fs::path& p :
-           {episodes, summary, out / "summary.md", manifest_path, scenario_copy}) {
-        if (fs::exists(p)) fs::rename(p, aside / p.filename(), ec);
-      }
-      if (ec)
-        return bad_input("cannot move the old results into " + aside.string() + ": " + ec.message());
-      hooks.warn("moved the old results into " + aside.string());
-      manifest = json::object();
-    }
-  } else if (fs::exists(episodes)) {
-    return bad_input(episodes.string() +
-                   " exists without a manifest.json; refusing to mix results (move it away)");
-  }
-  auto old_rows = read_rows(spec, episodes, true, &hooks);
-  if (!old_rows) return bad_input(old_rows.error().message);
-  std::vector<SweepRow> rows = std::move(*old_rows);
-  std::set<int64_t> done;
-  for (const SweepRow& r : rows) done.insert(sweep_job(spec, r.point, r.run, r.case_index));
-
-  // the manifest: what ran, where, from what
-  std::vector<double> wall(spec.points.size(), 0.0);
-  if (manifest.contains("points")) {
-    for (const auto& p : manifest["points"]) {
-      const int i = p.value("point", -1);
-      if (i >= 0 && i < static_cast<int>(wall.size())) wall[i] = p.value("wall_s", 0.0);
-    }
-  }
-  json models = json::object();
-  for (const SweepModel& m : spec.models)
-    models[m.name] = {{"path", m.path}, {"fnv1a64", file_fingerprint(m.path)}};
-  json sessions = manifest.value("sessions", json::array());
-  json session = {
-      {"start", utc_now()}, {"threads", spec.base.threads}, {"episodes_run", 0}, {"status", "running"}};
-  auto write_manifest = [&](int64_t run_now, const std::string& status) {
-    json m = {{"camx_version", CAMX_VERSION},
-              {"git_revision", git_revision()},
-              {"scenario",
-               {{"path", fs::absolute(a.file).lexically_normal().string()}, {"fnv1a64", hash}}},
-              {"models", models},
-              {"machine", machine()},
-              {"threads", spec.base.threads},
-              {"shard", shard},
-              {"episodes_total", spec.jobs()},
-              {"episodes_done", static_cast<int64_t>(rows.size())}};
-    json s = session;
-    s["end"] = utc_now();
-    s["episodes_run"] = run_now;
-    s["status"] = status;
-    json all = sessions;
-    all.push_back(s);
-    m["sessions"] = all;
-    double total = 0;
-    m["points"] = json::array();
-    for (size_t p = 0; p < spec.points.size(); ++p) {
-      m["points"].push_back(point_json(spec, static_cast<int>(p), wall[p]));
-      total += wall[p];
-    }
-    m["wall_s"] = total;
-    std::string err;
-    if (!write_atomic(manifest_path, m.dump(2) + "\n", err)) hooks.warn(err);
-  };
-  {
-    std::string err;
-    if (!write_atomic(scenario_copy, read_all(a.file), err)) return bad_input(err);
-  }
-  write_manifest(0, "running");
-
-  // this shard's missing episodes
-  auto pending = [&](int p, int r, int k) {
-    const int64_t j = sweep_job(spec, p, r, k);
-    return j % a.shards == a.shard - 1 && !done.count(j);
-  };
-  int64_t todo = 0;
-  for (int p = 0; p < static_cast<int>(spec.points.size()); ++p) {
-    for (int r = 0; r < static_cast<int>(spec.runs.size()); ++r) {
-      for (int k = 0; k < spec.base.cases; ++k) todo += pending(p, r, k);
-    }
-  }
-  const bool fresh = !fs::exists(episodes);
-  FILE* f = std::fopen(episodes.c_str(), "a");
-  if (!f) return bad_input("cannot append to " + episodes.string());
-  if (fresh) {
-    std::fputs((sweep_episode_header() + "\n").c_str(), f);
-    std::fflush(f);
-  }
-  hooks.say(a.file + ": " + std::to_string(spec.points.size()) + " grid points x " +
-            std::to_string(spec.runs.size()) + " runs x " + std::to_string(spec.base.cases) +
-            " cases; shard " + shard + ": " + std::to_string(todo) + " episodes to run, " +
-            std::to_string(done.size()) + " already in " + episodes.string());
-
-  EngineProgress own;
-  EngineProgress& progress = hooks.progress ? *hooks.progress : own;
-  std::string failure;
-  int64_t ran = 0;
-  {
-    auto watching = hooks.watching(progress, todo, "episodes");
-    for (int p = 0; p < static_cast<int>(spec.points.size()) && failure.empty() && !progress.stop;
-         ++p) {
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int r = 0; r < static_cast<int>(spec.runs.size()) && failure.empty() && !progress.stop;
-           ++r) {
-        const SweepRun& run = spec.runs[r];
-        const CamModel* model = nullptr;
-        for (const SweepModel& m : spec.models) {
-          if (m.name == run.model) model = m.model.get();
-        }
-        // the traced episodes first (they keep every state), then the others
-        for (const bool traced : {true, false}) {
-          std::vector<uint64_t> seeds;
-          std::vector<int> case_of;
-          for (int k = 0; k < spec.base.cases; ++k) {
-            if (pending(p, r, k) && spec.traced(p, k) == traced) {
-              seeds.push_back(spec.base.seed + k);
-              case_of.push_back(k);
-            }
-          }
-          if (seeds.empty() || progress.stop || !failure.empty()) continue;
-          EvalConfig cfg = spec.config(p, r);
-          cfg.record = traced;
-          auto st = run_cases(
-              env, model, cfg, seeds,
-              [&](size_t i, const EpisodeResult& res) {
-                if (res.trace) {
-                  // the trace before the row: a row on disk always has its trace
-                  std::error_code tec;
-                  fs::create_directories(out / "traces", tec);
-                  std::string terr;
-                  if (!write_atomic(out / "traces" / trace_name(spec, p, r, case_of[i]),
-                                    sweep_trace_json(spec, p, r, case_of[i], res), terr)) {
-                    if (failure.empty()) failure = terr;
-                    progress.stop = true;
-                    return;
-                  }
-                }
-                SweepRow row{p, r, case_of[i],
-                             sweep_episode_row(spec, p, r, case_of[i], res.case_seed, res.obstacles,
-                                               res.steps, res.metrics)};
-                // one complete row per write, flushed: a kill leaves at most one torn line
-                const std::string text = row.line + "\n";
-                std::fwrite(text.data(), 1, text.size(), f);
-                std::fflush(f);
-                rows.push_back(std::move(row));
-                ++ran;
-              },
-              &progress);
-          if (!st) failure = st.error().message;
-        }
-      }
-      wall[p] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!progress.stop) write_manifest(ran, "running");
-    }
-  }
-  const bool write_error = std::ferror(f) != 0;
-  std::fclose(f);
-  if (write_error) failure = episodes.string() + ": write failed";
-  if (!failure.empty()) {
-    write_manifest(ran, "failed");
-    return failed(failure);
-  }
-  if (progress.stop && failure.empty()) {
-    write_manifest(ran, "interrupted");
-    return {kInterrupted, "interrupted; " + std::to_string(rows.size()) +
-                              " finished episodes kept in " + episodes.string() +
-                              "; run the same command again to continue"};
-  }
-  std::string err;
-  if (!write_atomic(episodes, episodes_text(spec, rows), err) ||
-      !write_atomic(summary, sweep_summary(spec, rows), err) ||
-      !write_atomic(out / "summary.md", sweep_summary_markdown(spec, rows), err))
-    return failed(err);
-  // videos of the traced episodes that have none yet (also those traced by an earlier session)
-  if (spec.trace_video) {
-    std::error_code vec;
-    fs::create_directories(out / "videos", vec);
-    for (const SweepRow& row : rows) {
-      if (!spec.traced(row.point, row.case_index)) continue;
-      const std::string name = trace_name(spec, row.point, row.run, row.case_index);
-      const fs::path video = out / "videos" / (fs::path(name).stem().string() + ".mp4");
-      if (fs::exists(video)) continue;
-      auto trace = render::read_trace((out / "traces" / name).string());
-      Status st = trace ? render::write_swarm_video(*trace, video.string(), render::FrameOptions{})
-                        : Status(trace.error());
-      if (!st) {
-        write_manifest(ran, "failed");
-        return failed(st.error().message);
-      }
-      hooks.say("wrote " + video.string());
-    }
-  }
-  write_manifest(ran, "finished");
-  report = "camx sweep: " + std::to_string(rows.size()) + " episodes in " + episodes.string() +
-           " (" + std::to_string(ran) + " run now); summary " + summary.string() + "\n";
-  return {};
+  if (auto st = check_scenes(spec, *find_env(spec.env)); !st) return bad_input(st.error().message);
+  SweepSession session(a, spec, hooks, out_dir);
+  for (auto step : {&SweepSession::open, &SweepSession::run})
+    if (RunStatus st = (session.*step)(); !st.ok()) return st;
+  return session.finish(report);
 }
 
 RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
@@ -433,7 +486,7 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
       m = json::parse(read_all(dir / "manifest.json"));
     } catch (const json::exception& e) {
       return bad_input((dir / "manifest.json").string() + ": missing or not valid JSON (" +
-                              e.what() + ")");
+                       e.what() + ")");
     }
     const std::string h = m.value("/scenario/fnv1a64"_json_pointer, std::string());
     if (!spec) {
@@ -444,7 +497,7 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
       wall.assign(spec->points.size(), 0.0);
     } else if (h != hash) {
       return bad_input(d + " holds results of another scenario (fingerprint " + h + ", not " +
-                              hash + ")");
+                       hash + ")");
     }
     for (const auto& s : m.value("sessions", json::array())) {
       json t = s;
@@ -463,7 +516,8 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
       auto it = by_job.find(j);
       if (it != by_job.end()) {
         if (it->second != r.line)
-          return bad_input(d + ": a row differs from another directory's row of the same episode: " + r.line);
+          return bad_input(
+              d + ": a row differs from another directory's row of the same episode: " + r.line);
         continue;
       }
       by_job[j] = r.line;

@@ -70,8 +70,8 @@ std::string apply_options(const std::string& file, const TrainOptions& o, TrainC
           if (std::strcmp(k, key) != 0) return;
           if constexpr (std::is_arithmetic_v<O> && std::is_arithmetic_v<T>) {
             const double v = static_cast<double>(*opt);
-            const bool ok = std::isfinite(v) ? (lo_open ? v > lo : v >= lo) && v <= hi
-                                             : std::is_integral_v<O>;
+            const bool ok =
+                std::isfinite(v) ? (lo_open ? v > lo : v >= lo) && v <= hi : std::is_integral_v<O>;
             if (!ok && *expected) {
               error = file + ": key '" + key + "': expected " + expected + ", got " +
                       std::to_string(*opt);
@@ -84,7 +84,6 @@ std::string apply_options(const std::string& file, const TrainOptions& o, TrainC
       copy);
   return error;
 }
-
 
 }  // namespace
 
@@ -133,8 +132,7 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     for (const std::string& n : env_names())
       if (find_env(n)->spec().measures_penetration) which += (which.empty() ? "" : ", ") + n;
     return Error{f + ": key 'recovery': the " + cfg.env +
-                 " env does not measure penetration (recovery labels need it; " + which +
-                 " do)"};
+                 " env does not measure penetration (recovery labels need it; " + which + " do)"};
   }
   // the validation scenes: the env's validation setting by default
   const std::string vs = o.validation_setting.value_or(env.spec().validation_setting);
@@ -159,7 +157,8 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
   if (a.resume) {
     auto state = read_safetensors(state_path.string());
     if (!state) return bad_input("--resume: " + state.error().message);
-    if (auto st = trainer.restore(*state, state_path.string()); !st) return bad_input(st.error().message);
+    if (auto st = trainer.restore(*state, state_path.string()); !st)
+      return bad_input(st.error().message);
     wall_before = std::strtod(state->metadata["wall_s"].c_str(), nullptr);
     // rows written after the checkpoint are redone: keep the header and the rows up to it
     std::ifstream in(log_path);
@@ -170,13 +169,14 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
       kept += line + "\n";
     }
     std::string err;
-    if (!write_atomic(log_path, kept, err)) return bad_input("--resume: cannot rewrite the log: " + err);
+    if (!write_atomic(log_path, kept, err))
+      return bad_input("--resume: cannot rewrite the log: " + err);
     hooks.say("resuming " + state_path.string() + " at episode " +
               std::to_string(trainer.episode()));
   } else {
     if (fs::exists(state_path) && !a.force) {
       return bad_input(a.out + " already holds a training run (" + state_path.string() +
-                 "); pass --resume to continue it or --force to start over");
+                       "); pass --resume to continue it or --force to start over");
     }
     fs::create_directories(out, ec);
     std::ofstream log(log_path, std::ios::trunc);
@@ -226,8 +226,8 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
       CamModel last = trainer.model();
       last.threshold = cfg.threshold;
       if (r.validation->best)
-        if (Status st = write_model(model_path, described(trainer.best_model(),
-                                                          trainer.best_validation()));
+        if (Status st =
+                write_model(model_path, described(trainer.best_model(), trainer.best_validation()));
             !st)
           return failed(st.error().message);
       if (Status st = write_model(last_path, described(last, r.validation)); !st)
@@ -258,8 +258,8 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
       return failed(st.error().message);
   const auto& b = trainer.best_validation();
   std::ostringstream o;
-  o << "trained " << trainer.episode() << " episodes in " << static_cast<long>(wall + 0.5)
-    << " s; " << model_path.string();
+  o << "trained " << trainer.episode() << " episodes in " << static_cast<long>(wall + 0.5) << " s; "
+    << model_path.string();
   if (b)
     o << " is the checkpoint of episode " << b->episode << " (validation safety "
       << 1.0 - b->unsafe_rate << ", success " << b->success_rate << ")";

@@ -1,12 +1,13 @@
 // The single-agent worlds: the MLP CAM (gradients, file), the worlds, episodes, the
 // forward-invariance statistics, the maps and the trainer.
+#include "core/single_cam.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "core/mlp_cam.h"
-#include "core/single_cam.h"
 #include "core/single_world.h"
 #include "envs/dubins.h"
 #include "envs/registry.h"
@@ -27,8 +28,8 @@ MlpCam linear_model(const SingleWorld& w, float c, float sy, float k, float thre
   m.p.action_dim = A;
   m.p.hidden = 2;
   m.p.l0.w = MatT<float>::Zero(2, F + A);
-  m.p.l0.w(0, 1) = sy;       // feature 1 is y in both worlds
-  m.p.l0.w(0, F + 1) = k;    // action 1 is vy (point) / turn (dubins)
+  m.p.l0.w(0, 1) = sy;     // feature 1 is y in both worlds
+  m.p.l0.w(0, F + 1) = k;  // action 1 is vy (point) / turn (dubins)
   m.p.l0.w.row(1) = -m.p.l0.w.row(0);
   m.p.l0.b = VecT<float>(2);
   m.p.l0.b << c, -c;

@@ -62,7 +62,9 @@ TEST(Planar, GraphsHoldExactlyTheNeighboursWithinTheRadiusSortedByTypeThenSender
       for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {
         (g.type[e] == kAgentEdge ? got_a : got_o).push_back(g.source[e]);
         // the writer of its type filled its features
-        EXPECT_EQ(g.feature[static_cast<size_t>(e) * spec.edge_dim + (g.type[e] == kAgentEdge ? 0 : 1)], 1.0f);
+        EXPECT_EQ(
+            g.feature[static_cast<size_t>(e) * spec.edge_dim + (g.type[e] == kAgentEdge ? 0 : 1)],
+            1.0f);
         if (e > g.offset[i]) {
           EXPECT_LE(g.type[e - 1], g.type[e]);
         }

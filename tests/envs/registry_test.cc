@@ -45,7 +45,7 @@ TEST(Registry, RobotDescriptionsBelongToTheEnvsThatTakeThem) {
   const Env& car = *find_env("car");
   const Env& arms = *find_env("ur5");
   EXPECT_EQ(env_robot(car), nullptr);
-  ASSERT_NE(env_robot(arms), nullptr);  // the built-in one, loaded when first asked for
+  ASSERT_NE(env_robot(arms), nullptr);          // the built-in one, loaded when first asked for
   EXPECT_EQ(env_robot(arms), env_robot(arms));  // once
   auto refused = env_with_robot(car, "x.urdf", "", nullptr);
   ASSERT_FALSE(refused.ok());

@@ -1,4 +1,6 @@
 // The UR5 env: scenes, the complete graph and its edges, dynamics, preference, checks.
+#include "envs/ur5.h"
+
 #include <gtest/gtest.h>
 
 #include <set>
@@ -6,7 +8,6 @@
 #include "core/decompose.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
-#include "envs/ur5.h"
 
 namespace camx {
 

@@ -39,7 +39,8 @@ TEST(Font, AnAtlasHoldsEveryPrintableAsciiGlyphInsideItsBounds) {
   const Glyph* m = a.find('M');
   int full = 0;
   for (int y = 0; y < m->h; ++y)
-    for (int x = 0; x < m->w; ++x) full += a.coverage[static_cast<size_t>(m->y + y) * a.width + m->x + x] > 200;
+    for (int x = 0; x < m->w; ++x)
+      full += a.coverage[static_cast<size_t>(m->y + y) * a.width + m->x + x] > 200;
   EXPECT_GT(full, 10);
   // the same size twice is the same atlas
   EXPECT_EQ(&(*f)->atlas(20), &a);

@@ -130,7 +130,8 @@ TEST(Renderer, APersistentMeshInstanceDrawsLikeTheSameMeshExpanded) {
         Eigen::AngleAxisf(0.5f + 0.3f * frame, Eigen::Vector3f::UnitZ()).toRotationMatrix();
     m(0, 3) = 0.1f * frame;
     Scene a(128, 96), b(128, 96);
-    for (Scene* s : {&a, &b}) s->look_at({2.0f, -2.5f, 1.8f}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.1f, 20.0f);
+    for (Scene* s : {&a, &b})
+      s->look_at({2.0f, -2.5f, 1.8f}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.1f, 20.0f);
     a.mesh(v, n.data(), 8, t, 12, m, {0.8f, 0.4f, 0.1f, 1});
     b.mesh_instance({v, v, n.data(), 8, t, 12}, m, {0.8f, 0.4f, 0.1f, 1});
     r->render(a, expanded);

@@ -24,7 +24,7 @@ TEST(Output, FingerprintsAreFnv1a64OfTheBytes) {
   std::string err;
   ASSERT_TRUE(write_atomic(dir + "/a", "a", err));
   ASSERT_TRUE(write_atomic(dir + "/empty", "", err));
-  EXPECT_EQ(file_fingerprint(dir + "/a"), "af63dc4c8601ec8c");  // FNV-1a 64 of "a"
+  EXPECT_EQ(file_fingerprint(dir + "/a"), "af63dc4c8601ec8c");      // FNV-1a 64 of "a"
   EXPECT_EQ(file_fingerprint(dir + "/empty"), "cbf29ce484222325");  // its offset basis
   EXPECT_EQ(file_fingerprint(dir + "/missing"), "");
 }
