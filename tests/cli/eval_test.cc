@@ -1,7 +1,11 @@
 // `camx eval` end to end: the binary's exit codes, messages and CSV files.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -258,6 +262,30 @@ TEST(EvalCli, PotentialFieldBaselineNeedsNoModelAndAvoidsWhatGreedyHits) {
   // the repulsive term keeps agents off obstacles and each other that greedy drives into
   EXPECT_GT(pf, greedy + 0.05);
   EXPECT_GT(pf, 0.99);
+}
+
+}  // namespace camx
+
+namespace camx {
+
+TEST(EvalCli, SigtermStopsTheRunWritesNothingAndExits130) {
+  const std::string dir = test::temp_dir("eval-sigterm");
+  const int pid = test::spawn({CAMX_BINARY, "eval", "--method", "greedy", "--agents", "64",
+                               "--cases", "400", "--max-steps", "300", "--candidates", "64",
+                               "--threads", "1", "--quiet", "--out", dir + "/o"});
+  // the output directory is made (and probed) once the plan holds, before the episodes run
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!std::filesystem::exists(dir + "/o") &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o/episodes.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o/summary.csv"));
 }
 
 }  // namespace camx
