@@ -19,11 +19,12 @@ class ChaseEpisode : public TaskEpisode {
   }
 
   bool observe(const Episode& ep, int t, const uint8_t* danger, const uint8_t* at_goal) override {
-    tally_.observe(danger, at_goal);
+    // the episode ends early only when every agent is at its target
+    const bool caught = tally_.observe(danger, at_goal);
     const int N = ep.n_agents;
     if (t == 0) {
       for (int i = 0; i < N; ++i) dist_[i] = distance(ep, i);
-      return false;
+      return caught;
     }
     // the step's progress towards the targets, clipped to [0, 2], less its dangers per agent
     double progress = 0;
@@ -36,7 +37,7 @@ class ChaseEpisode : public TaskEpisode {
     }
     reward_ += progress / N - static_cast<double>(dangers) / N;
     dangers_ += dangers;
-    return false;
+    return caught;
   }
 
   EpisodeMetrics finish(int steps) const override {

@@ -238,6 +238,7 @@ Validation Trainer::validate() const {
   ec.seed = Stream(cfg_.seed, 0, 0, 0, StreamPurpose::kValidation).next();
   ec.max_steps = cfg_.validation_max_steps;
   ec.threads = cfg_.threads;
+  ec.task = &task_of_setting(ec.scene.setting);
   Validation v;
   v.episode = episode_;
   // training-distribution scenes always exist (their parameters are checked when the config

@@ -36,9 +36,10 @@ Result<Episode> CarEnv::make_scene(const SceneParams& params, uint64_t case_seed
   Stream rng(case_seed, 0, 0, 0, StreamPurpose::kScene);
   auto layout = generate_swarm_layout(params, rng);
   if (!layout) return layout.error();
-  // headings uniform in [-pi, pi)
-  std::vector<float> theta(params.agents);
-  for (float& t : theta) t = rng.uniform(-std::numbers::pi_v<float>, std::numbers::pi_v<float>);
+  // headings uniform in [-pi, pi); every car heads along +x in the chasing game (the reference's)
+  std::vector<float> theta(params.agents, 0.0f);
+  if (params.setting != "chase")
+    for (float& t : theta) t = rng.uniform(-std::numbers::pi_v<float>, std::numbers::pi_v<float>);
   Episode ep = make_episode(layout->start_x, layout->start_y, theta, layout->obs_x, layout->obs_y,
                             static_cast<float>(params.size), spec_.radius);
   std::copy(layout->goal_x.begin(), layout->goal_x.end(), ep.goal.begin());

@@ -72,10 +72,13 @@ Result<Episode> DroneEnv::make_scene(const SceneParams& params, uint64_t case_se
     rows[kZ][i] = rng.uniform(0.0f, 2.0f);
     goal_z[i] = rng.uniform(0.0f, 2.0f);
   }
-  // training starts moving and tilted; evaluation starts at rest and level
-  if (params.setting == "train") {
+  // training starts moving and tilted; the chasing game moving and level (the reference's);
+  // evaluation at rest and level
+  if (params.setting == "train" || params.setting == "chase") {
     for (int v = kVx; v <= kVz; ++v)
       for (float& x : rows[v]) x = rng.uniform(-1.0f, 1.0f);
+  }
+  if (params.setting == "train") {
     for (int v = kRoll; v <= kYaw; ++v)
       for (float& x : rows[v]) x = rng.uniform(-kHalfPi, kHalfPi);
   }

@@ -90,15 +90,17 @@ Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setti
     p.size = 32;
     p.density = 1.0;
   } else if (setting == "chase") {
-    // the chasing game: side max(3, floor(sqrt N)) (car) or max(3, floor(2 sqrt N)) (3-D
-    // worlds), no obstacles unless a density is given
+    // the chasing game as the reference plays it: side max(3, floor(sqrt N)) (car) or
+    // max(3, floor(2 sqrt N)) (3-D worlds), obstacles at a density ~ U(0, 30) per scene placed
+    // as in training (a given density fixes it; 0: none)
     p.agents = agents;
     const double k = spec.pos_dim == 3 ? 2.0 : 1.0;
     p.size =
         agents > 0
             ? std::max(3, static_cast<int>(std::floor(k * std::sqrt(static_cast<double>(agents)))))
             : 0;
-    p.density = 0.0;
+    p.density = 30.0;
+    p.random_density = true;
   } else {
     return Error{"unknown setting '" + setting +
                  "' (expected train, static, dynamic, mixed or chase)"};

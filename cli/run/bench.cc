@@ -227,6 +227,41 @@ E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int
   return {agents, candidates, 1000.0 * el / agent_steps};
 }
 
+// a dense setting's decomposed CAM (and, as the baseline, the whole graph as one subgraph):
+// `cases` episodes of `agents` at a fixed obstacle density, `steps` steps each
+struct Dense {
+  double ms_per_agent_step = 0, nodecomp_ms_per_agent_step = 0, obstacles = 0;
+};
+Dense bench_dense(const Env& env, const CamModel& m, const std::string& setting, int agents,
+                  double density, int cases, int steps, int threads) {
+  auto params = env.setting_params(setting, agents, -1);
+  params->density = density;
+  params->random_density = false;
+  Dense d;
+  for (const Method method : {Method::kCam, Method::kCamNoDecomp}) {
+    EvalConfig cfg;
+    cfg.scene = *params;
+    cfg.policy.method = method;
+    cfg.max_steps = steps;
+    cfg.threads = threads;
+    cfg.task = &task_of_setting(setting);
+    std::vector<Episode> scenes;
+    d.obstacles = 0;
+    for (int k = 0; k < cases; ++k) {
+      scenes.push_back(std::move(*env.make_scene(*params, k)));
+      d.obstacles += scenes.back().n_obstacles / static_cast<double>(cases);
+    }
+    const auto t0 = Clock::now();
+    auto results = run_scenes(env, &m, cfg, std::move(scenes), 0);
+    const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+    double agent_steps = 0;
+    for (const auto& r : results) agent_steps += static_cast<double>(r.agents) * r.steps;
+    (method == Method::kCam ? d.ms_per_agent_step : d.nodecomp_ms_per_agent_step) =
+        1000.0 * el / agent_steps;
+  }
+  return d;
+}
+
 // dynamics + neighbour search + checks alone, 512 agents, random actions
 double bench_env(const Env& env, int steps) {
   auto params = setting_params(env.spec(), "mixed", 512, -1);
@@ -579,7 +614,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
     for (int n : counts) {
       const int steps = a.quick ? 3 : (n >= 2048 ? 20 : 40);
       const E2E r = bench_e2e(*env, m, n, c, steps, a.threads);
-      j["ms_per_agent_step"][std::to_string(c)][std::to_string(n)] = r.ms_per_agent_step;
+      j["ms_per_agent_step"]["mixed"][std::to_string(c)][std::to_string(n)] = r.ms_per_agent_step;
       say("   " + std::to_string(n) + " agents, " + std::to_string(c) +
           " candidates: " + num("%.4f", r.ms_per_agent_step) + "\n");
       if (c == 2000 && n >= 64) {
@@ -594,6 +629,37 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
     say("   mixed setting: time per step ~ agents^" + num("%.3f", slope) + " from 64 to " +
         std::to_string(counts.back()) +
         " agents (the 32x32 map gets denser as agents are added)\n");
+  }
+  {
+    // the dense cases: when no candidate is admissible on every subgraph, many more are scored
+    const double mixed512 =
+        j["ms_per_agent_step"]["mixed"]["2000"].value(a.quick ? "256" : "512", 0.0);
+    struct Case {
+      const char* setting;
+      int agents;
+      double density;
+      int cases, steps;
+    };
+    const Case cases[] = {{"chase", 64, 15.0, 2, a.quick ? 3 : 128},
+                          {"dynamic", 256, 10.0, 2, a.quick ? 3 : 40}};
+    for (const Case& c : cases) {
+      const Dense d = bench_dense(*env, m, c.setting, c.agents, c.density, c.cases, c.steps,
+                                  a.threads);
+      const std::string n = std::to_string(c.agents);
+      j["ms_per_agent_step"][c.setting][n] = d.ms_per_agent_step;
+      j["dense"][c.setting] = {{"agents", c.agents},
+                               {"density", c.density},
+                               {"obstacles", d.obstacles},
+                               {"ms_per_agent_step", d.ms_per_agent_step},
+                               {"nodecomp_ms_per_agent_step", d.nodecomp_ms_per_agent_step},
+                               {"vs_mixed_512", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0}};
+      say("   " + std::string(c.setting) + ", " + n + " agents at density " +
+          num("%.0f", c.density) + " (" + num("%.0f", d.obstacles) + " obstacles), " +
+          std::to_string(c.steps) + " steps: " + num("%.4f", d.ms_per_agent_step) +
+          " (x" + num("%.2f", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0) +
+          " the mixed 512-agent figure; the whole graph as one subgraph " +
+          num("%.4f", d.nodecomp_ms_per_agent_step) + ")\n");
+    }
   }
   {
     // time per step at fixed agent and obstacle density: the linear-scaling figure

@@ -83,7 +83,10 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   auto params = e->setting_params(s.setting, agents, o.obstacles.value_or(-1));
   if (!params) return params.error();
   if (o.size) params->size = *o.size;
-  if (o.density) params->density = *o.density;
+  if (o.density) {  // a density given is the density of every scene
+    params->density = *o.density;
+    params->random_density = false;
+  }
   if (auto st = validate_scene_params(*params); !st) return st.error();
   cfg.scene = *params;
   cfg.policy.method = *m;

@@ -329,7 +329,10 @@ Status read_grid(const Reader& r, const YAML::Node& root, const Env& env, SweepS
           auto p = env.setting_params(s.setting, n, d);
           if (!p) return r.at(root["setting"] ? root["setting"] : root, p.error().message);
           if (size > 0) p->size = size;
-          if (density >= 0) p->density = density;
+          if (density >= 0) {  // a grid density is the density of every scene
+            p->density = density;
+            p->random_density = false;
+          }
           if (auto st = validate_scene_params(*p); !st) {
             return r.at(grid ? grid : root, "grid point (agents " + std::to_string(n) +
                                                 ", obstacles " + std::to_string(d) + ", size " +

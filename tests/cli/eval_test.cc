@@ -176,7 +176,10 @@ TEST(EvalCli, BenchPrintsEveryFigureAsJson) {
   // --quick times for milliseconds: only that each figure was measured, not its size
   EXPECT_GT(j["encoder_peak_fraction"].get<double>(), 0.0);
   EXPECT_GT(j["gemm_peak_gflops"].get<double>(), 0.0);
-  EXPECT_GT(j["ms_per_agent_step"]["2000"]["64"].get<double>(), 0.0);
+  EXPECT_GT(j["ms_per_agent_step"]["mixed"]["2000"]["64"].get<double>(), 0.0);
+  EXPECT_GT(j["ms_per_agent_step"]["chase"]["64"].get<double>(), 0.0);
+  EXPECT_GT(j["ms_per_agent_step"]["dynamic"]["256"].get<double>(), 0.0);
+  EXPECT_GT(j["dense"]["chase"]["obstacles"].get<double>(), 10.0);
   EXPECT_GT(j["env_agent_steps_per_s"].get<double>(), 0.0);
 }
 

@@ -158,7 +158,8 @@ TEST(Engine, TheChasingGameFollowsTheChasedAgentsAndScoresProgress) {
   auto p = setting_params(car.spec(), "chase", 9, -1);
   ASSERT_TRUE(p.ok());
   EXPECT_EQ(p->size, 3);  // max(3, floor(sqrt 9))
-  EXPECT_EQ(p->density, 0.0);
+  EXPECT_EQ(p->density, 30.0);  // obstacles at a density ~ U(0, 30) per scene
+  EXPECT_TRUE(p->random_density);
   EvalConfig cfg;
   cfg.scene = *p;
   cfg.policy.method = Method::kGreedy;
@@ -169,10 +170,10 @@ TEST(Engine, TheChasingGameFollowsTheChasedAgentsAndScoresProgress) {
   auto ep = car.make_scene(*p, 4);
   ASSERT_TRUE(ep.ok());
   const EpisodeResult r = run_episode(car, nullptr, cfg, *ep, 4);
-  EXPECT_EQ(r.steps, 40);  // always the full length
   const EpisodeTrace& t = *r.trace;
   ASSERT_TRUE(t.chase);
-  ASSERT_EQ(t.states(), 41);
+  const int T = r.steps;
+  ASSERT_EQ(t.states(), T + 1);
   // safety over steps 1..T and the progress reward, recomputed from the states
   const int N = 9;
   int64_t dangers = 0;
@@ -182,7 +183,15 @@ TEST(Engine, TheChasingGameFollowsTheChasedAgentsAndScoresProgress) {
     const int j = (i + N - 1) % N;
     return std::hypot(x[i] - x[j], x[N + i] - x[N + j]);
   };
-  for (int k = 1; k <= 40; ++k) {
+  // the episode runs to the step limit or to the first state with every chaser at its target
+  auto all_caught = [&](int k) {
+    for (int i = 0; i < N; ++i)
+      if (!(dist(k, i) < 0.45f)) return false;
+    return true;
+  };
+  for (int k = 0; k < T; ++k) EXPECT_FALSE(all_caught(k)) << k;
+  EXPECT_TRUE(T == 40 || all_caught(T));
+  for (int k = 1; k <= T; ++k) {
     double prog = 0;
     int dk = 0;
     for (int i = 0; i < N; ++i) {
@@ -193,7 +202,7 @@ TEST(Engine, TheChasingGameFollowsTheChasedAgentsAndScoresProgress) {
     dangers += dk;
   }
   EXPECT_EQ(r.metrics.collisions, dangers);
-  EXPECT_NEAR(r.metrics.safety_rate, 1.0 - dangers / (40.0 * N), 1e-12);
+  EXPECT_NEAR(r.metrics.safety_rate, 1.0 - dangers / (static_cast<double>(T) * N), 1e-12);
   EXPECT_NEAR(r.metrics.reward, reward, 1e-4);
   EXPECT_GT(reward + static_cast<double>(dangers) / N, 0.1);  // greedy chasers make progress
 }

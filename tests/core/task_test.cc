@@ -63,7 +63,7 @@ TEST(Task, ChaseSetsEachGoalToTheChasedAgentAndScoresClippedProgress) {
   t->place_goals(ep);
   // distances now: agent 0 to (3, 5): sqrt(4 + 25); agent 1 to (1, 0): 0; agent 2 to (1, 0):
   // sqrt(4 + 25)
-  EXPECT_FALSE(t->observe(ep, 1, one, none));  // never ends by itself
+  EXPECT_FALSE(t->observe(ep, 1, one, none));  // not while some agent is away from its target
   const double d0 = std::sqrt(29.0);
   const double progress = std::clamp(3.0 - d0, 0.0, 2.0) + std::clamp(1.0 - 0.0, 0.0, 2.0) +
                           std::clamp(2.0 - d0, 0.0, 2.0);
@@ -71,6 +71,16 @@ TEST(Task, ChaseSetsEachGoalToTheChasedAgentAndScoresClippedProgress) {
   EXPECT_EQ(m.collisions, 1);
   EXPECT_NEAR(m.safety_rate, 1.0 - 1.0 / 3, 1e-12);  // over steps 1 .. T only
   EXPECT_NEAR(m.reward, progress / 3 - 1.0 / 3, 1e-6);
+}
+
+TEST(Task, ChaseEndsWhenEveryAgentIsAtItsTarget) {
+  Episode ep = line_episode();
+  auto t = task_of_setting("chase").start(ep);
+  t->place_goals(ep);
+  const uint8_t none[3] = {0, 0, 0}, two[3] = {1, 1, 0}, all[3] = {1, 1, 1};
+  EXPECT_FALSE(t->observe(ep, 0, none, none));
+  EXPECT_FALSE(t->observe(ep, 1, none, two));
+  EXPECT_TRUE(t->observe(ep, 2, none, all));
 }
 
 }  // namespace camx

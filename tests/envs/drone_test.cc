@@ -129,4 +129,29 @@ TEST(Drone, EvaluationScenesStartAtRestAndTrainingScenesMoving) {
   EXPECT_EQ(e->pos_dim, 3);
 }
 
+TEST(Drone, ChaseScenesStartMovingAndLevelAmongTheReferencesObstacles) {
+  DroneEnv env;
+  auto p = setting_params(env.spec(), "chase", 64, -1);
+  ASSERT_TRUE(p.ok());
+  EXPECT_EQ(p->size, 16);  // max(3, floor(2 sqrt 64))
+  double obstacles = 0;
+  for (uint64_t seed = 0; seed < 30; ++seed) {
+    auto ep = env.make_scene(*p, seed);
+    ASSERT_TRUE(ep.ok());
+    obstacles += ep->n_obstacles / 30.0;
+    float speed = 0;
+    for (int i = 0; i < 64; ++i) {
+      for (int v = DroneEnv::kVx; v <= DroneEnv::kVz; ++v) {
+        EXPECT_LE(std::abs(ep->var(v)[i]), 1.0f);
+        speed += std::abs(ep->var(v)[i]);
+      }
+      for (int v = DroneEnv::kRoll; v <= DroneEnv::kYaw; ++v) EXPECT_EQ(ep->var(v)[i], 0.0f);
+      EXPECT_GE(ep->var(DroneEnv::kZ)[i], 0.0f);
+      EXPECT_LT(ep->var(DroneEnv::kZ)[i], 2.0f);
+    }
+    EXPECT_GT(speed / (3 * 64), 0.3f);  // U(-1, 1): a mean magnitude of 0.5
+  }
+  EXPECT_NEAR(obstacles, 210, 30);  // about 210 on the 16 x 16 map
+}
+
 }  // namespace camx

@@ -129,4 +129,33 @@ TEST(SwarmScene, GoalFallsBackToTheNearestCellWhenNoneQualifies) {
   }
 }
 
+TEST(SwarmScene, TheChasingGameHasTheReferencesObstaclesAndCarsHeadingAlongX) {
+  // the reference's chase: density ~ U(0, 30) per scene on the max(3, floor(sqrt N)) map, the
+  // candidates filtered as in training: about 50 obstacles among 64 cars on 8 x 8
+  const SceneParams p = params("chase", 64);
+  EXPECT_EQ(p.size, 8);
+  EXPECT_NEAR(mean_obstacles(p, 60), 50, 8);
+  CarEnv car;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    auto ep = car.make_scene(p, seed);
+    ASSERT_TRUE(ep.ok());
+    for (int i = 0; i < 64; ++i) EXPECT_EQ(ep->var(CarEnv::kTheta)[i], 0.0f);
+    // every obstacle clear of the starts, the initial goals and the other obstacles
+    for (int j = 0; j < ep->n_obstacles; ++j) {
+      const float ox = ep->obstacle_x()[j], oy = ep->obstacle_y()[j];
+      for (int i = 0; i < 64; ++i) {
+        EXPECT_GT(std::hypot(ox - ep->var(0)[i], oy - ep->var(1)[i]), 0.4f);
+        EXPECT_GT(std::hypot(ox - ep->goal_dim(0)[i], oy - ep->goal_dim(1)[i]), 0.45f);
+      }
+      for (int k = j + 1; k < ep->n_obstacles; ++k)
+        EXPECT_GT(std::hypot(ox - ep->obstacle_x()[k], oy - ep->obstacle_y()[k]), 0.8f);
+    }
+  }
+  // a density given fixes it; 0 is the obstacle-free game
+  SceneParams none = p;
+  none.density = 0;
+  none.random_density = false;
+  EXPECT_EQ(mean_obstacles(none, 5), 0.0);
+}
+
 }  // namespace camx
