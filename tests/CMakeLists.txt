@@ -49,9 +49,12 @@ add_executable(camx_tests
   cli/run/output_test.cc
   cli/run/eval_plan_test.cc
   cli/run/eval_run_test.cc
+  cli/run/sweep_file_test.cc
   cli/run/sweep_run_test.cc
   cli/run/train_run_test.cc
-  cli/run/figures_test.cc
+  cli/run/single_run_test.cc
+  cli/run/render_run_test.cc
+  cli/run/landscape_run_test.cc
   cli/run/scenarios_test.cc
   test_util.cc
 )

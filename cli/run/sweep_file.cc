@@ -33,6 +33,8 @@ class Reader {
   explicit Reader(std::string path) : path_(std::move(path)) {}
 
   Error at(const YAML::Node& node, const std::string& what) const {
+    // a key the file does not have is no place in it: the message names the file
+    if (!node.IsDefined() || node.Mark().is_null()) return Error{path_ + ": " + what};
     return Error{file_position(path_, node.Mark().line, node.Mark().column) + ": " + what};
   }
 
@@ -110,7 +112,7 @@ std::vector<std::string> split_csv(const std::string& line) {
 constexpr int kRowFields = 17;
 
 // the scalar keys, the env's defaults under them
-Status read_scalars(const Reader& r, const YAML::Node& root, SweepSpec& s) {
+Status read_scalars(const Reader& r, YAML::Node root, SweepSpec& s) {
   auto get = [&](const char* key, auto& dst) -> Status {
     using T = std::decay_t<decltype(dst)>;
     if (!root[key]) return Ok{};
@@ -164,7 +166,7 @@ Status read_scalars(const Reader& r, const YAML::Node& root, SweepSpec& s) {
 }
 
 // `model: PATH` (named after the file) or `models: {name: PATH, ...}`; where each was given
-Status read_models(const Reader& r, const YAML::Node& root, SweepSpec& s,
+Status read_models(const Reader& r, YAML::Node root, SweepSpec& s,
                    std::vector<YAML::Node>& model_nodes) {
   const fs::path base = fs::path(r.path()).parent_path();
   auto resolve = [&](const std::string& p) {
@@ -198,7 +200,7 @@ Status read_models(const Reader& r, const YAML::Node& root, SweepSpec& s,
 }
 
 // the methods, each once per model when it scores with one
-Status read_methods(const Reader& r, const YAML::Node& root, const Env& env, SweepSpec& s) {
+Status read_methods(const Reader& r, YAML::Node root, const Env& env, SweepSpec& s) {
   // methods
   std::vector<std::string> methods = {"cam"};
   if (root["methods"]) {
@@ -250,7 +252,7 @@ Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, 
 }
 
 // the grid's points (the product of its axes, agents outermost) and the traced episodes
-Status read_grid(const Reader& r, const YAML::Node& root, const Env& env, SweepSpec& s) {
+Status read_grid(const Reader& r, YAML::Node root, const Env& env, SweepSpec& s) {
   const RunDefaults defaults = env.defaults(s.setting);
   // the grid: the product of its axes, agents outermost
   std::vector<int> agents = {defaults.agents}, obstacles = {-1}, sizes = {0};

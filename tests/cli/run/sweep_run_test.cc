@@ -37,23 +37,6 @@ RunStatus sweep(const std::string& file, const std::string& out, int shard = 1, 
 
 }  // namespace
 
-TEST(SweepFile, AFilesGridIsItsPointsAndItsRunConfigTheEnvsDefaultsOverridden) {
-  const std::string dir = test::temp_dir("sweep-file");
-  auto spec = read_sweep(sweep_file(dir));
-  ASSERT_TRUE(spec.ok()) << spec.error().message;
-  EXPECT_EQ(spec->points.size(), 2u);
-  EXPECT_EQ(spec->runs.size(), 2u);
-  EXPECT_EQ(spec->jobs(), 12);
-  EXPECT_EQ(spec->base.cases, 3);
-  EXPECT_EQ(spec->base.max_steps, 60);
-  EXPECT_EQ(spec->base.policy.candidates, 2000);  // the car's default
-  const EvalConfig c = spec->config(1, 1);
-  EXPECT_EQ(c.scene.min_obstacles, 4);
-  EXPECT_EQ(c.policy.method, Method::kGreedy);
-  EXPECT_EQ(c.cases, 3);
-  EXPECT_EQ(sweep_job(*spec, 1, 1, 2), 11);
-}
-
 TEST(SweepRun, ShardsRunThroughTheLibraryMergeIntoTheUnshardedBytes) {
   const std::string dir = test::temp_dir("sweep-run");
   const std::string file = sweep_file(dir);

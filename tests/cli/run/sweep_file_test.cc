@@ -1,0 +1,82 @@
+#include "cli/run/sweep_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "test_util.h"
+
+namespace camx::run {
+
+namespace {
+
+std::string sweep_file(const std::string& dir) {
+  const std::string path = dir + "/sweep.yaml";
+  std::ofstream(path) << "env: car\nsetting: static\nmethods: [cam, greedy]\nmodel: " CAMX_SOURCE_DIR
+                         "/scenarios/models/car.safetensors\ngrid:\n  obstacles: [0, 4]\n"
+                         "cases: 3\nmax_steps: 60\n";
+  return path;
+}
+
+}  // namespace
+
+TEST(SweepFile, AFilesGridIsItsPointsAndItsRunConfigTheEnvsDefaultsOverridden) {
+  const std::string dir = test::temp_dir("sweep-file");
+  auto spec = read_sweep(sweep_file(dir));
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  EXPECT_EQ(spec->points.size(), 2u);
+  EXPECT_EQ(spec->runs.size(), 2u);
+  EXPECT_EQ(spec->jobs(), 12);
+  EXPECT_EQ(spec->base.cases, 3);
+  EXPECT_EQ(spec->base.max_steps, 60);
+  EXPECT_EQ(spec->base.policy.candidates, 2000);  // the car's default
+  const EvalConfig c = spec->config(1, 1);
+  EXPECT_EQ(c.scene.min_obstacles, 4);
+  EXPECT_EQ(c.policy.method, Method::kGreedy);
+  EXPECT_EQ(c.cases, 3);
+  EXPECT_EQ(sweep_job(*spec, 1, 1, 2), 11);
+}
+
+TEST(SweepFile, TheEnvsDefaultsFillWhatTheFileLeavesOut) {
+  const std::string dir = test::temp_dir("sweep-defaults");
+  std::ofstream(dir + "/arms.yaml") << "env: ur5\nmethods: [greedy]\n";
+  auto arms = read_sweep(dir + "/arms.yaml");
+  ASSERT_TRUE(arms.ok()) << arms.error().message;
+  EXPECT_EQ(arms->setting, "ur5");
+  EXPECT_EQ(arms->points.at(0).agents, 4);
+  EXPECT_EQ(arms->base.policy.candidates, 20000);
+  EXPECT_EQ(arms->base.max_steps, 256);
+  std::ofstream(dir + "/chase.yaml") << "env: drone\nsetting: chase\nmethods: [greedy]\n"
+                                        "grid:\n  agents: [16]\n  density: [0, 5]\n";
+  auto chase = read_sweep(dir + "/chase.yaml");
+  ASSERT_TRUE(chase.ok()) << chase.error().message;
+  EXPECT_EQ(chase->base.max_steps, 256);
+  EXPECT_TRUE(chase->base.task->goals_are_agents());
+  ASSERT_EQ(chase->points.size(), 2u);
+  EXPECT_FALSE(chase->points[1].scene.random_density);  // a grid density is every scene's
+  EXPECT_EQ(chase->points[1].scene.density, 5.0);
+  std::ofstream(dir + "/bad.yaml") << "env: car\nsetting: mixed\nmethods: [greedy]\ngrid:\n"
+                                      "  obstacles: [3]\n";
+  auto bad = read_sweep(dir + "/bad.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("static setting only"), std::string::npos);
+  std::ofstream(dir + "/pf.yaml") << "env: ur5\nmethods: [potential-field]\n";
+  auto pf = read_sweep(dir + "/pf.yaml");
+  ASSERT_FALSE(pf.ok());
+  EXPECT_NE(pf.error().message.find("joint angles"), std::string::npos);
+}
+
+}  // namespace camx::run
+
+namespace camx::run {
+
+TEST(SweepFile, AnErrorAboutAKeyTheFileLeavesOutNamesTheFile) {
+  // the default method (cam) needs a model the file does not name: no position to point at
+  const std::string dir = test::temp_dir("sweep-absent");
+  std::ofstream(dir + "/s.yaml") << "env: car\nsetting: mixed\n";
+  auto s = read_sweep(dir + "/s.yaml");
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().message.rfind(dir + "/s.yaml: key 'methods'", 0), 0u) << s.error().message;
+}
+
+}  // namespace camx::run
