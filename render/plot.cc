@@ -181,4 +181,11 @@ void plot_scene(const Figure& fig, Renderer& ren, Scene& s) {
   }
 }
 
+Status check_figure_size(int width, int height) {
+  if (width < 200 || height < 150 || width > 8192 || height > 8192)
+    return Error{"--width/--height must be in [200, 8192] x [150, 8192], got " +
+                 std::to_string(width) + "x" + std::to_string(height)};
+  return Ok{};
+}
+
 }  // namespace camx::render

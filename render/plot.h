@@ -36,4 +36,8 @@ Rgba series_color(int i);
 // The figure's scene; the renderer measures text for the layout.
 void plot_scene(const Figure& figure, Renderer& renderer, Scene& out);
 
+// a figure's size (plots, landscapes, maps): [200, 8192] x [150, 8192] pixels, else the message
+// naming the flags
+Status check_figure_size(int width, int height);
+
 }  // namespace camx::render

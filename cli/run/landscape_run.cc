@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 
 #include "cli/run/eval_run.h"
 #include "cli/run/output.h"
 #include "cli/run/single_run.h"
+#include "render/plot.h"
 #include "core/landscape.h"
 #include "render/landscape_view.h"
 
@@ -66,8 +66,8 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
     return bad_input("--grid must be in [2, 2001], got " + std::to_string(a.grid));
   if (a.step < 0 || a.agent < 0 || a.case_index < 0)
     return bad_input("--case, --step and --agent must be >= 0");
-  if (a.width < 200 || a.height < 150 || a.width > 8192 || a.height > 8192)
-    return bad_input("--width/--height must be in [200, 8192] x [150, 8192]");
+  if (Status st = render::check_figure_size(a.width, a.height); !st)
+    return bad_input(st.error().message);
   EvalRequest ea;
   ea.scenario = a.scenario;
   ea.flags.cases = a.case_index + 1;

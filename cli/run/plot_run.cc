@@ -46,9 +46,8 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   if (!in)
     return bad_input("cannot read " + csv.string() +
                      " (a directory written by `camx sweep` was expected)");
-  if (a.width < 200 || a.height < 150 || a.width > 8192 || a.height > 8192)
-    return bad_input("--width/--height must be in [200, 8192] x [150, 8192], got " +
-                     std::to_string(a.width) + "x" + std::to_string(a.height));
+  if (Status st = render::check_figure_size(a.width, a.height); !st)
+    return bad_input(st.error().message);
   std::string line;
   std::getline(in, line);
   const std::vector<std::string> header = split(line);
