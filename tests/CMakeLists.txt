@@ -55,6 +55,7 @@ add_executable(camx_tests
   cli/run/single_run_test.cc
   cli/run/render_run_test.cc
   cli/run/landscape_run_test.cc
+  cli/run/plot_run_test.cc
   cli/run/scenarios_test.cc
   test_util.cc
 )

@@ -643,8 +643,8 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
     const Case cases[] = {{"chase", 64, 15.0, 2, a.quick ? 3 : 128},
                           {"dynamic", 256, 10.0, 2, a.quick ? 3 : 40}};
     for (const Case& c : cases) {
-      const Dense d = bench_dense(*env, m, c.setting, c.agents, c.density, c.cases, c.steps,
-                                  a.threads);
+      const Dense d =
+          bench_dense(*env, m, c.setting, c.agents, c.density, c.cases, c.steps, a.threads);
       const std::string n = std::to_string(c.agents);
       j["ms_per_agent_step"][c.setting][n] = d.ms_per_agent_step;
       j["dense"][c.setting] = {{"agents", c.agents},
@@ -655,8 +655,8 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
                                {"vs_mixed_512", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0}};
       say("   " + std::string(c.setting) + ", " + n + " agents at density " +
           num("%.0f", c.density) + " (" + num("%.0f", d.obstacles) + " obstacles), " +
-          std::to_string(c.steps) + " steps: " + num("%.4f", d.ms_per_agent_step) +
-          " (x" + num("%.2f", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0) +
+          std::to_string(c.steps) + " steps: " + num("%.4f", d.ms_per_agent_step) + " (x" +
+          num("%.2f", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0) +
           " the mixed 512-agent figure; the whole graph as one subgraph " +
           num("%.4f", d.nodecomp_ms_per_agent_step) + ")\n");
     }

@@ -9,9 +9,9 @@
 #include "cli/run/eval_run.h"
 #include "cli/run/output.h"
 #include "cli/run/single_run.h"
-#include "render/plot.h"
 #include "core/landscape.h"
 #include "render/landscape_view.h"
+#include "render/plot.h"
 
 namespace camx::run {
 

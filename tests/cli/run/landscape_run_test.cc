@@ -1,9 +1,10 @@
+#include "cli/run/landscape_run.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "cli/run/landscape_run.h"
 #include "test_util.h"
 
 namespace camx::run {

@@ -12,9 +12,10 @@ namespace {
 
 std::string sweep_file(const std::string& dir) {
   const std::string path = dir + "/sweep.yaml";
-  std::ofstream(path) << "env: car\nsetting: static\nmethods: [cam, greedy]\nmodel: " CAMX_SOURCE_DIR
-                         "/scenarios/models/car.safetensors\ngrid:\n  obstacles: [0, 4]\n"
-                         "cases: 3\nmax_steps: 60\n";
+  std::ofstream(path)
+      << "env: car\nsetting: static\nmethods: [cam, greedy]\nmodel: " CAMX_SOURCE_DIR
+         "/scenarios/models/car.safetensors\ngrid:\n  obstacles: [0, 4]\n"
+         "cases: 3\nmax_steps: 60\n";
   return path;
 }
 

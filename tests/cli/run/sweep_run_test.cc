@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cli/run/plot_run.h"
 #include "cli/run/sweep_file.h"
 #include "test_util.h"
 
@@ -50,12 +49,6 @@ TEST(SweepRun, ShardsRunThroughTheLibraryMergeIntoTheUnshardedBytes) {
   // 12 episodes, a header and one row each
   const std::string rows = test::read_text(dir + "/all/episodes.csv");
   EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 13);
-  // the plot of the sweep
-  PlotRequest p;
-  p.dir = dir + "/all";
-  ASSERT_TRUE(run_plot(p, report).ok());
-  EXPECT_TRUE(std::filesystem::exists(dir + "/all/figure.png"));
-  EXPECT_NE(report.find("x = obstacles"), std::string::npos) << report;
 }
 
 TEST(SweepRun, AStoppedSweepKeepsItsRowsAndItsRerunEndsWithTheSameBytes) {

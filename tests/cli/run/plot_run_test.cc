@@ -1,0 +1,56 @@
+#include "cli/run/plot_run.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "test_util.h"
+
+namespace camx::run {
+
+namespace {
+
+const char* kHeader =
+    "point,env,setting,agents,min_obstacles,size,density,method,model,episodes,safety_rate_mean,"
+    "safety_rate_std,reward_mean,reward_std,success_rate_mean,success_rate_std,collisions_mean,"
+    "collisions_std,steps_mean,obstacles_mean\n";
+
+}  // namespace
+
+TEST(PlotRun, ASummaryBecomesAFigureAlongTheAxisThatVaries) {
+  const std::string dir = test::temp_dir("plot-run");
+  std::ofstream(dir + "/summary.csv")
+      << kHeader
+      << "0,car,mixed,8,-1,32,1,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
+         "1,car,mixed,64,-1,32,1,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
+         "0,car,mixed,8,-1,32,1,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n"
+         "1,car,mixed,64,-1,32,1,greedy,,10,0.8,0.02,6,0.5,1,0,9,1,95,480\n";
+  PlotRequest r;
+  r.dir = dir;
+  r.width = 400;
+  r.height = 300;
+  std::string report;
+  const RunStatus st = run_plot(r, report);
+  ASSERT_TRUE(st.ok()) << st.message;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/figure.png"));
+  EXPECT_NE(report.find("2 series, x = agents"), std::string::npos) << report;
+  r.x = "nowhere";
+  EXPECT_EQ(run_plot(r, report).code, kBadInput);
+}
+
+TEST(PlotRun, ABrokenSummaryIsRefusedNamingTheFileAndLine) {
+  const std::string dir = test::temp_dir("plot-bad");
+  PlotRequest r;
+  r.dir = dir;
+  std::string report;
+  EXPECT_EQ(run_plot(r, report).code, kBadInput);  // no summary.csv
+  std::ofstream(dir + "/summary.csv") << kHeader << "0,car,mixed,8\n";
+  const RunStatus st = run_plot(r, report);
+  EXPECT_EQ(st.code, kBadInput);
+  EXPECT_NE(st.message.find(dir + "/summary.csv:2"), std::string::npos) << st.message;
+  r.width = 50;
+  EXPECT_NE(run_plot(r, report).message.find("--width/--height"), std::string::npos);
+}
+
+}  // namespace camx::run
