@@ -203,6 +203,17 @@ struct E2E {
   double ms_per_agent_step;
 };
 
+// the engine over given scenes => milliseconds per agent-step
+double ms_per_agent_step(const Env& env, const CamModel& m, const EvalConfig& cfg,
+                         std::vector<Episode> scenes) {
+  const auto t0 = Clock::now();
+  auto results = run_scenes(env, &m, cfg, std::move(scenes), 0);
+  const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+  double agent_steps = 0;
+  for (const auto& r : results) agent_steps += static_cast<double>(r.agents) * r.steps;
+  return 1000.0 * el / agent_steps;
+}
+
 // the mixed setting (32x32 up to 1024 agents, beyond that 512 agents' density) or, with
 // fixed_density, every count at the density of 512 agents on 32x32 (side sqrt(2 N))
 E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int steps, int threads,
@@ -219,12 +230,7 @@ E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int
   const int cases = std::max(2, 1024 / agents);
   std::vector<Episode> scenes;
   for (int k = 0; k < cases; ++k) scenes.push_back(std::move(*env.make_scene(*params, k)));
-  const auto t0 = Clock::now();
-  auto results = run_scenes(env, &m, cfg, std::move(scenes), 0);
-  const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-  double agent_steps = 0;
-  for (const auto& r : results) agent_steps += static_cast<double>(r.agents) * r.steps;
-  return {agents, candidates, 1000.0 * el / agent_steps};
+  return {agents, candidates, ms_per_agent_step(env, m, cfg, std::move(scenes))};
 }
 
 // a dense setting's decomposed CAM (and, as the baseline, the whole graph as one subgraph):
@@ -238,6 +244,11 @@ Dense bench_dense(const Env& env, const CamModel& m, const std::string& setting,
   params->density = density;
   params->random_density = false;
   Dense d;
+  std::vector<Episode> scenes;
+  for (int k = 0; k < cases; ++k) {
+    scenes.push_back(std::move(*env.make_scene(*params, k)));
+    d.obstacles += scenes.back().n_obstacles / static_cast<double>(cases);
+  }
   for (const Method method : {Method::kCam, Method::kCamNoDecomp}) {
     EvalConfig cfg;
     cfg.scene = *params;
@@ -245,19 +256,8 @@ Dense bench_dense(const Env& env, const CamModel& m, const std::string& setting,
     cfg.max_steps = steps;
     cfg.threads = threads;
     cfg.task = &task_of_setting(setting);
-    std::vector<Episode> scenes;
-    d.obstacles = 0;
-    for (int k = 0; k < cases; ++k) {
-      scenes.push_back(std::move(*env.make_scene(*params, k)));
-      d.obstacles += scenes.back().n_obstacles / static_cast<double>(cases);
-    }
-    const auto t0 = Clock::now();
-    auto results = run_scenes(env, &m, cfg, std::move(scenes), 0);
-    const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-    double agent_steps = 0;
-    for (const auto& r : results) agent_steps += static_cast<double>(r.agents) * r.steps;
     (method == Method::kCam ? d.ms_per_agent_step : d.nodecomp_ms_per_agent_step) =
-        1000.0 * el / agent_steps;
+        ms_per_agent_step(env, m, cfg, scenes);
   }
   return d;
 }
@@ -347,7 +347,7 @@ RenderFigures bench_render(const Env& env, const CamModel& m, int agents, int st
   cfg.threads = threads;
   cfg.record = true;
   render::TraceFile trace;
-  trace.info.env = "car";
+  trace.info.env = env.spec().name;
   trace.info.method = "cam";
   Status st =
       run_cases(env, &m, cfg, {0}, [&](size_t, const EpisodeResult& r) { trace.trace = *r.trace; });
@@ -425,16 +425,19 @@ struct UrRenderFigures {
 };
 
 // a greedy 4-arm episode from the fixed starts, drawn and encoded as the videos are
-UrRenderFigures bench_ur5_render(const MeshArm& mesh) {
+UrRenderFigures bench_ur5_render(const Env* env, const MeshArm& mesh) {
   UrRenderFigures f;
-  const Env* env = find_env("ur5");
+  if (!env) {
+    f.error = "no env of robot arms";
+    return f;
+  }
   EvalConfig cfg;
-  cfg.scene = *env->setting_params("ur5", 4, -1);
+  cfg.scene = *env->setting_params(env->spec().default_setting, 4, -1);
   cfg.policy.method = Method::kGreedy;
   cfg.max_steps = 40;
   cfg.record = true;
   render::TraceFile trace;
-  trace.info.env = "ur5";
+  trace.info.env = env->spec().name;
   trace.info.method = "greedy";
   Status st = run_cases(*env, nullptr, cfg, {0},
                         [&](size_t, const EpisodeResult& r) { trace.trace = *r.trace; });
@@ -472,7 +475,7 @@ struct UrFigures {
 
 // mean time of one check of the four arms against each other and the cubes over random
 // configurations (the same configurations for both descriptions)
-UrFigures bench_ur5_collision(int checks, const MeshArm& mesh) {
+UrFigures bench_ur5_collision(const Env* arm, int checks, const MeshArm& mesh) {
   UrFigures f;
   f.checks = checks;
   std::vector<double> q(static_cast<size_t>(checks) * 4 * ur5::kDof);
@@ -492,10 +495,9 @@ UrFigures bench_ur5_collision(int checks, const MeshArm& mesh) {
          checks;
     narrow = static_cast<double>(pairs) / checks;
   };
-  // the built-in description, as the ur5 env loads it
-  const Env* arm = find_env("ur5");
+  // the built-in description, as the env loads it
   if (!arm) {
-    f.error = "no ur5 env";
+    f.error = "no env of robot arms";
     return f;
   }
   const std::shared_ptr<const Robot> builtin = env_robot(*arm);
@@ -509,9 +511,21 @@ UrFigures bench_ur5_collision(int checks, const MeshArm& mesh) {
   return f;
 }
 
+namespace {
+
+// the env whose frames are robot arms (the UR5), or null
+const Env* arms_env() {
+  for (const World& w : worlds())
+    if (w.swarm && w.swarm->spec().view == EnvView::kArms) return w.swarm;
+  return nullptr;
+}
+
+}  // namespace
+
 RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::string&)>& text,
                     nlohmann::json& j) {
-  const Env* env = find_env("car");
+  // the Car, the default world, is the env of sections 1 to 5
+  const Env* env = find_env(kDefaultWorld);
   std::string model_path;
   if (a.model) {
     model_path = *a.model;
@@ -528,7 +542,8 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
   CamModel m;
   std::string model_name = model_path;
   if (model_path.empty()) {
-    m = make_random_cam_model(128, 3, 9, 1, 1, "car", 0.02f);
+    m = make_random_cam_model(128, 3, env->spec().edge_dim, env->spec().action_dim, 1,
+                              env->spec().name, 0.02f);
     model_name = "random (no Car model file found)";
     model_path = (fs::temp_directory_path() / "camx-bench-random.safetensors").string();
     if (auto st = write_safetensors(model_path, cam_model_to_tensors(m)); !st)
@@ -717,7 +732,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
   // 5b. UR5 frames (and 6. below), with the reference meshes when they are there
   const MeshArm mesh_arm = reference_arm(a.reference_dir);
   {
-    const UrRenderFigures u = bench_ur5_render(mesh_arm);
+    const UrRenderFigures u = bench_ur5_render(arms_env(), mesh_arm);
     if (!u.error.empty()) {
       j["ur5_render"] = {{"error", u.error}};
       say("   UR5 frames skipped: " + u.error + "\n");
@@ -738,7 +753,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
 
   // 6. UR5 collision checks
   {
-    const UrFigures u = bench_ur5_collision(a.quick ? 500 : 20000, mesh_arm);
+    const UrFigures u = bench_ur5_collision(arms_env(), a.quick ? 500 : 20000, mesh_arm);
     if (!u.error.empty()) {
       j["ur5_collision"] = {{"error", u.error}};
       say("\n6. UR5 collision skipped: " + u.error + "\n");

@@ -67,13 +67,10 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
       return Error{"--video " + *o.video + ": " + parent.string() + " is not a directory"};
   }
   if (o.urdf || o.package_path) {
-    if (!spec0.robot_description) {
-      auto refused = env_with_robot(*e, "", "", nullptr);  // names the envs that take one
-      return refused.error();
-    }
-    if (!o.urdf) return Error{"--package-path needs --urdf"};
+    if (spec0.robot_description && !o.urdf) return Error{"--package-path needs --urdf"};
+    // (refused for envs without a robot description, naming those with one)
     std::vector<std::string> warnings;
-    auto owned = env_with_robot(*e, *o.urdf, o.package_path.value_or(""), &warnings);
+    auto owned = env_with_robot(*e, o.urdf.value_or(""), o.package_path.value_or(""), &warnings);
     if (!owned) return owned.error();
     for (const std::string& w : warnings) plan.warnings.push_back(w);
     s.owned_env = *owned;

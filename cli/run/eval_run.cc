@@ -15,6 +15,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// the means and standard deviations of an evaluation's episodes (summary.csv, the report line)
+struct EvalStats {
+  MeanStd safety, reward, success, collisions, steps, obstacles;
+  int64_t agent_steps = 0;
+};
+
+EvalStats eval_stats(const std::vector<EpisodeResult>& results) {
+  std::vector<double> safety, reward, success, collisions, steps, obstacles;
+  EvalStats st;
+  for (const auto& x : results) {
+    safety.push_back(x.metrics.safety_rate);
+    reward.push_back(x.metrics.reward);
+    success.push_back(x.metrics.success_rate);
+    collisions.push_back(static_cast<double>(x.metrics.collisions));
+    steps.push_back(x.steps);
+    obstacles.push_back(x.obstacles);
+    st.agent_steps += static_cast<int64_t>(x.agents) * x.steps;
+  }
+  st.safety = mean_std(safety);
+  st.reward = mean_std(reward);
+  st.success = mean_std(success);
+  st.collisions = mean_std(collisions);
+  st.steps = mean_std(steps);
+  st.obstacles = mean_std(obstacles);
+  return st;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -68,15 +95,9 @@ RunStatus run_swarm(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& ou
   if (!write_atomic(fs::path(plan.out) / "episodes.csv", eval_episodes_csv(plan, eps), err) ||
       !write_atomic(fs::path(plan.out) / "summary.csv", eval_summary_csv(plan, eps), err))
     return failed(err);
-  std::vector<double> safety, reward, success;
-  int64_t agent_steps = 0;
-  for (const auto& x : eps) {
-    safety.push_back(x.metrics.safety_rate);
-    reward.push_back(x.metrics.reward);
-    success.push_back(x.metrics.success_rate);
-    agent_steps += static_cast<int64_t>(x.agents) * x.steps;
-  }
-  const MeanStd sf = mean_std(safety), rw = mean_std(reward), sc = mean_std(success);
+  const EvalStats st = eval_stats(eps);
+  const MeanStd &sf = st.safety, &rw = st.reward, &sc = st.success;
+  const int64_t agent_steps = st.agent_steps;
   const std::string tau = s.needs_model ? " (threshold " + fmt6(s.cam.threshold) + ")" : "";
   char line[320];
   std::snprintf(line, sizeof line,
@@ -110,26 +131,16 @@ std::string eval_episodes_csv(const EvalPlan& plan, const std::vector<EpisodeRes
 
 std::string eval_summary_csv(const EvalPlan& plan, const std::vector<EpisodeResult>& results) {
   const SwarmEval& s = *plan.swarm;
-  std::vector<double> safety, reward, success, collisions, steps, obstacles_n;
-  for (const auto& x : results) {
-    safety.push_back(x.metrics.safety_rate);
-    reward.push_back(x.metrics.reward);
-    success.push_back(x.metrics.success_rate);
-    collisions.push_back(static_cast<double>(x.metrics.collisions));
-    steps.push_back(x.steps);
-    obstacles_n.push_back(x.obstacles);
-  }
+  const EvalStats st = eval_stats(results);
+  const MeanStd &sf = st.safety, &rw = st.reward, &sc = st.success, &c = st.collisions;
   std::ostringstream sm;
   sm << "env,setting,agents,method,episodes,safety_rate_mean,safety_rate_std,reward_mean,"
         "reward_std,success_rate_mean,success_rate_std,collisions_mean,collisions_std,steps_mean,"
         "obstacles_mean\n";
-  const MeanStd sf = mean_std(safety), rw = mean_std(reward), sc = mean_std(success),
-                c = mean_std(collisions);
   sm << plan.env_name << ',' << s.setting << ',' << s.config.scene.agents << ',' << s.method << ','
      << results.size() << ',' << fmt6(sf.mean) << ',' << fmt6(sf.std) << ',' << fmt6(rw.mean) << ','
      << fmt6(rw.std) << ',' << fmt6(sc.mean) << ',' << fmt6(sc.std) << ',' << fmt6(c.mean) << ','
-     << fmt6(c.std) << ',' << fmt6(mean_std(steps).mean) << ',' << fmt6(mean_std(obstacles_n).mean)
-     << '\n';
+     << fmt6(c.std) << ',' << fmt6(st.steps.mean) << ',' << fmt6(st.obstacles.mean) << '\n';
   return sm.str();
 }
 

@@ -59,7 +59,6 @@ void each_train_key(TrainConfig& c, F&& f) {
 // the options' values moved into cfg, each checked against its range => "" or the message
 std::string apply_options(const std::string& file, const TrainOptions& o, TrainConfig& cfg) {
   std::string error;
-  TrainOptions copy = o;
   TrainOptions::visit(
       [&](const char* key, const char*, auto& opt) {
         using O = typename std::decay_t<decltype(opt)>::value_type;
@@ -81,7 +80,7 @@ std::string apply_options(const std::string& file, const TrainOptions& o, TrainC
           }
         });
       },
-      copy);
+      o);
   return error;
 }
 

@@ -5,21 +5,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "run_test_util.h"
 #include "test_util.h"
 
 namespace camx::run {
 
-namespace {
-
-std::string scenario(const std::string& dir, const std::string& env, const std::string& model) {
-  const std::string path = dir + "/" + env + ".yaml";
-  std::ofstream(path) << "env: " << env << "\nsetting: mixed\nagents: 6\nsize: 6\ncases: 1\n"
-                      << "max_steps: 12\nmodel: " CAMX_SOURCE_DIR "/scenarios/models/" << model
-                      << "\n";
-  return path;
-}
-
-}  // namespace
+using test_inputs::scenario;
 
 TEST(RenderRun, AScenariosCaseIsDrawnAsOneFramePerState) {
   const std::string dir = test::temp_dir("render-run");

@@ -4,22 +4,12 @@
 
 #include <fstream>
 
+#include "run_test_util.h"
 #include "test_util.h"
 
 namespace camx::run {
 
-namespace {
-
-std::string sweep_file(const std::string& dir) {
-  const std::string path = dir + "/sweep.yaml";
-  std::ofstream(path)
-      << "env: car\nsetting: static\nmethods: [cam, greedy]\nmodel: " CAMX_SOURCE_DIR
-         "/scenarios/models/car.safetensors\ngrid:\n  obstacles: [0, 4]\n"
-         "cases: 3\nmax_steps: 60\n";
-  return path;
-}
-
-}  // namespace
+using test_inputs::sweep_file;
 
 TEST(SweepFile, AFilesGridIsItsPointsAndItsRunConfigTheEnvsDefaultsOverridden) {
   const std::string dir = test::temp_dir("sweep-file");

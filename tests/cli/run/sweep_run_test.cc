@@ -6,20 +6,14 @@
 #include <fstream>
 
 #include "cli/run/sweep_file.h"
+#include "run_test_util.h"
 #include "test_util.h"
 
 namespace camx::run {
 
-namespace {
+using test_inputs::sweep_file;
 
-std::string sweep_file(const std::string& dir) {
-  const std::string path = dir + "/sweep.yaml";
-  std::ofstream(path)
-      << "env: car\nsetting: static\nmethods: [cam, greedy]\nmodel: " CAMX_SOURCE_DIR
-         "/scenarios/models/car.safetensors\ngrid:\n  obstacles: [0, 4]\n"
-         "cases: 3\nmax_steps: 60\n";
-  return path;
-}
+namespace {
 
 RunStatus sweep(const std::string& file, const std::string& out, int shard = 1, int shards = 1,
                 EngineProgress* progress = nullptr) {
