@@ -77,6 +77,19 @@ void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& l
       }
     }
     std::sort(out.edge.begin() + first, out.edge.end());
+    ++rounds;
+    // a draw equal to an earlier subgraph adds no edge and would score exactly as that one
+    // does, so the min over subgraphs is the same without it
+    const auto drawn = out.edge.begin() + static_cast<std::ptrdiff_t>(first);
+    const auto size = out.edge.end() - drawn;
+    bool repeat = false;
+    for (int g = 0; g < out.count && !repeat; ++g) {
+      repeat = out.size(g) == size && std::equal(drawn, out.edge.end(), out.edge.begin() + out.offset[g]);
+    }
+    if (repeat) {
+      out.edge.resize(first);
+      continue;
+    }
     for (size_t i = first; i < out.edge.size(); ++i) {
       if (!covered[out.edge[i]]) {
         covered[out.edge[i]] = 1;
@@ -85,7 +98,6 @@ void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& l
     }
     out.offset.push_back(static_cast<int>(out.edge.size()));
     ++out.count;
-    ++rounds;
   } while (uncovered > 0);
 }
 

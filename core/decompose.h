@@ -17,7 +17,8 @@ struct DecomposeLimits {
   bool one_agent_each = false;  // instead: one subgraph per agent edge (UR5), no draws
 };
 
-// Random decomposition: subgraphs are drawn until every edge appears in at least one.
+// Random decomposition: subgraphs are drawn until every edge appears in at least one; a draw
+// equal to an earlier subgraph is dropped (its scores would equal that one's).
 // An agent without edges gets one empty subgraph.
 void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& limits,
                       Stream& rng, Subgraphs& out, std::vector<int>& scratch);

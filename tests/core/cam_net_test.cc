@@ -132,6 +132,41 @@ TEST(CamNet, BatchedSubgraphEncoderMatchesThePlainReference) {
   EXPECT_EQ(compared, 400);
 }
 
+// decompose_random drops a draw equal to an earlier subgraph: scoring the repeats as well
+// (anywhere in the batch) gives the same composed phi, up to the GEMM's rounding, which
+// depends on the batch's shape whatever it holds
+TEST(CamNet, RepeatedSubgraphsChangeNoComposedPhi) {
+  const CamModel m = make_random_cam_model(16, 3, 9, 1, 12);
+  Stream rng(7, 0, 0, 0, StreamPurpose::kTrain);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 4 + static_cast<int>(rng.below(20));
+    SwarmGraph g;
+    g.n_agents = 1;
+    g.edge_dim = 9;
+    g.offset = {0, n};
+    g.n_edges = n;
+    for (int e = 0; e < n; ++e) {
+      g.type.push_back(rng.below(3) == 0 ? kAgentEdge : kObstacleEdge);
+      for (int c = 0; c < 9; ++c) g.feature.push_back(rng.uniform(-1.5f, 1.5f));
+    }
+    Subgraphs sg, with_repeats;
+    std::vector<int> scratch;
+    decompose_random(g.type.data(), n, DecomposeLimits{}, rng, sg, scratch);
+    with_repeats.clear();
+    for (int s = sg.count - 1; s >= 0; --s) {  // reversed, every subgraph twice
+      for (int copy = 0; copy < 2; ++copy) {
+        with_repeats.edge.insert(with_repeats.edge.end(), sg.edge.begin() + sg.offset[s],
+                                 sg.edge.begin() + sg.offset[s + 1]);
+        with_repeats.offset.push_back(static_cast<int>(with_repeats.edge.size()));
+        ++with_repeats.count;
+      }
+    }
+    for (float a : {-0.9f, 0.1f, 0.8f}) {
+      ASSERT_NEAR(fast_phi(m, g, 0, sg, a), fast_phi(m, g, 0, with_repeats, a), 1e-6) << "trial " << trial;
+    }
+  }
+}
+
 TEST(CamNet, AMissingEdgeTypeAggregatesAsZero) {
   // with only agent edges, m1 = m0 + max(agg_a, 0): a large negative message cannot lower m
   CamModel m = make_random_cam_model(4, 1, 9, 1, 5);

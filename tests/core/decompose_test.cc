@@ -41,6 +41,11 @@ TEST(Decompose, RandomCoversEveryEdgeWithinTheTrainingBounds) {
       }
     }
     ASSERT_EQ(static_cast<int>(seen.size()), n_a + n_o) << "every edge appears in a subgraph";
+    std::set<std::vector<int>> distinct;
+    for (int s = 0; s < sg.count; ++s) {
+      distinct.emplace(sg.edge.begin() + sg.offset[s], sg.edge.begin() + sg.offset[s + 1]);
+    }
+    ASSERT_EQ(static_cast<int>(distinct.size()), sg.count) << "no subgraph drawn twice";
   }
 }
 
