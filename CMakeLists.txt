@@ -47,6 +47,8 @@ add_library(camx_core
   core/score_kernel.cc
   core/decompose.cc
   core/cam_grad.cc
+  core/gnn_grad.cc
+  core/rl_net.cc
   core/train_loss.cc
   core/replay.cc
   core/train.cc

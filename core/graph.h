@@ -6,7 +6,8 @@
 
 namespace camx {
 
-enum EdgeType : uint8_t { kAgentEdge = 0, kObstacleEdge = 1 };
+// goal edges (one goal -> agent edge per agent) feed only the learned baselines' networks
+enum EdgeType : uint8_t { kAgentEdge = 0, kObstacleEdge = 1, kGoalEdge = 2 };
 
 struct SwarmGraph {
   int n_agents = 0;

@@ -14,6 +14,7 @@ add_executable(camx_tests
   core/spatial_grid_test.cc
   core/policy_test.cc
   core/cam_grad_test.cc
+  core/rl_net_test.cc
   core/train_loss_test.cc
   core/replay_test.cc
   core/train_test.cc

@@ -1,0 +1,99 @@
+#include "core/rl_net.h"
+
+#include <cassert>
+
+namespace camx {
+
+namespace {
+
+template <class T>
+Mlp2P<T> cast_mlp(const Mlp2P<float>& m) {
+  Mlp2P<T> d;
+  d.l0.w = m.l0.w.template cast<T>();
+  d.l0.b = m.l0.b.template cast<T>();
+  d.l2.w = m.l2.w.template cast<T>();
+  d.l2.b = m.l2.b.template cast<T>();
+  return d;
+}
+
+}  // namespace
+
+template <class T>
+RlNetParams<T> cast_rl_net(const RlNetParams<float>& p) {
+  RlNetParams<T> q;
+  q.hidden = p.hidden;
+  q.layers = p.layers;
+  q.edge_dim = p.edge_dim;
+  q.action_in = p.action_in;
+  q.out = p.out;
+  q.squash = p.squash;
+  q.embed = cast_mlp<T>(p.embed);
+  q.edge_embed = cast_mlp<T>(p.edge_embed);
+  for (int k = 0; k < p.layers; ++k) {
+    q.fx.push_back(cast_mlp<T>(p.fx[k]));
+    q.edge_mlp.push_back(cast_mlp<T>(p.edge_mlp[k]));
+  }
+  q.head = cast_mlp<T>(p.head);
+  return q;
+}
+
+RlNetParams<float> make_random_rl_net(int hidden, int layers, int edge_dim, int action_in, int out,
+                                      bool squash, uint64_t seed) {
+  RlNetParams<float> p;
+  static_cast<GnnParams<float>&>(p) = make_random_gnn(hidden, layers, edge_dim, seed);
+  p.action_in = action_in;
+  p.out = out;
+  p.squash = squash;
+  p.head = make_random_mlp(hidden + action_in, hidden, out, seed);
+  return p;
+}
+
+template <class T>
+RlTape<T> rl_record(const RlNetParams<T>& p, const GraphBatch& b) {
+  RlTape<T> f;
+  f.body = gnn_record<T>(p, b, kRlEdgeTypes);
+  const int G = f.body.G, H = p.hidden, A = p.action_in;
+  assert(A == 0 || b.action_dim == A);
+  f.in.resize(G, H + A);
+  f.in.leftCols(H) = f.body.m;
+  for (int g = 0; g < G; ++g) {
+    for (int a = 0; a < A; ++a) f.in(g, H + a) = static_cast<T>(b.action[static_cast<size_t>(g) * A + a]);
+  }
+  f.pre = lin(p.head.l0, f.in);
+  f.y = lin(p.head.l2, relu(f.pre));
+  if (p.squash) f.y = f.y.array().tanh().matrix();
+  return f;
+}
+
+template <class T>
+MatT<T> rl_forward(const RlNetParams<T>& p, const GraphBatch& b) {
+  return rl_record(p, b).y;
+}
+
+template <class T>
+void rl_backward(const RlNetParams<T>& p, const RlTape<T>& f, const MatT<T>& dy, RlNetParams<T>& grad,
+                 MatT<T>* daction, MatT<T>* dfeature) {
+  const int H = p.hidden;
+  assert(dy.rows() == f.body.G && dy.cols() == p.out);
+  // tanh' = 1 - y^2
+  const MatT<T> dz = p.squash ? MatT<T>(dy.array() * (T(1) - f.y.array().square())) : dy;
+  MatT<T> dr;
+  lin_back(p.head.l2, relu(f.pre), dz, grad.head.l2, &dr);
+  MatT<T> din;
+  lin_back(p.head.l0, f.in, relu_back(f.pre, dr), grad.head.l0, &din);
+  if (daction) *daction = din.rightCols(p.action_in);
+  gnn_backward<T>(p, f.body, din.leftCols(H), grad, dfeature);
+}
+
+template RlNetParams<float> cast_rl_net<float>(const RlNetParams<float>&);
+template RlNetParams<double> cast_rl_net<double>(const RlNetParams<float>&);
+template RlTape<float> rl_record<float>(const RlNetParams<float>&, const GraphBatch&);
+template RlTape<double> rl_record<double>(const RlNetParams<double>&, const GraphBatch&);
+template MatT<float> rl_forward<float>(const RlNetParams<float>&, const GraphBatch&);
+template MatT<double> rl_forward<double>(const RlNetParams<double>&, const GraphBatch&);
+template void rl_backward<float>(const RlNetParams<float>&, const RlTape<float>&, const MatT<float>&,
+                                 RlNetParams<float>&, MatT<float>*, MatT<float>*);
+template void rl_backward<double>(const RlNetParams<double>&, const RlTape<double>&, const MatT<double>&,
+                                  RlNetParams<double>&, MatT<double>*, MatT<double>*);
+
+}  // namespace camx

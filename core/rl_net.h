@@ -1,0 +1,69 @@
+// The learned baselines' networks (DDPG-GNN's actor and critic, MACBF-GNN's barrier and actor):
+// the CAM's message-passing body over the agent's graph with a third edge type, the one
+// goal -> agent edge, then a head MLP on h (actors, barrier) or on [h, a] (the critic), with
+// tanh on the outputs for the DDPG actor. Reverse mode to the parameters, to the head's action
+// input (the actor's loss goes through the critic) and to the edge features (MACBF's one-step
+// loss goes through the next state's edges).
+#pragma once
+
+#include "core/gnn_grad.h"
+
+namespace camx {
+
+inline constexpr int kRlEdgeTypes = 3;  // agent, obstacle, goal (EdgeType)
+
+template <class T>
+struct RlNetParams : GnnParams<T> {
+  int action_in = 0;    // A when the head reads the action (the critic), else 0
+  int out = 0;          // outputs per graph
+  bool squash = false;  // tanh on the outputs
+  Mlp2P<T> head;        // (hidden + action_in) -> hidden -> out
+
+  RlNetParams zeros_like() const { return zeros_of(*this); }
+  template <class F>
+  void for_each(F&& f) {
+    visit(*this, f);
+  }
+  template <class F>
+  void for_each(F&& f) const {
+    visit(*this, f);
+  }
+  int64_t size() const { return value_count(*this); }
+
+ private:
+  template <class P, class F>
+  static void visit(P& p, F& f) {
+    GnnParams<T>::visit_body(p, f);
+    GnnParams<T>::visit_mlp(p.head, f);
+  }
+};
+
+template <class T>
+RlNetParams<T> cast_rl_net(const RlNetParams<float>& p);
+
+// random weights (U(+-1/sqrt(fan_in)), as the CAM's)
+RlNetParams<float> make_random_rl_net(int hidden, int layers, int edge_dim, int action_in, int out,
+                                      bool squash, uint64_t seed);
+
+template <class T>
+struct RlTape {
+  GnnTape<T> body;
+  MatT<T> in, pre;  // head input [h, a] (G x (H + action_in)) and hidden pre-activation
+  MatT<T> y;        // (G x out) the outputs (after tanh when squashed)
+};
+
+// The forward pass over a batch (one graph per agent, batch.action read when the head takes it).
+template <class T>
+RlTape<T> rl_record(const RlNetParams<T>& p, const GraphBatch& batch);
+
+// outputs only (G x out)
+template <class T>
+MatT<T> rl_forward(const RlNetParams<T>& p, const GraphBatch& batch);
+
+// From dL/dy (G x out): parameter gradients added into grad; dL/d(action) (G x action_in) and
+// dL/d(edge features) (N x E) when asked for.
+template <class T>
+void rl_backward(const RlNetParams<T>& p, const RlTape<T>& tape, const MatT<T>& dy,
+                 RlNetParams<T>& grad, MatT<T>* daction = nullptr, MatT<T>* dfeature = nullptr);
+
+}  // namespace camx
