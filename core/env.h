@@ -133,6 +133,13 @@ class Env {
   virtual bool penetration(const Episode& /*ep*/, float* /*depth*/, EnvScratch& /*scratch*/) const {
     return false;
   }
+
+  // the learned baselines' goal -> agent edge of one agent (E floats): [0, 0, 1, the agent's own
+  // non-position edge features, goal - position clipped to +-6 per axis], zero-padded; false
+  // when the env has no goal edges
+  virtual bool goal_edge(const Episode& /*ep*/, int /*agent*/, float* /*out*/) const {
+    return false;
+  }
 };
 
 }  // namespace camx

@@ -85,6 +85,31 @@ void rl_backward(const RlNetParams<T>& p, const RlTape<T>& f, const MatT<T>& dy,
   gnn_backward<T>(p, f.body, din.leftCols(H), grad, dfeature);
 }
 
+bool add_goal_edges(const Env& env, const Episode& ep, const SwarmGraph& g, SwarmGraph& out) {
+  const int N = g.n_agents, E = g.edge_dim;
+  std::vector<float> goal(E);
+  out.n_agents = N;
+  out.edge_dim = E;
+  out.n_edges = g.n_edges + N;
+  out.offset.assign(N + 1, 0);
+  out.source.clear();
+  out.type.clear();
+  out.feature.clear();
+  for (int i = 0; i < N; ++i) {
+    if (!env.goal_edge(ep, i, goal.data())) return false;
+    const int lo = g.offset[i], hi = g.offset[i + 1];
+    out.source.insert(out.source.end(), g.source.begin() + lo, g.source.begin() + hi);
+    out.type.insert(out.type.end(), g.type.begin() + lo, g.type.begin() + hi);
+    out.feature.insert(out.feature.end(), g.feature.begin() + static_cast<size_t>(lo) * E,
+                       g.feature.begin() + static_cast<size_t>(hi) * E);
+    out.source.push_back(i);
+    out.type.push_back(kGoalEdge);
+    out.feature.insert(out.feature.end(), goal.begin(), goal.end());
+    out.offset[i + 1] = static_cast<int>(out.type.size());
+  }
+  return true;
+}
+
 template RlNetParams<float> cast_rl_net<float>(const RlNetParams<float>&);
 template RlNetParams<double> cast_rl_net<double>(const RlNetParams<float>&);
 template RlTape<float> rl_record<float>(const RlNetParams<float>&, const GraphBatch&);

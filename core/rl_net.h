@@ -6,7 +6,9 @@
 // loss goes through the next state's edges).
 #pragma once
 
+#include "core/env.h"
 #include "core/gnn_grad.h"
+#include "core/graph.h"
 
 namespace camx {
 
@@ -65,5 +67,9 @@ MatT<T> rl_forward(const RlNetParams<T>& p, const GraphBatch& batch);
 template <class T>
 void rl_backward(const RlNetParams<T>& p, const RlTape<T>& tape, const MatT<T>& dy,
                  RlNetParams<T>& grad, MatT<T>* daction = nullptr, MatT<T>* dfeature = nullptr);
+
+// The baselines' input: every agent's graph of `g` with its goal edge appended (last); false
+// when the env has no goal edges.
+bool add_goal_edges(const Env& env, const Episode& ep, const SwarmGraph& g, SwarmGraph& out);
 
 }  // namespace camx

@@ -47,6 +47,12 @@ Result<Episode> CarEnv::make_scene(const SceneParams& params, uint64_t case_seed
   return ep;
 }
 
+int CarEnv::own_features(const Episode& ep, int i, float* out) const {
+  out[0] = std::sin(ep.var(kTheta)[i]);
+  out[1] = std::cos(ep.var(kTheta)[i]);
+  return 2;
+}
+
 void CarEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
   const float* x = ep.var(kX);
   const float* y = ep.var(kY);

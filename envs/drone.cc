@@ -90,16 +90,19 @@ Result<Episode> DroneEnv::make_scene(const SceneParams& params, uint64_t case_se
   return ep;
 }
 
+// the non-position part of a node: v (3), sin / cos roll, sin / cos pitch
+int DroneEnv::own_features(const Episode& ep, int i, float* f) const {
+  f[0] = ep.var(kVx)[i], f[1] = ep.var(kVy)[i], f[2] = ep.var(kVz)[i];
+  f[3] = std::sin(ep.var(kRoll)[i]), f[4] = std::cos(ep.var(kRoll)[i]);
+  f[5] = std::sin(ep.var(kPitch)[i]), f[6] = std::cos(ep.var(kPitch)[i]);
+  return 7;
+}
+
 void DroneEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
   const int N = ep.n_agents;
   const float* st = ep.state.data();
   auto var = [&](int v, int i) { return st[static_cast<size_t>(v) * N + i]; };
-  // the non-position part of a node: v (3), sin / cos roll, sin / cos pitch
-  auto node = [&](int i, float* f) {
-    f[0] = var(kVx, i), f[1] = var(kVy, i), f[2] = var(kVz, i);
-    f[3] = std::sin(var(kRoll, i)), f[4] = std::cos(var(kRoll, i));
-    f[5] = std::sin(var(kPitch, i)), f[6] = std::cos(var(kPitch, i));
-  };
+  auto node = [&](int i, float* f) { DroneEnv::own_features(ep, i, f); };
   const float* ox = ep.obstacle_x();
   const float* oy = ep.obstacle_y();
   build_planar_graph(

@@ -58,6 +58,13 @@ Result<Episode> DubinsEnv::make_scene(const SceneParams& params, uint64_t case_s
   return ep;
 }
 
+int DubinsEnv::own_features(const Episode& ep, int i, float* out) const {
+  out[0] = ep.var(kV)[i];
+  out[1] = std::sin(ep.var(kTheta)[i]);
+  out[2] = std::cos(ep.var(kTheta)[i]);
+  return 3;
+}
+
 void DubinsEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
   const float* x = ep.var(kX);
   const float* y = ep.var(kY);

@@ -19,6 +19,7 @@ class DubinsEnv : public SwarmEnv {
   const EnvSpec& spec() const override { return spec_; }
   Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
   void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
+  int own_features(const Episode& ep, int agent, float* out) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,

@@ -1,6 +1,7 @@
 #include "envs/swarm_scene.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <numeric>
@@ -114,6 +115,18 @@ RunDefaults SwarmEnv::defaults(const std::string& setting) const {
   d.max_steps = setting == "chase" ? 256 : 512;
   d.obstacle_count = setting == "static";
   return d;
+}
+
+bool SwarmEnv::goal_edge(const Episode& ep, int i, float* out) const {
+  const EnvSpec& s = spec();
+  std::fill(out, out + s.edge_dim, 0.0f);
+  out[2] = 1.0f;
+  const int n = own_features(ep, i, out + 3);
+  assert(3 + n + s.pos_dim <= s.edge_dim);
+  for (int d = 0; d < s.pos_dim; ++d) {
+    out[3 + n + d] = std::clamp(ep.goal_dim(d)[i] - ep.var(d)[i], -6.0f, 6.0f);
+  }
+  return true;
 }
 
 void SwarmEnv::swarm_spec(EnvSpec& s) {

@@ -32,8 +32,11 @@ class SwarmEnv : public Env {
   // 3 agents in the static and training settings, else 64; 2000 candidates; 256 steps in the
   // chasing game (its T), else 512
   RunDefaults defaults(const std::string& setting) const override;
+  bool goal_edge(const Episode& ep, int agent, float* out) const override;
 
  protected:
+  // the agent's own non-position features as its edges carry them => their count
+  virtual int own_features(const Episode& ep, int agent, float* out) const = 0;
   // the spec fields every swarm env shares
   static void swarm_spec(EnvSpec& spec);
 };

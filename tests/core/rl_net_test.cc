@@ -6,6 +6,7 @@
 
 #include "core/graph.h"
 #include "core/rng.h"
+#include "envs/registry.h"
 
 namespace camx {
 
@@ -155,6 +156,70 @@ TEST(RlNet, TheGoalEdgeIsAThirdTypeOfTheBody) {
   // obstacle edge alone under the obstacle type
   EXPECT_NEAR(y(0, 0), z(0, 0), 1e-6f);
   EXPECT_NEAR(y(0, 1), z(0, 1), 1e-6f);
+}
+
+// each swarm env appends one goal edge per agent: [0, 0, 1, own features, goal - position
+// clipped to +-6], zero-padded; the other edges are kept as they were
+TEST(RlNet, GoalEdgesFollowTheEdgeLayoutOfEachEnv) {
+  struct Case {
+    const char* env;
+    int own;  // the own-feature count in the layout
+  };
+  for (const Case c : {Case{"car", 2}, Case{"dubins", 3}, Case{"drone", 7}}) {
+    const Env* env = find_env(c.env);
+    ASSERT_NE(env, nullptr) << c.env;
+    const EnvSpec& spec = env->spec();
+    auto params = env->setting_params("mixed", 8, -1);
+    ASSERT_TRUE(params.ok());
+    auto ep = env->make_scene(*params, 3);
+    ASSERT_TRUE(ep.ok());
+    ep->goal[0] = ep->var(0)[0] + 40.0f;  // agent 0's goal far along x: clipped
+    SwarmGraph g, with_goals;
+    EnvScratch scratch;
+    env->build_graph(*ep, g, scratch);
+    ASSERT_TRUE(add_goal_edges(*env, *ep, g, with_goals));
+    ASSERT_EQ(with_goals.n_edges, g.n_edges + ep->n_agents);
+    const int E = spec.edge_dim;
+    for (int i = 0; i < ep->n_agents; ++i) {
+      const int lo = with_goals.offset[i], last = with_goals.offset[i + 1] - 1;
+      ASSERT_EQ(last - lo, g.edges_of(i)) << c.env;
+      for (int e = 0; e < g.edges_of(i); ++e) {
+        ASSERT_EQ(with_goals.type[lo + e], g.type[g.offset[i] + e]);
+        for (int k = 0; k < E; ++k) {
+          ASSERT_EQ(with_goals.feature[static_cast<size_t>(lo + e) * E + k],
+                    g.feature[static_cast<size_t>(g.offset[i] + e) * E + k]);
+        }
+      }
+      ASSERT_EQ(with_goals.type[last], kGoalEdge);
+      const float* f = with_goals.feature.data() + static_cast<size_t>(last) * E;
+      EXPECT_EQ(f[0], 0.0f);
+      EXPECT_EQ(f[1], 0.0f);
+      EXPECT_EQ(f[2], 1.0f);
+      for (int d = 0; d < spec.pos_dim; ++d) {
+        const float want = std::clamp(ep->goal_dim(d)[i] - ep->var(d)[i], -6.0f, 6.0f);
+        EXPECT_FLOAT_EQ(f[3 + c.own + d], want) << c.env << " agent " << i << " axis " << d;
+      }
+      for (int k = 3 + c.own + spec.pos_dim; k < E; ++k) EXPECT_EQ(f[k], 0.0f) << c.env;
+    }
+    EXPECT_FLOAT_EQ(with_goals.feature[static_cast<size_t>(with_goals.offset[1] - 1) * E + 3 + c.own], 6.0f);
+    // the own features are the ones the agent's obstacle edges carry (car, dubins: right after
+    // the type)
+    if (std::string(c.env) != "drone") {
+      for (int i = 0; i < ep->n_agents; ++i) {
+        for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {
+          if (g.type[e] != kObstacleEdge) continue;
+          const float* goal = with_goals.feature.data() + static_cast<size_t>(with_goals.offset[i + 1] - 1) * E;
+          for (int k = 0; k < c.own; ++k) EXPECT_EQ(goal[3 + k], g.feature[static_cast<size_t>(e) * E + 3 + k]);
+        }
+      }
+    }
+  }
+  // ur5 has none
+  const Env* arms = find_env("ur5");
+  ASSERT_NE(arms, nullptr);
+  Episode empty;
+  float out[32];
+  EXPECT_FALSE(arms->goal_edge(empty, 0, out));
 }
 
 }  // namespace camx
