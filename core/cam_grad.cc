@@ -25,25 +25,9 @@ CamTape<T> record(const CamParams<T>& p, const GraphBatch& b) {
 template <class T, class Src>
 CamParams<T> convert(const Src& src) {
   CamParams<T> q;
-  q.hidden = src.hidden;
-  q.layers = src.layers;
-  q.edge_dim = src.edge_dim;
+  cast_body<T>(src, q);
   q.action_dim = src.action_dim;
-  auto conv = [](const auto& m) {
-    Mlp2P<T> d;
-    d.l0.w = m.l0.w.template cast<T>();
-    d.l0.b = m.l0.b.template cast<T>();
-    d.l2.w = m.l2.w.template cast<T>();
-    d.l2.b = m.l2.b.template cast<T>();
-    return d;
-  };
-  q.embed = conv(src.embed);
-  q.edge_embed = conv(src.edge_embed);
-  q.field = conv(src.field);
-  for (int k = 0; k < src.layers; ++k) {
-    q.fx.push_back(conv(src.fx[k]));
-    q.edge_mlp.push_back(conv(src.edge_mlp[k]));
-  }
+  q.field = cast_mlp<T>(src.field);
   return q;
 }
 

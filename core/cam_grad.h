@@ -10,24 +10,11 @@ namespace camx {
 
 // The trainable parameters: the body and the head (field), or their gradients.
 template <class T>
-struct CamParams : GnnParams<T> {
+struct CamParams : GnnParams<T>, ParamSet<CamParams<T>> {
   int action_dim = 0;
   Mlp2P<T> field;
 
-  // the same shapes, all zero
-  CamParams zeros_like() const { return zeros_of(*this); }
-  // calls f(w) for every weight and bias array (a fixed order: the flat parameter layout)
-  template <class F>
-  void for_each(F&& f) {
-    visit(*this, f);
-  }
-  template <class F>
-  void for_each(F&& f) const {
-    visit(*this, f);
-  }
-  int64_t size() const { return value_count(*this); }
-
- private:
+  // the arrays in the flat parameter layout: the body's, then the head's
   template <class P, class F>
   static void visit(P& p, F& f) {
     GnnParams<T>::visit_body(p, f);

@@ -7,8 +7,6 @@
 
 namespace camx {
 
-namespace {
-
 void init_linear(LinearP<float>& l, int in, int out, Stream& rng) {
   const float bound = 1.0f / std::sqrt(static_cast<float>(in));
   l.w.resize(out, in);
@@ -16,6 +14,8 @@ void init_linear(LinearP<float>& l, int in, int out, Stream& rng) {
   l.b.resize(out);
   for (Eigen::Index i = 0; i < l.b.size(); ++i) l.b[i] = rng.uniform(-bound, bound);
 }
+
+namespace {
 
 Mlp2P<float> random_mlp(int in, int hidden, int out, Stream& rng) {
   Mlp2P<float> m;

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/rng.h"
+
 namespace camx {
 
 template <class T>
@@ -70,6 +72,32 @@ struct Mlp2P {
   LinearP<T> l0, l2;
 };
 
+// for_each (every weight and bias array, in the flat parameter order), zeros_like and size of a
+// parameter set: Derived provides `template <class P, class F> static void visit(P&, F&)`
+template <class Derived>
+struct ParamSet {
+  Derived zeros_like() const { return zeros_of(self()); }
+  template <class F>
+  void for_each(F&& f) {
+    Derived::visit(static_cast<Derived&>(*this), f);
+  }
+  template <class F>
+  void for_each(F&& f) const {
+    Derived::visit(self(), f);
+  }
+  int64_t size() const { return value_count(self()); }
+
+ private:
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
+// a layer or an MLP of scalar T from any source naming its pieces alike (a model's float
+// layers, or parameters)
+template <class T, class L>
+LinearP<T> cast_linear(const L& l) {
+  return {l.w.template cast<T>(), l.b.template cast<T>()};
+}
+
 // a two-layer MLP: l2(relu(l0(x)))
 template <class T>
 inline MatT<T> mlp(const Mlp2P<T>& m, const MatT<T>& x) {
@@ -108,6 +136,30 @@ struct GnnParams {
     f(m.l2.b);
   }
 };
+
+template <class T, class M>
+Mlp2P<T> cast_mlp(const M& m) {
+  return {cast_linear<T>(m.l0), cast_linear<T>(m.l2)};
+}
+
+// the body's part of dst from any source naming its networks alike (a CAM model, parameters)
+template <class T, class Src>
+void cast_body(const Src& src, GnnParams<T>& dst) {
+  dst.hidden = src.hidden;
+  dst.layers = src.layers;
+  dst.edge_dim = src.edge_dim;
+  dst.embed = cast_mlp<T>(src.embed);
+  dst.edge_embed = cast_mlp<T>(src.edge_embed);
+  dst.fx.clear();
+  dst.edge_mlp.clear();
+  for (int k = 0; k < src.layers; ++k) {
+    dst.fx.push_back(cast_mlp<T>(src.fx[k]));
+    dst.edge_mlp.push_back(cast_mlp<T>(src.edge_mlp[k]));
+  }
+}
+
+// random weights and biases U(+-1/sqrt(in)) (the reference's initialisation), drawn from rng
+void init_linear(LinearP<float>& l, int in, int out, Stream& rng);
 
 // random parameters of a body (the reference's initialisation: U(+-1/sqrt(fan_in)))
 GnnParams<float> make_random_gnn(int hidden, int layers, int edge_dim, uint64_t seed);

@@ -11,19 +11,6 @@ namespace {
 
 const char* const kKeys[3] = {"net.0", "net.2", "net.4"};
 
-template <class T>
-LinearP<T> cast_linear(const LinearP<float>& l) {
-  return {l.w.template cast<T>(), l.b.template cast<T>()};
-}
-
-void init_linear(LinearP<float>& l, int in, int out, Stream& rng) {
-  const float bound = 1.0f / std::sqrt(static_cast<float>(in));
-  l.w.resize(out, in);
-  for (int i = 0; i < out * in; ++i) l.w.data()[i] = rng.uniform(-bound, bound);
-  l.b.resize(out);
-  for (int i = 0; i < out; ++i) l.b[i] = rng.uniform(-bound, bound);
-}
-
 void relu_in_place(MatR& z) {
   float* d = z.data();
   for (Eigen::Index i = 0; i < z.size(); ++i) d[i] = d[i] > 0.0f ? d[i] : 0.0f;

@@ -16,22 +16,10 @@
 namespace camx {
 
 template <class T>
-struct MlpParams {
+struct MlpParams : ParamSet<MlpParams<T>> {
   int input_dim = 0, action_dim = 0, hidden = 0;  // F, A, H
   LinearP<T> l0, l1, l2;  // (H x (F+A)), (H x H), (1 x H)
 
-  MlpParams zeros_like() const { return zeros_of(*this); }
-  template <class F>
-  void for_each(F&& f) {
-    visit(*this, f);
-  }
-  template <class F>
-  void for_each(F&& f) const {
-    visit(*this, f);
-  }
-  int64_t size() const { return value_count(*this); }
-
- private:
   template <class P, class F>
   static void visit(P& p, F& f) {
     for (auto* l : {&p.l0, &p.l1, &p.l2}) {

@@ -4,35 +4,13 @@
 
 namespace camx {
 
-namespace {
-
-template <class T>
-Mlp2P<T> cast_mlp(const Mlp2P<float>& m) {
-  Mlp2P<T> d;
-  d.l0.w = m.l0.w.template cast<T>();
-  d.l0.b = m.l0.b.template cast<T>();
-  d.l2.w = m.l2.w.template cast<T>();
-  d.l2.b = m.l2.b.template cast<T>();
-  return d;
-}
-
-}  // namespace
-
 template <class T>
 RlNetParams<T> cast_rl_net(const RlNetParams<float>& p) {
   RlNetParams<T> q;
-  q.hidden = p.hidden;
-  q.layers = p.layers;
-  q.edge_dim = p.edge_dim;
+  cast_body<T>(p, q);
   q.action_in = p.action_in;
   q.out = p.out;
   q.squash = p.squash;
-  q.embed = cast_mlp<T>(p.embed);
-  q.edge_embed = cast_mlp<T>(p.edge_embed);
-  for (int k = 0; k < p.layers; ++k) {
-    q.fx.push_back(cast_mlp<T>(p.fx[k]));
-    q.edge_mlp.push_back(cast_mlp<T>(p.edge_mlp[k]));
-  }
   q.head = cast_mlp<T>(p.head);
   return q;
 }

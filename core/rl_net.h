@@ -15,24 +15,13 @@ namespace camx {
 inline constexpr int kRlEdgeTypes = 3;  // agent, obstacle, goal (EdgeType)
 
 template <class T>
-struct RlNetParams : GnnParams<T> {
+struct RlNetParams : GnnParams<T>, ParamSet<RlNetParams<T>> {
   int action_in = 0;    // A when the head reads the action (the critic), else 0
   int out = 0;          // outputs per graph
   bool squash = false;  // tanh on the outputs
   Mlp2P<T> head;        // (hidden + action_in) -> hidden -> out
 
-  RlNetParams zeros_like() const { return zeros_of(*this); }
-  template <class F>
-  void for_each(F&& f) {
-    visit(*this, f);
-  }
-  template <class F>
-  void for_each(F&& f) const {
-    visit(*this, f);
-  }
-  int64_t size() const { return value_count(*this); }
-
- private:
+  // the arrays in the flat parameter layout: the body's, then the head's
   template <class P, class F>
   static void visit(P& p, F& f) {
     GnnParams<T>::visit_body(p, f);
