@@ -53,8 +53,8 @@ struct TrainOptions {
   std::optional<std::string> env;
   std::optional<uint64_t> seed;
   std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
-      buffer, threads, validate_every, validation_scenes, validation_agents, validation_max_steps,
-      plateau_patience;
+      buffer, threads, validate_every, validation_scenes, validation_free_scenes, validation_agents,
+      validation_max_steps, plateau_patience;
   std::optional<std::string> validation_setting;
   std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
@@ -87,6 +87,9 @@ struct TrainOptions {
     f("threshold", "admissibility threshold written into the model for evaluation", o.threshold...);
     f("validate_every", "episodes between validations and checkpoints", o.validate_every...);
     f("validation_scenes", "fixed scenes of a validation", o.validation_scenes...);
+    f("validation_free_scenes",
+      "of those, how many are also run without obstacles (the first ones, obstacles removed)",
+      o.validation_free_scenes...);
     f("validation_setting", "their setting: train (default), static, dynamic or mixed",
       o.validation_setting...);
     f("validation_agents", "their agents (default: the setting's)", o.validation_agents...);

@@ -125,6 +125,9 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
           {"min_lr", exact(c.min_lr)}};
   // recovery labels came later: runs without them keep their fingerprint
   if (c.recovery) f.emplace_back("recovery", "true");
+  // so did obstacle-free validation scenes
+  if (c.validation_free_scenes > 0)
+    f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));
   return f;
 }
 
@@ -244,6 +247,17 @@ Validation Trainer::validate() const {
   // training-distribution scenes always exist (their parameters are checked when the config
   // is read): a scene that cannot be generated counts as unsafe
   auto results = run_episodes(env_, &m, ec);
+  if (results && cfg_.validation_free_scenes > 0) {
+    // the first scenes once more, their obstacles removed (the same starts and goals)
+    EvalConfig free = ec;
+    free.cases = cfg_.validation_free_scenes;
+    free.scene.density = 0.0;
+    free.scene.random_density = false;
+    free.scene.min_obstacles = -1;
+    auto more = run_episodes(env_, &m, free);
+    if (more) results->insert(results->end(), more->begin(), more->end());
+    else results = more.error();
+  }
   if (!results || results->empty()) {
     v.unsafe_rate = 1.0;
     return v;

@@ -39,6 +39,7 @@ struct TrainConfig {
   int validate_every = 400;   // episodes between validations (and checkpoints)
   int validation_scenes = 50; // fixed scenes, case seeds drawn from the training seed
   SceneParams validation_scene;  // their distribution (the cli: the training one by default)
+  int validation_free_scenes = 0;  // the first k of them run once more without obstacles
   int validation_max_steps = 512;
   int plateau_patience = 2;   // validations without a lower unsafe rate before the lr drops
   double plateau_factor = 0.5, min_lr = 1e-5;

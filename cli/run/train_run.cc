@@ -50,6 +50,8 @@ void each_train_key(TrainConfig& c, F&& f) {
   f("threshold", c.threshold, -kInf, kInf, true, "a finite number");
   f("validate_every", c.validate_every, 0, kInf, true, "a positive integer");
   f("validation_scenes", c.validation_scenes, 1, 100000, false, "an integer in [1, 100000]");
+  f("validation_free_scenes", c.validation_free_scenes, 0, 100000, false,
+    "an integer in [0, 100000]");
   f("validation_max_steps", c.validation_max_steps, 0, kInf, true, "a positive integer");
   f("plateau_patience", c.plateau_patience, 0, kInf, false, "a non-negative integer");
   f("plateau_factor", c.plateau_factor, 0, 1, true, "a number in (0, 1]");
@@ -108,6 +110,10 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   plan.request = a;
   TrainConfig& cfg = plan.config;
   if (const std::string msg = apply_options(f, o, cfg); !msg.empty()) return Error{msg};
+  if (cfg.validation_free_scenes > cfg.validation_scenes)
+    return Error{f + ": key 'validation_free_scenes': expected at most validation_scenes (" +
+                 std::to_string(cfg.validation_scenes) + "), got " +
+                 std::to_string(cfg.validation_free_scenes)};
   if (o.validation_agents && *o.validation_agents <= 0)
     return Error{f + ": key 'validation_agents': expected a positive integer, got " +
                  std::to_string(*o.validation_agents)};
@@ -117,9 +123,11 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return Error{f + ": key 'env': unknown env '" + cfg.env + "' (expected one of " +
                  world_names_text() + ")"};
   if (plan.world->single) {
-    if (o.validation_setting || o.validation_agents)
+    if (o.validation_setting || o.validation_agents || cfg.validation_free_scenes > 0)
       return Error{f + ": key '" +
-                   (o.validation_setting ? "validation_setting" : "validation_agents") +
+                   (o.validation_setting  ? "validation_setting"
+                    : o.validation_agents ? "validation_agents"
+                                          : "validation_free_scenes") +
                    "': the single-agent world " + cfg.env +
                    " validates on its evaluation starts (there are no settings)"};
     return plan;

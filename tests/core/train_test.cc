@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/engine.h"
+#include "core/task.h"
 #include "envs/car.h"
 #include "envs/dubins.h"
 #include "envs/swarm_scene.h"
@@ -207,6 +209,48 @@ TEST(Train, AStateOfAnotherConfigOrDamagedIsRefusedNamingTheKey) {
   EXPECT_NE(st.error().message.find("metadata 'episode'"), std::string::npos) << st.error().message;
   // and an intact state restores
   EXPECT_TRUE(Trainer(car, cfg).restore(state, "s.safetensors").ok());
+}
+
+// validation_free_scenes: the first k validation scenes run once more with their obstacles
+// removed, and the validation averages over all of them
+TEST(Train, ObstacleFreeValidationScenesRepeatTheFirstScenesWithoutObstacles) {
+  CarEnv car;
+  TrainConfig cfg = tiny_config(1);
+  cfg.validation_scene = *setting_params(car.spec(), "chase", 4, -1);
+  cfg.validation_scenes = 3;
+  cfg.validation_max_steps = 40;
+  const Validation plain = Trainer(car, cfg).validate();
+  cfg.validation_free_scenes = 2;
+  const Validation with_free = Trainer(car, cfg).validate();
+  // the same episodes run directly: 3 chase scenes, then scenes 0 and 1 without obstacles
+  CamModel m = make_random_cam_model(cfg.hidden, cfg.layers, 9, 1, cfg.seed, "car", 0.0f);
+  m.threshold = cfg.threshold;
+  EvalConfig ec;
+  ec.scene = cfg.validation_scene;
+  ec.policy.candidates = cfg.candidates;
+  ec.cases = 3;
+  ec.seed = Stream(cfg.seed, 0, 0, 0, StreamPurpose::kValidation).next();
+  ec.max_steps = cfg.validation_max_steps;
+  ec.threads = 1;
+  ec.task = &task_of_setting("chase");
+  auto with = run_episodes(car, &m, ec);
+  ASSERT_TRUE(with.ok());
+  ec.cases = 2;
+  ec.scene.density = 0.0;
+  ec.scene.random_density = false;
+  auto without = run_episodes(car, &m, ec);
+  ASSERT_TRUE(without.ok());
+  double unsafe = 0, unsafe_plain = 0;
+  for (const auto& r : *with) unsafe_plain += (1.0 - r.metrics.safety_rate) / 3.0;
+  unsafe = unsafe_plain * 3.0 / 5.0;
+  for (const auto& r : *without) unsafe += (1.0 - r.metrics.safety_rate) / 5.0;
+  EXPECT_NEAR(plain.unsafe_rate, unsafe_plain, 1e-12);
+  EXPECT_NEAR(with_free.unsafe_rate, unsafe, 1e-12);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(with->at(k).case_seed, without->at(k).case_seed);
+    EXPECT_GT(with->at(k).obstacles, 0);
+    EXPECT_EQ(without->at(k).obstacles, 0);
+  }
 }
 
 }  // namespace camx

@@ -89,7 +89,10 @@ TEST(TrainPlan, OutOfRangeAndNonFiniteValuesAreRefusedNamingTheKey) {
            {"plateau_factor: 0\n", "key 'plateau_factor': expected a number in (0, 1]"},
            {"validation_agents: 0\n", "key 'validation_agents': expected a positive integer"},
            {"env: nowhere\n", "car, dubins, drone, ur5, point, dubins-single"},
-           {"env: ur5\nrecovery: true\n", "the ur5 env does not measure penetration"}}) {
+           {"env: ur5\nrecovery: true\n", "the ur5 env does not measure penetration"},
+           {"validation_scenes: 4\nvalidation_free_scenes: 5\n",
+            "key 'validation_free_scenes': expected at most validation_scenes (4), got 5"},
+           {"env: point\nvalidation_free_scenes: 1\n", "key 'validation_free_scenes': the single-agent"}}) {
     auto p = plan(dir, yaml);
     ASSERT_FALSE(p.ok()) << yaml;
     EXPECT_NE(p.error().message.find(words), std::string::npos) << p.error().message;
