@@ -140,6 +140,24 @@ class Env {
   virtual bool goal_edge(const Episode& /*ep*/, int /*agent*/, float* /*out*/) const {
     return false;
   }
+
+  // The learned baselines' differentiable one step (MACBF): one agent's state (state_dim) and
+  // action => its next state, as `step` moves it, and d(next)/d(action) (state_dim x
+  // action_dim, row-major; a row is zero where a clip holds it); false when the env has none.
+  virtual bool step_agent(const float* /*state*/, const float* /*action*/, float* /*next*/,
+                          float* /*jacobian*/) const {
+    return false;
+  }
+
+  // The features of an edge into the agent of state `receiver` from `sender` (an agent's state
+  // for an agent edge, an obstacle's position for an obstacle edge, the goal for a goal edge),
+  // as build_graph and goal_edge write them, and their Jacobians (edge_dim x state_dim,
+  // row-major) with respect to the receiver's state and, for agent edges, the sender's (either
+  // may be null); false when the env has none.
+  virtual bool edge_features(EdgeType /*type*/, const float* /*receiver*/, const float* /*sender*/,
+                             float* /*out*/, float* /*d_receiver*/, float* /*d_sender*/) const {
+    return false;
+  }
 };
 
 }  // namespace camx

@@ -47,10 +47,42 @@ Result<Episode> CarEnv::make_scene(const SceneParams& params, uint64_t case_seed
   return ep;
 }
 
-int CarEnv::own_features(const Episode& ep, int i, float* out) const {
-  out[0] = std::sin(ep.var(kTheta)[i]);
-  out[1] = std::cos(ep.var(kTheta)[i]);
-  return 2;
+namespace {
+
+// a car's own edge features [sin theta, cos theta] and their Jacobian (2 x 3)
+void car_own(const float* s, float* f, float* d) {
+  f[0] = std::sin(s[CarEnv::kTheta]);
+  f[1] = std::cos(s[CarEnv::kTheta]);
+  if (d) {
+    d[CarEnv::kTheta] = f[1];
+    d[3 + CarEnv::kTheta] = -f[0];
+  }
+}
+
+}  // namespace
+
+bool CarEnv::edge_features(EdgeType type, const float* r, const float* s, float* out, float* dr,
+                           float* ds) const {
+  planar_edge(9, 3, 2, car_own, type, r, s, out, dr, ds);
+  return true;
+}
+
+bool CarEnv::step_agent(const float* s, const float* a, float* next, float* jac) const {
+  const bool held = a[0] < -1.0f || a[0] > 1.0f;
+  // headings stay in [-pi, pi): only their sine and cosine matter, and small angles keep full
+  // float precision however long the episode
+  next[kTheta] = std::remainder(s[kTheta] + kTurnRate * std::clamp(a[0], -1.0f, 1.0f),
+                                2.0f * std::numbers::pi_v<float>);
+  const float c = std::cos(next[kTheta]), sn = std::sin(next[kTheta]);
+  next[kX] = s[kX] + kSpeed * c;
+  next[kY] = s[kY] + kSpeed * sn;
+  if (jac) {
+    const float dth = held ? 0.0f : kTurnRate;
+    jac[kTheta] = dth;
+    jac[kX] = -kSpeed * sn * dth;
+    jac[kY] = kSpeed * c * dth;
+  }
+  return true;
 }
 
 void CarEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
@@ -62,22 +94,12 @@ void CarEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const 
   build_planar_graph(
       spec_, ep, x, y, nullptr, g, s,
       [&](int i, int j, float* f) {
-        const float v[9] = {1.0f,
-                            0.0f,
-                            0.0f,
-                            std::sin(th[j]),
-                            std::cos(th[j]),
-                            std::sin(th[i]),
-                            std::cos(th[i]),
-                            x[j] - x[i],
-                            y[j] - y[i]};
-        std::copy_n(v, 9, f);
+        const float r[3] = {x[i], y[i], th[i]}, s[3] = {x[j], y[j], th[j]};
+        planar_edge(9, 3, 2, car_own, kAgentEdge, r, s, f, nullptr, nullptr);
       },
       [&](int i, int j, float* f) {
-        const float v[9] = {
-            0.0f,         1.0f, 0.0f, std::sin(th[i]), std::cos(th[i]), ox[j] - x[i],
-            oy[j] - y[i], 0.0f, 0.0f};
-        std::copy_n(v, 9, f);
+        const float r[3] = {x[i], y[i], th[i]}, o[2] = {ox[j], oy[j]};
+        planar_edge(9, 3, 2, car_own, kObstacleEdge, r, o, f, nullptr, nullptr);
       });
 }
 
@@ -109,12 +131,12 @@ void CarEnv::step(Episode& ep, const float* a) const {
   float* y = ep.var(kY);
   float* th = ep.var(kTheta);
   for (int i = 0; i < ep.n_agents; ++i) {
-    // headings stay in [-pi, pi): only their sine and cosine matter, and small angles keep
-    // full float precision however long the episode
-    th[i] = std::remainder(th[i] + kTurnRate * std::clamp(a[i], -1.0f, 1.0f),
-                           2.0f * std::numbers::pi_v<float>);
-    x[i] += kSpeed * std::cos(th[i]);
-    y[i] += kSpeed * std::sin(th[i]);
+    const float s[3] = {x[i], y[i], th[i]};
+    float next[3];
+    CarEnv::step_agent(s, a + i, next, nullptr);
+    x[i] = next[kX];
+    y[i] = next[kY];
+    th[i] = next[kTheta];
   }
 }
 

@@ -17,7 +17,10 @@ class CarEnv : public SwarmEnv {
   const EnvSpec& spec() const override { return spec_; }
   Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
   void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
-  int own_features(const Episode& ep, int agent, float* out) const override;
+  bool edge_features(EdgeType type, const float* receiver, const float* sender, float* out,
+                     float* d_receiver, float* d_sender) const override;
+  bool step_agent(const float* state, const float* action, float* next,
+                  float* jacobian) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,

@@ -90,34 +90,71 @@ Result<Episode> DroneEnv::make_scene(const SceneParams& params, uint64_t case_se
   return ep;
 }
 
-// the non-position part of a node: v (3), sin / cos roll, sin / cos pitch
-int DroneEnv::own_features(const Episode& ep, int i, float* f) const {
-  f[0] = ep.var(kVx)[i], f[1] = ep.var(kVy)[i], f[2] = ep.var(kVz)[i];
-  f[3] = std::sin(ep.var(kRoll)[i]), f[4] = std::cos(ep.var(kRoll)[i]);
-  f[5] = std::sin(ep.var(kPitch)[i]), f[6] = std::cos(ep.var(kPitch)[i]);
-  return 7;
+namespace {
+
+using D = DroneEnv;
+
+// the non-position part of a node: v (3), sin / cos roll, sin / cos pitch; Jacobian (7 x 9)
+void drone_own(const float* s, float* f, float* d) {
+  f[0] = s[D::kVx], f[1] = s[D::kVy], f[2] = s[D::kVz];
+  f[3] = std::sin(s[D::kRoll]), f[4] = std::cos(s[D::kRoll]);
+  f[5] = std::sin(s[D::kPitch]), f[6] = std::cos(s[D::kPitch]);
+  if (d) {
+    for (int k = 0; k < 3; ++k) d[9 * k + D::kVx + k] = 1.0f;
+    d[9 * 3 + D::kRoll] = f[4], d[9 * 4 + D::kRoll] = -f[3];
+    d[9 * 5 + D::kPitch] = f[6], d[9 * 6 + D::kPitch] = -f[5];
+  }
+}
+
+// the drone's 20-float edges (SPEC section 5) from explicit states, Jacobians (20 x 9)
+void drone_edge(EdgeType type, const float* r, const float* s, float* f, float* dr, float* ds) {
+  std::fill(f, f + 20, 0.0f);
+  if (dr) std::fill(dr, dr + 180, 0.0f);
+  if (ds) std::fill(ds, ds + 180, 0.0f);
+  f[type] = 1.0f;
+  // [1,0,0, ns_j, ns_i, p_j - p_i]; [0,1,0, o - p_i (x, y), 0, ns_i, 0...];
+  // [0,0,1, ns_i, g - p_i clipped to +-6, 0...]
+  const int own_i = type == kAgentEdge ? 10 : (type == kObstacleEdge ? 6 : 3);
+  const int pos = type == kAgentEdge ? 17 : (type == kObstacleEdge ? 3 : 10);
+  const int dims = type == kObstacleEdge ? 2 : 3;
+  if (type == kAgentEdge) drone_own(s, f + 3, ds ? ds + 9 * 3 : nullptr);
+  drone_own(r, f + own_i, dr ? dr + 9 * own_i : nullptr);
+  for (int k = 0; k < dims; ++k) {
+    const float d = s[k] - r[k];
+    const bool held = type == kGoalEdge && (d < -6.0f || d > 6.0f);
+    f[pos + k] = type == kGoalEdge ? std::clamp(d, -6.0f, 6.0f) : d;
+    if (dr && !held) dr[9 * (pos + k) + k] = -1.0f;
+    if (ds && type == kAgentEdge) ds[9 * (pos + k) + k] = 1.0f;
+  }
+}
+
+}  // namespace
+
+bool DroneEnv::edge_features(EdgeType type, const float* r, const float* s, float* out, float* dr,
+                             float* ds) const {
+  drone_edge(type, r, s, out, dr, ds);
+  return true;
 }
 
 void DroneEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
-  const int N = ep.n_agents;
-  const float* st = ep.state.data();
-  auto var = [&](int v, int i) { return st[static_cast<size_t>(v) * N + i]; };
-  auto node = [&](int i, float* f) { DroneEnv::own_features(ep, i, f); };
   const float* ox = ep.obstacle_x();
   const float* oy = ep.obstacle_y();
+  auto state = [&](int i, float* out) {
+    for (int v = 0; v < 9; ++v) out[v] = ep.var(v)[i];
+  };
   build_planar_graph(
       spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), g, s,
       [&](int i, int j, float* f) {
-        f[0] = 1.0f;
-        node(j, f + 3);
-        node(i, f + 10);
-        f[17] = var(kX, j) - var(kX, i), f[18] = var(kY, j) - var(kY, i),
-        f[19] = var(kZ, j) - var(kZ, i);
+        float r[9], t[9];
+        state(i, r);
+        state(j, t);
+        drone_edge(kAgentEdge, r, t, f, nullptr, nullptr);
       },
       [&](int i, int j, float* f) {
-        f[1] = 1.0f;
-        f[3] = ox[j] - var(kX, i), f[4] = oy[j] - var(kY, i);
-        node(i, f + 6);
+        float r[9];
+        state(i, r);
+        const float o[2] = {ox[j], oy[j]};
+        drone_edge(kObstacleEdge, r, o, f, nullptr, nullptr);
       });
 }
 
@@ -144,20 +181,56 @@ void DroneEnv::preference(const Episode& ep, int i, const float* a, int n, float
   }
 }
 
-void DroneEnv::integrate(float* s, const float* a) {
+void DroneEnv::integrate(float* s, const float* a, float* jac) {
   const float f = 4.0f * clamp(a[0], -1, 1);
   const float rates[3] = {4.0f * clamp(a[1], -1, 1), 4.0f * clamp(a[2], -1, 1),
                           4.0f * clamp(a[3], -1, 1)};
+  // d(f, rates)/d(a): 4 unless the action is clipped
+  float du[4];
+  for (int c = 0; c < 4; ++c) du[c] = a[c] < -1.0f || a[c] > 1.0f ? 0.0f : 4.0f;
+  if (jac) std::fill(jac, jac + 36, 0.0f);
   for (int k = 0; k < kSubsteps; ++k) {
     const float sr = std::sin(s[kRoll]), cr = std::cos(s[kRoll]);
     const float sp = std::sin(s[kPitch]), cp = std::cos(s[kPitch]);
     const float acc[3] = {-sp * f, cp * sr * f, kGravity - cp * cr * f};
+    if (jac) {
+      // every update reads the substep's starting state: new rows from the old ones
+      float old[36];
+      std::copy_n(jac, 36, old);
+      auto row = [&](float* m, int v) { return m + 4 * v; };
+      // d acc / d (roll, pitch, f)
+      const float da[3][3] = {{0.0f, -cp * f, -sp}, {cp * cr * f, -sp * sr * f, cp * sr},
+                              {cp * sr * f, sp * cr * f, -cp * cr}};
+      for (int d = 0; d < 3; ++d) {
+        for (int c = 0; c < 4; ++c) {
+          row(jac, kX + d)[c] = row(old, kX + d)[c] + kDt * row(old, kVx + d)[c];
+          row(jac, kVx + d)[c] = row(old, kVx + d)[c] +
+                                 kDt * (da[d][0] * row(old, kRoll)[c] + da[d][1] * row(old, kPitch)[c] +
+                                        (c == 0 ? da[d][2] * du[0] : 0.0f));
+          row(jac, kRoll + d)[c] = row(old, kRoll + d)[c] + (c == d + 1 ? kDt * du[c] : 0.0f);
+        }
+      }
+    }
     for (int d = 0; d < 3; ++d) s[kX + d] += kDt * s[kVx + d];
-    // velocities clipped to +-1 and angles to +-pi/2 after every substep
-    for (int d = 0; d < 3; ++d) s[kVx + d] = clamp(s[kVx + d] + kDt * acc[d], -1.0f, 1.0f);
-    for (int d = 0; d < 3; ++d)
-      s[kRoll + d] = clamp(s[kRoll + d] + kDt * rates[d], -kHalfPi, kHalfPi);
+    // velocities clipped to +-1 and angles to +-pi/2 after every substep (a clipped value's
+    // derivative is zero)
+    for (int d = 0; d < 3; ++d) {
+      const float v = s[kVx + d] + kDt * acc[d];
+      s[kVx + d] = clamp(v, -1.0f, 1.0f);
+      if (jac && (v < -1.0f || v > 1.0f)) std::fill_n(jac + 4 * (kVx + d), 4, 0.0f);
+    }
+    for (int d = 0; d < 3; ++d) {
+      const float q = s[kRoll + d] + kDt * rates[d];
+      s[kRoll + d] = clamp(q, -kHalfPi, kHalfPi);
+      if (jac && (q < -kHalfPi || q > kHalfPi)) std::fill_n(jac + 4 * (kRoll + d), 4, 0.0f);
+    }
   }
+}
+
+bool DroneEnv::step_agent(const float* state, const float* a, float* next, float* jac) const {
+  std::copy_n(state, 9, next);
+  integrate(next, a, jac);
+  return true;
 }
 
 void DroneEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {

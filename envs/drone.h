@@ -21,7 +21,10 @@ class DroneEnv : public SwarmEnv {
   const EnvSpec& spec() const override { return spec_; }
   Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
   void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
-  int own_features(const Episode& ep, int agent, float* out) const override;
+  bool edge_features(EdgeType type, const float* receiver, const float* sender, float* out,
+                     float* d_receiver, float* d_sender) const override;
+  bool step_agent(const float* state, const float* action, float* next,
+                  float* jacobian) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,
@@ -38,8 +41,9 @@ class DroneEnv : public SwarmEnv {
   const std::array<float, 36>& gain() const { return k_; }
   double riccati_residual() const { return residual_; }
 
-  // one agent's state (9) under action a (4) for one step
-  static void integrate(float* s, const float* a);
+  // one agent's state (9) under action a (4) for one step; with jac, d(next)/d(a) (9 x 4,
+  // row-major) through the substeps (a row held by a clip is zero)
+  static void integrate(float* s, const float* a, float* jac = nullptr);
 
   // an episode from explicit agents (9 state rows of n values each) and obstacles, goals at
   // the starts

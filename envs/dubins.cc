@@ -58,11 +58,50 @@ Result<Episode> DubinsEnv::make_scene(const SceneParams& params, uint64_t case_s
   return ep;
 }
 
-int DubinsEnv::own_features(const Episode& ep, int i, float* out) const {
-  out[0] = ep.var(kV)[i];
-  out[1] = std::sin(ep.var(kTheta)[i]);
-  out[2] = std::cos(ep.var(kTheta)[i]);
-  return 3;
+namespace {
+
+// a dynamic Dubins agent's own edge features [v, sin theta, cos theta], Jacobian (3 x 4)
+void dubins_own(const float* s, float* f, float* d) {
+  f[0] = s[DubinsEnv::kV];
+  f[1] = std::sin(s[DubinsEnv::kTheta]);
+  f[2] = std::cos(s[DubinsEnv::kTheta]);
+  if (d) {
+    d[DubinsEnv::kV] = 1.0f;
+    d[4 + DubinsEnv::kTheta] = f[2];
+    d[8 + DubinsEnv::kTheta] = -f[1];
+  }
+}
+
+}  // namespace
+
+bool DubinsEnv::edge_features(EdgeType type, const float* r, const float* s, float* out,
+                              float* dr, float* ds) const {
+  planar_edge(11, 4, 3, dubins_own, type, r, s, out, dr, ds);
+  return true;
+}
+
+bool DubinsEnv::step_agent(const float* s, const float* a, float* next, float* jac) const {
+  const float turn = clamp1(a[1]), accel = clamp1(a[0]);
+  next[kTheta] = std::remainder(s[kTheta] + kTurn * turn, 2.0f * kPi);
+  const float v = s[kV] + kAccel * accel;
+  next[kV] = std::clamp(v, 0.0f, 1.0f);
+  const float c = std::cos(next[kTheta]), sn = std::sin(next[kTheta]);
+  next[kX] = s[kX] + kDt * next[kV] * c;
+  next[kY] = s[kY] + kDt * next[kV] * sn;
+  if (jac) {
+    // rows x, y, v, theta; columns accel, turn
+    const float dv = (a[0] < -1.0f || a[0] > 1.0f || v < 0.0f || v > 1.0f) ? 0.0f : kAccel;
+    const float dth = (a[1] < -1.0f || a[1] > 1.0f) ? 0.0f : kTurn;
+    jac[2 * kTheta] = 0.0f;
+    jac[2 * kTheta + 1] = dth;
+    jac[2 * kV] = dv;
+    jac[2 * kV + 1] = 0.0f;
+    jac[2 * kX] = kDt * c * dv;
+    jac[2 * kX + 1] = -kDt * next[kV] * sn * dth;
+    jac[2 * kY] = kDt * sn * dv;
+    jac[2 * kY + 1] = kDt * next[kV] * c * dth;
+  }
+  return true;
 }
 
 void DubinsEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
@@ -75,24 +114,12 @@ void DubinsEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) con
   build_planar_graph(
       spec_, ep, x, y, nullptr, g, s,
       [&](int i, int j, float* f) {
-        const float e[11] = {1.0f,
-                             0.0f,
-                             0.0f,
-                             v[j],
-                             std::sin(th[j]),
-                             std::cos(th[j]),
-                             v[i],
-                             std::sin(th[i]),
-                             std::cos(th[i]),
-                             x[j] - x[i],
-                             y[j] - y[i]};
-        std::copy_n(e, 11, f);
+        const float r[4] = {x[i], y[i], v[i], th[i]}, s[4] = {x[j], y[j], v[j], th[j]};
+        planar_edge(11, 4, 3, dubins_own, kAgentEdge, r, s, f, nullptr, nullptr);
       },
       [&](int i, int j, float* f) {
-        const float e[11] = {
-            0.0f,         1.0f, 0.0f, v[i], std::sin(th[i]), std::cos(th[i]), ox[j] - x[i],
-            oy[j] - y[i], 0.0f, 0.0f, 0.0f};
-        std::copy_n(e, 11, f);
+        const float r[4] = {x[i], y[i], v[i], th[i]}, o[2] = {ox[j], oy[j]};
+        planar_edge(11, 4, 3, dubins_own, kObstacleEdge, r, o, f, nullptr, nullptr);
       });
 }
 
@@ -135,10 +162,13 @@ void DubinsEnv::step(Episode& ep, const float* a) const {
   float* v = ep.var(kV);
   float* th = ep.var(kTheta);
   for (int i = 0; i < ep.n_agents; ++i) {
-    th[i] = std::remainder(th[i] + kTurn * clamp1(a[2 * i + 1]), 2.0f * kPi);
-    v[i] = std::clamp(v[i] + kAccel * clamp1(a[2 * i]), 0.0f, 1.0f);
-    x[i] += kDt * v[i] * std::cos(th[i]);
-    y[i] += kDt * v[i] * std::sin(th[i]);
+    const float s[4] = {x[i], y[i], v[i], th[i]};
+    float next[4];
+    DubinsEnv::step_agent(s, a + 2 * i, next, nullptr);
+    x[i] = next[kX];
+    y[i] = next[kY];
+    v[i] = next[kV];
+    th[i] = next[kTheta];
   }
 }
 

@@ -53,6 +53,31 @@ void build_planar_graph(const EnvSpec& spec, const Episode& ep, const float* x, 
   g.n_edges = g.offset[N];
 }
 
+// The planar envs' edge layout (car, dynamic Dubins), from explicit states (position first):
+// agent edge [1, 0, 0, own_j, own_i, p_j - p_i], obstacle edge [0, 1, 0, own_i, o - p_i, 0...],
+// goal edge [0, 0, 1, own_i, g - p_i clipped to +-6, 0...] (E floats); own(state, out, d_out)
+// writes a state's n own features and, when d_out is given, their Jacobian (n x S). The edge
+// Jacobians (E x S) with respect to the receiver r and the sending agent s when asked for.
+template <class Own>
+void planar_edge(int E, int S, int n, Own own, EdgeType type, const float* r, const float* s,
+                 float* f, float* dr, float* ds) {
+  std::fill(f, f + E, 0.0f);
+  if (dr) std::fill(dr, dr + E * S, 0.0f);
+  if (ds) std::fill(ds, ds + E * S, 0.0f);
+  f[type] = 1.0f;
+  const bool agent = type == kAgentEdge;
+  const int self = agent ? 3 + n : 3, pos = self + n;
+  if (agent) own(s, f + 3, ds ? ds + 3 * S : nullptr);
+  own(r, f + self, dr ? dr + self * S : nullptr);
+  for (int k = 0; k < 2; ++k) {
+    const float d = s[k] - r[k];
+    const bool held = type == kGoalEdge && (d < -6.0f || d > 6.0f);
+    f[pos + k] = type == kGoalEdge ? std::clamp(d, -6.0f, 6.0f) : d;
+    if (dr && !held) dr[(pos + k) * S + k] = -1.0f;
+    if (ds && agent) ds[(pos + k) * S + k] = 1.0f;
+  }
+}
+
 // danger: within spec.danger_dist of another agent or an obstacle; at_goal: within
 // spec.goal_dist of the goal (both strict; with z, agents and goals by 3-D distance, obstacles
 // in the plane)

@@ -119,14 +119,11 @@ RunDefaults SwarmEnv::defaults(const std::string& setting) const {
 
 bool SwarmEnv::goal_edge(const Episode& ep, int i, float* out) const {
   const EnvSpec& s = spec();
-  std::fill(out, out + s.edge_dim, 0.0f);
-  out[2] = 1.0f;
-  const int n = own_features(ep, i, out + 3);
-  assert(3 + n + s.pos_dim <= s.edge_dim);
-  for (int d = 0; d < s.pos_dim; ++d) {
-    out[3 + n + d] = std::clamp(ep.goal_dim(d)[i] - ep.var(d)[i], -6.0f, 6.0f);
-  }
-  return true;
+  float state[16], goal[3];
+  assert(s.state_dim <= 16 && s.pos_dim <= 3);
+  for (int v = 0; v < s.state_dim; ++v) state[v] = ep.var(v)[i];
+  for (int d = 0; d < s.pos_dim; ++d) goal[d] = ep.goal_dim(d)[i];
+  return edge_features(kGoalEdge, state, goal, out, nullptr, nullptr);
 }
 
 void SwarmEnv::swarm_spec(EnvSpec& s) {

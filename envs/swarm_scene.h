@@ -32,11 +32,10 @@ class SwarmEnv : public Env {
   // 3 agents in the static and training settings, else 64; 2000 candidates; 256 steps in the
   // chasing game (its T), else 512
   RunDefaults defaults(const std::string& setting) const override;
+  // edge_features of the agent's state and goal
   bool goal_edge(const Episode& ep, int agent, float* out) const override;
 
  protected:
-  // the agent's own non-position features as its edges carry them => their count
-  virtual int own_features(const Episode& ep, int agent, float* out) const = 0;
   // the spec fields every swarm env shares
   static void swarm_spec(EnvSpec& spec);
 };

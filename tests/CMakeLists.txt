@@ -28,6 +28,7 @@ add_executable(camx_tests
   envs/car_test.cc
   envs/dubins_test.cc
   envs/drone_test.cc
+  envs/differentiable_test.cc
   envs/swarm_scene_test.cc
   envs/robot_test.cc
   envs/ur5_test.cc
