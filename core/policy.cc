@@ -271,7 +271,8 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
 
   if (cfg.method == Method::kPotentialField) {
     // the reference's non-learned baseline: 0.03 x the preference cost plus
-    // 0.1 (1/d - 1/D)^2 for every neighbour (agent or obstacle) within D of the next position
+    // 0.1 (1/d - 1/D)^2 for every neighbour (agent or obstacle; obstacles only without
+    // field_agents) within D of the next position, d at least field_min_distance
     const int P = env.spec().pos_dim;
     const float D = env.spec().field_radius;
     const int obstacle_rows =
@@ -287,6 +288,7 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
         const int src = graph.source[e];
         // an obstacle has fewer rows than the position when it is a vertical cylinder
         const bool agent = graph.type[e] == kAgentEdge;
+        if (agent && !cfg.field_agents) continue;
         const int dims = agent ? P : std::min(P, obstacle_rows);
         float q[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // P <= 8 (checked by the planners)
         for (int d = 0; d < dims; ++d) {
@@ -300,7 +302,7 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
             d2 += v * v;
           }
           if (d2 < D * D) {
-            const float w = 1.0f / std::max(std::sqrt(d2), 1e-6f) - 1.0f / D;
+            const float w = 1.0f / std::max(std::sqrt(d2), cfg.field_min_distance) - 1.0f / D;
             cost[j] += 0.1f * w * w;
           }
         }

@@ -34,6 +34,11 @@ struct PolicyConfig {
   // score candidates best-preference first and stop at the first admissible one; the choice is
   // identical to scoring every candidate on every subgraph
   bool early_exit = true;
+  // the potential field: whether agents repel as obstacles do (the baseline: yes; the learned
+  // baselines' exploration and reference action: obstacles only), and the distance below which
+  // the repulsion stops growing (the learned baselines: 0.1)
+  bool field_agents = true;
+  float field_min_distance = 1e-6f;
 };
 
 // Agents are encoded in fixed blocks of consecutive agents (agent i is in block i / kAgentBlock):

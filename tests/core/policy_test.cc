@@ -146,6 +146,55 @@ TEST(Policy, GreedyTakesTheLowestCostCandidate) {
   for (int j = 0; j < cfg.candidates; ++j) EXPECT_LE(s.cost[c.candidate], s.cost[j]);
 }
 
+// the learned baselines' field: obstacles only, the repulsion capped at distance 0.1
+TEST(Policy, PotentialFieldCanIgnoreAgentsAndCapItsRepulsion) {
+  CarEnv car;
+  // agent 0 heads up to its goal; agent 1 sits 0.2 ahead of it, an obstacle 0.2 to its right
+  Episode ep = CarEnv::make_episode({1.0f, 1.0f}, {1.0f, 1.2f}, {1.5707963f, 0.0f}, {1.2f}, {1.0f}, 4, 1.5f);
+  ep.goal = {1.0f, 1.0f, 3.0f, 1.2f};  // x row, then y row
+  SwarmGraph g;
+  EnvScratch es;
+  car.build_graph(ep, g, es);
+  PolicyConfig cfg;
+  cfg.method = Method::kPotentialField;
+  cfg.candidates = 2000;
+  PolicyScratch s;
+  auto field_action = [&](const PolicyConfig& c) {
+    float a = 0;
+    select_action(car, nullptr, c, ep, g, 0, 5, 0, s, &a);
+    return a;
+  };
+  const float both = field_action(cfg);
+  PolicyConfig obstacles_only = cfg;
+  obstacles_only.field_agents = false;
+  const float obstacles = field_action(obstacles_only);
+  EXPECT_NE(both, obstacles) << "the agent ahead repels only in the baseline's field";
+  // without the agent, the same as a scene without it
+  Episode alone = CarEnv::make_episode({1.0f}, {1.0f}, {1.5707963f}, {1.2f}, {1.0f}, 4, 1.5f);
+  alone.goal = {1.0f, 3.0f};
+  SwarmGraph ga;
+  car.build_graph(alone, ga, es);
+  float a_alone = 0;
+  select_action(car, nullptr, cfg, alone, ga, 0, 5, 0, s, &a_alone);
+  EXPECT_EQ(obstacles, a_alone);
+  // capped at 0.1: an obstacle on the car is 0.05 from every next position, below the cap, so
+  // every candidate's cost is 0.03 x its preference + 0.1 (1/0.1 - 1/0.4)^2
+  PolicyConfig capped = obstacles_only;
+  capped.field_min_distance = 0.1f;
+  Episode on = CarEnv::make_episode({1.0f}, {1.0f}, {1.5707963f}, {1.0f}, {1.0f}, 4, 1.5f);
+  on.goal = {1.0f, 3.0f};
+  SwarmGraph go;
+  car.build_graph(on, go, es);
+  float a = 0;
+  select_action(car, nullptr, capped, on, go, 0, 5, 0, s, &a);
+  std::vector<float> capped_cost(s.cost.begin(), s.cost.begin() + cfg.candidates);
+  std::vector<float> pref(cfg.candidates), cand(cfg.candidates);
+  sample_candidates(5, 0, 0, cfg.candidates, 1, cand.data());
+  car.preference(on, 0, cand.data(), cfg.candidates, pref.data());
+  const float rep = 0.1f * (10.0f - 2.5f) * (10.0f - 2.5f);
+  for (int j = 0; j < cfg.candidates; j += 97) EXPECT_NEAR(capped_cost[j], 0.03f * pref[j] + rep, 1e-3f) << j;
+}
+
 TEST(Policy, CandidatesAreUniformInTheActionBoxAndKeyedByCaseAgentStep) {
   std::vector<float> a(4000), b(4000), c(4000);
   sample_candidates(3, 7, 11, 2000, 2, a.data());
