@@ -49,6 +49,7 @@ add_library(camx_core
   core/cam_grad.cc
   core/gnn_grad.cc
   core/rl_net.cc
+  core/ddpg.cc
   core/train_loss.cc
   core/replay.cc
   core/train.cc

@@ -141,6 +141,13 @@ class Env {
     return false;
   }
 
+  // state => each agent's contacts split by kind (within the danger distance of another agent;
+  // of an obstacle), for the learned baselines' rewards; false when the env does not split them
+  virtual bool contacts(const Episode& /*ep*/, uint8_t* /*with_agent*/, uint8_t* /*with_obstacle*/,
+                        EnvScratch& /*scratch*/) const {
+    return false;
+  }
+
   // The learned baselines' differentiable one step (MACBF): one agent's state (state_dim) and
   // action => its next state, as `step` moves it, and d(next)/d(action) (state_dim x
   // action_dim, row-major; a row is zero where a clip holds it); false when the env has none.

@@ -149,4 +149,10 @@ bool CarEnv::penetration(const Episode& ep, float* depth, EnvScratch& s) const {
   return true;
 }
 
+bool CarEnv::contacts(const Episode& ep, uint8_t* with_agent, uint8_t* with_obstacle,
+                      EnvScratch& s) const {
+  contacts_planar(spec_, ep, ep.var(kX), ep.var(kY), nullptr, with_agent, with_obstacle, s);
+  return true;
+}
+
 }  // namespace camx

@@ -263,4 +263,10 @@ bool DroneEnv::penetration(const Episode& ep, float* depth, EnvScratch& s) const
   return true;
 }
 
+bool DroneEnv::contacts(const Episode& ep, uint8_t* with_agent, uint8_t* with_obstacle,
+                      EnvScratch& s) const {
+  contacts_planar(spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), with_agent, with_obstacle, s);
+  return true;
+}
+
 }  // namespace camx

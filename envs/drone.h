@@ -33,6 +33,8 @@ class DroneEnv : public SwarmEnv {
   void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
              EnvScratch& scratch) const override;
   bool penetration(const Episode& ep, float* depth, EnvScratch& scratch) const override;
+  bool contacts(const Episode& ep, uint8_t* with_agent, uint8_t* with_obstacle,
+                EnvScratch& scratch) const override;
 
   // the LQR action of an agent: -K (x - x_goal) (position error clipped to +-4) plus hover,
   // clipped, divided by 4, clipped to [-1, 1]

@@ -31,6 +31,8 @@ class DubinsEnv : public SwarmEnv {
   void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
              EnvScratch& scratch) const override;
   bool penetration(const Episode& ep, float* depth, EnvScratch& scratch) const override;
+  bool contacts(const Episode& ep, uint8_t* with_agent, uint8_t* with_obstacle,
+                EnvScratch& scratch) const override;
 
   // an episode from explicit agents (x, y, v, theta) and obstacles, goals at the starts
   static Episode make_episode(const std::vector<float>& x, const std::vector<float>& y,

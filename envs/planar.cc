@@ -7,8 +7,8 @@ namespace camx {
 namespace {
 
 // every hazard (another agent, an obstacle) within spec.danger_dist of agent i => f(squared
-// distance); agents by 3-D distance when z is given, obstacles in the plane. The agent grid must
-// be built.
+// distance, whether it is an agent); agents by 3-D distance when z is given, obstacles in the
+// plane. The agent grid must be built.
 template <class F>
 void for_each_hazard(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
                      const float* z, int i, const EnvScratch& s, F&& f) {
@@ -18,12 +18,12 @@ void for_each_hazard(const EnvSpec& spec, const Episode& ep, const float* x, con
   s.agent_grid.for_each_near(x[i], y[i], [&](int j) {
     const float dx = x[j] - x[i], dy = y[j] - y[i], dz = z ? z[j] - z[i] : 0.0f;
     const float r2 = dx * dx + dy * dy + dz * dz;
-    if (j != i && r2 < d2) f(r2);
+    if (j != i && r2 < d2) f(r2, true);
   });
   ep.obstacle_grid.for_each_near(x[i], y[i], [&](int j) {
     const float dx = ox[j] - x[i], dy = oy[j] - y[i];
     const float r2 = dx * dx + dy * dy;
-    if (r2 < d2) f(r2);
+    if (r2 < d2) f(r2, false);
   });
 }
 
@@ -35,7 +35,7 @@ void check_planar(const EnvSpec& spec, const Episode& ep, const float* x, const 
   s.agent_grid.build(x, y, ep.n_agents, spec.radius);
   for (int i = 0; i < ep.n_agents; ++i) {
     bool hit = false;
-    for_each_hazard(spec, ep, x, y, z, i, s, [&](float) { hit = true; });
+    for_each_hazard(spec, ep, x, y, z, i, s, [&](float, bool) { hit = true; });
     danger[i] = hit ? 1 : 0;
     const float gx = x[i] - ep.goal_dim(0)[i], gy = y[i] - ep.goal_dim(1)[i];
     const float gz = z ? z[i] - ep.goal_dim(2)[i] : 0.0f;
@@ -49,8 +49,19 @@ void penetration_planar(const EnvSpec& spec, const Episode& ep, const float* x, 
   for (int i = 0; i < ep.n_agents; ++i) {
     float sum = 0.0f;
     for_each_hazard(spec, ep, x, y, z, i, s,
-                    [&](float r2) { sum += spec.danger_dist - std::sqrt(r2); });
+                    [&](float r2, bool) { sum += spec.danger_dist - std::sqrt(r2); });
     depth[i] = sum;
+  }
+}
+
+void contacts_planar(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
+                     const float* z, uint8_t* with_agent, uint8_t* with_obstacle, EnvScratch& s) {
+  s.agent_grid.build(x, y, ep.n_agents, spec.radius);
+  for (int i = 0; i < ep.n_agents; ++i) {
+    with_agent[i] = with_obstacle[i] = 0;
+    for_each_hazard(spec, ep, x, y, z, i, s, [&](float, bool agent) {
+      (agent ? with_agent : with_obstacle)[i] = 1;
+    });
   }
 }
 

@@ -53,6 +53,10 @@ void build_planar_graph(const EnvSpec& spec, const Episode& ep, const float* x, 
   g.n_edges = g.offset[N];
 }
 
+// with_agent / with_obstacle: check_planar's danger split by what is within spec.danger_dist
+void contacts_planar(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
+                     const float* z, uint8_t* with_agent, uint8_t* with_obstacle, EnvScratch& s);
+
 // The planar envs' edge layout (car, dynamic Dubins), from explicit states (position first):
 // agent edge [1, 0, 0, own_j, own_i, p_j - p_i], obstacle edge [0, 1, 0, own_i, o - p_i, 0...],
 // goal edge [0, 0, 1, own_i, g - p_i clipped to +-6, 0...] (E floats); own(state, out, d_out)

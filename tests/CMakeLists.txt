@@ -15,6 +15,7 @@ add_executable(camx_tests
   core/policy_test.cc
   core/cam_grad_test.cc
   core/rl_net_test.cc
+  core/ddpg_test.cc
   core/train_loss_test.cc
   core/replay_test.cc
   core/train_test.cc
