@@ -50,6 +50,7 @@ add_library(camx_core
   core/gnn_grad.cc
   core/rl_net.cc
   core/ddpg.cc
+  core/macbf.cc
   core/train_loss.cc
   core/replay.cc
   core/train.cc

@@ -16,6 +16,7 @@ add_executable(camx_tests
   core/cam_grad_test.cc
   core/rl_net_test.cc
   core/ddpg_test.cc
+  core/macbf_test.cc
   core/train_loss_test.cc
   core/replay_test.cc
   core/train_test.cc
