@@ -82,4 +82,90 @@ void next_edges_backward(const SwarmGraph& g, const NextEdges& ne, const float* 
   }
 }
 
+GraphBatch agent_graphs(const SwarmGraph& g) {
+  GraphBatch b;
+  b.n_graphs = g.n_agents;
+  b.edge_dim = g.edge_dim;
+  b.offset = g.offset;
+  b.feature = g.feature;
+  b.type = g.type;
+  return b;
+}
+
+MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
+                      const RlNetParams<float>& actor, const std::vector<const MacbfSample*>& batch,
+                      RlNetParams<float>* grad_barrier, RlNetParams<float>* grad_actor) {
+  const int A = env.spec().action_dim;
+  constexpr float kMargin = 0.01f, kAlpha = 0.1f, kReference = 0.1f;
+  // the counts of the means, over the whole batch
+  int n_safe = 0, n_danger = 0, n_all = 0;
+  for (const MacbfSample* s : batch) {
+    for (uint8_t d : s->danger) (d ? n_danger : n_safe)++;
+    n_all += s->ep.n_agents;
+  }
+  MacbfTerms t;
+  for (const MacbfSample* s : batch) {
+    const int N = s->ep.n_agents;
+    const GraphBatch now = agent_graphs(s->graph);
+    const RlTape<float> hb = rl_record(barrier, now);
+    const RlTape<float> pa = rl_record(actor, now);
+    std::vector<float> act(static_cast<size_t>(N) * A);
+    for (int i = 0; i < N; ++i) {
+      for (int c = 0; c < A; ++c) act[static_cast<size_t>(i) * A + c] = std::clamp(pa.y(i, c), -1.0f, 1.0f);
+    }
+    NextEdges ne;
+    if (!next_edges(env, s->ep, s->graph, act.data(), ne)) return t;
+    GraphBatch next = now;
+    next.feature = ne.feature;
+    const RlTape<float> hn = rl_record(barrier, next);
+    MatT<float> dh = MatT<float>::Zero(N, 1), dhn = MatT<float>::Zero(N, 1), dpi = MatT<float>::Zero(N, A);
+    for (int i = 0; i < N; ++i) {
+      const float h = hb.y(i, 0), h2 = hn.y(i, 0);
+      if (s->danger[i]) {
+        if (kMargin + h > 0) {
+          t.danger += (kMargin + h) / n_danger;
+          dh(i, 0) += 1.0f / n_danger;
+        }
+      } else {
+        if (kMargin - h > 0) {
+          t.safe += (kMargin - h) / n_safe;
+          dh(i, 0) -= 1.0f / n_safe;
+        }
+        for (int c = 0; c < A; ++c) {
+          const float d = pa.y(i, c) - s->reference[static_cast<size_t>(i) * A + c];
+          t.reference += kReference * d * d / n_safe;
+          dpi(i, c) += 2.0f * kReference * d / n_safe;
+        }
+      }
+      const float deriv = h2 - h + kAlpha * h;
+      if (kMargin - deriv > 0) {
+        t.deriv += (kMargin - deriv) / n_all;
+        dhn(i, 0) -= 1.0f / n_all;
+        dh(i, 0) -= (kAlpha - 1.0f) / n_all;
+      }
+    }
+    // h(x) and h(x') into the barrier's gradient (a scratch one when only the actor learns);
+    // h(x') also to the next edges' features for the actor
+    RlNetParams<float> scratch;
+    if (!grad_barrier) scratch = barrier.zeros_like();
+    RlNetParams<float>& gb = grad_barrier ? *grad_barrier : scratch;
+    if (grad_barrier) rl_backward(barrier, hb, dh, gb);
+    MatT<float> dfeat;
+    rl_backward(barrier, hn, dhn, gb, static_cast<MatT<float>*>(nullptr), grad_actor ? &dfeat : nullptr);
+    if (grad_actor) {
+      // h(x') -> x' edges -> the executed actions (zero where the clip holds) -> pi
+      std::vector<float> dact(act.size(), 0.0f);
+      next_edges_backward(s->graph, ne, dfeat.data(), dact.data());
+      for (int i = 0; i < N; ++i) {
+        for (int c = 0; c < A; ++c) {
+          const float y = pa.y(i, c);
+          if (y > -1.0f && y < 1.0f) dpi(i, c) += dact[static_cast<size_t>(i) * A + c];
+        }
+      }
+      rl_backward(actor, pa, dpi, *grad_actor);
+    }
+  }
+  return t;
+}
+
 }  // namespace camx

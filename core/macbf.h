@@ -5,6 +5,7 @@
 
 #include "core/env.h"
 #include "core/graph.h"
+#include "core/rl_net.h"
 
 namespace camx {
 
@@ -25,5 +26,30 @@ bool next_edges(const Env& env, const Episode& ep, const SwarmGraph& g, const fl
 // dL/d(next features) (n_edges x E) => dL/d(actions) (n_agents x A), added into d_actions
 void next_edges_backward(const SwarmGraph& g, const NextEdges& ne, const float* d_feature,
                          float* d_actions);
+
+// The graphs of a graph (one per agent) as a batch for the networks.
+GraphBatch agent_graphs(const SwarmGraph& g);
+
+// One stored state of the MACBF buffers.
+struct MacbfSample {
+  Episode ep;                    // the state (agents, goals, obstacles)
+  SwarmGraph graph;              // its graph, goal edges included
+  std::vector<float> reference;  // (n_agents x A) the potential-field action of every agent
+  std::vector<uint8_t> danger;   // (n_agents) the nearest agent or obstacle within 0.3
+};
+
+struct MacbfTerms {
+  double safe = 0, danger = 0, deriv = 0, reference = 0;
+  double total() const { return safe + danger + deriv + reference; }
+};
+
+// MACBF's losses over a batch: mean over safe agents relu(0.01 - h) + mean over dangerous ones
+// relu(0.01 + h) + mean over agents relu(0.01 - (h(x') - h(x) + 0.1 h(x))), x' one step of
+// the actor's actions (clipped to [-1, 1]) with the edge set held, + 0.1 x mean over safe agents
+// ||pi(x) - a_ref||^2. Gradients are added into grad_barrier / grad_actor when given (the
+// barrier's through h and h', the actor's through x' and the reference term).
+MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
+                      const RlNetParams<float>& actor, const std::vector<const MacbfSample*>& batch,
+                      RlNetParams<float>* grad_barrier, RlNetParams<float>* grad_actor);
 
 }  // namespace camx

@@ -82,4 +82,70 @@ TEST(Macbf, NextEdgesAreTheNextStatesEdgesWithExactActionGradients) {
   }
 }
 
+// the losses' gradients, to the barrier and to the actor through the next state's edges, match
+// central differences of the total (a sample of the parameters of each)
+TEST(Macbf, LossGradientsMatchFiniteDifferences) {
+  for (const char* name : {"car", "drone"}) {
+    const Env& env = *find_env(name);
+    const EnvSpec& spec = env.spec();
+    const int A = spec.action_dim;
+    std::vector<MacbfSample> samples;
+    for (int k = 0; k < 2; ++k) {
+      auto params = env.setting_params("chase", 9, -1);
+      auto ep = env.make_scene(*params, 10 + k);
+      ASSERT_TRUE(ep.ok());
+      MacbfSample s;
+      s.ep = *ep;
+      SwarmGraph base;
+      EnvScratch scratch;
+      env.build_graph(s.ep, base, scratch);
+      ASSERT_TRUE(add_goal_edges(env, s.ep, base, s.graph));
+      Stream rng(20 + k, 0, 0, 0, StreamPurpose::kTrain);
+      for (int i = 0; i < s.ep.n_agents * A; ++i) s.reference.push_back(rng.uniform(-1.0f, 1.0f));
+      std::vector<uint8_t> at_goal(s.ep.n_agents);
+      s.danger.resize(s.ep.n_agents);
+      env.check(s.ep, s.danger.data(), at_goal.data(), scratch);
+      s.danger[0] = 1;  // both kinds of agents in the batch
+      s.danger[1] = 0;
+      samples.push_back(std::move(s));
+    }
+    std::vector<const MacbfSample*> batch;
+    for (const auto& s : samples) batch.push_back(&s);
+    const int E = spec.edge_dim;
+    RlNetParams<float> barrier = make_random_rl_net(8, 3, E, 0, 1, false, 31);
+    RlNetParams<float> actor = make_random_rl_net(8, 3, E, 0, A, false, 32);
+    // small actions, inside the clip
+    actor.head.l2.w *= 0.3f;
+    actor.head.l2.b *= 0.3f;
+    RlNetParams<float> gb = barrier.zeros_like(), ga = actor.zeros_like();
+    const MacbfTerms t = macbf_loss(env, barrier, actor, batch, &gb, &ga);
+    EXPECT_GT(t.deriv + t.safe + t.danger, 0.0) << name;
+    EXPECT_GT(t.reference, 0.0) << name;
+    auto check = [&](RlNetParams<float>& net, const RlNetParams<float>& grad, const char* which) {
+      std::vector<float*> values;
+      std::vector<float> analytic;
+      net.for_each([&](auto& a) {
+        for (Eigen::Index i = 0; i < a.size(); ++i) values.push_back(a.data() + i);
+      });
+      grad.for_each([&](const auto& a) { analytic.insert(analytic.end(), a.data(), a.data() + a.size()); });
+      int compared = 0, nonzero = 0;
+      for (size_t i = 0; i < values.size(); i += 53) {
+        const float keep = *values[i], eps = 1e-3f;
+        *values[i] = keep + eps;
+        const double hi = macbf_loss(env, barrier, actor, batch, nullptr, nullptr).total();
+        *values[i] = keep - eps;
+        const double lo = macbf_loss(env, barrier, actor, batch, nullptr, nullptr).total();
+        *values[i] = keep;
+        const double fd = (hi - lo) / (2.0 * eps);
+        EXPECT_NEAR(analytic[i], fd, 2e-3 + 2e-2 * std::abs(fd)) << name << " " << which << " " << i;
+        ++compared;
+        nonzero += std::abs(fd) > 1e-4;
+      }
+      EXPECT_GE(nonzero, 3) << name << " " << which << " of " << compared;
+    };
+    check(barrier, gb, "barrier");
+    check(actor, ga, "actor");
+  }
+}
+
 }  // namespace camx
