@@ -54,7 +54,6 @@ GnnTape<T> gnn_record(const GnnParams<T>& p, const GraphBatch& b, int types) {
   f.N = b.offset[b.n_graphs];
   f.H = p.hidden;
   f.K = p.layers;
-  f.types = types;
   const int G = f.G, N = f.N, H = f.H, K = f.K, E = p.edge_dim;
   f.graph_of.resize(N);
   for (int g = 0; g < G; ++g) {

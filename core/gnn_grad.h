@@ -115,17 +115,11 @@ struct GnnParams {
   // calls f(w) for every array of the body, in the flat parameter order
   template <class P, class F>
   static void visit_body(P& p, F& f) {
-    auto each = [&](auto& m) {
-      f(m.l0.w);
-      f(m.l0.b);
-      f(m.l2.w);
-      f(m.l2.b);
-    };
-    each(p.embed);
-    each(p.edge_embed);
+    visit_mlp(p.embed, f);
+    visit_mlp(p.edge_embed, f);
     for (int k = 0; k < p.layers; ++k) {
-      each(p.fx[k]);
-      each(p.edge_mlp[k]);
+      visit_mlp(p.fx[k], f);
+      visit_mlp(p.edge_mlp[k], f);
     }
   }
   template <class P, class F>
@@ -179,7 +173,7 @@ struct GraphBatch {
 // The body's forward pass of one batch with everything its backward pass needs.
 template <class T>
 struct GnnTape {
-  int G = 0, N = 0, H = 0, K = 0, types = 0;
+  int G = 0, N = 0, H = 0, K = 0;
   std::vector<int> graph_of;          // (N) graph of each edge
   MatT<T> x;                          // (N x E)
   MatT<T> ze;                         // (N x H) edge embedding pre-activation

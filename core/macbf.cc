@@ -104,6 +104,11 @@ MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
     n_all += s->ep.n_agents;
   }
   MacbfTerms t;
+  // h(x') reaches the actor through the next edges' features; the barrier's own gradient of it
+  // goes to a scratch set when only the actor learns
+  RlNetParams<float> scratch;
+  if (!grad_barrier && grad_actor) scratch = barrier.zeros_like();
+  RlNetParams<float>& gb = grad_barrier ? *grad_barrier : scratch;
   for (const MacbfSample* s : batch) {
     const int N = s->ep.n_agents;
     const GraphBatch now = agent_graphs(s->graph);
@@ -144,14 +149,10 @@ MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
         dh(i, 0) -= (kAlpha - 1.0f) / n_all;
       }
     }
-    // h(x) and h(x') into the barrier's gradient (a scratch one when only the actor learns);
-    // h(x') also to the next edges' features for the actor
-    RlNetParams<float> scratch;
-    if (!grad_barrier) scratch = barrier.zeros_like();
-    RlNetParams<float>& gb = grad_barrier ? *grad_barrier : scratch;
     if (grad_barrier) rl_backward(barrier, hb, dh, gb);
     MatT<float> dfeat;
-    rl_backward(barrier, hn, dhn, gb, static_cast<MatT<float>*>(nullptr), grad_actor ? &dfeat : nullptr);
+    if (grad_barrier || grad_actor)
+      rl_backward(barrier, hn, dhn, gb, static_cast<MatT<float>*>(nullptr), grad_actor ? &dfeat : nullptr);
     if (grad_actor) {
       // h(x') -> x' edges -> the executed actions (zero where the clip holds) -> pi
       std::vector<float> dact(act.size(), 0.0f);

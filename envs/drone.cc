@@ -119,13 +119,7 @@ void drone_edge(EdgeType type, const float* r, const float* s, float* f, float* 
   const int dims = type == kObstacleEdge ? 2 : 3;
   if (type == kAgentEdge) drone_own(s, f + 3, ds ? ds + 9 * 3 : nullptr);
   drone_own(r, f + own_i, dr ? dr + 9 * own_i : nullptr);
-  for (int k = 0; k < dims; ++k) {
-    const float d = s[k] - r[k];
-    const bool held = type == kGoalEdge && (d < -6.0f || d > 6.0f);
-    f[pos + k] = type == kGoalEdge ? std::clamp(d, -6.0f, 6.0f) : d;
-    if (dr && !held) dr[9 * (pos + k) + k] = -1.0f;
-    if (ds && type == kAgentEdge) ds[9 * (pos + k) + k] = 1.0f;
-  }
+  edge_offset(type, r, s, dims, 9, pos, f, dr, ds);
 }
 
 }  // namespace

@@ -57,6 +57,20 @@ void build_planar_graph(const EnvSpec& spec, const Episode& ep, const float* x, 
 void contacts_planar(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
                      const float* z, uint8_t* with_agent, uint8_t* with_obstacle, EnvScratch& s);
 
+// The position part of an edge (every swarm env's layout): f[k] = s[k] - r[k] for k < dims,
+// clipped to +-6 on goal edges, and its rows of the Jacobians (E x S; row `row` + k) when asked
+// for: -1 to the receiver's position (0 where the clip holds), +1 to a sending agent's.
+inline void edge_offset(EdgeType type, const float* r, const float* s, int dims, int S, int row,
+                        float* f, float* dr, float* ds) {
+  for (int k = 0; k < dims; ++k) {
+    const float d = s[k] - r[k];
+    const bool held = type == kGoalEdge && (d < -6.0f || d > 6.0f);
+    f[row + k] = type == kGoalEdge ? std::clamp(d, -6.0f, 6.0f) : d;
+    if (dr && !held) dr[(row + k) * S + k] = -1.0f;
+    if (ds && type == kAgentEdge) ds[(row + k) * S + k] = 1.0f;
+  }
+}
+
 // The planar envs' edge layout (car, dynamic Dubins), from explicit states (position first):
 // agent edge [1, 0, 0, own_j, own_i, p_j - p_i], obstacle edge [0, 1, 0, own_i, o - p_i, 0...],
 // goal edge [0, 0, 1, own_i, g - p_i clipped to +-6, 0...] (E floats); own(state, out, d_out)
@@ -73,13 +87,7 @@ void planar_edge(int E, int S, int n, Own own, EdgeType type, const float* r, co
   const int self = agent ? 3 + n : 3, pos = self + n;
   if (agent) own(s, f + 3, ds ? ds + 3 * S : nullptr);
   own(r, f + self, dr ? dr + self * S : nullptr);
-  for (int k = 0; k < 2; ++k) {
-    const float d = s[k] - r[k];
-    const bool held = type == kGoalEdge && (d < -6.0f || d > 6.0f);
-    f[pos + k] = type == kGoalEdge ? std::clamp(d, -6.0f, 6.0f) : d;
-    if (dr && !held) dr[(pos + k) * S + k] = -1.0f;
-    if (ds && agent) ds[(pos + k) * S + k] = 1.0f;
-  }
+  edge_offset(type, r, s, 2, S, pos, f, dr, ds);
 }
 
 // danger: within spec.danger_dist of another agent or an obstacle; at_goal: within
