@@ -51,9 +51,12 @@ add_library(camx_core
   core/rl_net.cc
   core/ddpg.cc
   core/macbf.cc
+  core/baseline_model.cc
+  core/macbf_train.cc
   core/train_loss.cc
   core/replay.cc
   core/train.cc
+  core/param_io.cc
   core/spatial_grid.cc
   core/policy.cc
   core/engine.cc

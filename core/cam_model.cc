@@ -104,6 +104,17 @@ Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
   return static_cast<int>(v);
 }
 
+Result<NetSizes> parse_net_sizes(const TensorFile& f, const std::string& path) {
+  NetSizes n;
+  for (auto [key, dst] : {std::pair{"hidden", &n.hidden}, {"layers", &n.layers},
+                          {"edge_dim", &n.edge_dim}, {"action_dim", &n.action_dim}}) {
+    auto v = parse_positive_int(f, path, key);
+    if (!v) return v.error();
+    *dst = *v;
+  }
+  return n;
+}
+
 Status parse_threshold_and_env(const TensorFile& f, const std::string& path, float& threshold,
                               std::string& env) {
   auto thr = f.metadata.find("threshold");
@@ -191,18 +202,15 @@ void CamModel::finalize() {
 
 Result<CamModel> cam_model_from_tensors(const TensorFile& f, const std::string& path) {
   CamModel m;
-  auto H = parse_positive_int(f, path, "hidden");
-  if (!H) return H.error();
-  auto K = parse_positive_int(f, path, "layers");
-  if (!K) return K.error();
-  auto E = parse_positive_int(f, path, "edge_dim");
-  if (!E) return E.error();
-  auto A = parse_positive_int(f, path, "action_dim");
-  if (!A) return A.error();
-  m.hidden = *H;
-  m.layers = *K;
-  m.edge_dim = *E;
-  m.action_dim = *A;
+  if (auto it = f.metadata.find("method"); it != f.metadata.end() && it->second != "cam")
+    return Error{path + ": metadata key 'method' is '" + it->second +
+                 "': a learned baseline's model, not a CAM (use --method " + it->second + ")"};
+  auto n = parse_net_sizes(f, path);
+  if (!n) return n.error();
+  m.hidden = n->hidden;
+  m.layers = n->layers;
+  m.edge_dim = n->edge_dim;
+  m.action_dim = n->action_dim;
   if (auto st = parse_threshold_and_env(f, path, m.threshold, m.env); !st) return st.error();
   m.metadata = f.metadata;
   const auto specs = expected_tensors(m.hidden, m.layers, m.edge_dim, m.action_dim);

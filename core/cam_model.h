@@ -69,6 +69,11 @@ struct TensorSpec {
 };
 Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
                                const std::string& key);
+// the network sizes every model file's metadata gives: hidden, layers, edge_dim, action_dim
+struct NetSizes {
+  int hidden = 0, layers = 0, edge_dim = 0, action_dim = 0;
+};
+Result<NetSizes> parse_net_sizes(const TensorFile& f, const std::string& path);
 Status parse_threshold_and_env(const TensorFile& f, const std::string& path, float& threshold,
                               std::string& env);
 Status check_tensor_set(const TensorFile& f, const std::string& path,

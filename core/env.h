@@ -38,6 +38,8 @@ struct EnvSpec {
                                           // baselines that work on positions apply
   std::string state_kind = "positions";   // what the state is, for messages ("joint angles")
   bool measures_penetration = false;      // penetration() is implemented (recovery labels)
+  bool learned_baselines = false;         // goal edges, split contacts, a differentiable step and
+                                          // edge features (DDPG-GNN and MACBF-GNN apply)
   bool robot_description = false;         // takes a robot description file (--urdf)
   std::string default_setting = "mixed";  // of an evaluation
   std::string validation_setting = "train";  // of a training run's validation

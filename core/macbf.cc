@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/engine.h"
+
 namespace camx {
 
 bool next_edges(const Env& env, const Episode& ep, const SwarmGraph& g, const float* actions,
@@ -92,79 +94,161 @@ GraphBatch agent_graphs(const SwarmGraph& g) {
   return b;
 }
 
-MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
+namespace {
+
+// the graphs of consecutive samples in one batch: sample k's agents are graphs
+// graph0[k] .. graph0[k + 1] - 1, its edges start at edge0[k]
+struct Chunk {
+  GraphBatch now;
+  std::vector<int> graph0, edge0;
+};
+
+Chunk chunk_of(const std::vector<const MacbfSample*>& batch, size_t lo, size_t hi) {
+  Chunk c;
+  GraphBatch& b = c.now;
+  b.offset.assign(1, 0);
+  for (size_t k = lo; k < hi; ++k) {
+    const SwarmGraph& g = batch[k]->graph;
+    c.graph0.push_back(b.n_graphs);
+    c.edge0.push_back(b.offset.back());
+    b.edge_dim = g.edge_dim;
+    for (int i = 0; i < g.n_agents; ++i) b.offset.push_back(c.edge0.back() + g.offset[i + 1]);
+    b.n_graphs += g.n_agents;
+    b.feature.insert(b.feature.end(), g.feature.begin(), g.feature.end());
+    b.type.insert(b.type.end(), g.type.begin(), g.type.end());
+  }
+  c.graph0.push_back(b.n_graphs);
+  c.edge0.push_back(b.offset.back());
+  return c;
+}
+
+struct Counts {
+  int safe = 0, danger = 0, all = 0;
+};
+
+// the losses of samples lo .. hi - 1 (their terms divided by the whole batch's counts), the
+// gradients added into gb (the barrier's, always given) and ga (the actor's, when given)
+MacbfTerms chunk_loss(const Env& env, const RlNetParams<float>& barrier,
                       const RlNetParams<float>& actor, const std::vector<const MacbfSample*>& batch,
-                      RlNetParams<float>* grad_barrier, RlNetParams<float>* grad_actor) {
+                      size_t lo, size_t hi, const Counts& n, bool barrier_learns,
+                      RlNetParams<float>& gb, RlNetParams<float>* ga) {
   const int A = env.spec().action_dim;
   constexpr float kMargin = 0.01f, kAlpha = 0.1f, kReference = 0.1f;
-  // the counts of the means, over the whole batch
-  int n_safe = 0, n_danger = 0, n_all = 0;
-  for (const MacbfSample* s : batch) {
-    for (uint8_t d : s->danger) (d ? n_danger : n_safe)++;
-    n_all += s->ep.n_agents;
-  }
   MacbfTerms t;
-  // h(x') reaches the actor through the next edges' features; the barrier's own gradient of it
-  // goes to a scratch set when only the actor learns
-  RlNetParams<float> scratch;
-  if (!grad_barrier && grad_actor) scratch = barrier.zeros_like();
-  RlNetParams<float>& gb = grad_barrier ? *grad_barrier : scratch;
-  for (const MacbfSample* s : batch) {
-    const int N = s->ep.n_agents;
-    const GraphBatch now = agent_graphs(s->graph);
-    const RlTape<float> hb = rl_record(barrier, now);
-    const RlTape<float> pa = rl_record(actor, now);
-    std::vector<float> act(static_cast<size_t>(N) * A);
-    for (int i = 0; i < N; ++i) {
-      for (int c = 0; c < A; ++c) act[static_cast<size_t>(i) * A + c] = std::clamp(pa.y(i, c), -1.0f, 1.0f);
-    }
-    NextEdges ne;
-    if (!next_edges(env, s->ep, s->graph, act.data(), ne)) return t;
-    GraphBatch next = now;
-    next.feature = ne.feature;
-    const RlTape<float> hn = rl_record(barrier, next);
-    MatT<float> dh = MatT<float>::Zero(N, 1), dhn = MatT<float>::Zero(N, 1), dpi = MatT<float>::Zero(N, A);
-    for (int i = 0; i < N; ++i) {
+  const Chunk c = chunk_of(batch, lo, hi);
+  const int G = c.now.n_graphs;
+  const RlTape<float> hb = rl_record(barrier, c.now);
+  const RlTape<float> pa = rl_record(actor, c.now);
+  std::vector<float> act(static_cast<size_t>(G) * A);
+  for (int i = 0; i < G; ++i) {
+    for (int a = 0; a < A; ++a) act[static_cast<size_t>(i) * A + a] = std::clamp(pa.y(i, a), -1.0f, 1.0f);
+  }
+  // x': every sample's edges after one step of the executed actions
+  std::vector<NextEdges> ne(hi - lo);
+  GraphBatch next = c.now;
+  for (size_t k = lo; k < hi; ++k) {
+    const size_t j = k - lo;
+    if (!next_edges(env, batch[k]->ep, batch[k]->graph, act.data() + static_cast<size_t>(c.graph0[j]) * A, ne[j]))
+      return t;
+    std::copy(ne[j].feature.begin(), ne[j].feature.end(),
+              next.feature.begin() + static_cast<size_t>(c.edge0[j]) * c.now.edge_dim);
+  }
+  const RlTape<float> hn = rl_record(barrier, next);
+  MatT<float> dh = MatT<float>::Zero(G, 1), dhn = MatT<float>::Zero(G, 1), dpi = MatT<float>::Zero(G, A);
+  for (size_t k = lo; k < hi; ++k) {
+    const MacbfSample& s = *batch[k];
+    for (int a = 0; a < s.ep.n_agents; ++a) {
+      const int i = c.graph0[k - lo] + a;
       const float h = hb.y(i, 0), h2 = hn.y(i, 0);
-      if (s->danger[i]) {
+      if (s.danger[a]) {
         if (kMargin + h > 0) {
-          t.danger += (kMargin + h) / n_danger;
-          dh(i, 0) += 1.0f / n_danger;
+          t.danger += (kMargin + h) / n.danger;
+          dh(i, 0) += 1.0f / n.danger;
         }
       } else {
         if (kMargin - h > 0) {
-          t.safe += (kMargin - h) / n_safe;
-          dh(i, 0) -= 1.0f / n_safe;
+          t.safe += (kMargin - h) / n.safe;
+          dh(i, 0) -= 1.0f / n.safe;
         }
-        for (int c = 0; c < A; ++c) {
-          const float d = pa.y(i, c) - s->reference[static_cast<size_t>(i) * A + c];
-          t.reference += kReference * d * d / n_safe;
-          dpi(i, c) += 2.0f * kReference * d / n_safe;
+        for (int d = 0; d < A; ++d) {
+          const float r = pa.y(i, d) - s.reference[static_cast<size_t>(a) * A + d];
+          t.reference += kReference * r * r / n.safe;
+          dpi(i, d) += 2.0f * kReference * r / n.safe;
         }
       }
       const float deriv = h2 - h + kAlpha * h;
       if (kMargin - deriv > 0) {
-        t.deriv += (kMargin - deriv) / n_all;
-        dhn(i, 0) -= 1.0f / n_all;
-        dh(i, 0) -= (kAlpha - 1.0f) / n_all;
+        t.deriv += (kMargin - deriv) / n.all;
+        dhn(i, 0) -= 1.0f / n.all;
+        dh(i, 0) -= (kAlpha - 1.0f) / n.all;
       }
     }
-    if (grad_barrier) rl_backward(barrier, hb, dh, gb);
-    MatT<float> dfeat;
-    if (grad_barrier || grad_actor)
-      rl_backward(barrier, hn, dhn, gb, static_cast<MatT<float>*>(nullptr), grad_actor ? &dfeat : nullptr);
-    if (grad_actor) {
-      // h(x') -> x' edges -> the executed actions (zero where the clip holds) -> pi
-      std::vector<float> dact(act.size(), 0.0f);
-      next_edges_backward(s->graph, ne, dfeat.data(), dact.data());
-      for (int i = 0; i < N; ++i) {
-        for (int c = 0; c < A; ++c) {
-          const float y = pa.y(i, c);
-          if (y > -1.0f && y < 1.0f) dpi(i, c) += dact[static_cast<size_t>(i) * A + c];
-        }
-      }
-      rl_backward(actor, pa, dpi, *grad_actor);
+  }
+  if (barrier_learns) rl_backward(barrier, hb, dh, gb);
+  MatT<float> dfeat;
+  if (barrier_learns || ga)
+    rl_backward(barrier, hn, dhn, gb, static_cast<MatT<float>*>(nullptr), ga ? &dfeat : nullptr);
+  if (ga) {
+    // h(x') -> x' edges -> the executed actions (zero where the clip holds) -> pi
+    std::vector<float> dact(act.size(), 0.0f);
+    for (size_t k = lo; k < hi; ++k) {
+      const size_t j = k - lo;
+      next_edges_backward(batch[k]->graph, ne[j], dfeat.data() + static_cast<size_t>(c.edge0[j]) * c.now.edge_dim,
+                          dact.data() + static_cast<size_t>(c.graph0[j]) * A);
     }
+    for (int i = 0; i < G; ++i) {
+      for (int d = 0; d < A; ++d) {
+        const float y = pa.y(i, d);
+        if (y > -1.0f && y < 1.0f) dpi(i, d) += dact[static_cast<size_t>(i) * A + d];
+      }
+    }
+    rl_backward(actor, pa, dpi, *ga);
+  }
+  return t;
+}
+
+}  // namespace
+
+MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
+                      const RlNetParams<float>& actor, const std::vector<const MacbfSample*>& batch,
+                      RlNetParams<float>* grad_barrier, RlNetParams<float>* grad_actor,
+                      int threads) {
+  // the counts of the means, over the whole batch
+  Counts n;
+  for (const MacbfSample* s : batch) {
+    for (uint8_t d : s->danger) (d ? n.danger : n.safe)++;
+    n.all += s->ep.n_agents;
+  }
+  // fixed chunks of samples, each with its own gradients, summed in chunk order: the same
+  // result for any thread count
+  constexpr size_t kChunk = 16;
+  const int chunks = static_cast<int>((batch.size() + kChunk - 1) / kChunk);
+  std::vector<MacbfTerms> terms(chunks);
+  std::vector<RlNetParams<float>> gb(chunks), ga(grad_actor ? chunks : 0);
+  parallel_indices(chunks, threads, [&](int k) {
+    gb[k] = barrier.zeros_like();
+    if (grad_actor) ga[k] = actor.zeros_like();
+    const size_t lo = k * kChunk, hi = std::min(batch.size(), lo + kChunk);
+    terms[k] = chunk_loss(env, barrier, actor, batch, lo, hi, n, grad_barrier != nullptr, gb[k],
+                          grad_actor ? &ga[k] : nullptr);
+  });
+  MacbfTerms t;
+  auto add_into = [](RlNetParams<float>& dst, RlNetParams<float>& src) {
+    std::vector<float*> d;
+    dst.for_each([&](auto& a) { d.push_back(a.data()); });
+    size_t j = 0;
+    src.for_each([&](auto& a) {
+      float* p = d[j++];
+      for (Eigen::Index i = 0; i < a.size(); ++i) p[i] += a.data()[i];
+    });
+  };
+  for (int k = 0; k < chunks; ++k) {
+    t.safe += terms[k].safe;
+    t.danger += terms[k].danger;
+    t.deriv += terms[k].deriv;
+    t.reference += terms[k].reference;
+    if (grad_barrier) add_into(*grad_barrier, gb[k]);
+    if (grad_actor) add_into(*grad_actor, ga[k]);
   }
   return t;
 }

@@ -47,9 +47,12 @@ struct MacbfTerms {
 // relu(0.01 + h) + mean over agents relu(0.01 - (h(x') - h(x) + 0.1 h(x))), x' one step of
 // the actor's actions (clipped to [-1, 1]) with the edge set held, + 0.1 x mean over safe agents
 // ||pi(x) - a_ref||^2. Gradients are added into grad_barrier / grad_actor when given (the
-// barrier's through h and h', the actor's through x' and the reference term).
+// barrier's through h and h', the actor's through x' and the reference term). Samples are
+// processed in fixed chunks on up to `threads` workers (0: all); the result does not depend on
+// the thread count.
 MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
                       const RlNetParams<float>& actor, const std::vector<const MacbfSample*>& batch,
-                      RlNetParams<float>* grad_barrier, RlNetParams<float>* grad_actor);
+                      RlNetParams<float>* grad_barrier, RlNetParams<float>* grad_actor,
+                      int threads = 1);
 
 }  // namespace camx

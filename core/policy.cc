@@ -1,5 +1,7 @@
 #include "core/policy.h"
 
+#include "core/baseline_model.h"
+
 #include <algorithm>
 #include <bit>
 #include <cassert>
@@ -20,30 +22,42 @@ const char* method_name(Method m) {
       return "greedy";
     case Method::kPotentialField:
       return "potential-field";
+    case Method::kDdpg:
+      return "ddpg";
+    case Method::kMacbf:
+      return "macbf";
   }
   return "?";
 }
 
 Result<Method> parse_method(const std::string& name) {
-  for (Method m : {Method::kCam, Method::kCamNoDecomp, Method::kGreedy, Method::kPotentialField}) {
+  for (Method m : kMethods) {
     if (name == method_name(m)) return m;
   }
   return Error{"unknown method '" + name +
-               "' (expected cam, cam-nodecomp, greedy or potential-field)"};
+               "' (expected cam, cam-nodecomp, greedy, potential-field, ddpg or macbf)"};
 }
 
 Status method_applies(Method m, const EnvSpec& spec) {
   if (m == Method::kPotentialField && !spec.positions_as_state)
     return Error{"the potential-field baseline works on positions; the " + spec.name +
                  " env's state is " + spec.state_kind + " (use greedy or a CAM)"};
+  if ((m == Method::kDdpg || m == Method::kMacbf) && !spec.learned_baselines)
+    return Error{std::string("the learned baseline ") + method_name(m) + " needs goal edges and a "
+                 "differentiable step, which the " + spec.name + " env does not have (car, "
+                 "dubins and drone do)"};
   return Ok{};
 }
 
 Status model_fits_env(const CamModel& m, const EnvSpec& spec) {
-  if (m.env == spec.name && m.edge_dim == spec.edge_dim && m.action_dim == spec.action_dim)
+  return dims_fit_env(m.env, m.edge_dim, m.action_dim, spec);
+}
+
+Status dims_fit_env(const std::string& env, int edge_dim, int action_dim, const EnvSpec& spec) {
+  if (env == spec.name && edge_dim == spec.edge_dim && action_dim == spec.action_dim)
     return Ok{};
-  return Error{"was trained for env '" + m.env + "' (edge_dim " + std::to_string(m.edge_dim) +
-               ", action_dim " + std::to_string(m.action_dim) + "), not for '" + spec.name +
+  return Error{"was trained for env '" + env + "' (edge_dim " + std::to_string(edge_dim) +
+               ", action_dim " + std::to_string(action_dim) + "), not for '" + spec.name +
                "' (edge_dim " + std::to_string(spec.edge_dim) + ", action_dim " +
                std::to_string(spec.action_dim) + ")"};
 }
@@ -254,6 +268,13 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
                     uint64_t case_seed, int step, PolicyScratch& s, float* actions,
                     ActionChoice* choices) {
   const int A = env.spec().action_dim;
+  if (is_baseline(cfg.method)) {
+    assert(cfg.baseline != nullptr && cfg.baseline->action_dim == A);
+    baseline_actions(env, *cfg.baseline, ep, graph, first, n, actions);
+    if (choices)
+      for (int b = 0; b < n; ++b) choices[b] = ActionChoice{-1, true, 0, 0.0f};
+    return;
+  }
   const int nc = cfg.candidates;
   assert(nc >= 1 && n >= 1);
   s.cand.resize(static_cast<size_t>(n) * nc * A);

@@ -15,17 +15,25 @@
 
 namespace camx {
 
-enum class Method { kCam, kCamNoDecomp, kGreedy, kPotentialField };
+enum class Method { kCam, kCamNoDecomp, kGreedy, kPotentialField, kDdpg, kMacbf };
+
+struct BaselineModel;
 
 const char* method_name(Method m);
 Result<Method> parse_method(const std::string& name);
-// the method scores candidates with a CAM (and so needs a model)
+// every method, in the order messages list them
+inline constexpr Method kMethods[] = {Method::kCam,    Method::kCamNoDecomp,
+                                      Method::kGreedy, Method::kPotentialField,
+                                      Method::kDdpg,   Method::kMacbf};
+// the method scores candidates with a CAM (and so needs a CAM model)
 inline bool uses_model(Method m) { return m == Method::kCam || m == Method::kCamNoDecomp; }
 // whether a method works in an env (the potential field needs positions as state), else why not
 Status method_applies(Method m, const EnvSpec& spec);
 // whether a CAM was trained for an env (its name, edge and action dimensions), else
 // "was trained for env 'drone' (edge_dim 20, action_dim 4), not for 'car' (...)"
 Status model_fits_env(const CamModel& model, const EnvSpec& spec);
+// the same for any network of (env, edge_dim, action_dim)
+Status dims_fit_env(const std::string& env, int edge_dim, int action_dim, const EnvSpec& spec);
 
 struct PolicyConfig {
   Method method = Method::kCam;
@@ -39,6 +47,8 @@ struct PolicyConfig {
   // the repulsion stops growing (the learned baselines: 0.1)
   bool field_agents = true;
   float field_min_distance = 1e-6f;
+  // the learned baseline's networks (methods ddpg and macbf): the actor's action, clipped
+  const BaselineModel* baseline = nullptr;
 };
 
 // Agents are encoded in fixed blocks of consecutive agents (agent i is in block i / kAgentBlock):

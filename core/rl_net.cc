@@ -88,6 +88,30 @@ bool add_goal_edges(const Env& env, const Episode& ep, const SwarmGraph& g, Swar
   return true;
 }
 
+GraphBatch goal_batch(const Env& env, const Episode& ep, const SwarmGraph& g, int first, int n) {
+  const int E = g.edge_dim;
+  GraphBatch b;
+  b.n_graphs = n;
+  b.edge_dim = E;
+  b.offset.assign(n + 1, 0);
+  const int lo = g.offset[first], hi = g.offset[first + n];
+  b.feature.reserve(static_cast<size_t>(hi - lo + n) * E);
+  b.type.reserve(hi - lo + n);
+  std::vector<float> goal(E);
+  for (int k = 0; k < n; ++k) {
+    const int i = first + k, a = g.offset[i], z = g.offset[i + 1];
+    b.feature.insert(b.feature.end(), g.feature.begin() + static_cast<size_t>(a) * E,
+                     g.feature.begin() + static_cast<size_t>(z) * E);
+    b.type.insert(b.type.end(), g.type.begin() + a, g.type.begin() + z);
+    [[maybe_unused]] const bool has = env.goal_edge(ep, i, goal.data());
+    assert(has);
+    b.feature.insert(b.feature.end(), goal.begin(), goal.end());
+    b.type.push_back(kGoalEdge);
+    b.offset[k + 1] = static_cast<int>(b.type.size());
+  }
+  return b;
+}
+
 template RlNetParams<float> cast_rl_net<float>(const RlNetParams<float>&);
 template RlNetParams<double> cast_rl_net<double>(const RlNetParams<float>&);
 template RlTape<float> rl_record<float>(const RlNetParams<float>&, const GraphBatch&);

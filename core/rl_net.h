@@ -61,4 +61,8 @@ void rl_backward(const RlNetParams<T>& p, const RlTape<T>& tape, const MatT<T>& 
 // when the env has no goal edges.
 bool add_goal_edges(const Env& env, const Episode& ep, const SwarmGraph& g, SwarmGraph& out);
 
+// The graphs of agents first .. first + n - 1 of `g` (the env's graph, without goal edges), each
+// with its goal edge appended, as a batch for the networks (the env must have goal edges).
+GraphBatch goal_batch(const Env& env, const Episode& ep, const SwarmGraph& g, int first, int n);
+
 }  // namespace camx

@@ -10,6 +10,7 @@
 #include "core/decompose.h"
 #include "core/engine.h"
 #include "core/metrics.h"
+#include "core/param_io.h"
 #include "core/policy.h"
 #include "core/score_kernel.h"
 
@@ -49,46 +50,10 @@ void score_all(const CamModel& m, const float* feature, const uint8_t* type, int
   }
 }
 
-std::string exact(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-// params => tensors `prefix.000`, `prefix.001`, ... in the flat parameter order
-void put_params(TensorFile& file, const std::string& prefix, const CamParams<float>& p) {
-  int k = 0;
-  p.for_each([&](const auto& a) {
-    char key[16];
-    std::snprintf(key, sizeof key, ".%03d", k++);
-    Tensor t{"F32", {static_cast<int64_t>(a.rows()), static_cast<int64_t>(a.cols())}, {}, {}};
-    t.data.assign(a.data(), a.data() + a.size());
-    file.tensors[prefix + key] = std::move(t);
-  });
-}
-
-Status get_params(const TensorFile& file, const std::string& path, const std::string& prefix,
-                  CamParams<float>& p) {
-  int k = 0;
-  std::string error;
-  p.for_each([&](auto& a) {
-    char key[16];
-    std::snprintf(key, sizeof key, ".%03d", k++);
-    auto it = file.tensors.find(prefix + key);
-    if (!error.empty()) return;
-    if (it == file.tensors.end() || it->second.dtype != "F32" || it->second.numel() != a.size()) {
-      error = path + ": key '" + prefix + key + "': expected F32 with " + std::to_string(a.size()) + " values";
-      return;
-    }
-    std::copy(it->second.data.begin(), it->second.data.end(), a.data());
-  });
-  if (!error.empty()) return Error{error};
-  return Ok{};
-}
 
 std::string scene_text(const SceneParams& s) {
   return s.setting + ": " + std::to_string(s.agents) + " agents, side " + std::to_string(s.size) + ", density " +
-         exact(s.density) + (s.random_density ? " (random)" : "") + ", min obstacles " +
+         exact_text(s.density) + (s.random_density ? " (random)" : "") + ", min obstacles " +
          std::to_string(s.min_obstacles) + ", goal distance " + std::to_string(s.min_dist) + ".." +
          std::to_string(s.max_dist);
 }
@@ -103,32 +68,75 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
           {"seed", std::to_string(c.seed)},
           {"max_steps", std::to_string(c.max_steps)},
           {"candidates", std::to_string(c.candidates)},
-          {"explore", exact(c.explore)},
+          {"explore", exact_text(c.explore)},
           {"update_every", std::to_string(c.update_every)},
           {"updates", std::to_string(c.updates)},
           {"batch", std::to_string(c.batch)},
           {"buffer", std::to_string(c.buffer)},
-          {"lr", exact(c.lr)},
-          {"weight_decay", exact(c.weight_decay)},
-          {"clip", exact(c.clip)},
-          {"gamma_free", exact(c.loss.gamma_free)},
-          {"gamma_danger", exact(c.loss.gamma_danger)},
-          {"gamma_pair", exact(c.loss.gamma_pair)},
-          {"lambda", exact(c.loss.lambda)},
-          {"threshold", exact(c.threshold)},
+          {"lr", exact_text(c.lr)},
+          {"weight_decay", exact_text(c.weight_decay)},
+          {"clip", exact_text(c.clip)},
+          {"gamma_free", exact_text(c.loss.gamma_free)},
+          {"gamma_danger", exact_text(c.loss.gamma_danger)},
+          {"gamma_pair", exact_text(c.loss.gamma_pair)},
+          {"lambda", exact_text(c.loss.lambda)},
+          {"threshold", exact_text(c.threshold)},
           {"validate_every", std::to_string(c.validate_every)},
           {"validation_scenes", std::to_string(c.validation_scenes)},
           {"validation_scene", scene_text(c.validation_scene)},
           {"validation_max_steps", std::to_string(c.validation_max_steps)},
           {"plateau_patience", std::to_string(c.plateau_patience)},
-          {"plateau_factor", exact(c.plateau_factor)},
-          {"min_lr", exact(c.min_lr)}};
+          {"plateau_factor", exact_text(c.plateau_factor)},
+          {"min_lr", exact_text(c.min_lr)}};
+  // the learned baselines came later: a CAM run's fingerprint does not name its method
+  if (c.method != Method::kCam) f.emplace_back("method", method_name(c.method));
+  if (c.method == Method::kMacbf) f.emplace_back("alternate", std::to_string(c.alternate));
   // recovery labels came later: runs without them keep their fingerprint
   if (c.recovery) f.emplace_back("recovery", "true");
   // so did obstacle-free validation scenes
   if (c.validation_free_scenes > 0)
     f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));
   return f;
+}
+
+void put_state_header(TensorFile& f, const std::string& format, const TrainConfig& cfg) {
+  for (const auto& [key, value] : config_fingerprint(cfg)) f.metadata["config." + key] = value;
+  f.metadata["format"] = format;
+}
+
+void put_plateau(TensorFile& f, const ReduceOnPlateau& plateau) {
+  const ReduceOnPlateau::State ps = plateau.state();
+  f.metadata["plateau.best"] = exact_text(ps.best);
+  f.metadata["plateau.has_best"] = ps.has_best ? "1" : "0";
+  f.metadata["plateau.bad"] = std::to_string(ps.bad);
+}
+
+ReduceOnPlateau::State get_plateau(StateMeta& meta) {
+  return {meta.real("plateau.best"), meta.integer("plateau.has_best") != 0,
+          static_cast<int>(meta.integer("plateau.bad"))};
+}
+
+void put_best(TensorFile& f, const std::optional<Validation>& best) {
+  if (!best) return;
+  f.metadata["best.episode"] = std::to_string(best->episode);
+  f.metadata["best.unsafe_rate"] = exact_text(best->unsafe_rate);
+  f.metadata["best.success_rate"] = exact_text(best->success_rate);
+  f.metadata["best.reward"] = exact_text(best->reward);
+  f.metadata["best.collisions"] = exact_text(best->collisions);
+}
+
+std::optional<Validation> get_best(StateMeta& meta) {
+  if (!meta.get("best.episode")) return std::nullopt;
+  Validation v{static_cast<int>(meta.integer("best.episode")), meta.real("best.unsafe_rate"),
+               meta.real("best.success_rate"), meta.real("best.reward"), true, 0.0};
+  // (states written before the collisions were kept have none)
+  if (meta.get("best.collisions")) v.collisions = meta.real("best.collisions");
+  return v;
+}
+
+bool better_than(const Validation& v, const std::optional<Validation>& best) {
+  return !best || v.unsafe_rate < best->unsafe_rate ||
+         (v.unsafe_rate == best->unsafe_rate && v.reward > best->reward);
 }
 
 int choose_candidate(const float* phi, const float* cost, int nc, float tau, double explore,
@@ -325,8 +333,7 @@ TrainLogRow Trainer::round() {
   row.admissible_ratio = transitions > 0 ? static_cast<double>(feasible) / transitions : 0.0;
   if (episode_ / cfg_.validate_every > (episode_ - M) / cfg_.validate_every || done()) {
     Validation v = validate();
-    v.best = !best_ || v.unsafe_rate < best_->unsafe_rate ||
-             (v.unsafe_rate == best_->unsafe_rate && v.reward > best_->reward);
+    v.best = better_than(v, best_);
     if (v.best) {
       best_ = v;
       best_params_ = params_;
@@ -339,26 +346,17 @@ TrainLogRow Trainer::round() {
 
 TensorFile Trainer::state() const {
   TensorFile f;
-  for (const auto& [key, value] : config_fingerprint(cfg_)) f.metadata["config." + key] = value;
-  f.metadata["format"] = "camx-train-state-1";
+  put_state_header(f, "camx-train-state-1", cfg_);
   f.metadata["episode"] = std::to_string(episode_);
   f.metadata["round"] = std::to_string(round_);
   f.metadata["adam.steps"] = std::to_string(adam_.steps());
-  f.metadata["adam.lr"] = exact(adam_.lr());
-  const ReduceOnPlateau::State ps = plateau_.state();
-  f.metadata["plateau.best"] = exact(ps.best);
-  f.metadata["plateau.has_best"] = ps.has_best ? "1" : "0";
-  f.metadata["plateau.bad"] = std::to_string(ps.bad);
+  f.metadata["adam.lr"] = exact_text(adam_.lr());
+  put_plateau(f, plateau_);
   put_params(f, "params", params_);
   put_params(f, "adam.m", adam_.first_moment());
   put_params(f, "adam.v", adam_.second_moment());
-  if (best_) {
-    f.metadata["best.episode"] = std::to_string(best_->episode);
-    f.metadata["best.unsafe_rate"] = exact(best_->unsafe_rate);
-    f.metadata["best.success_rate"] = exact(best_->success_rate);
-    f.metadata["best.reward"] = exact(best_->reward);
-    put_params(f, "best", best_params_);
-  }
+  put_best(f, best_);
+  if (best_) put_params(f, "best", best_params_);
   const int E = env_.spec().edge_dim, A = env_.spec().action_dim;
   put_buffer(f, "free", free_, E, A);
   put_buffer(f, "danger", danger_, E, A);
@@ -368,49 +366,16 @@ TensorFile Trainer::state() const {
 }
 
 Status Trainer::restore(const TensorFile& f, const std::string& path) {
-  auto meta = [&](const std::string& key) -> const std::string* {
-    auto it = f.metadata.find(key);
-    return it == f.metadata.end() ? nullptr : &it->second;
-  };
-  if (const std::string* fmt = meta("format"); !fmt || *fmt != "camx-train-state-1") {
-    return Error{path + ": not a camx training state (metadata 'format' is not camx-train-state-1)"};
-  }
-  for (const auto& [key, value] : config_fingerprint(cfg_)) {
-    const std::string* was = meta("config." + key);
-    if (!was || *was != value) {
-      return Error{path + ": the run was started with " + key + " = " + (was ? *was : "(none)") +
-                   " but the config now says " + value + "; resume with the original config"};
-    }
-  }
-  std::string error;
-  auto integer = [&](const std::string& key) -> int64_t {
-    const std::string* v = meta(key);
-    char* end = nullptr;
-    const long long x = v ? std::strtoll(v->c_str(), &end, 10) : 0;
-    if (!v || end == v->c_str() || *end != '\0' || x < 0) {
-      if (error.empty()) error = path + ": metadata '" + key + "': expected a non-negative integer";
-    }
-    return x;
-  };
-  auto real = [&](const std::string& key) -> double {
-    const std::string* v = meta(key);
-    char* end = nullptr;
-    const double x = v ? std::strtod(v->c_str(), &end) : 0;
-    if (!v || end == v->c_str() || *end != '\0') {
-      if (error.empty()) error = path + ": metadata '" + key + "': expected a number";
-    }
-    return x;
-  };
+  if (auto st = check_state_header(f, path, "camx-train-state-1", config_fingerprint(cfg_)); !st)
+    return st;
+  StateMeta meta(f, path);
+  auto integer = [&](const std::string& key) { return meta.integer(key); };
+  auto real = [&](const std::string& key) { return meta.real(key); };
   const int64_t episode = integer("episode"), round = integer("round"), steps = integer("adam.steps");
   const double lr = real("adam.lr");
-  ReduceOnPlateau::State ps{real("plateau.best"), integer("plateau.has_best") != 0,
-                            static_cast<int>(integer("plateau.bad"))};
-  std::optional<Validation> best;
-  if (meta("best.episode")) {
-    best = Validation{static_cast<int>(integer("best.episode")), real("best.unsafe_rate"),
-                      real("best.success_rate"), real("best.reward"), true};
-  }
-  if (!error.empty()) return Error{error};
+  const ReduceOnPlateau::State ps = get_plateau(meta);
+  const std::optional<Validation> best = get_best(meta);
+  if (!meta.error().empty()) return Error{meta.error()};
   CamParams<float> params = params_, m = params_, v = params_, best_params = params_;
   for (auto [prefix, dst] : {std::pair{"params", &params}, {"adam.m", &m}, {"adam.v", &v}}) {
     if (auto st = get_params(f, path, prefix, *dst); !st) return st;

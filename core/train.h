@@ -11,6 +11,8 @@
 
 #include "core/cam_model.h"
 #include "core/env.h"
+#include "core/param_io.h"
+#include "core/policy.h"
 #include "core/replay.h"
 #include "core/rng.h"
 #include "core/train_loss.h"
@@ -19,6 +21,7 @@ namespace camx {
 
 struct TrainConfig {
   std::string env = "car";
+  Method method = Method::kCam;  // what is trained: a CAM, or a learned baseline (ddpg, macbf)
   SceneParams scene;          // the training distribution (the cli fills it from the env)
   int hidden = 128, layers = 3;
   uint64_t seed = 0;
@@ -43,6 +46,7 @@ struct TrainConfig {
   int validation_max_steps = 512;
   int plateau_patience = 2;   // validations without a lower unsafe rate before the lr drops
   double plateau_factor = 0.5, min_lr = 1e-5;
+  int alternate = 10;         // MACBF: episodes updating the barrier, then as many the actor
   int threads = 0;
 };
 
@@ -57,7 +61,18 @@ struct Validation {
   double success_rate = 0;  // mean
   double reward = 0;        // mean
   bool best = false;        // the best so far: lowest unsafe rate, ties to the higher reward
+  double collisions = 0;    // mean (agent, state) pairs in danger per episode
 };
+
+// What every trainer's state file holds alike: the format and configuration, the plateau
+// scheduler's memory, the best validation; and the rule that makes a validation the best.
+void put_state_header(TensorFile& f, const std::string& format, const TrainConfig& cfg);
+void put_plateau(TensorFile& f, const ReduceOnPlateau& plateau);
+ReduceOnPlateau::State get_plateau(StateMeta& meta);
+void put_best(TensorFile& f, const std::optional<Validation>& best);
+std::optional<Validation> get_best(StateMeta& meta);
+// lowest unsafe rate, ties to the higher reward
+bool better_than(const Validation& v, const std::optional<Validation>& best);
 
 // one training episode's outcome
 struct RolloutStats {

@@ -128,6 +128,7 @@ bool SwarmEnv::goal_edge(const Episode& ep, int i, float* out) const {
 
 void SwarmEnv::swarm_spec(EnvSpec& s) {
   s.measures_penetration = true;
+  s.learned_baselines = true;
   s.settings = {"train", "static", "dynamic", "mixed", "chase"};
 }
 

@@ -17,6 +17,8 @@ add_executable(camx_tests
   core/rl_net_test.cc
   core/ddpg_test.cc
   core/macbf_test.cc
+  core/baseline_model_test.cc
+  core/macbf_train_test.cc
   core/train_loss_test.cc
   core/replay_test.cc
   core/train_test.cc
@@ -52,6 +54,7 @@ add_executable(camx_tests
   cli/ur5_cli_test.cc
   cli/run/output_test.cc
   cli/run/eval_plan_test.cc
+  cli/run/baseline_run_test.cc
   cli/run/eval_run_test.cc
   cli/run/sweep_file_test.cc
   cli/run/sweep_run_test.cc

@@ -14,8 +14,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // the model file of a world when none is given: scenarios/models/<name with _ for ->.safetensors
-std::string default_model(const std::string& world) {
-  std::string stem = world;
+// (a learned baseline's: <name>_<method>.safetensors)
+std::string default_model(const std::string& world, const std::string& method = "") {
+  std::string stem = world + (method.empty() ? "" : "_" + method);
   for (char& c : stem)
     if (c == '-') c = '_';
   return "scenarios/models/" + stem + ".safetensors";
@@ -89,13 +90,24 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   cfg.policy.method = *m;
   cfg.task = &task_of_setting(s.setting);
 
-  s.needs_model = uses_model(*m);
-  if (o.threshold && !s.needs_model)
+  s.needs_model = uses_model(*m) || is_baseline(*m);
+  if (o.threshold && !uses_model(*m))
     return Error{"--threshold applies to the CAM methods (cam, cam-nodecomp), not '" + s.method +
                  "'"};
   if (o.threshold && !std::isfinite(*o.threshold))
     return Error{"--threshold must be a finite number"};
-  if (s.needs_model) {
+  if (is_baseline(*m)) {
+    s.model = o.model.value_or(default_model(spec0.name, s.method));
+    if (!o.model && !fs::exists(s.model))
+      return Error{"the default model " + s.model + " is not there (it comes from `camx train " +
+                   "scenarios/train_" + spec0.name + "_" + s.method + ".yaml`); pass --model PATH"};
+    auto loaded = load_baseline_model(s.model);
+    if (!loaded) return loaded.error();
+    if (auto st = baseline_fits(*loaded, *m, spec0); !st)
+      return Error{s.model + ": the model " + st.error().message};
+    s.baseline = std::make_shared<const BaselineModel>(std::move(*loaded));
+    cfg.policy.baseline = s.baseline.get();
+  } else if (s.needs_model) {
     s.model = o.model.value_or(default_model(spec0.name));
     if (!o.model && !fs::exists(s.model)) {
       return Error{"the default model " + s.model + " is not there (camx's own " + spec0.name +

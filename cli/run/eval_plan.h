@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/baseline_model.h"
 #include "core/cam_model.h"
 #include "core/engine.h"
 #include "core/env.h"
@@ -30,9 +31,12 @@ struct SwarmEval {
   const Env* env = nullptr;
   std::shared_ptr<const Env> owned_env;  // an env built for this run (a robot description)
   std::string setting, method, model;    // model: the file ("" for methods without one)
-  CamModel cam;
-  bool needs_model = false;
+  CamModel cam;                          // the CAM methods' model
+  std::shared_ptr<const BaselineModel> baseline;  // the learned baselines' (config.policy.baseline)
+  bool needs_model = false;              // the method reads a model file (a CAM or a baseline's)
   EvalConfig config;
+  // the engine's CAM argument: the model for the CAM methods, else null
+  const CamModel* cam_model() const { return uses_model(config.policy.method) ? &cam : nullptr; }
 };
 
 // a single-agent world's evaluation

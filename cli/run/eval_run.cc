@@ -84,7 +84,7 @@ RunStatus run_swarm(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& ou
   const auto t0 = std::chrono::steady_clock::now();
   Result<std::vector<EpisodeResult>> results = [&] {
     auto watching = hooks.watching(progress, cfg.cases, "cases");
-    return run_episodes(*s.env, s.needs_model ? &s.cam : nullptr, cfg, &progress);
+    return run_episodes(*s.env, s.cam_model(), cfg, &progress);
   }();
   if (!results) return bad_input(results.error().message);
   if (progress.stop)
@@ -98,7 +98,7 @@ RunStatus run_swarm(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& ou
   const EvalStats st = eval_stats(eps);
   const MeanStd &sf = st.safety, &rw = st.reward, &sc = st.success;
   const int64_t agent_steps = st.agent_steps;
-  const std::string tau = s.needs_model ? " (threshold " + fmt6(s.cam.threshold) + ")" : "";
+  const std::string tau = s.cam_model() ? " (threshold " + fmt6(s.cam.threshold) + ")" : "";
   char line[320];
   std::snprintf(line, sizeof line,
                 "%s %s %d agents, %s%s: safety %.4f +- %.4f, reward %.3f +- %.3f, success %.3f; "
@@ -151,7 +151,7 @@ Result<render::TraceFile> record_case(const EvalPlan& plan, int k) {
   cfg.record = true;
   render::TraceFile f;
   Status st =
-      run_cases(*s.env, s.needs_model ? &s.cam : nullptr, cfg,
+      run_cases(*s.env, s.cam_model(), cfg,
                 {cfg.seed + static_cast<uint64_t>(k)}, [&](size_t, const EpisodeResult& res) {
                   f.trace = *res.trace;
                   f.info.metrics = res.metrics;

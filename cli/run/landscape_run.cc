@@ -76,7 +76,7 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
   EvalPlan& plan = *planned;
   if (plan.single) return run_single_maps(a, plan, hooks, report);
   SwarmEval& sw = *plan.swarm;
-  if (!sw.needs_model)
+  if (!sw.cam_model())
     return bad_input(a.scenario + ": the method '" + sw.method + "' has no CAM to draw");
   const EnvSpec& spec = sw.env->spec();
 

@@ -177,7 +177,7 @@ Status read_models(const Reader& r, YAML::Node root, SweepSpec& s,
   if (root["model"]) {
     auto p = r.scalar<std::string>(root["model"], "model");
     if (!p) return p.error();
-    s.models.push_back({fs::path(*p).stem().string(), resolve(*p), nullptr});
+    s.models.push_back({fs::path(*p).stem().string(), resolve(*p), nullptr, nullptr});
     model_nodes.push_back(root["model"]);
   } else if (root["models"]) {
     if (!root["models"].IsMap() || root["models"].size() == 0) {
@@ -192,7 +192,7 @@ Status read_models(const Reader& r, YAML::Node root, SweepSpec& s,
         return r.at(kv.first,
                     "key 'models': a model name must be non-empty without commas or quotes");
       }
-      s.models.push_back({*name, resolve(*p), nullptr});
+      s.models.push_back({*name, resolve(*p), nullptr, nullptr});
       model_nodes.push_back(kv.second);
     }
   }
@@ -219,18 +219,19 @@ Status read_methods(const Reader& r, YAML::Node root, const Env& env, SweepSpec&
       if (run.method == *m)
         return r.at(where, "key 'methods': '" + methods[i] + "' is listed twice");
     }
-    const bool learned = uses_model(*m);
-    if (learned && s.models.empty()) {
-      return r.at(where, "key 'methods': method '" + methods[i] +
-                             "' needs a model: add 'model: PATH' or 'models:'");
-    }
-    if (learned) {
-      for (const SweepModel& model : s.models) s.runs.push_back({*m, model.name});
-    } else {
-      s.runs.push_back({*m, ""});
-    }
+    const bool learned = uses_model(*m) || is_baseline(*m);
+    const size_t before = s.runs.size();
+    for (const SweepModel& model : s.models)
+      if (learned && model.serves(*m)) s.runs.push_back({*m, model.name});
+    if (!learned) s.runs.push_back({*m, ""});
+    if (s.runs.size() == before)
+      return r.at(where, "key 'methods': method '" + methods[i] + "' needs a model: add " +
+                             (is_baseline(*m) ? "'" + methods[i] + ": PATH' under 'models:'"
+                                              : std::string("'model: PATH' or 'models:'")));
   }
-  if (s.threshold && s.models.empty())
+  const bool cams = std::any_of(s.models.begin(), s.models.end(),
+                                [](const SweepModel& m) { return m.serves(Method::kCam); });
+  if (s.threshold && !cams)
     return r.at(root["threshold"],
                 "key 'threshold': applies to the CAM methods; the sweep has no model");
   return Ok{};
@@ -240,6 +241,15 @@ Status read_methods(const Reader& r, YAML::Node root, const Env& env, SweepSpec&
 Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, const Env& env,
                    SweepSpec& s) {
   for (size_t i = 0; i < s.models.size(); ++i) {
+    if (auto kind = parse_method(s.models[i].name); kind && is_baseline(*kind)) {
+      auto b = load_baseline_model(s.models[i].path);
+      if (!b) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + b.error().message);
+      if (auto st = baseline_fits(*b, *kind, env.spec()); !st)
+        return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path +
+                                        ") " + st.error().message);
+      s.models[i].baseline = std::make_shared<const BaselineModel>(std::move(*b));
+      continue;
+    }
     auto m = load_cam_model(s.models[i].path);
     if (!m) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + m.error().message);
     if (auto st = model_fits_env(*m, env.spec()); !st)
@@ -399,7 +409,15 @@ EvalConfig SweepSpec::config(int point, int run) const {
   EvalConfig cfg = base;
   cfg.scene = points[point].scene;
   cfg.policy.method = runs[run].method;
+  for (const SweepModel& m : models)
+    if (m.name == runs[run].model && is_baseline(runs[run].method)) cfg.policy.baseline = m.baseline.get();
   return cfg;
+}
+
+bool SweepModel::serves(Method m) const {
+  auto kind = parse_method(name);
+  if (kind && is_baseline(*kind)) return m == *kind;
+  return uses_model(m);
 }
 
 bool SweepSpec::traced(int point, int case_index) const {

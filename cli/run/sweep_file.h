@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/baseline_model.h"
 #include "core/cam_model.h"
 #include "core/engine.h"
 #include "core/env.h"
@@ -20,12 +21,18 @@
 
 namespace camx::run {
 
+// a model of the sweep: a CAM, or a learned baseline's under the name of its method (`ddpg:`,
+// `macbf:` in `models:`)
 struct SweepModel {
   std::string name, path;
   std::shared_ptr<const CamModel> model;  // loaded and checked by read_sweep (check_models)
+  std::shared_ptr<const BaselineModel> baseline;  // the same, for a baseline's name
+  // the methods it serves: the CAM methods, or the baseline of its name
+  bool serves(Method m) const;
 };
 
-// one (method, model) pair: CAM methods run once per model, the others once with model ""
+// one (method, model) pair: CAM methods run once per CAM model, a learned baseline with the
+// model of its name, the others once with model ""
 struct SweepRun {
   Method method = Method::kCam;
   std::string model;  // a SweepModel name, or "" for methods without a model

@@ -334,7 +334,7 @@ std::string SweepSession::run_cases_of(int p, int r, bool traced, FILE* f) {
   if (seeds.empty()) return "";
   const CamModel* model = nullptr;
   for (const SweepModel& m : spec_.models) {
-    if (m.name == spec_.runs[r].model) model = m.model.get();
+    if (m.name == spec_.runs[r].model && uses_model(spec_.runs[r].method)) model = m.model.get();
   }
   EvalConfig cfg = spec_.config(p, r);
   cfg.record = traced;

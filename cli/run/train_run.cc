@@ -12,6 +12,7 @@
 
 #include "cli/run/output.h"
 #include "cli/run/single_run.h"
+#include "core/macbf_train.h"
 #include "core/scenario.h"
 #include "envs/swarm_scene.h"
 
@@ -56,6 +57,7 @@ void each_train_key(TrainConfig& c, F&& f) {
   f("plateau_patience", c.plateau_patience, 0, kInf, false, "a non-negative integer");
   f("plateau_factor", c.plateau_factor, 0, 1, true, "a number in (0, 1]");
   f("min_lr", c.min_lr, 0, kInf, false, "a non-negative number");
+  f("alternate", c.alternate, 0, kInf, true, "a positive integer");
 }
 
 // the options' values moved into cfg, each checked against its range => "" or the message
@@ -117,12 +119,23 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (o.validation_agents && *o.validation_agents <= 0)
     return Error{f + ": key 'validation_agents': expected a positive integer, got " +
                  std::to_string(*o.validation_agents)};
+  if (o.method) {
+    auto m = parse_method(*o.method);
+    if (!m || (*m != Method::kCam && *m != Method::kMacbf))
+      return Error{f + ": key 'method': expected cam or macbf (what is trained), got '" +
+                   *o.method + "'"};
+    cfg.method = *m;
+  }
+  if (o.alternate && cfg.method != Method::kMacbf)
+    return Error{f + ": key 'alternate': applies to method macbf only"};
   cfg.env = o.env.value_or(kDefaultWorld);
   plan.world = find_world(cfg.env);
   if (!plan.world)
     return Error{f + ": key 'env': unknown env '" + cfg.env + "' (expected one of " +
                  world_names_text() + ")"};
   if (plan.world->single) {
+    if (cfg.method != Method::kCam)
+      return Error{f + ": key 'method': the single-agent world " + cfg.env + " trains MLP CAMs only"};
     if (o.validation_setting || o.validation_agents || cfg.validation_free_scenes > 0)
       return Error{f + ": key '" +
                    (o.validation_setting  ? "validation_setting"
@@ -133,6 +146,10 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return plan;
   }
   const Env& env = *plan.world->swarm;
+  if (auto st = method_applies(cfg.method, env.spec()); !st)
+    return Error{f + ": key 'method': " + st.error().message};
+  if (cfg.method != Method::kCam && cfg.recovery)
+    return Error{f + ": key 'recovery': recovery labels are a CAM training option"};
   cfg.scene = *env.setting_params("train", -1, -1);
   if (cfg.recovery && !env.spec().measures_penetration) {
     std::string which;
@@ -151,14 +168,69 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   return plan;
 }
 
-RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& report) {
-  if (plan.world->single) return run_single_train(plan, hooks, report);
+namespace {
+
+// what differs between the trainers: the log's columns, a round's row, the model files
+std::string log_header(const Trainer&) {
+  return "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
+         "admissible_ratio,val_unsafe_rate,val_success_rate,val_reward,val_best\n";
+}
+std::string log_header(const MacbfTrainer&) {
+  return "episode,loss_safe,loss_danger,loss_deriv,loss_reference,loss,network,lr,unsafe_rate,"
+         "success_rate,free_states,danger_states,val_unsafe_rate,val_success_rate,val_reward,"
+         "val_collisions,val_best\n";
+}
+
+std::string validation_cells(const std::optional<Validation>& v, bool collisions) {
+  char line[160];
+  if (!v) return collisions ? ",,,,\n" : ",,,\n";
+  if (collisions)
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.3f,%d\n", v->unsafe_rate, v->success_rate,
+                  v->reward, v->collisions, v->best ? 1 : 0);
+  else
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%d\n", v->unsafe_rate, v->success_rate,
+                  v->reward, v->best ? 1 : 0);
+  return line;
+}
+
+std::string log_line(const TrainLogRow& r) {
+  char line[320];
+  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,", r.episode,
+                r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(), r.lr, r.unsafe_rate,
+                r.success_rate, static_cast<long long>(r.relabelled), r.admissible_ratio);
+  return line + validation_cells(r.validation, false);
+}
+std::string log_line(const MacbfLogRow& r) {
+  char line[320];
+  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.3g,%.6f,%.6f,%zu,%zu,",
+                r.episode, r.loss.safe, r.loss.danger, r.loss.deriv, r.loss.reference,
+                r.loss.total(), r.barrier ? "barrier" : "actor", r.lr, r.unsafe_rate,
+                r.success_rate, r.free, r.danger);
+  return line + validation_cells(r.validation, true);
+}
+
+// the best validation's model and the latest weights, as files
+TensorFile best_file(const Trainer& t) { return cam_model_to_tensors(t.best_model()); }
+TensorFile last_file(const Trainer& t, const TrainConfig& cfg) {
+  CamModel m = t.model();
+  m.threshold = cfg.threshold;
+  return cam_model_to_tensors(m);
+}
+TensorFile best_file(const MacbfTrainer& t) { return baseline_model_to_tensors(t.best_model()); }
+TensorFile last_file(const MacbfTrainer& t, const TrainConfig&) {
+  return baseline_model_to_tensors(t.model());
+}
+const char* arch_of(const Trainer&) { return "cam-gnn"; }
+const char* arch_of(const MacbfTrainer&) { return "macbf-gnn"; }
+
+template <class T>
+RunStatus run_rounds(T& trainer, const TrainPlan& plan, const RunHooks& hooks,
+                     std::string& report) {
   const TrainRequest& a = plan.request;
   const TrainConfig& cfg = plan.config;
   const fs::path out(a.out);
   const fs::path state_path = out / "state.safetensors", log_path = out / "train_log.csv";
   const fs::path model_path = out / "model.safetensors", last_path = out / "checkpoint.safetensors";
-  Trainer trainer(*plan.world->swarm, cfg);
   double wall_before = 0;  // seconds spent by the run before this process (resumed runs)
   std::error_code ec;
   if (a.resume) {
@@ -188,15 +260,14 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
     fs::create_directories(out, ec);
     std::ofstream log(log_path, std::ios::trunc);
     if (ec || !log) return bad_input("cannot write to the output directory " + a.out);
-    log << "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
-           "admissible_ratio,val_unsafe_rate,val_success_rate,val_reward,val_best\n";
+    log << log_header(trainer);
   }
   std::ofstream log(log_path, std::ios::app);
   if (!log) return bad_input("cannot append to " + log_path.string());
 
   // a trained model with the metadata of SPEC / the issue: env, dims, threshold, seed, ...
-  auto described = [&](CamModel m, const std::optional<Validation>& v) {
-    m.metadata["arch"] = "cam-gnn";
+  auto described = [&](TensorFile m, const std::optional<Validation>& v) {
+    m.metadata["arch"] = arch_of(trainer);
     m.metadata["seed"] = std::to_string(cfg.seed);
     m.metadata["episodes"] = std::to_string(trainer.episode());
     m.metadata["camx_version"] = CAMX_VERSION;
@@ -208,36 +279,24 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
     }
     return m;
   };
-  auto write_model = [&](const fs::path& path, const CamModel& m) -> Status {
-    return write_safetensors(path.string(), cam_model_to_tensors(m));
+  auto write_model = [&](const fs::path& path, const TensorFile& m) -> Status {
+    return write_safetensors(path.string(), m);
   };
   const auto t0 = std::chrono::steady_clock::now();
   const int first_episode = trainer.episode();
   while (!trainer.done()) {
-    const TrainLogRow r = trainer.round();
+    const auto r = trainer.round();
     char line[320];
-    int len = std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,",
-                            r.episode, r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(),
-                            r.lr, r.unsafe_rate, r.success_rate,
-                            static_cast<long long>(r.relabelled), r.admissible_ratio);
-    if (r.validation) {
-      std::snprintf(line + len, sizeof line - len, "%.6f,%.6f,%.6f,%d\n", r.validation->unsafe_rate,
-                    r.validation->success_rate, r.validation->reward, r.validation->best ? 1 : 0);
-    } else {
-      std::snprintf(line + len, sizeof line - len, ",,,\n");
-    }
-    log << line << std::flush;
+    log << log_line(r) << std::flush;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r.validation) {
       // checkpoint: the best model, the latest weights, then the state that resumes the run
-      CamModel last = trainer.model();
-      last.threshold = cfg.threshold;
       if (r.validation->best)
         if (Status st =
-                write_model(model_path, described(trainer.best_model(), trainer.best_validation()));
+                write_model(model_path, described(best_file(trainer), trainer.best_validation()));
             !st)
           return failed(st.error().message);
-      if (Status st = write_model(last_path, described(last, r.validation)); !st)
+      if (Status st = write_model(last_path, described(last_file(trainer, cfg), r.validation)); !st)
         return failed(st.error().message);
       TensorFile state = trainer.state();
       state.metadata["wall_s"] = std::to_string(wall_before + el);
@@ -261,7 +320,7 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
       wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // the final model is the best validation's checkpoint (it was written when it became best)
   if (!trainer.best_validation())
-    if (Status st = write_model(model_path, described(trainer.best_model(), std::nullopt)); !st)
+    if (Status st = write_model(model_path, described(best_file(trainer), std::nullopt)); !st)
       return failed(st.error().message);
   const auto& b = trainer.best_validation();
   std::ostringstream o;
@@ -273,6 +332,18 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
   o << "; log " << log_path.string() << "\n";
   report = o.str();
   return {};
+}
+
+}  // namespace
+
+RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& report) {
+  if (plan.world->single) return run_single_train(plan, hooks, report);
+  if (plan.config.method == Method::kMacbf) {
+    MacbfTrainer trainer(*plan.world->swarm, plan.config);
+    return run_rounds(trainer, plan, hooks, report);
+  }
+  Trainer trainer(*plan.world->swarm, plan.config);
+  return run_rounds(trainer, plan, hooks, report);
 }
 
 }  // namespace camx::run
