@@ -52,7 +52,9 @@ add_library(camx_core
   core/ddpg.cc
   core/macbf.cc
   core/baseline_model.cc
+  core/baseline_train.cc
   core/macbf_train.cc
+  core/ddpg_train.cc
   core/train_loss.cc
   core/replay.cc
   core/train.cc

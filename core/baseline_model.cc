@@ -20,7 +20,7 @@ void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in,
 
 // the tensors of one network in its flat parameter order (RlNetParams::visit)
 std::vector<TensorSpec> net_tensors(const std::string& p, int H, int K, int E, int action_in,
-                                    int out) {
+                                    int out, bool pool) {
   std::vector<TensorSpec> s;
   push_mlp(s, p + ".embed", 3, H, H);
   push_mlp(s, p + ".edge_embed", E, H, H);
@@ -28,21 +28,22 @@ std::vector<TensorSpec> net_tensors(const std::string& p, int H, int K, int E, i
     push_mlp(s, p + ".convs." + std::to_string(k) + ".fx", H, H, H);
     push_mlp(s, p + ".edge_mlps." + std::to_string(k), 2 * H, H, H);
   }
-  push_mlp(s, p + ".head", H + action_in, H, out);
+  push_mlp(s, p + ".head", H * (pool ? 2 : 1) + action_in, H, out);
   return s;
 }
 
-// the two networks' shapes: DDPG's actor squashes, its critic reads the action
+// the two networks' shapes: DDPG's actor squashes, its critic reads the action and pools over
+// the agents of its state
 struct Shapes {
   int actor_out, critic_in;
-  bool squash;
+  bool squash, pool;
 };
 Shapes shapes_of(Method m, int A) {
-  return m == Method::kDdpg ? Shapes{A, A, true} : Shapes{A, 0, false};
+  return m == Method::kDdpg ? Shapes{A, A, true, true} : Shapes{A, 0, false, false};
 }
 
 void put_net(TensorFile& f, const std::string& prefix, const RlNetParams<float>& p) {
-  const auto specs = net_tensors(prefix, p.hidden, p.layers, p.edge_dim, p.action_in, p.out);
+  const auto specs = net_tensors(prefix, p.hidden, p.layers, p.edge_dim, p.action_in, p.out, p.pool);
   size_t k = 0;
   p.for_each([&](const auto& a) {
     Tensor t{"F32", specs[k].shape, {}, {}};
@@ -52,9 +53,9 @@ void put_net(TensorFile& f, const std::string& prefix, const RlNetParams<float>&
 }
 
 RlNetParams<float> get_net(const TensorFile& f, const std::string& prefix, int H, int K, int E,
-                           int action_in, int out, bool squash) {
-  RlNetParams<float> p = make_random_rl_net(H, K, E, action_in, out, squash, 0);
-  const auto specs = net_tensors(prefix, H, K, E, action_in, out);
+                           int action_in, int out, bool squash, bool pool) {
+  RlNetParams<float> p = make_random_rl_net(H, K, E, action_in, out, squash, 0, pool);
+  const auto specs = net_tensors(prefix, H, K, E, action_in, out, pool);
   size_t k = 0;
   p.for_each([&](auto& a) {
     const Tensor& t = f.tensors.at(specs[k++].key);
@@ -77,7 +78,7 @@ BaselineModel make_random_baseline(Method method, const EnvSpec& spec, int hidde
   const Shapes s = shapes_of(method, spec.action_dim);
   m.actor = make_random_rl_net(hidden, layers, spec.edge_dim, 0, s.actor_out, s.squash, seed);
   m.critic = make_random_rl_net(hidden, layers, spec.edge_dim, s.critic_in, 1, false,
-                                seed ^ 0x9e3779b97f4a7c15ull);
+                                seed ^ 0x9e3779b97f4a7c15ull, s.pool);
   return m;
 }
 
@@ -121,14 +122,15 @@ Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std
   m.action_dim = n->action_dim;
   m.metadata = f.metadata;
   const Shapes s = shapes_of(m.method, m.action_dim);
-  std::vector<TensorSpec> specs = net_tensors("actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out);
-  const auto second = net_tensors(m.second(), m.hidden, m.layers, m.edge_dim, s.critic_in, 1);
+  std::vector<TensorSpec> specs =
+      net_tensors("actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out, false);
+  const auto second = net_tensors(m.second(), m.hidden, m.layers, m.edge_dim, s.critic_in, 1, s.pool);
   specs.insert(specs.end(), second.begin(), second.end());
   if (auto st = check_tensor_set(f, path, specs, std::string(method_name(m.method)) + " model");
       !st)
     return st.error();
-  m.actor = get_net(f, "actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out, s.squash);
-  m.critic = get_net(f, m.second(), m.hidden, m.layers, m.edge_dim, s.critic_in, 1, false);
+  m.actor = get_net(f, "actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out, s.squash, false);
+  m.critic = get_net(f, m.second(), m.hidden, m.layers, m.edge_dim, s.critic_in, 1, false, s.pool);
   return m;
 }
 

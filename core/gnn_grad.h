@@ -168,6 +168,9 @@ struct GraphBatch {
   std::vector<float> feature;   // (n_edges x E)
   std::vector<uint8_t> type;    // (n_edges)
   std::vector<float> action;    // (n_graphs x A)
+  // (n_groups + 1) graphs group[k] .. group[k + 1] - 1 are the agents of one state (the DDPG
+  // critic pools over them); empty: every graph is a group of its own
+  std::vector<int> group;
 };
 
 // The body's forward pass of one batch with everything its backward pass needs.

@@ -11,18 +11,20 @@ RlNetParams<T> cast_rl_net(const RlNetParams<float>& p) {
   q.action_in = p.action_in;
   q.out = p.out;
   q.squash = p.squash;
+  q.pool = p.pool;
   q.head = cast_mlp<T>(p.head);
   return q;
 }
 
 RlNetParams<float> make_random_rl_net(int hidden, int layers, int edge_dim, int action_in, int out,
-                                      bool squash, uint64_t seed) {
+                                      bool squash, uint64_t seed, bool pool) {
   RlNetParams<float> p;
   static_cast<GnnParams<float>&>(p) = make_random_gnn(hidden, layers, edge_dim, seed);
   p.action_in = action_in;
   p.out = out;
   p.squash = squash;
-  p.head = make_random_mlp(hidden + action_in, hidden, out, seed);
+  p.pool = pool;
+  p.head = make_random_mlp(p.head_in(), hidden, out, seed);
   return p;
 }
 
@@ -30,12 +32,29 @@ template <class T>
 RlTape<T> rl_record(const RlNetParams<T>& p, const GraphBatch& b) {
   RlTape<T> f;
   f.body = gnn_record<T>(p, b, kRlEdgeTypes);
-  const int G = f.body.G, H = p.hidden, A = p.action_in;
+  const int G = f.body.G, H = p.hidden, A = p.action_in, P = p.pool ? H : 0;
   assert(A == 0 || b.action_dim == A);
-  f.in.resize(G, H + A);
+  f.in.resize(G, H + P + A);
   f.in.leftCols(H) = f.body.m;
+  if (p.pool) {
+    // the max of h over each group, and the graph that gave it
+    f.pool_from.assign(static_cast<size_t>(G) * H, 0);
+    const int groups = b.group.empty() ? G : static_cast<int>(b.group.size()) - 1;
+    for (int k = 0; k < groups; ++k) {
+      const int lo = b.group.empty() ? k : b.group[k], hi = b.group.empty() ? k + 1 : b.group[k + 1];
+      for (int c = 0; c < H; ++c) {
+        int arg = lo;
+        for (int g = lo + 1; g < hi; ++g)
+          if (f.body.m(g, c) > f.body.m(arg, c)) arg = g;
+        for (int g = lo; g < hi; ++g) {
+          f.in(g, H + c) = f.body.m(arg, c);
+          f.pool_from[static_cast<size_t>(g) * H + c] = arg;
+        }
+      }
+    }
+  }
   for (int g = 0; g < G; ++g) {
-    for (int a = 0; a < A; ++a) f.in(g, H + a) = static_cast<T>(b.action[static_cast<size_t>(g) * A + a]);
+    for (int a = 0; a < A; ++a) f.in(g, H + P + a) = static_cast<T>(b.action[static_cast<size_t>(g) * A + a]);
   }
   f.pre = lin(p.head.l0, f.in);
   f.y = lin(p.head.l2, relu(f.pre));
@@ -60,7 +79,13 @@ void rl_backward(const RlNetParams<T>& p, const RlTape<T>& f, const MatT<T>& dy,
   MatT<T> din;
   lin_back(p.head.l0, f.in, relu_back(f.pre, dr), grad.head.l0, &din);
   if (daction) *daction = din.rightCols(p.action_in);
-  gnn_backward<T>(p, f.body, din.leftCols(H), grad, dfeature);
+  MatT<T> dm = din.leftCols(H);
+  if (p.pool) {
+    // each pooled value's gradient goes to the graph that gave it
+    for (int g = 0; g < f.body.G; ++g)
+      for (int c = 0; c < H; ++c) dm(f.pool_from[static_cast<size_t>(g) * H + c], c) += din(g, H + c);
+  }
+  gnn_backward<T>(p, f.body, std::move(dm), grad, dfeature);
 }
 
 bool add_goal_edges(const Env& env, const Episode& ep, const SwarmGraph& g, SwarmGraph& out) {

@@ -19,7 +19,10 @@ struct RlNetParams : GnnParams<T>, ParamSet<RlNetParams<T>> {
   int action_in = 0;    // A when the head reads the action (the critic), else 0
   int out = 0;          // outputs per graph
   bool squash = false;  // tanh on the outputs
-  Mlp2P<T> head;        // (hidden + action_in) -> hidden -> out
+  bool pool = false;    // the head also reads the max of h over the graph's group (its state)
+  Mlp2P<T> head;        // (hidden [+ hidden] + action_in) -> hidden -> out
+
+  int head_in() const { return this->hidden * (pool ? 2 : 1) + action_in; }
 
   // the arrays in the flat parameter layout: the body's, then the head's
   template <class P, class F>
@@ -34,12 +37,13 @@ RlNetParams<T> cast_rl_net(const RlNetParams<float>& p);
 
 // random weights (U(+-1/sqrt(fan_in)), as the CAM's)
 RlNetParams<float> make_random_rl_net(int hidden, int layers, int edge_dim, int action_in, int out,
-                                      bool squash, uint64_t seed);
+                                      bool squash, uint64_t seed, bool pool = false);
 
 template <class T>
 struct RlTape {
   GnnTape<T> body;
-  MatT<T> in, pre;  // head input [h, a] (G x (H + action_in)) and hidden pre-activation
+  MatT<T> in, pre;  // head input [h, pool, a] (G x head_in) and hidden pre-activation
+  std::vector<int> pool_from;  // (G x H) with pooling: the graph whose h gave each pooled value
   MatT<T> y;        // (G x out) the outputs (after tanh when squashed)
 };
 

@@ -5,6 +5,7 @@
 // depend on thread count or on how work is split.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace camx {
@@ -45,6 +46,11 @@ class Stream {
   double uniform_double() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   // uniform in [lo, hi)
   float uniform(float lo, float hi) { return lo + (hi - lo) * uniform(); }
+  // standard normal (Box-Muller on two uniforms of 53 bits)
+  double normal() {
+    const double u1 = 1.0 - uniform_double(), u2 = uniform_double();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
   // uniform integer in [0, n), n > 0 (multiply-shift; the bias is below 2^-32 for n < 2^32)
   uint32_t below(uint32_t n) {
     return static_cast<uint32_t>(((next() >> 32) * static_cast<uint64_t>(n)) >> 32);

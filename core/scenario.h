@@ -54,16 +54,16 @@ struct TrainOptions {
   std::optional<uint64_t> seed;
   std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
       buffer, threads, validate_every, validation_scenes, validation_free_scenes, validation_agents,
-      validation_max_steps, plateau_patience, alternate;
+      validation_max_steps, plateau_patience, alternate, warmup;
   std::optional<std::string> validation_setting, method;
   std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
-      lambda, threshold, plateau_factor, min_lr;
+      lambda, threshold, plateau_factor, min_lr, noise;
 
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
     f("env", "the world (camx eval --help lists them)", o.env...);
-    f("method", "what is trained: cam (default), or the learned baseline macbf", o.method...);
+    f("method", "what is trained: cam (default), or a learned baseline: ddpg or macbf", o.method...);
     f("seed", "training seed", o.seed...);
     f("episodes", "training episodes", o.episodes...);
     f("hidden", "hidden width H", o.hidden...);
@@ -101,6 +101,10 @@ struct TrainOptions {
     f("min_lr", "lowest learning rate", o.min_lr...);
     f("alternate", "macbf: episodes updating the barrier, then as many the actor (default 10)",
       o.alternate...);
+    f("noise", "ddpg: std of the Gaussian noise on the actor's exploration (default 0.1)",
+      o.noise...);
+    f("warmup", "ddpg: first episodes exploring with the potential field (default 100)",
+      o.warmup...);
   }
 };
 

@@ -91,6 +91,10 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   // the learned baselines came later: a CAM run's fingerprint does not name its method
   if (c.method != Method::kCam) f.emplace_back("method", method_name(c.method));
   if (c.method == Method::kMacbf) f.emplace_back("alternate", std::to_string(c.alternate));
+  if (c.method == Method::kDdpg) {
+    f.emplace_back("noise", exact_text(c.noise));
+    f.emplace_back("warmup", std::to_string(c.warmup));
+  }
   // recovery labels came later: runs without them keep their fingerprint
   if (c.recovery) f.emplace_back("recovery", "true");
   // so did obstacle-free validation scenes
@@ -238,22 +242,42 @@ CamModel Trainer::best_model() const {
   return m;
 }
 
+EvalConfig validation_config(const TrainConfig& cfg, Method method) {
+  EvalConfig ec;
+  ec.scene = cfg.validation_scene.agents > 0 ? cfg.validation_scene : cfg.scene;
+  ec.policy.method = method;
+  ec.policy.candidates = cfg.candidates;
+  ec.cases = cfg.validation_scenes;
+  ec.seed = Stream(cfg.seed, 0, 0, 0, StreamPurpose::kValidation).next();
+  ec.max_steps = cfg.validation_max_steps;
+  ec.threads = cfg.threads;
+  ec.task = &task_of_setting(ec.scene.setting);
+  return ec;
+}
+
+Validation validation_of(Result<std::vector<EpisodeResult>> results, int episode) {
+  Validation v;
+  v.episode = episode;
+  // training-distribution scenes always exist (their parameters are checked when the config
+  // is read): a scene that cannot be generated counts as unsafe
+  if (!results || results->empty()) {
+    v.unsafe_rate = 1.0;
+    return v;
+  }
+  const double n = static_cast<double>(results->size());
+  for (const EpisodeResult& r : *results) {
+    v.unsafe_rate += (1.0 - r.metrics.safety_rate) / n;
+    v.success_rate += r.metrics.success_rate / n;
+    v.reward += r.metrics.reward / n;
+    v.collisions += static_cast<double>(r.metrics.collisions) / n;
+  }
+  return v;
+}
+
 Validation Trainer::validate() const {
   CamModel m = model_;
   m.threshold = cfg_.threshold;
-  EvalConfig ec;
-  ec.scene = cfg_.validation_scene.agents > 0 ? cfg_.validation_scene : cfg_.scene;
-  ec.policy.method = Method::kCam;
-  ec.policy.candidates = cfg_.candidates;
-  ec.cases = cfg_.validation_scenes;
-  ec.seed = Stream(cfg_.seed, 0, 0, 0, StreamPurpose::kValidation).next();
-  ec.max_steps = cfg_.validation_max_steps;
-  ec.threads = cfg_.threads;
-  ec.task = &task_of_setting(ec.scene.setting);
-  Validation v;
-  v.episode = episode_;
-  // training-distribution scenes always exist (their parameters are checked when the config
-  // is read): a scene that cannot be generated counts as unsafe
+  const EvalConfig ec = validation_config(cfg_, Method::kCam);
   auto results = run_episodes(env_, &m, ec);
   if (results && cfg_.validation_free_scenes > 0) {
     // the first scenes once more, their obstacles removed (the same starts and goals)
@@ -266,16 +290,7 @@ Validation Trainer::validate() const {
     if (more) results->insert(results->end(), more->begin(), more->end());
     else results = more.error();
   }
-  if (!results || results->empty()) {
-    v.unsafe_rate = 1.0;
-    return v;
-  }
-  for (const EpisodeResult& r : *results) {
-    v.unsafe_rate += (1.0 - r.metrics.safety_rate) / static_cast<double>(results->size());
-    v.success_rate += r.metrics.success_rate / static_cast<double>(results->size());
-    v.reward += r.metrics.reward / static_cast<double>(results->size());
-  }
-  return v;
+  return validation_of(std::move(results), episode_);
 }
 
 TrainLogRow Trainer::round() {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/cam_model.h"
+#include "core/engine.h"
 #include "core/env.h"
 #include "core/param_io.h"
 #include "core/policy.h"
@@ -47,6 +48,8 @@ struct TrainConfig {
   int plateau_patience = 2;   // validations without a lower unsafe rate before the lr drops
   double plateau_factor = 0.5, min_lr = 1e-5;
   int alternate = 10;         // MACBF: episodes updating the barrier, then as many the actor
+  double noise = 0.1;         // DDPG: std of the Gaussian exploration noise on the actor
+  int warmup = 100;           // DDPG: first episodes exploring with the potential field
   int threads = 0;
 };
 
@@ -63,6 +66,11 @@ struct Validation {
   bool best = false;        // the best so far: lowest unsafe rate, ties to the higher reward
   double collisions = 0;    // mean (agent, state) pairs in danger per episode
 };
+
+// the engine's config of a validation of `method` on the config's fixed scenes, and its
+// results as a Validation (an error counts as unsafe)
+EvalConfig validation_config(const TrainConfig& cfg, Method method);
+Validation validation_of(Result<std::vector<EpisodeResult>> results, int episode);
 
 // What every trainer's state file holds alike: the format and configuration, the plateau
 // scheduler's memory, the best validation; and the rule that makes a validation the best.

@@ -12,6 +12,7 @@
 
 #include "cli/run/output.h"
 #include "cli/run/single_run.h"
+#include "core/ddpg_train.h"
 #include "core/macbf_train.h"
 #include "core/scenario.h"
 #include "envs/swarm_scene.h"
@@ -58,6 +59,8 @@ void each_train_key(TrainConfig& c, F&& f) {
   f("plateau_factor", c.plateau_factor, 0, 1, true, "a number in (0, 1]");
   f("min_lr", c.min_lr, 0, kInf, false, "a non-negative number");
   f("alternate", c.alternate, 0, kInf, true, "a positive integer");
+  f("noise", c.noise, 0, 10, false, "a number in [0, 10]");
+  f("warmup", c.warmup, 0, kInf, false, "a non-negative integer");
 }
 
 // the options' values moved into cfg, each checked against its range => "" or the message
@@ -121,13 +124,20 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
                  std::to_string(*o.validation_agents)};
   if (o.method) {
     auto m = parse_method(*o.method);
-    if (!m || (*m != Method::kCam && *m != Method::kMacbf))
-      return Error{f + ": key 'method': expected cam or macbf (what is trained), got '" +
+    if (!m || (*m != Method::kCam && !is_baseline(*m)))
+      return Error{f + ": key 'method': expected cam, ddpg or macbf (what is trained), got '" +
                    *o.method + "'"};
     cfg.method = *m;
   }
-  if (o.alternate && cfg.method != Method::kMacbf)
-    return Error{f + ": key 'alternate': applies to method macbf only"};
+  // keys of one method only
+  const std::pair<const char*, bool> only[] = {
+      {"alternate", o.alternate && cfg.method != Method::kMacbf},
+      {"noise", o.noise && cfg.method != Method::kDdpg},
+      {"warmup", o.warmup && cfg.method != Method::kDdpg}};
+  for (const auto& [key, misplaced] : only)
+    if (misplaced)
+      return Error{f + ": key '" + key + "': applies to method " +
+                   (std::string(key) == "alternate" ? "macbf" : "ddpg") + " only"};
   cfg.env = o.env.value_or(kDefaultWorld);
   plan.world = find_world(cfg.env);
   if (!plan.world)
@@ -181,6 +191,11 @@ std::string log_header(const MacbfTrainer&) {
          "val_collisions,val_best\n";
 }
 
+std::string log_header(const DdpgTrainer&) {
+  return "episode,loss_critic,loss_actor,loss,warmup,lr,unsafe_rate,success_rate,return,"
+         "transitions,val_unsafe_rate,val_success_rate,val_reward,val_collisions,val_best\n";
+}
+
 std::string validation_cells(const std::optional<Validation>& v, bool collisions) {
   char line[160];
   if (!v) return collisions ? ",,,,\n" : ",,,\n";
@@ -209,6 +224,14 @@ std::string log_line(const MacbfLogRow& r) {
   return line + validation_cells(r.validation, true);
 }
 
+std::string log_line(const DdpgLogRow& r) {
+  char line[320];
+  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%d,%.3g,%.6f,%.6f,%.4f,%zu,", r.episode,
+                r.loss.critic, r.loss.actor, r.loss.total(), r.warmup ? 1 : 0, r.lr, r.unsafe_rate,
+                r.success_rate, r.reward, r.transitions);
+  return line + validation_cells(r.validation, true);
+}
+
 // the best validation's model and the latest weights, as files
 TensorFile best_file(const Trainer& t) { return cam_model_to_tensors(t.best_model()); }
 TensorFile last_file(const Trainer& t, const TrainConfig& cfg) {
@@ -216,12 +239,13 @@ TensorFile last_file(const Trainer& t, const TrainConfig& cfg) {
   m.threshold = cfg.threshold;
   return cam_model_to_tensors(m);
 }
-TensorFile best_file(const MacbfTrainer& t) { return baseline_model_to_tensors(t.best_model()); }
-TensorFile last_file(const MacbfTrainer& t, const TrainConfig&) {
+TensorFile best_file(const BaselineTrainer& t) { return baseline_model_to_tensors(t.best_model()); }
+TensorFile last_file(const BaselineTrainer& t, const TrainConfig&) {
   return baseline_model_to_tensors(t.model());
 }
 const char* arch_of(const Trainer&) { return "cam-gnn"; }
 const char* arch_of(const MacbfTrainer&) { return "macbf-gnn"; }
+const char* arch_of(const DdpgTrainer&) { return "ddpg-gnn"; }
 
 template <class T>
 RunStatus run_rounds(T& trainer, const TrainPlan& plan, const RunHooks& hooks,
@@ -340,6 +364,10 @@ RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& r
   if (plan.world->single) return run_single_train(plan, hooks, report);
   if (plan.config.method == Method::kMacbf) {
     MacbfTrainer trainer(*plan.world->swarm, plan.config);
+    return run_rounds(trainer, plan, hooks, report);
+  }
+  if (plan.config.method == Method::kDdpg) {
+    DdpgTrainer trainer(*plan.world->swarm, plan.config);
     return run_rounds(trainer, plan, hooks, report);
   }
   Trainer trainer(*plan.world->swarm, plan.config);

@@ -72,15 +72,19 @@ void expect_matches_fd(const std::vector<double>& analytic, const std::vector<do
 
 }  // namespace
 
-// every parameter of the critic (head on [h, a]) and of a squashed actor (head on h, tanh)
+// every parameter of the critic (head on [h, a], and on [h, max of h over the graph's state,
+// a]), of a squashed actor (head on h, tanh) and of a barrier
 TEST(RlNet, ParameterGradientsMatchFiniteDifferences) {
   struct Case {
     int action_in, out;
-    bool squash;
+    bool squash, pool;
   };
-  for (const Case c : {Case{2, 1, false}, Case{0, 2, true}, Case{0, 1, false}}) {
-    const RlNetParams<double> p = cast_rl_net<double>(make_random_rl_net(6, 3, 9, c.action_in, c.out, c.squash, 4));
-    const GraphBatch b = make_goal_batch(9, 2, 5);
+  for (const Case c : {Case{2, 1, false, false}, Case{2, 1, false, true}, Case{0, 2, true, false},
+                       Case{0, 1, false, false}}) {
+    const RlNetParams<double> p =
+        cast_rl_net<double>(make_random_rl_net(6, 3, 9, c.action_in, c.out, c.squash, 4, c.pool));
+    GraphBatch b = make_goal_batch(9, 2, 5);
+    b.group = {0, 2, 5};  // two states of 2 and 3 agents
     const MatT<double> w = weights_like(b.n_graphs, c.out);
     RlNetParams<double> grad = p.zeros_like();
     rl_backward(p, rl_record(p, b), w, grad);
@@ -99,8 +103,10 @@ TEST(RlNet, ParameterGradientsMatchFiniteDifferences) {
 // the critic's action input (the actor's loss -Q(x, pi(x)) flows through it) and the edge
 // features (MACBF's h(x') flows through the next state's edges)
 TEST(RlNet, ActionAndFeatureGradientsMatchFiniteDifferences) {
-  const RlNetParams<double> p = cast_rl_net<double>(make_random_rl_net(6, 3, 9, 2, 1, false, 6));
+  for (bool pool : {false, true}) {
+  const RlNetParams<double> p = cast_rl_net<double>(make_random_rl_net(6, 3, 9, 2, 1, false, 6, pool));
   GraphBatch b = make_goal_batch(9, 2, 7);
+  b.group = {0, 3, 5};
   const MatT<double> w = weights_like(b.n_graphs, 1);
   RlNetParams<double> grad = p.zeros_like();
   MatT<double> da, dx;
@@ -134,6 +140,22 @@ TEST(RlNet, ActionAndFeatureGradientsMatchFiniteDifferences) {
   };
   check(actions, da, "action");
   check(features, dx, "feature");
+  }
+}
+
+// the pooled critic reads its state's other agents and nothing of other states
+TEST(RlNet, ThePooledCriticSeesItsOwnStateOnly) {
+  const RlNetParams<float> p = make_random_rl_net(8, 2, 9, 2, 1, false, 3, true);
+  GraphBatch b = make_goal_batch(9, 2, 13);
+  b.group = {0, 2, 5};
+  const MatT<float> y = rl_forward(p, b);
+  GraphBatch c = b;
+  for (int e = c.offset[4]; e < c.offset[5]; ++e) c.feature[static_cast<size_t>(e) * 9] += 0.7f;
+  const MatT<float> z = rl_forward(p, c);
+  EXPECT_EQ(z(0, 0), y(0, 0));
+  EXPECT_EQ(z(1, 0), y(1, 0));
+  EXPECT_NE(z(2, 0), y(2, 0));  // graph 4 shares the state of graphs 2 and 3
+  EXPECT_NE(z(4, 0), y(4, 0));
 }
 
 // the goal edge is aggregated as a type of its own (per-type max, then the max over types):

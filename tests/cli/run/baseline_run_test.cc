@@ -145,7 +145,8 @@ TEST(BaselineRun, AMacbfRunResumedFromItsCheckpointEndsWithTheUninterruptedRunsB
   EXPECT_NE(test::read_text(dir + "/whole/train_log.csv").find("loss_deriv"), std::string::npos);
   // keys that do not apply, each refused naming the key
   const std::pair<const char*, const char*> bad[] = {
-      {"env: car\nmethod: ddpg\n", "'method'"},
+      {"env: car\nmethod: greedy\n", "'method'"},
+      {"env: car\nmethod: macbf\nnoise: 0.2\n", "'noise'"},
       {"env: car\nmethod: macbf\nrecovery: true\n", "'recovery'"},
       {"env: car\nalternate: 3\n", "'alternate'"},
       {"env: ur5\nmethod: macbf\n", "'method'"},

@@ -1,3 +1,4 @@
+#include "core/ddpg_train.h"
 #include "core/macbf_train.h"
 
 #include <gtest/gtest.h>
@@ -29,6 +30,19 @@ TrainConfig tiny_macbf(int threads) {
   cfg.validation_scenes = 2;
   cfg.validation_max_steps = 25;
   cfg.threads = threads;
+  return cfg;
+}
+
+TrainConfig tiny_ddpg(int threads) {
+  TrainConfig cfg = tiny_macbf(threads);
+  cfg.method = Method::kDdpg;
+  cfg.episodes = 12;
+  cfg.update_every = 4;
+  cfg.updates = 3;
+  cfg.batch = 8;
+  cfg.warmup = 4;
+  cfg.clip = 0.5;
+  cfg.validate_every = 8;
   return cfg;
 }
 
@@ -103,7 +117,7 @@ TEST(MacbfTrain, RestoredStateContinuesExactlyAsAnUninterruptedRun) {
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message.find("alternate"), std::string::npos) << st.error().message;
   TensorFile damaged = first.state();
-  damaged.tensors["danger.agents"].ints.pop_back();
+  damaged.tensors["danger.agents"].ints.pop_back();  // fewer counts than states
   MacbfTrainer d(car, cfg);
   auto sd = d.restore(damaged, "state.safetensors");
   ASSERT_FALSE(sd.ok());
@@ -148,6 +162,71 @@ TEST(MacbfLoss, ChunksGiveTheSameLossAndGradientsForAnyThreadCount) {
   twice.insert(twice.end(), batch.begin(), batch.end());
   EXPECT_NEAR(macbf_loss(car, barrier, actor, twice, nullptr, nullptr, 2).total(), total[0], 1e-6 * total[0]);
   EXPECT_GT(total[0], 0.0);
+}
+
+TEST(DdpgTrain, SameSeedSameModelForAnyThreadCountAndAResumeContinuesExactly) {
+  CarEnv car;
+  std::vector<float> w[2];
+  for (int threads : {1, 2}) {
+    DdpgTrainer tr(car, tiny_ddpg(threads));
+    while (!tr.done()) tr.round();
+    w[threads - 1] = weights(tr.model());
+  }
+  EXPECT_EQ(w[0], w[1]);
+  const TrainConfig cfg = tiny_ddpg(2);
+  DdpgTrainer whole(car, cfg);
+  std::vector<DdpgLogRow> rows;
+  while (!whole.done()) rows.push_back(whole.round());
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_TRUE(rows[0].warmup);
+  EXPECT_FALSE(rows[1].warmup);
+  EXPECT_GT(rows[0].transitions, 0u);
+  EXPECT_TRUE(rows[1].validation.has_value());  // episode 8
+  EXPECT_TRUE(rows[2].validation.has_value());  // the last
+  DdpgTrainer first(car, cfg);
+  first.round();
+  DdpgTrainer resumed(car, cfg);
+  ASSERT_TRUE(resumed.restore(first.state(), "state.safetensors").ok());
+  while (!resumed.done()) resumed.round();
+  EXPECT_EQ(weights(resumed.model()), weights(whole.model()));
+  EXPECT_EQ(resumed.state().metadata, whole.state().metadata);
+  // a MACBF state is not a DDPG one
+  MacbfTrainer macbf(car, tiny_macbf(1));
+  macbf.round();
+  auto st = resumed.restore(macbf.state(), "m.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("m.safetensors"), std::string::npos);
+}
+
+// repeated updates on one batch fit the critic to its (moving, Polyak-averaged) targets: the
+// TD error falls
+TEST(DdpgTrain, UpdatesOnOneBatchLowerTheCriticsError) {
+  CarEnv car;
+  TrainConfig cfg = tiny_ddpg(1);
+  cfg.updates = 0;  // rounds only collect
+  cfg.lr = 1e-2;
+  cfg.clip = 100.0;
+  DdpgTrainer tr(car, cfg);
+  tr.round();
+  TensorFile st = tr.state();
+  // the replay's first states as a batch
+  std::deque<StoredState> replay;
+  struct Probe : DdpgTrainer {
+    using DdpgTrainer::DdpgTrainer;
+    using DdpgTrainer::read_common;
+    using DdpgTrainer::read_states;
+  };
+  Probe probe(car, cfg);
+  ASSERT_TRUE(probe.restore(st, "s").ok());
+  auto staged = probe.read_common(st, "s", "camx-ddpg-state-1");
+  ASSERT_TRUE(staged.ok());
+  ASSERT_TRUE(probe.read_states(st, "s", "replay", car.spec().action_dim + 2, true, *staged, replay).ok());
+  std::vector<const StoredState*> batch;
+  for (size_t i = 0; i < replay.size() && i < 16; ++i) batch.push_back(&replay[i]);
+  const double first = probe.update(batch, 1).critic;
+  double last = first;
+  for (int k = 0; k < 200; ++k) last = probe.update(batch, 1).critic;
+  EXPECT_LT(last, 0.5 * first) << first << " -> " << last;
 }
 
 }  // namespace camx
