@@ -1,5 +1,5 @@
-// `camx plot DIR [--out FIGURE.png]`: a sweep's safety rate and reward versus agents
-// (cli/run/plot_run.h).
+// `camx plot DIR [--out FIGURE.png]`: a sweep's safety rate and reward versus agents, or a
+// training run's curves (cli/run/plot_run.h).
 #include "cli/commands.h"
 #include "cli/flags.h"
 #include "cli/run/plot_run.h"
@@ -8,10 +8,11 @@ namespace camx::cli {
 
 int plot_main(int argc, char** argv) {
   cxxopts::Options opts("camx plot",
-                        "Plot a sweep: safety rate and reward versus agents (or obstacles).");
+                        "Plot a sweep: safety rate and reward versus agents (or obstacles); or a training "
+                        "run: loss, unsafe and success rate versus episodes.");
   opts.positional_help("DIR");
-  opts.add_options()("dir", "a sweep's output directory", cxxopts::value<std::string>())(
-      "out", "PNG file (default DIR/figure.png)", cxxopts::value<std::string>())(
+  opts.add_options()("dir", "a sweep's or a training run's output directory", cxxopts::value<std::string>())(
+      "out", "PNG file (default DIR/figure.png, DIR/training.png)", cxxopts::value<std::string>())(
       "x-axis", "x axis: agents, obstacles, size or density (default: the one that varies)",
       cxxopts::value<std::string>())("width", "image width (default 1600)",
                                      cxxopts::value<std::string>())(

@@ -38,35 +38,111 @@ constexpr Axis kAxes[] = {{"agents", "agents", "agents", true},
                           {"size", "size", "map size", false},
                           {"density", "density", "obstacle density", false}};
 
-}  // namespace
+// a CSV file with a header: its columns by name and its rows, every row as wide as the header
+struct Table {
+  std::map<std::string, size_t> col;
+  std::vector<std::vector<std::string>> rows;
+};
 
-RunStatus run_plot(const PlotRequest& a, std::string& report) {
-  const fs::path csv = fs::path(a.dir) / "summary.csv";
+Result<Table> read_table(const fs::path& csv, std::initializer_list<const char*> need) {
   std::ifstream in(csv);
-  if (!in)
-    return bad_input("cannot read " + csv.string() +
-                     " (a directory written by `camx sweep` was expected)");
-  if (Status st = render::check_figure_size(a.width, a.height); !st)
-    return bad_input(st.error().message);
+  if (!in) return Error{"cannot read " + csv.string()};
   std::string line;
   std::getline(in, line);
   const std::vector<std::string> header = split(line);
-  std::map<std::string, size_t> col;
-  for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  for (const char* need :
-       {"method", "model", "agents", "min_obstacles", "size", "density", "safety_rate_mean",
-        "safety_rate_std", "reward_mean", "reward_std", "episodes"})
-    if (!col.count(need)) return bad_input(csv.string() + ":1: column '" + need + "' is missing");
-  std::vector<std::vector<std::string>> rows;
+  Table t;
+  for (size_t i = 0; i < header.size(); ++i) t.col[header[i]] = i;
+  for (const char* n : need)
+    if (!t.col.count(n)) return Error{csv.string() + ":1: column '" + n + "' is missing"};
   for (int ln = 2; std::getline(in, line); ++ln) {
     if (line.empty()) continue;
-    rows.push_back(split(line));
-    if (rows.back().size() != header.size())
-      return bad_input(csv.string() + ":" + std::to_string(ln) + ": " +
-                       std::to_string(rows.back().size()) + " fields, the header has " +
-                       std::to_string(header.size()));
+    t.rows.push_back(split(line));
+    if (t.rows.back().size() != header.size())
+      return Error{csv.string() + ":" + std::to_string(ln) + ": " +
+                   std::to_string(t.rows.back().size()) + " fields, the header has " +
+                   std::to_string(header.size())};
   }
-  if (rows.empty()) return bad_input(csv.string() + " has no rows yet (run the sweep first)");
+  if (t.rows.empty()) return Error{csv.string() + " has no rows yet"};
+  return t;
+}
+
+Status write_figure(const render::Figure& fig, const PlotRequest& a, const std::string& out) {
+  auto ren = render::Renderer::create(a.width, a.height, 4);
+  if (!ren) return ren.error();
+  render::Scene scene(a.width, a.height);
+  render::plot_scene(fig, **ren, scene);
+  render::Image img;
+  (*ren)->render(scene, img);
+  return render::write_png(img, out);
+}
+
+// a training run's curves (train_log.csv of any trainer): loss, unsafe rate and success rate
+// versus episodes, of the training episodes and of the validations
+RunStatus plot_training(const PlotRequest& a, std::string& report) {
+  const fs::path csv = fs::path(a.dir) / "train_log.csv";
+  auto t = read_table(csv, {"episode", "loss", "unsafe_rate", "success_rate", "val_unsafe_rate",
+                            "val_success_rate"});
+  if (!t) return bad_input(t.error().message);
+  struct Curve {
+    const char* ylabel;
+    const char* train;
+    const char* val;
+  };
+  const Curve curves[] = {{"loss", "loss", nullptr},
+                          {"unsafe rate", "unsafe_rate", "val_unsafe_rate"},
+                          {"success rate", "success_rate", "val_success_rate"}};
+  render::Figure fig;
+  fig.title = a.dir + ": training episodes (each logged round) and validations";
+  int validations = 0;
+  for (const Curve& c : curves) {
+    render::Panel p;
+    p.xlabel = "episodes";
+    p.ylabel = c.ylabel;
+    render::Series tr{"training episodes", {}, {}, {}}, va{"validation", {}, {}, {}};
+    for (const auto& r : t->rows) {
+      try {
+        const double x = std::stod(r[t->col["episode"]]);
+        tr.x.push_back(x);
+        tr.y.push_back(std::stod(r[t->col[c.train]]));
+        tr.err.push_back(0);
+        if (c.val && !r[t->col[c.val]].empty()) {
+          va.x.push_back(x);
+          va.y.push_back(std::stod(r[t->col[c.val]]));
+          va.err.push_back(0);
+        }
+      } catch (const std::exception&) {
+        return bad_input(csv.string() + ": a row holds a field that is not a number");
+      }
+    }
+    validations = std::max(validations, static_cast<int>(va.x.size()));
+    p.series.push_back(tr);
+    if (c.val) p.series.push_back(va);
+    fig.panels.push_back(p);
+  }
+  const std::string out = a.out.value_or((fs::path(a.dir) / "training.png").string());
+  if (Status st = write_figure(fig, a, out); !st) return failed(st.error().message);
+  report = "wrote " + out + " (" + std::to_string(t->rows.size()) + " rounds, " +
+           std::to_string(validations) + " validations)\n";
+  return {};
+}
+
+}  // namespace
+
+RunStatus run_plot(const PlotRequest& a, std::string& report) {
+  if (Status st = render::check_figure_size(a.width, a.height); !st)
+    return bad_input(st.error().message);
+  const fs::path csv = fs::path(a.dir) / "summary.csv";
+  if (!fs::exists(csv) && fs::exists(fs::path(a.dir) / "train_log.csv"))
+    return plot_training(a, report);
+  if (!fs::exists(csv))
+    return bad_input("cannot read " + csv.string() +
+                     " (a directory written by `camx sweep` or `camx train` was expected)");
+  auto table = read_table(csv, {"method", "model", "agents", "min_obstacles", "size", "density",
+                                "safety_rate_mean", "safety_rate_std", "reward_mean",
+                                "reward_std", "episodes"});
+  if (!table) return bad_input(table.error().message + " (run the sweep first)");
+  std::map<std::string, size_t>& col = table->col;
+  const std::vector<std::vector<std::string>>& rows = table->rows;
 
   // the x axis: the one asked for, else the first that varies
   const Axis* x = nullptr;
@@ -149,14 +225,8 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   }
   fig.panels = {ps, pr};
 
-  auto ren = render::Renderer::create(a.width, a.height, 4);
-  if (!ren) return bad_input(ren.error().message);
-  render::Scene scene(a.width, a.height);
-  render::plot_scene(fig, **ren, scene);
-  render::Image img;
-  (*ren)->render(scene, img);
   const std::string out = a.out.value_or((fs::path(a.dir) / "figure.png").string());
-  if (Status st = render::write_png(img, out); !st) return failed(st.error().message);
+  if (Status st = write_figure(fig, a, out); !st) return failed(st.error().message);
   char text[512];
   std::snprintf(text, sizeof text, "wrote %s (%zu series, x = %s)\n", out.c_str(), order.size(),
                 x->key);

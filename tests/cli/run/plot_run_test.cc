@@ -53,4 +53,27 @@ TEST(PlotRun, ABrokenSummaryIsRefusedNamingTheFileAndLine) {
   EXPECT_NE(run_plot(r, report).message.find("--width/--height"), std::string::npos);
 }
 
+TEST(PlotRun, ATrainingLogBecomesItsCurves) {
+  const std::string dir = test::temp_dir("plot-train");
+  const char* head =
+      "episode,loss_critic,loss_actor,loss,warmup,lr,unsafe_rate,success_rate,return,"
+      "transitions,val_unsafe_rate,val_success_rate,val_reward,val_collisions,val_best\n";
+  std::ofstream(dir + "/train_log.csv") << head << "10,1,1,2,1,0.0003,0.3,0.5,4,100,,,,,\n"
+                                        << "20,1,1,1.5,0,0.0003,0.2,0.6,5,200,0.1,0.7,3,20,1\n"
+                                        << "30,1,1,1.2,0,0.0003,0.1,0.8,6,300,,,,,\n";
+  PlotRequest r;
+  r.dir = dir;
+  r.width = 600;
+  r.height = 300;
+  std::string report;
+  const RunStatus st = run_plot(r, report);
+  ASSERT_TRUE(st.ok()) << st.message;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/training.png"));
+  EXPECT_NE(report.find("3 rounds, 1 validations"), std::string::npos) << report;
+  std::ofstream(dir + "/train_log.csv") << head << "10,1,1,x,1,0.0003,0.3,0.5,4,100,,,,,\n";
+  const RunStatus bad = run_plot(r, report);
+  EXPECT_EQ(bad.code, kBadInput);
+  EXPECT_NE(bad.message.find("train_log.csv"), std::string::npos) << bad.message;
+}
+
 }  // namespace camx::run
