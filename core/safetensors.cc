@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/input_file.h"
+
 namespace camx {
 
 static_assert(std::endian::native == std::endian::little, "camx assumes a little-endian host");
@@ -36,6 +38,7 @@ int64_t Tensor::numel() const {
 }
 
 Result<TensorFile> read_safetensors(const std::string& path) {
+  if (auto st = check_input_file(path, "model file", kMaxModelBytes); !st) return st.error();
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(path, std::string("cannot open model file: ") + std::strerror(errno));
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

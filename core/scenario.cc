@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/input_file.h"
+
 namespace camx {
 
 namespace {
@@ -85,6 +87,7 @@ std::string nearest_key(const std::string& key, const std::vector<std::string>& 
 
 template <class Options>
 Result<Options> read_options(const std::string& path, const char* what) {
+  if (auto st = check_input_file(path, what, kMaxConfigBytes); !st) return st.error();
   std::ifstream probe(path);
   if (!probe) return Error{path + ": cannot open " + what};
   YAML::Node root;

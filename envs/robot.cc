@@ -10,6 +10,8 @@
 #include <mutex>
 #include <urdf_parser/urdf_parser.h>
 
+#include "core/input_file.h"
+
 namespace camx {
 
 namespace {
@@ -58,6 +60,7 @@ Result<std::string> resolve_mesh(const std::string& urdf_path, const std::string
 
 Result<std::shared_ptr<const MeshData>> read_mesh(const std::string& path,
                                                   const Eigen::Vector3d& scale) {
+  if (auto st = check_input_file(path, "mesh", kMaxMeshBytes); !st) return st.error();
   Assimp::Importer imp;
   const aiScene* s = imp.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                             aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices);
@@ -155,6 +158,7 @@ void Robot::link_poses(const Eigen::Isometry3d& base, const double* q, Eigen::Is
 Result<Robot> load_robot(const std::string& path, const std::vector<std::string>& package_paths,
                          int dof, std::vector<std::string>* warnings) {
   if (!fs::exists(path)) return Error{path + ": no such robot description"};
+  if (auto st = check_input_file(path, "robot description", kMaxRobotBytes); !st) return st.error();
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
   {

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/input_file.h"
+
 namespace camx::render {
 
 using nlohmann::json;
@@ -111,6 +113,7 @@ struct Reader {
 }  // namespace
 
 Result<TraceFile> read_trace(const std::string& path) {
+  if (auto st = check_input_file(path, "trace", kMaxTraceBytes); !st) return st.error();
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{"cannot read trace " + path};
   std::stringstream ss;

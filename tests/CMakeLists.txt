@@ -18,6 +18,7 @@ add_executable(camx_tests
   core/ddpg_test.cc
   core/macbf_test.cc
   core/baseline_model_test.cc
+  core/input_file_test.cc
   core/baseline_train_test.cc
   core/train_loss_test.cc
   core/replay_test.cc

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/input_file.h"
 #include "render/plot.h"
 
 namespace camx::run {
@@ -45,6 +46,7 @@ struct Table {
 };
 
 Result<Table> read_table(const fs::path& csv, std::initializer_list<const char*> need) {
+  if (auto st = check_input_file(csv.string(), "table", kMaxTableBytes); !st) return st.error();
   std::ifstream in(csv);
   if (!in) return Error{"cannot read " + csv.string()};
   std::string line;

@@ -12,6 +12,7 @@
 
 #include "cli/run/output.h"
 #include "core/cam_model.h"
+#include "core/input_file.h"
 #include "core/scenario.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
@@ -378,6 +379,7 @@ const std::vector<std::string>& sweep_keys() {
 }
 
 Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
+  if (auto st = check_input_file(path, "sweep file", kMaxConfigBytes); !st) return st.error();
   if (!std::ifstream(path)) return Error{path + ": cannot open sweep file"};
   YAML::Node root;
   try {

@@ -87,7 +87,7 @@ TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
   expect_refused("eval --env plane --method greedy" + out, "unknown env 'plane'");
   expect_refused("eval --method magic" + out, "unknown method 'magic'");
   expect_refused("eval --setting windy --method greedy" + out, "unknown setting 'windy'");
-  expect_refused("eval --model " + dir + "/none.safetensors" + out, "cannot open model file");
+  expect_refused("eval --model " + dir + "/none.safetensors" + out, "cannot read the model file: No such file");
   expect_refused("eval --model " + small_model(dir, "drone") + out, "trained for env 'drone'");
   expect_refused("eval --method greedy --out /proc/camx-cannot-write", "cannot write to the output directory");
   expect_refused("eval --method greedy --threshold 0.1" + out, "--threshold applies to the CAM methods");

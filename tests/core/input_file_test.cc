@@ -1,0 +1,50 @@
+#include "core/input_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <fstream>
+
+#include "core/safetensors.h"
+#include "core/scenario.h"
+#include "envs/robot.h"
+#include "render/trace_file.h"
+#include "test_util.h"
+
+namespace camx {
+
+TEST(InputFile, SpecialFilesAndOversizedFilesAreRefusedByKindNamingThePath) {
+  const std::string dir = test::temp_dir("input-file");
+  const std::string fifo = dir + "/pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::ofstream(dir + "/small") << "abc";
+  auto says = [](const Status& st, const std::string& words) {
+    return !st.ok() && st.error().message.find(words) != std::string::npos;
+  };
+  EXPECT_TRUE(check_input_file(dir + "/small", "x", 3).ok());
+  EXPECT_TRUE(says(check_input_file(dir + "/small", "x", 2), "more than the 2 bytes"));
+  EXPECT_TRUE(says(check_input_file(dir, "model file", 10), dir + ": the model file is a directory"));
+  EXPECT_TRUE(says(check_input_file("/dev/zero", "model file", 10), "a character device"));
+  EXPECT_TRUE(says(check_input_file(fifo, "trace", 10), "a FIFO"));
+  EXPECT_TRUE(says(check_input_file(dir + "/none", "trace", 10), "No such file"));
+  // every reader asks first: none blocks on the FIFO, reads /dev/zero forever or aborts on a
+  // directory
+  for (const std::string& p : {dir, fifo, std::string("/dev/zero")}) {
+    auto m = read_safetensors(p);
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.error().message.find("not a regular file"), std::string::npos) << m.error().message;
+    auto s = read_scenario(p);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("not a regular file"), std::string::npos) << s.error().message;
+    auto t = read_train_config(p);
+    ASSERT_FALSE(t.ok());
+    auto tr = render::read_trace(p);
+    ASSERT_FALSE(tr.ok());
+    EXPECT_NE(tr.error().message.find("not a regular file"), std::string::npos) << tr.error().message;
+    auto r = load_robot(p, {}, 6, nullptr);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("not a regular file"), std::string::npos) << r.error().message;
+  }
+}
+
+}  // namespace camx
