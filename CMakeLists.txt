@@ -95,7 +95,7 @@ find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
 target_include_directories(camx_envs PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(camx_envs PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(camx_envs PUBLIC camx_core PRIVATE ${urdfdom_LIBRARIES} fcl assimp::assimp)
+target_link_libraries(camx_envs PUBLIC camx_core PRIVATE ${urdfdom_LIBRARIES} tinyxml fcl assimp::assimp)
 
 # render: off-screen GL (OSMesa, no libGL), fonts, PNG and MP4 writers, views
 find_package(PkgConfig REQUIRED)

@@ -5,9 +5,12 @@
 
 #include <assimp/Importer.hpp>
 #include <console_bridge/console.h>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "core/input_file.h"
@@ -17,6 +20,90 @@ namespace camx {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The nesting depth of an XML text, without recursion (the XML parsers recurse per element and
+// overflow the stack on deeply nested input): elements opened and not closed, skipping
+// comments, CDATA, declarations, processing instructions and quoted attribute values.
+int xml_depth(const std::string& t) {
+  int depth = 0, deepest = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i] != '<') continue;
+    auto skip_to = [&](const char* end) {
+      const size_t at = t.find(end, i);
+      i = at == std::string::npos ? t.size() : at + std::strlen(end) - 1;
+    };
+    if (t.compare(i, 4, "<!--") == 0) {
+      skip_to("-->");
+    } else if (t.compare(i, 9, "<![CDATA[") == 0) {
+      skip_to("]]>");
+    } else if (t.compare(i, 2, "<?") == 0) {
+      skip_to("?>");
+    } else if (t.compare(i, 2, "<!") == 0) {
+      skip_to(">");
+    } else if (t.compare(i, 2, "</") == 0) {
+      --depth;
+      skip_to(">");
+    } else {
+      // an opening tag: to its '>' outside quotes; "/>" closes it at once
+      char quote = 0;
+      size_t j = i + 1;
+      for (; j < t.size(); ++j) {
+        if (quote) {
+          if (t[j] == quote) quote = 0;
+        } else if (t[j] == '"' || t[j] == '\'') {
+          quote = t[j];
+        } else if (t[j] == '>') {
+          break;
+        }
+      }
+      const bool empty = j < t.size() && j > i + 1 && t[j - 1] == '/';
+      if (!empty) deepest = std::max(deepest, ++depth);
+      i = j;
+    }
+  }
+  return deepest;
+}
+
+// The joints of a URDF must form a tree of its links (urdfdom itself loops forever on a joint
+// whose parent is its child): every joint names a parent and a child link, no link is the child
+// of two joints, and following parents from any link ends at a root.
+Status check_joint_tree(const std::string& text, const std::string& path) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  if (doc.Error())
+    return Error{path + ": not a valid URDF robot description (XML error at line " +
+                 std::to_string(doc.ErrorRow()) + ": " + doc.ErrorDesc() + ")"};
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return Error{path + ": not a valid URDF robot description (no <robot> element)"};
+  std::map<std::string, std::string> parent_of, joint_of;  // child link => parent link, joint
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    const std::string jn = name ? name : "(unnamed)";
+    const TiXmlElement* pe = j->FirstChildElement("parent");
+    const TiXmlElement* ce = j->FirstChildElement("child");
+    const char* parent = pe ? pe->Attribute("link") : nullptr;
+    const char* child = ce ? ce->Attribute("link") : nullptr;
+    if (!parent || !child)
+      return Error{path + ": joint '" + jn + "' needs <parent link=...> and <child link=...>"};
+    if (std::string(parent) == child)
+      return Error{path + ": joint '" + jn + "': link '" + child + "' is its own parent"};
+    if (auto it = joint_of.find(child); it != joint_of.end())
+      return Error{path + ": link '" + child + "' is the child of joints '" + it->second +
+                   "' and '" + jn + "' (the joints must form a tree)"};
+    parent_of[child] = parent;
+    joint_of[child] = jn;
+  }
+  for (const auto& [link, up] : parent_of) {
+    std::string at = link;
+    for (size_t steps = 0; parent_of.count(at); ++steps) {
+      if (steps > parent_of.size())
+        return Error{path + ": the joints form a loop through link '" + link + "' (joint '" +
+                     joint_of.at(link) + "'); they must form a tree"};
+      at = parent_of.at(at);
+    }
+  }
+  return Ok{};
+}
 
 // urdfdom reports through console_bridge: collect its messages for our error instead of
 // letting them go to the terminal
@@ -159,6 +246,17 @@ Result<Robot> load_robot(const std::string& path, const std::vector<std::string>
                          int dof, std::vector<std::string>* warnings) {
   if (!fs::exists(path)) return Error{path + ": no such robot description"};
   if (auto st = check_input_file(path, "robot description", kMaxRobotBytes); !st) return st.error();
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) return Error{path + ": cannot read the robot description"};
+  }
+  constexpr int kMaxXmlDepth = 64;  // a URDF needs 4
+  if (const int d = xml_depth(text); d > kMaxXmlDepth)
+    return Error{path + ": elements nested " + std::to_string(d) + " deep, more than the " +
+                 std::to_string(kMaxXmlDepth) + " a robot description may nest"};
+  if (auto st = check_joint_tree(text, path); !st) return st.error();
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
   {
@@ -167,7 +265,7 @@ Result<Robot> load_robot(const std::string& path, const std::vector<std::string>
     std::lock_guard<std::mutex> lock(mu);
     Collect collect;
     console_bridge::useOutputHandler(&collect);
-    model = urdf::parseURDFFile(path);
+    model = urdf::parseURDF(text);
     console_bridge::restorePreviousOutputHandler();
     messages = collect.messages;
   }

@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libtbb-dev libcxxopts-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libpng-dev libosmesa6-dev libassimp-dev liburdfdom-dev libfcl-dev
+  libpng-dev libosmesa6-dev libassimp-dev liburdfdom-dev libtinyxml-dev libfcl-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libfreetype-dev fonts-dejavu-core
 )

@@ -145,6 +145,27 @@ TEST(Robot, BadDescriptionsAreErrorsNamingTheFileAndElement) {
   const std::string junk = write(dir + "/junk.urdf", "<robot name=\"x\"><link name=\"a\"></robot");
   EXPECT_NE(err(load_robot(junk, {}, 5)).find(junk + ": not a valid URDF"), std::string::npos);
   EXPECT_NE(err(load_robot(dir + "/none.urdf", {}, 5)).find("none.urdf: no such"), std::string::npos);
+  // joints that do not form a tree, and nesting that would overflow the parser's stack, are
+  // refused before the parser sees them (it loops forever on a self-parented joint)
+  const std::string limit = "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
+  auto j = [&](const char* name, const char* parent, const char* child) {
+    return std::string("<joint name=\"") + name + "\" type=\"revolute\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child + "\"/><axis xyz=\"0 0 1\"/>" + limit + "</joint>";
+  };
+  const std::string links = "<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>";
+  const std::pair<std::string, std::string> trees[] = {
+      {j("j1", "a", "b") + j("j2", "b", "a"), "the joints form a loop"},
+      {j("j1", "a", "b") + j("j2", "b", "b"), "joint 'j2': link 'b' is its own parent"},
+      {j("j1", "a", "c") + j("j2", "b", "c"), "link 'c' is the child of joints 'j1' and 'j2'"}};
+  for (const auto& [joints, words] : trees) {
+    const std::string f = write(dir + "/tree.urdf", "<robot name=\"x\">" + links + joints + "</robot>");
+    EXPECT_NE(err(load_robot(f, {}, 2)).find(words), std::string::npos) << err(load_robot(f, {}, 2));
+  }
+  std::string deep = "<robot name=\"x\">";
+  for (int k = 0; k < 100000; ++k) deep += "<a>";
+  for (int k = 0; k < 100000; ++k) deep += "</a>";
+  const std::string df = write(dir + "/deep.urdf", deep + "</robot>");
+  EXPECT_NE(err(load_robot(df, {}, 2)).find("nested 100001 deep"), std::string::npos) << err(load_robot(df, {}, 2));
   std::string chain = "<link name=\"l0\"/>";
   for (int k = 1; k <= 5; ++k) {
     chain += joint(nm("j", k), k == 3 ? "prismatic" : "revolute",
