@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "core/input_file.h"
+#include "core/yaml_keys.h"
 
 namespace camx {
 
@@ -85,6 +87,20 @@ std::string nearest_key(const std::string& key, const std::vector<std::string>& 
   return best_d <= std::max<size_t>(2, key.size() / 3) ? best : "";
 }
 
+Status check_unique_keys(const std::string& path, const YAML::Node& map) {
+  if (!map.IsMap()) return Ok{};
+  std::map<std::string, int> seen;
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar()) continue;
+    const std::string key = kv.first.Scalar();
+    auto [it, fresh] = seen.emplace(key, kv.first.Mark().line + 1);
+    if (!fresh)
+      return Error{where(path, kv.first.Mark()) + ": key '" + key + "' is given twice (first at line " +
+                   std::to_string(it->second) + ")"};
+  }
+  return Ok{};
+}
+
 template <class Options>
 Result<Options> read_options(const std::string& path, const char* what) {
   if (auto st = check_input_file(path, what, kMaxConfigBytes); !st) return st.error();
@@ -99,6 +115,7 @@ Result<Options> read_options(const std::string& path, const char* what) {
     return Error{path + ": " + e.what()};
   }
   if (!root.IsMap()) return Error{path + ": expected a mapping of keys at the top level"};
+  if (auto st = check_unique_keys(path, root); !st) return st.error();
   Options s;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();

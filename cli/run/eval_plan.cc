@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "cli/run/output.h"
 #include "core/policy.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
@@ -57,6 +58,9 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
     return st.error();
   if (o.obstacles && !d.obstacle_count)
     return Error{"--obstacles applies to the static setting only"};
+  if (o.obstacles && *o.obstacles < 0)
+    return Error{"--obstacles must be >= 0 (the least number of obstacles), got " +
+                 std::to_string(*o.obstacles)};
   plan.video_case = o.video_case.value_or(0);
   if (plan.video_case < 0 || plan.video_case >= cfg.cases)
     return Error{"--video-case must be in [0, " + std::to_string(cfg.cases - 1) +
@@ -124,6 +128,11 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   plan.out = o.out.value_or("runs/eval-" + spec0.name + "-" + s.setting + "-" +
                             std::to_string(cfg.scene.agents));
   plan.video = o.video.value_or("");
+  if (const std::string e = output_is_input("--video", plan.video,
+                                            {{"model", s.model},
+                                             {"robot description", o.urdf.value_or("")}});
+      !e.empty())
+    return Error{e};
   return s;
 }
 
@@ -210,6 +219,10 @@ Result<EvalPlan> plan_eval(const EvalRequest& a) {
     if (!p) return p.error();
     plan.swarm = std::move(*p);
   }
+  if (const std::string e =
+          output_is_input("--video", plan.video, {{"scenario", a.scenario.value_or("")}});
+      !e.empty())
+    return Error{e};
   return plan;
 }
 

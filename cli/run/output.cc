@@ -86,4 +86,17 @@ bool writable_directory(const std::string& dir, std::string& err) {
   return true;
 }
 
+std::string output_is_input(const std::string& flag, const std::string& output,
+                            const std::vector<std::pair<std::string, std::string>>& inputs) {
+  if (output.empty()) return "";
+  for (const auto& [what, path] : inputs) {
+    if (path.empty()) continue;
+    std::error_code ec;
+    if (fs::equivalent(output, path, ec) && !ec)
+      return flag + " " + output + " is the same file as the input " + what + " " + path +
+             "; writing it would destroy the input (choose another output)";
+  }
+  return "";
+}
+
 }  // namespace camx::run

@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace camx::run {
 
@@ -21,6 +23,12 @@ std::string human_time(double seconds);
 
 // "%.6f"
 std::string fmt6(double v);
+
+// An output that is one of the run's inputs (the same file by identity, however spelled: a
+// link, a relative path) would destroy it: the message naming both, else "".
+// inputs: (what, path) pairs, e.g. {"--model", "m.safetensors"}; empty paths are skipped.
+std::string output_is_input(const std::string& flag, const std::string& output,
+                            const std::vector<std::pair<std::string, std::string>>& inputs);
 
 // a directory for outputs exists and takes files, else the message naming it
 bool writable_directory(const std::string& dir, std::string& err);

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cli/run/eval_run.h"
+#include "cli/run/output.h"
 #include "envs/registry.h"
 
 namespace camx::run {
@@ -15,6 +16,10 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
   render::FrameOptions o = a.options;
   if (Status st = render::check_frame_options(o); !st) return bad_input(st.error().message);
   if (!std::filesystem::exists(a.input)) return bad_input(a.input + " does not exist");
+  if (const std::string e = output_is_input("--video", a.video.value_or(""),
+                                            {{"trace", a.input}, {"robot description", a.urdf.value_or("")}});
+      !e.empty())
+    return bad_input(e);
 
   if (a.package_path && !a.urdf) return bad_input("--package-path needs --urdf");
   const std::string ext = std::filesystem::path(a.input).extension().string();

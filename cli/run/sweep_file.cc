@@ -13,6 +13,7 @@
 #include "cli/run/output.h"
 #include "core/cam_model.h"
 #include "core/input_file.h"
+#include "core/yaml_keys.h"
 #include "core/scenario.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
@@ -396,6 +397,8 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   for (const auto& kv : root) {
     if (auto st = r.unknown(kv.first, kTopKeys); !st) return st.error();
   }
+  for (const YAML::Node& m : {root, root["grid"], root["models"]})
+    if (auto st = check_unique_keys(path, m); !st) return st.error();
   if (Status st = read_scalars(r, root, s); !st) return st.error();
   const Env& env = *find_env(s.env);
   std::vector<YAML::Node> model_nodes;

@@ -47,4 +47,18 @@ TEST(InputFile, SpecialFilesAndOversizedFilesAreRefusedByKindNamingThePath) {
   }
 }
 
+TEST(InputFile, AKeyGivenTwiceIsRefusedWithBothLines) {
+  const std::string dir = test::temp_dir("dup-keys");
+  std::ofstream(dir + "/s.yaml") << "env: car\ncases: 1\nagents: 4\ncases: 2\n";
+  auto s = read_scenario(dir + "/s.yaml");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("s.yaml:4:1: key 'cases' is given twice (first at line 2)"),
+            std::string::npos)
+      << s.error().message;
+  std::ofstream(dir + "/t.yaml") << "env: car\nlr: 0.1\nlr: 0.2\n";
+  auto t = read_train_config(dir + "/t.yaml");
+  ASSERT_FALSE(t.ok());
+  EXPECT_NE(t.error().message.find("key 'lr' is given twice"), std::string::npos);
+}
+
 }  // namespace camx

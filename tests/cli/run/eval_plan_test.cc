@@ -118,6 +118,15 @@ TEST(EvalPlan, RefusalsNameWhatIsWrong) {
   EvalRequest cases = request("car", "car.safetensors");
   cases.flags.cases = 0;
   EXPECT_NE(refusal(cases).find("--cases"), std::string::npos);
+  EvalRequest negative = request("car", "car.safetensors");
+  negative.flags.setting = "static";
+  negative.flags.obstacles = -1;
+  EXPECT_NE(refusal(negative).find("--obstacles must be >= 0"), std::string::npos);
+  // an output that is an input, however spelled
+  EvalRequest onto = request("car", "car.safetensors");
+  onto.flags.video = kModels + "../models/car.safetensors";
+  EXPECT_NE(refusal(onto).find("is the same file as the input model"), std::string::npos)
+      << refusal(onto);
   EvalRequest crowd = request("car", "car.safetensors");
   crowd.flags.setting = "chase";
   crowd.flags.size = 2;

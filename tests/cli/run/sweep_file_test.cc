@@ -70,4 +70,15 @@ TEST(SweepFile, AnErrorAboutAKeyTheFileLeavesOutNamesTheFile) {
   EXPECT_EQ(s.error().message.rfind(dir + "/s.yaml: key 'methods'", 0), 0u) << s.error().message;
 }
 
+TEST(SweepFile, AKeyGivenTwiceAnywhereIsRefused) {
+  const std::string dir = test::temp_dir("sweep-dup");
+  for (const std::string& body : {std::string("cases: 2\ncases: 3\n"),
+                                 std::string("grid:\n  obstacles: [0]\n  obstacles: [1]\n")}) {
+    std::ofstream(dir + "/d.yaml") << "env: car\nsetting: static\nmethods: [greedy]\n" << body;
+    auto spec = read_sweep(dir + "/d.yaml");
+    ASSERT_FALSE(spec.ok()) << body;
+    EXPECT_NE(spec.error().message.find("is given twice"), std::string::npos) << spec.error().message;
+  }
+}
+
 }  // namespace camx::run
