@@ -19,11 +19,13 @@ namespace {
 
 const std::string kCamx = CAMX_BINARY;
 
+// a small config with `extra` keys (an `updates:` there replaces the default 2)
 std::string write_config(const std::string& dir, const std::string& extra) {
   const std::string path = dir + "/train.yaml";
+  const bool updates = extra.find("updates:") != std::string::npos;
   std::ofstream(path) << "env: car\nseed: 3\nepisodes: 8\nhidden: 16\nlayers: 3\nmax_steps: 50\n"
-                         "candidates: 100\nupdate_every: 4\nupdates: 2\nbatch: 16\n"
-                      << extra;
+                         "candidates: 100\nupdate_every: 4\n"
+                      << (updates ? "" : "updates: 2\n") << "batch: 16\n" << extra;
   return path;
 }
 

@@ -106,7 +106,7 @@ TEST(Safetensors, ShortAndLyingHeadersAreRefused) {
   {
     auto r = read_safetensors(dir + "/missing.safetensors");
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.error().message.find("cannot open"), std::string::npos);
+    EXPECT_NE(r.error().message.find("cannot read the model file"), std::string::npos);
   }
 }
 

@@ -55,7 +55,7 @@ TEST(Scenario, WrongTypesAndSyntaxErrorsAreReportedWithTheirPlace) {
   EXPECT_NE(u.error().message.find("key 'seed'"), std::string::npos) << u.error().message;
   auto v = read_scenario("/nonexistent/s.yaml");
   ASSERT_FALSE(v.ok());
-  EXPECT_NE(v.error().message.find("cannot open"), std::string::npos);
+  EXPECT_NE(v.error().message.find("cannot read the scenario file"), std::string::npos);
 }
 
 TEST(Scenario, ShippedScenariosParse) {
