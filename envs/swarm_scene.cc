@@ -155,6 +155,12 @@ Status validate_scene_params(const SceneParams& p) {
     return Error{"agents must be a positive integer, got " + std::to_string(p.agents)};
   if (p.size <= 0)
     return Error{"map size must be a positive integer, got " + std::to_string(p.size)};
+  if (p.agents > kMaxAgents)
+    return Error{"agents must be at most " + std::to_string(kMaxAgents) + ", got " +
+                 std::to_string(p.agents)};
+  if (p.size > kMaxMapSide)
+    return Error{"map size must be at most " + std::to_string(kMaxMapSide) + " cells a side, got " +
+                 std::to_string(p.size)};
   if (static_cast<int64_t>(p.size) * p.size < p.agents) {
     return Error{"a " + std::to_string(p.size) + "x" + std::to_string(p.size) + " map has " +
                  std::to_string(p.size * p.size) + " cells, too few for " +
@@ -163,6 +169,11 @@ Status validate_scene_params(const SceneParams& p) {
   if (!(p.density >= 0.0) || p.density > 1000.0) {
     return Error{"obstacle density must be in [0, 1000], got " + std::to_string(p.density)};
   }
+  if (p.density * p.size * p.size > kMaxObstacleCandidates)
+    return Error{"density " + std::to_string(p.density) + " on a " + std::to_string(p.size) +
+                 "-cell side draws " + std::to_string(static_cast<int64_t>(p.density * p.size * p.size)) +
+                 " obstacle candidates, more than the " + std::to_string(kMaxObstacleCandidates) +
+                 " a scene may draw"};
   if (p.min_dist < 0) return Error{"min goal distance must be >= 0"};
   if (p.max_dist >= 0 && p.max_dist < p.min_dist)
     return Error{"max goal distance is below the min"};

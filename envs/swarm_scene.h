@@ -40,6 +40,11 @@ class SwarmEnv : public Env {
   static void swarm_spec(EnvSpec& spec);
 };
 
+// the documented maxima of a swarm scene (the memory of a scene grows with each)
+inline constexpr int kMaxAgents = 100000;
+inline constexpr int kMaxMapSide = 4096;
+inline constexpr int64_t kMaxObstacleCandidates = 20000000;
+
 // Checks params against the map (agents fit, sizes positive) before any scene is drawn.
 Status validate_scene_params(const SceneParams& p);
 

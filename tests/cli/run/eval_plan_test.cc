@@ -118,6 +118,18 @@ TEST(EvalPlan, RefusalsNameWhatIsWrong) {
   EvalRequest cases = request("car", "car.safetensors");
   cases.flags.cases = 0;
   EXPECT_NE(refusal(cases).find("--cases"), std::string::npos);
+  // the documented maxima, before anything is allocated
+  EvalRequest huge = request("car", "car.safetensors");
+  huge.flags.size = 1000000;
+  EXPECT_NE(refusal(huge).find("at most 4096 cells a side"), std::string::npos) << refusal(huge);
+  EvalRequest dense = request("car", "car.safetensors");
+  dense.flags.size = 4096;
+  dense.flags.density = 100;
+  EXPECT_NE(refusal(dense).find("obstacle candidates, more than the 20000000"), std::string::npos)
+      << refusal(dense);
+  EvalRequest crowd2 = request("car", "car.safetensors");
+  crowd2.flags.agents = 200000;
+  EXPECT_NE(refusal(crowd2).find("at most 100000"), std::string::npos) << refusal(crowd2);
   EvalRequest negative = request("car", "car.safetensors");
   negative.flags.setting = "static";
   negative.flags.obstacles = -1;
