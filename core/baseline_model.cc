@@ -10,14 +10,6 @@ namespace camx {
 
 namespace {
 
-void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in, int hid,
-              int out) {
-  specs.push_back({prefix + ".0.weight", {hid, in}});
-  specs.push_back({prefix + ".0.bias", {hid}});
-  specs.push_back({prefix + ".2.weight", {out, hid}});
-  specs.push_back({prefix + ".2.bias", {out}});
-}
-
 // the tensors of one network in its flat parameter order (RlNetParams::visit)
 std::vector<TensorSpec> net_tensors(const std::string& p, int H, int K, int E, int action_in,
                                     int out, bool pool) {

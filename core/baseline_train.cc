@@ -58,7 +58,7 @@ Validation BaselineTrainer::validate() const {
   return validation_of(run_episodes(env_, nullptr, ec), episode_);
 }
 
-std::optional<Validation> BaselineTrainer::maybe_validate(std::initializer_list<RlAdam*> opts) {
+std::optional<Validation> BaselineTrainer::maybe_validate() {
   if (episode_ % cfg_.validate_every != 0 && !done()) return std::nullopt;
   Validation v = validate();
   v.best = better_than(v, best_);
@@ -68,7 +68,8 @@ std::optional<Validation> BaselineTrainer::maybe_validate(std::initializer_list<
   }
   // the plateau watches collisions + 100 (1 - success), as the reference's
   const double lr = plateau_.step(v.collisions + 100.0 * (1.0 - v.success_rate), adam_actor_.lr());
-  for (RlAdam* o : opts) o->set_lr(lr);
+  adam_actor_.set_lr(lr);
+  adam_critic_.set_lr(lr);
   return v;
 }
 

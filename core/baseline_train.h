@@ -50,8 +50,8 @@ class BaselineTrainer {
   // a stored state as an episode (its scene's obstacles) and its graph with goal edges
   void episode_of(const StoredState& s, bool next, Episode& ep, SwarmGraph& graph) const;
   // a validation when the episode count reaches a multiple of validate_every (or the end):
-  // the best kept, the learning rate of every optimiser set by the plateau
-  std::optional<Validation> maybe_validate(std::initializer_list<RlAdam*> optimisers);
+  // the best kept, the learning rate of both optimisers set by the plateau
+  std::optional<Validation> maybe_validate();
 
   // state file pieces: the configuration, counters, networks, optimisers, scheduler and best
   // validation; a buffer of stored states

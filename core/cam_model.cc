@@ -18,13 +18,6 @@ std::string shape_str(const std::vector<int64_t>& s) {
   return r + "]";
 }
 
-void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in, int hid,
-              int out) {
-  specs.push_back({prefix + ".0.weight", {hid, in}});
-  specs.push_back({prefix + ".0.bias", {hid}});
-  specs.push_back({prefix + ".2.weight", {out, hid}});
-  specs.push_back({prefix + ".2.bias", {out}});
-}
 
 std::string fx_prefix(int k, const char* type) {
   return "convs." + std::to_string(k) + ".convs." + type + ".fx";
@@ -88,6 +81,14 @@ void init_mlp(Mlp2& m, int in, int hid, int out, Stream& rng) {
 void transpose_once(Linear& l) { l.wt = l.w.transpose(); }
 
 }  // namespace
+
+void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in, int hid,
+              int out) {
+  specs.push_back({prefix + ".0.weight", {hid, in}});
+  specs.push_back({prefix + ".0.bias", {hid}});
+  specs.push_back({prefix + ".2.weight", {out, hid}});
+  specs.push_back({prefix + ".2.bias", {out}});
+}
 
 Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
                                const std::string& key) {

@@ -67,6 +67,9 @@ struct TensorSpec {
   std::string key;
   std::vector<int64_t> shape;
 };
+// the four tensors of a two-layer MLP in -> hid -> out under prefix (.0/.2 .weight/.bias)
+void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in, int hid,
+              int out);
 Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
                                const std::string& key);
 // the network sizes every model file's metadata gives: hidden, layers, edge_dim, action_dim

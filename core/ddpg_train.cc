@@ -32,6 +32,7 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
   EpisodeTally tally(N);
   env_.check(ep, danger.data(), at_goal.data(), es);
   tally.observe(danger.data(), at_goal.data());
+  goal_distances(spec, ep, before);
   for (int t = 0; t < cfg_.max_steps; ++t) {
     env_.build_graph(ep, g, es);
     if (e < cfg_.warmup) {
@@ -42,7 +43,6 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
       for (float& a : act) a = std::clamp(a + static_cast<float>(cfg_.noise * rng.normal()), -1.0f, 1.0f);
     }
     StoredState s{e, N, ep.state, ep.goal, {}, {}};
-    goal_distances(spec, ep, before);
     env_.step(ep, act.data());
     env_.contacts(ep, with_agent.data(), with_obstacle.data(), es);
     env_.check(ep, danger.data(), at_goal.data(), es);
@@ -64,6 +64,7 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
     }
     s.next = ep.state;
     r.transitions.push_back(std::move(s));
+    before.swap(after);
     r.reward += mean;
     if (finished) {
       r.collided = collided;
@@ -79,24 +80,14 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
   const int A = env_.spec().action_dim, W = A + 2;
   using DC = DdpgConstants;
   GraphBatch now, next;
+  now.action_dim = next.action_dim = A;
   std::vector<float> reward, finished;
-  for (GraphBatch* b : {&now, &next}) {
-    b->offset.assign(1, 0);
-    b->group.assign(1, 0);
-    b->action_dim = A;
-  }
   Episode ep;
   SwarmGraph g;
   for (const StoredState* s : batch) {
     for (int k = 0; k < 2; ++k) {
-      GraphBatch& b = k == 0 ? now : next;
       episode_of(*s, k == 1, ep, g);
-      b.edge_dim = g.edge_dim;
-      for (int i = 0; i < g.n_agents; ++i) b.offset.push_back(b.offset.back() + g.edges_of(i));
-      b.feature.insert(b.feature.end(), g.feature.begin(), g.feature.end());
-      b.type.insert(b.type.end(), g.type.begin(), g.type.end());
-      b.n_graphs += g.n_agents;
-      b.group.push_back(b.n_graphs);
+      append_state(k == 0 ? now : next, g);
     }
     for (int i = 0; i < s->n_agents; ++i) {
       const float* row = s->rows.data() + static_cast<size_t>(i) * W;
@@ -155,13 +146,9 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
   adam_actor_.step(model_.actor, ga);
   // Polyak averaging of the targets
   auto polyak = [](RlNetParams<float>& target, const RlNetParams<float>& p) {
-    std::vector<const float*> src;
-    p.for_each([&](const auto& a) { src.push_back(a.data()); });
-    size_t k = 0;
-    target.for_each([&](auto& a) {
-      const float* s = src[k++];
-      for (Eigen::Index i = 0; i < a.size(); ++i)
-        a.data()[i] = static_cast<float>(DC::kPolyak) * a.data()[i] + static_cast<float>(1.0 - DC::kPolyak) * s[i];
+    const float keep = static_cast<float>(DC::kPolyak), take = static_cast<float>(1.0 - DC::kPolyak);
+    zip_arrays(target, p, [&](float* t, const float* s, Eigen::Index n) {
+      for (Eigen::Index i = 0; i < n; ++i) t[i] = keep * t[i] + take * s[i];
     });
   };
   polyak(target_critic_, model_.critic);
@@ -204,7 +191,7 @@ DdpgLogRow DdpgTrainer::round() {
   row.unsafe_rate = agents > 0 ? static_cast<double>(collided) / agents : 0.0;
   row.success_rate = agents > 0 ? static_cast<double>(successes) / agents : 0.0;
   row.transitions = replay_.size();
-  row.validation = maybe_validate({&adam_actor_, &adam_critic_});
+  row.validation = maybe_validate();
   return row;
 }
 

@@ -67,6 +67,15 @@ int64_t value_count(const P& p) {
   return n;
 }
 
+// f(d, s, n) over the matching arrays of two parameter sets of one shape (d from dst, s from src)
+template <class P, class F>
+void zip_arrays(P& dst, const P& src, F&& f) {
+  std::vector<const float*> from;
+  src.for_each([&](const auto& a) { from.push_back(a.data()); });
+  size_t k = 0;
+  dst.for_each([&](auto& a) { f(a.data(), from[k++], a.size()); });
+}
+
 template <class T>
 struct Mlp2P {
   LinearP<T> l0, l2;

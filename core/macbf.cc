@@ -105,20 +105,13 @@ struct Chunk {
 
 Chunk chunk_of(const std::vector<const MacbfSample*>& batch, size_t lo, size_t hi) {
   Chunk c;
-  GraphBatch& b = c.now;
-  b.offset.assign(1, 0);
   for (size_t k = lo; k < hi; ++k) {
-    const SwarmGraph& g = batch[k]->graph;
-    c.graph0.push_back(b.n_graphs);
-    c.edge0.push_back(b.offset.back());
-    b.edge_dim = g.edge_dim;
-    for (int i = 0; i < g.n_agents; ++i) b.offset.push_back(c.edge0.back() + g.offset[i + 1]);
-    b.n_graphs += g.n_agents;
-    b.feature.insert(b.feature.end(), g.feature.begin(), g.feature.end());
-    b.type.insert(b.type.end(), g.type.begin(), g.type.end());
+    c.graph0.push_back(c.now.n_graphs);
+    c.edge0.push_back(c.now.offset.empty() ? 0 : c.now.offset.back());
+    append_state(c.now, batch[k]->graph);
   }
-  c.graph0.push_back(b.n_graphs);
-  c.edge0.push_back(b.offset.back());
+  c.graph0.push_back(c.now.n_graphs);
+  c.edge0.push_back(c.now.offset.empty() ? 0 : c.now.offset.back());
   return c;
 }
 
@@ -233,13 +226,9 @@ MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
                           grad_actor ? &ga[k] : nullptr);
   });
   MacbfTerms t;
-  auto add_into = [](RlNetParams<float>& dst, RlNetParams<float>& src) {
-    std::vector<float*> d;
-    dst.for_each([&](auto& a) { d.push_back(a.data()); });
-    size_t j = 0;
-    src.for_each([&](auto& a) {
-      float* p = d[j++];
-      for (Eigen::Index i = 0; i < a.size(); ++i) p[i] += a.data()[i];
+  auto add_into = [](RlNetParams<float>& dst, const RlNetParams<float>& src) {
+    zip_arrays(dst, src, [](float* d, const float* s, Eigen::Index n) {
+      for (Eigen::Index i = 0; i < n; ++i) d[i] += s[i];
     });
   };
   for (int k = 0; k < chunks; ++k) {

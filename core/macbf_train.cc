@@ -101,7 +101,7 @@ MacbfLogRow MacbfTrainer::round() {
   row.lr = adam_actor_.lr();
   row.free = free_.size();
   row.danger = danger_.size();
-  row.validation = maybe_validate({&adam_actor_, &adam_critic_});
+  row.validation = maybe_validate();
   return row;
 }
 

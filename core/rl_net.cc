@@ -113,6 +113,18 @@ bool add_goal_edges(const Env& env, const Episode& ep, const SwarmGraph& g, Swar
   return true;
 }
 
+void append_state(GraphBatch& b, const SwarmGraph& g) {
+  if (b.offset.empty()) b.offset.assign(1, 0);
+  if (b.group.empty()) b.group.assign(1, 0);
+  const int e0 = b.offset.back();
+  b.edge_dim = g.edge_dim;
+  for (int i = 0; i < g.n_agents; ++i) b.offset.push_back(e0 + g.offset[i + 1]);
+  b.feature.insert(b.feature.end(), g.feature.begin(), g.feature.end());
+  b.type.insert(b.type.end(), g.type.begin(), g.type.end());
+  b.n_graphs += g.n_agents;
+  b.group.push_back(b.n_graphs);
+}
+
 GraphBatch goal_batch(const Env& env, const Episode& ep, const SwarmGraph& g, int first, int n) {
   const int E = g.edge_dim;
   GraphBatch b;

@@ -65,6 +65,10 @@ void rl_backward(const RlNetParams<T>& p, const RlTape<T>& tape, const MatT<T>& 
 // when the env has no goal edges.
 bool add_goal_edges(const Env& env, const Episode& ep, const SwarmGraph& g, SwarmGraph& out);
 
+// Appends every agent's graph of `g` (goal edges included) to `b` as one group (one state),
+// the edge dimension taken from g.
+void append_state(GraphBatch& b, const SwarmGraph& g);
+
 // The graphs of agents first .. first + n - 1 of `g` (the env's graph, without goal edges), each
 // with its goal edge appended, as a batch for the networks (the env must have goal edges).
 GraphBatch goal_batch(const Env& env, const Episode& ep, const SwarmGraph& g, int first, int n);

@@ -128,11 +128,6 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   plan.out = o.out.value_or("runs/eval-" + spec0.name + "-" + s.setting + "-" +
                             std::to_string(cfg.scene.agents));
   plan.video = o.video.value_or("");
-  if (const std::string e = output_is_input("--video", plan.video,
-                                            {{"model", s.model},
-                                             {"robot description", o.urdf.value_or("")}});
-      !e.empty())
-    return Error{e};
   return s;
 }
 
@@ -219,8 +214,12 @@ Result<EvalPlan> plan_eval(const EvalRequest& a) {
     if (!p) return p.error();
     plan.swarm = std::move(*p);
   }
-  if (const std::string e =
-          output_is_input("--video", plan.video, {{"scenario", a.scenario.value_or("")}});
+  // the video may not replace any input of the run
+  const std::string model = plan.swarm ? plan.swarm->model : plan.single->model_path;
+  if (const std::string e = output_is_input("--video", plan.video,
+                                            {{"scenario", a.scenario.value_or("")},
+                                             {"model", model},
+                                             {"robot description", o.urdf.value_or("")}});
       !e.empty())
     return Error{e};
   return plan;
