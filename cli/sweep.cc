@@ -69,7 +69,8 @@ int merge_main(int argc, char** argv) {
   cxxopts::Options opts("camx merge", "Combine the shard directories of one sweep.");
   opts.positional_help("DIR...");
   opts.add_options()("dirs", "shard directories", cxxopts::value<std::vector<std::string>>())(
-      "out", "output directory", cxxopts::value<std::string>())("h,help", "show this help");
+      "out", "output directory", cxxopts::value<std::string>())(
+      "complete", "fail, writing nothing, when any episode is missing")("h,help", "show this help");
   opts.parse_positional({"dirs"});
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "merge", argc, argv, r)) return code < 0 ? 0 : code;
@@ -77,8 +78,9 @@ int merge_main(int argc, char** argv) {
     return fail("merge", "usage: camx merge DIR... --out DIR");
   Terminal term("merge", true);
   std::string report;
-  const run::RunStatus st = run::merge_sweeps(r["dirs"].as<std::vector<std::string>>(),
-                                              r["out"].as<std::string>(), report);
+  const run::RunStatus st =
+      run::merge_sweeps(r["dirs"].as<std::vector<std::string>>(), r["out"].as<std::string>(),
+                        r.count("complete") > 0, report);
   return term.finish(st, report);
 }
 

@@ -11,6 +11,7 @@ packages=(
   libpng-dev libosmesa6-dev libassimp-dev liburdfdom-dev libtinyxml-dev libfcl-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libfreetype-dev fonts-dejavu-core
+  munge slurmctld slurmd slurm-client
 )
 
 missing=()

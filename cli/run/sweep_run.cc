@@ -470,9 +470,47 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
   return session.finish(report);
 }
 
+namespace {
+
+// "i/n" of a manifest's shard => {i, n}; {0, 0} when it is not that
+std::pair<int, int> shard_of(const std::string& text) {
+  int i = 0, n = 0;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> i >> slash >> n) || slash != '/' || n < 1 || i < 1 || i > n) return {0, 0};
+  return {i, n};
+}
+
+// what is missing, by shard when every directory is a shard of the same n:
+// "shard 2/3 (DIR): 4 of 10 episodes; shard 3/3: no directory given"
+std::string missing_by_shard(const SweepSpec& spec, const std::map<int64_t, std::string>& by_job,
+                             const std::map<int, std::string>& shard_dirs, int n) {
+  if (n < 1) return "";
+  std::vector<int64_t> missing(n, 0), total(n, 0);
+  for (int64_t j = 0; j < spec.jobs(); ++j) {
+    ++total[j % n];
+    if (!by_job.count(j)) ++missing[j % n];
+  }
+  std::string text;
+  for (int i = 1; i <= n; ++i) {
+    if (missing[i - 1] == 0) continue;
+    text += text.empty() ? "" : "; ";
+    const auto dir = shard_dirs.find(i);
+    text += "shard " + std::to_string(i) + "/" + std::to_string(n);
+    text += dir == shard_dirs.end() ? ": no directory given"
+                                    : " (" + dir->second + "): " + std::to_string(missing[i - 1]) +
+                                          " of " + std::to_string(total[i - 1]) + " episodes";
+  }
+  return text;
+}
+
+}  // namespace
+
 RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
-                       std::string& report) {
+                       bool complete, std::string& report) {
   if (dirs.empty()) return bad_input("usage: camx merge DIR... --out DIR");
+  std::map<int, std::string> shard_dirs;
+  int shards = 0;  // the n every directory's shard shares; -1 when they differ
   std::optional<SweepSpec> spec;
   std::string hash;
   json sessions = json::array();
@@ -499,6 +537,9 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
       return bad_input(d + " holds results of another scenario (fingerprint " + h + ", not " +
                        hash + ")");
     }
+    const auto [shard, n] = shard_of(m.value("shard", std::string("1/1")));
+    shards = (shards == 0 || shards == n) && n > 0 ? n : -1;
+    shard_dirs[shard] = d;
     for (const auto& s : m.value("sessions", json::array())) {
       json t = s;
       t["from"] = d;
@@ -523,6 +564,16 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
       by_job[j] = r.line;
       rows.push_back(std::move(r));
     }
+  }
+  const int64_t missing = spec->jobs() - static_cast<int64_t>(rows.size());
+  std::string missing_text;
+  if (missing > 0) {
+    const std::string where = missing_by_shard(*spec, by_job, shard_dirs, shards);
+    missing_text = std::to_string(missing) + " of " + std::to_string(spec->jobs()) +
+                   " episodes are still missing" + (where.empty() ? "" : " (" + where + ")");
+    if (complete)
+      return failed("nothing written to " + out_dir + ": " + missing_text +
+                    "; run the missing shards again (they resume), then merge");
   }
   const fs::path out(out_dir);
   std::error_code ec;
@@ -549,12 +600,9 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
       !write_atomic(out / "scenario.yaml", read_all(fs::path(dirs[0]) / "scenario.yaml"), err) ||
       !write_atomic(out / "manifest.json", manifest.dump(2) + "\n", err))
     return failed(err.empty() ? "cannot create " + out_dir : err);
-  const int64_t missing = spec->jobs() - static_cast<int64_t>(rows.size());
   report = "camx merge: " + std::to_string(rows.size()) + " episodes from " +
            std::to_string(dirs.size()) + " directories into " + out_dir;
-  if (missing > 0)
-    report += "; " + std::to_string(missing) + " of " + std::to_string(spec->jobs()) +
-              " episodes are still missing";
+  if (missing > 0) report += "; " + missing_text;
   report += "\n";
   return {};
 }

@@ -24,8 +24,9 @@ struct SweepRequest {
 RunStatus run_sweep(const SweepRequest& request, const RunHooks& hooks, std::string& report);
 // the file read and checked, its models loaded and every scene generated; nothing run
 RunStatus check_sweep(const std::string& file, std::string& report);
-// shard directories of one sweep => one directory
-RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& out,
+// shard directories of one sweep => one directory; the report says which episodes are still
+// missing (by shard); with `complete` a merge that misses any fails and writes nothing
+RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& out, bool complete,
                        std::string& report);
 
 }  // namespace camx::run

@@ -219,7 +219,22 @@ TEST(SweepCli, ShardsMergedEqualTheUnshardedRunByteForByte) {
   ASSERT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s3 --out " + dir + "/part", &out),
             0)
       << out;
-  EXPECT_NE(out.find("10 of 30 episodes are still missing"), std::string::npos) << out;
+  EXPECT_NE(out.find("10 of 30 episodes are still missing (shard 2/3: no directory given)"),
+            std::string::npos)
+      << out;
+  // --complete refuses an incomplete merge and writes nothing; a complete one passes
+  EXPECT_EQ(
+      test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s3 --complete --out " + dir + "/none",
+                &out),
+      1)
+      << out;
+  EXPECT_NE(out.find("nothing written"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir + "/none"));
+  EXPECT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s2 " + dir +
+                          "/s3 --complete --out " + dir + "/all",
+                      &out),
+            0)
+      << out;
 }
 
 TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
@@ -243,6 +258,17 @@ TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
             0)
       << out;
   EXPECT_EQ(test::read_text(dir + "/m/summary.csv"), test::read_text(dir + "/whole/summary.csv"));
+  // the merge job's script: OUT/merged when every shard is complete
+  const std::string merge = std::string(CAMX_SOURCE_DIR) + "/scripts/slurm_merge.sh";
+  ASSERT_EQ(test::run("CAMX=" + kCamx + " bash " + merge + " " + dir + "/array 2", &out), 0) << out;
+  EXPECT_EQ(test::read_text(dir + "/array/merged/episodes.csv"),
+            test::read_text(dir + "/whole/episodes.csv"));
+  // ... and nothing, naming the shard, when one is missing
+  fs::rename(dir + "/array/shard-2", dir + "/shard-2-aside");
+  fs::remove_all(dir + "/array/merged");
+  EXPECT_EQ(test::run("CAMX=" + kCamx + " bash " + merge + " " + dir + "/array 2", &out), 1) << out;
+  EXPECT_NE(out.find("(shard 2/2: no directory given)"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir + "/array/merged"));
   // outside a job array it says so
   EXPECT_NE(test::run("bash " + script + " " + file + " " + dir + "/array", &out), 0);
   EXPECT_NE(out.find("not running as a Slurm array task"), std::string::npos) << out;

@@ -37,7 +37,7 @@ TEST(SweepRun, ShardsRunThroughTheLibraryMergeIntoTheUnshardedBytes) {
   ASSERT_TRUE(sweep(file, dir + "/s1", 1, 2).ok());
   ASSERT_TRUE(sweep(file, dir + "/s2", 2, 2).ok());
   std::string report;
-  ASSERT_TRUE(merge_sweeps({dir + "/s1", dir + "/s2"}, dir + "/merged", report).ok());
+  ASSERT_TRUE(merge_sweeps({dir + "/s1", dir + "/s2"}, dir + "/merged", false, report).ok());
   for (const char* f : {"episodes.csv", "summary.csv", "summary.md"})
     EXPECT_EQ(test::read_text(dir + "/merged/" + f), test::read_text(dir + "/all/" + f)) << f;
   // 12 episodes, a header and one row each
