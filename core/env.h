@@ -41,6 +41,8 @@ struct EnvSpec {
   bool learned_baselines = false;         // goal edges, split contacts, a differentiable step and
                                           // edge features (DDPG-GNN and MACBF-GNN apply)
   bool robot_description = false;         // takes a robot description file (--urdf)
+  int slots = 0;                          // fixed places agents stand on (UR5: the arm bases),
+                                          // 0 for none
   std::string default_setting = "mixed";  // of an evaluation
   std::string validation_setting = "train";  // of a training run's validation
   std::vector<std::string> settings;         // every setting it has, for messages

@@ -103,6 +103,7 @@ void set_limits(const Robot* robot, float* lower, float* upper) {
 EnvSpec ur5_spec() {
   EnvSpec spec_;
   spec_.name = "ur5";
+  spec_.slots = ur5::kArms;
   spec_.state_dim = ur5::kDof;
   spec_.pos_dim = ur5::kDof;  // the goal is a joint configuration
   spec_.action_dim = ur5::kDof;

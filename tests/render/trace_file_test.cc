@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <regex>
 
 #include "test_util.h"
 
@@ -81,6 +84,47 @@ TEST(TraceFile, DamagedFilesAreRefusedNamingTheFileAndKey) {
   no_state.replace(at, 8, "\"stat_s\"");
   refused(no_state, "states");
   EXPECT_FALSE(read_trace(dir + "/missing.json").ok());
+}
+
+// hostile files: wrong types of optional keys, declared sizes the file does not hold, shapes
+// the renderer would read past, non-finite numbers
+TEST(TraceFile, DeclaredShapesAndOptionalKeysAreCheckedBeforeUse) {
+  const std::string dir = test::temp_dir("trace-hostile");
+  TraceInfo info;
+  info.env = std::string("car");
+  const nlohmann::json good = nlohmann::json::parse(trace_json(info, small_trace()));
+  auto refused = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& words) {
+    nlohmann::json j = good;
+    edit(j);
+    write(dir + "/bad.json", j.dump());
+    auto r = read_trace(dir + "/bad.json");
+    ASSERT_FALSE(r.ok()) << j.dump().substr(0, 200);
+    EXPECT_NE(r.error().message.find(dir + "/bad.json"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find(words), std::string::npos) << r.error().message;
+  };
+  refused([](auto& j) { j["format"] = 1; }, "key 'format'");
+  refused([](auto& j) { j["case"] = "x"; }, "key 'case' must be a non-negative integer");
+  refused([](auto& j) { j["case_seed"] = -3; }, "key 'case_seed'");
+  refused([](auto& j) { j["setting"] = 7; }, "key 'setting' must be a string");
+  refused([](auto& j) { j["chase"] = "yes"; }, "key 'chase' must be true or false");
+  refused([](auto& j) { j["point"] = 1e12; }, "key 'point'");
+  refused([](auto& j) { j["agents"] = 1000000000; }, "'agents'");
+  refused([](auto& j) { j["agents"] = 3; }, "key 'states[0]' must have 3 entries");
+  refused([](auto& j) { j["state_dim"] = 4; }, "env 'car' has state_dim 3");
+  refused([](auto& j) { j["env"] = "drone"; }, "env 'drone' has state_dim");
+  refused([](auto& j) { j["obstacles"][0] = {0.5}; }, "key 'obstacles' entry 0 must hold 2");
+  refused([](auto& j) { j["map_size"] = 1e30; }, "key 'map_size'");
+  refused([](auto& j) { j["states"][1][0][0] = 1e300; }, "states[1]' entry 0 is out of range");
+  refused([](auto& j) { j["states"][1][1] = {1.0}; }, "states[1]' entry 1 must hold 3");
+  refused([](auto& j) { j["danger"][1] = {1}; }, "key 'danger' state 1 must hold 2 flags");
+  refused([](auto& j) { j["at_goal"][0][1] = "x"; }, "key 'at_goal' state 0");
+  refused([](auto& j) { j["slot"] = {0, 1}; }, "env 'car' has no fixed places");
+  // an overflowing literal is refused too (nlohmann's parser: not JSON)
+  write(dir + "/inf.json",
+        std::regex_replace(good.dump(), std::regex("\"map_size\":[0-9.]+"), "\"map_size\":1e999"));
+  auto r = read_trace(dir + "/inf.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find(dir + "/inf.json"), std::string::npos) << r.error().message;
 }
 
 }  // namespace camx::render
