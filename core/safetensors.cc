@@ -19,15 +19,13 @@ namespace {
 
 int dtype_size(const std::string& dtype) {
   static const std::map<std::string, int> sizes = {
-      {"F64", 8}, {"F32", 4}, {"F16", 2}, {"BF16", 2}, {"I64", 8}, {"I32", 4},
-      {"I16", 2}, {"I8", 1},  {"U8", 1},  {"BOOL", 1}, {"U16", 2}, {"U32", 4}, {"U64", 8}};
+      {"F64", 8}, {"F32", 4}, {"F16", 2},  {"BF16", 2}, {"I64", 8}, {"I32", 4}, {"I16", 2},
+      {"I8", 1},  {"U8", 1},  {"BOOL", 1}, {"U16", 2},  {"U32", 4}, {"U64", 8}};
   auto it = sizes.find(dtype);
   return it == sizes.end() ? 0 : it->second;
 }
 
-Error fail(const std::string& path, const std::string& what) {
-  return Error{path + ": " + what};
-}
+Error fail(const std::string& path, const std::string& what) { return Error{path + ": " + what}; }
 
 }  // namespace
 
@@ -135,6 +133,19 @@ Result<TensorFile> read_safetensors(const std::string& path) {
                             range_keys[order[i - 1]] + "'");
     }
   }
+  // ... and cover the data section without holes, as the format requires: bytes no tensor
+  // claims mean a damaged or concatenated file
+  uint64_t covered = 0;
+  for (size_t i : order) {
+    if (ranges[i].first != covered)
+      return fail(path, "key '" + range_keys[i] + "': its data begins at byte " +
+                            std::to_string(ranges[i].first) + " of the data section, after " +
+                            std::to_string(ranges[i].first - covered) + " bytes no tensor holds");
+    covered = ranges[i].second;
+  }
+  if (covered != data_size)
+    return fail(path, std::to_string(data_size - covered) +
+                          " bytes after the last tensor's data (a damaged or concatenated file)");
   return file;
 }
 
@@ -145,7 +156,8 @@ Status write_safetensors(const std::string& path, const TensorFile& file) {
     const bool f32 = t.dtype == "F32" && static_cast<int64_t>(t.data.size()) == t.numel();
     const bool i64 = t.dtype == "I64" && static_cast<int64_t>(t.ints.size()) == t.numel();
     if (!f32 && !i64) {
-      return Error{path + ": key '" + key + "': only F32 or I64 tensors with matching data are written"};
+      return Error{path + ": key '" + key +
+                   "': only F32 or I64 tensors with matching data are written"};
     }
     const uint64_t n = f32 ? t.data.size() * sizeof(float) : t.ints.size() * sizeof(int64_t);
     header[key] = {{"dtype", t.dtype}, {"shape", t.shape}, {"data_offsets", {offset, offset + n}}};

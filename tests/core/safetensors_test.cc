@@ -104,6 +104,23 @@ TEST(Safetensors, ShortAndLyingHeadersAreRefused) {
     EXPECT_NE(r.error().message.find("overlap"), std::string::npos);
   }
   {
+    // bytes no tensor claims: after the last tensor, or between two
+    const std::string path = dir + "/trailing.safetensors";
+    ASSERT_TRUE(write_safetensors(path, sample()).ok());
+    std::ofstream(path, std::ios::binary | std::ios::app) << "junk";
+    auto r = read_safetensors(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("4 bytes after the last tensor's data"), std::string::npos)
+        << r.error().message;
+    r = read_safetensors(write_raw(dir, "hole.safetensors",
+                                   R"({"u":{"dtype":"F32","shape":[1],"data_offsets":[0,4]},)"
+                                   R"("v":{"dtype":"F32","shape":[1],"data_offsets":[8,12]}})",
+                                   12));
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("'v': its data begins at byte 8"), std::string::npos)
+        << r.error().message;
+  }
+  {
     auto r = read_safetensors(dir + "/missing.safetensors");
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().message.find("cannot read the model file"), std::string::npos);
