@@ -40,4 +40,9 @@ Status check_input_file(const std::string& path, const std::string& what, uint64
   return Ok{};
 }
 
+bool path_exists(const std::string& path) noexcept {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
 }  // namespace camx

@@ -2,16 +2,16 @@
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <assimp/Importer.hpp>
-#include <console_bridge/console.h>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <tinyxml.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include "core/input_file.h"
 
@@ -76,7 +76,8 @@ Status check_joint_tree(const std::string& text, const std::string& path) {
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) return Error{path + ": not a valid URDF robot description (no <robot> element)"};
   std::map<std::string, std::string> parent_of, joint_of;  // child link => parent link, joint
-  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
     const char* name = j->Attribute("name");
     const std::string jn = name ? name : "(unnamed)";
     const TiXmlElement* pe = j->FirstChildElement("parent");
@@ -110,7 +111,8 @@ Status check_joint_tree(const std::string& text, const std::string& path) {
 class Collect : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN)
+      messages += (messages.empty() ? "" : "; ") + text;
   }
   std::string messages;
 };
@@ -132,7 +134,7 @@ Result<std::string> resolve_mesh(const std::string& urdf_path, const std::string
     std::string tried;
     for (const std::string& dir : package_paths) {
       const fs::path p = fs::path(dir) / rest;
-      if (fs::exists(p)) return p.string();
+      if (path_exists(p.string())) return p.string();
       tried += (tried.empty() ? "" : ", ") + p.string();
     }
     return Error{"'" + uri + "' is not under any package search path" +
@@ -141,7 +143,7 @@ Result<std::string> resolve_mesh(const std::string& urdf_path, const std::string
   const std::string path = uri.rfind(file, 0) == 0 ? uri.substr(file.size()) : uri;
   fs::path p(path);
   if (p.is_relative()) p = fs::path(urdf_path).parent_path() / p;
-  if (!fs::exists(p)) return Error{"mesh file " + p.string() + " does not exist"};
+  if (auto st = check_input_file(p.string(), "mesh", kMaxMeshBytes); !st) return st.error();
   return p.string();
 }
 
@@ -149,8 +151,9 @@ Result<std::shared_ptr<const MeshData>> read_mesh(const std::string& path,
                                                   const Eigen::Vector3d& scale) {
   if (auto st = check_input_file(path, "mesh", kMaxMeshBytes); !st) return st.error();
   Assimp::Importer imp;
-  const aiScene* s = imp.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                            aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices);
+  const aiScene* s =
+      imp.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                             aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices);
   if (!s || s->mNumMeshes == 0)
     return Error{"cannot read the mesh " + path + ": " +
                  (s ? std::string("it holds no mesh") : std::string(imp.GetErrorString()))};
@@ -160,9 +163,9 @@ Result<std::shared_ptr<const MeshData>> read_mesh(const std::string& path,
     const uint32_t first = static_cast<uint32_t>(m->vertex_count());
     for (unsigned v = 0; v < me->mNumVertices; ++v) {
       const aiVector3D& p = me->mVertices[v];
-      m->vertices.insert(m->vertices.end(), {static_cast<float>(p.x * scale.x()),
-                                             static_cast<float>(p.y * scale.y()),
-                                             static_cast<float>(p.z * scale.z())});
+      m->vertices.insert(m->vertices.end(),
+                         {static_cast<float>(p.x * scale.x()), static_cast<float>(p.y * scale.y()),
+                          static_cast<float>(p.z * scale.z())});
       const aiVector3D n = me->HasNormals() ? me->mNormals[v] : aiVector3D(0, 0, 1);
       m->normals.insert(m->normals.end(), {n.x, n.y, n.z});
     }
@@ -228,7 +231,8 @@ Result<RobotShape> shape_of(const urdf::GeometrySharedPtr& g, const urdf::Pose& 
 
 }  // namespace
 
-void Robot::link_poses(const Eigen::Isometry3d& base, const double* q, Eigen::Isometry3d* out) const {
+void Robot::link_poses(const Eigen::Isometry3d& base, const double* q,
+                       Eigen::Isometry3d* out) const {
   for (size_t l = 0; l < links.size(); ++l) {
     const RobotLink& link = links[l];
     if (link.parent < 0) {
@@ -244,7 +248,7 @@ void Robot::link_poses(const Eigen::Isometry3d& base, const double* q, Eigen::Is
 
 Result<Robot> load_robot(const std::string& path, const std::vector<std::string>& package_paths,
                          int dof, std::vector<std::string>* warnings) {
-  if (!fs::exists(path)) return Error{path + ": no such robot description"};
+  if (!path_exists(path)) return Error{path + ": no such robot description"};
   if (auto st = check_input_file(path, "robot description", kMaxRobotBytes); !st) return st.error();
   std::string text;
   {
@@ -309,12 +313,14 @@ Result<Robot> load_robot(const std::string& path, const std::vector<std::string>
                             "' has no (readable) visual; it is drawn with its collision geometry");
       warned = true;
     }
-    for (const RobotShape& s : link.collision) r.has_meshes = r.has_meshes || s.kind == RobotShape::kMesh;
+    for (const RobotShape& s : link.collision)
+      r.has_meshes = r.has_meshes || s.kind == RobotShape::kMesh;
     const int index = static_cast<int>(r.links.size());
     if (joint >= 0) {
       r.joints[joint].child = index;
       for (int p = 0; p < index; ++p)
-        if (r.links[p].name == model->getJoint(r.joints[joint].name)->parent_link_name) link.parent = p;
+        if (r.links[p].name == model->getJoint(r.joints[joint].name)->parent_link_name)
+          link.parent = p;
     }
     r.links.push_back(std::move(link));
     for (const auto& uj : ul->child_joints) {
@@ -323,7 +329,8 @@ Result<Robot> load_robot(const std::string& path, const std::vector<std::string>
       j.origin = pose_of(uj->parent_to_joint_origin_transform);
       j.axis = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
       if (j.axis.norm() > 0) j.axis.normalize();
-      const bool revolute = uj->type == urdf::Joint::REVOLUTE || uj->type == urdf::Joint::CONTINUOUS;
+      const bool revolute =
+          uj->type == urdf::Joint::REVOLUTE || uj->type == urdf::Joint::CONTINUOUS;
       if (uj->type != urdf::Joint::FIXED && !revolute && r.dof() < dof)
         return Error{path + ": joint '" + uj->name +
                      "' is not revolute (prismatic, planar or floating); the arm's controlled "

@@ -1,6 +1,8 @@
 #include "render/font.h"
 
 #include <ft2build.h>
+
+#include "core/input_file.h"
 #include FT_FREETYPE_H
 
 #include <algorithm>
@@ -49,7 +51,7 @@ std::vector<uint32_t> decode_utf8(const std::string& s) {
 }
 
 Result<std::unique_ptr<Font>> Font::open(const std::string& path) {
-  if (!std::filesystem::exists(path))
+  if (!path_exists(path))
     return Error{"font " + path + " not found (install Debian's fonts-dejavu-core; " +
                  "scripts/setup.sh does)"};
   std::unique_ptr<Font> f(new Font());

@@ -12,6 +12,7 @@
 #include "core/cam_model.h"
 #include "core/cam_net.h"
 #include "core/engine.h"
+#include "core/input_file.h"
 #include "core/landscape.h"
 #include "core/score_kernel.h"
 #include "envs/registry.h"
@@ -286,7 +287,7 @@ double bench_env(const Env& env, int steps) {
 // PyTorch eager on the same weights and shapes (scripts/bench_torch.py), or why not
 nlohmann::json bench_torch(const std::string& model_path, int rows, int candidates, int threads) {
   const std::string script = std::string(CAMX_SOURCE_DIR) + "/scripts/bench_torch.py";
-  if (!fs::exists("/usr/bin/python3") || !fs::exists(script)) {
+  if (!path_exists("/usr/bin/python3") || !path_exists(script)) {
     return {{"error", "/usr/bin/python3 or scripts/bench_torch.py is missing"}};
   }
   // the baseline's best case: OpenBLAS's own kernel choice (the two variables unset)
@@ -412,7 +413,7 @@ struct MeshArm {
 };
 MeshArm reference_arm(const std::string& reference_dir) {
   const std::string path = reference_dir + "/ur5/ur5.urdf";
-  if (!std::filesystem::exists(path)) return {nullptr, "no " + path};
+  if (!path_exists(path)) return {nullptr, "no " + path};
   auto mesh = load_robot(path, {}, ur5::kDof);
   if (!mesh) return {nullptr, mesh.error().message};
   return {std::make_shared<const Robot>(std::move(*mesh)), ""};
@@ -533,7 +534,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
     for (const std::string& p : {std::string("scenarios/models/car.safetensors"),
                                  std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors",
                                  a.reference_dir + "/models/car_v125.safetensors"}) {
-      if (fs::exists(p)) {
+      if (path_exists(p)) {
         model_path = fs::weakly_canonical(p).string();
         break;
       }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "cli/run/output.h"
+#include "core/input_file.h"
 #include "core/policy.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
@@ -68,7 +69,8 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   if (auto st = render::check_frame_options(plan.frames); !st) return st.error();
   if (o.video && !o.video->empty()) {
     const fs::path parent = fs::path(*o.video).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent) && fs::exists(parent))
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec) && path_exists(parent))
       return Error{"--video " + *o.video + ": " + parent.string() + " is not a directory"};
   }
   if (o.urdf || o.package_path) {
@@ -102,7 +104,7 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
     return Error{"--threshold must be a finite number"};
   if (is_baseline(*m)) {
     s.model = o.model.value_or(default_model(spec0.name, s.method));
-    if (!o.model && !fs::exists(s.model))
+    if (!o.model && !path_exists(s.model))
       return Error{"the default model " + s.model + " is not there (it comes from `camx train " +
                    "scenarios/train_" + spec0.name + "_" + s.method + ".yaml`); pass --model PATH"};
     auto loaded = load_baseline_model(s.model);
@@ -113,7 +115,7 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
     cfg.policy.baseline = s.baseline.get();
   } else if (s.needs_model) {
     s.model = o.model.value_or(default_model(spec0.name));
-    if (!o.model && !fs::exists(s.model)) {
+    if (!o.model && !path_exists(s.model)) {
       return Error{"the default model " + s.model + " is not there (camx's own " + spec0.name +
                    " model comes from `camx train`); pass --model PATH, e.g. --model "
                    "../shared/reference/models/car_v125.safetensors"};
@@ -159,7 +161,7 @@ Result<SingleEval> plan_single(const EvalOptions& o, const SingleWorld& w,
   if (auto st = check_counts(p.cases, p.options.candidates, p.options.max_steps, p.threads); !st)
     return st.error();
   p.model_path = o.model.value_or(default_model(w.name));
-  if (!o.model && !fs::exists(p.model_path)) {
+  if (!o.model && !path_exists(p.model_path)) {
     std::string stem = fs::path(p.model_path).stem().string();
     return Error{"the default model " + p.model_path + " is not there (it comes from `camx train " +
                  "scenarios/train_" + stem + ".yaml`); pass --model PATH"};

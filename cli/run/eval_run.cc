@@ -150,13 +150,12 @@ Result<render::TraceFile> record_case(const EvalPlan& plan, int k) {
   EvalConfig cfg = s.config;
   cfg.record = true;
   render::TraceFile f;
-  Status st =
-      run_cases(*s.env, s.cam_model(), cfg,
-                {cfg.seed + static_cast<uint64_t>(k)}, [&](size_t, const EpisodeResult& res) {
-                  f.trace = *res.trace;
-                  f.info.metrics = res.metrics;
-                  f.info.case_seed = res.case_seed;
-                });
+  Status st = run_cases(*s.env, s.cam_model(), cfg, {cfg.seed + static_cast<uint64_t>(k)},
+                        [&](size_t, const EpisodeResult& res) {
+                          f.trace = *res.trace;
+                          f.info.metrics = res.metrics;
+                          f.info.case_seed = res.case_seed;
+                        });
   if (!st) return st.error();
   f.info.env = plan.env_name;
   f.info.setting = s.setting;

@@ -68,8 +68,7 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
     return bad_input("--case, --step and --agent must be >= 0");
   if (Status st = render::check_figure_size(a.width, a.height); !st)
     return bad_input(st.error().message);
-  if (const std::string e = output_is_input("--out", a.out, {{"scenario", a.scenario}});
-      !e.empty())
+  if (const std::string e = output_is_input("--out", a.out, {{"scenario", a.scenario}}); !e.empty())
     return bad_input(e);
   EvalRequest ea;
   ea.scenario = a.scenario;

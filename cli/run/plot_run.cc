@@ -134,14 +134,14 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   if (Status st = render::check_figure_size(a.width, a.height); !st)
     return bad_input(st.error().message);
   const fs::path csv = fs::path(a.dir) / "summary.csv";
-  if (!fs::exists(csv) && fs::exists(fs::path(a.dir) / "train_log.csv"))
+  if (!path_exists(csv) && path_exists((fs::path(a.dir) / "train_log.csv").string()))
     return plot_training(a, report);
-  if (!fs::exists(csv))
+  if (!path_exists(csv))
     return bad_input("cannot read " + csv.string() +
                      " (a directory written by `camx sweep` or `camx train` was expected)");
-  auto table = read_table(csv, {"method", "model", "agents", "min_obstacles", "size", "density",
-                                "safety_rate_mean", "safety_rate_std", "reward_mean",
-                                "reward_std", "episodes"});
+  auto table = read_table(
+      csv, {"method", "model", "agents", "min_obstacles", "size", "density", "safety_rate_mean",
+            "safety_rate_std", "reward_mean", "reward_std", "episodes"});
   if (!table) return bad_input(table.error().message + " (run the sweep first)");
   std::map<std::string, size_t>& col = table->col;
   const std::vector<std::vector<std::string>>& rows = table->rows;

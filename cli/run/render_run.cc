@@ -6,6 +6,7 @@
 
 #include "cli/run/eval_run.h"
 #include "cli/run/output.h"
+#include "core/input_file.h"
 #include "envs/registry.h"
 
 namespace camx::run {
@@ -15,9 +16,10 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
     return bad_input("give exactly one of --video FILE and --frames DIR");
   render::FrameOptions o = a.options;
   if (Status st = render::check_frame_options(o); !st) return bad_input(st.error().message);
-  if (!std::filesystem::exists(a.input)) return bad_input(a.input + " does not exist");
-  if (const std::string e = output_is_input("--video", a.video.value_or(""),
-                                            {{"trace", a.input}, {"robot description", a.urdf.value_or("")}});
+  if (!path_exists(a.input)) return bad_input(a.input + " does not exist");
+  if (const std::string e =
+          output_is_input("--video", a.video.value_or(""),
+                          {{"trace", a.input}, {"robot description", a.urdf.value_or("")}});
       !e.empty())
     return bad_input(e);
 

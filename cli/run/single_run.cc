@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/run/output.h"
+#include "core/input_file.h"
 #include "core/scenario.h"
 #include "render/image.h"
 #include "render/renderer.h"
@@ -155,7 +156,7 @@ RunStatus run_single_train(const TrainPlan& plan, const RunHooks& hooks, std::st
   const fs::path out(a.out), log_path = out / "train_log.csv",
                              model_path = out / "model.safetensors",
                              last_path = out / "checkpoint.safetensors";
-  if (fs::exists(model_path) && !a.force)
+  if (path_exists(model_path) && !a.force)
     return bad_input(a.out + " already holds a training run (" + model_path.string() +
                      "); pass --force to start over");
   std::error_code ec;

@@ -13,8 +13,8 @@
 #include "cli/run/output.h"
 #include "core/cam_model.h"
 #include "core/input_file.h"
-#include "core/yaml_keys.h"
 #include "core/scenario.h"
+#include "core/yaml_keys.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 
@@ -247,8 +247,8 @@ Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, 
       auto b = load_baseline_model(s.models[i].path);
       if (!b) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + b.error().message);
       if (auto st = baseline_fits(*b, *kind, env.spec()); !st)
-        return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path +
-                                        ") " + st.error().message);
+        return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path + ") " +
+                                        st.error().message);
       s.models[i].baseline = std::make_shared<const BaselineModel>(std::move(*b));
       continue;
     }
@@ -415,7 +415,8 @@ EvalConfig SweepSpec::config(int point, int run) const {
   cfg.scene = points[point].scene;
   cfg.policy.method = runs[run].method;
   for (const SweepModel& m : models)
-    if (m.name == runs[run].model && is_baseline(runs[run].method)) cfg.policy.baseline = m.baseline.get();
+    if (m.name == runs[run].model && is_baseline(runs[run].method))
+      cfg.policy.baseline = m.baseline.get();
   return cfg;
 }
 

@@ -17,6 +17,7 @@
 #include "cli/run/sweep_file.h"
 #include "core/cam_model.h"
 #include "core/engine.h"
+#include "core/input_file.h"
 #include "envs/registry.h"
 #include "render/swarm_view.h"
 #include "render/trace_file.h"
@@ -65,7 +66,7 @@ json machine() {
 Result<std::vector<SweepRow>> read_rows(const SweepSpec& spec, const fs::path& path, bool repair,
                                         const RunHooks* hooks = nullptr) {
   std::vector<SweepRow> rows;
-  if (!fs::exists(path)) return rows;
+  if (!path_exists(path)) return rows;
   std::string text = read_all(path);
   if (!text.empty() && text.back() != '\n') {
     const size_t keep = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
@@ -235,7 +236,7 @@ RunStatus SweepSession::open() {
   if (ec)
     return bad_input("cannot create the output directory " + out_.string() + ": " + ec.message());
   json manifest = json::object();
-  if (fs::exists(manifest_path_)) {
+  if (path_exists(manifest_path_)) {
     try {
       manifest = json::parse(read_all(manifest_path_));
     } catch (const json::exception& e) {
@@ -255,7 +256,7 @@ RunStatus SweepSession::open() {
       fs::create_directories(aside, ec);
       for (const fs::path& p :
            {episodes_, summary, out_ / "summary.md", manifest_path_, scenario_copy}) {
-        if (fs::exists(p)) fs::rename(p, aside / p.filename(), ec);
+        if (path_exists(p)) fs::rename(p, aside / p.filename(), ec);
       }
       if (ec)
         return bad_input("cannot move the old results into " + aside.string() + ": " +
@@ -263,7 +264,7 @@ RunStatus SweepSession::open() {
       hooks_.warn("moved the old results into " + aside.string());
       manifest = json::object();
     }
-  } else if (fs::exists(episodes_)) {
+  } else if (path_exists(episodes_)) {
     return bad_input(episodes_.string() +
                      " exists without a manifest.json; refusing to mix results (move it away)");
   }
@@ -376,7 +377,7 @@ RunStatus SweepSession::run() {
   for (int p = 0; p < points; ++p)
     for (int r = 0; r < runs; ++r)
       for (int k = 0; k < spec_.base.cases; ++k) todo += pending(p, r, k);
-  const bool fresh = !fs::exists(episodes_);
+  const bool fresh = !path_exists(episodes_);
   FILE* f = std::fopen(episodes_.c_str(), "a");
   if (!f) return bad_input("cannot append to " + episodes_.string());
   if (fresh) {
@@ -432,7 +433,7 @@ RunStatus SweepSession::finish(std::string& report) {
       if (!spec_.traced(row.point, row.case_index)) continue;
       const std::string name = trace_name(spec_, row.point, row.run, row.case_index);
       const fs::path video = out_ / "videos" / (fs::path(name).stem().string() + ".mp4");
-      if (fs::exists(video)) continue;
+      if (path_exists(video)) continue;
       auto trace = render::read_trace((out_ / "traces" / name).string());
       Status st = trace ? render::write_swarm_video(*trace, video.string(), render::FrameOptions{})
                         : Status(trace.error());

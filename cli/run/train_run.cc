@@ -13,6 +13,7 @@
 #include "cli/run/output.h"
 #include "cli/run/single_run.h"
 #include "core/ddpg_train.h"
+#include "core/input_file.h"
 #include "core/macbf_train.h"
 #include "core/scenario.h"
 #include "envs/swarm_scene.h"
@@ -145,7 +146,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
                  world_names_text() + ")"};
   if (plan.world->single) {
     if (cfg.method != Method::kCam)
-      return Error{f + ": key 'method': the single-agent world " + cfg.env + " trains MLP CAMs only"};
+      return Error{f + ": key 'method': the single-agent world " + cfg.env +
+                   " trains MLP CAMs only"};
     if (o.validation_setting || o.validation_agents || cfg.validation_free_scenes > 0)
       return Error{f + ": key '" +
                    (o.validation_setting  ? "validation_setting"
@@ -277,7 +279,7 @@ RunStatus run_rounds(T& trainer, const TrainPlan& plan, const RunHooks& hooks,
     hooks.say("resuming " + state_path.string() + " at episode " +
               std::to_string(trainer.episode()));
   } else {
-    if (fs::exists(state_path) && !a.force) {
+    if (path_exists(state_path) && !a.force) {
       return bad_input(a.out + " already holds a training run (" + state_path.string() +
                        "); pass --resume to continue it or --force to start over");
     }

@@ -190,7 +190,14 @@ TEST(Robot, BadDescriptionsAreErrorsNamingTheFileAndElement) {
                 "</geometry></collision></link>"));
   const std::string m = err(load_robot(missing, {}, 0));
   EXPECT_NE(m.find("link 'a' collision"), std::string::npos) << m;
-  EXPECT_NE(m.find("nope.stl does not exist"), std::string::npos) << m;
+  EXPECT_NE(m.find("nope.stl: cannot read the mesh: No such file or directory"), std::string::npos)
+      << m;
+  // a mesh path longer than the file system allows is an error, not an exception
+  const std::string long_mesh = write(
+      dir + "/long.urdf", urdf_with("<link name=\"a\"><visual><geometry><mesh filename=\"" +
+                                    std::string(5000, 'm') + ".stl\"/></geometry></visual></link>"));
+  const std::string lm = err(load_robot(long_mesh, {}, 0));
+  EXPECT_NE(lm.find("cannot read the mesh: File name too long"), std::string::npos) << lm;
   const std::string pkg = write(
       dir + "/pkg.urdf",
       urdf_with("<link name=\"a\"><visual><geometry><mesh filename=\"package://p/x.obj\"/>"
