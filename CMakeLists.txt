@@ -60,6 +60,7 @@ add_library(camx_core
   core/train.cc
   core/param_io.cc
   core/input_file.cc
+  core/output_file.cc
   core/spatial_grid.cc
   core/policy.cc
   core/engine.cc

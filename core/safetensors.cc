@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/input_file.h"
+#include "core/output_file.h"
 
 namespace camx {
 
@@ -169,28 +170,16 @@ Status write_safetensors(const std::string& path, const TensorFile& file) {
   while ((text.size() + 8) % 8 != 0) text.push_back(' ');
   const uint64_t header_len = text.size();
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error{tmp + ": cannot open for writing: " + std::strerror(errno)};
-    out.write(reinterpret_cast<const char*>(&header_len), 8);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    for (const auto& [key, t] : file.tensors) {
-      if (t.dtype == "F32") {
-        out.write(reinterpret_cast<const char*>(t.data.data()),
-                  static_cast<std::streamsize>(t.data.size() * sizeof(float)));
-      } else {
-        out.write(reinterpret_cast<const char*>(t.ints.data()),
-                  static_cast<std::streamsize>(t.ints.size() * sizeof(int64_t)));
-      }
-    }
-    out.flush();
-    if (!out) return Error{tmp + ": write failed"};
+  auto out = AtomicFile::create(path);
+  if (!out) return out.error();
+  if (Status st = out->write(&header_len, 8); !st) return st;
+  if (Status st = out->write(text.data(), text.size()); !st) return st;
+  for (const auto& [key, t] : file.tensors) {
+    const Status st = t.dtype == "F32" ? out->write(t.data.data(), t.data.size() * sizeof(float))
+                                       : out->write(t.ints.data(), t.ints.size() * sizeof(int64_t));
+    if (!st) return st;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Error{path + ": cannot rename the temporary file into place: " + ec.message()};
-  return Ok{};
+  return out->commit();
 }
 
 }  // namespace camx

@@ -2,7 +2,9 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
@@ -23,7 +25,8 @@ Status write_png(const Image& image, const std::string& path) {
   if (image.width <= 0 || image.height <= 0) return Error{"cannot write an empty image to " + path};
   const std::string tmp = path + ".tmp";
   File f(std::fopen(tmp.c_str(), "wb"));
-  if (!f) return Error{"cannot write " + path + " (cannot create " + tmp + ")"};
+  if (!f)
+    return Error{"cannot write " + path + ": cannot create " + tmp + ": " + std::strerror(errno)};
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
@@ -33,11 +36,14 @@ Status write_png(const Image& image, const std::string& path) {
   std::vector<uint8_t> row(static_cast<size_t>(image.width) * 3);
   // libpng reports errors by longjmp; nothing with a destructor is created past this point
   if (setjmp(png_jmpbuf(png))) {
+    const std::string why = errno ? std::strerror(errno) : "libpng failed";
     png_destroy_write_struct(&png, &info);
     f.reset();
-    std::filesystem::remove(tmp);
-    return Error{"cannot write " + path + ": libpng failed (disk full?)"};
+    std::error_code rec;
+    std::filesystem::remove(tmp, rec);
+    return Error{"cannot write " + path + ": " + why};
   }
+  errno = 0;
   png_init_io(png, f.get());
   png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
@@ -50,12 +56,14 @@ Status write_png(const Image& image, const std::string& path) {
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(f.get()) != 0 || std::ferror(f.get())) {
-    f.reset();
-    std::filesystem::remove(tmp);
-    return Error{"cannot write " + path + " (write failed)"};
+  const bool flushed = std::fflush(f.get()) == 0 && !std::ferror(f.get());
+  const std::string why = errno ? std::strerror(errno) : "write failed";
+  const bool closed = std::fclose(f.release()) == 0;
+  if (!flushed || !closed) {
+    std::error_code rec;
+    std::filesystem::remove(tmp, rec);
+    return Error{"cannot write " + path + ": " + (flushed ? std::strerror(errno) : why)};
   }
-  f.reset();
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) return Error{"cannot write " + path + ": " + ec.message()};

@@ -66,6 +66,7 @@ add_executable(camx_tests
   cli/run/plot_run_test.cc
   cli/run/scenarios_test.cc
   cli/hostile_test.cc
+  cli/disk_full_test.cc
   test_util.cc
 )
 target_include_directories(camx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

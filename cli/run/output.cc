@@ -6,28 +6,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/output_file.h"
+
 namespace camx::run {
 
 namespace fs = std::filesystem;
 
 bool write_atomic(const fs::path& path, const std::string& text, std::string& err) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      err = tmp.string() + ": write failed";
-      return false;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    err = path.string() + ": " + ec.message();
-    return false;
-  }
-  return true;
+  const Status st = write_file_atomic(path.string(), text);
+  if (!st) err = st.error().message;
+  return st.ok();
 }
 
 std::string read_all(const fs::path& p) {

@@ -8,8 +8,9 @@
 
 namespace camx::run {
 
-// writes text to path through a temporary file and a rename, so a reader never sees half a
-// file; false (and err) on failure
+// writes text to path through a temporary file and a rename (core/output_file.h), so a reader
+// never sees half a file; false (and err, naming the file and the reason) on failure, with no
+// temporary file left
 bool write_atomic(const std::filesystem::path& path, const std::string& text, std::string& err);
 
 // the whole file ("" when it cannot be read)

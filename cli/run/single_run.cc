@@ -9,6 +9,7 @@
 
 #include "cli/run/output.h"
 #include "core/input_file.h"
+#include "core/output_file.h"
 #include "core/scenario.h"
 #include "render/image.h"
 #include "render/renderer.h"
@@ -161,10 +162,15 @@ RunStatus run_single_train(const TrainPlan& plan, const RunHooks& hooks, std::st
                      "); pass --force to start over");
   std::error_code ec;
   fs::create_directories(out, ec);
-  std::ofstream log(log_path, std::ios::trunc);
-  if (ec || !log) return bad_input("cannot write to the output directory " + a.out);
-  log << "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,"
-         "val_unsafe_rate,val_success_rate,val_leaving_share,val_best\n";
+  if (ec) return bad_input("cannot write to the output directory " + a.out + ": " + ec.message());
+  std::string header_error;
+  if (!write_atomic(log_path,
+                    "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,"
+                    "val_unsafe_rate,val_success_rate,val_leaving_share,val_best\n",
+                    header_error))
+    return failed(header_error);
+  auto log = LineAppender::open(log_path.string());
+  if (!log) return failed(log.error().message);
   SingleTrainer trainer(w, cfg);
   auto described = [&](MlpCam m, const std::optional<SingleValidation>& v) {
     m.metadata["arch"] = "cam-mlp";
@@ -200,7 +206,7 @@ RunStatus run_single_train(const TrainPlan& plan, const RunHooks& hooks, std::st
                     r.validation->best ? 1 : 0);
     else
       std::snprintf(line + len, sizeof line - len, ",,,\n");
-    log << line << std::flush;
+    if (Status st = log->append(line); !st) return failed(st.error().message);
     if (r.validation) {
       MlpCam last = trainer.model();
       last.threshold = cfg.threshold;

@@ -18,6 +18,7 @@
 #include "core/cam_model.h"
 #include "core/engine.h"
 #include "core/input_file.h"
+#include "core/output_file.h"
 #include "envs/registry.h"
 #include "render/swarm_view.h"
 #include "render/trace_file.h"
@@ -212,7 +213,7 @@ class SweepSession {
     return j % a_.shards == a_.shard - 1 && !done_.count(j);
   }
   // the pending cases of (point, run) that are traced (or not) through the engine
-  std::string run_cases_of(int p, int r, bool traced, FILE* f);
+  std::string run_cases_of(int p, int r, bool traced, LineAppender& f);
   void write_manifest(const std::string& status);
 
   const SweepRequest& a_;
@@ -323,7 +324,7 @@ void SweepSession::write_manifest(const std::string& status) {
   if (!write_atomic(manifest_path_, m.dump(2) + "\n", err)) hooks_.warn(err);
 }
 
-std::string SweepSession::run_cases_of(int p, int r, bool traced, FILE* f) {
+std::string SweepSession::run_cases_of(int p, int r, bool traced, LineAppender& f) {
   std::vector<uint64_t> seeds;
   std::vector<int> case_of;
   for (int k = 0; k < spec_.base.cases; ++k) {
@@ -358,10 +359,12 @@ std::string SweepSession::run_cases_of(int p, int r, bool traced, FILE* f) {
         SweepRow row{p, r, case_of[i],
                      sweep_episode_row(spec_, p, r, case_of[i], res.case_seed, res.obstacles,
                                        res.steps, res.metrics)};
-        // one complete row per write, flushed: a kill leaves at most one torn line
-        const std::string text = row.line + "\n";
-        std::fwrite(text.data(), 1, text.size(), f);
-        std::fflush(f);
+        // one complete row per write: a kill leaves at most one torn line, a failed write none
+        if (Status wst = f.append(row.line + "\n"); !wst) {
+          if (failure.empty()) failure = wst.error().message;
+          progress_.stop = true;
+          return;
+        }
         rows_.push_back(std::move(row));
         ++ran_;
       },
@@ -378,12 +381,11 @@ RunStatus SweepSession::run() {
     for (int r = 0; r < runs; ++r)
       for (int k = 0; k < spec_.base.cases; ++k) todo += pending(p, r, k);
   const bool fresh = !path_exists(episodes_);
-  FILE* f = std::fopen(episodes_.c_str(), "a");
-  if (!f) return bad_input("cannot append to " + episodes_.string());
-  if (fresh) {
-    std::fputs((sweep_episode_header() + "\n").c_str(), f);
-    std::fflush(f);
-  }
+  auto f = LineAppender::open(episodes_.string());
+  if (!f) return failed(f.error().message);
+  if (fresh)
+    if (Status st = f->append(sweep_episode_header() + "\n"); !st)
+      return failed(st.error().message);
   hooks_.say(a_.file + ": " + std::to_string(points) + " grid points x " + std::to_string(runs) +
              " runs x " + std::to_string(spec_.base.cases) + " cases; shard " + shard_ + ": " +
              std::to_string(todo) + " episodes to run, " + std::to_string(done_.size()) +
@@ -396,18 +398,16 @@ RunStatus SweepSession::run() {
       for (int r = 0; r < runs && failure.empty() && !progress_.stop; ++r) {
         // the traced episodes first (they keep every state), then the others
         for (const bool traced : {true, false})
-          if (failure.empty() && !progress_.stop) failure = run_cases_of(p, r, traced, f);
+          if (failure.empty() && !progress_.stop) failure = run_cases_of(p, r, traced, *f);
       }
       wall_[p] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!progress_.stop) write_manifest("running");
     }
   }
-  const bool write_error = std::ferror(f) != 0;
-  std::fclose(f);
-  if (write_error) failure = episodes_.string() + ": write failed";
   if (!failure.empty()) {
     write_manifest("failed");
-    return failed(failure);
+    return failed(failure + "; " + std::to_string(rows_.size()) + " finished episodes kept in " +
+                  episodes_.string() + "; run the same command again to continue");
   }
   if (progress_.stop) {
     write_manifest("interrupted");

@@ -15,6 +15,7 @@
 #include "core/ddpg_train.h"
 #include "core/input_file.h"
 #include "core/macbf_train.h"
+#include "core/output_file.h"
 #include "core/scenario.h"
 #include "envs/swarm_scene.h"
 
@@ -284,12 +285,12 @@ RunStatus run_rounds(T& trainer, const TrainPlan& plan, const RunHooks& hooks,
                        "); pass --resume to continue it or --force to start over");
     }
     fs::create_directories(out, ec);
-    std::ofstream log(log_path, std::ios::trunc);
-    if (ec || !log) return bad_input("cannot write to the output directory " + a.out);
-    log << log_header(trainer);
+    if (ec) return bad_input("cannot write to the output directory " + a.out + ": " + ec.message());
+    std::string err;
+    if (!write_atomic(log_path, log_header(trainer), err)) return failed(err);
   }
-  std::ofstream log(log_path, std::ios::app);
-  if (!log) return bad_input("cannot append to " + log_path.string());
+  auto log = LineAppender::open(log_path.string());
+  if (!log) return failed(log.error().message);
 
   // a trained model with the metadata of SPEC / the issue: env, dims, threshold, seed, ...
   auto described = [&](TensorFile m, const std::optional<Validation>& v) {
@@ -313,7 +314,9 @@ RunStatus run_rounds(T& trainer, const TrainPlan& plan, const RunHooks& hooks,
   while (!trainer.done()) {
     const auto r = trainer.round();
     char line[320];
-    log << log_line(r) << std::flush;
+    // a log row the disk cannot take stops the run; the last checkpoint resumes it
+    if (Status st = log->append(log_line(r)); !st)
+      return failed(st.error().message + "; --resume continues from the last checkpoint");
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r.validation) {
       // checkpoint: the best model, the latest weights, then the state that resumes the run
