@@ -61,6 +61,7 @@ add_library(camx_core
   core/param_io.cc
   core/input_file.cc
   core/output_file.cc
+  core/memory.cc
   core/spatial_grid.cc
   core/policy.cc
   core/engine.cc

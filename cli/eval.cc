@@ -13,6 +13,7 @@ int eval_main(int argc, char** argv) {
   cxxopts::Options opts("camx eval", "Evaluate a CAM on generated scenes.");
   opts.positional_help("[SCENARIO.yaml]");
   auto add = opts.add_options();
+  add_memory_flag(add);
   add("scenario", "scenario YAML file (flags override its keys)", cxxopts::value<std::string>());
   // the envs and their settings as the registry lists them
   const std::string envs = world_names_text() + " (default " + kDefaultWorld + ")";

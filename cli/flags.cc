@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli/run/output.h"
+#include "core/memory.h"
 
 namespace camx::cli {
 
@@ -100,7 +101,19 @@ int parse_or_exit(cxxopts::Options& opts, const char* name, int argc, char** arg
     std::cerr << "camx " << name << ": unexpected argument '" << r.unmatched().front() << "'\n";
     return 2;
   }
+  if (r.count("max-memory")) {
+    auto cap = parse_memory_size(r["max-memory"].as<std::string>());
+    if (!cap) return fail(name, "--max-memory: " + cap.error().message);
+    set_memory_cap(*cap);
+  }
   return 0;
+}
+
+void add_memory_flag(cxxopts::OptionAdder& add) {
+  add("max-memory",
+      "refuse to start when the run's memory estimate exceeds SIZE (e.g. 8G; default: the "
+      "available memory)",
+      cxxopts::value<std::string>(), "SIZE");
 }
 
 int fail(const char* name, const std::string& message, int code) {

@@ -69,6 +69,9 @@ int parse_or_exit(cxxopts::Options& opts, const char* name, int argc, char** arg
 // `camx <name>: <message>` on stderr => code
 int fail(const char* name, const std::string& message, int code = 2);
 
+// --max-memory SIZE: the cap of the run's memory estimate (parse_or_exit applies it)
+void add_memory_flag(cxxopts::OptionAdder& add);
+
 // --width, --height, --fps, --top-down of rendered frames
 void add_frame_flags(cxxopts::OptionAdder& add);
 void take_frame_flags(const cxxopts::ParseResult& r, render::FrameOptions& o);

@@ -11,6 +11,7 @@ int render_main(int argc, char** argv) {
                         "Draw one episode (top-down swarm frames) as a video or PNG frames.");
   opts.positional_help("EPISODE.json|SCENARIO.yaml");
   auto add = opts.add_options();
+  add_memory_flag(add);
   add("input", "an episode trace (camx-trace-1 JSON, from sweeps) or a scenario file",
       cxxopts::value<std::string>());
   add("video", "write an H.264 MP4 video", cxxopts::value<std::string>());

@@ -19,6 +19,8 @@ int sweep_main(int argc, char** argv) {
                                      cxxopts::value<std::string>())(
       "force", "move results of another version of the file aside and start over")(
       "quiet", "no progress line")("h,help", "show this help");
+  auto add = opts.add_options();
+  add_memory_flag(add);
   opts.parse_positional({"file"});
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "sweep", argc, argv, r)) return code < 0 ? 0 : code;
@@ -53,6 +55,8 @@ int sweep_main(int argc, char** argv) {
 int check_main(int argc, char** argv) {
   cxxopts::Options opts("camx check", "Validate a sweep file without running it.");
   opts.positional_help("FILE.yaml");
+  auto add = opts.add_options();
+  add_memory_flag(add);
   opts.add_options()("file", "sweep file (YAML)", cxxopts::value<std::string>())("h,help",
                                                                                  "show this help");
   opts.parse_positional({"file"});

@@ -16,6 +16,8 @@ int train_main(int argc, char** argv) {
       "resume", "continue the run in --out from its last checkpoint")(
       "force", "start over in an --out that already holds a run")("quiet", "no progress line")(
       "h,help", "show this help");
+  auto add = opts.add_options();
+  add_memory_flag(add);
   opts.parse_positional({"config"});
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "train", argc, argv, r)) return code < 0 ? 0 : code;

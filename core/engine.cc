@@ -14,6 +14,8 @@
 #include <string>
 #include <thread>
 
+#include "core/memory.h"
+
 namespace camx {
 
 namespace {
@@ -220,6 +222,38 @@ Status run_cases(const Env& env, const CamModel* model, const EvalConfig& cfg,
 void parallel_indices(int n, int threads, const std::function<void(int)>& f) {
   ThreadLimit limit(threads);
   for_each_index(n, [&](int i, int) { f(i); });
+}
+
+uint64_t EngineMemory::total() const { return add_sat(add_sat(scenes, workers), traces); }
+
+std::string EngineMemory::text() const {
+  return "scenes " + memory_text(scenes) + ", workers " + memory_text(workers) + ", traces " +
+         memory_text(traces);
+}
+
+EngineMemory engine_memory(const Env& env, const EvalConfig& cfg, int scenes_held, int workers,
+                           int traces) {
+  const EnvSpec& s = env.spec();
+  const Env::SceneMemory scene = env.scene_memory(cfg.scene);
+  const uint64_t n = static_cast<uint64_t>(std::max(cfg.scene.agents, 1));
+  const uint64_t cells = std::max<uint64_t>(
+      1, uint64_t(std::max(cfg.scene.size, 1)) * uint64_t(std::max(cfg.scene.size, 1)));
+  // edges per agent: the agents and obstacles (at most ~1.2 per cell) within the radius
+  const uint64_t edges = std::min<uint64_t>(
+      n + 64,
+      static_cast<uint64_t>(3.1416 * s.radius * s.radius * (double(n) / double(cells) + 1.2)) + 16);
+  const uint64_t cand = static_cast<uint64_t>(std::max(cfg.policy.candidates, 1));
+  const uint64_t graph = mul_sat(n * edges, 4 * (s.edge_dim + 4));
+  const uint64_t hidden = 128;  // a CAM's usual width: subgraph states and projections
+  const uint64_t arena = mul_sat(cand, 4 * (kAgentBlock * (s.action_dim + 1) + s.pos_dim + 12)) +
+                         mul_sat(kAgentBlock * edges, 8 * hidden);
+  EngineMemory m;
+  m.scenes = mul_sat(static_cast<uint64_t>(std::max(scenes_held, 1)), scene.episode);
+  m.workers = mul_sat(static_cast<uint64_t>(std::max(workers, 1)),
+                      add_sat(add_sat(scene.making, graph), arena));
+  m.traces = mul_sat(static_cast<uint64_t>(std::max(traces, 0)),
+                     mul_sat(static_cast<uint64_t>(cfg.max_steps) + 1, n * (4 * s.state_dim + 2)));
+  return m;
 }
 
 }  // namespace camx

@@ -44,6 +44,17 @@ struct EpisodeTrace {
   int states() const { return n_agents > 0 ? static_cast<int>(danger.size()) / n_agents : 0; }
 };
 
+// An estimate of the memory of running cfg's episodes with `workers` workers: the scenes held at
+// once (run_episodes holds all of its cases, run_cases one per worker), what the workers draw,
+// the graphs and candidates they score, and `traces` recorded episodes of cfg.max_steps steps
+struct EngineMemory {
+  uint64_t scenes = 0, workers = 0, traces = 0;
+  uint64_t total() const;
+  std::string text() const;  // "scenes 1.2 GiB, workers 30 MiB, traces 0 bytes"
+};
+EngineMemory engine_memory(const Env& env, const EvalConfig& cfg, int scenes_held, int workers,
+                           int traces);
+
 struct EpisodeResult {
   uint64_t case_seed = 0;
   int agents = 0;

@@ -3,6 +3,7 @@
 // an Episode is the mutable data of one running episode.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -110,6 +111,16 @@ class Env {
 
   // (params, case seed) => a fresh episode, or why it cannot be generated
   virtual Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const = 0;
+
+  // an estimate of a scene's memory: the episode while it lives, and what drawing it takes on
+  // top while it is drawn (for the runs' memory checks)
+  struct SceneMemory {
+    uint64_t episode = 0, making = 0;
+  };
+  virtual SceneMemory scene_memory(const SceneParams& p) const {
+    const uint64_t n = static_cast<uint64_t>(std::max(p.agents, 0));
+    return {4 * n * (2 * spec().state_dim + spec().pos_dim) + 4096, 4096};
+  }
 
   // episode state => every agent's egocentric graph (edges within the radius, sorted by type
   // then sender index)

@@ -171,7 +171,8 @@ Status validate_scene_params(const SceneParams& p) {
   }
   if (p.density * p.size * p.size > kMaxObstacleCandidates)
     return Error{"density " + std::to_string(p.density) + " on a " + std::to_string(p.size) +
-                 "-cell side draws " + std::to_string(static_cast<int64_t>(p.density * p.size * p.size)) +
+                 "-cell side draws " +
+                 std::to_string(static_cast<int64_t>(p.density * p.size * p.size)) +
                  " obstacle candidates, more than the " + std::to_string(kMaxObstacleCandidates) +
                  " a scene may draw"};
   if (p.min_dist < 0) return Error{"min goal distance must be >= 0"};
@@ -242,6 +243,23 @@ Result<SwarmLayout> generate_swarm_layout(const SceneParams& p, Stream& rng) {
     offer_round(static_cast<int64_t>(density * size * size));
   }
   return out;
+}
+
+SwarmEnv::SceneMemory SwarmEnv::scene_memory(const SceneParams& p) const {
+  const uint64_t side = static_cast<uint64_t>(std::max(p.size, 0)), cells = side * side;
+  const uint64_t n = static_cast<uint64_t>(std::max(p.agents, 0));
+  const uint64_t buckets = static_cast<uint64_t>(std::ceil(side / kObstacleSpacing)) + 1;
+  // accepted obstacles: at most the candidates, and no more than fit 0.8 apart
+  const double candidates = p.min_obstacles >= 0 ? double(1 << kMaxStaticRounds)
+                                                 : std::max(p.density, 0.0) * double(cells);
+  const uint64_t obstacles =
+      static_cast<uint64_t>(std::min(candidates, 1.2 * double(buckets * buckets)));
+  const uint64_t grid = std::min<uint64_t>(cells, 1u << 22);  // SpatialGrid's cap
+  SceneMemory m;
+  m.episode = 4 * n * (2 * spec().state_dim + spec().pos_dim) + 16 * obstacles + 8 * grid + 4096;
+  // cell (int), goal_taken and flags (bytes), buckets (a vector each)
+  m.making = 6 * cells + 24 * buckets * buckets + 8 * obstacles + 16 * n;
+  return m;
 }
 
 }  // namespace camx

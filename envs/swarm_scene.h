@@ -34,6 +34,8 @@ class SwarmEnv : public Env {
   RunDefaults defaults(const std::string& setting) const override;
   // edge_features of the agent's state and goal
   bool goal_edge(const Episode& ep, int agent, float* out) const override;
+  // the layout's cell arrays and obstacle buckets while drawing, the obstacles and their grid
+  SceneMemory scene_memory(const SceneParams& p) const override;
 
  protected:
   // the spec fields every swarm env shares

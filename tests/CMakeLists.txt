@@ -19,6 +19,7 @@ add_executable(camx_tests
   core/macbf_test.cc
   core/baseline_model_test.cc
   core/input_file_test.cc
+  core/memory_test.cc
   core/baseline_train_test.cc
   core/train_loss_test.cc
   core/replay_test.cc

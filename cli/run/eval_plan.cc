@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "cli/run/output.h"
 #include "core/input_file.h"
+#include "core/memory.h"
 #include "core/policy.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
@@ -197,6 +199,26 @@ Result<EvalOptions> merged_options(const EvalRequest& a) {
   return o;
 }
 
+// what the process takes before any run: its code, the libraries, the worker pool
+constexpr uint64_t kProcessBytes = 96ull << 20;
+
+Status check_run_memory(const Env& env, const EvalConfig& cfg, int scenes_held, int traces,
+                        uint64_t extra) {
+  const int workers = cfg.threads > 0
+                          ? cfg.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const EngineMemory m = engine_memory(env, cfg, scenes_held, workers, traces);
+  extra = add_sat(extra, kProcessBytes);
+  std::string what = m.text() + ", the process " + memory_text(kProcessBytes);
+  if (extra > kProcessBytes) what += ", frames " + memory_text(extra - kProcessBytes);
+  return check_memory(add_sat(m.total(), extra), what,
+                      "lower the cases, agents, map size, density or candidates, or the threads");
+}
+
+uint64_t frame_bytes(const render::FrameOptions& o) {
+  return mul_sat(static_cast<uint64_t>(std::max(o.width, 1)) * std::max(o.height, 1), 4 * 8);
+}
+
 Result<EvalPlan> plan_eval(const EvalRequest& a) {
   auto merged = merged_options(a);
   if (!merged) return merged.error();
@@ -215,6 +237,12 @@ Result<EvalPlan> plan_eval(const EvalRequest& a) {
     auto p = plan_swarm(o, *w->swarm, plan);
     if (!p) return p.error();
     plan.swarm = std::move(*p);
+    // the engine holds every case's scene; a video keeps one episode's states and its frames
+    const EvalConfig& cfg = plan.swarm->config;
+    if (Status st = check_run_memory(*plan.swarm->env, cfg, cfg.cases, plan.video.empty() ? 0 : 1,
+                                     plan.video.empty() ? 0 : frame_bytes(plan.frames));
+        !st)
+      return st.error();
   }
   // the video may not replace any input of the run
   const std::string model = plan.swarm ? plan.swarm->model : plan.single->model_path;

@@ -29,11 +29,11 @@ struct EvalRequest {
 // a swarm env's evaluation: the env, the loaded model, the engine's config
 struct SwarmEval {
   const Env* env = nullptr;
-  std::shared_ptr<const Env> owned_env;  // an env built for this run (a robot description)
-  std::string setting, method, model;    // model: the file ("" for methods without one)
-  CamModel cam;                          // the CAM methods' model
+  std::shared_ptr<const Env> owned_env;           // an env built for this run (a robot description)
+  std::string setting, method, model;             // model: the file ("" for methods without one)
+  CamModel cam;                                   // the CAM methods' model
   std::shared_ptr<const BaselineModel> baseline;  // the learned baselines' (config.policy.baseline)
-  bool needs_model = false;              // the method reads a model file (a CAM or a baseline's)
+  bool needs_model = false;  // the method reads a model file (a CAM or a baseline's)
   EvalConfig config;
   // the engine's CAM argument: the model for the CAM methods, else null
   const CamModel* cam_model() const { return uses_model(config.policy.method) ? &cam : nullptr; }
@@ -59,6 +59,14 @@ struct EvalPlan {
 
 // the scenario file's keys with the flags over them (nothing checked beyond the file's syntax)
 Result<EvalOptions> merged_options(const EvalRequest& request);
+
+// The engine's memory estimate of a run (core/engine.h) plus `extra` bytes against the memory
+// limit (core/memory.h); workers as cfg.threads says
+Status check_run_memory(const Env& env, const EvalConfig& cfg, int scenes_held, int traces,
+                        uint64_t extra = 0);
+
+// the buffers of drawing frames of these options (the image, the GL target, the encoder's)
+uint64_t frame_bytes(const render::FrameOptions& o);
 
 // defaults (the env's) <- scenario file <- flags, every value checked and the model loaded;
 // nothing is run or written

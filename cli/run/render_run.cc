@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cli/run/eval_plan.h"
 #include "cli/run/eval_run.h"
 #include "cli/run/output.h"
 #include "core/input_file.h"
+#include "core/memory.h"
 #include "envs/registry.h"
 
 namespace camx::run {
@@ -27,6 +29,16 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
   const std::string ext = std::filesystem::path(a.input).extension().string();
   render::TraceFile trace;
   if (ext == ".json") {
+    // the parsed JSON takes about four times the file, the episode's arrays a fraction of it
+    std::error_code ec;
+    const uint64_t bytes = std::filesystem::file_size(a.input, ec);
+    if (Status st =
+            check_memory(add_sat(mul_sat(ec ? 0 : bytes, 5), frame_bytes(o) + (96ull << 20)),
+                         "the trace " + memory_text(ec ? 0 : bytes) + " parsed, frames " +
+                             memory_text(frame_bytes(o)) + ", the process 96.0 MiB",
+                         "render a shorter episode");
+        !st)
+      return bad_input(a.input + ": " + st.error().message);
     auto t = render::read_trace(a.input);
     if (!t) return bad_input(t.error().message);
     trace = std::move(*t);

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/run/eval_plan.h"
 #include "cli/run/output.h"
 #include "cli/run/sweep_file.h"
 #include "core/cam_model.h"
@@ -124,6 +125,18 @@ json point_json(const SweepSpec& spec, int p, double wall) {
 
 // every scene of the sweep can be generated (before any episode runs)
 Status check_scenes(const SweepSpec& spec, const Env& env) {
+  // the memory first: each worker holds one scene (and its trace, when traced) at a time
+  const int workers = spec.base.threads > 0
+                          ? spec.base.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (size_t p = 0; p < spec.points.size(); ++p)
+    for (size_t r = 0; r < spec.runs.size(); ++r) {
+      const EvalConfig cfg = spec.config(static_cast<int>(p), static_cast<int>(r));
+      if (Status st = check_run_memory(env, cfg, workers, workers); !st)
+        return Error{spec.path + ": grid point " + std::to_string(p) + " (agents " +
+                     std::to_string(spec.points[p].agents) + ", map " +
+                     std::to_string(cfg.scene.size) + "): " + st.error().message};
+    }
   std::vector<std::string> errors(spec.points.size());
   parallel_indices(static_cast<int>(spec.points.size()), spec.base.threads, [&](int p) {
     for (int k = 0; k < spec.base.cases && errors[p].empty(); ++k) {

@@ -15,6 +15,7 @@
 #include "core/ddpg_train.h"
 #include "core/input_file.h"
 #include "core/macbf_train.h"
+#include "core/memory.h"
 #include "core/output_file.h"
 #include "core/scenario.h"
 #include "envs/swarm_scene.h"
@@ -106,6 +107,35 @@ std::string train_progress_text(int episode, int episodes, double rate, double u
   return line;
 }
 
+namespace {
+
+// An estimate of a training run's memory: its replay buffers (CAM: free and danger samples;
+// DDPG: transitions of two states; MACBF: free and danger states), a mini-batch's activations
+// and gradients through the network, the training and validation scenes
+Status check_train_memory(const TrainConfig& cfg, const Env& env) {
+  const EnvSpec& s = env.spec();
+  const uint64_t n = static_cast<uint64_t>(std::max(cfg.scene.agents, 1));
+  const uint64_t state = n * 4 * (2 * s.state_dim + s.pos_dim + s.action_dim) + 128;
+  const uint64_t per_sample = cfg.method == Method::kDdpg ? 2 * state : state;
+  const uint64_t buffers =
+      mul_sat(mul_sat(cfg.method == Method::kDdpg ? 1 : 2, cfg.buffer), per_sample);
+  // a graph of n agents with ~8 edges each through `layers` layers of width `hidden`: values,
+  // gradients and the tape, for both sets of a batch (and the next states of MACBF)
+  const uint64_t edges = n * 8 + n;
+  const uint64_t batch = mul_sat(mul_sat(static_cast<uint64_t>(cfg.batch) * 4, edges),
+                                 mul_sat(static_cast<uint64_t>(cfg.hidden) * cfg.layers, 4 * 6));
+  const uint64_t scenes = mul_sat(static_cast<uint64_t>(cfg.validation_scenes),
+                                  env.scene_memory(cfg.validation_scene).episode) +
+                          env.scene_memory(cfg.scene).episode + env.scene_memory(cfg.scene).making;
+  const uint64_t total = add_sat(add_sat(buffers, batch), add_sat(scenes, 96ull << 20));
+  return check_memory(total,
+                      "buffers " + memory_text(buffers) + ", a batch " + memory_text(batch) +
+                          ", scenes " + memory_text(scenes) + ", the process 96.0 MiB",
+                      "lower 'buffer', 'batch', 'hidden' or 'validation_scenes'");
+}
+
+}  // namespace
+
 Result<TrainPlan> plan_train(const TrainRequest& a) {
   auto loaded = read_train_config(a.config);
   if (!loaded) return loaded.error();
@@ -178,6 +208,7 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (auto st = validate_scene_params(*vp); !st)
     return Error{f + ": key 'validation_agents': " + st.error().message};
   cfg.validation_scene = *vp;
+  if (Status st = check_train_memory(cfg, env); !st) return Error{f + ": " + st.error().message};
   return plan;
 }
 
