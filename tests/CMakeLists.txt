@@ -93,3 +93,4 @@ add_test(NAME SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:camx> ${CMAKE_SOURCE_DIR})
 set_tests_properties(SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 900)
+add_subdirectory(fuzz)
