@@ -31,7 +31,7 @@ if(CAMX_FUZZ)
     message(FATAL_ERROR "CAMX_FUZZ needs clang (CXX=clang++), for libFuzzer")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
+    -fno-sanitize-recover=undefined -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(CAMX_SANITIZE)

@@ -1,9 +1,11 @@
 # The paper's dynamic setting for the dubins with camx's dubins model, 100 cases per point.
 #   build/camx sweep scenarios/dubins_dynamic_sweep.yaml
+# ddpg: the DDPG-GNN baseline trained by camx (README, "Learned baselines"); MACBF-GNN is not
+# shipped yet.
 env: dubins
 setting: dynamic
-methods: [cam, cam-nodecomp, greedy]
-model: models/dubins.safetensors
+methods: [cam, cam-nodecomp, greedy, ddpg]
+models: {cam: models/dubins.safetensors, ddpg: models/dubins_ddpg.safetensors}
 grid:
   agents: [1, 3, 8, 16, 32, 64, 128, 256]
 cases: 100

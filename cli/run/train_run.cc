@@ -73,22 +73,24 @@ std::string apply_options(const std::string& file, const TrainOptions& o, TrainC
       [&](const char* key, const char*, auto& opt) {
         using O = typename std::decay_t<decltype(opt)>::value_type;
         if (!opt || !error.empty()) return;
-        each_train_key(cfg, [&](const char* k, auto& field, double lo, double hi, bool lo_open,
-                                const char* expected) {
-          using T = std::decay_t<decltype(field)>;
-          if (std::strcmp(k, key) != 0) return;
-          if constexpr (std::is_arithmetic_v<O> && std::is_arithmetic_v<T>) {
-            const double v = static_cast<double>(*opt);
-            const bool ok =
-                std::isfinite(v) ? (lo_open ? v > lo : v >= lo) && v <= hi : std::is_integral_v<O>;
-            if (!ok && *expected) {
-              error = file + ": key '" + key + "': expected " + expected + ", got " +
-                      std::to_string(*opt);
-              return;
+        // (two steps: clang discards a nested generic lambda's branch only on its own type)
+        if constexpr (std::is_arithmetic_v<O>)
+          each_train_key(cfg, [&](const char* k, auto& field, double lo, double hi, bool lo_open,
+                                  const char* expected) {
+            using T = std::decay_t<decltype(field)>;
+            if (std::strcmp(k, key) != 0) return;
+            if constexpr (std::is_arithmetic_v<T>) {
+              const double v = static_cast<double>(*opt);
+              const bool ok = std::isfinite(v) ? (lo_open ? v > lo : v >= lo) && v <= hi
+                                               : std::is_integral_v<O>;
+              if (!ok && *expected) {
+                error = file + ": key '" + key + "': expected " + expected + ", got " +
+                        std::to_string(*opt);
+                return;
+              }
+              field = static_cast<T>(*opt);
             }
-            field = static_cast<T>(*opt);
-          }
-        });
+          });
       },
       o);
   return error;
