@@ -64,9 +64,11 @@ std::string file_position(const std::string& path, int line, int column) {
 }
 
 void EvalOptions::merge(const EvalOptions& over) {
-  visit([](const char*, const char*, auto& dst, const auto& src) {
-    if (src) dst = src;
-  }, *this, over);
+  visit(
+      [](const char*, const char*, auto& dst, const auto& src) {
+        if (src) dst = src;
+      },
+      *this, over);
 }
 
 const std::vector<std::string>& scenario_keys() {
@@ -95,8 +97,8 @@ Status check_unique_keys(const std::string& path, const YAML::Node& map) {
     const std::string key = kv.first.Scalar();
     auto [it, fresh] = seen.emplace(key, kv.first.Mark().line + 1);
     if (!fresh)
-      return Error{where(path, kv.first.Mark()) + ": key '" + key + "' is given twice (first at line " +
-                   std::to_string(it->second) + ")"};
+      return Error{where(path, kv.first.Mark()) + ": key '" + key +
+                   "' is given twice (first at line " + std::to_string(it->second) + ")"};
   }
   return Ok{};
 }
@@ -118,14 +120,19 @@ Result<Options> read_options(const std::string& path, const char* what) {
   if (auto st = check_unique_keys(path, root); !st) return st.error();
   Options s;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())
+      return Error{where(path, kv.first.Mark()) +
+                   ": a key must be a plain name, not a list or a mapping"};
+    const std::string key = kv.first.Scalar();
     bool known = false;
     Status st = Ok{};
-    Options::visit([&](const char* k, const char*, auto& field) {
-      if (key != k) return;
-      known = true;
-      st = read_scalar(path, kv.second, key, field);
-    }, s);
+    Options::visit(
+        [&](const char* k, const char*, auto& field) {
+          if (key != k) return;
+          known = true;
+          st = read_scalar(path, kv.second, key, field);
+        },
+        s);
     if (!known) {
       const std::string near = nearest_key(key, keys_of<Options>());
       return Error{where(path, kv.first.Mark()) + ": unknown key '" + key + "'" +

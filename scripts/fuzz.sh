@@ -19,8 +19,8 @@ echo "fuzz: configuring build-fuzz/ (clang, libFuzzer, ASan + UBSan)"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCAMX_FUZZ=ON -DCAMX_NATIVE=OFF \
   -DCMAKE_BUILD_TYPE=FuzzO1 -DCMAKE_CXX_FLAGS_FUZZO1=-O1 >/dev/null
 echo "fuzz: building the targets with $jobs jobs"
-cmake --build build-fuzz -j "$jobs" 2>&1 | grep -Ev '^\[ *[0-9]+%\]|^-- ' || true
-cmake --build build-fuzz -j "$jobs" >/dev/null
+cmake --build build-fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}" 2>&1 | grep -Ev '^\[ *[0-9]+%\]|^-- ' || true
+cmake --build build-fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}" >/dev/null
 
 seeds() {  # the seed corpus directories of a target
   case "$1" in

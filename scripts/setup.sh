@@ -12,6 +12,7 @@ packages=(
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libfreetype-dev fonts-dejavu-core
   munge slurmctld slurmd slurm-client
+  clang libclang-rt-dev
 )
 
 missing=()

@@ -9,3 +9,6 @@ if [ ! -d ../shared/reference ]; then
   echo "test: ../shared/reference is not present; the tests that need the reference data will skip"
 fi
 ctest --test-dir build -j "$jobs" --output-on-failure
+# the readers' fuzz targets, 10 s each (longer: scripts/fuzz.sh SECONDS)
+echo "test: fuzzing the readers (scripts/fuzz.sh 10)"
+bash scripts/fuzz.sh 10

@@ -74,7 +74,9 @@ class Reader {
   }
 
   Status unknown(const YAML::Node& key_node, const std::vector<std::string>& valid) const {
-    const std::string key = key_node.as<std::string>();
+    if (!key_node.IsScalar())
+      return at(key_node, "a key must be a plain name, not a list or a mapping");
+    const std::string key = key_node.Scalar();
     for (const auto& v : valid) {
       if (v == key) return Ok{};
     }
