@@ -166,6 +166,13 @@ Status validate_scene_params(const SceneParams& p) {
                  std::to_string(p.size * p.size) + " cells, too few for " +
                  std::to_string(p.agents) + " agents (one start cell and one goal cell each)"};
   }
+  // drawing the goals visits every cell once per agent
+  if (static_cast<int64_t>(p.size) * p.size * p.agents > kMaxGoalWork)
+    return Error{std::to_string(p.agents) + " agents on a " + std::to_string(p.size) + "x" +
+                 std::to_string(p.size) + " map: drawing their goals visits agents x cells = " +
+                 std::to_string(static_cast<int64_t>(p.size) * p.size * p.agents) +
+                 " cells, more than the " + std::to_string(kMaxGoalWork) +
+                 " a scene may (minutes per scene); use a smaller map or fewer agents"};
   if (!(p.density >= 0.0) || p.density > 1000.0) {
     return Error{"obstacle density must be in [0, 1000], got " + std::to_string(p.density)};
   }

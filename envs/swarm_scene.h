@@ -46,6 +46,7 @@ class SwarmEnv : public Env {
 inline constexpr int kMaxAgents = 100000;
 inline constexpr int kMaxMapSide = 4096;
 inline constexpr int64_t kMaxObstacleCandidates = 20000000;
+inline constexpr int64_t kMaxGoalWork = 50000000000;  // agents x map cells (goal drawing)
 
 // Checks params against the map (agents fit, sizes positive) before any scene is drawn.
 Status validate_scene_params(const SceneParams& p);

@@ -27,11 +27,15 @@ std::string default_model(const std::string& world, const std::string& method = 
 }
 
 Status check_counts(int cases, int candidates, int max_steps, int threads) {
-  if (cases <= 0) return Error{"--cases must be a positive integer, got " + std::to_string(cases)};
+  // the documented maxima, as a sweep file's
+  if (cases <= 0 || cases > 1000000)
+    return Error{"--cases must be a positive integer (at most 1000000), got " +
+                 std::to_string(cases)};
   if (candidates <= 0 || candidates > 1000000)
     return Error{"--candidates must be in [1, 1000000], got " + std::to_string(candidates)};
-  if (max_steps <= 0)
-    return Error{"--max-steps must be a positive integer, got " + std::to_string(max_steps)};
+  if (max_steps <= 0 || max_steps > 1000000)
+    return Error{"--max-steps must be a positive integer (at most 1000000), got " +
+                 std::to_string(max_steps)};
   if (threads < 0) return Error{"--threads must be >= 0, got " + std::to_string(threads)};
   return Ok{};
 }

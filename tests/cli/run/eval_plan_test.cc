@@ -130,6 +130,16 @@ TEST(EvalPlan, RefusalsNameWhatIsWrong) {
   EvalRequest crowd2 = request("car", "car.safetensors");
   crowd2.flags.agents = 200000;
   EXPECT_NE(refusal(crowd2).find("at most 100000"), std::string::npos) << refusal(crowd2);
+  // goals drawn cell by cell for each agent: 100000 agents on a 4096-cell side would take hours
+  EvalRequest slow = request("car", "car.safetensors");
+  slow.flags.agents = 100000;
+  slow.flags.size = 4096;
+  slow.flags.density = 0;
+  EXPECT_NE(refusal(slow).find("drawing their goals visits agents x cells"), std::string::npos)
+      << refusal(slow);
+  EvalRequest steps = request("car", "car.safetensors");
+  steps.flags.max_steps = 2000000;
+  EXPECT_NE(refusal(steps).find("at most 1000000"), std::string::npos) << refusal(steps);
   EvalRequest negative = request("car", "car.safetensors");
   negative.flags.setting = "static";
   negative.flags.obstacles = -1;
