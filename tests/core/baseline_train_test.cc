@@ -117,7 +117,7 @@ TEST(MacbfTrain, RestoredStateContinuesExactlyAsAnUninterruptedRun) {
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message.find("alternate"), std::string::npos) << st.error().message;
   TensorFile damaged = first.state();
-  damaged.tensors["danger.agents"].ints.pop_back();  // fewer counts than states
+  damaged.tensors["danger.agents"].ints.push_back(3);  // more counts than states
   MacbfTrainer d(car, cfg);
   auto sd = d.restore(damaged, "state.safetensors");
   ASSERT_FALSE(sd.ok());
