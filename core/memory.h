@@ -10,6 +10,9 @@
 
 namespace camx {
 
+// what the process takes before any run: its code, the libraries, the worker pool
+inline constexpr uint64_t kProcessBytes = 96ull << 20;
+
 // the available memory in bytes (0: unknown)
 uint64_t available_memory();
 

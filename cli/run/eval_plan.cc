@@ -203,9 +203,6 @@ Result<EvalOptions> merged_options(const EvalRequest& a) {
   return o;
 }
 
-// what the process takes before any run: its code, the libraries, the worker pool
-constexpr uint64_t kProcessBytes = 96ull << 20;
-
 Status check_run_memory(const Env& env, const EvalConfig& cfg, int scenes_held, int traces,
                         uint64_t extra) {
   const int workers = cfg.threads > 0

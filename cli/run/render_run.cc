@@ -32,11 +32,11 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
     // the parsed JSON takes about four times the file, the episode's arrays a fraction of it
     std::error_code ec;
     const uint64_t bytes = std::filesystem::file_size(a.input, ec);
-    if (Status st =
-            check_memory(add_sat(mul_sat(ec ? 0 : bytes, 5), frame_bytes(o) + (96ull << 20)),
-                         "the trace " + memory_text(ec ? 0 : bytes) + " parsed, frames " +
-                             memory_text(frame_bytes(o)) + ", the process 96.0 MiB",
-                         "render a shorter episode");
+    if (Status st = check_memory(
+            add_sat(mul_sat(ec ? 0 : bytes, 5), frame_bytes(o) + kProcessBytes),
+            "the trace " + memory_text(ec ? 0 : bytes) + " parsed, frames " +
+                memory_text(frame_bytes(o)) + ", the process " + memory_text(kProcessBytes),
+            "render a shorter episode");
         !st)
       return bad_input(a.input + ": " + st.error().message);
     auto t = render::read_trace(a.input);

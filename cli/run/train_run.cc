@@ -129,10 +129,11 @@ Status check_train_memory(const TrainConfig& cfg, const Env& env) {
   const uint64_t scenes = mul_sat(static_cast<uint64_t>(cfg.validation_scenes),
                                   env.scene_memory(cfg.validation_scene).episode) +
                           env.scene_memory(cfg.scene).episode + env.scene_memory(cfg.scene).making;
-  const uint64_t total = add_sat(add_sat(buffers, batch), add_sat(scenes, 96ull << 20));
+  const uint64_t total = add_sat(add_sat(buffers, batch), add_sat(scenes, kProcessBytes));
   return check_memory(total,
                       "buffers " + memory_text(buffers) + ", a batch " + memory_text(batch) +
-                          ", scenes " + memory_text(scenes) + ", the process 96.0 MiB",
+                          ", scenes " + memory_text(scenes) + ", the process " +
+                          memory_text(kProcessBytes),
                       "lower 'buffer', 'batch', 'hidden' or 'validation_scenes'");
 }
 
