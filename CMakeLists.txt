@@ -12,6 +12,7 @@ endif()
 option(CAMX_NATIVE "Compile for the host CPU (-march=native)" ON)
 set(CAMX_SANITIZE "" CACHE STRING "Sanitizers to enable: '', 'address,undefined' or 'thread'")
 option(CAMX_BUILD_TESTS "Build the test suite and benchmarks" ON)
+option(CAMX_PYTHON "Build the Python module (pybind11) into build/python/" ON)
 option(CAMX_FUZZ "Build the readers' libFuzzer targets only (clang; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Werror)
@@ -40,6 +41,11 @@ if(CAMX_SANITIZE)
   # 'uninitialized' report inside them; the warning stays an error in normal builds
   add_compile_options(-Wno-error=uninitialized)
   add_link_options(-fsanitize=${CAMX_SANITIZE})
+endif()
+
+# the Python module links the static libraries into a shared object
+if(CAMX_PYTHON AND NOT CAMX_FUZZ)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -74,6 +80,7 @@ add_library(camx_core
   core/spatial_grid.cc
   core/policy.cc
   core/engine.cc
+  core/vector_env.cc
   core/metrics.cc
   core/landscape.cc
   core/lqr.cc
@@ -150,6 +157,25 @@ add_executable(camx cli/main.cc cli/flags.cc cli/eval.cc cli/train.cc cli/sweep.
 target_link_libraries(camx PRIVATE camx_run cxxopts::cxxopts)
 target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# python: the camx module (pybind11) over the run library, into build/python/
+if(CAMX_PYTHON AND NOT CAMX_FUZZ)
+  # Debian's interpreter (its numpy, pytest and torch), not another python3 on PATH
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(pybind11_FOUND AND Python3_FOUND)
+    pybind11_add_module(camx_python MODULE NO_EXTRAS python/camx_module.cc)
+    set_target_properties(camx_python PROPERTIES OUTPUT_NAME camx
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    target_link_libraries(camx_python PRIVATE camx_run)
+  else()
+    message(WARNING "pybind11 or Python 3 development files not found: no Python module "
+      "(scripts/setup.sh installs pybind11-dev python3-dev python3-numpy)")
+  endif()
+endif()
 
 if(CAMX_FUZZ)
   add_subdirectory(tests/fuzz)

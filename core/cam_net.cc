@@ -5,6 +5,8 @@
 #include <cstring>
 #include <limits>
 
+#include "core/score_kernel.h"
+
 namespace camx {
 
 namespace {
@@ -37,8 +39,8 @@ void mlp_rows(const Mlp2& m, const float* x, int rows, float* tmp, float* y) {
 
 }  // namespace
 
-void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t* type,
-                      int n_edges, const Subgraphs& sg, EncoderScratch& s, float* h_out) {
+void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t* type, int n_edges,
+                      const Subgraphs& sg, EncoderScratch& s, float* h_out) {
   const int H = model.hidden, K = model.layers;
   const int S = sg.count, R = sg.offset[S];
   assert(S >= 1);
@@ -76,7 +78,8 @@ void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t
       bool has_a = false, has_o = false;
       for (int r = sg.offset[g]; r < sg.offset[g + 1]; ++r) {
         const int e = sg.edge[r];
-        const float* src = k == 0 ? msg0 + static_cast<size_t>(e) * H : msg + static_cast<size_t>(r) * H;
+        const float* src =
+            k == 0 ? msg0 + static_cast<size_t>(e) * H : msg + static_cast<size_t>(r) * H;
         float* dst = type[e] == kAgentEdge ? agg_a : agg_o;
         (type[e] == kAgentEdge ? has_a : has_o) = true;
         for (int j = 0; j < H; ++j) dst[j] = std::max(dst[j], src[j]);
@@ -123,9 +126,9 @@ double encoder_flops(const CamModel& m, int n_edges, const Subgraphs& sg) {
   double f = n * (2.0 * E * H + hh) + n * 2.0 * hh;  // edge embedding, layer-0 messages
   if (K > 1) f += n * hh;                            // n-part of edge update 0
   for (int k = 0; k < K - 1; ++k) {
-    f += S * hh + R * hh;                   // m-part and second layer of the edge update
-    if (k > 0) f += R * hh;                 // n-part of the edge update
-    f += R * 2.0 * hh;                      // messages of layer k + 1
+    f += S * hh + R * hh;    // m-part and second layer of the edge update
+    if (k > 0) f += R * hh;  // n-part of the edge update
+    f += R * 2.0 * hh;       // messages of layer k + 1
   }
   return f;
 }
@@ -134,6 +137,33 @@ void project_head(const CamModel& model, const float* h, int n_sub, float* z) {
   MapR out(z, n_sub, model.hidden);
   out.noalias() = MapCR(h, n_sub, model.hidden) * model.field_wh_t;
   out.rowwise() += model.field.l0.b.transpose();
+}
+
+void subgraphs_phi(const CamModel& model, const float* feature, const uint8_t* type, int n_edges,
+                   const Subgraphs& sg, const float* actions, int n, PhiScratch& s, float* out) {
+  const int H = model.hidden, A = model.action_dim, S = sg.count;
+  s.h.resize(static_cast<size_t>(S) * H);
+  s.z.resize(static_cast<size_t>(S) * H);
+  s.at.resize(static_cast<size_t>(A) * kScoreBlock);
+  s.u.resize(static_cast<size_t>(H) * kScoreBlock);
+  s.phi.resize(kScoreBlock);
+  encode_subgraphs(model, feature, type, n_edges, sg, s.encoder, s.h.data());
+  project_head(model, s.h.data(), S, s.z.data());
+  for (int j0 = 0; j0 < n; j0 += kScoreBlock) {
+    const int m = std::min(kScoreBlock, n - j0);
+    // the block's actions transposed, candidate-minor
+    std::fill(s.at.begin(), s.at.end(), 0.0f);
+    for (int j = 0; j < m; ++j)
+      for (int a = 0; a < A; ++a)
+        s.at[static_cast<size_t>(a) * kScoreBlock + j] =
+            actions[static_cast<size_t>(j0 + j) * A + a];
+    project_actions(model.field_wa.data(), H, A, s.at.data(), m, s.u.data());
+    for (int k = 0; k < S; ++k) {
+      score_block(s.z.data() + static_cast<size_t>(k) * H, s.u.data(), model.field_w2.data(),
+                  model.field_b2, H, m, s.phi.data());
+      for (int j = 0; j < m; ++j) out[j0 + j] = k == 0 ? s.phi[j] : std::min(out[j0 + j], s.phi[j]);
+    }
+  }
 }
 
 namespace {

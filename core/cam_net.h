@@ -21,9 +21,19 @@ struct EncoderScratch {
 // feature: (n_edges x E), type: (n_edges), h_out: (S x H).
 // What does not depend on the subgraph (edge embeddings, layer-0 messages and the n-part of the
 // first edge update) is computed once for all subgraphs.
-void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t* type,
-                      int n_edges, const Subgraphs& subgraphs, EncoderScratch& scratch,
-                      float* h_out);
+void encode_subgraphs(const CamModel& model, const float* feature, const uint8_t* type, int n_edges,
+                      const Subgraphs& subgraphs, EncoderScratch& scratch, float* h_out);
+
+// edges of one agent and its subgraphs, n actions (n x A) => the composed phi of each action,
+// the min over the subgraphs (out: n), through the same kernels the policy scores with;
+// scratch.h and scratch.z hold (S x H)
+struct PhiScratch {
+  EncoderScratch encoder;
+  std::vector<float> h, z, at, u, phi;
+};
+void subgraphs_phi(const CamModel& model, const float* feature, const uint8_t* type, int n_edges,
+                   const Subgraphs& subgraphs, const float* actions, int n, PhiScratch& scratch,
+                   float* out);
 
 // floating-point operations of the products encode_subgraphs performs (2 per multiply-add)
 double encoder_flops(const CamModel& model, int n_edges, const Subgraphs& subgraphs);

@@ -9,7 +9,7 @@ namespace {
 
 class ChaseEpisode : public TaskEpisode {
  public:
-  explicit ChaseEpisode(int n_agents) : tally_(n_agents), dist_(n_agents) {}
+  explicit ChaseEpisode(int n_agents) : tally_(n_agents), dist_(n_agents), last_(n_agents, 0.0f) {}
 
   void place_goals(Episode& ep) override {
     const int N = ep.n_agents;
@@ -24,6 +24,7 @@ class ChaseEpisode : public TaskEpisode {
     const int N = ep.n_agents;
     if (t == 0) {
       for (int i = 0; i < N; ++i) dist_[i] = distance(ep, i);
+      std::fill(last_.begin(), last_.end(), 0.0f);
       return caught;
     }
     // the step's progress towards the targets, clipped to [0, 2], less its dangers per agent
@@ -31,7 +32,9 @@ class ChaseEpisode : public TaskEpisode {
     int dangers = 0;
     for (int i = 0; i < N; ++i) {
       const float d = distance(ep, i);
-      progress += std::clamp(dist_[i] - d, 0.0f, 2.0f);
+      const float p = std::clamp(dist_[i] - d, 0.0f, 2.0f);
+      last_[i] = p - (danger[i] ? 1.0f : 0.0f);
+      progress += p;
       dist_[i] = d;
       dangers += danger[i];
     }
@@ -39,6 +42,8 @@ class ChaseEpisode : public TaskEpisode {
     dangers_ += dangers;
     return caught;
   }
+
+  void rewards(float* out) const override { std::copy(last_.begin(), last_.end(), out); }
 
   EpisodeMetrics finish(int steps) const override {
     EpisodeMetrics m = tally_.finish();
@@ -62,6 +67,7 @@ class ChaseEpisode : public TaskEpisode {
 
   EpisodeTally tally_;
   std::vector<float> dist_;  // (N) each agent's distance to its target at the last state
+  std::vector<float> last_;  // (N) each agent's reward at the last state
   double reward_ = 0;
   int64_t dangers_ = 0;
 };

@@ -224,6 +224,16 @@ void parallel_indices(int n, int threads, const std::function<void(int)>& f) {
   for_each_index(n, [&](int i, int) { f(i); });
 }
 
+void parallel_workers(int n, int threads, const std::function<void(int, int)>& f) {
+  ThreadLimit limit(threads);
+  for_each_index(n, f);
+}
+
+int worker_slots(int threads) {
+  ThreadLimit limit(threads);
+  return worker_capacity();
+}
+
 uint64_t EngineMemory::total() const { return add_sat(add_sat(scenes, workers), traces); }
 
 std::string EngineMemory::text() const {

@@ -96,6 +96,9 @@ Status run_cases(const Env& env, const CamModel* model, const EvalConfig& config
 // f(i) for i in [0, n) on up to `threads` workers (0: all cores); for benchmarks and tools that
 // need plain data parallelism outside the engine.
 void parallel_indices(int n, int threads, const std::function<void(int)>& f);
+// the same with the worker index (< worker_slots(threads)) for per-worker scratch
+void parallel_workers(int n, int threads, const std::function<void(int i, int worker)>& f);
+int worker_slots(int threads);
 
 // One episode from a given scene, on the calling thread's arena (agents still in parallel).
 EpisodeResult run_episode(const Env& env, const CamModel* model, const EvalConfig& config,

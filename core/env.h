@@ -112,6 +112,14 @@ class Env {
   // (params, case seed) => a fresh episode, or why it cannot be generated
   virtual Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const = 0;
 
+  // a scene given as arrays, as make_scene would draw it: state (state_dim x n, SoA), goals
+  // (pos_dim x n), obstacles (2 x m: x row then y row), the map side; an error when the env
+  // does not take given scenes
+  virtual Result<Episode> given_scene(std::vector<float> /*state*/, std::vector<float> /*goal*/,
+                                      std::vector<float> /*obstacle*/, float /*map_size*/) const {
+    return Error{spec().name + " does not take scenes given as arrays"};
+  }
+
   // an estimate of a scene's memory: the episode while it lives, and what drawing it takes on
   // top while it is drawn (for the runs' memory checks)
   struct SceneMemory {

@@ -8,6 +8,7 @@ bool EpisodeTally::observe(const uint8_t* danger, const uint8_t* at_goal) {
   bool all = true;
   for (size_t i = 0; i < reached_.size(); ++i) {
     collisions_ += danger[i] ? 1 : 0;
+    last_[i] = (at_goal[i] && !reached_[i] ? 10.0f : 0.0f) - (danger[i] ? 1.0f : 0.0f);
     reached_[i] |= at_goal[i];
     all = all && at_goal[i];
   }
@@ -20,6 +21,10 @@ EpisodeMetrics EpisodeTally::finish(double step_penalty) const {
   for (uint8_t r : reached_) successes += r ? 1 : 0;
   return make_metrics(static_cast<int>(reached_.size()), states_, collisions_, successes,
                       step_penalty);
+}
+
+void EpisodeTally::rewards(float* out, double step_penalty) const {
+  for (size_t i = 0; i < last_.size(); ++i) out[i] = last_[i] - static_cast<float>(step_penalty);
 }
 
 EpisodeMetrics make_metrics(int agents, int states, int64_t collisions, int successes,

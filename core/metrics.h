@@ -20,13 +20,17 @@ struct EpisodeMetrics {
 // Accumulates one episode's states.
 class EpisodeTally {
  public:
-  explicit EpisodeTally(int n_agents) : reached_(n_agents, 0) {}
+  explicit EpisodeTally(int n_agents) : reached_(n_agents, 0), last_(n_agents, 0.0f) {}
   // one state's flags => the running counts; returns whether every agent is at its goal
   bool observe(const uint8_t* danger, const uint8_t* at_goal);
   EpisodeMetrics finish(double step_penalty = 0.01) const;
+  // each agent's share of the last observed state in finish()'s reward (n_agents): 10 when it
+  // reached its goal for the first time there, -1 when in danger, less the step penalty
+  void rewards(float* out, double step_penalty = 0.01) const;
 
  private:
   std::vector<uint8_t> reached_;  // (n_agents)
+  std::vector<float> last_;       // (n_agents) rewards of the last observed state
   int states_ = 0;
   int64_t collisions_ = 0;
 };

@@ -11,6 +11,7 @@ class NavigationEpisode : public TaskEpisode {
     return tally_.observe(danger, at_goal);
   }
   EpisodeMetrics finish(int) const override { return tally_.finish(); }
+  void rewards(float* out) const override { tally_.rewards(out); }
 
  private:
   EpisodeTally tally_;

@@ -1,7 +1,5 @@
 #include "core/policy.h"
 
-#include "core/baseline_model.h"
-
 #include <algorithm>
 #include <bit>
 #include <cassert>
@@ -9,6 +7,8 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+
+#include "core/baseline_model.h"
 
 namespace camx {
 
@@ -43,8 +43,11 @@ Status method_applies(Method m, const EnvSpec& spec) {
     return Error{"the potential-field baseline works on positions; the " + spec.name +
                  " env's state is " + spec.state_kind + " (use greedy or a CAM)"};
   if ((m == Method::kDdpg || m == Method::kMacbf) && !spec.learned_baselines)
-    return Error{std::string("the learned baseline ") + method_name(m) + " needs goal edges and a "
-                 "differentiable step, which the " + spec.name + " env does not have (car, "
+    return Error{std::string("the learned baseline ") + method_name(m) +
+                 " needs goal edges and a "
+                 "differentiable step, which the " +
+                 spec.name +
+                 " env does not have (car, "
                  "dubins and drone do)"};
   return Ok{};
 }
@@ -54,8 +57,7 @@ Status model_fits_env(const CamModel& m, const EnvSpec& spec) {
 }
 
 Status dims_fit_env(const std::string& env, int edge_dim, int action_dim, const EnvSpec& spec) {
-  if (env == spec.name && edge_dim == spec.edge_dim && action_dim == spec.action_dim)
-    return Ok{};
+  if (env == spec.name && edge_dim == spec.edge_dim && action_dim == spec.action_dim) return Ok{};
   return Error{"was trained for env '" + env + "' (edge_dim " + std::to_string(edge_dim) +
                ", action_dim " + std::to_string(action_dim) + "), not for '" + spec.name +
                "' (edge_dim " + std::to_string(spec.edge_dim) + ", action_dim " +
@@ -261,7 +263,33 @@ ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView&
   return c;
 }
 
+// the subgraphs of one agent's graph a CAM method scores at (case seed, agent, step)
+void decompose_agent(const Env& env, Method method, const DecomposeLimits& limits,
+                     const SwarmGraph& graph, int agent, uint64_t case_seed, int step,
+                     Subgraphs& out, std::vector<int>& scratch) {
+  if (method == Method::kCam) {
+    Stream rng(case_seed, 0, agent, step, StreamPurpose::kDecompose);
+    DecomposeLimits l = limits;
+    l.one_agent_each = l.one_agent_each || env.spec().one_agent_per_subgraph;
+    decompose_random(graph.type.data() + graph.offset[agent], graph.edges_of(agent), l, rng, out,
+                     scratch);
+  } else {
+    decompose_none(graph.edges_of(agent), out);
+  }
+}
+
 }  // namespace
+
+void agent_phi(const Env& env, const CamModel& model, Method method, const DecomposeLimits& limits,
+               const SwarmGraph& graph, int agent, uint64_t case_seed, int step,
+               const float* actions, int n, PhiScratch& s, float* out) {
+  Subgraphs sg;
+  std::vector<int> scratch;
+  decompose_agent(env, method, limits, graph, agent, case_seed, step, sg, scratch);
+  const int off = graph.offset[agent];
+  subgraphs_phi(model, graph.feature.data() + static_cast<size_t>(off) * graph.edge_dim,
+                graph.type.data() + off, graph.edges_of(agent), sg, actions, n, s, out);
+}
 
 void select_actions(const Env& env, const CamModel* model, const PolicyConfig& cfg,
                     const Episode& ep, const SwarmGraph& graph, int first, int n,
@@ -350,15 +378,8 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
   for (int b = 0; b < n; ++b) {
     const int agent = first + b;
     const int off = graph.offset[agent];
-    if (cfg.method == Method::kCam) {
-      Stream rng(case_seed, 0, agent, step, StreamPurpose::kDecompose);
-      DecomposeLimits limits = cfg.limits;
-      limits.one_agent_each = limits.one_agent_each || env.spec().one_agent_per_subgraph;
-      decompose_random(graph.type.data() + off, graph.edges_of(agent), limits, rng, s.one,
-                       s.decompose_scratch);
-    } else {
-      decompose_none(graph.edges_of(agent), s.one);
-    }
+    decompose_agent(env, cfg.method, cfg.limits, graph, agent, case_seed, step, s.one,
+                    s.decompose_scratch);
     append_subgraphs(s.subgraphs, s.one, off - base);
     s.agent_sub[b + 1] = s.subgraphs.count;
   }

@@ -95,6 +95,13 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
                     uint64_t case_seed, int step, PolicyScratch& scratch, float* actions,
                     ActionChoice* choices = nullptr);
 
+// The composed phi a CAM method scores for one agent (the min over the subgraphs select_actions
+// draws for (case seed, agent, step); kCamNoDecomp: one subgraph of every edge) of n given
+// actions (n x A) => out (n)
+void agent_phi(const Env& env, const CamModel& model, Method method, const DecomposeLimits& limits,
+               const SwarmGraph& graph, int agent, uint64_t case_seed, int step,
+               const float* actions, int n, PhiScratch& scratch, float* out);
+
 // One agent's action (a block of one).
 ActionChoice select_action(const Env& env, const CamModel* model, const PolicyConfig& config,
                            const Episode& ep, const SwarmGraph& graph, int agent,

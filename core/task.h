@@ -26,6 +26,9 @@ class TaskEpisode {
   virtual bool observe(const Episode& ep, int t, const uint8_t* danger, const uint8_t* at_goal) = 0;
   // the episode's metrics after `steps` steps
   virtual EpisodeMetrics finish(int steps) const = 0;
+  // each agent's reward at the last observed state (n_agents): summed over the states and
+  // averaged over the agents they give the metrics' episode reward
+  virtual void rewards(float* out) const = 0;
 };
 
 class Task {

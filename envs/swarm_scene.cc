@@ -132,6 +132,27 @@ void SwarmEnv::swarm_spec(EnvSpec& s) {
   s.settings = {"train", "static", "dynamic", "mixed", "chase"};
 }
 
+Result<Episode> SwarmEnv::given_scene(std::vector<float> state, std::vector<float> goal,
+                                      std::vector<float> obstacle, float map_size) const {
+  const EnvSpec& sp = spec();
+  const size_t n = state.size() / sp.state_dim, m = obstacle.size() / 2;
+  if (n < 1 || state.size() != n * sp.state_dim || goal.size() != n * sp.pos_dim ||
+      obstacle.size() != 2 * m)
+    return Error{"a " + sp.name + " scene has state (N x " + std::to_string(sp.state_dim) +
+                 "), goals (N x " + std::to_string(sp.pos_dim) + ") and obstacles (M x 2)"};
+  if (n > static_cast<size_t>(kMaxAgents))
+    return Error{"agents must be at most " + std::to_string(kMaxAgents)};
+  for (const auto* v : {&state, &goal, &obstacle})
+    for (float x : *v)
+      if (!std::isfinite(x)) return Error{"a scene's numbers must be finite"};
+  const std::vector<float> ox(obstacle.begin(), obstacle.begin() + m),
+      oy(obstacle.begin() + m, obstacle.end());
+  Episode ep =
+      assemble_episode(sp.state_dim, sp.pos_dim, std::move(state), ox, oy, map_size, sp.radius);
+  ep.goal = std::move(goal);
+  return ep;
+}
+
 Episode assemble_episode(int state_dim, int pos_dim, std::vector<float> state,
                          const std::vector<float>& ox, const std::vector<float>& oy, float map_size,
                          float radius) {

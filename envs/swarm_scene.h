@@ -36,6 +36,8 @@ class SwarmEnv : public Env {
   bool goal_edge(const Episode& ep, int agent, float* out) const override;
   // the layout's cell arrays and obstacle buckets while drawing, the obstacles and their grid
   SceneMemory scene_memory(const SceneParams& p) const override;
+  Result<Episode> given_scene(std::vector<float> state, std::vector<float> goal,
+                              std::vector<float> obstacle, float map_size) const override;
 
  protected:
   // the spec fields every swarm env shares

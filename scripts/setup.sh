@@ -13,6 +13,7 @@ packages=(
   libfreetype-dev fonts-dejavu-core
   munge slurmctld slurmd slurm-client
   clang libclang-rt-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 missing=()

@@ -25,6 +25,7 @@ add_executable(camx_tests
   core/replay_test.cc
   core/train_test.cc
   core/engine_test.cc
+  core/vector_env_test.cc
   core/metrics_test.cc
   core/scenario_test.cc
   core/landscape_test.cc
@@ -94,3 +95,14 @@ add_test(NAME SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun
 set_tests_properties(SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_subdirectory(fuzz)
+
+# the Python module (tests/python, pytest with Debian's /usr/bin/python3); skips (exit 77) when
+# the module was not built or pytest is missing
+if(TARGET camx_python)
+  add_test(NAME Python.Module
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python
+      CAMX_SOURCE_DIR=${CMAKE_SOURCE_DIR} CAMX_SHARED_DIR=${CAMX_SHARED_DIR}
+      CAMX_BINARY=$<TARGET_FILE:camx>
+      ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES TIMEOUT 600)
+endif()

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "core/chase_task.h"
 #include "core/navigation_task.h"
@@ -81,6 +82,33 @@ TEST(Task, ChaseEndsWhenEveryAgentIsAtItsTarget) {
   EXPECT_FALSE(t->observe(ep, 0, none, none));
   EXPECT_FALSE(t->observe(ep, 1, none, two));
   EXPECT_TRUE(t->observe(ep, 2, none, all));
+}
+
+TEST(Task, PerAgentRewardsAddUpToTheEpisodesReward) {
+  const uint8_t none[3] = {0, 0, 0}, one[3] = {1, 0, 0}, two[3] = {0, 1, 1}, all[3] = {1, 1, 1};
+  for (const char* setting : {"mixed", "chase"}) {
+    Episode ep = line_episode();
+    auto t = task_of_setting(setting).start(ep);
+    double total = 0;
+    float r[3];
+    // (danger, at_goal) of four states; agent 0 reaches its goal twice (rewarded once)
+    const uint8_t* flags[4][2] = {{none, none}, {one, one}, {two, none}, {none, all}};
+    for (int s = 0; s < 4; ++s) {
+      if (s > 0) ep.state[0] += 0.5f;  // agent 0 moves (chase: progress)
+      t->place_goals(ep);
+      t->observe(ep, s, flags[s][0], flags[s][1]);
+      t->rewards(r);
+      total += (static_cast<double>(r[0]) + r[1] + r[2]) / 3;
+      if (std::string(setting) == "mixed" && s == 1) {
+        EXPECT_FLOAT_EQ(r[0], 10.0f - 1.0f - 0.01f);  // reached and in danger
+        EXPECT_FLOAT_EQ(r[1], -0.01f);
+      }
+      if (std::string(setting) == "mixed" && s == 3) {
+        EXPECT_FLOAT_EQ(r[0], -0.01f);
+      }
+    }
+    EXPECT_NEAR(total, t->finish(3).reward, 1e-5) << setting;
+  }
 }
 
 }  // namespace camx
