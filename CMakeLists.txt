@@ -43,8 +43,12 @@ if(CAMX_SANITIZE)
   add_link_options(-fsanitize=${CAMX_SANITIZE})
 endif()
 
-# the Python module links the static libraries into a shared object
-if(CAMX_PYTHON AND NOT CAMX_FUZZ)
+# the Python module links the static libraries into a shared object; not in fuzz and sanitizer
+# builds (an instrumented module needs an instrumented interpreter; its C++ is the suite's)
+if(CAMX_PYTHON AND (CAMX_FUZZ OR CAMX_SANITIZE))
+  set(CAMX_PYTHON OFF)
+endif()
+if(CAMX_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
@@ -159,7 +163,7 @@ target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # python: the camx module (pybind11) over the run library, into build/python/
-if(CAMX_PYTHON AND NOT CAMX_FUZZ)
+if(CAMX_PYTHON)
   # Debian's interpreter (its numpy, pytest and torch), not another python3 on PATH
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python3_EXECUTABLE /usr/bin/python3)

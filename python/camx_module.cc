@@ -228,7 +228,11 @@ RunStatus run_long(const std::function<RunStatus(const run::RunHooks&)>& body,
     }
   };
   std::thread worker([&] {
-    status = body(hooks);
+    try {
+      status = body(hooks);
+    } catch (const std::exception& e) {  // never past the thread (that would abort Python)
+      status = run::failed(e.what());
+    }
     finished = true;
   });
   {

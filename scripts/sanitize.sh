@@ -25,7 +25,7 @@ case "$kind" in
     cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMX_SANITIZE=thread >/dev/null
     cmake --build "$dir" -j "$jobs" >/dev/null
     TSAN_OPTIONS=halt_on_error=1 "$dir"/tests/camx_tests \
-      --gtest_filter='Engine.*:EvalCli.SameResults*:EvalCli.WritesEpisodes*:Policy.EarlyExitChoosesExactly*:Train.SameSeed*:Train.Restored*:SweepCli.Shards*:SweepCli.CtrlC*:SweepCli.Traces*'
+      --gtest_filter='Engine.*:VectorEnv.*:EvalCli.SameResults*:EvalCli.WritesEpisodes*:Policy.EarlyExitChoosesExactly*:Train.SameSeed*:Train.Restored*:SweepCli.Shards*:SweepCli.CtrlC*:SweepCli.Traces*'
     ;;
   *)
     echo "usage: scripts/sanitize.sh address|thread" >&2
