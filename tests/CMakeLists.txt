@@ -92,8 +92,14 @@ set_target_properties(camx_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 # (exit 77) when not root or without the Slurm packages
 add_test(NAME SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:camx> ${CMAKE_SOURCE_DIR})
+# (its 80-episode sweep runs 5-10x slower in sanitizer builds)
+if(CAMX_SANITIZE)
+  set(slurm_timeout 3600)
+else()
+  set(slurm_timeout 900)
+endif()
 set_tests_properties(SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun PROPERTIES
-  SKIP_RETURN_CODE 77 TIMEOUT 900)
+  SKIP_RETURN_CODE 77 TIMEOUT ${slurm_timeout})
 add_subdirectory(fuzz)
 
 # the Python module (tests/python, pytest with Debian's /usr/bin/python3); skips (exit 77) when
