@@ -92,14 +92,18 @@ set_target_properties(camx_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 # (exit 77) when not root or without the Slurm packages
 add_test(NAME SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:camx> ${CMAKE_SOURCE_DIR})
-# (its 80-episode sweep runs 5-10x slower in sanitizer builds)
+# (its 80-episode sweep runs 5-10x slower in sanitizer builds: longer limits there, for the
+# whole test and for each job it waits on)
 if(CAMX_SANITIZE)
   set(slurm_timeout 3600)
+  set(slurm_job_timeout 1500)
 else()
   set(slurm_timeout 900)
+  set(slurm_job_timeout 300)
 endif()
 set_tests_properties(SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun PROPERTIES
-  SKIP_RETURN_CODE 77 TIMEOUT ${slurm_timeout})
+  SKIP_RETURN_CODE 77 TIMEOUT ${slurm_timeout}
+  ENVIRONMENT CAMX_SLURM_TEST_TIMEOUT=${slurm_job_timeout})
 add_subdirectory(fuzz)
 
 # the Python module (tests/python, pytest with Debian's /usr/bin/python3); skips (exit 77) when
