@@ -9,15 +9,15 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include "cli/run/eval_plan.h"
 #include "cli/run/eval_run.h"
 #include "cli/run/hooks.h"
+#include "cli/run/output.h"
+#include "cli/run/sweep_file.h"
 #include "cli/run/sweep_run.h"
 #include "core/cam_net.h"
 #include "core/engine.h"
@@ -259,28 +259,11 @@ void emit_warnings(const std::vector<std::string>& warnings) {
 // ---- CSV tables read back as columns (sweeps, single-agent worlds) ----
 
 py::dict read_table(const std::string& path) {
-  check_or_raise(check_input_file(path, "table", kMaxTableBytes));
-  std::ifstream in(path);
-  std::string line;
-  std::vector<std::string> names;
-  std::vector<std::vector<std::string>> cols;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> out;
-    std::stringstream ss(l);
-    for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
-    if (!l.empty() && l.back() == ',') out.push_back("");
-    return out;
-  };
-  if (std::getline(in, line)) names = split(line);
-  cols.resize(names.size());
-  for (int row = 2; std::getline(in, line); ++row) {
-    if (line.empty()) continue;
-    auto cells = split(line);
-    if (cells.size() != names.size())
-      raise_message(path + ":" + std::to_string(row) + ": " + std::to_string(cells.size()) +
-                    " fields, expected " + std::to_string(names.size()));
-    for (size_t c = 0; c < cells.size(); ++c) cols[c].push_back(cells[c]);
-  }
+  const run::Table t = value_or_raise(run::read_csv_table(path));
+  const std::vector<std::string>& names = t.header;
+  std::vector<std::vector<std::string>> cols(names.size());
+  for (const auto& row : t.rows)
+    for (size_t c = 0; c < row.size(); ++c) cols[c].push_back(row[c]);
   py::module_ np = py::module_::import("numpy");
   py::dict out;
   for (size_t c = 0; c < names.size(); ++c) {
@@ -407,15 +390,9 @@ py::dict sweep(const py::object& file, const std::optional<py::object>& out,
                progress, warnings);
   emit_warnings(warnings);
   raise_run(st);
-  // the rows the run wrote (the report's first line names the directory)
+  // the rows the run wrote: in --out, else the file's out (as the runner chooses)
   std::string dir = request.out.value_or("");
-  if (dir.empty()) {
-    const auto p = report.find("wrote ");
-    if (p == std::string::npos) raise_message("the sweep wrote no results", PyExc_RuntimeError);
-    dir = std::filesystem::path(report.substr(p + 6, report.find_first_of(" \n", p + 6) - p - 6))
-              .parent_path()
-              .string();
-  }
+  if (dir.empty()) dir = value_or_raise(run::read_sweep(request.file, false)).out;
   return read_table((std::filesystem::path(dir) / "episodes.csv").string());
 }
 

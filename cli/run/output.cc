@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/input_file.h"
 #include "core/output_file.h"
 
 namespace camx::run {
@@ -85,6 +86,37 @@ std::string output_is_input(const std::string& flag, const std::string& output,
              "; writing it would destroy the input (choose another output)";
   }
   return "";
+}
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+}  // namespace
+
+Result<Table> read_csv_table(const std::string& path) {
+  if (auto st = check_input_file(path, "table", kMaxTableBytes); !st) return st.error();
+  std::ifstream in(path);
+  if (!in) return Error{"cannot read " + path};
+  std::string line;
+  std::getline(in, line);
+  Table t;
+  t.header = split_csv(line);
+  for (size_t i = 0; i < t.header.size(); ++i) t.col[t.header[i]] = i;
+  for (int ln = 2; std::getline(in, line); ++ln) {
+    if (line.empty()) continue;
+    t.rows.push_back(split_csv(line));
+    if (t.rows.back().size() != t.header.size())
+      return Error{path + ":" + std::to_string(ln) + ": " + std::to_string(t.rows.back().size()) +
+                   " fields, the header has " + std::to_string(t.header.size())};
+  }
+  return t;
 }
 
 }  // namespace camx::run

@@ -2,9 +2,12 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "core/result.h"
 
 namespace camx::run {
 
@@ -15,6 +18,15 @@ bool write_atomic(const std::filesystem::path& path, const std::string& text, st
 
 // the whole file ("" when it cannot be read)
 std::string read_all(const std::filesystem::path& path);
+
+// a CSV file with a header: its column names in order and by index, and its rows, every row
+// as wide as the header (an error naming the file and line otherwise)
+struct Table {
+  std::vector<std::string> header;
+  std::map<std::string, size_t> col;
+  std::vector<std::vector<std::string>> rows;
+};
+Result<Table> read_csv_table(const std::string& path);
 
 // FNV-1a 64 of a file's bytes, as 16 hex digits ("" when it cannot be read)
 std::string file_fingerprint(const std::string& path);

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "cli/run/output.h"
 #include "core/input_file.h"
 #include "render/plot.h"
 
@@ -17,15 +18,6 @@ namespace camx::run {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
 
 // the grid axes a sweep can vary: summary.csv column, axis label, log scale
 struct Axis {
@@ -39,32 +31,12 @@ constexpr Axis kAxes[] = {{"agents", "agents", "agents", true},
                           {"size", "size", "map size", false},
                           {"density", "density", "obstacle density", false}};
 
-// a CSV file with a header: its columns by name and its rows, every row as wide as the header
-struct Table {
-  std::map<std::string, size_t> col;
-  std::vector<std::vector<std::string>> rows;
-};
-
 Result<Table> read_table(const fs::path& csv, std::initializer_list<const char*> need) {
-  if (auto st = check_input_file(csv.string(), "table", kMaxTableBytes); !st) return st.error();
-  std::ifstream in(csv);
-  if (!in) return Error{"cannot read " + csv.string()};
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = split(line);
-  Table t;
-  for (size_t i = 0; i < header.size(); ++i) t.col[header[i]] = i;
+  auto t = read_csv_table(csv.string());
+  if (!t) return t.error();
   for (const char* n : need)
-    if (!t.col.count(n)) return Error{csv.string() + ":1: column '" + n + "' is missing"};
-  for (int ln = 2; std::getline(in, line); ++ln) {
-    if (line.empty()) continue;
-    t.rows.push_back(split(line));
-    if (t.rows.back().size() != header.size())
-      return Error{csv.string() + ":" + std::to_string(ln) + ": " +
-                   std::to_string(t.rows.back().size()) + " fields, the header has " +
-                   std::to_string(header.size())};
-  }
-  if (t.rows.empty()) return Error{csv.string() + " has no rows yet"};
+    if (!t->col.count(n)) return Error{csv.string() + ":1: column '" + n + "' is missing"};
+  if (t->rows.empty()) return Error{csv.string() + " has no rows yet"};
   return t;
 }
 
