@@ -55,7 +55,7 @@ struct TrainOptions {
   std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
       buffer, threads, validate_every, validation_scenes, validation_free_scenes, validation_agents,
       validation_max_steps, plateau_patience, alternate, warmup;
-  std::optional<std::string> validation_setting, method;
+  std::optional<std::string> validation_setting, method, select;
   std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
       lambda, threshold, plateau_factor, min_lr, noise;
@@ -63,7 +63,8 @@ struct TrainOptions {
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
     f("env", "the world (camx eval --help lists them)", o.env...);
-    f("method", "what is trained: cam (default), or a learned baseline: ddpg or macbf", o.method...);
+    f("method", "what is trained: cam (default), or a learned baseline: ddpg or macbf",
+      o.method...);
     f("seed", "training seed", o.seed...);
     f("episodes", "training episodes", o.episodes...);
     f("hidden", "hidden width H", o.hidden...);
@@ -95,6 +96,10 @@ struct TrainOptions {
       o.validation_setting...);
     f("validation_agents", "their agents (default: the setting's)", o.validation_agents...);
     f("validation_max_steps", "step limit of a validation episode", o.validation_max_steps...);
+    f("select",
+      "what makes a validation the best one and drives the lr schedule: safety (default: the "
+      "lowest unsafe rate) or safety+success (the lowest unsafe rate plus missed-goal rate)",
+      o.select...);
     f("plateau_patience", "validations without improvement before the lr drops",
       o.plateau_patience...);
     f("plateau_factor", "factor of an lr drop", o.plateau_factor...);

@@ -97,6 +97,8 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   }
   // recovery labels came later: runs without them keep their fingerprint
   if (c.recovery) f.emplace_back("recovery", "true");
+  // and the selection by safety and success
+  if (c.select != Selection::kSafety) f.emplace_back("select", selection_name(c.select));
   // so did obstacle-free validation scenes
   if (c.validation_free_scenes > 0)
     f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));
@@ -138,9 +140,24 @@ std::optional<Validation> get_best(StateMeta& meta) {
   return v;
 }
 
-bool better_than(const Validation& v, const std::optional<Validation>& best) {
-  return !best || v.unsafe_rate < best->unsafe_rate ||
-         (v.unsafe_rate == best->unsafe_rate && v.reward > best->reward);
+const char* selection_name(Selection s) {
+  return s == Selection::kSafety ? "safety" : "safety+success";
+}
+
+std::optional<Selection> parse_selection(const std::string& name) {
+  for (Selection s : {Selection::kSafety, Selection::kSafetyAndSuccess})
+    if (name == selection_name(s)) return s;
+  return std::nullopt;
+}
+
+double selection_score(const Validation& v, Selection s) {
+  return s == Selection::kSafety ? v.unsafe_rate : v.unsafe_rate + (1.0 - v.success_rate);
+}
+
+bool better_than(const Validation& v, const std::optional<Validation>& best, Selection s) {
+  if (!best) return true;
+  const double a = selection_score(v, s), b = selection_score(*best, s);
+  return a < b || (a == b && v.reward > best->reward);
 }
 
 int choose_candidate(const float* phi, const float* cost, int nc, float tau, double explore,
@@ -348,12 +365,12 @@ TrainLogRow Trainer::round() {
   row.admissible_ratio = transitions > 0 ? static_cast<double>(feasible) / transitions : 0.0;
   if (episode_ / cfg_.validate_every > (episode_ - M) / cfg_.validate_every || done()) {
     Validation v = validate();
-    v.best = better_than(v, best_);
+    v.best = better_than(v, best_, cfg_.select);
     if (v.best) {
       best_ = v;
       best_params_ = params_;
     }
-    adam_.set_lr(plateau_.step(v.unsafe_rate, adam_.lr()));
+    adam_.set_lr(plateau_.step(selection_score(v, cfg_.select), adam_.lr()));
     row.validation = v;
   }
   return row;

@@ -20,6 +20,12 @@
 
 namespace camx {
 
+// how validations are ranked: by their unsafe rate alone, or by the unsafe rate plus the rate
+// of agents that missed their goals (states in danger and goals missed weigh alike)
+enum class Selection { kSafety, kSafetyAndSuccess };
+const char* selection_name(Selection s);
+std::optional<Selection> parse_selection(const std::string& name);
+
 struct TrainConfig {
   std::string env = "car";
   Method method = Method::kCam;  // what is trained: a CAM, or a learned baseline (ddpg, macbf)
@@ -51,6 +57,8 @@ struct TrainConfig {
   double noise = 0.1;         // DDPG: std of the Gaussian exploration noise on the actor
   int warmup = 100;           // DDPG: first episodes exploring with the potential field
   int threads = 0;
+  // what ranks validations (the best checkpoint, and the plateau scheduler's measure)
+  Selection select = Selection::kSafety;
 };
 
 // the configuration values a run's state depends on, as (key, value) pairs (all but episodes
@@ -79,8 +87,11 @@ void put_plateau(TensorFile& f, const ReduceOnPlateau& plateau);
 ReduceOnPlateau::State get_plateau(StateMeta& meta);
 void put_best(TensorFile& f, const std::optional<Validation>& best);
 std::optional<Validation> get_best(StateMeta& meta);
-// lowest unsafe rate, ties to the higher reward
-bool better_than(const Validation& v, const std::optional<Validation>& best);
+// a validation's measure under a selection (lower is better)
+double selection_score(const Validation& v, Selection s);
+// the lowest selection score, ties to the higher reward
+bool better_than(const Validation& v, const std::optional<Validation>& best,
+                 Selection s = Selection::kSafety);
 
 // one training episode's outcome
 struct RolloutStats {

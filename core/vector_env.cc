@@ -95,20 +95,21 @@ Status VectorEnv::reset(uint64_t seed, std::vector<Episode> scenes) {
   return Ok{};
 }
 
-Status VectorEnv::step(const float* actions) {
+Status VectorEnv::step(const float* actions, const std::function<void(int)>& after) {
   if (!started_) return Error{"step() before reset()"};
   const int N = agents(), A = env_.spec().action_dim;
   for_each_slot([&](int b) {
     Slot& s = *slots_[b];
     if (s.terminated || s.truncated) {
       s.error = config_.autoreset ? start(s, b) : Status(Error{"the episode has ended: reset()"});
-      return;
+    } else {
+      s.error = Ok{};
+      s.restarted = false;
+      env_.step(*s.ep, actions + static_cast<size_t>(b) * N * A);
+      ++s.steps;
+      observe(s);
     }
-    s.error = Ok{};
-    s.restarted = false;
-    env_.step(*s.ep, actions + static_cast<size_t>(b) * N * A);
-    ++s.steps;
-    observe(s);
+    if (after && s.error) after(b);
   });
   for (auto& s : slots_) {
     if (!s->error) {

@@ -90,6 +90,12 @@ py::array view(const T* data, std::vector<py::ssize_t> shape, std::vector<py::ss
   return a;
 }
 
+// a writable C-order view of the first elements of `buffer` (which it keeps alive)
+template <class T>
+py::array_t<T> prefix_view(py::array_t<T>& buffer, std::vector<py::ssize_t> shape) {
+  return py::array_t<T>(std::move(shape), buffer.mutable_data(), buffer);
+}
+
 std::string shape_text(const py::array& a) {
   std::string s = "(";
   for (py::ssize_t d = 0; d < a.ndim(); ++d) s += (d ? ", " : "") + std::to_string(a.shape(d));
@@ -681,7 +687,8 @@ class PyVectorEnv {
     check_or_raise(st);
   }
 
-  void step(const py::object& actions_obj) {
+  // actions as step() takes them, checked
+  Array<float> checked_actions(const py::object& actions_obj) {
     Array<float> a = Array<float>::ensure(actions_obj);
     if (!a) raise_message("actions must be an array of numbers");
     if (B() == 1 && a.ndim() == 2 && single_)
@@ -690,6 +697,11 @@ class PyVectorEnv {
       expect_shape(a, "actions", {B(), N(), spec().action_dim});
     check_values(a.data(), a.size(), "actions", true);
     if (!vec_->started()) raise_message("step() before reset()");
+    return a;
+  }
+
+  void step(const py::object& actions_obj) {
+    Array<float> a = checked_actions(actions_obj);
     Status st = Ok{};
     {
       py::gil_scoped_release release;
@@ -778,149 +790,206 @@ class PyVectorEnv {
     return py::make_tuple(obstacle, off);
   }
 
-  // observations: every slot's state, goals and graph, batched (the obstacles are static within
-  // an episode: obstacles())
-  py::dict observations() {
-    const int B = this->B(), N = this->N(), S = spec().state_dim, P = spec().pos_dim,
-              E = spec().edge_dim;
-    std::vector<int64_t> edge_off(B + 1, 0), obst_off(B + 1, 0);
-    for (int b = 0; b < B; ++b) {
-      edge_off[b + 1] = edge_off[b] + vec_->graph(b).n_edges;
-      obst_off[b + 1] = obst_off[b] + vec_->episode(b).n_obstacles;
-    }
-    const py::ssize_t T = edge_off[B];
-    ObsBuffers& o = buffers(T);
-    float *st = o.state.mutable_data(), *gl = o.goal.mutable_data(), *at = o.attr.mutable_data();
-    uint8_t* ty = o.type.mutable_data();
-    int64_t *send = o.index.mutable_data(), *recv = send + T, *of = o.offset.mutable_data();
-    {
-      py::gil_scoped_release release;
-      vec_->for_each_slot([&](int b) {
-        const Episode& ep = vec_->episode(b);
-        const SwarmGraph& g = vec_->graph(b);
-        const size_t base = static_cast<size_t>(b) * N;
-        for (int s = 0; s < S; ++s) {
-          const float* row = ep.var(s);
-          for (int i = 0; i < N; ++i) st[(base + i) * S + s] = row[i];
-        }
-        for (int d = 0; d < P; ++d) {
-          const float* row = ep.goal_dim(d);
-          for (int i = 0; i < N; ++i) gl[(base + i) * P + d] = row[i];
-        }
-        const int64_t e0 = edge_off[b];
-        std::memcpy(at + e0 * E, g.feature.data(), sizeof(float) * g.n_edges * E);
-        std::memcpy(ty + e0, g.type.data(), g.n_edges);
-        for (int i = 0; i < N; ++i) {
-          of[base + i] = e0 + g.offset[i];
-          for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {
-            // PyG's batched indices: senders among the batch's agents or obstacles
-            send[e0 + e] =
-                (g.type[e] == kAgentEdge ? static_cast<int64_t>(base) : obst_off[b]) + g.source[e];
-            recv[e0 + e] = static_cast<int64_t>(base) + i;
-          }
-        }
-      });
-    }
-    of[static_cast<size_t>(B) * N] = T;
-    py::dict d;
-    d["state"] = o.state;
-    d["goal"] = o.goal;
-    // contiguous views of the buffers' first edges
-    d["edge_attr"] = o.attr[py::slice(0, T * E, 1)].attr("reshape")(T, E);
-    d["edge_type"] = o.type[py::slice(0, T, 1)];
-    d["edge_index"] = o.index[py::slice(0, 2 * T, 1)].attr("reshape")(2, T);
-    d["edge_offset"] = o.offset;
-    return d;
-  }
-
   // Observation arrays are reused once nothing outside holds them (every view, copy-free
   // consumer or variable keeps a reference to its array), so a step writes into memory that is
   // already mapped instead of fresh pages; two sets alternate, since the caller still holds
   // the last step's while the next one is written. The edge arrays have a capacity and are
   // handed out as slices.
   struct ObsBuffers {
-    py::ssize_t capacity = -1;
+    bool made = false;
+    py::ssize_t capacity = 0;
     py::array_t<float> state, goal;
     py::array_t<float> attr;     // (capacity x E) flat
     py::array_t<uint8_t> type;   // (capacity)
     py::array_t<int64_t> index;  // (2 x capacity) flat: senders of the T edges, then receivers
     py::array_t<int64_t> offset;
     bool free() const {
-      return capacity >= 0 && state.ref_count() == 1 && goal.ref_count() == 1 &&
-             attr.ref_count() == 1 && type.ref_count() == 1 && index.ref_count() == 1 &&
-             offset.ref_count() == 1;
+      return made && state.ref_count() == 1 && goal.ref_count() == 1 && attr.ref_count() == 1 &&
+             type.ref_count() == 1 && index.ref_count() == 1 && offset.ref_count() == 1;
     }
   };
-  ObsBuffers& buffers(py::ssize_t T) {
+  // a set nothing outside holds (or a fresh one)
+  ObsBuffers& obs_buffers() {
     for (ObsBuffers& o : obs_)
-      if (o.free() && o.capacity >= T) return o;
+      if (o.free()) return o;
     ObsBuffers& o = obs_[next_obs_];
     next_obs_ = (next_obs_ + 1) % 2;
     const int B = this->B(), N = this->N();
-    o.capacity = std::max<py::ssize_t>(T + T / 4, 64);
+    o.made = true;
+    o.capacity = -1;
     o.state = empty<float>({B, N, spec().state_dim});
     o.goal = empty<float>({B, N, spec().pos_dim});
+    o.offset = empty<int64_t>({static_cast<py::ssize_t>(B) * N + 1});
+    return o;
+  }
+  void reserve_edges(ObsBuffers& o, py::ssize_t T) {
+    if (o.capacity >= T) return;
+    o.capacity = std::max<py::ssize_t>(T + T / 4, 64);
     o.attr = empty<float>({o.capacity * spec().edge_dim});
     o.type = empty<uint8_t>({o.capacity});
     o.index = empty<int64_t>({2 * o.capacity});
-    o.offset = empty<int64_t>({static_cast<py::ssize_t>(B) * N + 1});
-    return o;
   }
   ObsBuffers obs_[2];
   int next_obs_ = 0;
 
-  py::tuple flags() {
-    const int B = this->B(), N = this->N();
-    auto reward = empty<float>({B, N});
-    auto danger = empty<bool>({B, N});
-    auto at_goal = empty<bool>({B, N});
-    auto term = empty<bool>({B});
-    auto trunc = empty<bool>({B});
-    auto restarted = empty<bool>({B});
-    auto seed = empty<uint64_t>({B});
-    auto step = empty<int64_t>({B});
-    auto safety = empty<double>({B});
-    auto ep_reward = empty<double>({B});
-    auto success = empty<double>({B});
-    float* rw = reward.mutable_data();
-    bool *dg = danger.mutable_data(), *ag = at_goal.mutable_data(), *te = term.mutable_data(),
-         *tr = trunc.mutable_data(), *rs = restarted.mutable_data();
-    uint64_t* sd = seed.mutable_data();
-    int64_t* sp = step.mutable_data();
-    double *sf = safety.mutable_data(), *er = ep_reward.mutable_data(),
-           *sc = success.mutable_data();
-    const double nan = std::nan("");
-    for (int b = 0; b < B; ++b) {
-      const size_t base = static_cast<size_t>(b) * N;
-      std::memcpy(rw + base, vec_->reward(b), sizeof(float) * N);
-      const uint8_t *d = vec_->danger(b), *g = vec_->at_goal(b);
-      for (int i = 0; i < N; ++i) {
-        dg[base + i] = d[i] != 0;
-        ag[base + i] = g[i] != 0;
-      }
-      te[b] = vec_->terminated(b);
-      tr[b] = vec_->truncated(b);
-      rs[b] = vec_->restarted(b);
-      sd[b] = vec_->case_seed(b);
-      sp[b] = vec_->steps(b);
-      sf[b] = er[b] = sc[b] = nan;
-      if (te[b] || tr[b]) {
-        const EpisodeMetrics m = vec_->metrics(b);
-        sf[b] = m.safety_rate;
-        er[b] = m.reward;
-        sc[b] = m.success_rate;
-      }
+  // slot b's states and goals into the batch arrays
+  void write_states(int b, ObsBuffers& o) const {
+    const int N = this->N(), S = spec().state_dim, P = spec().pos_dim;
+    float *st = o.state.mutable_data(), *gl = o.goal.mutable_data();
+    const Episode& ep = vec_->episode(b);
+    const size_t base = static_cast<size_t>(b) * N;
+    for (int s = 0; s < S; ++s) {
+      const float* row = ep.var(s);
+      for (int i = 0; i < N; ++i) st[(base + i) * S + s] = row[i];
     }
-    py::dict info;
-    info["danger"] = danger;
-    info["at_goal"] = at_goal;
-    info["case_seed"] = seed;
-    info["step"] = step;
-    info["restarted"] = restarted;
-    info["episode_safety_rate"] = safety;
-    info["episode_reward"] = ep_reward;
-    info["episode_success_rate"] = success;
-    return py::make_tuple(reward, term, trunc, info);
+    for (int d = 0; d < P; ++d) {
+      const float* row = ep.goal_dim(d);
+      for (int i = 0; i < N; ++i) gl[(base + i) * P + d] = row[i];
+    }
+  }
+
+  // slot b's edges at the batch's edge and obstacle offsets e0 and m0: features, types,
+  // senders (PyG's batched indices: among the batch's agents or obstacles) and its agents' edge
+  // offsets
+  void write_edges(int b, ObsBuffers& o, int64_t e0, int64_t m0) const {
+    const int N = this->N(), E = spec().edge_dim;
+    const SwarmGraph& g = vec_->graph(b);
+    const int n = g.n_edges;
+    std::memcpy(o.attr.mutable_data() + e0 * E, g.feature.data(), sizeof(float) * n * E);
+    std::memcpy(o.type.mutable_data() + e0, g.type.data(), n);
+    const int64_t agents0 = static_cast<int64_t>(b) * N;
+    const uint8_t* type = g.type.data();
+    const int* source = g.source.data();
+    int64_t* send = o.index.mutable_data() + e0;
+    for (int e = 0; e < n; ++e) send[e] = (type[e] == kAgentEdge ? agents0 : m0) + source[e];
+    int64_t* of = o.offset.mutable_data() + agents0;
+    for (int i = 0; i < N; ++i) of[i] = e0 + g.offset[i];
+  }
+  // ... and their receivers, in the second row of the (2, T) edge index
+  void write_receivers(int b, ObsBuffers& o, int64_t e0, int64_t T) const {
+    const int N = this->N();
+    const SwarmGraph& g = vec_->graph(b);
+    const int64_t agents0 = static_cast<int64_t>(b) * N;
+    int64_t* recv = o.index.mutable_data() + T + e0;
+    for (int i = 0; i < N; ++i)
+      for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) recv[e] = agents0 + i;
+  }
+
+  // observations: every slot's state, goals and graph, batched (the obstacles are static within
+  // an episode: obstacles()); into `given` when the step has written its states and goals there
+  py::dict observations(ObsBuffers* given = nullptr) {
+    const int B = this->B(), N = this->N(), E = spec().edge_dim;
+    std::vector<int64_t> edge_off(B + 1, 0), obst_off(B + 1, 0);
+    for (int b = 0; b < B; ++b) {
+      edge_off[b + 1] = edge_off[b] + vec_->graph(b).n_edges;
+      obst_off[b + 1] = obst_off[b] + vec_->episode(b).n_obstacles;
+    }
+    const py::ssize_t T = edge_off[B];
+    ObsBuffers& o = given ? *given : obs_buffers();
+    reserve_edges(o, T);
+    {
+      py::gil_scoped_release release;
+      vec_->for_each_slot([&](int b) {
+        if (!given) write_states(b, o);
+        write_edges(b, o, edge_off[b], obst_off[b]);
+        write_receivers(b, o, edge_off[b], T);
+      });
+    }
+    o.offset.mutable_data()[static_cast<size_t>(B) * N] = T;
+    py::dict d;
+    d["state"] = o.state;
+    d["goal"] = o.goal;
+    // contiguous views of the buffers' first edges
+    d["edge_attr"] = prefix_view(o.attr, {T, E});
+    d["edge_type"] = prefix_view(o.type, {T});
+    d["edge_index"] = prefix_view(o.index, {2, T});
+    d["edge_offset"] = o.offset;
+    return d;
+  }
+  // every slot's rewards, flags and ended episodes' metrics
+  struct Flags {
+    py::array_t<float> reward;
+    py::array_t<bool> danger, at_goal, term, trunc, restarted;
+    py::array_t<uint64_t> seed;
+    py::array_t<int64_t> step;
+    py::array_t<double> safety, ep_reward, success;
+    Flags(int B, int N)
+        : reward(empty<float>({B, N})),
+          danger(empty<bool>({B, N})),
+          at_goal(empty<bool>({B, N})),
+          term(empty<bool>({B})),
+          trunc(empty<bool>({B})),
+          restarted(empty<bool>({B})),
+          seed(empty<uint64_t>({B})),
+          step(empty<int64_t>({B})),
+          safety(empty<double>({B})),
+          ep_reward(empty<double>({B})),
+          success(empty<double>({B})) {}
+    py::tuple tuple() const {
+      py::dict info;
+      info["danger"] = danger;
+      info["at_goal"] = at_goal;
+      info["case_seed"] = seed;
+      info["step"] = step;
+      info["restarted"] = restarted;
+      info["episode_safety_rate"] = safety;
+      info["episode_reward"] = ep_reward;
+      info["episode_success_rate"] = success;
+      return py::make_tuple(reward, term, trunc, info);
+    }
+  };
+  // slot b's into f (no Python calls: runs on the engine's workers)
+  void write_flags(int b, Flags& f) const {
+    const int N = this->N();
+    const size_t base = static_cast<size_t>(b) * N;
+    std::memcpy(f.reward.mutable_data() + base, vec_->reward(b), sizeof(float) * N);
+    const uint8_t *d = vec_->danger(b), *g = vec_->at_goal(b);
+    bool *dg = f.danger.mutable_data() + base, *ag = f.at_goal.mutable_data() + base;
+    for (int i = 0; i < N; ++i) {
+      dg[i] = d[i] != 0;
+      ag[i] = g[i] != 0;
+    }
+    const bool te = vec_->terminated(b), tr = vec_->truncated(b);
+    f.term.mutable_data()[b] = te;
+    f.trunc.mutable_data()[b] = tr;
+    f.restarted.mutable_data()[b] = vec_->restarted(b);
+    f.seed.mutable_data()[b] = vec_->case_seed(b);
+    f.step.mutable_data()[b] = vec_->steps(b);
+    const double nan = std::nan("");
+    double *sf = f.safety.mutable_data() + b, *er = f.ep_reward.mutable_data() + b,
+           *sc = f.success.mutable_data() + b;
+    *sf = *er = *sc = nan;
+    if (te || tr) {
+      const EpisodeMetrics m = vec_->metrics(b);
+      *sf = m.safety_rate;
+      *er = m.reward;
+      *sc = m.success_rate;
+    }
+  }
+
+  py::tuple flags() {
+    Flags f(B(), N());
+    for (int b = 0; b < B(); ++b) write_flags(b, f);
+    return f.tuple();
+  }
+
+  // step() and everything it returns: each slot's flags, states and goals are written by the
+  // worker that stepped it, right after its step; then its edges
+  py::tuple step_observed(const py::object& actions_obj) {
+    Array<float> a = checked_actions(actions_obj);
+    Flags f(B(), N());
+    ObsBuffers& o = obs_buffers();
+    Status st = Ok{};
+    {
+      py::gil_scoped_release release;
+      st = vec_->step(a.data(), [&](int b) {
+        write_flags(b, f);
+        write_states(b, o);
+      });
+    }
+    check_or_raise(st);
+    py::tuple t = f.tuple();
+    return py::make_tuple(observations(&o), t[0], t[1], t[2], t[3]);
   }
 
   // steps n times with the same actions, nothing returned to Python: the engine's own stepping
@@ -1119,11 +1188,7 @@ PYBIND11_MODULE(camx, m) {
           "=> (observations, info); slot b runs case seed seed + b (then seed + b + B, ...).")
       .def(
           "step",
-          [](PyVectorEnv& v, const py::object& actions) {
-            v.step(actions);
-            py::tuple f = v.flags();
-            return py::make_tuple(v.observations(), f[0], f[1], f[2], f[3]);
-          },
+          [](PyVectorEnv& v, const py::object& actions) { return v.step_observed(actions); },
           py::arg("actions"),
           "actions (B, N, A) in [-1, 1] => (observations, rewards (B, N), terminated (B,), "
           "truncated (B,), info)")

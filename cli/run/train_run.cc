@@ -164,6 +164,13 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
                    *o.method + "'"};
     cfg.method = *m;
   }
+  if (o.select) {
+    auto sel = parse_selection(*o.select);
+    if (!sel)
+      return Error{f + ": key 'select': expected safety or safety+success, got '" + *o.select +
+                   "'"};
+    cfg.select = *sel;
+  }
   // keys of one method only
   const std::pair<const char*, bool> only[] = {
       {"alternate", o.alternate && cfg.method != Method::kMacbf},
@@ -189,6 +196,10 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
                                           : "validation_free_scenes") +
                    "': the single-agent world " + cfg.env +
                    " validates on its evaluation starts (there are no settings)"};
+    if (o.select)
+      return Error{f + ": key 'select': the single-agent world " + cfg.env +
+                   " ranks validations by collisions, goals missed and states leaving the "
+                   "admissible set"};
     return plan;
   }
   const Env& env = *plan.world->swarm;

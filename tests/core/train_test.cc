@@ -253,4 +253,34 @@ TEST(Train, ObstacleFreeValidationScenesRepeatTheFirstScenesWithoutObstacles) {
   }
 }
 
+// the selection ranks validations: by the unsafe rate alone, or by the unsafe rate plus the
+// missed-goal rate; ties go to the higher reward; and a non-default selection is part of a
+// run's fingerprint (a state written under another ranking does not resume)
+TEST(Train, SelectionRanksValidationsBySafetyOrBySafetyAndSuccess) {
+  Validation still{400, 0.010, 0.30, -1.0, false, 0.0};  // safe, but arms held short
+  Validation moving{800, 0.015, 0.95, 8.0, false, 0.0};  // a little less safe, goals reached
+  EXPECT_TRUE(better_than(still, moving, Selection::kSafety));
+  EXPECT_FALSE(better_than(moving, still, Selection::kSafety));
+  EXPECT_TRUE(better_than(moving, still, Selection::kSafetyAndSuccess));
+  EXPECT_FALSE(better_than(still, moving, Selection::kSafetyAndSuccess));
+  EXPECT_NEAR(selection_score(moving, Selection::kSafetyAndSuccess), 0.065, 1e-12);
+  EXPECT_DOUBLE_EQ(selection_score(moving, Selection::kSafety), 0.015);
+  Validation tie = moving;
+  tie.reward = 9.0;
+  EXPECT_TRUE(better_than(tie, moving, Selection::kSafetyAndSuccess));
+  EXPECT_FALSE(better_than(moving, tie, Selection::kSafetyAndSuccess));
+  EXPECT_TRUE(better_than(still, std::nullopt, Selection::kSafetyAndSuccess));
+  EXPECT_EQ(parse_selection("safety+success"), Selection::kSafetyAndSuccess);
+  EXPECT_EQ(parse_selection("safety"), Selection::kSafety);
+  EXPECT_FALSE(parse_selection("reward").has_value());
+
+  CarEnv car;
+  TrainConfig cfg = tiny_config(1);
+  const TensorFile state = Trainer(car, cfg).state();
+  cfg.select = Selection::kSafetyAndSuccess;
+  const Status st = Trainer(car, cfg).restore(state, "s.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("select"), std::string::npos) << st.error().message;
+}
+
 }  // namespace camx

@@ -74,6 +74,10 @@ TEST(TrainPlan, EveryKeyLandsInTheConfig) {
   ASSERT_TRUE(arms.ok()) << arms.error().message;
   EXPECT_EQ(arms->config.validation_scene.setting, "ur5");
   EXPECT_EQ(arms->config.validation_scene.agents, 4);
+  EXPECT_EQ(arms->config.select, Selection::kSafety);
+  auto ranked = plan(dir, "env: ur5\nselect: safety+success\n");
+  ASSERT_TRUE(ranked.ok()) << ranked.error().message;
+  EXPECT_EQ(ranked->config.select, Selection::kSafetyAndSuccess);
   auto single = plan(dir, "env: point\n");
   ASSERT_TRUE(single.ok());
   EXPECT_NE(single->world->single, nullptr);
@@ -92,7 +96,10 @@ TEST(TrainPlan, OutOfRangeAndNonFiniteValuesAreRefusedNamingTheKey) {
            {"env: ur5\nrecovery: true\n", "the ur5 env does not measure penetration"},
            {"validation_scenes: 4\nvalidation_free_scenes: 5\n",
             "key 'validation_free_scenes': expected at most validation_scenes (4), got 5"},
-           {"env: point\nvalidation_free_scenes: 1\n", "key 'validation_free_scenes': the single-agent"}}) {
+           {"env: point\nvalidation_free_scenes: 1\n",
+            "key 'validation_free_scenes': the single-agent"},
+           {"select: success\n", "key 'select': expected safety or safety+success, got 'success'"},
+           {"env: point\nselect: safety\n", "key 'select': the single-agent world point"}}) {
     auto p = plan(dir, yaml);
     ASSERT_FALSE(p.ok()) << yaml;
     EXPECT_NE(p.error().message.find(words), std::string::npos) << p.error().message;
