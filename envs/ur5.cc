@@ -280,13 +280,31 @@ void Ur5Env::preference(const Episode& ep, int i, const float* a, int n, float* 
   }
 }
 
+namespace {
+
+// arm i is within the goal distance of its goal (joint space)
+bool arm_at_goal(const Episode& ep, int i, float goal_dist) {
+  float d2 = 0;
+  for (int k = 0; k < ur5::kDof; ++k) {
+    const float d = ep.var(k)[i] - ep.goal_dim(k)[i];
+    d2 += d * d;
+  }
+  return std::sqrt(d2) < goal_dist;
+}
+
+}  // namespace
+
 void Ur5Env::step(Episode& ep, const float* a) const {
   const Arm& m = arm();
-  for (int i = 0; i < ep.n_agents; ++i)
+  for (int i = 0; i < ep.n_agents; ++i) {
+    // an arm at its goal is done and holds still there (the reference's episodes end when every
+    // arm is done)
+    if (arm_at_goal(ep, i, spec_.goal_dist)) continue;
     for (int k = 0; k < ur5::kDof; ++k) {
       float& q = ep.var(k)[i];
       q = clampf(q + kRate * clampf(a[i * ur5::kDof + k], -1, 1), m.lower[k], m.upper[k]);
     }
+  }
 }
 
 void Ur5Env::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
@@ -302,13 +320,9 @@ void Ur5Env::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScra
   auto& w = *static_cast<Worker*>(s.env_state.get());
   w.q.resize(static_cast<size_t>(n) * ur5::kDof);
   for (int i = 0; i < n; ++i) {
-    float d2 = 0;
-    for (int k = 0; k < ur5::kDof; ++k) {
+    for (int k = 0; k < ur5::kDof; ++k)
       w.q[static_cast<size_t>(i) * ur5::kDof + k] = ep.var(k)[i];
-      const float d = ep.var(k)[i] - ep.goal_dim(k)[i];
-      d2 += d * d;
-    }
-    at_goal[i] = std::sqrt(d2) < spec_.goal_dist;
+    at_goal[i] = arm_at_goal(ep, i, spec_.goal_dist);
   }
   w.coll.check(ep.slot.data(), n, w.q.data(), danger);
 }

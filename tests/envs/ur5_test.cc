@@ -125,4 +125,32 @@ TEST(Ur5, StepMovesByATenthOfTheRateWithinTheJointLimitsAndPreferenceIsTheGoalDi
   EXPECT_NEAR(cost, want, 1e-5);
 }
 
+// an arm within the goal distance of its goal is done: it holds still whatever its action, the
+// others move on, and the episode (navigation: every agent at its goal) can end
+TEST(Ur5, AnArmAtItsGoalHoldsStillWhileTheOthersMove) {
+  const Env* env = find_env("ur5");
+  const std::vector<float> g = {0.5f, -1.0f, 1.0f, 0.0f, 0.2f, 0.0f, -1.5f, 1.5f, -1.0f, 0.0f};
+  std::vector<float> q = g;
+  q[0] += 0.2f;   // arm 0: 0.2 from its goal (done)
+  q[5] += 0.35f;  // arm 1: 0.35 from its goal (not yet)
+  Episode ep = Ur5Env::make_episode({0, 2}, q, g);
+  const std::vector<float> a(10, 1.0f);
+  env->step(ep, a.data());
+  for (int k = 0; k < 5; ++k) EXPECT_FLOAT_EQ(ep.var(k)[0], q[k]) << k;
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(ep.var(k)[1], q[5 + k] + 0.1f, 1e-6) << k;
+  // arm 1 steps onto its goal: both are done, and stay
+  std::vector<float> back(10, 0.0f);
+  back[5] = -1.0f;
+  Episode ep2 = Ur5Env::make_episode({0, 2}, q, g);
+  env->step(ep2, back.data());
+  EnvScratch s;
+  uint8_t danger[2], at_goal[2];
+  env->check(ep2, danger, at_goal, s);
+  EXPECT_TRUE(at_goal[0]);
+  EXPECT_TRUE(at_goal[1]);
+  const Episode held = ep2;
+  env->step(ep2, a.data());
+  EXPECT_EQ(ep2.state, held.state);
+}
+
 }  // namespace camx
