@@ -37,6 +37,7 @@ int train_main(int argc, char** argv) {
   Terminal term("train", r.count("quiet") > 0);
   auto plan = run::plan_train(request);
   if (!plan) return fail("train", plan.error().message);
+  for (const std::string& w : plan->warnings) term.hooks().warn("warning: " + w);
   std::string report;
   const run::RunStatus st = run::run_train(*plan, term.hooks(), report);
   return term.finish(st, report);

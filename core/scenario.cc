@@ -143,19 +143,28 @@ Result<Options> read_options(const std::string& path, const char* what) {
   return s;
 }
 
+namespace {
+
+// paths in the file are relative to the file
+void resolve_paths(const std::string& path, std::initializer_list<std::optional<std::string>*> fields) {
+  for (std::optional<std::string>* f : fields)
+    if (*f && !(*f)->empty() && std::filesystem::path(**f).is_relative())
+      *f = (std::filesystem::path(path).parent_path() / **f).lexically_normal().string();
+}
+
+}  // namespace
+
 Result<TrainOptions> read_train_config(const std::string& path) {
-  return read_options<TrainOptions>(path, "training config");
+  auto r = read_options<TrainOptions>(path, "training config");
+  if (r) resolve_paths(path, {&r->urdf});
+  return r;
 }
 
 Result<EvalOptions> read_scenario(const std::string& path) {
   auto r = read_options<EvalOptions>(path, "scenario file");
   if (!r) return r.error();
-  EvalOptions& s = *r;
-  // paths in the file are relative to the file
-  for (std::optional<std::string>* f : {&s.model, &s.urdf})
-    if (*f && !(*f)->empty() && std::filesystem::path(**f).is_relative())
-      *f = (std::filesystem::path(path).parent_path() / **f).lexically_normal().string();
-  return s;
+  resolve_paths(path, {&r->model, &r->urdf});
+  return r;
 }
 
 }  // namespace camx

@@ -55,7 +55,7 @@ struct TrainOptions {
   std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
       buffer, threads, validate_every, validation_scenes, validation_free_scenes, validation_agents,
       validation_max_steps, plateau_patience, alternate, warmup;
-  std::optional<std::string> validation_setting, method, select;
+  std::optional<std::string> validation_setting, method, select, urdf, package_path;
   std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
       lambda, threshold, plateau_factor, min_lr, noise;
@@ -100,6 +100,12 @@ struct TrainOptions {
       "what makes a validation the best one and drives the lr schedule: safety (default: the "
       "lowest unsafe rate) or safety+success (the lowest unsafe rate plus missed-goal rate)",
       o.select...);
+    f("urdf",
+      "ur5: train (and validate) with this robot description (URDF with meshes) instead of the "
+      "built-in one; relative to the config file",
+      o.urdf...);
+    f("package_path", "ur5: directories for package:// mesh URIs, ':'-separated",
+      o.package_path...);
     f("plateau_patience", "validations without improvement before the lr drops",
       o.plateau_patience...);
     f("plateau_factor", "factor of an lr drop", o.plateau_factor...);

@@ -99,6 +99,8 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   if (c.recovery) f.emplace_back("recovery", "true");
   // and the selection by safety and success
   if (c.select != Selection::kSafety) f.emplace_back("select", selection_name(c.select));
+  // and other robot descriptions
+  if (!c.robot_description.empty()) f.emplace_back("urdf", c.robot_description);
   // so did obstacle-free validation scenes
   if (c.validation_free_scenes > 0)
     f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));

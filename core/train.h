@@ -59,6 +59,7 @@ struct TrainConfig {
   int threads = 0;
   // what ranks validations (the best checkpoint, and the plateau scheduler's measure)
   Selection select = Selection::kSafety;
+  std::string robot_description;  // ur5: the URDF trained with ("": the built-in one)
 };
 
 // the configuration values a run's state depends on, as (key, value) pairs (all but episodes

@@ -18,6 +18,7 @@
 #include "core/memory.h"
 #include "core/output_file.h"
 #include "core/scenario.h"
+#include "envs/registry.h"
 #include "envs/swarm_scene.h"
 
 namespace camx::run {
@@ -196,13 +197,26 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
                                           : "validation_free_scenes") +
                    "': the single-agent world " + cfg.env +
                    " validates on its evaluation starts (there are no settings)"};
+    if (o.urdf || o.package_path)
+      return Error{f + ": key '" + (o.urdf ? "urdf" : "package_path") + "': the single-agent world " +
+                   cfg.env + " has no robot description"};
     if (o.select)
       return Error{f + ": key 'select': the single-agent world " + cfg.env +
                    " ranks validations by collisions, goals missed and states leaving the "
                    "admissible set"};
     return plan;
   }
-  const Env& env = *plan.world->swarm;
+  // (a registry env lives as long as the program; an env with the config's description is owned)
+  plan.env = std::shared_ptr<const Env>(std::shared_ptr<const Env>(), plan.world->swarm);
+  if (o.urdf || o.package_path) {
+    if (!o.urdf) return Error{f + ": key 'package_path' needs key 'urdf'"};
+    auto owned = env_with_robot(*plan.world->swarm, *o.urdf, o.package_path.value_or(""),
+                                &plan.warnings);
+    if (!owned) return Error{f + ": key 'urdf': " + owned.error().message};
+    plan.env = *owned;
+    cfg.robot_description = *o.urdf;
+  }
+  const Env& env = *plan.env;
   if (auto st = method_applies(cfg.method, env.spec()); !st)
     return Error{f + ": key 'method': " + st.error().message};
   if (cfg.method != Method::kCam && cfg.recovery)
@@ -413,14 +427,14 @@ RunStatus run_rounds(T& trainer, const TrainPlan& plan, const RunHooks& hooks,
 RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& report) {
   if (plan.world->single) return run_single_train(plan, hooks, report);
   if (plan.config.method == Method::kMacbf) {
-    MacbfTrainer trainer(*plan.world->swarm, plan.config);
+    MacbfTrainer trainer(*plan.env, plan.config);
     return run_rounds(trainer, plan, hooks, report);
   }
   if (plan.config.method == Method::kDdpg) {
-    DdpgTrainer trainer(*plan.world->swarm, plan.config);
+    DdpgTrainer trainer(*plan.env, plan.config);
     return run_rounds(trainer, plan, hooks, report);
   }
-  Trainer trainer(*plan.world->swarm, plan.config);
+  Trainer trainer(*plan.env, plan.config);
   return run_rounds(trainer, plan, hooks, report);
 }
 

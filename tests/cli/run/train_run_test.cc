@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/cam_model.h"
+#include "envs/ur5.h"
 #include "test_util.h"
 
 namespace camx::run {
@@ -105,6 +106,39 @@ TEST(TrainPlan, OutOfRangeAndNonFiniteValuesAreRefusedNamingTheKey) {
     EXPECT_NE(p.error().message.find(words), std::string::npos) << p.error().message;
     EXPECT_NE(p.error().message.find("train.yaml"), std::string::npos) << p.error().message;
   }
+}
+
+// `urdf`: the arms train with another description (relative to the config file), which is part
+// of the run's fingerprint; bad uses are refused naming the key
+TEST(TrainPlan, ARobotDescriptionReplacesTheBuiltInOneForTheRun) {
+  const std::string dir = test::temp_dir("train-urdf");
+  std::filesystem::copy_file(ur5::builtin_urdf(), dir + "/arm.urdf");
+  auto p = plan(dir, "env: ur5\nurdf: arm.urdf\n");
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_EQ(p->config.robot_description, dir + "/arm.urdf");
+  ASSERT_NE(p->env, nullptr);
+  EXPECT_NE(p->env.get(), p->world->swarm);  // an env of its own
+  bool named = false;
+  for (const auto& [key, value] : config_fingerprint(p->config))
+    named = named || (key == "urdf" && value == dir + "/arm.urdf");
+  EXPECT_TRUE(named);
+  auto builtin = plan(dir, "env: ur5\n");
+  ASSERT_TRUE(builtin.ok());
+  EXPECT_EQ(builtin->env.get(), builtin->world->swarm);
+  EXPECT_TRUE(builtin->config.robot_description.empty());
+  for (const auto& [yaml, words] : std::vector<std::pair<std::string, std::string>>{
+           {"env: ur5\nurdf: missing.urdf\n", "key 'urdf': "},
+           {"env: ur5\npackage_path: " + dir + "\n", "key 'package_path' needs key 'urdf'"},
+           {"env: car\nurdf: arm.urdf\n", "key 'urdf': "},
+           {"env: point\nurdf: arm.urdf\n", "key 'urdf': the single-agent world point"}}) {
+    auto bad = plan(dir, yaml);
+    ASSERT_FALSE(bad.ok()) << yaml;
+    EXPECT_NE(bad.error().message.find(words), std::string::npos) << bad.error().message;
+    EXPECT_NE(bad.error().message.find("train.yaml"), std::string::npos) << bad.error().message;
+  }
+  auto missing = plan(dir, "env: ur5\nurdf: missing.urdf\n");
+  EXPECT_NE(missing.error().message.find(dir + "/missing.urdf"), std::string::npos)
+      << missing.error().message;
 }
 
 TEST(TrainRun, ARunResumedFromItsCheckpointEndsWithTheUninterruptedRunsBytes) {
