@@ -1,11 +1,14 @@
 # Training the UR5 CAM (SPEC sections 5 and 7): 2 arms on a random ordered pair of the 4 bases,
-# random collision-free starts and goals in U(-3, 3)^5, 256 steps, exploration 0.1, 20 updates of
-# mini-batches of 256 every 10 episodes, 8000 episodes; the drone's loss margins (free 0,
-# danger 0.1, pairs 0.01; with the car's 0.01 / 0.01 / 0.01 the 2-arm safety stayed near 0.97).
-# Validation: the fixed test starts and goals with 2 arms (random subsets).
+# random collision-free starts and goals in U(-3, 3)^5, 256 steps (an arm at its goal holds
+# still), exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes, 12000 episodes;
+# the drone's loss margins (free 0, danger 0.1, pairs 0.01; with the car's 0.01 / 0.01 / 0.01
+# the validations swung between unsafe 0.01 and 0.48). Validation: the fixed test starts and
+# goals with 3 arms (random triples), ranked by unsafe rate plus missed-goal rate (select:
+# safety+success; ranked by safety alone the best checkpoints were arms held short of their
+# goals, success 0.25 to 0.55).
 env: ur5
 seed: 0
-episodes: 8000
+episodes: 12000
 hidden: 128
 layers: 3
 max_steps: 256
@@ -24,8 +27,8 @@ gamma_pair: 0.01
 lambda: 0.1
 # admissible at evaluation: phi > threshold (rollouts during training use 0)
 threshold: 0.02
-# validation every 500 episodes on 50 episodes of 2 arms from the fixed test starts (random
-# pairs of arms, and their candidate draws); model.safetensors is the best validation's weights
+# validation every 500 episodes on 50 episodes of 3 arms from the fixed test starts (random
+# triples of arms, and their candidate draws); model.safetensors is the best validation's weights
 validate_every: 500
 validation_scenes: 50
 validation_max_steps: 256
@@ -33,4 +36,5 @@ plateau_patience: 3
 plateau_factor: 0.5
 min_lr: 1.0e-5
 validation_setting: ur5
-validation_agents: 2
+validation_agents: 3
+select: safety+success
