@@ -95,21 +95,20 @@ Status VectorEnv::reset(uint64_t seed, std::vector<Episode> scenes) {
   return Ok{};
 }
 
-Status VectorEnv::step(const float* actions, const std::function<void(int)>& after) {
+Status VectorEnv::step(const float* actions) {
   if (!started_) return Error{"step() before reset()"};
   const int N = agents(), A = env_.spec().action_dim;
   for_each_slot([&](int b) {
     Slot& s = *slots_[b];
     if (s.terminated || s.truncated) {
       s.error = config_.autoreset ? start(s, b) : Status(Error{"the episode has ended: reset()"});
-    } else {
-      s.error = Ok{};
-      s.restarted = false;
-      env_.step(*s.ep, actions + static_cast<size_t>(b) * N * A);
-      ++s.steps;
-      observe(s);
+      return;
     }
-    if (after && s.error) after(b);
+    s.error = Ok{};
+    s.restarted = false;
+    env_.step(*s.ep, actions + static_cast<size_t>(b) * N * A);
+    ++s.steps;
+    observe(s);
   });
   for (auto& s : slots_) {
     if (!s->error) {

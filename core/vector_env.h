@@ -45,9 +45,8 @@ class VectorEnv {
   // next episodes are drawn as after reset(seed)
   Status reset(uint64_t seed, std::vector<Episode> scenes);
   // actions (B x N x A) => the next state of every slot (or its next episode); before a reset:
-  // an error. `after(b)`, when given, runs for each slot in the same task right after its step
-  // (for a caller that copies a slot's data while it is in this worker's cache)
-  Status step(const float* actions, const std::function<void(int)>& after = {});
+  // an error
+  Status step(const float* actions);
   // the engine's choice of a method for the current states (B x N x A), as `camx eval` makes
   // it at the same case seed and step (model: the CAM methods'; null for the others)
   void policy_actions(const CamModel* model, const PolicyConfig& policy, float* actions);

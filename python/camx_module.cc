@@ -687,8 +687,7 @@ class PyVectorEnv {
     check_or_raise(st);
   }
 
-  // actions as step() takes them, checked
-  Array<float> checked_actions(const py::object& actions_obj) {
+  void step(const py::object& actions_obj) {
     Array<float> a = Array<float>::ensure(actions_obj);
     if (!a) raise_message("actions must be an array of numbers");
     if (B() == 1 && a.ndim() == 2 && single_)
@@ -697,11 +696,6 @@ class PyVectorEnv {
       expect_shape(a, "actions", {B(), N(), spec().action_dim});
     check_values(a.data(), a.size(), "actions", true);
     if (!vec_->started()) raise_message("step() before reset()");
-    return a;
-  }
-
-  void step(const py::object& actions_obj) {
-    Array<float> a = checked_actions(actions_obj);
     Status st = Ok{};
     {
       py::gil_scoped_release release;
@@ -876,8 +870,8 @@ class PyVectorEnv {
   }
 
   // observations: every slot's state, goals and graph, batched (the obstacles are static within
-  // an episode: obstacles()); into `given` when the step has written its states and goals there
-  py::dict observations(ObsBuffers* given = nullptr) {
+  // an episode: obstacles())
+  py::dict observations() {
     const int B = this->B(), N = this->N(), E = spec().edge_dim;
     std::vector<int64_t> edge_off(B + 1, 0), obst_off(B + 1, 0);
     for (int b = 0; b < B; ++b) {
@@ -885,12 +879,12 @@ class PyVectorEnv {
       obst_off[b + 1] = obst_off[b] + vec_->episode(b).n_obstacles;
     }
     const py::ssize_t T = edge_off[B];
-    ObsBuffers& o = given ? *given : obs_buffers();
+    ObsBuffers& o = obs_buffers();
     reserve_edges(o, T);
     {
       py::gil_scoped_release release;
       vec_->for_each_slot([&](int b) {
-        if (!given) write_states(b, o);
+        write_states(b, o);
         write_edges(b, o, edge_off[b], obst_off[b]);
         write_receivers(b, o, edge_off[b], T);
       });
@@ -938,7 +932,7 @@ class PyVectorEnv {
       return py::make_tuple(reward, term, trunc, info);
     }
   };
-  // slot b's into f (no Python calls: runs on the engine's workers)
+  // slot b's into f
   void write_flags(int b, Flags& f) const {
     const int N = this->N();
     const size_t base = static_cast<size_t>(b) * N;
@@ -971,25 +965,6 @@ class PyVectorEnv {
     Flags f(B(), N());
     for (int b = 0; b < B(); ++b) write_flags(b, f);
     return f.tuple();
-  }
-
-  // step() and everything it returns: each slot's flags, states and goals are written by the
-  // worker that stepped it, right after its step; then its edges
-  py::tuple step_observed(const py::object& actions_obj) {
-    Array<float> a = checked_actions(actions_obj);
-    Flags f(B(), N());
-    ObsBuffers& o = obs_buffers();
-    Status st = Ok{};
-    {
-      py::gil_scoped_release release;
-      st = vec_->step(a.data(), [&](int b) {
-        write_flags(b, f);
-        write_states(b, o);
-      });
-    }
-    check_or_raise(st);
-    py::tuple t = f.tuple();
-    return py::make_tuple(observations(&o), t[0], t[1], t[2], t[3]);
   }
 
   // steps n times with the same actions, nothing returned to Python: the engine's own stepping
@@ -1188,7 +1163,11 @@ PYBIND11_MODULE(camx, m) {
           "=> (observations, info); slot b runs case seed seed + b (then seed + b + B, ...).")
       .def(
           "step",
-          [](PyVectorEnv& v, const py::object& actions) { return v.step_observed(actions); },
+          [](PyVectorEnv& v, const py::object& actions) {
+            v.step(actions);
+            py::tuple f = v.flags();
+            return py::make_tuple(v.observations(), f[0], f[1], f[2], f[3]);
+          },
           py::arg("actions"),
           "actions (B, N, A) in [-1, 1] => (observations, rewards (B, N), terminated (B,), "
           "truncated (B,), info)")
