@@ -130,9 +130,27 @@ class Env {
     return {4 * n * (2 * spec().state_dim + spec().pos_dim) + 4096, 4096};
   }
 
-  // episode state => every agent's egocentric graph (edges within the radius, sorted by type
-  // then sender index)
-  virtual void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const = 0;
+  // episode state => every agent's egocentric graph: its edges (within the radius, sorted by
+  // type then sender index), perhaps without their features (graph.features false: callers that
+  // write the features straight into their own arrays take them from write_features)
+  virtual void build_topology(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const = 0;
+  // the features of graph's edges at ep's state into out (n_edges x E); envs whose
+  // build_topology leaves none compute them, the rest copy them
+  virtual void write_features(const Episode& /*ep*/, const SwarmGraph& graph, float* out) const {
+    std::copy(graph.feature.begin(), graph.feature.begin() + graph.n_edges * graph.edge_dim, out);
+  }
+  // a graph of build_topology's with its features
+  void complete_graph(const Episode& ep, SwarmGraph& graph) const {
+    if (graph.features) return;
+    graph.feature.resize(static_cast<size_t>(graph.n_edges) * graph.edge_dim);
+    write_features(ep, graph, graph.feature.data());
+    graph.features = true;
+  }
+  // the whole graph, features included
+  void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const {
+    build_topology(ep, graph, scratch);
+    complete_graph(ep, graph);
+  }
 
   // candidate actions (n x A) of one agent => preference costs (n), lower is better
   virtual void preference(const Episode& ep, int agent, const float* actions, int n,

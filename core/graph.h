@@ -17,6 +17,8 @@ struct SwarmGraph {
   std::vector<int> source;      // (n_edges) sender: agent index or obstacle index, by type
   std::vector<uint8_t> type;    // (n_edges) EdgeType
   std::vector<float> feature;   // (n_edges x E)
+  bool features = true;         // false: the edges without their features (Env::build_topology);
+                                // feature is not filled
 
   int edges_of(int agent) const { return offset[agent + 1] - offset[agent]; }
 };

@@ -67,7 +67,17 @@ void VectorEnv::observe(Slot& s) {
   s.terminated = s.task->observe(ep, s.steps, s.danger.data(), s.at_goal.data());
   s.truncated = !s.terminated && s.steps >= config_.max_steps;
   s.task->rewards(s.reward.data());
-  env_.build_graph(ep, s.graph, s.scratch);
+  if (features_)
+    env_.build_graph(ep, s.graph, s.scratch);
+  else
+    env_.build_topology(ep, s.graph, s.scratch);
+}
+
+// every slot's graph with its features (after a step that left them out)
+void VectorEnv::complete_graphs() {
+  bool all = true;
+  for (const auto& s : slots_) all = all && s->graph.features;
+  if (!all) for_each_slot([&](int b) { env_.complete_graph(*slots_[b]->ep, slots_[b]->graph); });
 }
 
 Status VectorEnv::reset(uint64_t seed) {
@@ -95,8 +105,9 @@ Status VectorEnv::reset(uint64_t seed, std::vector<Episode> scenes) {
   return Ok{};
 }
 
-Status VectorEnv::step(const float* actions) {
+Status VectorEnv::step(const float* actions, bool features) {
   if (!started_) return Error{"step() before reset()"};
+  features_ = features;
   const int N = agents(), A = env_.spec().action_dim;
   for_each_slot([&](int b) {
     Slot& s = *slots_[b];
@@ -110,6 +121,7 @@ Status VectorEnv::step(const float* actions) {
     ++s.steps;
     observe(s);
   });
+  features_ = true;
   for (auto& s : slots_) {
     if (!s->error) {
       started_ = false;  // a slot without a scene: reset() again
@@ -121,6 +133,7 @@ Status VectorEnv::step(const float* actions) {
 
 void VectorEnv::policy_actions(const CamModel* model, const PolicyConfig& policy, float* actions) {
   assert(started_);
+  complete_graphs();
   const int N = agents(), A = env_.spec().action_dim;
   const int blocks = (N + kAgentBlock - 1) / kAgentBlock;
   parallel_workers(batch() * blocks, config_.threads, [&](int i, int worker) {
@@ -135,6 +148,7 @@ void VectorEnv::policy_actions(const CamModel* model, const PolicyConfig& policy
 void VectorEnv::phi(const CamModel& model, Method method, const DecomposeLimits& limits,
                     const float* actions, int n, float* out) {
   assert(started_);
+  complete_graphs();
   const int N = agents(), A = env_.spec().action_dim;
   parallel_workers(batch() * N, config_.threads, [&](int i, int worker) {
     const Slot& s = *slots_[i / N];

@@ -45,8 +45,10 @@ class VectorEnv {
   // next episodes are drawn as after reset(seed)
   Status reset(uint64_t seed, std::vector<Episode> scenes);
   // actions (B x N x A) => the next state of every slot (or its next episode); before a reset:
-  // an error
-  Status step(const float* actions);
+  // an error. features false: the graphs are left without their edge features (graph(b).features
+  // false) for a caller that writes them into its own arrays (Env::write_features);
+  // policy_actions and phi add them when they need them
+  Status step(const float* actions, bool features = true);
   // the engine's choice of a method for the current states (B x N x A), as `camx eval` makes
   // it at the same case seed and step (model: the CAM methods'; null for the others)
   void policy_actions(const CamModel* model, const PolicyConfig& policy, float* actions);
@@ -59,7 +61,7 @@ class VectorEnv {
   const Env& env() const { return env_; }
   bool started() const { return started_; }
 
-  // slot b's current state and graph
+  // slot b's current state and graph (its features left out after step(actions, false))
   const Episode& episode(int b) const;
   // the same episode, alive as long as the pointer is (its slot moves on at the next restart)
   std::shared_ptr<const Episode> shared_episode(int b) const;
@@ -85,12 +87,14 @@ class VectorEnv {
   struct Slot;
   Status start(Slot& s, int b, Episode* given = nullptr);
   void observe(Slot& s);
+  void complete_graphs();
 
   const Env& env_;
   VectorEnvConfig config_;
   const Task* task_ = nullptr;
   uint64_t seed_ = 0;
   bool started_ = false;
+  bool features_ = true;                       // the step being taken builds whole graphs
   std::vector<std::unique_ptr<Slot>> slots_;   // (B)
   std::vector<PolicyScratch> policy_scratch_;  // (workers)
   std::vector<PhiScratch> phi_scratch_;        // (workers)

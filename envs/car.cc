@@ -85,22 +85,15 @@ bool CarEnv::step_agent(const float* s, const float* a, float* next, float* jac)
   return true;
 }
 
-void CarEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
-  const float* x = ep.var(kX);
-  const float* y = ep.var(kY);
-  const float* th = ep.var(kTheta);
-  const float* ox = ep.obstacle_x();
-  const float* oy = ep.obstacle_y();
-  build_planar_graph(
-      spec_, ep, x, y, nullptr, g, s,
-      [&](int i, int j, float* f) {
-        const float r[3] = {x[i], y[i], th[i]}, s[3] = {x[j], y[j], th[j]};
-        planar_edge(9, 3, 2, car_own, kAgentEdge, r, s, f, nullptr, nullptr);
-      },
-      [&](int i, int j, float* f) {
-        const float r[3] = {x[i], y[i], th[i]}, o[2] = {ox[j], oy[j]};
-        planar_edge(9, 3, 2, car_own, kObstacleEdge, r, o, f, nullptr, nullptr);
-      });
+void CarEnv::build_topology(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
+  build_planar_topology(spec_, ep, ep.var(kX), ep.var(kY), nullptr, g, s);
+}
+
+void CarEnv::write_features(const Episode& ep, const SwarmGraph& g, float* out) const {
+  write_planar_features(spec_, ep, g, out,
+                        [](EdgeType type, const float* r, const float* s, float* f) {
+                          planar_edge(9, 3, 2, car_own, type, r, s, f, nullptr, nullptr);
+                        });
 }
 
 void CarEnv::preference(const Episode& ep, int i, const float* a, int n, float* cost) const {

@@ -16,7 +16,8 @@ class CarEnv : public SwarmEnv {
   CarEnv();
   const EnvSpec& spec() const override { return spec_; }
   Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
-  void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
+  void build_topology(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
+  void write_features(const Episode& ep, const SwarmGraph& graph, float* out) const override;
   bool edge_features(EdgeType type, const float* receiver, const float* sender, float* out,
                      float* d_receiver, float* d_sender) const override;
   bool step_agent(const float* state, const float* action, float* next,

@@ -130,26 +130,15 @@ bool DroneEnv::edge_features(EdgeType type, const float* r, const float* s, floa
   return true;
 }
 
-void DroneEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
-  const float* ox = ep.obstacle_x();
-  const float* oy = ep.obstacle_y();
-  auto state = [&](int i, float* out) {
-    for (int v = 0; v < 9; ++v) out[v] = ep.var(v)[i];
-  };
-  build_planar_graph(
-      spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), g, s,
-      [&](int i, int j, float* f) {
-        float r[9], t[9];
-        state(i, r);
-        state(j, t);
-        drone_edge(kAgentEdge, r, t, f, nullptr, nullptr);
-      },
-      [&](int i, int j, float* f) {
-        float r[9];
-        state(i, r);
-        const float o[2] = {ox[j], oy[j]};
-        drone_edge(kObstacleEdge, r, o, f, nullptr, nullptr);
-      });
+void DroneEnv::build_topology(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
+  build_planar_topology(spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), g, s);
+}
+
+void DroneEnv::write_features(const Episode& ep, const SwarmGraph& g, float* out) const {
+  write_planar_features(spec_, ep, g, out,
+                        [](EdgeType type, const float* r, const float* s, float* f) {
+                          drone_edge(type, r, s, f, nullptr, nullptr);
+                        });
 }
 
 std::array<float, 4> DroneEnv::lqr_action(const Episode& ep, int i) const {

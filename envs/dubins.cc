@@ -104,23 +104,15 @@ bool DubinsEnv::step_agent(const float* s, const float* a, float* next, float* j
   return true;
 }
 
-void DubinsEnv::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
-  const float* x = ep.var(kX);
-  const float* y = ep.var(kY);
-  const float* v = ep.var(kV);
-  const float* th = ep.var(kTheta);
-  const float* ox = ep.obstacle_x();
-  const float* oy = ep.obstacle_y();
-  build_planar_graph(
-      spec_, ep, x, y, nullptr, g, s,
-      [&](int i, int j, float* f) {
-        const float r[4] = {x[i], y[i], v[i], th[i]}, s[4] = {x[j], y[j], v[j], th[j]};
-        planar_edge(11, 4, 3, dubins_own, kAgentEdge, r, s, f, nullptr, nullptr);
-      },
-      [&](int i, int j, float* f) {
-        const float r[4] = {x[i], y[i], v[i], th[i]}, o[2] = {ox[j], oy[j]};
-        planar_edge(11, 4, 3, dubins_own, kObstacleEdge, r, o, f, nullptr, nullptr);
-      });
+void DubinsEnv::build_topology(const Episode& ep, SwarmGraph& g, EnvScratch& s) const {
+  build_planar_topology(spec_, ep, ep.var(kX), ep.var(kY), nullptr, g, s);
+}
+
+void DubinsEnv::write_features(const Episode& ep, const SwarmGraph& g, float* out) const {
+  write_planar_features(spec_, ep, g, out,
+                        [](EdgeType type, const float* r, const float* s, float* f) {
+                          planar_edge(11, 4, 3, dubins_own, type, r, s, f, nullptr, nullptr);
+                        });
 }
 
 // candidate => next position (and heading), as step() moves the agent

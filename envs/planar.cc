@@ -1,5 +1,6 @@
 #include "envs/planar.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace camx {
@@ -28,6 +29,42 @@ void for_each_hazard(const EnvSpec& spec, const Episode& ep, const float* x, con
 }
 
 }  // namespace
+
+void build_planar_topology(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
+                           const float* z, SwarmGraph& g, EnvScratch& s) {
+  const int N = ep.n_agents;
+  const float* ox = ep.obstacle_x();
+  const float* oy = ep.obstacle_y();
+  const float r2 = spec.radius * spec.radius;
+  s.agent_grid.build(x, y, N, spec.radius);
+  g.n_agents = N;
+  g.edge_dim = spec.edge_dim;
+  g.features = false;
+  g.offset.assign(N + 1, 0);
+  g.source.clear();
+  g.type.clear();
+  auto add = [&](EdgeType type) {
+    std::sort(s.neighbours.begin(), s.neighbours.end());
+    g.source.insert(g.source.end(), s.neighbours.begin(), s.neighbours.end());
+    g.type.insert(g.type.end(), s.neighbours.size(), type);
+  };
+  for (int i = 0; i < N; ++i) {
+    s.neighbours.clear();
+    s.agent_grid.for_each_near(x[i], y[i], [&](int j) {
+      const float dx = x[j] - x[i], dy = y[j] - y[i], dz = z ? z[j] - z[i] : 0.0f;
+      if (j != i && dx * dx + dy * dy + dz * dz < r2) s.neighbours.push_back(j);
+    });
+    add(kAgentEdge);
+    s.neighbours.clear();
+    ep.obstacle_grid.for_each_near(x[i], y[i], [&](int j) {
+      const float dx = ox[j] - x[i], dy = oy[j] - y[i];
+      if (dx * dx + dy * dy < r2) s.neighbours.push_back(j);
+    });
+    add(kObstacleEdge);
+    g.offset[i + 1] = static_cast<int>(g.source.size());
+  }
+  g.n_edges = g.offset[N];
+}
 
 void check_planar(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
                   const float* z, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) {

@@ -3,54 +3,43 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 
 #include "core/env.h"
 
 namespace camx {
 
 // Every agent's incoming edges from agents and obstacles within spec.radius (strict), sorted by
-// type then sender; agent_edge(i, j, out) and obstacle_edge(i, j, out) write the E features of
-// the edge j -> i. With z, agents are neighbours by 3-D distance (obstacles are vertical
-// cylinders: distance in the plane).
-template <class AgentEdge, class ObstacleEdge>
-void build_planar_graph(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
-                        const float* z, SwarmGraph& g, EnvScratch& s, AgentEdge agent_edge,
-                        ObstacleEdge obstacle_edge) {
-  const int N = ep.n_agents, E = spec.edge_dim;
+// type then sender, without their features (g.features false). With z, agents are neighbours by
+// 3-D distance (obstacles are vertical cylinders: distance in the plane).
+void build_planar_topology(const EnvSpec& spec, const Episode& ep, const float* x, const float* y,
+                           const float* z, SwarmGraph& g, EnvScratch& s);
+
+// The features of g's edges at ep's state into out (n_edges x E): edge(type, receiver's state,
+// sender (an agent's state, an obstacle's position), out) writes the E features of one edge.
+template <class Edge>
+void write_planar_features(const EnvSpec& spec, const Episode& ep, const SwarmGraph& g, float* out,
+                           Edge edge) {
+  constexpr int kMaxState = 16;
+  const int S = spec.state_dim, E = spec.edge_dim;
+  assert(S <= kMaxState);
   const float* ox = ep.obstacle_x();
   const float* oy = ep.obstacle_y();
-  const float r2 = spec.radius * spec.radius;
-  s.agent_grid.build(x, y, N, spec.radius);
-  g.n_agents = N;
-  g.edge_dim = E;
-  g.offset.assign(N + 1, 0);
-  g.source.clear();
-  g.type.clear();
-  g.feature.clear();
-  auto add = [&](int j, EdgeType type) {
-    g.source.push_back(j);
-    g.type.push_back(type);
-    g.feature.resize(g.feature.size() + E, 0.0f);
-    return g.feature.data() + g.feature.size() - E;
-  };
-  for (int i = 0; i < N; ++i) {
-    s.neighbours.clear();
-    s.agent_grid.for_each_near(x[i], y[i], [&](int j) {
-      const float dx = x[j] - x[i], dy = y[j] - y[i], dz = z ? z[j] - z[i] : 0.0f;
-      if (j != i && dx * dx + dy * dy + dz * dz < r2) s.neighbours.push_back(j);
-    });
-    std::sort(s.neighbours.begin(), s.neighbours.end());
-    for (int j : s.neighbours) agent_edge(i, j, add(j, kAgentEdge));
-    s.neighbours.clear();
-    ep.obstacle_grid.for_each_near(x[i], y[i], [&](int j) {
-      const float dx = ox[j] - x[i], dy = oy[j] - y[i];
-      if (dx * dx + dy * dy < r2) s.neighbours.push_back(j);
-    });
-    std::sort(s.neighbours.begin(), s.neighbours.end());
-    for (int j : s.neighbours) obstacle_edge(i, j, add(j, kObstacleEdge));
-    g.offset[i + 1] = static_cast<int>(g.source.size());
+  float r[kMaxState], t[kMaxState];
+  for (int i = 0; i < g.n_agents; ++i) {
+    for (int v = 0; v < S; ++v) r[v] = ep.var(v)[i];
+    for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {
+      const int j = g.source[e];
+      const EdgeType type = static_cast<EdgeType>(g.type[e]);
+      if (type == kAgentEdge) {
+        for (int v = 0; v < S; ++v) t[v] = ep.var(v)[j];
+      } else {
+        t[0] = ox[j];
+        t[1] = oy[j];
+      }
+      edge(type, r, t, out + static_cast<size_t>(e) * E);
+    }
   }
-  g.n_edges = g.offset[N];
 }
 
 // with_agent / with_obstacle: check_planar's danger split by what is within spec.danger_dist

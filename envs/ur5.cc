@@ -232,8 +232,10 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
   return make_episode(slots, q, g);
 }
 
-void Ur5Env::build_graph(const Episode& ep, SwarmGraph& g, EnvScratch&) const {
+// the whole graph, features included
+void Ur5Env::build_topology(const Episode& ep, SwarmGraph& g, EnvScratch&) const {
   const int n = ep.n_agents, E = spec_.edge_dim, D = ur5::kDof, A = ur5::kArms;
+  g.features = true;
   g.n_agents = n;
   g.edge_dim = E;
   g.n_edges = n * (n - 1);

@@ -51,7 +51,7 @@ class Ur5Env : public Env {
   // 4 arms (2 in training), 20000 candidates, 256 steps (SPEC sections 5 and 6)
   RunDefaults defaults(const std::string& setting) const override;
   Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
-  void build_graph(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
+  void build_topology(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,

@@ -699,7 +699,8 @@ class PyVectorEnv {
     Status st = Ok{};
     {
       py::gil_scoped_release release;
-      st = vec_->step(a.data());
+      // the edge features are written once, straight into the observation arrays
+      st = vec_->step(a.data(), /*features=*/false);
     }
     check_or_raise(st);
   }
@@ -849,7 +850,7 @@ class PyVectorEnv {
     const int N = this->N(), E = spec().edge_dim;
     const SwarmGraph& g = vec_->graph(b);
     const int n = g.n_edges;
-    std::memcpy(o.attr.mutable_data() + e0 * E, g.feature.data(), sizeof(float) * n * E);
+    vec_->env().write_features(vec_->episode(b), g, o.attr.mutable_data() + e0 * E);
     std::memcpy(o.type.mutable_data() + e0, g.type.data(), n);
     const int64_t agents0 = static_cast<int64_t>(b) * N;
     const uint8_t* type = g.type.data();

@@ -1,12 +1,14 @@
 #include "test_util.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace camx::test {
 
@@ -15,6 +17,25 @@ std::string reference_file(const std::string& rel) {
   return std::filesystem::exists(p) ? p.string() : "";
 }
 
+namespace {
+// the directories temp_dir made, removed when the test process exits (CAMX_KEEP_TEST_DIRS set:
+// kept, for looking at a failure)
+struct TempDirs {
+  std::vector<std::filesystem::path> made;
+  ~TempDirs() {
+    if (std::getenv("CAMX_KEEP_TEST_DIRS")) return;
+    for (const auto& p : made) {
+      std::error_code ec;
+      std::filesystem::remove_all(p, ec);
+    }
+  }
+};
+TempDirs& temp_dirs() {
+  static TempDirs dirs;
+  return dirs;
+}
+}  // namespace
+
 std::string temp_dir(const std::string& tag) {
   static int counter = 0;
   const auto p = std::filesystem::temp_directory_path() /
@@ -22,6 +43,7 @@ std::string temp_dir(const std::string& tag) {
                   std::to_string(counter++));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
+  temp_dirs().made.push_back(p);
   return p.string();
 }
 

@@ -11,7 +11,8 @@ namespace camx::test {
 // ../shared/reference/<rel>, or "" when the shared reference data is not there
 std::string reference_file(const std::string& rel);
 
-// a fresh empty directory under the system temp dir
+// a fresh empty directory under the system temp dir, removed when the test process exits
+// (kept when CAMX_KEEP_TEST_DIRS is set)
 std::string temp_dir(const std::string& tag);
 
 // runs a shell command, returns its exit code; output captured into *out when given

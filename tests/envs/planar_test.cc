@@ -45,11 +45,24 @@ TEST(Planar, GraphsHoldExactlyTheNeighboursWithinTheRadiusSortedByTypeThenSender
     const float* y = ep.var(1);
     SwarmGraph g;
     EnvScratch s;
-    int calls = 0;
-    build_planar_graph(
-        spec, ep, x, y, nullptr, g, s, [&](int, int, float* f) { f[0] = 1, ++calls; },
-        [&](int, int, float* f) { f[1] = 1, ++calls; });
+    build_planar_topology(spec, ep, x, y, nullptr, g, s);
     ASSERT_EQ(g.n_agents, 40);
+    EXPECT_FALSE(g.features);
+    // the features: the writer of the edge's type, given the receiver's state and the sender's
+    // state or position
+    std::vector<float> feature(static_cast<size_t>(g.n_edges) * spec.edge_dim, 0.0f);
+    int calls = 0, i = 0, e = 0;
+    write_planar_features(spec, ep, g, feature.data(),
+                          [&](EdgeType type, const float* r, const float* t, float* f) {
+                            while (g.offset[i + 1] <= e) ++i;
+                            const int j = g.source[e];
+                            ASSERT_EQ(f, feature.data() + static_cast<size_t>(e) * spec.edge_dim);
+                            EXPECT_EQ(type, g.type[e]);
+                            EXPECT_EQ(r[0], x[i]);
+                            EXPECT_EQ(r[2], ep.var(2)[i]);
+                            EXPECT_EQ(t[1], type == kAgentEdge ? y[j] : ep.obstacle_y()[j]);
+                            f[type == kAgentEdge ? 0 : 1] = 1, ++calls, ++e;
+                          });
     EXPECT_EQ(calls, g.n_edges);
     for (int i = 0; i < 40; ++i) {
       std::vector<int> agents, obstacles;
@@ -63,7 +76,7 @@ TEST(Planar, GraphsHoldExactlyTheNeighboursWithinTheRadiusSortedByTypeThenSender
         (g.type[e] == kAgentEdge ? got_a : got_o).push_back(g.source[e]);
         // the writer of its type filled its features
         EXPECT_EQ(
-            g.feature[static_cast<size_t>(e) * spec.edge_dim + (g.type[e] == kAgentEdge ? 0 : 1)],
+            feature[static_cast<size_t>(e) * spec.edge_dim + (g.type[e] == kAgentEdge ? 0 : 1)],
             1.0f);
         if (e > g.offset[i]) {
           EXPECT_LE(g.type[e - 1], g.type[e]);

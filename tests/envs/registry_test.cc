@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "envs/swarm_scene.h"
 
 namespace camx {
@@ -38,6 +40,35 @@ TEST(Registry, EverySettingAnEnvListsHasScenesAndDefaults) {
       EXPECT_EQ(scene->n_agents, d.agents);
     }
     EXPECT_FALSE(env.setting_params("chaos", 3, -1).ok()) << name;
+  }
+}
+
+// build_topology's edges with write_features' features are build_graph's graph, bit for bit, in
+// every env (whether its topology leaves the features out or not)
+TEST(Registry, EveryEnvsTopologyAndWrittenFeaturesAreItsGraph) {
+  for (const std::string& name : env_names()) {
+    const Env& env = *find_env(name);
+    const RunDefaults d = env.defaults(env.spec().default_setting);
+    auto p = env.setting_params(env.spec().default_setting, std::max(d.agents, 4), -1);
+    ASSERT_TRUE(p.ok()) << name;
+    auto ep = env.make_scene(*p, 3);
+    ASSERT_TRUE(ep.ok()) << name;
+    SwarmGraph whole, topology;
+    EnvScratch scratch;
+    env.build_graph(*ep, whole, scratch);
+    env.build_topology(*ep, topology, scratch);
+    EXPECT_TRUE(whole.features) << name;
+    ASSERT_GT(whole.n_edges, 0) << name;
+    EXPECT_EQ(topology.n_edges, whole.n_edges) << name;
+    EXPECT_EQ(topology.offset, whole.offset) << name;
+    EXPECT_EQ(topology.source, whole.source) << name;
+    EXPECT_EQ(topology.type, whole.type) << name;
+    std::vector<float> written(whole.feature.size(), -7.0f);
+    env.write_features(*ep, topology, written.data());
+    EXPECT_EQ(written, whole.feature) << name;
+    env.complete_graph(*ep, topology);
+    EXPECT_TRUE(topology.features) << name;
+    EXPECT_EQ(topology.feature, whole.feature) << name;
   }
 }
 
