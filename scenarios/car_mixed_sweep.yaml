@@ -1,12 +1,13 @@
 # The paper's Car mixed sweep: 1 to 512 agents on a 32x32 map at obstacle density 1, 100 cases
-# per point, CAM with and without decomposition and the greedy baseline.
+# per point, CAM with and without decomposition, the learned
+# baselines, greedy and the potential-field baseline.
 #   build/camx sweep scenarios/car_mixed_sweep.yaml
-# ddpg: the DDPG-GNN baseline trained by camx (README, "Learned baselines"); MACBF-GNN is not
-# shipped yet.
+# ddpg, macbf: the DDPG-GNN and MACBF-GNN baselines trained by camx (README, "Learned
+# baselines").
 env: car
 setting: mixed
-methods: [cam, cam-nodecomp, greedy, ddpg]
-models: {cam: models/car.safetensors, ddpg: models/car_ddpg.safetensors}
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+models: {cam: models/car.safetensors, ddpg: models/car_ddpg.safetensors, macbf: models/car_macbf.safetensors}
 grid:
   agents: [1, 3, 8, 16, 32, 64, 128, 256, 512]
 cases: 100
