@@ -135,10 +135,18 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
       if (!x && varies(ax)) x = &ax;
     if (!x) x = &kAxes[0];
   }
-  // the axes that vary, once (labels name them)
+  // the axes that vary independently of x, once (labels name them); one that x determines (the
+  // dynamic setting's map size grows with the agents) is part of the x axis
+  auto follows_x = [&](const Axis& ax) {
+    std::map<std::string, std::set<std::string>> at;
+    for (const auto& r : rows) at[r[col[x->column]]].insert(r[col[ax.column]]);
+    for (const auto& [xv, values] : at)
+      if (values.size() > 1) return false;
+    return true;
+  };
   std::set<const Axis*> varying;
   for (const Axis& ax : kAxes)
-    if (varies(ax)) varying.insert(&ax);
+    if (&ax != x && varies(ax) && !follows_x(ax)) varying.insert(&ax);
   std::set<std::string> models;
   for (const auto& r : rows)
     if (!r[col["model"]].empty()) models.insert(r[col["model"]]);
@@ -150,8 +158,7 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
     std::string label = r[col["method"]];
     if (models.size() > 1 && !r[col["model"]].empty()) label += " (" + r[col["model"]] + ")";
     for (const Axis& ax : kAxes)
-      if (&ax != x && varying.count(&ax))
-        label += ", " + std::string(ax.key) + " " + r[col[ax.column]];
+      if (varying.count(&ax)) label += ", " + std::string(ax.key) + " " + r[col[ax.column]];
     if (!series.count(label)) order.push_back(label);
     auto& [safety, reward] = series[label];
     safety.label = reward.label = label;

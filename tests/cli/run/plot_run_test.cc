@@ -39,6 +39,33 @@ TEST(PlotRun, ASummaryBecomesAFigureAlongTheAxisThatVaries) {
   EXPECT_EQ(run_plot(r, report).code, kBadInput);
 }
 
+// an axis that x determines (the dynamic setting's map grows with the agents) is not a series
+// of its own; one that varies at equal x is
+TEST(PlotRun, AnAxisThatFollowsTheXAxisDoesNotSplitTheSeries) {
+  const std::string dir = test::temp_dir("plot-follows");
+  std::ofstream(dir + "/summary.csv")
+      << kHeader
+      << "0,car,dynamic,8,-1,11,10,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
+         "1,car,dynamic,64,-1,32,10,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
+         "0,car,dynamic,8,-1,11,10,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n"
+         "1,car,dynamic,64,-1,32,10,greedy,,10,0.8,0.02,6,0.5,1,0,9,1,95,480\n";
+  PlotRequest r;
+  r.dir = dir;
+  r.width = 400;
+  r.height = 300;
+  std::string report;
+  ASSERT_TRUE(run_plot(r, report).ok());
+  EXPECT_NE(report.find("2 series, x = agents"), std::string::npos) << report;
+  std::ofstream(dir + "/summary.csv")
+      << kHeader
+      << "0,car,mixed,8,-1,16,1,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
+         "1,car,mixed,8,-1,32,1,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
+         "2,car,mixed,64,-1,16,1,cam,m,10,0.97,0.01,8,0.5,1,0,2,1,120,480\n"
+         "3,car,mixed,64,-1,32,1,cam,m,10,0.96,0.01,8,0.5,1,0,2,1,120,480\n";
+  ASSERT_TRUE(run_plot(r, report).ok());
+  EXPECT_NE(report.find("2 series, x = agents"), std::string::npos) << report;  // size 16, 32
+}
+
 TEST(PlotRun, ABrokenSummaryIsRefusedNamingTheFileAndLine) {
   const std::string dir = test::temp_dir("plot-bad");
   PlotRequest r;
