@@ -36,7 +36,7 @@ VectorEnv::~VectorEnv() = default;
 VectorEnv::VectorEnv(VectorEnv&&) noexcept = default;
 
 // slot b's next episode: its scene, goals, flags, first rewards and graph
-Status VectorEnv::start(Slot& s, int b, Episode* given) {
+Status VectorEnv::start(Slot& s, int b, Episode* given, bool features) {
   const uint64_t seed = seed_ + static_cast<uint64_t>(b) +
                         static_cast<uint64_t>(s.episodes) * static_cast<uint64_t>(config_.batch);
   auto scene = given ? Result<Episode>(std::move(*given)) : env_.make_scene(config_.scene, seed);
@@ -55,19 +55,19 @@ Status VectorEnv::start(Slot& s, int b, Episode* given) {
   s.reward.assign(N, 0.0f);
   s.task = task_->start(*s.ep);
   s.restarted = true;
-  observe(s);
+  observe(s, features);
   return Ok{};
 }
 
 // the state just reached => goals, flags, rewards, whether the episode ended, the graph
-void VectorEnv::observe(Slot& s) {
+void VectorEnv::observe(Slot& s, bool features) {
   Episode& ep = *s.ep;
   s.task->place_goals(ep);
   env_.check(ep, s.danger.data(), s.at_goal.data(), s.scratch);
   s.terminated = s.task->observe(ep, s.steps, s.danger.data(), s.at_goal.data());
   s.truncated = !s.terminated && s.steps >= config_.max_steps;
   s.task->rewards(s.reward.data());
-  if (features_)
+  if (features)
     env_.build_graph(ep, s.graph, s.scratch);
   else
     env_.build_topology(ep, s.graph, s.scratch);
@@ -107,21 +107,20 @@ Status VectorEnv::reset(uint64_t seed, std::vector<Episode> scenes) {
 
 Status VectorEnv::step(const float* actions, bool features) {
   if (!started_) return Error{"step() before reset()"};
-  features_ = features;
   const int N = agents(), A = env_.spec().action_dim;
   for_each_slot([&](int b) {
     Slot& s = *slots_[b];
     if (s.terminated || s.truncated) {
-      s.error = config_.autoreset ? start(s, b) : Status(Error{"the episode has ended: reset()"});
+      s.error = config_.autoreset ? start(s, b, nullptr, features)
+                                  : Status(Error{"the episode has ended: reset()"});
       return;
     }
     s.error = Ok{};
     s.restarted = false;
     env_.step(*s.ep, actions + static_cast<size_t>(b) * N * A);
     ++s.steps;
-    observe(s);
+    observe(s, features);
   });
-  features_ = true;
   for (auto& s : slots_) {
     if (!s->error) {
       started_ = false;  // a slot without a scene: reset() again

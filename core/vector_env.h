@@ -85,8 +85,8 @@ class VectorEnv {
 
  private:
   struct Slot;
-  Status start(Slot& s, int b, Episode* given = nullptr);
-  void observe(Slot& s);
+  Status start(Slot& s, int b, Episode* given = nullptr, bool features = true);
+  void observe(Slot& s, bool features);
   void complete_graphs();
 
   const Env& env_;
@@ -94,7 +94,6 @@ class VectorEnv {
   const Task* task_ = nullptr;
   uint64_t seed_ = 0;
   bool started_ = false;
-  bool features_ = true;                       // the step being taken builds whole graphs
   std::vector<std::unique_ptr<Slot>> slots_;   // (B)
   std::vector<PolicyScratch> policy_scratch_;  // (workers)
   std::vector<PhiScratch> phi_scratch_;        // (workers)

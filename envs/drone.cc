@@ -134,10 +134,11 @@ void DroneEnv::build_topology(const Episode& ep, SwarmGraph& g, EnvScratch& s) c
   build_planar_topology(spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), g, s);
 }
 
+// the features edge_features writes (called directly, not through the vtable)
 void DroneEnv::write_features(const Episode& ep, const SwarmGraph& g, float* out) const {
   write_planar_features(spec_, ep, g, out,
-                        [](EdgeType type, const float* r, const float* s, float* f) {
-                          drone_edge(type, r, s, f, nullptr, nullptr);
+                        [this](EdgeType type, const float* r, const float* s, float* f) {
+                          DroneEnv::edge_features(type, r, s, f, nullptr, nullptr);
                         });
 }
 

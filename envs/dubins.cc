@@ -108,10 +108,11 @@ void DubinsEnv::build_topology(const Episode& ep, SwarmGraph& g, EnvScratch& s) 
   build_planar_topology(spec_, ep, ep.var(kX), ep.var(kY), nullptr, g, s);
 }
 
+// the features edge_features writes (called directly, not through the vtable)
 void DubinsEnv::write_features(const Episode& ep, const SwarmGraph& g, float* out) const {
   write_planar_features(spec_, ep, g, out,
-                        [](EdgeType type, const float* r, const float* s, float* f) {
-                          planar_edge(11, 4, 3, dubins_own, type, r, s, f, nullptr, nullptr);
+                        [this](EdgeType type, const float* r, const float* s, float* f) {
+                          DubinsEnv::edge_features(type, r, s, f, nullptr, nullptr);
                         });
 }
 
