@@ -1,7 +1,9 @@
 #include "core/gnn_grad.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <vector>
 
 #include "core/rng.h"
 
@@ -73,25 +75,34 @@ GnnTape<T> gnn_record(const GnnParams<T>& p, const GraphBatch& b, int types) {
     const MatT<T> msg = lin(p.fx[k].l2, f.v.back());
     // per-type max (zero for a missing type), then the max over types (ties to the lower type)
     std::vector<int> win(static_cast<size_t>(G) * H, -1);
+    // edges outer, features inner (rows are contiguous); each feature sees its edges in order
+    std::vector<T> best(static_cast<size_t>(3) * H);
+    std::vector<int> arg(static_cast<size_t>(3) * H);
     for (int g = 0; g < G; ++g) {
-      for (int d = 0; d < H; ++d) {
-        T best[3] = {T(0), T(0), T(0)};
-        int arg[3] = {-1, -1, -1};
-        for (int e = b.offset[g]; e < b.offset[g + 1]; ++e) {
-          const int t = b.type[e];
-          assert(t < types);
-          if (arg[t] < 0 || msg(e, d) > best[t]) {
-            best[t] = msg(e, d);
-            arg[t] = e;
+      std::fill(best.begin(), best.end(), T(0));
+      std::fill(arg.begin(), arg.end(), -1);
+      for (int e = b.offset[g]; e < b.offset[g + 1]; ++e) {
+        const int t = b.type[e];
+        assert(t < types);
+        T* bt = best.data() + static_cast<size_t>(t) * H;
+        int* at = arg.data() + static_cast<size_t>(t) * H;
+        const T* row = msg.data() + static_cast<size_t>(e) * H;
+        for (int d = 0; d < H; ++d) {
+          if (at[d] < 0 || row[d] > bt[d]) {
+            bt[d] = row[d];
+            at[d] = e;
           }
         }
-        // a missing type takes part as the zero vector (index -1)
-        int who = arg[0];
-        T top = best[0];
+      }
+      // a missing type takes part as the zero vector (index -1)
+      for (int d = 0; d < H; ++d) {
+        int who = arg[d];
+        T top = best[d];
         for (int t = 1; t < types; ++t) {
-          if (best[t] > top) {
-            top = best[t];
-            who = arg[t];
+          const size_t i = static_cast<size_t>(t) * H + d;
+          if (best[i] > top) {
+            top = best[i];
+            who = arg[i];
           }
         }
         f.m(g, d) += top;
