@@ -1,7 +1,6 @@
 #include "cli/run/plot_run.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -147,16 +146,17 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   std::set<const Axis*> varying;
   for (const Axis& ax : kAxes)
     if (&ax != x && varies(ax) && !follows_x(ax)) varying.insert(&ax);
-  std::set<std::string> models;
+  // the models each method ran with
+  std::map<std::string, std::set<std::string>> models;
   for (const auto& r : rows)
-    if (!r[col["model"]].empty()) models.insert(r[col["model"]]);
+    if (!r[col["model"]].empty()) models[r[col["method"]]].insert(r[col["model"]]);
 
-  // series: method (and model when several), plus the other axes that vary
+  // series: method (and model when that method ran with several), plus the other axes that vary
   std::map<std::string, std::pair<render::Series, render::Series>> series;
   std::vector<std::string> order;
   for (const auto& r : rows) {
     std::string label = r[col["method"]];
-    if (models.size() > 1 && !r[col["model"]].empty()) label += " (" + r[col["model"]] + ")";
+    if (models[label].size() > 1) label += " (" + r[col["model"]] + ")";
     for (const Axis& ax : kAxes)
       if (varying.count(&ax)) label += ", " + std::string(ax.key) + " " + r[col[ax.column]];
     if (!series.count(label)) order.push_back(label);
@@ -208,10 +208,9 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
 
   const std::string out = a.out.value_or((fs::path(a.dir) / "figure.png").string());
   if (Status st = write_figure(fig, a, out); !st) return failed(st.error().message);
-  char text[512];
-  std::snprintf(text, sizeof text, "wrote %s (%zu series, x = %s)\n", out.c_str(), order.size(),
-                x->key);
-  report = text;
+  report = "wrote " + out + " (" + std::to_string(order.size()) + " series, x = " + x->key + "):";
+  for (size_t i = 0; i < order.size(); ++i) report += (i ? ", " : " ") + order[i];
+  report += "\n";
   return {};
 }
 

@@ -34,9 +34,29 @@ TEST(PlotRun, ASummaryBecomesAFigureAlongTheAxisThatVaries) {
   const RunStatus st = run_plot(r, report);
   ASSERT_TRUE(st.ok()) << st.message;
   EXPECT_TRUE(std::filesystem::exists(dir + "/figure.png"));
-  EXPECT_NE(report.find("2 series, x = agents"), std::string::npos) << report;
+  EXPECT_NE(report.find("2 series, x = agents): cam, greedy"), std::string::npos) << report;
   r.x = "nowhere";
   EXPECT_EQ(run_plot(r, report).code, kBadInput);
+}
+
+// a method's model is named in its label only when that method ran with several models
+TEST(PlotRun, AMethodsModelIsNamedOnlyWhenItRanWithSeveral) {
+  const std::string dir = test::temp_dir("plot-models");
+  std::ofstream(dir + "/summary.csv")
+      << kHeader
+      << "0,car,mixed,8,-1,32,1,cam,camx,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
+         "0,car,mixed,8,-1,32,1,cam,reference,10,0.98,0.01,9,0.5,1,0,1,1,100,480\n"
+         "0,car,mixed,8,-1,32,1,ddpg,ddpg,10,0.97,0.01,8,0.5,1,0,2,1,120,480\n"
+         "0,car,mixed,8,-1,32,1,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n";
+  PlotRequest r;
+  r.dir = dir;
+  r.width = 400;
+  r.height = 300;
+  std::string report;
+  ASSERT_TRUE(run_plot(r, report).ok());
+  EXPECT_NE(report.find("4 series, x = agents): cam (camx), cam (reference), ddpg, greedy\n"),
+            std::string::npos)
+      << report;
 }
 
 // an axis that x determines (the dynamic setting's map grows with the agents) is not a series
