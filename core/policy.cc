@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "core/baseline_model.h"
+#include "core/scenario.h"
 
 namespace camx {
 
@@ -34,8 +35,7 @@ Result<Method> parse_method(const std::string& name) {
   for (Method m : kMethods) {
     if (name == method_name(m)) return m;
   }
-  return Error{"unknown method '" + name +
-               "' (expected cam, cam-nodecomp, greedy, potential-field, ddpg or macbf)"};
+  return Error{"unknown method '" + name + "' (expected " + kMethodNames + ")"};
 }
 
 Status method_applies(Method m, const EnvSpec& spec) {

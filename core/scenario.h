@@ -11,6 +11,10 @@
 
 namespace camx {
 
+// the names of camx eval's methods (core/policy.h's kMethods), as help and errors list them
+inline constexpr const char* kMethodNames =
+    "cam, cam-nodecomp, greedy, potential-field, ddpg or macbf";
+
 // What an evaluation may be told, by a scenario file or by flags; unset fields take defaults.
 struct EvalOptions {
   std::optional<std::string> env, setting, method, model, out, video, urdf, package_path;
@@ -30,8 +34,8 @@ struct EvalOptions {
     f("density", "obstacle candidates per unit area, overrides the setting's", o.density...);
     f("cases", "number of episodes (case seeds seed .. seed+cases-1)", o.cases...);
     f("seed", "base case seed", o.seed...);
-    f("method", "cam, cam-nodecomp, greedy or potential-field", o.method...);
-    f("model", "CAM model file (.safetensors)", o.model...);
+    f("method", kMethodNames, o.method...);
+    f("model", "model file (.safetensors): a CAM, or the ddpg or macbf baseline's", o.model...);
     f("candidates", "candidate actions per agent and step", o.candidates...);
     f("threshold", "admissible: phi > threshold (default: the model's)", o.threshold...);
     f("max_steps", "step limit per episode", o.max_steps...);

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <string>
 
+#include "core/scenario.h"
 #include "envs/car.h"
 #include "envs/swarm_scene.h"
 #include "test_util.h"
@@ -127,6 +130,20 @@ TEST(Policy, EarlyExitMatchesFullEvaluationWithTheReferenceModel) {
   EXPECT_EQ(t.agents, 4 * 30 * 40 * 2);
   EXPECT_GT(t.admissible, 0);
   EXPECT_GT(t.deep, 0);
+}
+
+// the list that help and errors print names every method, in kMethods' order
+TEST(Policy, TheMethodListNamesEveryMethod) {
+  std::string list;
+  for (size_t i = 0; i < std::size(kMethods); ++i) {
+    list += i == 0 ? "" : i + 1 == std::size(kMethods) ? " or " : ", ";
+    list += method_name(kMethods[i]);
+    EXPECT_TRUE(parse_method(method_name(kMethods[i])).ok());
+  }
+  EXPECT_EQ(list, kMethodNames);
+  const auto bad = parse_method("ppo");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find(kMethodNames), std::string::npos);
 }
 
 TEST(Policy, GreedyTakesTheLowestCostCandidate) {
