@@ -16,20 +16,25 @@ const char* kHeader =
     "safety_rate_std,reward_mean,reward_std,success_rate_mean,success_rate_std,collisions_mean,"
     "collisions_std,steps_mean,obstacles_mean\n";
 
-}  // namespace
-
-TEST(PlotRun, ASummaryBecomesAFigureAlongTheAxisThatVaries) {
-  const std::string dir = test::temp_dir("plot-run");
-  std::ofstream(dir + "/summary.csv")
-      << kHeader
-      << "0,car,mixed,8,-1,32,1,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
-         "1,car,mixed,64,-1,32,1,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
-         "0,car,mixed,8,-1,32,1,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n"
-         "1,car,mixed,64,-1,32,1,greedy,,10,0.8,0.02,6,0.5,1,0,9,1,95,480\n";
+// a small figure request for DIR, whose summary.csv holds the header and these rows
+PlotRequest small_plot(const std::string& dir, const std::string& rows) {
+  std::ofstream(dir + "/summary.csv") << kHeader << rows;
   PlotRequest r;
   r.dir = dir;
   r.width = 400;
   r.height = 300;
+  return r;
+}
+
+}  // namespace
+
+TEST(PlotRun, ASummaryBecomesAFigureAlongTheAxisThatVaries) {
+  const std::string dir = test::temp_dir("plot-run");
+  PlotRequest r = small_plot(dir,
+                             "0,car,mixed,8,-1,32,1,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
+                             "1,car,mixed,64,-1,32,1,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
+                             "0,car,mixed,8,-1,32,1,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n"
+                             "1,car,mixed,64,-1,32,1,greedy,,10,0.8,0.02,6,0.5,1,0,9,1,95,480\n");
   std::string report;
   const RunStatus st = run_plot(r, report);
   ASSERT_TRUE(st.ok()) << st.message;
@@ -42,16 +47,12 @@ TEST(PlotRun, ASummaryBecomesAFigureAlongTheAxisThatVaries) {
 // a method's model is named in its label only when that method ran with several models
 TEST(PlotRun, AMethodsModelIsNamedOnlyWhenItRanWithSeveral) {
   const std::string dir = test::temp_dir("plot-models");
-  std::ofstream(dir + "/summary.csv")
-      << kHeader
-      << "0,car,mixed,8,-1,32,1,cam,camx,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
-         "0,car,mixed,8,-1,32,1,cam,reference,10,0.98,0.01,9,0.5,1,0,1,1,100,480\n"
-         "0,car,mixed,8,-1,32,1,ddpg,ddpg,10,0.97,0.01,8,0.5,1,0,2,1,120,480\n"
-         "0,car,mixed,8,-1,32,1,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n";
-  PlotRequest r;
-  r.dir = dir;
-  r.width = 400;
-  r.height = 300;
+  PlotRequest r =
+      small_plot(dir,
+                 "0,car,mixed,8,-1,32,1,cam,camx,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
+                 "0,car,mixed,8,-1,32,1,cam,reference,10,0.98,0.01,9,0.5,1,0,1,1,100,480\n"
+                 "0,car,mixed,8,-1,32,1,ddpg,ddpg,10,0.97,0.01,8,0.5,1,0,2,1,120,480\n"
+                 "0,car,mixed,8,-1,32,1,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n");
   std::string report;
   ASSERT_TRUE(run_plot(r, report).ok());
   EXPECT_NE(report.find("4 series, x = agents): cam (camx), cam (reference), ddpg, greedy\n"),
@@ -63,25 +64,20 @@ TEST(PlotRun, AMethodsModelIsNamedOnlyWhenItRanWithSeveral) {
 // of its own; one that varies at equal x is
 TEST(PlotRun, AnAxisThatFollowsTheXAxisDoesNotSplitTheSeries) {
   const std::string dir = test::temp_dir("plot-follows");
-  std::ofstream(dir + "/summary.csv")
-      << kHeader
-      << "0,car,dynamic,8,-1,11,10,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
-         "1,car,dynamic,64,-1,32,10,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
-         "0,car,dynamic,8,-1,11,10,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n"
-         "1,car,dynamic,64,-1,32,10,greedy,,10,0.8,0.02,6,0.5,1,0,9,1,95,480\n";
-  PlotRequest r;
-  r.dir = dir;
-  r.width = 400;
-  r.height = 300;
+  PlotRequest r =
+      small_plot(dir,
+                 "0,car,dynamic,8,-1,11,10,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
+                 "1,car,dynamic,64,-1,32,10,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
+                 "0,car,dynamic,8,-1,11,10,greedy,,10,0.9,0.02,7,0.5,1,0,5,1,90,480\n"
+                 "1,car,dynamic,64,-1,32,10,greedy,,10,0.8,0.02,6,0.5,1,0,9,1,95,480\n");
   std::string report;
   ASSERT_TRUE(run_plot(r, report).ok());
   EXPECT_NE(report.find("2 series, x = agents"), std::string::npos) << report;
-  std::ofstream(dir + "/summary.csv")
-      << kHeader
-      << "0,car,mixed,8,-1,16,1,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
-         "1,car,mixed,8,-1,32,1,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
-         "2,car,mixed,64,-1,16,1,cam,m,10,0.97,0.01,8,0.5,1,0,2,1,120,480\n"
-         "3,car,mixed,64,-1,32,1,cam,m,10,0.96,0.01,8,0.5,1,0,2,1,120,480\n";
+  r = small_plot(dir,
+                 "0,car,mixed,8,-1,16,1,cam,m,10,0.99,0.01,9,0.5,1,0,1,1,100,480\n"
+                 "1,car,mixed,8,-1,32,1,cam,m,10,0.98,0.01,8,0.5,1,0,2,1,120,480\n"
+                 "2,car,mixed,64,-1,16,1,cam,m,10,0.97,0.01,8,0.5,1,0,2,1,120,480\n"
+                 "3,car,mixed,64,-1,32,1,cam,m,10,0.96,0.01,8,0.5,1,0,2,1,120,480\n");
   ASSERT_TRUE(run_plot(r, report).ok());
   EXPECT_NE(report.find("2 series, x = agents"), std::string::npos) << report;  // size 16, 32
 }
