@@ -1,11 +1,11 @@
 # The paper's dynamic setting for the drone with camx's drone model, 100 cases per point.
 #   build/camx sweep scenarios/drone_dynamic_sweep.yaml
-# ddpg: the DDPG-GNN baseline trained by camx (README, "Learned baselines"); MACBF-GNN is not
-# shipped yet.
+# ddpg, macbf: the DDPG-GNN and MACBF-GNN baselines trained by camx (README, "Learned
+# baselines").
 env: drone
 setting: dynamic
-methods: [cam, cam-nodecomp, greedy, ddpg]
-models: {cam: models/drone.safetensors, ddpg: models/drone_ddpg.safetensors}
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+models: {cam: models/drone.safetensors, ddpg: models/drone_ddpg.safetensors, macbf: models/drone_macbf.safetensors}
 grid:
   agents: [1, 3, 8, 16, 32, 64, 128, 256]
 cases: 100

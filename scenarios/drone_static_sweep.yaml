@@ -1,11 +1,11 @@
 # The paper's static setting for the drone with camx's drone model, 100 cases per point.
 #   build/camx sweep scenarios/drone_static_sweep.yaml
-# ddpg: the DDPG-GNN baseline trained by camx (README, "Learned baselines"); MACBF-GNN is not
-# shipped yet.
+# ddpg, macbf: the DDPG-GNN and MACBF-GNN baselines trained by camx (README, "Learned
+# baselines").
 env: drone
 setting: static
-methods: [cam, cam-nodecomp, greedy, ddpg]
-models: {cam: models/drone.safetensors, ddpg: models/drone_ddpg.safetensors}
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+models: {cam: models/drone.safetensors, ddpg: models/drone_ddpg.safetensors, macbf: models/drone_macbf.safetensors}
 grid:
   obstacles: [0, 5, 10, 15, 20]
 cases: 100
