@@ -106,6 +106,7 @@ add_library(camx_envs
   envs/planar.cc
   envs/dubins.cc
   envs/drone.cc
+  envs/drone_substep.cc
   envs/single_worlds.cc
   envs/robot.cc
   envs/arm_collision.cc
@@ -116,6 +117,8 @@ find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
 target_include_directories(camx_envs PRIVATE ${urdfdom_INCLUDE_DIRS})
+# rounded as written (envs/drone_substep.h)
+set_source_files_properties(envs/drone_substep.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_definitions(camx_envs PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(camx_envs PUBLIC camx_core PRIVATE ${urdfdom_LIBRARIES} tinyxml fcl assimp::assimp)
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/lqr.h"
+#include "envs/drone_substep.h"
 #include "envs/planar.h"
 #include "envs/swarm_scene.h"
 
@@ -166,17 +167,22 @@ void DroneEnv::preference(const Episode& ep, int i, const float* a, int n, float
 }
 
 void DroneEnv::integrate(float* s, const float* a, float* jac) {
-  const float f = 4.0f * clamp(a[0], -1, 1);
-  const float rates[3] = {4.0f * clamp(a[1], -1, 1), 4.0f * clamp(a[2], -1, 1),
-                          4.0f * clamp(a[3], -1, 1)};
+  DroneLanes l{};  // lane 0 only
+  l.f[0] = 4.0f * clamp(a[0], -1, 1);
+  for (int d = 0; d < 3; ++d) {
+    l.rate[d][0] = 4.0f * clamp(a[1 + d], -1, 1);
+    l.p[d][0] = s[kX + d], l.v[d][0] = s[kVx + d], l.ang[d][0] = s[kRoll + d];
+  }
+  const float f = l.f[0];
   // d(f, rates)/d(a): 4 unless the action is clipped
   float du[4];
   for (int c = 0; c < 4; ++c) du[c] = a[c] < -1.0f || a[c] > 1.0f ? 0.0f : 4.0f;
   if (jac) std::fill(jac, jac + 36, 0.0f);
+  float raw[6][DroneLanes::kLanes];
   for (int k = 0; k < kSubsteps; ++k) {
-    const float sr = std::sin(s[kRoll]), cr = std::cos(s[kRoll]);
-    const float sp = std::sin(s[kPitch]), cp = std::cos(s[kPitch]);
-    const float acc[3] = {-sp * f, cp * sr * f, kGravity - cp * cr * f};
+    const float sr = std::sin(l.ang[0][0]), cr = std::cos(l.ang[0][0]);
+    const float sp = std::sin(l.ang[1][0]), cp = std::cos(l.ang[1][0]);
+    l.sr[0] = sr, l.cr[0] = cr, l.sp[0] = sp, l.cp[0] = cp;
     if (jac) {
       // every update reads the substep's starting state: new rows from the old ones
       float old[36];
@@ -195,20 +201,16 @@ void DroneEnv::integrate(float* s, const float* a, float* jac) {
         }
       }
     }
-    for (int d = 0; d < 3; ++d) s[kX + d] += kDt * s[kVx + d];
-    // velocities clipped to +-1 and angles to +-pi/2 after every substep (a clipped value's
-    // derivative is zero)
-    for (int d = 0; d < 3; ++d) {
-      const float v = s[kVx + d] + kDt * acc[d];
-      s[kVx + d] = clamp(v, -1.0f, 1.0f);
-      if (jac && (v < -1.0f || v > 1.0f)) std::fill_n(jac + 4 * (kVx + d), 4, 0.0f);
-    }
-    for (int d = 0; d < 3; ++d) {
-      const float q = s[kRoll + d] + kDt * rates[d];
-      s[kRoll + d] = clamp(q, -kHalfPi, kHalfPi);
-      if (jac && (q < -kHalfPi || q > kHalfPi)) std::fill_n(jac + 4 * (kRoll + d), 4, 0.0f);
+    drone_substep(l, jac ? raw : nullptr);
+    // a clipped value's derivative is zero
+    for (int d = 0; jac && d < 3; ++d) {
+      if (raw[d][0] < -1.0f || raw[d][0] > 1.0f) std::fill_n(jac + 4 * (kVx + d), 4, 0.0f);
+      if (raw[3 + d][0] < -kHalfPi || raw[3 + d][0] > kHalfPi)
+        std::fill_n(jac + 4 * (kRoll + d), 4, 0.0f);
     }
   }
+  for (int d = 0; d < 3; ++d)
+    s[kX + d] = l.p[d][0], s[kVx + d] = l.v[d][0], s[kRoll + d] = l.ang[d][0];
 }
 
 bool DroneEnv::step_agent(const float* state, const float* a, float* next, float* jac) const {
@@ -217,14 +219,31 @@ bool DroneEnv::step_agent(const float* state, const float* a, float* next, float
   return true;
 }
 
+// the candidates sixteen at a time through integrate's substep (drone_substep.h)
 void DroneEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {
-  float s0[9];
-  for (int v = 0; v < 9; ++v) s0[v] = ep.var(v)[i];
-  for (int j = 0; j < n; ++j) {
-    float s[9];
-    std::copy_n(s0, 9, s);
-    integrate(s, a + 4 * j);
-    std::copy_n(s, 3, pos + 3 * j);
+  constexpr int L = DroneLanes::kLanes;
+  DroneLanes l;
+  for (int j0 = 0; j0 < n; j0 += L) {
+    const int m = std::min(L, n - j0);
+    for (int k = 0; k < L; ++k) {
+      // lanes past the last candidate repeat it
+      const float* ak = a + 4 * (j0 + std::min(k, m - 1));
+      l.f[k] = 4.0f * clamp(ak[0], -1, 1);
+      for (int d = 0; d < 3; ++d) {
+        l.rate[d][k] = 4.0f * clamp(ak[1 + d], -1, 1);
+        l.p[d][k] = ep.var(kX + d)[i], l.v[d][k] = ep.var(kVx + d)[i];
+        l.ang[d][k] = ep.var(kRoll + d)[i];
+      }
+    }
+    for (int s = 0; s < kSubsteps; ++s) {
+      for (int k = 0; k < L; ++k) {
+        l.sr[k] = std::sin(l.ang[0][k]), l.cr[k] = std::cos(l.ang[0][k]);
+        l.sp[k] = std::sin(l.ang[1][k]), l.cp[k] = std::cos(l.ang[1][k]);
+      }
+      drone_substep(l);
+    }
+    for (int k = 0; k < m; ++k)
+      for (int d = 0; d < 3; ++d) pos[3 * (j0 + k) + d] = l.p[d][k];
   }
 }
 

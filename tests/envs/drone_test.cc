@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <random>
 
 #include "envs/swarm_scene.h"
 
@@ -45,6 +48,37 @@ TEST(Drone, HoverThrustHoldsAndTheSubstepsIntegrateTheDynamics) {
   float w[9] = {0, 0, 0, 0, 0, 0.99f, 0, 0, 0};
   DroneEnv::integrate(w, none);
   EXPECT_FLOAT_EQ(w[DroneEnv::kVz], 1.0f);
+}
+
+// next_positions integrates many candidates side by side: its positions must be integrate's
+// bit for bit (the potential field's choice depends on them), also where velocities and angles
+// clip and for a count that is not a multiple of the lane width
+TEST(Drone, NextPositionsAreIntegratesBitForBit) {
+  DroneEnv env;
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const float half_pi = std::numbers::pi_v<float> / 2;
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<std::vector<float>> rows(9, std::vector<float>(1));
+    for (int v = 0; v < 3; ++v) rows[v][0] = 2.0f + u(gen);
+    // velocities near the clip, angles near +-pi/2
+    for (int v = 3; v < 6; ++v) rows[v][0] = 0.98f * (u(gen) > 0 ? 1.0f : -1.0f) + 0.02f * u(gen);
+    for (int v = 6; v < 9; ++v) rows[v][0] = (half_pi - 0.05f) * u(gen);
+    Episode ep = DroneEnv::make_episode(rows, {}, {}, 4.0f, env.spec().radius);
+    const int n = 37;
+    std::vector<float> a(4 * n), pos(3 * n);
+    for (float& x : a) x = 1.3f * u(gen);  // some beyond the +-1 clip
+    env.next_positions(ep, 0, a.data(), n, pos.data());
+    for (int j = 0; j < n; ++j) {
+      float s[9];
+      for (int v = 0; v < 9; ++v) s[v] = rows[v][0];
+      DroneEnv::integrate(s, a.data() + 4 * j);
+      for (int d = 0; d < 3; ++d) {
+        ASSERT_EQ(std::bit_cast<uint32_t>(pos[3 * j + d]), std::bit_cast<uint32_t>(s[d]))
+            << "trial " << trial << " candidate " << j << " dim " << d;
+      }
+    }
+  }
 }
 
 TEST(Drone, PreferenceIsTheDistanceToTheLqrActionWhichSteersToTheGoal) {
