@@ -119,6 +119,8 @@ find_package(assimp REQUIRED)
 target_include_directories(camx_envs PRIVATE ${urdfdom_INCLUDE_DIRS})
 # rounded as written (envs/drone_substep.h)
 set_source_files_properties(envs/drone_substep.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# the dubins preference estimate's loop vectorises only with sqrt free of errno
+set_source_files_properties(envs/dubins.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_compile_definitions(camx_envs PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(camx_envs PUBLIC camx_core PRIVATE ${urdfdom_LIBRARIES} tinyxml fcl assimp::assimp)
 

@@ -156,6 +156,16 @@ class Env {
   virtual void preference(const Episode& ep, int agent, const float* actions, int n,
                           float* cost) const = 0;
 
+  // A cheap estimate of preference for the policy's candidate loop => cost (n) and err (n)
+  // with |preference - cost| <= err for every candidate; false: no estimate (the default), the
+  // policy computes the exact costs. The policy chooses what the exact costs choose either way
+  // (it makes exact every cost a choice could depend on).
+  virtual bool preference_estimate(const Episode& ep, int agent, const float* actions, int n,
+                                   float* cost, float* err) const {
+    (void)ep, (void)agent, (void)actions, (void)n, (void)cost, (void)err;
+    return false;
+  }
+
   // candidate actions (n x A) of one agent => its next positions (n x pos_dim); state
   // variables 0 .. pos_dim-1 of every env are the position
   virtual void next_positions(const Episode& ep, int agent, const float* actions, int n,

@@ -25,4 +25,23 @@ inline void sincos_fast(float x, float& s, float& c) {
   c = (quad == 1.0f || quad == 2.0f) ? -c0 : c0;
 }
 
+// atan2(y, x) for finite y, x, absolute error below 1e-6 (FastMath checks it against double
+// atan2; 0 at the origin). Octant reduction to |t| <= tan(pi/8), an odd polynomial there.
+inline float atan2_fast(float y, float x) {
+  constexpr float kPi = 3.14159265358979323846f, kHalfPi = 1.57079632679489661923f;
+  constexpr float kQuarterPi = 0.78539816339744830962f, kTanEighthPi = 0.41421356237309504880f;
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
+  const float z = hi > 0.0f ? lo / hi : 0.0f;  // in [0, 1]
+  const bool upper = z > kTanEighthPi;
+  const float t = upper ? (z - 1.0f) / (z + 1.0f) : z;
+  const float s = t * t;
+  const float p =
+      1.0f + s * (-0.3333290219f + s * (0.1997694075f + s * (-0.1387271732f + s * 0.0804271400f)));
+  float r = (upper ? kQuarterPi : 0.0f) + t * p;  // atan(lo / hi) in [0, pi/4]
+  r = ay > ax ? kHalfPi - r : r;
+  r = x < 0.0f ? kPi - r : r;
+  return y < 0.0f ? -r : r;
+}
+
 }  // namespace camx

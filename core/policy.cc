@@ -71,12 +71,78 @@ void sample_candidates(uint64_t case_seed, int agent, int step, int n, int actio
 
 namespace {
 
+// One agent's preference costs: the env's estimates (each within +-err of the exact cost)
+// where it has them, made exact where a choice depends on them. A cost left estimated is
+// provably not one the choice depends on, so every choice is the one the exact costs give.
+struct LazyCosts {
+  const Env& env;
+  const Episode& ep;
+  int agent, A, nc;
+  const float* cand;   // (nc x A)
+  float* cost;         // (nc)
+  const float* err;    // (nc)
+  uint8_t& estimated;  // 0: every cost exact
+};
+
+// the exact costs of the candidates s.window => s.window_cost
+void make_window_exact(const LazyCosts& l, PolicyScratch& s) {
+  const int m = static_cast<int>(s.window.size());
+  s.window_cand.resize(static_cast<size_t>(m) * l.A);
+  s.window_cost.resize(m);
+  for (int k = 0; k < m; ++k)
+    std::memcpy(s.window_cand.data() + static_cast<size_t>(k) * l.A,
+                l.cand + static_cast<size_t>(s.window[k]) * l.A, sizeof(float) * l.A);
+  l.env.preference(l.ep, l.agent, s.window_cand.data(), m, s.window_cost.data());
+}
+
+// s.window = the candidates whose lower bound (value - err) is at most limit, made exact
+void make_exact_below(const LazyCosts& l, float limit, PolicyScratch& s) {
+  s.window.clear();
+  for (int j = 0; j < l.nc; ++j)
+    if (l.cost[j] - l.err[j] <= limit) s.window.push_back(j);
+  make_window_exact(l, s);
+  for (size_t k = 0; k < s.window.size(); ++k) l.cost[s.window[k]] = s.window_cost[k];
+}
+
+void make_all_exact(const LazyCosts& l) {
+  if (!l.estimated) return;
+  l.env.preference(l.ep, l.agent, l.cand, l.nc, l.cost);
+  l.estimated = 0;
+}
+
+// The lowest cost: a candidate whose lower bound is above the lowest upper bound cannot have it.
+void make_min_exact(const LazyCosts& l, PolicyScratch& s) {
+  if (!l.estimated) return;
+  float upper = std::numeric_limits<float>::infinity();
+  for (int j = 0; j < l.nc; ++j) upper = std::min(upper, l.cost[j] + l.err[j]);
+  make_exact_below(l, upper, s);
+}
+
+// The kScoreBlock lowest (cost, index) keys: with U the kScoreBlock-th lowest upper bound, a
+// candidate whose lower bound is above U is above kScoreBlock exact costs, and so is its estimate.
+void make_first_block_exact(const LazyCosts& l, PolicyScratch& s) {
+  if (!l.estimated) return;
+  if (l.nc <= kScoreBlock) return make_all_exact(l);
+  // the kScoreBlock lowest upper bounds, sorted (a value enters only when it beats the largest)
+  float low[kScoreBlock];
+  std::fill(low, low + kScoreBlock, std::numeric_limits<float>::infinity());
+  for (int j = 0; j < l.nc; ++j) {
+    const float c = l.cost[j] + l.err[j];
+    if (!(c < low[kScoreBlock - 1])) continue;
+    int p = kScoreBlock - 1;
+    for (; p > 0 && low[p - 1] > c; --p) low[p] = low[p - 1];
+    low[p] = c;
+  }
+  make_exact_below(l, low[kScoreBlock - 1], s);
+}
+
 // one agent's candidates (nc x A) and costs (nc), its subgraphs' head rows z (S x H)
 struct AgentView {
   const float* cand;
   const float* cost;
   const float* z;
   int S;
+  const LazyCosts* lazy;  // made exact past the first block
 };
 
 // cand positions idx[0..n) => composed phi (n) over the agent's subgraphs; with tau given,
@@ -176,6 +242,10 @@ ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView&
     };
     const int n0 = smallest_block(s.keys.data(), nc, nullptr, s.order.data());
     if (try_block(n0)) return c;
+    if (v.lazy->estimated) {
+      make_all_exact(*v.lazy);
+      for (int j = 0; j < nc; ++j) s.keys[j] = order_key(v.cost[j], j);
+    }
     // the rest in exact (cost, index) order: a counting sort into buckets of cost ranges
     // (a monotone bucket function keeps buckets in cost order), each bucket sorted only when
     // the scan reaches it
@@ -238,6 +308,7 @@ ActionChoice choose(const CamModel& m, const PolicyConfig& cfg, const AgentView&
   }
 
   // full evaluation: the admissible candidate with the lowest cost, else the highest phi
+  make_all_exact(*v.lazy);
   std::iota(s.order.begin(), s.order.end(), 0);
   int best_adm = -1, best_phi = -1;
   float adm_phi = 0.0f, max_phi = 0.0f;
@@ -307,11 +378,27 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
   assert(nc >= 1 && n >= 1);
   s.cand.resize(static_cast<size_t>(n) * nc * A);
   s.cost.resize(static_cast<size_t>(n) * nc);
+  s.cost_err.resize(static_cast<size_t>(n) * nc);
+  s.estimated.resize(n);
   for (int b = 0; b < n; ++b) {
     float* cand = s.cand.data() + static_cast<size_t>(b) * nc * A;
+    float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
     sample_candidates(case_seed, first + b, step, nc, A, cand);
-    env.preference(ep, first + b, cand, nc, s.cost.data() + static_cast<size_t>(b) * nc);
+    s.estimated[b] = env.preference_estimate(ep, first + b, cand, nc, cost,
+                                             s.cost_err.data() + static_cast<size_t>(b) * nc);
+    if (!s.estimated[b]) env.preference(ep, first + b, cand, nc, cost);
   }
+  auto lazy = [&](int b) {
+    return LazyCosts{env,
+                     ep,
+                     first + b,
+                     A,
+                     nc,
+                     s.cand.data() + static_cast<size_t>(b) * nc * A,
+                     s.cost.data() + static_cast<size_t>(b) * nc,
+                     s.cost_err.data() + static_cast<size_t>(b) * nc,
+                     s.estimated[b]};
+  };
   auto emit = [&](int b, const ActionChoice& c) {
     std::memcpy(actions + static_cast<size_t>(b) * A,
                 s.cand.data() + (static_cast<size_t>(b) * nc + c.candidate) * A, sizeof(float) * A);
@@ -326,13 +413,8 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
     const float D = env.spec().field_radius;
     const int obstacle_rows =
         ep.n_obstacles > 0 ? static_cast<int>(ep.obstacle.size()) / ep.n_obstacles : 0;
-    s.next_pos.resize(static_cast<size_t>(nc) * P);
-    for (int b = 0; b < n; ++b) {
-      const int i = first + b;
-      float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
-      env.next_positions(ep, i, s.cand.data() + static_cast<size_t>(b) * nc * A, nc,
-                         s.next_pos.data());
-      for (int j = 0; j < nc; ++j) cost[j] *= 0.03f;
+    // agent i's field terms at the next positions pos (m x P) added to cost (m), in edge order
+    auto add_field = [&](int i, const float* pos, int m, float* cost) {
       for (int e = graph.offset[i]; e < graph.offset[i + 1]; ++e) {
         const int src = graph.source[e];
         // an obstacle has fewer rows than the position when it is a vertical cylinder
@@ -344,10 +426,10 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
           q[d] =
               agent ? ep.var(d)[src] : ep.obstacle[static_cast<size_t>(d) * ep.n_obstacles + src];
         }
-        for (int j = 0; j < nc; ++j) {
+        for (int j = 0; j < m; ++j) {
           float d2 = 0;
           for (int d = 0; d < dims; ++d) {
-            const float v = s.next_pos[static_cast<size_t>(j) * P + d] - q[d];
+            const float v = pos[static_cast<size_t>(j) * P + d] - q[d];
             d2 += v * v;
           }
           if (d2 < D * D) {
@@ -356,7 +438,45 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
           }
         }
       }
+    };
+    s.next_pos.resize(static_cast<size_t>(nc) * P);
+    for (int b = 0; b < n; ++b) {
+      const int i = first + b;
+      float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
+      env.next_positions(ep, i, s.cand.data() + static_cast<size_t>(b) * nc * A, nc,
+                         s.next_pos.data());
+      for (int j = 0; j < nc; ++j) cost[j] *= 0.03f;
+      add_field(i, s.next_pos.data(), nc, cost);
+      if (!s.estimated[b]) continue;
+      // A total from an estimated cost is off by at most 0.03 err from the multiplication plus
+      // 2^-23 of the largest partial sum for each of its K + 1 roundings (the terms are
+      // positive: the partial sums are at most the total). B below is that with a factor 3 to
+      // spare. A candidate whose total's lower bound is above the lowest upper bound cannot
+      // have the lowest exact total; the others are made exact.
+      const float* err = s.cost_err.data() + static_cast<size_t>(b) * nc;
+      const float per_rounding = (graph.offset[i + 1] - graph.offset[i] + 1) * 0x1p-23f;
+      auto B = [&](int j) {
+        return 3.0f * (0.0301f * err[j] + per_rounding * (1.01f * cost[j] + 0.0301f * err[j]));
+      };
+      float upper = std::numeric_limits<float>::infinity();
+      for (int j = 0; j < nc; ++j) upper = std::min(upper, cost[j] + B(j));
+      s.window.clear();
+      for (int j = 0; j < nc; ++j)
+        if (cost[j] - B(j) <= upper) s.window.push_back(j);
+      make_window_exact(lazy(b), s);
+      const int m = static_cast<int>(s.window.size());
+      s.window_pos.resize(static_cast<size_t>(m) * P);
+      for (int k = 0; k < m; ++k) {
+        s.window_cost[k] *= 0.03f;
+        std::memcpy(s.window_pos.data() + static_cast<size_t>(k) * P,
+                    s.next_pos.data() + static_cast<size_t>(s.window[k]) * P, sizeof(float) * P);
+      }
+      add_field(i, s.window_pos.data(), m, s.window_cost.data());
+      for (int k = 0; k < m; ++k) cost[s.window[k]] = s.window_cost[k];
     }
+  }
+  if (cfg.method == Method::kGreedy) {
+    for (int b = 0; b < n; ++b) make_min_exact(lazy(b), s);
   }
   if (cfg.method == Method::kGreedy || cfg.method == Method::kPotentialField) {
     for (int b = 0; b < n; ++b) {
@@ -395,10 +515,12 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
                    s.h.data());
   project_head(*model, s.h.data(), S, s.z.data());
   for (int b = 0; b < n; ++b) {
+    const LazyCosts costs = lazy(b);
+    if (cfg.early_exit) make_first_block_exact(costs, s);
     const AgentView v{s.cand.data() + static_cast<size_t>(b) * nc * A,
                       s.cost.data() + static_cast<size_t>(b) * nc,
                       s.z.data() + static_cast<size_t>(s.agent_sub[b]) * H,
-                      s.agent_sub[b + 1] - s.agent_sub[b]};
+                      s.agent_sub[b + 1] - s.agent_sub[b], &costs};
     emit(b, choose(*model, cfg, v, s));
   }
 }

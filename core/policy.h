@@ -60,6 +60,10 @@ inline constexpr int kAgentBlock = 16;
 struct PolicyScratch {
   std::vector<float> cand;       // (n_agents x n_cand x A) candidate actions
   std::vector<float> cost;       // (n_agents x n_cand) preference costs
+  std::vector<float> cost_err;   // (n_agents x n_cand) bounds of estimated costs' errors
+  std::vector<uint8_t> estimated;                           // (n_agents) some costs are estimates
+  std::vector<int> window;                                  // candidates whose costs are made exact
+  std::vector<float> window_cand, window_cost, window_pos;  // their actions, costs, positions
   std::vector<float> next_pos;   // (n_cand x pos_dim) next positions (potential field)
   std::vector<int> order;        // (n_cand) candidate indices of the block being scored
   std::vector<uint64_t> keys;    // (n_cand) (cost, index) order keys

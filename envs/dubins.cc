@@ -1,7 +1,9 @@
 #include "envs/dubins.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/fastmath.h"
@@ -139,6 +141,54 @@ void DubinsEnv::preference(const Episode& ep, int i, const float* a, int n, floa
     const float off = std::remainder(nth - std::atan2(gy - ny, gx - nx), 2.0f * kPi);
     cost[j] = dx * dx + dy * dy + kHeadingWeight * std::abs(off);
   }
+}
+
+// preference with atan2_fast and a float wrap: the loop vectorises. The bound covers the
+// estimate's own errors (atan2_fast 3e-7, libm's atan2f 1-2 ulp, the roundings of the angle
+// difference and its wrap: 5e-6 rad in all) and those of next positions computed with the same
+// formulas rounded or fused differently (a few ulp of the coordinates, or 2e-8 when the speed
+// clamps to 0 and the position stays; they move the squared distance by up to 4 r times their
+// size and the bearing by twice their size over r, r the distance to the goal), with a factor 2
+// to spare. Candidates so near the goal that the bearing could be off by more than 0.05 get
+// preference's exact cost.
+bool DubinsEnv::preference_estimate(const Episode& ep, int i, const float* a, int n, float* cost,
+                                    float* err) const {
+  const float x = ep.var(kX)[i], y = ep.var(kY)[i], v = ep.var(kV)[i], th = ep.var(kTheta)[i];
+  const float gx = ep.goal_dim(0)[i], gy = ep.goal_dim(1)[i];
+  const float moved_err = 0x1p-21f * (std::max(std::abs(x), std::abs(y)) + 2.0f) + 1e-7f;
+  constexpr float kTwoPi = 2.0f * kPi, kInvTwoPi = 1.0f / kTwoPi;
+  for (int j = 0; j < n; ++j) {
+    float nx, ny, nth;
+    dubins_next(x, y, v, th, a + 2 * j, nx, ny, nth);
+    const float nv = std::clamp(v + kAccel * clamp1(a[2 * j]), 0.0f, 1.0f);
+    const float pos_err = nv == 0.0f ? 2e-8f : moved_err;
+    const float dx = nx - gx, dy = ny - gy;
+    const float u = nth - atan2_fast(gy - ny, gx - nx);
+    const float off = u - kTwoPi * std::floor(u * kInvTwoPi + 0.5f);
+    const float d2 = dx * dx + dy * dy, r = std::sqrt(d2);
+    cost[j] = d2 + kHeadingWeight * std::abs(off);
+    // NaN marks the near ones
+    err[j] = r < 40.0f * pos_err
+                 ? std::numeric_limits<float>::quiet_NaN()
+                 : 2.0f * (4.0f * r * pos_err + pos_err * pos_err +
+                           kHeadingWeight * (5e-6f + 2.0f * pos_err / r) + 0x1p-20f * cost[j]);
+  }
+  constexpr int kChunk = 64;
+  float near_a[2 * kChunk], near_cost[kChunk];
+  int near_j[kChunk];
+  for (int j0 = 0; j0 < n;) {
+    int m = 0;
+    for (; j0 < n && m < kChunk; ++j0) {
+      if (err[j0] == err[j0]) continue;
+      near_a[2 * m] = a[2 * j0], near_a[2 * m + 1] = a[2 * j0 + 1];
+      near_j[m++] = j0;
+    }
+    preference(ep, i, near_a, m, near_cost);
+    for (int k = 0; k < m; ++k) cost[near_j[k]] = near_cost[k], err[near_j[k]] = 0.0f;
+  }
+  // NaN fails the comparison: no estimate
+  const Eigen::Map<const Eigen::ArrayXf> c(cost, n), e(err, n);
+  return ((c + e) < 1e30f).all();
 }
 
 void DubinsEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {

@@ -26,6 +26,8 @@ class DubinsEnv : public SwarmEnv {
                   float* jacobian) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
+  bool preference_estimate(const Episode& ep, int agent, const float* actions, int n, float* cost,
+                           float* err) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,
                       float* pos) const override;
   void step(Episode& ep, const float* actions) const override;

@@ -9,6 +9,7 @@
 
 #include "core/scenario.h"
 #include "envs/car.h"
+#include "envs/dubins.h"
 #include "envs/swarm_scene.h"
 #include "test_util.h"
 
@@ -130,6 +131,113 @@ TEST(Policy, EarlyExitMatchesFullEvaluationWithTheReferenceModel) {
   EXPECT_EQ(t.agents, 4 * 30 * 40 * 2);
   EXPECT_GT(t.admissible, 0);
   EXPECT_GT(t.deep, 0);
+}
+
+namespace {
+
+// the dubins without its preference estimate: every cost exact
+class ExactDubins : public DubinsEnv {
+ public:
+  bool preference_estimate(const Episode&, int, const float*, int, float*, float*) const override {
+    return false;
+  }
+};
+
+// the dubins with coarsely quantised costs (many ties) and its estimate widened to cover them
+class TiedDubins : public DubinsEnv {
+ public:
+  void preference(const Episode& ep, int agent, const float* a, int n, float* cost) const override {
+    DubinsEnv::preference(ep, agent, a, n, cost);
+    for (int j = 0; j < n; ++j) cost[j] = std::round(cost[j] * 8.0f) / 8.0f;
+  }
+  bool preference_estimate(const Episode& ep, int agent, const float* a, int n, float* cost,
+                           float* err) const override {
+    if (!DubinsEnv::preference_estimate(ep, agent, a, n, cost, err)) return false;
+    for (int j = 0; j < n; ++j) err[j] += 1.0f / 16.0f;
+    return true;
+  }
+};
+
+class ExactTiedDubins : public TiedDubins {
+ public:
+  bool preference_estimate(const Episode&, int, const float*, int, float*, float*) const override {
+    return false;
+  }
+};
+
+}  // namespace
+
+// The policy scores the dubins candidates on estimated costs and makes exact only those a choice
+// can depend on: every method chooses what the exact costs choose, along episodes (agents
+// crossing, arriving, parked on their goals at speed 0), in both CAM evaluation orders.
+TEST(Policy, EstimatedPreferenceCostsChooseWhatExactCostsChoose) {
+  DubinsEnv dubins;
+  ExactDubins exact;
+  TiedDubins tied;
+  ExactTiedDubins tied_exact;
+  CamModel m = make_random_cam_model(32, 3, 11, 2, 5);
+  m.threshold = 0.0f;
+  int compared = 0, estimated = 0;
+  for (auto [env, reference] :
+       {std::pair<const Env*, const Env*>{&dubins, &exact}, {&tied, &tied_exact}}) {
+    for (int k = 0; k < 3; ++k) {
+      SceneParams p{"custom", 24, 6, 2.0, false, -1, 1, 3};
+      auto ep = dubins.make_scene(p, 40 + k);
+      ASSERT_TRUE(ep.ok());
+      // a few agents start on their goals, at rest
+      for (int i = 0; i < ep->n_agents; i += 6) {
+        ep->goal[i] = ep->var(DubinsEnv::kX)[i];
+        ep->goal[ep->n_agents + i] = ep->var(DubinsEnv::kY)[i];
+        ep->var(DubinsEnv::kV)[i] = 0.0f;
+      }
+      std::vector<float> drive(2 * ep->n_agents);
+      for (int step = 0; step < 40; ++step) {
+        SwarmGraph g;
+        EnvScratch es;
+        dubins.build_graph(*ep, g, es);
+        for (Method method :
+             {Method::kCam, Method::kCamNoDecomp, Method::kGreedy, Method::kPotentialField}) {
+          for (bool early : {true, false}) {
+            if (!early && (method == Method::kGreedy || method == Method::kPotentialField))
+              continue;
+            PolicyConfig cfg;
+            cfg.method = method;
+            cfg.candidates = 500;
+            cfg.early_exit = early;
+            PolicyScratch s1, s2;
+            std::vector<float> a1(2 * ep->n_agents), a2(2 * ep->n_agents);
+            std::vector<ActionChoice> c1(ep->n_agents), c2(ep->n_agents);
+            select_actions(*env, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(),
+                           c1.data());
+            select_actions(*reference, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s2, a2.data(),
+                           c2.data());
+            for (int i = 0; i < ep->n_agents; ++i) {
+              ASSERT_EQ(c1[i].candidate, c2[i].candidate)
+                  << method_name(method) << " early " << early << " scene " << k << " step " << step
+                  << " agent " << i;
+              ASSERT_EQ(c1[i].admissible, c2[i].admissible);
+              ASSERT_EQ(c1[i].phi, c2[i].phi);
+              ++compared;
+            }
+            ASSERT_EQ(a1, a2);
+            if (method == Method::kGreedy) {
+              std::vector<float> cost(cfg.candidates), err(cfg.candidates),
+                  cand(2 * cfg.candidates);
+              for (int i = 0; i < ep->n_agents; ++i) {
+                sample_candidates(k, i, step, cfg.candidates, 2, cand.data());
+                estimated += env->preference_estimate(*ep, i, cand.data(), cfg.candidates,
+                                                      cost.data(), err.data());
+              }
+            }
+            if (method == Method::kCam && early) drive = a1;
+          }
+        }
+        dubins.step(*ep, drive.data());
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 3 * 40 * 24 * 6);
+  EXPECT_GT(estimated, 2 * 3 * 40 * 24 / 2) << "most agents' costs are estimated";
 }
 
 // the list that help and errors print names every method, in kMethods' order

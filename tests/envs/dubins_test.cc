@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <set>
 
 #include "envs/swarm_scene.h"
@@ -125,6 +126,38 @@ TEST(Dubins, TrainingScenesStartMovingAtSpeedsBetweenZeroAndOne) {
   EXPECT_LT(lo, 0.1f);
   EXPECT_LE(hi, 1.0f);
   EXPECT_GT(hi, 0.9f);
+}
+
+// the estimate is within its bound of preference for every candidate: far from and near the
+// goal, on it at rest, on small and large maps
+TEST(Dubins, PreferenceEstimateIsWithinItsBoundOfTheExactCost) {
+  DubinsEnv env;
+  std::mt19937 gen(9);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int used = 0;
+  double widest = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const float scale = t % 4 == 0 ? 10.0f : (t % 4 == 1 ? 0.5f : (t % 4 == 2 ? 0.03f : 0.0f));
+    const float centre = t % 2 == 0 ? 2.0f : 60.0f;
+    std::vector<float> x{centre + u(gen)}, y{centre + u(gen)}, v{0.5f + 0.5f * u(gen)},
+        th{3.14f * u(gen)};
+    if (t % 5 == 0) v[0] = 0.0f;
+    Episode ep = DubinsEnv::make_episode(x, y, v, th, {}, {}, 64, 1.5f);
+    ep.goal[0] = x[0] + scale * u(gen), ep.goal[1] = y[0] + scale * u(gen);
+    const int n = 300;
+    std::vector<float> a(2 * n), exact(n), est(n), err(n);
+    for (float& z : a) z = 1.2f * u(gen);
+    env.preference(ep, 0, a.data(), n, exact.data());
+    if (!env.preference_estimate(ep, 0, a.data(), n, est.data(), err.data())) continue;
+    ++used;
+    for (int j = 0; j < n; ++j) {
+      ASSERT_GE(err[j], 0.0f);
+      ASSERT_LE(std::abs(est[j] - exact[j]), err[j]) << "trial " << t << " candidate " << j;
+      widest = std::max(widest, static_cast<double>(err[j]));
+    }
+  }
+  EXPECT_EQ(used, 3000);
+  EXPECT_LT(widest, 0.05) << "bounds narrow enough to leave most candidates estimated";
 }
 
 }  // namespace camx
