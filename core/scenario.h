@@ -56,10 +56,10 @@ struct EvalOptions {
 struct TrainOptions {
   std::optional<std::string> env;
   std::optional<uint64_t> seed;
-  std::optional<int> episodes, hidden, layers, max_steps, candidates, update_every, updates, batch,
-      buffer, threads, validate_every, validation_scenes, validation_free_scenes, validation_agents,
-      validation_max_steps, plateau_patience, alternate, warmup;
-  std::optional<std::string> validation_setting, method, select, urdf, package_path;
+  std::optional<int> episodes, agents, hidden, layers, max_steps, candidates, update_every, updates,
+      batch, buffer, threads, validate_every, validation_scenes, validation_free_scenes,
+      validation_agents, validation_max_steps, plateau_patience, alternate, warmup;
+  std::optional<std::string> setting, validation_setting, method, select, urdf, package_path;
   std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
       lambda, threshold, plateau_factor, min_lr, noise;
@@ -71,6 +71,10 @@ struct TrainOptions {
       o.method...);
     f("seed", "training seed", o.seed...);
     f("episodes", "training episodes", o.episodes...);
+    f("setting", "the training scenes' setting: train (default; ur5 also train-parked)",
+      o.setting...);
+    f("agents", "agents of the training scenes (default: the setting's; ur5 2 to 4 arms)",
+      o.agents...);
     f("hidden", "hidden width H", o.hidden...);
     f("layers", "message-passing layers K", o.layers...);
     f("max_steps", "steps per training episode", o.max_steps...);

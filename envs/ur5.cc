@@ -64,16 +64,19 @@ Result<SceneParams> setting_params(const std::string& setting, int agents) {
   p.density = 0;
   p.min_dist = 0;
   p.max_dist = -1;
-  if (setting == "train") {
+  if (setting == "train" || setting == "train-parked") {
     p.agents = agents > 0 ? agents : 2;
-    if (p.agents != 2)
-      return Error{"the ur5 training setting has 2 arms, got " + std::to_string(p.agents)};
+    if (setting == "train" && (p.agents < 2 || p.agents > kArms))
+      return Error{"the ur5 training setting has 2 to 4 arms, got " + std::to_string(p.agents)};
+    if (setting == "train-parked" && p.agents != 2)
+      return Error{"the ur5 setting train-parked has 2 arms, got " + std::to_string(p.agents)};
   } else if (setting == "ur5") {
     p.agents = agents > 0 ? agents : 4;
     if (p.agents < 1 || p.agents > kArms)
       return Error{"the ur5 setting has 1 to 4 arms, got " + std::to_string(p.agents)};
   } else {
-    return Error{"unknown setting '" + setting + "' for the ur5 env (expected ur5 or train)"};
+    return Error{"unknown setting '" + setting +
+                 "' for the ur5 env (expected ur5, train or train-parked)"};
   }
   return p;
 }
@@ -119,7 +122,7 @@ EnvSpec ur5_spec() {
   spec_.robot_description = true;
   spec_.default_setting = "ur5";
   spec_.validation_setting = "ur5";
-  spec_.settings = {"ur5", "train"};
+  spec_.settings = {"ur5", "train", "train-parked"};
   return spec_;
 }
 
@@ -158,7 +161,7 @@ Result<SceneParams> Ur5Env::setting_params(const std::string& setting, int agent
 
 RunDefaults Ur5Env::defaults(const std::string& setting) const {
   RunDefaults d;
-  d.agents = setting == "train" ? 2 : 4;
+  d.agents = setting == "ur5" ? 4 : 2;
   d.candidates = 20000;
   d.max_steps = 256;
   return d;
@@ -204,32 +207,79 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
       }
     return make_episode(slots, q, g);
   }
-  if (p.setting != "train" || p.agents != 2)
-    return Error{"the ur5 env has the settings ur5 (1 to 4 arms) and train (2 arms), got '" +
-                 p.setting + "' with " + std::to_string(p.agents)};
-  // one of the 12 ordered pairs of bases, then collision-free starts and goals
-  const int pair = static_cast<int>(rng.below(12));
-  const int a = pair / 3, b = (a + 1 + pair % 3) % ur5::kArms;
-  slots = {a, b};
+  const bool parked_setting = p.setting == "train-parked";
+  const int n = p.agents;
+  if ((p.setting != "train" && !parked_setting) || n < 2 || n > ur5::kArms ||
+      (parked_setting && n != 2))
+    return Error{
+        "the ur5 env has the settings ur5 (1 to 4 arms), train (2 to 4 arms) and "
+        "train-parked (2 arms), got '" +
+        p.setting + "' with " + std::to_string(n)};
+  if (n == 2) {  // one of the 12 ordered pairs of bases
+    const int pair = static_cast<int>(rng.below(12));
+    const int a = pair / 3, b = (a + 1 + pair % 3) % ur5::kArms;
+    slots = {a, b};
+  } else {  // a random ordered subset of the bases
+    std::vector<int> all = {0, 1, 2, 3};
+    for (int i = 0; i < ur5::kArms; ++i) std::swap(all[i], all[i + rng.below(ur5::kArms - i)]);
+    slots.assign(all.begin(), all.begin() + n);
+  }
+  // then collision-free starts and goals
   ArmCollision coll(*desc, ur5::bases(), ur5::cubes());
+  constexpr int kAttempts = 10000;
+  const Error none{
+      "no collision-free ur5 configuration found in 10000 draws (a description whose "
+      "links always touch the cubes?)"};
+  auto contact_free = [&](const double* qd) {
+    uint8_t hit[ur5::kArms];
+    coll.check(slots.data(), n, qd, hit);
+    return std::none_of(hit, hit + n, [](uint8_t h) { return h != 0; });
+  };
   auto draw = [&](std::vector<float>& out) -> bool {
-    double qd[2 * ur5::kDof];
-    for (int attempt = 0; attempt < 10000; ++attempt) {
-      for (double& v : qd) v = rng.uniform(-3.0f, 3.0f);
-      uint8_t hit[2];
-      coll.check(slots.data(), 2, qd, hit);
-      if (!hit[0] && !hit[1]) {
-        out.assign(qd, qd + 2 * ur5::kDof);
+    double qd[ur5::kArms * ur5::kDof];
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      for (int k = 0; k < n * ur5::kDof; ++k) qd[k] = rng.uniform(-3.0f, 3.0f);
+      if (contact_free(qd)) {
+        out.assign(qd, qd + n * ur5::kDof);
         return true;
       }
     }
     return false;
   };
-  if (!draw(q) || !draw(g))
-    return Error{
-        "no collision-free ur5 configuration found in 10000 draws (a description whose "
-        "links always touch the cubes?)"};
-  return make_episode(slots, q, g);
+  // train-parked: half the scenes as in train; in the other half the first arm is parked (its
+  // start is its goal, so it holds still from the first step) and the second arm's goal is a
+  // contact-free configuration within the goal distance of a contact (of 8 joint-space steps of
+  // length 0.3 from it, at least one touches the parked arm or a cube): the second arm has to
+  // come to rest right beside the parked one, which uniform goals rarely ask
+  if (!parked_setting || rng.below(2) == 0) {
+    if (!draw(q) || !draw(g)) return none;
+    return make_episode(slots, q, g);
+  }
+  if (!draw(q)) return none;
+  g = q;  // the parked arm: start = goal (the second arm's goal is drawn below)
+  double qd[2 * ur5::kDof];
+  for (int k = 0; k < ur5::kDof; ++k) qd[k] = q[k];
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    for (int k = 0; k < ur5::kDof; ++k) qd[ur5::kDof + k] = rng.uniform(-3.0f, 3.0f);
+    if (!contact_free(qd)) continue;
+    bool near = false;
+    for (int probe = 0; probe < 8 && !near; ++probe) {
+      double d[ur5::kDof], n2 = 0;
+      for (double& v : d) {
+        v = rng.uniform(-1.0f, 1.0f);
+        n2 += v * v;
+      }
+      double moved[2 * ur5::kDof];
+      std::copy(qd, qd + 2 * ur5::kDof, moved);
+      const double scale = spec_.goal_dist / std::sqrt(std::max(n2, 1e-12));
+      for (int k = 0; k < ur5::kDof; ++k) moved[ur5::kDof + k] += scale * d[k];
+      near = !contact_free(moved);
+    }
+    if (!near) continue;
+    for (int k = 0; k < ur5::kDof; ++k) g[ur5::kDof + k] = static_cast<float>(qd[ur5::kDof + k]);
+    return make_episode(slots, q, g);
+  }
+  return Error{"no ur5 goal beside a parked arm found in 10000 draws"};
 }
 
 // the whole graph, features included

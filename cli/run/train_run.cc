@@ -155,6 +155,9 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return Error{f + ": key 'validation_free_scenes': expected at most validation_scenes (" +
                  std::to_string(cfg.validation_scenes) + "), got " +
                  std::to_string(cfg.validation_free_scenes)};
+  if (o.agents && *o.agents <= 0)
+    return Error{f + ": key 'agents': expected a positive integer, got " +
+                 std::to_string(*o.agents)};
   if (o.validation_agents && *o.validation_agents <= 0)
     return Error{f + ": key 'validation_agents': expected a positive integer, got " +
                  std::to_string(*o.validation_agents)};
@@ -190,11 +193,14 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     if (cfg.method != Method::kCam)
       return Error{f + ": key 'method': the single-agent world " + cfg.env +
                    " trains MLP CAMs only"};
-    if (o.validation_setting || o.validation_agents || cfg.validation_free_scenes > 0)
+    if (o.setting || o.agents || o.validation_setting || o.validation_agents ||
+        cfg.validation_free_scenes > 0)
       return Error{f + ": key '" +
-                   (o.validation_setting  ? "validation_setting"
-                    : o.validation_agents ? "validation_agents"
-                                          : "validation_free_scenes") +
+                   (o.setting              ? "setting"
+                    : o.agents             ? "agents"
+                    : o.validation_setting ? "validation_setting"
+                    : o.validation_agents  ? "validation_agents"
+                                           : "validation_free_scenes") +
                    "': the single-agent world " + cfg.env +
                    " validates on its evaluation starts (there are no settings)"};
     if (o.urdf || o.package_path)
@@ -221,7 +227,12 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return Error{f + ": key 'method': " + st.error().message};
   if (cfg.method != Method::kCam && cfg.recovery)
     return Error{f + ": key 'recovery': recovery labels are a CAM training option"};
-  cfg.scene = *env.setting_params("train", -1, -1);
+  auto tp = env.setting_params(o.setting.value_or("train"), o.agents.value_or(-1), -1);
+  if (!tp)
+    return Error{f + ": key '" + (o.agents ? "agents" : "setting") + "': " + tp.error().message};
+  if (auto st = validate_scene_params(*tp); !st)
+    return Error{f + ": key 'agents': " + st.error().message};
+  cfg.scene = *tp;
   if (cfg.recovery && !env.spec().measures_penetration) {
     std::string which;
     for (const std::string& n : env_names())

@@ -36,14 +36,23 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
   struct Case {
     std::string extra, needle;
   };
-  for (const Case& c : {Case{"lr: -0.1\n", "key 'lr': expected a positive number"},
-                        Case{"batch: 0\n", "key 'batch': expected a positive integer"},
-                        Case{"explore: 1.5\n", "key 'explore': expected a probability in [0, 1]"},
-                        Case{"gama_free: 0.1\n", "unknown key 'gama_free' (did you mean 'gamma_free'?)"},
-                        Case{"episodes: many\n", "key 'episodes': expected an integer"},
-                        Case{"recovery: maybe\n", "key 'recovery': expected true or false"},
-                        Case{"env: ur5\nrecovery: true\n",
-                             "key 'recovery': the ur5 env does not measure penetration"}}) {
+  for (const Case& c :
+       {Case{"lr: -0.1\n", "key 'lr': expected a positive number"},
+        Case{"batch: 0\n", "key 'batch': expected a positive integer"},
+        Case{"explore: 1.5\n", "key 'explore': expected a probability in [0, 1]"},
+        Case{"gama_free: 0.1\n", "unknown key 'gama_free' (did you mean 'gamma_free'?)"},
+        Case{"episodes: many\n", "key 'episodes': expected an integer"},
+        Case{"recovery: maybe\n", "key 'recovery': expected true or false"},
+        Case{"env: ur5\nrecovery: true\n",
+             "key 'recovery': the ur5 env does not measure penetration"},
+        Case{"setting: train-parked\n",
+             "key 'setting': unknown setting 'train-parked' (expected train"},
+        Case{"env: ur5\nagents: 5\n",
+             "key 'agents': the ur5 training setting has 2 to 4 arms, got 5"},
+        Case{"agents: 10\n", "key 'agents': a 3x3 map has 9 cells, too few for 10"},
+        Case{"agents: 0\n", "key 'agents': expected a positive integer, got 0"},
+        Case{"env: ur5\nsetting: mixed\n",
+             "key 'setting': unknown setting 'mixed' for the ur5 env"}}) {
     std::ofstream(dir + "/bad.yaml") << (c.extra.rfind("env:", 0) == 0 ? "" : "env: car\n") << c.extra;
     std::string out;
     EXPECT_EQ(test::run(kCamx + " train " + dir + "/bad.yaml --out " + dir + "/o --quiet", &out), 2) << out;

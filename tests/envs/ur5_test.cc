@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "core/decompose.h"
+#include "core/rng.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 
@@ -73,6 +75,93 @@ TEST(Ur5, TrainingScenesUseOrderedPairsOfBasesWithCollisionFreeStartsAndGoals) {
     EXPECT_TRUE(goal[0] && goal[1]);
   }
   EXPECT_EQ(pairs.size(), 12u);
+  // 3 and 4 arms: random ordered subsets of the bases, contact-free
+  for (int arms : {3, 4}) {
+    auto p3 = env->setting_params("train", arms, -1);
+    ASSERT_TRUE(p3.ok()) << p3.error().message;
+    std::set<std::vector<int>> subsets;
+    for (uint64_t seed = 0; seed < 40; ++seed) {
+      auto ep = env->make_scene(*p3, seed);
+      ASSERT_TRUE(ep.ok()) << ep.error().message;
+      ASSERT_EQ(ep->n_agents, arms);
+      EXPECT_EQ(std::set<int>(ep->slot.begin(), ep->slot.end()).size(), size_t(arms));
+      subsets.insert(ep->slot);
+      uint8_t danger[4], goal[4];
+      env->check(*ep, danger, goal, s);
+      for (int a = 0; a < arms; ++a) EXPECT_FALSE(danger[a]);
+      Episode at_goal = *ep;
+      at_goal.state = ep->goal;
+      env->check(at_goal, danger, goal, s);
+      for (int a = 0; a < arms; ++a) EXPECT_FALSE(danger[a]);
+    }
+    EXPECT_GT(subsets.size(), 8u);
+  }
+  EXPECT_FALSE(env->setting_params("train", 5, -1).ok());
+}
+
+// Train-parked scenes: half park the first arm at its goal; their second arm's goal is
+// contact-free with a contact within the goal distance (found by random joint-space probes),
+// which uniform goals have far less often.
+TEST(Ur5, TrainParkedScenesParkOneArmAndPutTheOtherArmsGoalBesideAContact) {
+  const Env* env = find_env("ur5");
+  auto p = env->setting_params("train-parked", 2, -1);
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  auto uniform = env->setting_params("train", 2, -1);
+  EnvScratch s;
+  Stream probes(7, 0, 0, 0, StreamPurpose::kScene);
+  // a contact within 0.3 of the second arm's goal, the first arm at its goal
+  auto contact_beside_goal = [&](const Episode& ep) {
+    Episode at = ep;
+    at.state = ep.goal;
+    for (int probe = 0; probe < 256; ++probe) {
+      float d[5], n2 = 0;
+      for (float& v : d) {
+        v = probes.uniform(-1.0f, 1.0f);
+        n2 += v * v;
+      }
+      const float r = 0.3f * probes.uniform(0.5f, 1.0f) / std::sqrt(n2);
+      for (int k = 0; k < 5; ++k) at.var(k)[1] = ep.goal_dim(k)[1] + r * d[k];
+      uint8_t danger[2], goal[2];
+      env->check(at, danger, goal, s);
+      if (danger[0] || danger[1]) return true;
+    }
+    return false;
+  };
+  int parked = 0, parked_near = 0, uniform_near = 0;
+  const int scenes = 200;
+  for (uint64_t seed = 0; seed < scenes; ++seed) {
+    auto ep = env->make_scene(*p, seed);
+    ASSERT_TRUE(ep.ok()) << ep.error().message;
+    ASSERT_EQ(ep->n_agents, 2);
+    uint8_t danger[2], goal[2];
+    env->check(*ep, danger, goal, s);
+    EXPECT_FALSE(danger[0] || danger[1]) << seed;
+    Episode at_goal = *ep;
+    at_goal.state = ep->goal;
+    env->check(at_goal, danger, goal, s);
+    EXPECT_FALSE(danger[0] || danger[1]) << seed;
+    bool is_parked = true;
+    for (int k = 0; k < 5; ++k) is_parked = is_parked && ep->var(k)[0] == ep->goal_dim(k)[0];
+    if (is_parked) {
+      ++parked;
+      parked_near += contact_beside_goal(*ep);
+      // the parked arm holds still whatever it is told
+      Episode moved = *ep;
+      const float a[10] = {1, -1, 1, -1, 1, 1, 1, 1, 1, 1};
+      env->step(moved, a);
+      for (int k = 0; k < 5; ++k) EXPECT_EQ(moved.var(k)[0], ep->var(k)[0]);
+    }
+    auto u = env->make_scene(*uniform, seed);
+    ASSERT_TRUE(u.ok());
+    uniform_near += contact_beside_goal(*u);
+  }
+  EXPECT_GT(parked, scenes * 2 / 5);
+  EXPECT_LT(parked, scenes * 3 / 5);
+  const double share_parked = double(parked_near) / parked,
+               share_uniform = double(uniform_near) / scenes;
+  EXPECT_GT(share_parked, 0.8) << share_parked;
+  EXPECT_GT(share_parked, share_uniform + 0.2) << share_parked << " " << share_uniform;
+  EXPECT_FALSE(env->setting_params("train-parked", 3, -1).ok());
 }
 
 TEST(Ur5, CompleteGraphEdgesCarryArmIdsAndAnglesAndDecomposeOneArmEach) {
