@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -170,6 +171,13 @@ class Env {
   // variables 0 .. pos_dim-1 of every env are the position
   virtual void next_positions(const Episode& ep, int agent, const float* actions, int n,
                               float* pos) const = 0;
+
+  // An upper bound on the distance agent i's position moves in one step under any action
+  // (infinity, the default: unknown). The potential field skips the candidates' next positions
+  // when no neighbour lies within its radius plus this of the agent.
+  virtual float step_reach(const Episode& /*ep*/, int /*agent*/) const {
+    return std::numeric_limits<float>::infinity();
+  }
 
   // actions (n_agents x A) => the next state
   virtual void step(Episode& ep, const float* actions) const = 0;

@@ -413,19 +413,24 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
     const float D = env.spec().field_radius;
     const int obstacle_rows =
         ep.n_obstacles > 0 ? static_cast<int>(ep.obstacle.size()) / ep.n_obstacles : 0;
+    // edge e's neighbour when the field counts it: its position in q, and how many of the
+    // position's dimensions the distance uses (an obstacle has fewer rows than the position
+    // when it is a vertical cylinder); 0 when the field ignores it
+    auto neighbour = [&](int e, float* q) {
+      const int src = graph.source[e];
+      const bool agent = graph.type[e] == kAgentEdge;
+      if (agent && !cfg.field_agents) return 0;
+      const int dims = agent ? P : std::min(P, obstacle_rows);
+      for (int d = 0; d < dims; ++d)
+        q[d] = agent ? ep.var(d)[src] : ep.obstacle[static_cast<size_t>(d) * ep.n_obstacles + src];
+      return dims;
+    };
     // agent i's field terms at the next positions pos (m x P) added to cost (m), in edge order
     auto add_field = [&](int i, const float* pos, int m, float* cost) {
       for (int e = graph.offset[i]; e < graph.offset[i + 1]; ++e) {
-        const int src = graph.source[e];
-        // an obstacle has fewer rows than the position when it is a vertical cylinder
-        const bool agent = graph.type[e] == kAgentEdge;
-        if (agent && !cfg.field_agents) continue;
-        const int dims = agent ? P : std::min(P, obstacle_rows);
         float q[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // P <= 8 (checked by the planners)
-        for (int d = 0; d < dims; ++d) {
-          q[d] =
-              agent ? ep.var(d)[src] : ep.obstacle[static_cast<size_t>(d) * ep.n_obstacles + src];
-        }
+        const int dims = neighbour(e, q);
+        if (dims == 0) continue;
         for (int j = 0; j < m; ++j) {
           float d2 = 0;
           for (int d = 0; d < dims; ++d) {
@@ -439,14 +444,34 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
         }
       }
     };
+    // false: no neighbour of agent i is within D of any position it can reach in one step (its
+    // current distance minus the env's step reach, in double with room for the float distances
+    // of add_field), so every field term is zero and the next positions are not needed
+    auto field_in_reach = [&](int i) {
+      const double reach = env.step_reach(ep, i);
+      if (!(reach < std::numeric_limits<float>::max())) return true;
+      const double far = (D + reach) * (1 + 1e-5) + 1e-5;
+      for (int e = graph.offset[i]; e < graph.offset[i + 1]; ++e) {
+        float q[8];
+        const int dims = neighbour(e, q);
+        if (dims == 0) continue;
+        double d2 = 0;
+        for (int d = 0; d < dims; ++d)
+          d2 += (double(ep.var(d)[i]) - q[d]) * (double(ep.var(d)[i]) - q[d]);
+        if (!(d2 > far * far)) return true;
+      }
+      return false;
+    };
     s.next_pos.resize(static_cast<size_t>(nc) * P);
     for (int b = 0; b < n; ++b) {
       const int i = first + b;
       float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
-      env.next_positions(ep, i, s.cand.data() + static_cast<size_t>(b) * nc * A, nc,
-                         s.next_pos.data());
+      const bool field = field_in_reach(i);
+      if (field)
+        env.next_positions(ep, i, s.cand.data() + static_cast<size_t>(b) * nc * A, nc,
+                           s.next_pos.data());
       for (int j = 0; j < nc; ++j) cost[j] *= 0.03f;
-      add_field(i, s.next_pos.data(), nc, cost);
+      if (field) add_field(i, s.next_pos.data(), nc, cost);
       if (!s.estimated[b]) continue;
       // A total from an estimated cost is off by at most 0.03 err from the multiplication plus
       // 2^-23 of the largest partial sum for each of its K + 1 roundings (the terms are
@@ -468,10 +493,11 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
       s.window_pos.resize(static_cast<size_t>(m) * P);
       for (int k = 0; k < m; ++k) {
         s.window_cost[k] *= 0.03f;
-        std::memcpy(s.window_pos.data() + static_cast<size_t>(k) * P,
-                    s.next_pos.data() + static_cast<size_t>(s.window[k]) * P, sizeof(float) * P);
+        if (field)
+          std::memcpy(s.window_pos.data() + static_cast<size_t>(k) * P,
+                      s.next_pos.data() + static_cast<size_t>(s.window[k]) * P, sizeof(float) * P);
       }
-      add_field(i, s.window_pos.data(), m, s.window_cost.data());
+      if (field) add_field(i, s.window_pos.data(), m, s.window_cost.data());
       for (int k = 0; k < m; ++k) cost[s.window[k]] = s.window_cost[k];
     }
   }

@@ -247,6 +247,16 @@ void DroneEnv::next_positions(const Episode& ep, int i, const float* a, int n, f
   }
 }
 
+float DroneEnv::step_reach(const Episode& ep, int i) const {
+  double r2 = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double axis = kDt * (std::fabs(ep.var(kVx + d)[i]) + (kSubsteps - 1));
+    r2 += axis * axis;
+  }
+  const float r = static_cast<float>(1.001 * std::sqrt(r2) + 1e-4);
+  return std::isfinite(r) ? r : std::numeric_limits<float>::infinity();
+}
+
 void DroneEnv::step(Episode& ep, const float* a) const {
   const int N = ep.n_agents;
   for (int i = 0; i < N; ++i) {

@@ -30,6 +30,9 @@ class DroneEnv : public SwarmEnv {
                   float* cost) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,
                       float* pos) const override;
+  // the first substep moves by 0.01 |v| per axis, the other nine by at most 0.01 (v is clipped
+  // to +-1), with room for the roundings
+  float step_reach(const Episode& ep, int agent) const override;
   void step(Episode& ep, const float* actions) const override;
   void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
              EnvScratch& scratch) const override;

@@ -7,8 +7,10 @@
 #include <iterator>
 #include <string>
 
+#include "core/rng.h"
 #include "core/scenario.h"
 #include "envs/car.h"
+#include "envs/drone.h"
 #include "envs/dubins.h"
 #include "envs/swarm_scene.h"
 #include "test_util.h"
@@ -238,6 +240,94 @@ TEST(Policy, EstimatedPreferenceCostsChooseWhatExactCostsChoose) {
   }
   EXPECT_EQ(compared, 2 * 3 * 40 * 24 * 6);
   EXPECT_GT(estimated, 2 * 3 * 40 * 24 / 2) << "most agents' costs are estimated";
+}
+
+namespace {
+
+// the drone with no step reach (the potential field computes every next position), and one
+// that counts the agents whose next positions it computes
+class UnreachedDrone : public DroneEnv {
+ public:
+  float step_reach(const Episode&, int) const override {
+    return std::numeric_limits<float>::infinity();
+  }
+};
+
+class CountingDrone : public DroneEnv {
+ public:
+  mutable int calls = 0;
+  void next_positions(const Episode& ep, int agent, const float* a, int n,
+                      float* pos) const override {
+    ++calls;
+    DroneEnv::next_positions(ep, agent, a, n, pos);
+  }
+};
+
+}  // namespace
+
+// No candidate's next position moves farther than the drone's step reach, from any velocity.
+TEST(Policy, DroneNextPositionsStayWithinTheStepReach) {
+  DroneEnv drone;
+  Stream rng(5, 0, 0, 0, StreamPurpose::kScene);
+  Episode ep = DroneEnv::make_episode(std::vector<std::vector<float>>(9, {0.0f}), {}, {}, 32.0f,
+                                      drone.spec().radius);
+  std::vector<float> a(4 * 64), pos(3 * 64);
+  double closest = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    for (int v = 0; v < 9; ++v) ep.var(v)[0] = rng.uniform(-1.6f, 1.6f);
+    for (int d = 0; d < 3; ++d) ep.var(d)[0] = rng.uniform(0.0f, 32.0f);
+    for (float& x : a) x = rng.uniform(-1.2f, 1.2f);
+    const float reach = drone.step_reach(ep, 0);
+    drone.next_positions(ep, 0, a.data(), 64, pos.data());
+    for (int j = 0; j < 64; ++j) {
+      double d2 = 0;
+      for (int d = 0; d < 3; ++d) d2 += std::pow(pos[3 * j + d] - ep.var(d)[0], 2);
+      ASSERT_LE(std::sqrt(d2), reach) << trial;
+      closest = std::max(closest, std::sqrt(d2) / reach);
+    }
+  }
+  EXPECT_GT(closest, 0.7) << "the reach is a tight bound";
+}
+
+// The potential field skips the next positions of drones with no neighbour in reach of its
+// radius and still chooses what computing them all chooses.
+TEST(Policy, PotentialFieldSkipsOnlyDronesWhoseFieldIsZero) {
+  CountingDrone drone;
+  UnreachedDrone reference;
+  int compared = 0;
+  for (int k = 0; k < 3; ++k) {
+    SceneParams p{"custom", 32, 8, 1.5, false, -1, 1, 3};
+    auto ep = drone.make_scene(p, 60 + k);
+    ASSERT_TRUE(ep.ok()) << ep.error().message;
+    Stream rng(61, k, 0, 0, StreamPurpose::kScene);
+    for (int i = 0; i < ep->n_agents; ++i)
+      for (int d = 0; d < 3; ++d) ep->var(DroneEnv::kVx + d)[i] = rng.uniform(-1.0f, 1.0f);
+    for (int step = 0; step < 30; ++step) {
+      SwarmGraph g;
+      EnvScratch es;
+      drone.build_graph(*ep, g, es);
+      PolicyConfig cfg;
+      cfg.method = Method::kPotentialField;
+      cfg.candidates = 300;
+      PolicyScratch s1, s2;
+      std::vector<float> a1(4 * ep->n_agents), a2(4 * ep->n_agents);
+      std::vector<ActionChoice> c1(ep->n_agents), c2(ep->n_agents);
+      select_actions(drone, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(),
+                     c1.data());
+      select_actions(reference, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s2, a2.data(),
+                     c2.data());
+      for (int i = 0; i < ep->n_agents; ++i) {
+        ASSERT_EQ(c1[i].candidate, c2[i].candidate)
+            << "scene " << k << " step " << step << " agent " << i;
+        ++compared;
+      }
+      drone.step(*ep, a1.data());
+    }
+  }
+  EXPECT_EQ(compared, 3 * 30 * 32);
+  // some drones were skipped, and some were not
+  EXPECT_GT(drone.calls, compared / 10);
+  EXPECT_LT(drone.calls, compared * 9 / 10);
 }
 
 // the list that help and errors print names every method, in kMethods' order
