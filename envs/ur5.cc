@@ -189,15 +189,24 @@ Episode Ur5Env::make_episode(const std::vector<int>& slots, const std::vector<fl
 Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) const {
   auto desc = robot();
   if (!desc) return desc.error();
+  // the settings and their arm counts are checked in one place
+  if (auto checked = ur5::setting_params(p.setting, p.agents); !checked)
+    return checked.error();
+  else if (checked->agents != p.agents)  // 0 asks setting_params for the default
+    return Error{"the ur5 setting " + p.setting + " has 1 to 4 arms, got " +
+                 std::to_string(p.agents)};
   Stream rng(case_seed, 0, 0, 0, StreamPurpose::kScene);
+  // the bases in a random order
+  auto shuffled_bases = [&rng] {
+    std::vector<int> all = {0, 1, 2, 3};
+    for (int i = 0; i < ur5::kArms; ++i) std::swap(all[i], all[i + rng.below(ur5::kArms - i)]);
+    return all;
+  };
   std::vector<int> slots;
   std::vector<float> q, g;
   if (p.setting == "ur5") {
-    if (p.agents < 1 || p.agents > ur5::kArms)
-      return Error{"the ur5 setting has 1 to 4 arms, got " + std::to_string(p.agents)};
     std::vector<int> all = {0, 1, 2, 3};
-    if (p.agents < ur5::kArms)  // a random subset, kept in arm order
-      for (int i = 0; i < ur5::kArms; ++i) std::swap(all[i], all[i + rng.below(ur5::kArms - i)]);
+    if (p.agents < ur5::kArms) all = shuffled_bases();  // a random subset, kept in arm order
     slots.assign(all.begin(), all.begin() + p.agents);
     std::sort(slots.begin(), slots.end());
     for (int s : slots)
@@ -209,19 +218,12 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
   }
   const bool parked_setting = p.setting == "train-parked";
   const int n = p.agents;
-  if ((p.setting != "train" && !parked_setting) || n < 2 || n > ur5::kArms ||
-      (parked_setting && n != 2))
-    return Error{
-        "the ur5 env has the settings ur5 (1 to 4 arms), train (2 to 4 arms) and "
-        "train-parked (2 arms), got '" +
-        p.setting + "' with " + std::to_string(n)};
   if (n == 2) {  // one of the 12 ordered pairs of bases
     const int pair = static_cast<int>(rng.below(12));
     const int a = pair / 3, b = (a + 1 + pair % 3) % ur5::kArms;
     slots = {a, b};
   } else {  // a random ordered subset of the bases
-    std::vector<int> all = {0, 1, 2, 3};
-    for (int i = 0; i < ur5::kArms; ++i) std::swap(all[i], all[i + rng.below(ur5::kArms - i)]);
+    const std::vector<int> all = shuffled_bases();
     slots.assign(all.begin(), all.begin() + n);
   }
   // then collision-free starts and goals
