@@ -196,10 +196,12 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   SwarmGraph g;
   EnvScratch es;
   ScoreScratch score_scratch;
-  EpisodeTally tally(N);
+  // the setting's task moves the goals (the chasing game's targets) as in the engine
+  std::unique_ptr<TaskEpisode> task = task_of_setting(cfg.scene.setting).start(ep);
+  task->place_goals(ep);
   env.check(ep, danger.data(), at_goal.data(), es);
   if (cfg.recovery) env.penetration(ep, depth.data(), es);
-  bool done = tally.observe(danger.data(), at_goal.data());
+  bool done = task->observe(ep, 0, danger.data(), at_goal.data());
   st = RolloutStats{};
   st.agents = N;
   const float tau = m.threshold;
@@ -222,8 +224,9 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
       st.feasible += admissible.empty() ? 0 : 1;
     }
     env.step(ep, actions.data());
+    task->place_goals(ep);
     env.check(ep, danger.data(), at_goal.data(), es);
-    done = tally.observe(danger.data(), at_goal.data());
+    done = task->observe(ep, t + 1, danger.data(), at_goal.data());
     // label of each transition: the next state is in danger (unless a recovery)
     if (cfg.recovery) env.penetration(ep, depth_next.data(), es);
     for (int i = 0; i < N; ++i) {
@@ -237,7 +240,7 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
     st.transitions += static_cast<int64_t>(tr.danger.size());
     if (std::find(tr.danger.begin(), tr.danger.end(), 1) != tr.danger.end()) st.relabelled += relabel(tr);
   }
-  st.successes = tally.finish().successes;
+  st.successes = task->finish(st.steps).successes;
   return traj;
 }
 

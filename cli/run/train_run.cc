@@ -18,6 +18,7 @@
 #include "core/memory.h"
 #include "core/output_file.h"
 #include "core/scenario.h"
+#include "core/task.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 
@@ -227,6 +228,9 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return Error{f + ": key 'method': " + st.error().message};
   if (cfg.method != Method::kCam && cfg.recovery)
     return Error{f + ": key 'recovery': recovery labels are a CAM training option"};
+  if (cfg.method != Method::kCam && o.setting && task_of_setting(*o.setting).goals_are_agents())
+    return Error{f +
+                 ": key 'setting': the chasing game's moving targets are a CAM training option"};
   auto tp = env.setting_params(o.setting.value_or("train"), o.agents.value_or(-1), -1);
   if (!tp)
     return Error{f + ": key '" + (o.agents ? "agents" : "setting") + "': " + tp.error().message};

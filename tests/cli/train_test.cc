@@ -51,6 +51,8 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
              "key 'agents': the ur5 training setting has 2 to 4 arms, got 5"},
         Case{"agents: 10\n", "key 'agents': a 3x3 map has 9 cells, too few for 10"},
         Case{"agents: 0\n", "key 'agents': expected a positive integer, got 0"},
+        Case{"method: ddpg\nsetting: chase\n",
+             "key 'setting': the chasing game's moving targets are a CAM training option"},
         Case{"env: ur5\nsetting: mixed\n",
              "key 'setting': unknown setting 'mixed' for the ur5 env"}}) {
     std::ofstream(dir + "/bad.yaml") << (c.extra.rfind("env:", 0) == 0 ? "" : "env: car\n") << c.extra;

@@ -71,6 +71,42 @@ TEST(Train, RolloutLabelsAreTheNextStatesDangerAndRelabellingOnlyAddsDanger) {
   EXPECT_LT(danger, transitions);
 }
 
+TEST(Train, ChaseRolloutsChaseTheMovingTargetsAsTheEngineDoes) {
+  // without exploration a rollout picks what cam-nodecomp picks: in the chase setting its
+  // episodes are the engine's chases (targets moved before and after every step), not
+  // navigation to the scene's initial goals
+  CarEnv car;
+  TrainConfig cfg = tiny_config(1);
+  cfg.scene = *setting_params(car.spec(), "chase", 3, -1);
+  cfg.explore = 0.0;
+  const CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
+  EvalConfig ec;
+  ec.scene = cfg.scene;
+  ec.policy.method = Method::kCamNoDecomp;
+  ec.policy.candidates = cfg.candidates;
+  ec.max_steps = cfg.max_steps;
+  ec.threads = 1;
+  int differs_from_navigation = 0;
+  for (int e = 0; e < 6; ++e) {
+    RolloutStats st;
+    rollout(car, m, cfg, e, st);
+    const uint64_t case_seed =
+        Stream(cfg.seed, static_cast<uint64_t>(e), 0, 0, StreamPurpose::kScene).next();
+    auto scene = car.make_scene(cfg.scene, case_seed);
+    ASSERT_TRUE(scene);
+    ec.task = &task_of_setting("chase");
+    const EpisodeResult chase = run_episode(car, &m, ec, *scene, case_seed);
+    EXPECT_EQ(st.steps + 1, chase.metrics.states) << e;
+    EXPECT_EQ(st.danger, chase.metrics.collisions) << e;
+    EXPECT_EQ(st.successes, chase.metrics.successes) << e;
+    ec.task = &navigation_task();
+    const EpisodeResult nav = run_episode(car, &m, ec, *scene, case_seed);
+    differs_from_navigation += nav.metrics.states != chase.metrics.states ||
+                               nav.metrics.collisions != chase.metrics.collisions;
+  }
+  EXPECT_GT(differs_from_navigation, 0);
+}
+
 TEST(Train, RecoveryLabelsFreeSomeDangerStepsAndChangeNothingElse) {
   DubinsEnv env;
   TrainConfig cfg = tiny_config(1);
