@@ -58,8 +58,9 @@ struct TrainOptions {
   std::optional<uint64_t> seed;
   std::optional<int> episodes, agents, hidden, layers, max_steps, candidates, update_every, updates,
       batch, buffer, threads, validate_every, validation_scenes, validation_free_scenes,
-      validation_agents, validation_max_steps, plateau_patience, alternate, warmup;
-  std::optional<std::string> setting, validation_setting, method, select, urdf, package_path;
+      validation_agents, validation_max_steps, plateau_patience, alternate, warmup, mix_every;
+  std::optional<std::string> setting, mix_setting, validation_setting, method, select, urdf,
+      package_path;
   std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
       lambda, threshold, plateau_factor, min_lr, noise;
@@ -75,6 +76,12 @@ struct TrainOptions {
       o.setting...);
     f("agents", "agents of the training scenes (default: the setting's; ur5 2 to 4 arms)",
       o.agents...);
+    f("mix_setting",
+      "cam: a second setting (e.g. chase) of every mix_every-th training scene, with the same "
+      "agents",
+      o.mix_setting...);
+    f("mix_every", "cam: every how many training scenes come from mix_setting (default 2)",
+      o.mix_every...);
     f("hidden", "hidden width H", o.hidden...);
     f("layers", "message-passing layers K", o.layers...);
     f("max_steps", "steps per training episode", o.max_steps...);

@@ -104,6 +104,11 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   // so did obstacle-free validation scenes
   if (c.validation_free_scenes > 0)
     f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));
+  // and scenes of a second setting
+  if (c.mix_every > 0) {
+    f.emplace_back("mix_scene", scene_text(c.mix_scene));
+    f.emplace_back("mix_every", std::to_string(c.mix_every));
+  }
   return f;
 }
 
@@ -179,12 +184,18 @@ int choose_candidate(const float* phi, const float* cost, int nc, float tau, dou
                 : static_cast<int>(std::max_element(phi, phi + nc) - phi);
 }
 
+const SceneParams& training_scene(const TrainConfig& cfg, int episode) {
+  return cfg.mix_every > 0 && episode % cfg.mix_every == cfg.mix_every - 1 ? cfg.mix_scene
+                                                                           : cfg.scene;
+}
+
 std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const TrainConfig& cfg,
                                      int episode, RolloutStats& st) {
   const EnvSpec& spec = env.spec();
   const int A = spec.action_dim, E = spec.edge_dim, nc = cfg.candidates;
   const uint64_t case_seed = Stream(cfg.seed, static_cast<uint64_t>(episode), 0, 0, StreamPurpose::kScene).next();
-  auto scene = env.make_scene(cfg.scene, case_seed);
+  const SceneParams& sp = training_scene(cfg, episode);
+  auto scene = env.make_scene(sp, case_seed);
   if (!scene) return {};
   Episode& ep = *scene;
   const int N = ep.n_agents;
@@ -197,7 +208,7 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   EnvScratch es;
   ScoreScratch score_scratch;
   // the setting's task moves the goals (the chasing game's targets) as in the engine
-  std::unique_ptr<TaskEpisode> task = task_of_setting(cfg.scene.setting).start(ep);
+  std::unique_ptr<TaskEpisode> task = task_of_setting(sp.setting).start(ep);
   task->place_goals(ep);
   env.check(ep, danger.data(), at_goal.data(), es);
   if (cfg.recovery) env.penetration(ep, depth.data(), es);

@@ -30,6 +30,10 @@ struct TrainConfig {
   std::string env = "car";
   Method method = Method::kCam;  // what is trained: a CAM, or a learned baseline (ddpg, macbf)
   SceneParams scene;          // the training distribution (the cli fills it from the env)
+  // CAM: with mix_every = k > 0, every k-th training scene (episodes k-1, 2k-1, ...) is drawn
+  // from mix_scene instead (another setting, say the chasing game)
+  SceneParams mix_scene;
+  int mix_every = 0;
   int hidden = 128, layers = 3;
   uint64_t seed = 0;
   int episodes = 2000;        // training episodes in all
@@ -122,6 +126,9 @@ struct TrainLogRow {
 // random one, else the argmax of phi. `admissible` is filled with the admissible indices.
 int choose_candidate(const float* phi, const float* cost, int nc, float tau, double explore,
                      Stream& rng, std::vector<int>& admissible);
+
+// the distribution of a training episode's scene
+const SceneParams& training_scene(const TrainConfig& cfg, int episode);
 
 // Rolls out one training episode with the given model (full graphs, exploration) and returns
 // every agent's trajectory, labelled and relabelled. Pure function of (model, config, episode).

@@ -60,6 +60,7 @@ void each_train_key(TrainConfig& c, F&& f) {
   f("validation_free_scenes", c.validation_free_scenes, 0, 100000, false,
     "an integer in [0, 100000]");
   f("validation_max_steps", c.validation_max_steps, 0, kInf, true, "a positive integer");
+  f("mix_every", c.mix_every, 0, kInf, true, "a positive integer");
   f("plateau_patience", c.plateau_patience, 0, kInf, false, "a non-negative integer");
   f("plateau_factor", c.plateau_factor, 0, 1, true, "a number in (0, 1]");
   f("min_lr", c.min_lr, 0, kInf, false, "a non-negative number");
@@ -194,11 +195,12 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     if (cfg.method != Method::kCam)
       return Error{f + ": key 'method': the single-agent world " + cfg.env +
                    " trains MLP CAMs only"};
-    if (o.setting || o.agents || o.validation_setting || o.validation_agents ||
+    if (o.setting || o.agents || o.mix_setting || o.validation_setting || o.validation_agents ||
         cfg.validation_free_scenes > 0)
       return Error{f + ": key '" +
                    (o.setting              ? "setting"
                     : o.agents             ? "agents"
+                    : o.mix_setting        ? "mix_setting"
                     : o.validation_setting ? "validation_setting"
                     : o.validation_agents  ? "validation_agents"
                                            : "validation_free_scenes") +
@@ -237,6 +239,17 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (auto st = validate_scene_params(*tp); !st)
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
+  if (o.mix_every && !o.mix_setting) return Error{f + ": key 'mix_every' needs key 'mix_setting'"};
+  if (o.mix_setting) {
+    if (cfg.method != Method::kCam)
+      return Error{f + ": key 'mix_setting': a second training setting is a CAM training option"};
+    auto mp = env.setting_params(*o.mix_setting, o.agents.value_or(tp->agents), -1);
+    if (!mp) return Error{f + ": key 'mix_setting': " + mp.error().message};
+    if (auto st = validate_scene_params(*mp); !st)
+      return Error{f + ": key 'mix_setting': " + st.error().message};
+    cfg.mix_scene = *mp;
+    if (!o.mix_every) cfg.mix_every = 2;
+  }
   if (cfg.recovery && !env.spec().measures_penetration) {
     std::string which;
     for (const std::string& n : env_names())

@@ -53,6 +53,11 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
         Case{"agents: 0\n", "key 'agents': expected a positive integer, got 0"},
         Case{"method: ddpg\nsetting: chase\n",
              "key 'setting': the chasing game's moving targets are a CAM training option"},
+        Case{"mix_every: 2\n", "key 'mix_every' needs key 'mix_setting'"},
+        Case{"mix_setting: chase\nmix_every: 0\n", "key 'mix_every': expected a positive integer"},
+        Case{"mix_setting: chaos\n", "key 'mix_setting': unknown setting 'chaos'"},
+        Case{"method: macbf\nmix_setting: chase\n",
+             "key 'mix_setting': a second training setting is a CAM training option"},
         Case{"env: ur5\nsetting: mixed\n",
              "key 'setting': unknown setting 'mixed' for the ur5 env"}}) {
     std::ofstream(dir + "/bad.yaml") << (c.extra.rfind("env:", 0) == 0 ? "" : "env: car\n") << c.extra;

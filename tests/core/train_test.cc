@@ -107,6 +107,30 @@ TEST(Train, ChaseRolloutsChaseTheMovingTargetsAsTheEngineDoes) {
   EXPECT_GT(differs_from_navigation, 0);
 }
 
+TEST(Train, EveryMixEveryThTrainingSceneComesFromTheMixSetting) {
+  CarEnv car;
+  TrainConfig mixed = tiny_config(1), plain = tiny_config(1), chase = tiny_config(1);
+  chase.scene = *setting_params(car.spec(), "chase", 3, -1);
+  mixed.mix_scene = chase.scene;
+  mixed.mix_every = 3;
+  const CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
+  for (int e = 0; e < 6; ++e) {
+    RolloutStats sm, so;
+    auto got = rollout(car, m, mixed, e, sm);
+    auto want = rollout(car, m, e % 3 == 2 ? chase : plain, e, so);
+    EXPECT_EQ(&training_scene(mixed, e), e % 3 == 2 ? &mixed.mix_scene : &mixed.scene);
+    ASSERT_EQ(sm.steps, so.steps) << e;
+    ASSERT_EQ(sm.danger, so.danger) << e;
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t i = 0; i < got.size(); ++i) {
+      ASSERT_EQ(got[i].samples.size(), want[i].samples.size());
+      for (size_t t = 0; t < got[i].samples.size(); ++t)
+        ASSERT_EQ(got[i].samples[t].feature, want[i].samples[t].feature)
+            << e << " " << i << " " << t;
+    }
+  }
+}
+
 TEST(Train, RecoveryLabelsFreeSomeDangerStepsAndChangeNothingElse) {
   DubinsEnv env;
   TrainConfig cfg = tiny_config(1);
