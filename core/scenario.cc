@@ -156,7 +156,7 @@ void resolve_paths(const std::string& path, std::initializer_list<std::optional<
 
 Result<TrainOptions> read_train_config(const std::string& path) {
   auto r = read_options<TrainOptions>(path, "training config");
-  if (r) resolve_paths(path, {&r->urdf});
+  if (r) resolve_paths(path, {&r->urdf, &r->init});
   return r;
 }
 

@@ -59,7 +59,7 @@ struct TrainOptions {
   std::optional<int> episodes, agents, hidden, layers, max_steps, candidates, update_every, updates,
       batch, buffer, threads, validate_every, validation_scenes, validation_free_scenes,
       validation_agents, validation_max_steps, plateau_patience, alternate, warmup, mix_every;
-  std::optional<std::string> setting, mix_setting, validation_setting, method, select, urdf,
+  std::optional<std::string> setting, mix_setting, init, validation_setting, method, select, urdf,
       package_path;
   std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
@@ -82,6 +82,10 @@ struct TrainOptions {
       o.mix_setting...);
     f("mix_every", "cam: every how many training scenes come from mix_setting (default 2)",
       o.mix_every...);
+    f("init",
+      "cam: start from this CAM's weights (a model file of the same env and sizes) instead of "
+      "random ones; relative to the config file",
+      o.init...);
     f("hidden", "hidden width H", o.hidden...);
     f("layers", "message-passing layers K", o.layers...);
     f("max_steps", "steps per training episode", o.max_steps...);

@@ -104,6 +104,8 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   // so did obstacle-free validation scenes
   if (c.validation_free_scenes > 0)
     f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));
+  // and initial weights from a file
+  if (c.init) f.emplace_back("init", c.init_file);
   // and scenes of a second setting
   if (c.mix_every > 0) {
     f.emplace_back("mix_scene", scene_text(c.mix_scene));
@@ -255,11 +257,26 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   return traj;
 }
 
+namespace {
+
+// the config's initial weights (its metadata dropped, threshold 0 as the rollouts use them), or
+// random ones from the seed
+CamModel initial_model(const Env& env, const TrainConfig& cfg) {
+  if (!cfg.init)
+    return make_random_cam_model(cfg.hidden, cfg.layers, env.spec().edge_dim, env.spec().action_dim,
+                                 cfg.seed, env.spec().name, 0.0f);
+  CamModel m = *cfg.init;
+  m.metadata.clear();
+  m.threshold = 0.0f;
+  return m;
+}
+
+}  // namespace
+
 Trainer::Trainer(const Env& env, const TrainConfig& cfg)
     : env_(env),
       cfg_(cfg),
-      model_(make_random_cam_model(cfg.hidden, cfg.layers, env.spec().edge_dim, env.spec().action_dim,
-                                   cfg.seed, env.spec().name, 0.0f)),
+      model_(initial_model(env, cfg)),
       params_(params_of(model_)),
       adam_(params_, cfg.lr, cfg.weight_decay),
       free_(cfg.buffer),

@@ -34,6 +34,9 @@ struct TrainConfig {
   // from mix_scene instead (another setting, say the chasing game)
   SceneParams mix_scene;
   int mix_every = 0;
+  // CAM: the initial weights (null: random ones from the seed) and the file they came from
+  std::shared_ptr<const CamModel> init;
+  std::string init_file;
   int hidden = 128, layers = 3;
   uint64_t seed = 0;
   int episodes = 2000;        // training episodes in all

@@ -206,6 +206,9 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
                                            : "validation_free_scenes") +
                    "': the single-agent world " + cfg.env +
                    " validates on its evaluation starts (there are no settings)"};
+    if (o.init)
+      return Error{f + ": key 'init': the single-agent world " + cfg.env +
+                   " trains its MLP CAMs from random weights"};
     if (o.urdf || o.package_path)
       return Error{f + ": key '" + (o.urdf ? "urdf" : "package_path") + "': the single-agent world " +
                    cfg.env + " has no robot description"};
@@ -239,6 +242,21 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (auto st = validate_scene_params(*tp); !st)
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
+  if (o.init) {
+    if (cfg.method != Method::kCam)
+      return Error{f + ": key 'init': initial weights from a file are a CAM training option"};
+    auto m = load_cam_model(*o.init);
+    if (!m) return Error{f + ": key 'init': " + m.error().message};
+    const EnvSpec& es = env.spec();
+    if (m->env != es.name || m->hidden != cfg.hidden || m->layers != cfg.layers ||
+        m->edge_dim != es.edge_dim || m->action_dim != es.action_dim)
+      return Error{f + ": key 'init': " + *o.init + " is a CAM of env " + m->env + ", hidden " +
+                   std::to_string(m->hidden) + ", layers " + std::to_string(m->layers) +
+                   "; this run trains env " + cfg.env + ", hidden " + std::to_string(cfg.hidden) +
+                   ", layers " + std::to_string(cfg.layers)};
+    cfg.init = std::make_shared<const CamModel>(std::move(*m));
+    cfg.init_file = *o.init;
+  }
   if (o.mix_every && !o.mix_setting) return Error{f + ": key 'mix_every' needs key 'mix_setting'"};
   if (o.mix_setting) {
     if (cfg.method != Method::kCam)

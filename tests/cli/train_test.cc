@@ -53,6 +53,13 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
         Case{"agents: 0\n", "key 'agents': expected a positive integer, got 0"},
         Case{"method: ddpg\nsetting: chase\n",
              "key 'setting': the chasing game's moving targets are a CAM training option"},
+        Case{"init: /nonexistent/car.safetensors\n", "key 'init': "},
+        Case{"init: " + std::string(CAMX_SOURCE_DIR) + "/scenarios/models/drone.safetensors\n",
+             "key 'init': " + std::string(CAMX_SOURCE_DIR) +
+                 "/scenarios/models/drone.safetensors is a CAM of env drone, hidden 128, layers 3; "
+                 "this run trains env car, hidden 128"},
+        Case{"method: ddpg\ninit: x.safetensors\n",
+             "key 'init': initial weights from a file are a CAM training option"},
         Case{"mix_every: 2\n", "key 'mix_every' needs key 'mix_setting'"},
         Case{"mix_setting: chase\nmix_every: 0\n", "key 'mix_every': expected a positive integer"},
         Case{"mix_setting: chaos\n", "key 'mix_setting': unknown setting 'chaos'"},

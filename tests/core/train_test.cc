@@ -131,6 +131,21 @@ TEST(Train, EveryMixEveryThTrainingSceneComesFromTheMixSetting) {
   }
 }
 
+TEST(Train, AnInitModelGivesTheFirstWeightsAndNothingElseOfIt) {
+  CarEnv car;
+  TrainConfig cfg = tiny_config(1);
+  CamModel m = make_random_cam_model(16, 3, 9, 1, 99, "car", 0.3f);
+  m.metadata["validation_episode"] = "7";
+  cfg.init = std::make_shared<const CamModel>(m);
+  Trainer from_init(car, cfg);
+  EXPECT_EQ(weights(from_init.model()), weights(m));
+  EXPECT_EQ(from_init.model().threshold, 0.0f);  // the rollouts' threshold, not the file's
+  EXPECT_TRUE(from_init.model().metadata.empty());
+  cfg.init = nullptr;
+  Trainer random(car, cfg);
+  EXPECT_NE(weights(random.model()), weights(m));
+}
+
 TEST(Train, RecoveryLabelsFreeSomeDangerStepsAndChangeNothingElse) {
   DubinsEnv env;
   TrainConfig cfg = tiny_config(1);
