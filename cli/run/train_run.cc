@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 #include <type_traits>
 
 #include "cli/run/output.h"
@@ -231,11 +232,16 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   const Env& env = *plan.env;
   if (auto st = method_applies(cfg.method, env.spec()); !st)
     return Error{f + ": key 'method': " + st.error().message};
-  if (cfg.method != Method::kCam && cfg.recovery)
-    return Error{f + ": key 'recovery': recovery labels are a CAM training option"};
-  if (cfg.method != Method::kCam && o.setting && task_of_setting(*o.setting).goals_are_agents())
-    return Error{f +
-                 ": key 'setting': the chasing game's moving targets are a CAM training option"};
+  // keys of CAM training only: the key, whether it is given, what it gives
+  const std::tuple<const char*, bool, const char*> cam_only[] = {
+      {"recovery", cfg.recovery, "recovery labels are"},
+      {"setting", o.setting && task_of_setting(*o.setting).goals_are_agents(),
+       "the chasing game's moving targets are"},
+      {"init", o.init.has_value(), "initial weights from a file are"},
+      {"mix_setting", o.mix_setting.has_value(), "a second training setting is"}};
+  if (cfg.method != Method::kCam)
+    for (const auto& [key, given, what] : cam_only)
+      if (given) return Error{f + ": key '" + key + "': " + what + " a CAM training option"};
   auto tp = env.setting_params(o.setting.value_or("train"), o.agents.value_or(-1), -1);
   if (!tp)
     return Error{f + ": key '" + (o.agents ? "agents" : "setting") + "': " + tp.error().message};
@@ -243,8 +249,6 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
   if (o.init) {
-    if (cfg.method != Method::kCam)
-      return Error{f + ": key 'init': initial weights from a file are a CAM training option"};
     auto m = load_cam_model(*o.init);
     if (!m) return Error{f + ": key 'init': " + m.error().message};
     const EnvSpec& es = env.spec();
@@ -259,8 +263,6 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   }
   if (o.mix_every && !o.mix_setting) return Error{f + ": key 'mix_every' needs key 'mix_setting'"};
   if (o.mix_setting) {
-    if (cfg.method != Method::kCam)
-      return Error{f + ": key 'mix_setting': a second training setting is a CAM training option"};
     auto mp = env.setting_params(*o.mix_setting, o.agents.value_or(tp->agents), -1);
     if (!mp) return Error{f + ": key 'mix_setting': " + mp.error().message};
     if (auto st = validate_scene_params(*mp); !st)
