@@ -29,6 +29,7 @@ const std::vector<std::string> kTopKeys = {
     "seed", "max_steps", "candidates", "threads", "out",    "traces", "threshold"};
 const std::vector<std::string> kTraceKeys = {"cases", "agents", "video"};
 const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
+const std::vector<std::string> kModelKeys = {"path", "threshold"};
 
 class Reader {
  public:
@@ -181,7 +182,7 @@ Status read_models(const Reader& r, YAML::Node root, SweepSpec& s,
   if (root["model"]) {
     auto p = r.scalar<std::string>(root["model"], "model");
     if (!p) return p.error();
-    s.models.push_back({fs::path(*p).stem().string(), resolve(*p), nullptr, nullptr});
+    s.models.push_back({fs::path(*p).stem().string(), resolve(*p), std::nullopt, nullptr, nullptr});
     model_nodes.push_back(root["model"]);
   } else if (root["models"]) {
     if (!root["models"].IsMap() || root["models"].size() == 0) {
@@ -189,15 +190,39 @@ Status read_models(const Reader& r, YAML::Node root, SweepSpec& s,
     }
     for (const auto& kv : root["models"]) {
       auto name = r.scalar<std::string>(kv.first, "models");
-      auto p = r.scalar<std::string>(kv.second, "models." + (name ? *name : std::string("?")));
       if (!name) return name.error();
-      if (!p) return p.error();
+      const std::string key = "models." + *name;
       if (name->empty() || name->find_first_of(",\"\n") != std::string::npos) {
         return r.at(kv.first,
                     "key 'models': a model name must be non-empty without commas or quotes");
       }
-      s.models.push_back({*name, resolve(*p), nullptr, nullptr});
-      model_nodes.push_back(kv.second);
+      // `name: PATH`, or `name: {path: PATH, threshold: T}`
+      std::optional<double> threshold;
+      if (kv.second.IsMap()) {
+        if (auto st = check_unique_keys(r.path(), kv.second); !st) return st.error();
+        for (const auto& entry : kv.second)
+          if (Status st = r.unknown(entry.first, kModelKeys); !st) return st.error();
+        if (!kv.second["path"])
+          return r.at(kv.second, "key '" + key +
+                                     "': expected a model file, or a mapping with "
+                                     "'path' (and 'threshold')");
+        if (const YAML::Node t = kv.second["threshold"]) {
+          auto v = r.scalar<double>(t, key + ".threshold");
+          if (!v) return v.error();
+          if (!std::isfinite(*v))
+            return r.at(t, "key '" + key + ".threshold': expected a finite number");
+          if (auto kind = parse_method(*name); kind && is_baseline(*kind))
+            return r.at(t, "key '" + key + ".threshold': applies to CAM models; " + *name +
+                               " is a learned baseline");
+          threshold = *v;
+        }
+      }
+      // (a YAML::Node assigned to refers on to its node: one initialised once)
+      const YAML::Node path_node = kv.second.IsMap() ? kv.second["path"] : kv.second;
+      auto p = r.scalar<std::string>(path_node, kv.second.IsMap() ? key + ".path" : key);
+      if (!p) return p.error();
+      s.models.push_back({*name, resolve(*p), threshold, nullptr, nullptr});
+      model_nodes.push_back(path_node);
     }
   }
   return Ok{};
@@ -259,7 +284,8 @@ Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, 
     if (auto st = model_fits_env(*m, env.spec()); !st)
       return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path + ") " +
                                       st.error().message);
-    if (s.threshold) m->threshold = static_cast<float>(*s.threshold);
+    if (const auto t = s.models[i].threshold ? s.models[i].threshold : s.threshold)
+      m->threshold = static_cast<float>(*t);
     s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
   }
   return Ok{};

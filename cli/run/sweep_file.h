@@ -25,6 +25,9 @@ namespace camx::run {
 // `macbf:` in `models:`)
 struct SweepModel {
   std::string name, path;
+  // a CAM's admissibility threshold for this entry (`name: {path: P, threshold: T}`): over the
+  // sweep's `threshold` and the file's own
+  std::optional<double> threshold;
   std::shared_ptr<const CamModel> model;  // loaded and checked by read_sweep (check_models)
   std::shared_ptr<const BaselineModel> baseline;  // the same, for a baseline's name
   // the methods it serves: the CAM methods, or the baseline of its name

@@ -82,3 +82,60 @@ TEST(SweepFile, AKeyGivenTwiceAnywhereIsRefused) {
 }
 
 }  // namespace camx::run
+
+namespace camx::run {
+
+// `models: {name: {path: P, threshold: T}}`: one file at two admissibility thresholds, each its
+// own model name; the entry's threshold is over the sweep's, which is over the file's own
+TEST(SweepFile, AModelEntryCarriesItsOwnThreshold) {
+  const std::string dir = test::temp_dir("sweep-threshold");
+  const std::string model = CAMX_SOURCE_DIR "/scenarios/models/car.safetensors";
+  std::ofstream(dir + "/t.yaml") << "env: car\nsetting: mixed\nmethods: [cam, greedy]\n"
+                                    "threshold: 0.03\nmodels:\n  own: "
+                                 << model << "\n  strict: {path: " << model
+                                 << ", threshold: 0.07}\n";
+  auto spec = read_sweep(dir + "/t.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  ASSERT_EQ(spec->models.size(), 2u);
+  EXPECT_EQ(spec->models[0].model->threshold, 0.03f);
+  EXPECT_EQ(spec->models[1].model->threshold, 0.07f);
+  EXPECT_EQ(spec->runs.size(), 3u);  // cam twice, greedy once
+  std::ofstream(dir + "/u.yaml")
+      << "env: car\nsetting: mixed\nmethods: [cam]\nmodels:\n  a: {path: " << model << "}\n";
+  auto plain = read_sweep(dir + "/u.yaml");
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  EXPECT_EQ(plain->models[0].model->threshold, 0.02f);  // the file's own
+
+  struct Case {
+    std::string entry, needle;
+  };
+  for (const Case& c : {
+           Case{"{path: " + model + ", treshold: 0.1}", "t.yaml:5:" /* the key's position */},
+           Case{"{path: " + model + ", treshold: 0.1}",
+                "unknown key 'treshold' (did you mean 'threshold'?)"},
+           Case{"{threshold: 0.1}",
+                "key 'models.a': expected a model file, or a mapping with 'path'"},
+           Case{"{path: " + model + ", threshold: .nan}",
+                "key 'models.a.threshold': expected a finite number"},
+           Case{"{path: " + model + ", threshold: low}",
+                "key 'models.a.threshold': expected a number, got 'low'"},
+           Case{"{path: [a, b]}", "key 'models.a.path': expected a string"},
+           Case{"{path: x, path: y}", "is given twice"},
+       }) {
+    std::ofstream(dir + "/t.yaml")
+        << "env: car\nsetting: mixed\nmethods: [cam]\nmodels:\n  a: " << c.entry << "\n";
+    auto bad = read_sweep(dir + "/t.yaml");
+    ASSERT_FALSE(bad.ok()) << c.entry;
+    EXPECT_NE(bad.error().message.find(c.needle), std::string::npos) << bad.error().message;
+  }
+  std::ofstream(dir + "/b.yaml") << "env: car\nsetting: mixed\nmethods: [ddpg]\nmodels:\n  ddpg: "
+                                    "{path: " CAMX_SOURCE_DIR
+                                    "/scenarios/models/car_ddpg.safetensors, threshold: 0.1}\n";
+  auto baseline = read_sweep(dir + "/b.yaml");
+  ASSERT_FALSE(baseline.ok());
+  EXPECT_NE(baseline.error().message.find("applies to CAM models; ddpg is a learned baseline"),
+            std::string::npos)
+      << baseline.error().message;
+}
+
+}  // namespace camx::run
