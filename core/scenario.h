@@ -63,7 +63,7 @@ struct TrainOptions {
       package_path;
   std::optional<bool> recovery;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
-      lambda, threshold, plateau_factor, min_lr, noise;
+      lambda, threshold, plateau_factor, min_lr, noise, greedy_agents;
 
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
@@ -91,6 +91,10 @@ struct TrainOptions {
     f("max_steps", "steps per training episode", o.max_steps...);
     f("candidates", "candidate actions per agent and step", o.candidates...);
     f("explore", "probability of a random candidate", o.explore...);
+    f("greedy_agents",
+      "cam: probability that a training agent ignores phi for its episode and always takes its "
+      "goal-preferred candidate (default 0)",
+      o.greedy_agents...);
     f("update_every", "episodes between rounds of updates", o.update_every...);
     f("updates", "updates per round", o.updates...);
     f("batch", "graphs per set and update", o.batch...);

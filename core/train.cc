@@ -106,6 +106,8 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
     f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));
   // and initial weights from a file
   if (c.init) f.emplace_back("init", c.init_file);
+  // and agents that ignore phi
+  if (c.greedy_agents > 0) f.emplace_back("greedy_agents", exact_text(c.greedy_agents));
   // and scenes of a second setting
   if (c.mix_every > 0) {
     f.emplace_back("mix_scene", scene_text(c.mix_scene));
@@ -218,6 +220,12 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   st = RolloutStats{};
   st.agents = N;
   const float tau = m.threshold;
+  // the agents that ignore phi this episode (a stream of their own: the others' draws unchanged)
+  std::vector<uint8_t> greedy(N, 0);
+  if (cfg.greedy_agents > 0)
+    for (int i = 0; i < N; ++i)
+      greedy[i] =
+          Stream(case_seed, 1, i, 0, StreamPurpose::kExplore).uniform_double() < cfg.greedy_agents;
   for (int t = 0; t < cfg.max_steps && !done; ++t) {
     env.build_graph(ep, g, es);
     for (int i = 0; i < N; ++i) {
@@ -226,7 +234,9 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
       env.preference(ep, i, cand.data(), nc, cost.data());
       score_all(m, g.feature.data() + static_cast<size_t>(off) * E, g.type.data() + off, n, cand.data(), nc, score_scratch, phi);
       Stream rng(case_seed, 0, i, t, StreamPurpose::kExplore);
-      const int pick = choose_candidate(phi.data(), cost.data(), nc, tau, cfg.explore, rng, admissible);
+      int pick = choose_candidate(phi.data(), cost.data(), nc, tau, cfg.explore, rng, admissible);
+      if (greedy[i])
+        pick = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
       std::memcpy(actions.data() + static_cast<size_t>(i) * A, cand.data() + static_cast<size_t>(pick) * A, sizeof(float) * A);
       GraphSample s;
       s.feature.assign(g.feature.begin() + static_cast<size_t>(off) * E, g.feature.begin() + static_cast<size_t>(off + n) * E);

@@ -43,6 +43,10 @@ struct TrainConfig {
   int max_steps = 256;        // per episode
   int candidates = 2000;
   double explore = 0.1;       // probability of a random admissible (or any) candidate
+  // CAM: probability that an agent of a training scene ignores phi for the whole episode and
+  // always takes its goal-preferred candidate (its transitions are labelled and learned as the
+  // others'), so that the CAM does not learn to count on its neighbours giving way
+  double greedy_agents = 0;
   int update_every = 10;      // episodes between rounds of updates
   int updates = 20;           // updates per round
   int batch = 256;            // graphs per set and update

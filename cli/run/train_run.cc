@@ -42,6 +42,7 @@ void each_train_key(TrainConfig& c, F&& f) {
   f("max_steps", c.max_steps, 0, kInf, true, "a positive integer");
   f("candidates", c.candidates, 1, 1000000, false, "an integer in [1, 1000000]");
   f("explore", c.explore, 0, 1, false, "a probability in [0, 1]");
+  f("greedy_agents", c.greedy_agents, 0, 1, false, "a probability in [0, 1]");
   f("update_every", c.update_every, 0, kInf, true, "a positive integer");
   f("updates", c.updates, 0, kInf, false, "a non-negative integer");
   f("batch", c.batch, 0, kInf, true, "a positive integer");
@@ -207,6 +208,9 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
                                            : "validation_free_scenes") +
                    "': the single-agent world " + cfg.env +
                    " validates on its evaluation starts (there are no settings)"};
+    if (o.greedy_agents)
+      return Error{f + ": key 'greedy_agents': the single-agent world " + cfg.env +
+                   " has no other agents"};
     if (o.init)
       return Error{f + ": key 'init': the single-agent world " + cfg.env +
                    " trains its MLP CAMs from random weights"};
@@ -238,7 +242,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
       {"setting", o.setting && task_of_setting(*o.setting).goals_are_agents(),
        "the chasing game's moving targets are"},
       {"init", o.init.has_value(), "initial weights from a file are"},
-      {"mix_setting", o.mix_setting.has_value(), "a second training setting is"}};
+      {"mix_setting", o.mix_setting.has_value(), "a second training setting is"},
+      {"greedy_agents", cfg.greedy_agents > 0, "agents that ignore phi are"}};
   if (cfg.method != Method::kCam)
     for (const auto& [key, given, what] : cam_only)
       if (given) return Error{f + ": key '" + key + "': " + what + " a CAM training option"};

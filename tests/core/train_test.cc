@@ -107,6 +107,68 @@ TEST(Train, ChaseRolloutsChaseTheMovingTargetsAsTheEngineDoes) {
   EXPECT_GT(differs_from_navigation, 0);
 }
 
+TEST(Train, GreedyAgentsTakeTheirGoalPreferredCandidateWhateverPhiSays) {
+  // greedy_agents = 1: every agent ignores phi, so a rollout is the engine's greedy episode;
+  // a fraction p of the agents ignores it, drawn per agent and episode
+  CarEnv car;
+  TrainConfig cfg = tiny_config(1);
+  cfg.explore = 0.0;
+  cfg.greedy_agents = 1.0;
+  // no candidate is admissible at this threshold: a CAM agent takes the argmax of phi, never
+  // (but by chance) its goal-preferred candidate
+  CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
+  m.threshold = 1e9f;
+  EvalConfig ec;
+  ec.scene = cfg.scene;
+  ec.policy.method = Method::kGreedy;
+  ec.policy.candidates = cfg.candidates;
+  ec.max_steps = cfg.max_steps;
+  ec.threads = 1;
+  ec.task = &navigation_task();
+  int differs_from_cam = 0;
+  for (int e = 0; e < 6; ++e) {
+    RolloutStats st, cam;
+    rollout(car, m, cfg, e, st);
+    const uint64_t case_seed =
+        Stream(cfg.seed, static_cast<uint64_t>(e), 0, 0, StreamPurpose::kScene).next();
+    auto scene = car.make_scene(cfg.scene, case_seed);
+    ASSERT_TRUE(scene);
+    const EpisodeResult greedy = run_episode(car, nullptr, ec, *scene, case_seed);
+    EXPECT_EQ(st.steps + 1, greedy.metrics.states) << e;
+    EXPECT_EQ(st.danger, greedy.metrics.collisions) << e;
+    EXPECT_EQ(st.successes, greedy.metrics.successes) << e;
+    TrainConfig plain = cfg;
+    plain.greedy_agents = 0.0;
+    rollout(car, m, plain, e, cam);
+    differs_from_cam += cam.steps != st.steps || cam.danger != st.danger;
+  }
+  EXPECT_GT(differs_from_cam, 0);
+  // p = 0.5 over 40 episodes of 3 agents: each agent is greedy or not for its whole episode,
+  // about half of them greedy
+  cfg.greedy_agents = 0.5;
+  int greedy_agents = 0, agents = 0;
+  for (int e = 0; e < 40; ++e) {
+    RolloutStats st, all, none;
+    TrainConfig g1 = cfg, g0 = cfg;
+    g1.greedy_agents = 1.0;
+    g0.greedy_agents = 0.0;
+    const auto half = rollout(car, m, cfg, e, st);
+    const auto greedy = rollout(car, m, g1, e, all);
+    const auto cam = rollout(car, m, g0, e, none);
+    for (size_t i = 0; i < half.size(); ++i) {
+      ++agents;
+      // an agent's first action tells which it is (the first states are the same)
+      const auto& a = half[i].samples.at(0).action;
+      const bool is_greedy = a == greedy[i].samples.at(0).action;
+      const bool is_cam = a == cam[i].samples.at(0).action;
+      EXPECT_TRUE(is_greedy || is_cam) << e << " " << i;
+      greedy_agents += is_greedy && !is_cam;
+    }
+  }
+  EXPECT_GT(greedy_agents, agents / 4);
+  EXPECT_LT(greedy_agents, agents * 3 / 4);
+}
+
 TEST(Train, EveryMixEveryThTrainingSceneComesFromTheMixSetting) {
   CarEnv car;
   TrainConfig mixed = tiny_config(1), plain = tiny_config(1), chase = tiny_config(1);
