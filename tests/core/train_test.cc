@@ -31,6 +31,17 @@ TrainConfig tiny_config(int threads) {
   return cfg;
 }
 
+// the engine's config of one-thread episodes of `method` on a training config's scenes
+EvalConfig engine_config(const TrainConfig& cfg, Method method) {
+  EvalConfig ec;
+  ec.scene = cfg.scene;
+  ec.policy.method = method;
+  ec.policy.candidates = cfg.candidates;
+  ec.max_steps = cfg.max_steps;
+  ec.threads = 1;
+  return ec;
+}
+
 std::vector<float> weights(const CamModel& m) {
   std::vector<float> flat;
   for (const auto& [k, t] : cam_model_to_tensors(m).tensors) flat.insert(flat.end(), t.data.begin(), t.data.end());
@@ -80,12 +91,7 @@ TEST(Train, ChaseRolloutsChaseTheMovingTargetsAsTheEngineDoes) {
   cfg.scene = *setting_params(car.spec(), "chase", 3, -1);
   cfg.explore = 0.0;
   const CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
-  EvalConfig ec;
-  ec.scene = cfg.scene;
-  ec.policy.method = Method::kCamNoDecomp;
-  ec.policy.candidates = cfg.candidates;
-  ec.max_steps = cfg.max_steps;
-  ec.threads = 1;
+  EvalConfig ec = engine_config(cfg, Method::kCamNoDecomp);
   int differs_from_navigation = 0;
   for (int e = 0; e < 6; ++e) {
     RolloutStats st;
@@ -118,12 +124,7 @@ TEST(Train, GreedyAgentsTakeTheirGoalPreferredCandidateWhateverPhiSays) {
   // (but by chance) its goal-preferred candidate
   CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
   m.threshold = 1e9f;
-  EvalConfig ec;
-  ec.scene = cfg.scene;
-  ec.policy.method = Method::kGreedy;
-  ec.policy.candidates = cfg.candidates;
-  ec.max_steps = cfg.max_steps;
-  ec.threads = 1;
+  EvalConfig ec = engine_config(cfg, Method::kGreedy);
   ec.task = &navigation_task();
   int differs_from_cam = 0;
   for (int e = 0; e < 6; ++e) {
