@@ -6,6 +6,10 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <limits>
 
 namespace camx {
 
@@ -87,7 +91,7 @@ ArmCollision::~ArmCollision() = default;
 ArmCollision::ArmCollision(ArmCollision&&) noexcept = default;
 ArmCollision& ArmCollision::operator=(ArmCollision&&) noexcept = default;
 
-void ArmCollision::check(const int* arms, int n, const double* q, uint8_t* collide) {
+void ArmCollision::pose(const int* arms, int n, const double* q) {
   const int dof = robot_->dof(), L = static_cast<int>(robot_->links.size());
   Impl& im = *impl_;
   im.arm_box.resize(n);
@@ -107,8 +111,41 @@ void ArmCollision::check(const int* arms, int n, const double* q, uint8_t* colli
         first_part = false;
       }
     }
-    collide[k] = 0;
   }
+}
+
+void ArmCollision::clearance(const int* arms, int n, const double* q, double* gap) {
+  pose(arms, n, q);
+  const Impl& im = *impl_;
+  auto distance = [](const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    fcl::distance(&a, &b, request, result);
+    return std::max(0.0, result.min_distance);  // FCL reports a negative distance in contact
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    const auto& pk = im.arms[arms[k]];
+    double* row = gap + static_cast<size_t>(k) * (n + 1);
+    row[k] = 0;
+    for (int m = k + 1; m < n; ++m) {
+      double d = inf;
+      for (const auto& a : pk)
+        for (const auto& b : im.arms[arms[m]]) d = std::min(d, distance(*a.object, *b.object));
+      row[m] = gap[static_cast<size_t>(m) * (n + 1) + k] = d;
+    }
+    double d = inf;
+    for (const auto& a : pk)
+      for (const auto& box : im.boxes) d = std::min(d, distance(*a.object, *box));
+    row[n] = d;
+  }
+}
+
+void ArmCollision::check(const int* arms, int n, const double* q, uint8_t* collide) {
+  const int L = static_cast<int>(robot_->links.size());
+  Impl& im = *impl_;
+  pose(arms, n, q);
+  for (int k = 0; k < n; ++k) collide[k] = 0;
   narrow_ = 0;
   fcl::CollisionRequestd request;  // one contact is enough
   auto touch = [&](const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {

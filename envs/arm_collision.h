@@ -28,6 +28,11 @@ class ArmCollision {
   // arms[k] (an index into the bases) at angles q + k * dof => collide[k]: touches another
   // listed arm or a box
   void check(const int* arms, int n, const double* q, uint8_t* collide);
+  // arms[k] at angles q (as check) => gap (n x (n + 1), row-major): gap[k][m] the distance between
+  // the shapes of arms k and m (0 when they touch; the diagonal 0), gap[k][n] the distance from
+  // arm k to the nearest box (infinity without boxes). Every pair of shapes is measured (no
+  // broad phase): for analysis, not for rollouts
+  void clearance(const int* arms, int n, const double* q, double* gap);
   // after a check: pairs that passed the broad phase, and narrow-phase contacts found
   int64_t narrow_tests() const { return narrow_; }
 
@@ -37,6 +42,8 @@ class ArmCollision {
 
  private:
   struct Impl;
+  // poses every part of arms[k] at angles q, with the broad phase's boxes
+  void pose(const int* arms, int n, const double* q);
   std::shared_ptr<const Robot> robot_;
   std::vector<Eigen::Isometry3d> bases_;
   std::vector<ArmBox> boxes_;

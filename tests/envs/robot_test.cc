@@ -294,4 +294,100 @@ TEST(ArmCollision, PrimitivesEncloseTheMeshesOnTenThousandConfigurations) {
               mesh_hits, prim_hits, missed);
 }
 
+namespace {
+
+// the fixed starts (or goals) of the four arms, arm-major
+std::vector<double> fixed_angles(bool goals) {
+  std::vector<double> q;
+  for (int a = 0; a < ur5::kArms; ++a)
+    for (int j = 0; j < ur5::kDof; ++j)
+      q.push_back(goals ? ur5::goals()[a][j] : ur5::starts()[a][j]);
+  return q;
+}
+
+}  // namespace
+
+TEST(ArmCollision, ClearanceIsZeroExactlyInContact) {
+  ArmCollision p(builtin(), ur5::bases(), ur5::cubes());
+  ArmCollision pairs(builtin(), ur5::bases(), {});  // arm-arm contacts only
+  Stream rng(12, 0, 0, 0, StreamPurpose::kScene);
+  const int arms[4] = {0, 1, 2, 3};
+  int touching = 0, apart = 0;
+  for (int t = 0; t < 200; ++t) {
+    double q[20], gap[20];
+    for (double& v : q) v = rng.uniform(-3.14159f, 3.14159f);
+    p.clearance(arms, 4, q, gap);
+    uint8_t hit[4];
+    p.check(arms, 4, q, hit);
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_EQ(gap[k * 5 + k], 0.0);
+      bool any = false;
+      for (int m = 0; m < 4; ++m) {
+        if (m == k) continue;
+        EXPECT_EQ(gap[k * 5 + m], gap[m * 5 + k]);
+        const int two[2] = {k, m};
+        double qq[10];
+        std::copy(q + 5 * k, q + 5 * k + 5, qq);
+        std::copy(q + 5 * m, q + 5 * m + 5, qq + 5);
+        uint8_t h2[2];
+        pairs.check(two, 2, qq, h2);
+        EXPECT_EQ(h2[0] != 0, gap[k * 5 + m] == 0.0)
+            << "arms " << k << ", " << m << " at try " << t;
+        touching += h2[0];
+        apart += !h2[0];
+        any = any || h2[0];
+      }
+      any = any || gap[k * 5 + 4] == 0.0;
+      EXPECT_EQ(hit[k] != 0, any) << "arm " << k << " at try " << t;
+    }
+  }
+  EXPECT_GT(touching, 40);  // each pair counted from both arms
+  EXPECT_GT(apart, 40);
+  // the fixed starts and goals are contact-free
+  for (bool goals : {false, true}) {
+    std::vector<double> q = fixed_angles(goals);
+    double gap[20];
+    p.clearance(arms, 4, q.data(), gap);
+    for (int k = 0; k < 4; ++k)
+      for (int m = 0; m < 5; ++m) {
+        if (m == k) continue;
+        EXPECT_GT(gap[k * 5 + m], 0.0);
+      }
+  }
+}
+
+// The clearances at the fixed starts and goals with both descriptions (printed: the README's
+// table). The primitives enclose the meshes, so they never clear more.
+TEST(ArmCollision, PrimitivesNeverClearMoreThanTheMeshes) {
+  CAMX_REQUIRE_REFERENCE(urdf, "ur5/ur5.urdf");
+  auto mesh = load_robot(urdf, {}, 5);
+  ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+  ArmCollision m(std::make_shared<const Robot>(std::move(*mesh)), ur5::bases(), ur5::cubes());
+  ArmCollision p(builtin(), ur5::bases(), ur5::cubes());
+  const int arms[4] = {0, 1, 2, 3};
+  auto compare = [&](const double* q, bool print) {
+    double gm[20], gp[20];
+    m.clearance(arms, 4, q, gm);
+    p.clearance(arms, 4, q, gp);
+    for (int k = 0; k < 4; ++k)
+      for (int j = k + 1; j < 5; ++j) {
+        EXPECT_LE(gp[k * 5 + j], gm[k * 5 + j] + 1e-9) << "arm " << k << " to " << j;
+        if (print)
+          std::printf("  arm %d to %s: primitives %.4f, meshes %.4f\n", k,
+                      j < 4 ? ("arm " + std::to_string(j)).c_str() : "the cubes", gp[k * 5 + j],
+                      gm[k * 5 + j]);
+      }
+  };
+  for (bool goals : {false, true}) {
+    std::printf("clearance (m) at the fixed %s:\n", goals ? "goals" : "starts");
+    compare(fixed_angles(goals).data(), true);
+  }
+  Stream rng(13, 0, 0, 0, StreamPurpose::kScene);
+  for (int t = 0; t < 12; ++t) {
+    double q[20];
+    for (double& v : q) v = rng.uniform(-3.14159f, 3.14159f);
+    compare(q, false);
+  }
+}
+
 }  // namespace camx
