@@ -182,6 +182,12 @@ class Env {
   // actions (n_agents x A) => the next state
   virtual void step(Episode& ep, const float* actions) const = 0;
 
+  // actions (n_agents x A) => the actions as step applies them, in place: an agent the env
+  // holds still gets zeros (the default changes nothing: every agent is always controlled).
+  // Training records these, so that a transition never pairs a state with a motion that did not
+  // happen
+  virtual void applied_actions(const Episode& /*ep*/, float* /*actions*/) const {}
+
   // state => danger (n_agents) and at_goal (n_agents) flags
   virtual void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
                      EnvScratch& scratch) const = 0;

@@ -61,7 +61,7 @@ struct TrainOptions {
       validation_agents, validation_max_steps, plateau_patience, alternate, warmup, mix_every;
   std::optional<std::string> setting, mix_setting, init, validation_setting, method, select, urdf,
       package_path;
-  std::optional<bool> recovery;
+  std::optional<bool> recovery, applied_actions;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
       lambda, threshold, plateau_factor, min_lr, noise, greedy_agents;
 
@@ -108,6 +108,10 @@ struct TrainOptions {
     f("lambda", "the pair term's lambda", o.lambda...);
     f("recovery", "label a transition that lowers an agent's penetration free (default false)",
       o.recovery...);
+    f("applied_actions",
+      "record an agent the env holds still (an arm at its goal) with zero action, not the "
+      "chosen one (default false)",
+      o.applied_actions...);
     f("threads", "worker threads (0: all cores)", o.threads...);
     f("threshold", "admissibility threshold written into the model for evaluation", o.threshold...);
     f("validate_every", "episodes between validations and checkpoints", o.validate_every...);

@@ -97,6 +97,7 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   }
   // recovery labels came later: runs without them keep their fingerprint
   if (c.recovery) f.emplace_back("recovery", "true");
+  if (c.applied_actions) f.emplace_back("applied_actions", "true");
   // and the selection by safety and success
   if (c.select != Selection::kSafety) f.emplace_back("select", selection_name(c.select));
   // and other robot descriptions
@@ -241,11 +242,16 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
       GraphSample s;
       s.feature.assign(g.feature.begin() + static_cast<size_t>(off) * E, g.feature.begin() + static_cast<size_t>(off + n) * E);
       s.type.assign(g.type.begin() + off, g.type.begin() + off + n);
-      s.action.assign(cand.begin() + static_cast<size_t>(pick) * A, cand.begin() + static_cast<size_t>(pick + 1) * A);
       traj[i].samples.push_back(std::move(s));
       traj[i].feasible.push_back(admissible.empty() ? 0 : 1);
       st.feasible += admissible.empty() ? 0 : 1;
     }
+    // each transition records the action as chosen or, with applied_actions, as the env applies
+    // it (an arm at its goal holds still: zero rates)
+    if (cfg.applied_actions) env.applied_actions(ep, actions.data());
+    for (int i = 0; i < N; ++i)
+      traj[i].samples.back().action.assign(actions.begin() + static_cast<size_t>(i) * A,
+                                           actions.begin() + static_cast<size_t>(i + 1) * A);
     env.step(ep, actions.data());
     task->place_goals(ep);
     env.check(ep, danger.data(), at_goal.data(), es);

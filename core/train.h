@@ -53,6 +53,7 @@ struct TrainConfig {
   double lr = 1e-3, weight_decay = 1e-8, clip = 5.0;
   size_t buffer = 100000;     // samples per replay buffer
   LossConfig loss;
+  bool applied_actions = false;  // transitions record the actions as the env applies them
   bool recovery = false;      // recovery labels (transition_label); the env must measure
                               // penetration
   float threshold = 0.02f;    // admissible at evaluation (validation, the written model);

@@ -361,6 +361,12 @@ void Ur5Env::step(Episode& ep, const float* a) const {
   }
 }
 
+void Ur5Env::applied_actions(const Episode& ep, float* a) const {
+  for (int i = 0; i < ep.n_agents; ++i)
+    if (arm_at_goal(ep, i, spec_.goal_dist))
+      std::fill(a + i * ur5::kDof, a + (i + 1) * ur5::kDof, 0.0f);
+}
+
 void Ur5Env::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScratch& s) const {
   // per worker: the collision objects and the angles in double, kept across steps
   struct Worker {

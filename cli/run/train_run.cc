@@ -55,6 +55,7 @@ void each_train_key(TrainConfig& c, F&& f) {
   f("gamma_pair", c.loss.gamma_pair, 0, kInf, false, "a non-negative number");
   f("lambda", c.loss.lambda, 0, kInf, false, "a non-negative number");
   f("recovery", c.recovery, 0, 1, false, "");
+  f("applied_actions", c.applied_actions, 0, 1, false, "");
   f("threads", c.threads, 0, kInf, false, "a non-negative integer");
   f("threshold", c.threshold, -kInf, kInf, true, "a finite number");
   f("validate_every", c.validate_every, 0, kInf, true, "a positive integer");
@@ -239,6 +240,7 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   // keys of CAM training only: the key, whether it is given, what it gives
   const std::tuple<const char*, bool, const char*> cam_only[] = {
       {"recovery", cfg.recovery, "recovery labels are"},
+      {"applied_actions", cfg.applied_actions, "actions recorded as applied are"},
       {"setting", o.setting && task_of_setting(*o.setting).goals_are_agents(),
        "the chasing game's moving targets are"},
       {"init", o.init.has_value(), "initial weights from a file are"},

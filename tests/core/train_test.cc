@@ -6,7 +6,9 @@
 #include "core/task.h"
 #include "envs/car.h"
 #include "envs/dubins.h"
+#include "envs/registry.h"
 #include "envs/swarm_scene.h"
+#include "envs/ur5.h"
 
 namespace camx {
 
@@ -80,6 +82,51 @@ TEST(Train, RolloutLabelsAreTheNextStatesDangerAndRelabellingOnlyAddsDanger) {
   // a random network in dense training scenes collides: both labels occur
   EXPECT_GT(danger, 0);
   EXPECT_LT(danger, transitions);
+}
+
+TEST(Train, AppliedActionsRecordAnArmAtItsGoalWithZeroRatesAndTheDefaultTheChosenOnes) {
+  const Env* ur5 = find_env("ur5");
+  ASSERT_NE(ur5, nullptr);
+  TrainConfig cfg = tiny_config(1);
+  // half of these scenes park the first arm at its goal: it holds still from the first step
+  cfg.scene = *ur5->setting_params("train-parked", 2, -1);
+  cfg.max_steps = 20;
+  const CamModel m = make_random_cam_model(16, 3, 18, 5, 3, "ur5", 0.0f);
+  for (bool applied : {true, false}) {
+    cfg.applied_actions = applied;
+    int held = 0, held_moving = 0, moved = 0;
+    for (int e = 0; e < 6; ++e) {
+      RolloutStats st;
+      auto traj = rollout(*ur5, m, cfg, e, st);
+      ASSERT_EQ(traj.size(), 2u);
+      for (const auto& t : traj)
+        for (size_t k = 0; k + 1 < t.samples.size(); ++k) {
+          // the ego arm's angles are edge features 13..17 ([onehot_j, q_j, onehot_i, q_i])
+          const auto& a = t.samples[k].action;
+          ASSERT_EQ(a.size(), 5u);
+          bool still = true, zero = true;
+          for (int j = 0; j < 5; ++j) {
+            const float dq = t.samples[k + 1].feature[13 + j] - t.samples[k].feature[13 + j];
+            if (applied) {
+              EXPECT_NEAR(dq, Ur5Env::kRate * a[j], 1e-5f) << "episode " << e << " step " << k;
+            }
+            still = still && dq == 0.0f;
+            zero = zero && a[j] == 0.0f;
+          }
+          held += still;
+          held_moving += still && !zero;
+          moved += !still;
+        }
+    }
+    EXPECT_GT(held, 10);  // the parked arms
+    EXPECT_GT(moved, 10);
+    // as chosen, the parked arm's transitions carry motions it did not make
+    if (applied) {
+      EXPECT_EQ(held_moving, 0);
+    } else {
+      EXPECT_GT(held_moving, 10);
+    }
+  }
 }
 
 TEST(Train, ChaseRolloutsChaseTheMovingTargetsAsTheEngineDoes) {
