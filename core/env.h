@@ -184,8 +184,8 @@ class Env {
 
   // actions (n_agents x A) => the actions as step applies them, in place: an agent the env
   // holds still gets zeros (the default changes nothing: every agent is always controlled).
-  // Training records these, so that a transition never pairs a state with a motion that did not
-  // happen
+  // Training with `applied_actions` records these instead of the chosen candidates, so that a
+  // transition never pairs a state with a motion that did not happen
   virtual void applied_actions(const Episode& /*ep*/, float* /*actions*/) const {}
 
   // state => danger (n_agents) and at_goal (n_agents) flags

@@ -59,7 +59,7 @@ class Ur5Env : public Env {
   void next_positions(const Episode& ep, int agent, const float* actions, int n,
                       float* pos) const override;
   void step(Episode& ep, const float* actions) const override;
-  // an arm at its goal holds still: zero rates
+  // an arm at its goal holds still (step skips it; the same test): zero rates
   void applied_actions(const Episode& ep, float* actions) const override;
   void check(const Episode& ep, uint8_t* danger, uint8_t* at_goal,
              EnvScratch& scratch) const override;
