@@ -63,7 +63,7 @@ struct TrainOptions {
       package_path;
   std::optional<bool> recovery, applied_actions;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
-      lambda, threshold, plateau_factor, min_lr, noise, greedy_agents;
+      lambda, threshold, plateau_factor, min_lr, noise, greedy_agents, mix_density;
 
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
@@ -82,6 +82,10 @@ struct TrainOptions {
       o.mix_setting...);
     f("mix_every", "cam: every how many training scenes come from mix_setting (default 2)",
       o.mix_every...);
+    f("mix_density",
+      "cam: a fixed obstacle density (candidates per unit area) of the mix_setting scenes instead "
+      "of the setting's; 0 gives obstacle-free scenes",
+      o.mix_density...);
     f("init",
       "cam: start from this CAM's weights (a model file of the same env and sizes) instead of "
       "random ones; relative to the config file",

@@ -194,6 +194,11 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (!plan.world)
     return Error{f + ": key 'env': unknown env '" + cfg.env + "' (expected one of " +
                  world_names_text() + ")"};
+  if (o.mix_density && !o.mix_setting)
+    return Error{f + ": key 'mix_density' needs key 'mix_setting'"};
+  if (o.mix_density && !(std::isfinite(*o.mix_density) && *o.mix_density >= 0))
+    return Error{f + ": key 'mix_density': expected a non-negative number, got " +
+                 std::to_string(*o.mix_density)};
   if (plan.world->single) {
     if (cfg.method != Method::kCam)
       return Error{f + ": key 'method': the single-agent world " + cfg.env +
@@ -272,6 +277,13 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (o.mix_setting) {
     auto mp = env.setting_params(*o.mix_setting, o.agents.value_or(tp->agents), -1);
     if (!mp) return Error{f + ": key 'mix_setting': " + mp.error().message};
+    if (o.mix_density) {
+      if (mp->min_obstacles >= 0)
+        return Error{f + ": key 'mix_density': setting " + *o.mix_setting +
+                     " places a count of obstacles, not a density"};
+      mp->density = *o.mix_density;
+      mp->random_density = false;
+    }
     if (auto st = validate_scene_params(*mp); !st)
       return Error{f + ": key 'mix_setting': " + st.error().message};
     cfg.mix_scene = *mp;

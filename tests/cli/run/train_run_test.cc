@@ -27,6 +27,32 @@ const char* kSmall =
 
 }  // namespace
 
+TEST(TrainPlan, MixDensityFixesTheSecondSettingsObstacles) {
+  const std::string dir = test::temp_dir("train-plan-mix");
+  auto p = plan(dir, std::string(kSmall) + "mix_setting: train\nmix_every: 5\nmix_density: 0\n");
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  const TrainConfig& c = p->config;
+  EXPECT_EQ(c.mix_every, 5);
+  EXPECT_EQ(c.mix_scene.setting, "train");
+  EXPECT_EQ(c.mix_scene.size, c.scene.size);
+  EXPECT_DOUBLE_EQ(c.mix_scene.density, 0.0);
+  EXPECT_FALSE(c.mix_scene.random_density);
+  EXPECT_TRUE(c.scene.random_density);  // the main scenes keep theirs
+  EXPECT_DOUBLE_EQ(c.scene.density, 30.0);
+  // the mixed-in scenes are drawn obstacle-free
+  const Env& env = *p->env;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    auto ep = env.make_scene(c.mix_scene, seed);
+    ASSERT_TRUE(ep.ok()) << ep.error().message;
+    EXPECT_EQ(ep->n_obstacles, 0);
+    EXPECT_EQ(ep->n_agents, 3);
+  }
+  auto dense = plan(dir, std::string(kSmall) + "mix_setting: mixed\nagents: 3\nmix_density: 2.5\n");
+  ASSERT_TRUE(dense.ok()) << dense.error().message;
+  EXPECT_DOUBLE_EQ(dense->config.mix_scene.density, 2.5);
+  EXPECT_EQ(dense->config.mix_scene.size, 32);
+}
+
 TEST(TrainPlan, EveryKeyLandsInTheConfig) {
   const std::string dir = test::temp_dir("train-plan");
   auto p = plan(dir,
