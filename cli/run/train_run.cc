@@ -285,7 +285,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
       mp->random_density = false;
     }
     if (auto st = validate_scene_params(*mp); !st)
-      return Error{f + ": key 'mix_setting': " + st.error().message};
+      return Error{f + ": key '" + (o.mix_density ? "mix_density" : "mix_setting") +
+                   "': " + st.error().message};
     cfg.mix_scene = *mp;
     if (!o.mix_every) cfg.mix_every = 2;
   }
