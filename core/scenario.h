@@ -63,7 +63,8 @@ struct TrainOptions {
       package_path;
   std::optional<bool> recovery, applied_actions;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
-      lambda, threshold, plateau_factor, min_lr, noise, greedy_agents, mix_density;
+      lambda, threshold, plateau_factor, min_lr, noise, greedy_agents, mix_density,
+      mix_greedy_agents;
 
   template <class F, class... O>
   static void visit(F&& f, O&... o) {
@@ -86,6 +87,10 @@ struct TrainOptions {
       "cam: a fixed obstacle density (candidates per unit area) of the mix_setting scenes instead "
       "of the setting's; 0 gives obstacle-free scenes",
       o.mix_density...);
+    f("mix_greedy_agents",
+      "cam: greedy_agents for the mix_setting scenes instead (default: greedy_agents); e.g. agents "
+      "that ignore phi in the obstacle-free scenes only",
+      o.mix_greedy_agents...);
     f("init",
       "cam: start from this CAM's weights (a model file of the same env and sizes) instead of "
       "random ones; relative to the config file",

@@ -113,6 +113,8 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   if (c.mix_every > 0) {
     f.emplace_back("mix_scene", scene_text(c.mix_scene));
     f.emplace_back("mix_every", std::to_string(c.mix_every));
+    if (c.mix_greedy_agents >= 0)
+      f.emplace_back("mix_greedy_agents", exact_text(c.mix_greedy_agents));
   }
   return f;
 }
@@ -189,9 +191,17 @@ int choose_candidate(const float* phi, const float* cost, int nc, float tau, dou
                 : static_cast<int>(std::max_element(phi, phi + nc) - phi);
 }
 
+namespace {
+
+// whether a training episode's scene comes from the mix_setting
+bool mix_episode(const TrainConfig& cfg, int episode) {
+  return cfg.mix_every > 0 && episode % cfg.mix_every == cfg.mix_every - 1;
+}
+
+}  // namespace
+
 const SceneParams& training_scene(const TrainConfig& cfg, int episode) {
-  return cfg.mix_every > 0 && episode % cfg.mix_every == cfg.mix_every - 1 ? cfg.mix_scene
-                                                                           : cfg.scene;
+  return mix_episode(cfg, episode) ? cfg.mix_scene : cfg.scene;
 }
 
 std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const TrainConfig& cfg,
@@ -223,10 +233,12 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   const float tau = m.threshold;
   // the agents that ignore phi this episode (a stream of their own: the others' draws unchanged)
   std::vector<uint8_t> greedy(N, 0);
-  if (cfg.greedy_agents > 0)
+  const double p_greedy = mix_episode(cfg, episode) && cfg.mix_greedy_agents >= 0
+                              ? cfg.mix_greedy_agents
+                              : cfg.greedy_agents;
+  if (p_greedy > 0)
     for (int i = 0; i < N; ++i)
-      greedy[i] =
-          Stream(case_seed, 1, i, 0, StreamPurpose::kExplore).uniform_double() < cfg.greedy_agents;
+      greedy[i] = Stream(case_seed, 1, i, 0, StreamPurpose::kExplore).uniform_double() < p_greedy;
   for (int t = 0; t < cfg.max_steps && !done; ++t) {
     env.build_graph(ep, g, es);
     for (int i = 0; i < N; ++i) {

@@ -47,6 +47,8 @@ struct TrainConfig {
   // always takes its goal-preferred candidate (its transitions are labelled and learned as the
   // others'), so that the CAM does not learn to count on its neighbours giving way
   double greedy_agents = 0;
+  // CAM: the same probability for the mix_setting scenes alone (negative: greedy_agents)
+  double mix_greedy_agents = -1;
   int update_every = 10;      // episodes between rounds of updates
   int updates = 20;           // updates per round
   int batch = 256;            // graphs per set and update

@@ -43,6 +43,7 @@ void each_train_key(TrainConfig& c, F&& f) {
   f("candidates", c.candidates, 1, 1000000, false, "an integer in [1, 1000000]");
   f("explore", c.explore, 0, 1, false, "a probability in [0, 1]");
   f("greedy_agents", c.greedy_agents, 0, 1, false, "a probability in [0, 1]");
+  f("mix_greedy_agents", c.mix_greedy_agents, 0, 1, false, "a probability in [0, 1]");
   f("update_every", c.update_every, 0, kInf, true, "a positive integer");
   f("updates", c.updates, 0, kInf, false, "a non-negative integer");
   f("batch", c.batch, 0, kInf, true, "a positive integer");
@@ -250,7 +251,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
        "the chasing game's moving targets are"},
       {"init", o.init.has_value(), "initial weights from a file are"},
       {"mix_setting", o.mix_setting.has_value(), "a second training setting is"},
-      {"greedy_agents", cfg.greedy_agents > 0, "agents that ignore phi are"}};
+      {"greedy_agents", cfg.greedy_agents > 0, "agents that ignore phi are"},
+      {"mix_greedy_agents", o.mix_greedy_agents.has_value(), "agents that ignore phi are"}};
   if (cfg.method != Method::kCam)
     for (const auto& [key, given, what] : cam_only)
       if (given) return Error{f + ": key '" + key + "': " + what + " a CAM training option"};
@@ -274,6 +276,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     cfg.init_file = *o.init;
   }
   if (o.mix_every && !o.mix_setting) return Error{f + ": key 'mix_every' needs key 'mix_setting'"};
+  if (o.mix_greedy_agents && !o.mix_setting)
+    return Error{f + ": key 'mix_greedy_agents' needs key 'mix_setting'"};
   if (o.mix_setting) {
     auto mp = env.setting_params(*o.mix_setting, o.agents.value_or(tp->agents), -1);
     if (!mp) return Error{f + ": key 'mix_setting': " + mp.error().message};

@@ -241,6 +241,45 @@ TEST(Train, EveryMixEveryThTrainingSceneComesFromTheMixSetting) {
   }
 }
 
+TEST(Train, MixGreedyAgentsSetTheGreedyShareOfTheMixScenesAlone) {
+  // every second scene obstacle-free; agents that ignore phi there only (or everywhere else
+  // only): each episode is the rollout of greedy_agents 1 or 0 for its kind of scene
+  CarEnv car;
+  TrainConfig cfg = tiny_config(1);
+  cfg.explore = 0.0;
+  cfg.mix_scene = cfg.scene;
+  cfg.mix_scene.density = 0.0;
+  cfg.mix_scene.random_density = false;
+  cfg.mix_every = 2;
+  CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
+  m.threshold = 1e9f;  // nothing admissible: a CAM agent takes the argmax, a greedy one its goal
+  for (const double mix_p : {1.0, 0.0}) {
+    TrainConfig both = cfg, all = cfg, none = cfg;
+    both.greedy_agents = 1.0 - mix_p;
+    both.mix_greedy_agents = mix_p;
+    all.greedy_agents = 1.0;
+    none.greedy_agents = 0.0;
+    int differs = 0;
+    for (int e = 0; e < 6; ++e) {
+      RolloutStats got_st, want_st, other_st;
+      const bool greedy = (e % 2 == 1) == (mix_p == 1.0);
+      const auto got = rollout(car, m, both, e, got_st);
+      const auto want = rollout(car, m, greedy ? all : none, e, want_st);
+      const auto other = rollout(car, m, greedy ? none : all, e, other_st);
+      ASSERT_EQ(got_st.steps, want_st.steps) << mix_p << " " << e;
+      ASSERT_EQ(got_st.danger, want_st.danger) << mix_p << " " << e;
+      ASSERT_EQ(got.size(), want.size());
+      for (size_t i = 0; i < got.size(); ++i) {
+        ASSERT_EQ(got[i].samples.size(), want[i].samples.size()) << mix_p << " " << e;
+        for (size_t t = 0; t < got[i].samples.size(); ++t)
+          ASSERT_EQ(got[i].samples[t].action, want[i].samples[t].action) << e << " " << i;
+        differs += got[i].samples.at(0).action != other[i].samples.at(0).action;
+      }
+    }
+    EXPECT_GT(differs, 0) << mix_p;  // the two kinds of agents choose differently here
+  }
+}
+
 TEST(Train, AnInitModelGivesTheFirstWeightsAndNothingElseOfIt) {
   CarEnv car;
   TrainConfig cfg = tiny_config(1);
