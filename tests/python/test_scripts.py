@@ -1,0 +1,69 @@
+"""The analysis scripts under scripts/ agree with the engine they read."""
+import importlib.util
+import os
+from pathlib import Path
+
+import numpy as np
+
+import camx
+
+SOURCE = Path(os.environ.get("CAMX_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+MODEL = SOURCE / "scenarios" / "models" / "car.safetensors"
+
+
+def script(name):
+    spec = importlib.util.spec_from_file_location(name, SOURCE / "scripts" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_unreached_goals_counts_the_cars_evaluate_misses():
+    unreached = script("unreached_goals")
+    model = camx.load_model(MODEL)
+    keys = dict(setting="mixed", agents=16, max_steps=40)
+    got = camx.evaluate(model=str(MODEL), env="car", cases=3, seed=5, **keys)
+    missed = 0
+    for k in range(3):
+        steps, n, rows = unreached.episode(model, "car", 5 + k, keys, model.threshold)
+        assert n == 16
+        assert steps == got["steps"][k]
+        assert len(rows) == round(n * (1 - got["success_rate"][k]))
+        missed += len(rows)
+        for row in rows:
+            assert row[1] > 0.45 and row[2] > 0.45  # never within the goal distance
+            assert 0.0 <= row[7] <= 1.0
+    assert missed > 0  # 40 steps are too few for some cars: the rows are not all empty
+
+
+def test_caution_profile_builds_the_engines_features():
+    # the profile's hand-made subgraphs score as the engine's graph of the same scene does
+    profile = script("caution_profile")
+    model = camx.load_model(MODEL)
+    rng = np.random.default_rng(3)
+    actions = np.linspace(-1.0, 1.0, 9, dtype=np.float32)[:, None]
+    for _ in range(5):
+        d, bearing, heading = rng.uniform(0.3, 1.2), rng.uniform(-np.pi, np.pi), rng.uniform(-np.pi, np.pi)
+        do, across = rng.uniform(0.3, 1.2), rng.uniform(-np.pi, np.pi)
+        state = np.array([[5.0, 5.0, 0.0],
+                          [5.0 + d * np.cos(bearing), 5.0 + d * np.sin(bearing), heading]], np.float32)
+        obstacle = np.array([[5.0 + do * np.cos(across), 5.0 + do * np.sin(across)]], np.float32)
+        w = camx.World.from_arrays("car", state, goal=state[:, :2] + 3.0, obstacles=obstacle,
+                                   map_size=10.0)
+        engine = w.phi(model, actions, method="cam-nodecomp")[0]
+        edges = np.concatenate([profile.agent_edges(d, np.array([bearing]), np.array([heading])),
+                                profile.obstacle_edges(do, np.array([across]))])
+        mine = model.phi(edges, np.array([0, 1], np.int64), actions, offsets=np.array([0, 2]))[0]
+        np.testing.assert_allclose(mine, engine, atol=2e-5)
+
+
+def test_caution_profile_shares_follow_the_threshold():
+    profile = script("caution_profile")
+    model = camx.load_model(MODEL)
+    rng = np.random.default_rng(0)
+    for kind in ("agent", "obstacle", "pocket"):
+        assert profile.admissible_share(model, -1e9, kind, 0.4, 0.4, 50, rng) == 1.0
+        assert profile.admissible_share(model, 1e9, kind, 0.4, 0.4, 50, rng) == 0.0
+        near = profile.admissible_share(model, model.threshold, kind, 0.31, 0.4, 200, rng)
+        far = profile.admissible_share(model, model.threshold, kind, 1.4, 0.4, 200, rng)
+        assert near < far
