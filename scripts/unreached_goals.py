@@ -10,7 +10,8 @@ Per episode: its steps (the step limit means some agent was never at its goal wi
 others) and every agent never at its goal: its distance to the goal at the end and at its
 closest, how far it moved over the last 100 steps (a car that circles on the spot moves little),
 the nearest agent (distance, and whether that agent is at its own goal) and the nearest
-obstacle, and the share of 201 evenly spaced candidates its composed phi admits at the end.
+obstacle, and the share of 201 candidates (evenly spaced for one action dimension) its composed
+phi admits at the end.
 """
 import argparse
 import os
@@ -23,9 +24,8 @@ import camx
 
 def episode(model, env, seed, keys, threshold):
     w = camx.World(env, seed=seed, **keys)
-    n = w.state.shape[0]
+    n, dims = w.state.shape[0], w.goal.shape[1]  # position dimensions
     ever = np.zeros(n, bool)
-    at_goal = np.zeros(n, bool)
     path = []
     steps = 0
     while True:
@@ -33,22 +33,25 @@ def episode(model, env, seed, keys, threshold):
         steps += 1
         at_goal = np.asarray(info["at_goal"]).astype(bool)
         ever |= at_goal
-        path.append(w.state[:, :2].copy())
+        path.append(w.state[:, :dims].copy())
         if terminated or truncated:
             break
     path = np.array(path)
     rows = []
-    a_dim = model.action_dim
-    grid = np.linspace(-1.0, 1.0, 201, dtype=np.float32)
-    candidates = np.stack([grid] * a_dim, axis=1) if a_dim > 1 else grid[:, None]
+    # one action dimension: 201 evenly spaced; more: 201 uniform draws of the action box
+    if model.action_dim == 1:
+        candidates = np.linspace(-1.0, 1.0, 201, dtype=np.float32)[:, None]
+    else:
+        candidates = np.random.default_rng(0).uniform(-1.0, 1.0, (201, model.action_dim))
+        candidates = candidates.astype(np.float32)
     phi = w.phi(model, candidates) if (~ever).any() else None
-    pos, goal = w.state[:, :2], w.goal[:, :2]
+    pos, goal = w.state[:, :dims], w.goal
     for i in np.where(~ever)[0]:
         to_goal = np.linalg.norm(path[:, i] - goal[i], axis=1)
         others = np.delete(np.arange(n), i)
         d_agents = np.linalg.norm(pos[others] - pos[i], axis=1)
         j = others[np.argmin(d_agents)]
-        d_obstacle = (np.linalg.norm(w.obstacles - pos[i], axis=1).min()
+        d_obstacle = (np.linalg.norm(w.obstacles - pos[i, :2], axis=1).min()  # obstacles: x, y
                       if len(w.obstacles) else float("inf"))
         moved = np.linalg.norm(path[-1, i] - path[max(0, len(path) - 100), i])
         rows.append((int(i), to_goal[-1], to_goal.min(), moved, d_agents.min(), bool(at_goal[j]),
@@ -70,9 +73,10 @@ def main():
     model = camx.load_model(a.model)
     threshold = model.threshold if a.threshold is None else a.threshold
     keys = {"setting": a.setting, "agents": a.agents, "max_steps": a.max_steps}
+    scratch = tempfile.TemporaryDirectory()
     if a.threshold is not None:
         # the policy reads the threshold from the model: write a copy that carries this one
-        path = os.path.join(tempfile.mkdtemp(), "model.safetensors")
+        path = os.path.join(scratch.name, "model.safetensors")
         model = camx.save_model(path, model.parameters(), a.env, threshold=threshold)
     limit = unreached = agents = 0
     for k in range(a.cases):
