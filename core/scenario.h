@@ -73,7 +73,7 @@ struct TrainOptions {
       o.method...);
     f("seed", "training seed", o.seed...);
     f("episodes", "training episodes", o.episodes...);
-    f("setting", "the training scenes' setting: train (default; ur5 also train-parked)",
+    f("setting", "the training scenes' setting: train (default; ur5 also train-near, train-parked)",
       o.setting...);
     f("agents", "agents of the training scenes (default: the setting's; ur5 2 to 4 arms)",
       o.agents...);

@@ -64,10 +64,11 @@ Result<SceneParams> setting_params(const std::string& setting, int agents) {
   p.density = 0;
   p.min_dist = 0;
   p.max_dist = -1;
-  if (setting == "train" || setting == "train-parked") {
+  if (setting == "train" || setting == "train-near" || setting == "train-parked") {
     p.agents = agents > 0 ? agents : 2;
-    if (setting == "train" && (p.agents < 2 || p.agents > kArms))
-      return Error{"the ur5 training setting has 2 to 4 arms, got " + std::to_string(p.agents)};
+    if (setting != "train-parked" && (p.agents < 2 || p.agents > kArms))
+      return Error{"the ur5 setting " + setting + " has 2 to 4 arms, got " +
+                   std::to_string(p.agents)};
     if (setting == "train-parked" && p.agents != 2)
       return Error{"the ur5 setting train-parked has 2 arms, got " + std::to_string(p.agents)};
   } else if (setting == "ur5") {
@@ -76,7 +77,7 @@ Result<SceneParams> setting_params(const std::string& setting, int agents) {
       return Error{"the ur5 setting has 1 to 4 arms, got " + std::to_string(p.agents)};
   } else {
     return Error{"unknown setting '" + setting +
-                 "' for the ur5 env (expected ur5, train or train-parked)"};
+                 "' for the ur5 env (expected ur5, train, train-near or train-parked)"};
   }
   return p;
 }
@@ -122,7 +123,7 @@ EnvSpec ur5_spec() {
   spec_.robot_description = true;
   spec_.default_setting = "ur5";
   spec_.validation_setting = "ur5";
-  spec_.settings = {"ur5", "train", "train-parked"};
+  spec_.settings = {"ur5", "train", "train-near", "train-parked"};
   return spec_;
 }
 
@@ -248,6 +249,33 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
     }
     return false;
   };
+  // whether one of 8 random moves of qd (move shifts a copy in place) touches
+  auto contact_within = [&](const double* qd, const auto& move) {
+    for (int probe = 0; probe < 8; ++probe) {
+      double moved[ur5::kArms * ur5::kDof];
+      std::copy(qd, qd + n * ur5::kDof, moved);
+      move(moved);
+      if (!contact_free(moved)) return true;
+    }
+    return false;
+  };
+  // train-near: every start is contact-free but one step from a contact (of 8 random steps
+  // q += 0.1 a of all arms, a uniform in the action box, at least one touches), as the fixed
+  // test starts are; goals as in train. Uniform starts are rarely that tight
+  if (p.setting == "train-near") {
+    auto one_step = [&](double* qd) {
+      for (int k = 0; k < n * ur5::kDof; ++k) qd[k] += Ur5Env::kRate * rng.uniform(-1.0f, 1.0f);
+    };
+    double qd[ur5::kArms * ur5::kDof];
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      for (int k = 0; k < n * ur5::kDof; ++k) qd[k] = rng.uniform(-3.0f, 3.0f);
+      if (!contact_free(qd) || !contact_within(qd, one_step)) continue;
+      q.assign(qd, qd + n * ur5::kDof);
+      if (!draw(g)) return none;
+      return make_episode(slots, q, g);
+    }
+    return Error{"no ur5 start one step from a contact found in 10000 draws"};
+  }
   // train-parked: half the scenes as in train; in the other half the first arm is parked (its
   // start is its goal, so it holds still from the first step) and the second arm's goal is a
   // contact-free configuration within the goal distance of a contact (of 8 joint-space steps of
@@ -259,25 +287,20 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
   }
   if (!draw(q)) return none;
   g = q;  // the parked arm: start = goal (the second arm's goal is drawn below)
+  auto goal_step = [&](double* qd) {  // the second arm, a random direction of length 0.3
+    double d[ur5::kDof], n2 = 0;
+    for (double& v : d) {
+      v = rng.uniform(-1.0f, 1.0f);
+      n2 += v * v;
+    }
+    const double scale = spec_.goal_dist / std::sqrt(std::max(n2, 1e-12));
+    for (int k = 0; k < ur5::kDof; ++k) qd[ur5::kDof + k] += scale * d[k];
+  };
   double qd[2 * ur5::kDof];
   for (int k = 0; k < ur5::kDof; ++k) qd[k] = q[k];
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     for (int k = 0; k < ur5::kDof; ++k) qd[ur5::kDof + k] = rng.uniform(-3.0f, 3.0f);
-    if (!contact_free(qd)) continue;
-    bool near = false;
-    for (int probe = 0; probe < 8 && !near; ++probe) {
-      double d[ur5::kDof], n2 = 0;
-      for (double& v : d) {
-        v = rng.uniform(-1.0f, 1.0f);
-        n2 += v * v;
-      }
-      double moved[2 * ur5::kDof];
-      std::copy(qd, qd + 2 * ur5::kDof, moved);
-      const double scale = spec_.goal_dist / std::sqrt(std::max(n2, 1e-12));
-      for (int k = 0; k < ur5::kDof; ++k) moved[ur5::kDof + k] += scale * d[k];
-      near = !contact_free(moved);
-    }
-    if (!near) continue;
+    if (!contact_free(qd) || !contact_within(qd, goal_step)) continue;
     for (int k = 0; k < ur5::kDof; ++k) g[ur5::kDof + k] = static_cast<float>(qd[ur5::kDof + k]);
     return make_episode(slots, q, g);
   }

@@ -26,9 +26,10 @@ std::string builtin_urdf();
 
 // the settings: "ur5" (2, 3 or 4 arms from the fixed starts to the fixed goals; 2 and 3 are
 // random subsets of the arms drawn from the case seed), "train" (2 arms on a random ordered
-// pair of bases, random collision-free starts and goals in U(-3, 3)^5) and "train-parked" (half
-// its scenes as train, half with the first arm parked at its start and the second arm's goal
-// within the goal distance of a contact)
+// pair of bases, random collision-free starts and goals in U(-3, 3)^5), "train-near" (as train,
+// but every start one step from a contact) and "train-parked" (half its scenes as train, half
+// with the first arm parked at its start and the second arm's goal within the goal distance of
+// a contact)
 Result<SceneParams> setting_params(const std::string& setting, int agents);
 
 }  // namespace camx::ur5

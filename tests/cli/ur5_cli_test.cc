@@ -33,7 +33,7 @@ TEST(Ur5Cli, GreedyArmsWriteTheirCsvAndVideoAndBadDescriptionsAreRefused) {
   EXPECT_EQ(camx("eval --env car --urdf " + dir + "/none.urdf --method greedy --out " + dir + "/p", &out), 2);
   EXPECT_NE(out.find("apply to the ur5 env only"), std::string::npos) << out;
   EXPECT_EQ(camx("eval --env ur5 --setting mixed --method greedy --out " + dir + "/p", &out), 2);
-  EXPECT_NE(out.find("expected ur5, train or train-parked"), std::string::npos) << out;
+  EXPECT_NE(out.find("expected ur5, train, train-near or train-parked"), std::string::npos) << out;
   EXPECT_EQ(camx("eval --env ur5 --method potential-field --out " + dir + "/p", &out), 2);
   EXPECT_NE(out.find("joint angles"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir + "/p/summary.csv"));

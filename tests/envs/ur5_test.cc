@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include "core/decompose.h"
 #include "core/rng.h"
@@ -162,6 +164,55 @@ TEST(Ur5, TrainParkedScenesParkOneArmAndPutTheOtherArmsGoalBesideAContact) {
   EXPECT_GT(share_parked, 0.8) << share_parked;
   EXPECT_GT(share_parked, share_uniform + 0.2) << share_parked << " " << share_uniform;
   EXPECT_FALSE(env->setting_params("train-parked", 3, -1).ok());
+}
+
+// Train-near scenes: contact-free starts one step from a contact (some one-step move of the
+// arms touches, found by independent probes), far more often than uniform starts; goals
+// contact-free; 2 to 4 arms.
+TEST(Ur5, TrainNearScenesStartOneStepFromAContact) {
+  const Env* env = find_env("ur5");
+  EnvScratch s;
+  Stream probes(11, 0, 0, 0, StreamPurpose::kScene);
+  auto contact_one_step_away = [&](const Episode& ep) {
+    const int n = ep.n_agents;
+    std::vector<float> a(static_cast<size_t>(n) * 5);
+    std::vector<uint8_t> danger(n), goal(n);
+    for (int probe = 0; probe < 64; ++probe) {
+      Episode moved = ep;
+      for (float& v : a) v = probes.uniform(-1.0f, 1.0f);
+      env->step(moved, a.data());
+      env->check(moved, danger.data(), goal.data(), s);
+      if (std::any_of(danger.begin(), danger.end(), [](uint8_t d) { return d != 0; })) return true;
+    }
+    return false;
+  };
+  for (int arms : {2, 4}) {
+    auto p = env->setting_params("train-near", arms, -1);
+    ASSERT_TRUE(p.ok()) << p.error().message;
+    auto uniform = env->setting_params("train", arms, -1);
+    int near = 0, uniform_near = 0;
+    const int scenes = 60;
+    for (uint64_t seed = 0; seed < scenes; ++seed) {
+      auto ep = env->make_scene(*p, seed);
+      ASSERT_TRUE(ep.ok()) << ep.error().message;
+      ASSERT_EQ(ep->n_agents, arms);
+      std::vector<uint8_t> danger(arms), goal(arms);
+      env->check(*ep, danger.data(), goal.data(), s);
+      for (int i = 0; i < arms; ++i) EXPECT_FALSE(danger[i]) << seed;
+      Episode at_goal = *ep;
+      at_goal.state = ep->goal;
+      env->check(at_goal, danger.data(), goal.data(), s);
+      for (int i = 0; i < arms; ++i) EXPECT_FALSE(danger[i]) << seed;
+      near += contact_one_step_away(*ep);
+      auto u = env->make_scene(*uniform, seed);
+      ASSERT_TRUE(u.ok());
+      uniform_near += contact_one_step_away(*u);
+    }
+    EXPECT_GT(near, scenes * 9 / 10) << arms;
+    EXPECT_GT(near, uniform_near + scenes / 5) << arms << " " << uniform_near;
+  }
+  EXPECT_FALSE(env->setting_params("train-near", 5, -1).ok());
+  EXPECT_FALSE(env->setting_params("train-near", 1, -1).ok());
 }
 
 TEST(Ur5, CompleteGraphEdgesCarryArmIdsAndAnglesAndDecomposeOneArmEach) {
