@@ -261,7 +261,7 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
   };
   // train-near: every start is contact-free but one step from a contact (of 8 random steps
   // q += 0.1 a of all arms, a uniform in the action box, at least one touches), as the fixed
-  // test starts are; goals as in train. Uniform starts are rarely that tight
+  // 4-arm start is; goals as in train. Uniform starts are rarely that tight
   if (p.setting == "train-near") {
     auto one_step = [&](double* qd) {
       for (int k = 0; k < n * ur5::kDof; ++k) qd[k] += Ur5Env::kRate * rng.uniform(-1.0f, 1.0f);
