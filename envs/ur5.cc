@@ -238,11 +238,13 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
     coll.check(slots.data(), n, qd, hit);
     return std::none_of(hit, hit + n, [](uint8_t h) { return h != 0; });
   };
-  auto draw = [&](std::vector<float>& out) -> bool {
+  // a uniform contact-free configuration of the arms that also passes accept
+  const auto anywhere = [](const double*) { return true; };
+  auto draw = [&](std::vector<float>& out, const auto& accept) -> bool {
     double qd[ur5::kArms * ur5::kDof];
     for (int attempt = 0; attempt < kAttempts; ++attempt) {
       for (int k = 0; k < n * ur5::kDof; ++k) qd[k] = rng.uniform(-3.0f, 3.0f);
-      if (contact_free(qd)) {
+      if (contact_free(qd) && accept(qd)) {
         out.assign(qd, qd + n * ur5::kDof);
         return true;
       }
@@ -266,15 +268,10 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
     auto one_step = [&](double* qd) {
       for (int k = 0; k < n * ur5::kDof; ++k) qd[k] += Ur5Env::kRate * rng.uniform(-1.0f, 1.0f);
     };
-    double qd[ur5::kArms * ur5::kDof];
-    for (int attempt = 0; attempt < kAttempts; ++attempt) {
-      for (int k = 0; k < n * ur5::kDof; ++k) qd[k] = rng.uniform(-3.0f, 3.0f);
-      if (!contact_free(qd) || !contact_within(qd, one_step)) continue;
-      q.assign(qd, qd + n * ur5::kDof);
-      if (!draw(g)) return none;
-      return make_episode(slots, q, g);
-    }
-    return Error{"no ur5 start one step from a contact found in 10000 draws"};
+    if (!draw(q, [&](const double* qd) { return contact_within(qd, one_step); }))
+      return Error{"no ur5 start one step from a contact found in 10000 draws"};
+    if (!draw(g, anywhere)) return none;
+    return make_episode(slots, q, g);
   }
   // train-parked: half the scenes as in train; in the other half the first arm is parked (its
   // start is its goal, so it holds still from the first step) and the second arm's goal is a
@@ -282,10 +279,10 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
   // length 0.3 from it, at least one touches the parked arm or a cube): the second arm has to
   // come to rest right beside the parked one, which uniform goals rarely ask
   if (!parked_setting || rng.below(2) == 0) {
-    if (!draw(q) || !draw(g)) return none;
+    if (!draw(q, anywhere) || !draw(g, anywhere)) return none;
     return make_episode(slots, q, g);
   }
-  if (!draw(q)) return none;
+  if (!draw(q, anywhere)) return none;
   g = q;  // the parked arm: start = goal (the second arm's goal is drawn below)
   auto goal_step = [&](double* qd) {  // the second arm, a random direction of length 0.3
     double d[ur5::kDof], n2 = 0;
