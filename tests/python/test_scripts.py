@@ -67,3 +67,55 @@ def test_caution_profile_shares_follow_the_threshold():
         near = profile.admissible_share(model, model.threshold, kind, 0.31, 0.4, 200, rng)
         far = profile.admissible_share(model, model.threshold, kind, 1.4, 0.4, 200, rng)
         assert near < far
+
+
+UR5_MODEL = SOURCE / "scenarios" / "models" / "ur5.safetensors"
+# SPEC section 5: the fixed test starts of the four bases
+UR5_STARTS = np.array([[-1.1779, -0.3414, 0.5745, 0.4970, 0.0223],
+                       [-1.2718, -1.8337, -2.3275, -2.3395, -1.1448],
+                       [-0.8823, -1.5144, 1.8158, -0.9697, 0.5592],
+                       [-2.5443, -2.2023, -0.3280, -1.3407, 0.2624]], np.float32)
+
+
+def test_ur5_stalls_names_each_arms_base():
+    stalls = script("ur5_stalls")
+    assert stalls.bases(camx.World("ur5", seed=0, agents=4)) == [0, 1, 2, 3]
+    seen = set()
+    for seed in range(12):
+        for n in (2, 3):
+            w = camx.World("ur5", seed=seed, agents=n)
+            b = stalls.bases(w)
+            assert len(set(b)) == n
+            np.testing.assert_allclose(w.state, UR5_STARTS[b], atol=1e-4)
+            seen.add(tuple(sorted(b)))
+    assert len(seen) > 4  # random subsets, not one fixed choice
+
+
+def test_ur5_stalls_runs_the_episodes_evaluate_runs():
+    stalls = script("ur5_stalls")
+    model = camx.load_model(UR5_MODEL)
+    keys = dict(agents=3, max_steps=30)
+    got = camx.evaluate(model=str(UR5_MODEL), env="ur5", cases=4, seed=2, candidates=500, **keys)
+    for k in range(4):
+        w, steps, ended, reached, _ = stalls.run(model, 2 + k, keys, candidates=500)
+        assert ended and steps == got["steps"][k]
+        assert reached.sum() == round(3 * got["success_rate"][k])
+
+
+def test_ur5_stalls_probe_composes_the_engines_phi():
+    # the per-subgraph phi of the straight step has the engine's composed phi as its min, and the
+    # probe's step reaches the goal exactly when the arm ends within the goal distance
+    stalls = script("ur5_stalls")
+    model = camx.load_model(UR5_MODEL)
+    goal_dist = camx.env_spec("ur5")["goal_dist"]
+    for seed, k, steps in ((0, 2, 10), (1, 0, 3), (3, 1, 20)):
+        w, _, _, _, _ = stalls.run(model, seed, dict(agents=3), steps, candidates=500)
+        q, goal = np.array(w.state), np.array(w.goal)
+        straight = np.zeros((3, 1, 5), np.float32)
+        straight[k, 0] = np.clip((goal[k] - q[k]) / stalls.STEP, -1.0, 1.0)
+        composed = w.phi(model, straight)[k, 0]
+        r = stalls.stall(model, w, k, goal_dist, np.random.default_rng(0))
+        assert len(r["senders"]) == 2 and stalls.bases(w)[k] not in r["senders"]
+        np.testing.assert_allclose(r["straight_phi"].min(), composed, atol=2e-5)
+        after = np.linalg.norm(np.array(w.state)[k] - goal[k])
+        assert r["straight_reaches"] == (after < goal_dist)
