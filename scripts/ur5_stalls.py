@@ -59,9 +59,10 @@ def stall(model, w, k, goal_dist, rng):
     g = w.graph()
     offset = np.asarray(g["edge_offset"])
     edges = np.asarray(g["edge_attr"])[offset[k]:offset[k + 1]]
+    types = np.asarray(g["edge_type"])[offset[k]:offset[k + 1]]
     senders = [int(np.argmax(e[0:4])) for e in edges]
-    per = model.phi(edges, np.zeros(len(edges), np.int64), straight[None],
-                    offsets=np.arange(len(edges) + 1))[:, 0]
+    # each edge its own graph: the subgraphs of the decomposition (one other arm each)
+    per = model.phi(edges, types, straight[None], offsets=np.arange(len(edges) + 1))[:, 0]
     candidates = rng.uniform(-1.0, 1.0, (20000, q.shape[1])).astype(np.float32)
     reach = np.linalg.norm(q[k] + STEP * candidates - goal[k], axis=1) < goal_dist
     actions = np.zeros((n, len(candidates), q.shape[1]), np.float32)
