@@ -53,6 +53,16 @@ if(CAMX_PYTHON)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Precompiled headers: Eigen alone is about 175000 lines after preprocessing (with -march=native),
+# parsed again by every file that includes it; each target precompiles it once with its own flags.
+# A file compiled with options of its own (set_source_files_properties COMPILE_OPTIONS below)
+# skips the precompiled header, which those options would make invalid.
+set(CAMX_PCH_HEADERS <Eigen/Core> <Eigen/Geometry> <algorithm> <cmath> <cstdio> <filesystem>
+  <fstream> <map> <sstream> <string> <vector>)
+function(camx_precompile target)
+  target_precompile_headers(${target} PRIVATE ${CAMX_PCH_HEADERS} ${ARGN})
+endfunction()
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -97,6 +107,7 @@ add_library(camx_core
 )
 target_include_directories(camx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(camx_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json yaml-cpp)
+camx_precompile(camx_core)
 target_compile_definitions(camx_core PUBLIC CAMX_VERSION="${PROJECT_VERSION}")
 
 # envs: one env per file pair, registered in one table
@@ -118,11 +129,14 @@ find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
 target_include_directories(camx_envs PRIVATE ${urdfdom_INCLUDE_DIRS})
 # rounded as written (envs/drone_substep.h)
-set_source_files_properties(envs/drone_substep.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(envs/drone_substep.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off
+  SKIP_PRECOMPILE_HEADERS ON)
 # the dubins preference estimate's loop vectorises only with sqrt free of errno
-set_source_files_properties(envs/dubins.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(envs/dubins.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno
+  SKIP_PRECOMPILE_HEADERS ON)
 target_compile_definitions(camx_envs PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(camx_envs PUBLIC camx_core PRIVATE ${urdfdom_LIBRARIES} tinyxml fcl assimp::assimp)
+camx_precompile(camx_envs)
 
 # render: off-screen GL (OSMesa, no libGL), fonts, PNG and MP4 writers, views
 find_package(PkgConfig REQUIRED)
@@ -141,6 +155,7 @@ add_library(camx_render
   render/single_view.cc
 )
 target_link_libraries(camx_render PUBLIC camx_envs camx_core PRIVATE PkgConfig::RENDER_DEPS nlohmann_json::nlohmann_json)
+camx_precompile(camx_render)
 
 # run: the orchestration of every subcommand (eval plans, sweeps with manifest, resume and
 # shards, training runs with checkpoints, figures, benchmarks), a library the tests link
@@ -158,6 +173,7 @@ add_library(camx_run
   cli/run/bench.cc
 )
 target_link_libraries(camx_run PUBLIC camx_render camx_envs camx_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+camx_precompile(camx_run <nlohmann/json.hpp>)
 target_compile_definitions(camx_run PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # cli: the camx command, one file per subcommand (flags -> one call -> print)

@@ -78,6 +78,7 @@ target_compile_definitions(camx_tests PRIVATE
   CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   CAMX_BINARY="$<TARGET_FILE:camx>")
 add_dependencies(camx_tests camx)
+camx_precompile(camx_tests <gtest/gtest.h> <nlohmann/json.hpp>)
 
 include(GoogleTest)
 gtest_discover_tests(camx_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
