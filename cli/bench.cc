@@ -21,7 +21,7 @@ int bench_main(int argc, char** argv) {
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "bench", argc, argv, r)) return code < 0 ? 0 : code;
   run::BenchRequest request;
-  request.reference_dir = std::string(CAMX_SOURCE_DIR) + "/../shared/reference";
+  request.reference_dir = CAMX_SOURCE_DIR "/../shared/reference";
   try {
     take(r, "model", request.model);
     request.reference_dir = take_or(r, "reference", request.reference_dir);

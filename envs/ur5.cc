@@ -51,7 +51,7 @@ const double (&goals())[kArms][kDof] {
   return g;
 }
 
-std::string builtin_urdf() { return std::string(CAMX_SOURCE_DIR) + "/scenarios/robots/ur5.urdf"; }
+std::string builtin_urdf() { return CAMX_SOURCE_DIR "/scenarios/robots/ur5.urdf"; }
 
 }  // namespace camx::ur5
 

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-address}
-bash scripts/setup.sh --no-build
+bash scripts/setup.sh --no-build --test
 jobs=$(nproc 2>/dev/null || echo 2)
 case "$kind" in
   address)

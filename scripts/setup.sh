@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # setup.sh: install the Debian packages camx needs (idempotent), then build Release into build/.
-# usage: scripts/setup.sh [--no-build] [extra cmake -D options...]
+# usage: scripts/setup.sh [--no-build] [--test] [extra cmake -D options...]
+#   --test  also the references the test suite compares against (python3-torch for the
+#           network's loss and gradients and the Python module's phi, python3-scipy for the LQR)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +17,16 @@ packages=(
   clang libclang-rt-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
 )
+
+build=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --no-build) build=0 ;;
+    --test) packages+=(python3-torch python3-scipy) ;;
+    *) break ;;
+  esac
+  shift
+done
 
 missing=()
 for p in "${packages[@]}"; do
@@ -32,7 +44,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: packages installed"
 fi
 
-if [ "${1:-}" = "--no-build" ]; then exit 0; fi
+if [ "$build" = 0 ]; then exit 0; fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
 echo "setup: configuring Release build in build/"

@@ -2,7 +2,7 @@
 # test.sh: install what the build needs, build Release into build/, run the whole test suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --test
 jobs=$(nproc 2>/dev/null || echo 2)
 echo "test: running the test suite (ctest, $jobs jobs)"
 if [ ! -d ../shared/reference ]; then

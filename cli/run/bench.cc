@@ -286,7 +286,7 @@ double bench_env(const Env& env, int steps) {
 
 // PyTorch eager on the same weights and shapes (scripts/bench_torch.py), or why not
 nlohmann::json bench_torch(const std::string& model_path, int rows, int candidates, int threads) {
-  const std::string script = std::string(CAMX_SOURCE_DIR) + "/scripts/bench_torch.py";
+  const std::string script = CAMX_SOURCE_DIR "/scripts/bench_torch.py";
   if (!path_exists("/usr/bin/python3") || !path_exists(script)) {
     return {{"error", "/usr/bin/python3 or scripts/bench_torch.py is missing"}};
   }
@@ -532,7 +532,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
     model_path = *a.model;
   } else {
     for (const std::string& p : {std::string("scenarios/models/car.safetensors"),
-                                 std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors",
+                                 std::string(CAMX_SOURCE_DIR "/scenarios/models/car.safetensors"),
                                  a.reference_dir + "/models/car_v125.safetensors"}) {
       if (path_exists(p)) {
         model_path = fs::weakly_canonical(p).string();
