@@ -40,6 +40,9 @@ if(CAMX_SANITIZE)
   # instrumented builds inline GCC's AVX-512 intrinsics differently and trip the same false
   # 'uninitialized' report inside them; the warning stays an error in normal builds
   add_compile_options(-Wno-error=uninitialized)
+  # and GCC 12 under TSan reports std::string's own copies (operator+ on a literal) as out of
+  # bounds, a known false positive of its -Warray-bounds; reported, not fatal, there
+  add_compile_options(-Wno-error=array-bounds -Wno-error=stringop-overflow)
   add_link_options(-fsanitize=${CAMX_SANITIZE})
 endif()
 
