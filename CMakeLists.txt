@@ -56,6 +56,10 @@ if(CAMX_PYTHON)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(cxxopts REQUIRED)
 
 # Precompiled headers: Eigen alone is about 175000 lines after preprocessing (with -march=native),
 # parsed again by every file that includes it; each target precompiles it once with its own flags.
@@ -66,10 +70,6 @@ set(CAMX_PCH_HEADERS <Eigen/Core> <Eigen/Geometry> <algorithm> <cmath> <cstdio> 
 function(camx_precompile target)
   target_precompile_headers(${target} PRIVATE ${CAMX_PCH_HEADERS} ${ARGN})
 endfunction()
-find_package(TBB REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(yaml-cpp REQUIRED)
-find_package(cxxopts REQUIRED)
 
 # core: the method (model files, network, decomposition, policy, engine, metrics)
 add_library(camx_core
