@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "cli/run/eval_plan.h"
 #include "core/cam_model.h"
 #include "core/cam_net.h"
 #include "core/engine.h"
@@ -531,8 +532,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
   if (a.model) {
     model_path = *a.model;
   } else {
-    for (const std::string& p : {std::string("scenarios/models/car.safetensors"),
-                                 std::string(CAMX_SOURCE_DIR "/scenarios/models/car.safetensors"),
+    for (const std::string& p : {shipped_model_file("car.safetensors", {".", CAMX_SOURCE_DIR}),
                                  a.reference_dir + "/models/car_v125.safetensors"}) {
       if (path_exists(p)) {
         model_path = fs::weakly_canonical(p).string();

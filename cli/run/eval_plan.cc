@@ -18,12 +18,12 @@ namespace {
 namespace fs = std::filesystem;
 
 // the model file of a world when none is given: scenarios/models/<name with _ for ->.safetensors
-// (a learned baseline's: <name>_<method>.safetensors)
+// (a learned baseline's: <name>_<method>.safetensors), found as shipped_model_file says
 std::string default_model(const std::string& world, const std::string& method = "") {
   std::string stem = world + (method.empty() ? "" : "_" + method);
   for (char& c : stem)
     if (c == '-') c = '_';
-  return "scenarios/models/" + stem + ".safetensors";
+  return shipped_model_file(stem + ".safetensors", {".", CAMX_SOURCE_DIR});
 }
 
 Status check_counts(int cases, int candidates, int max_steps, int threads) {
@@ -123,8 +123,8 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
     s.model = o.model.value_or(default_model(spec0.name));
     if (!o.model && !path_exists(s.model)) {
       return Error{"the default model " + s.model + " is not there (camx's own " + spec0.name +
-                   " model comes from `camx train`); pass --model PATH, e.g. --model "
-                   "../shared/reference/models/car_v125.safetensors"};
+                   " model comes from `camx train scenarios/train_" + spec0.name +
+                   ".yaml`); pass --model PATH"};
     }
     auto loaded = load_cam_model(s.model);
     if (!loaded) return loaded.error();
@@ -191,6 +191,15 @@ Result<SingleEval> plan_single(const EvalOptions& o, const SingleWorld& w,
 }
 
 }  // namespace
+
+std::string shipped_model_file(const std::string& name, const std::vector<std::string>& roots) {
+  auto under = [&](const std::string& root) {
+    return (root == "." ? "" : root + "/") + "scenarios/models/" + name;
+  };
+  for (const std::string& root : roots)
+    if (path_exists(under(root))) return under(root);
+  return under(roots.empty() ? "." : roots[0]);
+}
 
 Result<EvalOptions> merged_options(const EvalRequest& a) {
   EvalOptions o;

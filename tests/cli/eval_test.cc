@@ -96,12 +96,15 @@ TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
     std::ofstream(dir + "/bad.yaml") << "env: car\nagnts: 5\n";
     expect_refused("eval " + dir + "/bad.yaml" + out, "bad.yaml:2:1: unknown key 'agnts' (did you mean 'agents'?)");
   }
-  // the default model is named in one clear line when it is not there
+  // run from another directory, the default model is still the shipped one
   {
     std::string msg;
-    EXPECT_EQ(test::run("cd " + dir + " && " + kCamx + " eval --out o2", &msg), 2);
-    EXPECT_EQ(msg.find("camx eval: the default model scenarios/models/car.safetensors is not there"), 0u) << msg;
-    EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << "one line: " << msg;
+    EXPECT_EQ(test::run("cd " + dir + " && " + kCamx +
+                            " eval --agents 8 --cases 1 --max-steps 20 --quiet --out o2",
+                        &msg),
+              0)
+        << msg;
+    EXPECT_NE(msg.find("cam (threshold 0.020000)"), std::string::npos) << msg;
   }
   EXPECT_FALSE(std::filesystem::exists(dir + "/o/episodes.csv"));
 }

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "core/policy.h"
+#include "test_util.h"
 
 namespace camx::run {
 
@@ -59,6 +63,27 @@ TEST(EvalPlan, ASwarmEnvsDefaultsComeFromTheEnv) {
   EXPECT_EQ(c->swarm->config.max_steps, 256);
   EXPECT_EQ(c->swarm->config.scene.size, 8);  // max(3, floor(2 sqrt 16)) for 3-D worlds
   EXPECT_TRUE(c->swarm->config.task->goals_are_agents());
+}
+
+TEST(EvalPlan, TheDefaultModelIsFoundFromAnyWorkingDirectory) {
+  // a plan made without --model reads the shipped file, wherever the tests run from
+  auto p = plan_eval(request("car"));
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_EQ(std::filesystem::weakly_canonical(p->swarm->model),
+            std::filesystem::weakly_canonical(kModels + "car.safetensors"));
+
+  // the first root that holds the file wins; with none, the first root's path is named
+  const std::string a = test::temp_dir("models_a"), b = test::temp_dir("models_b");
+  std::filesystem::create_directories(b + "/scenarios/models");
+  std::ofstream(b + "/scenarios/models/m.safetensors") << "x";
+  EXPECT_EQ(shipped_model_file("m.safetensors", {a, b}), b + "/scenarios/models/m.safetensors");
+  EXPECT_EQ(shipped_model_file("n.safetensors", {a, b}), a + "/scenarios/models/n.safetensors");
+  std::filesystem::create_directories(a + "/scenarios/models");
+  std::ofstream(a + "/scenarios/models/m.safetensors") << "y";
+  EXPECT_EQ(shipped_model_file("m.safetensors", {a, b}), a + "/scenarios/models/m.safetensors");
+  // the working directory is named without a prefix, as the messages say it
+  EXPECT_EQ(shipped_model_file("camx-none.safetensors", {"."}),
+            "scenarios/models/camx-none.safetensors");
 }
 
 TEST(EvalPlan, FlagsOverrideTheEnvsDefaults) {
