@@ -52,6 +52,17 @@ using run::RunStatus;
   throw py::error_already_set();
 }
 
+// a seed argument: a Python integer in [0, 2^64) (a negative or a float one is a ValueError
+// naming it, not pybind's list of signatures)
+uint64_t seed_arg(const py::object& o) {
+  if (py::isinstance<py::int_>(o) && !py::isinstance<py::bool_>(o)) {
+    const unsigned long long v = PyLong_AsUnsignedLongLong(o.ptr());
+    if (!PyErr_Occurred()) return v;
+    PyErr_Clear();
+  }
+  raise_message("seed must be an integer in [0, 2^64), got " + std::string(py::repr(o)));
+}
+
 template <class T>
 T value_or_raise(Result<T> r) {
   if (!r) raise_message(r.error().message);
@@ -613,6 +624,8 @@ struct Scenes {
 
 Scenes plan_scenes(const std::string& env, int batch, const py::kwargs& kwargs,
                    const std::string& call) {
+  if (batch < 1)
+    raise_message(call + ": num_envs must be at least 1, got " + std::to_string(batch));
   run::EvalRequest request;
   request.flags = eval_options(kwargs, call);
   for (const char* k : {"method", "model", "cases", "candidates", "threshold", "out", "video",
@@ -662,7 +675,6 @@ class PyVectorEnv {
   PyVectorEnv(const std::string& env, int num_envs, bool autoreset, const py::kwargs& kwargs,
               const std::string& call)
       : scenes_(std::make_shared<Scenes>(plan_scenes(env, num_envs, kwargs, call))) {
-    if (num_envs < 1) raise_message(call + ": num_envs must be at least 1");
     const EvalConfig& cfg = scenes_->plan.swarm->config;
     VectorEnvConfig vc;
     vc.scene = cfg.scene;
@@ -1021,8 +1033,9 @@ struct PyWorld : PyVectorEnv {
 std::unique_ptr<PyWorld> world_from_arrays(const std::string& env, const py::object& state_obj,
                                            const py::object& goal_obj,
                                            const py::object& obstacles_obj,
-                                           std::optional<double> map_size, uint64_t seed,
-                                           py::kwargs kw) {
+                                           std::optional<double> map_size,
+                                           const py::object& seed_obj, py::kwargs kw) {
+  const uint64_t seed = seed_arg(seed_obj);
   const Env* e = find_env(env);
   if (!e) raise_message("unknown env '" + env + "' (the swarm envs: " + world_names_text() + ")");
   const EnvSpec& sp = e->spec();
@@ -1153,8 +1166,8 @@ PYBIND11_MODULE(camx, m) {
       .def_property_readonly("spec", [](const PyVectorEnv& v) { return spec_dict(v.spec()); })
       .def(
           "reset",
-          [](PyVectorEnv& v, std::optional<uint64_t> seed) {
-            v.reset(seed.value_or(0));
+          [](PyVectorEnv& v, const py::object& seed) {
+            v.reset(seed.is_none() ? 0 : seed_arg(seed));
             py::tuple f = v.flags();
             py::dict info = f[3];
             info["reward"] = f[0];  // the first state's share of the episode reward
@@ -1186,10 +1199,10 @@ PYBIND11_MODULE(camx, m) {
 
   py::class_<PyWorld>(m, "World",
                       "One episode of a swarm env; state, goals and obstacles as views.")
-      .def(py::init([](const std::string& env, uint64_t seed, const py::kwargs& kw) {
+      .def(py::init([](const std::string& env, const py::object& seed, const py::kwargs& kw) {
              auto w = std::make_unique<PyWorld>(env, 1, false, kw, "World");
              w->single_ = true;
-             w->reset(seed);
+             w->reset(seed_arg(seed));
              return w;
            }),
            py::arg("env"), py::arg("seed") = 0)
@@ -1199,8 +1212,8 @@ PYBIND11_MODULE(camx, m) {
                   "A world of a given scene: state (N, S), goal (N, P) (None: the starts), "
                   "obstacles (M, 2); seed is the case seed of the candidates and subgraphs.")
       .def(
-          "reset", [](PyWorld& w, uint64_t seed) { w.reset(seed); }, py::arg("seed") = 0,
-          "A fresh drawn scene of case seed `seed`.")
+          "reset", [](PyWorld& w, const py::object& seed) { w.reset(seed_arg(seed)); },
+          py::arg("seed") = 0, "A fresh drawn scene of case seed `seed`.")
       .def_property_readonly("spec", [](const PyWorld& v) { return spec_dict(v.spec()); })
       .def_property_readonly("num_agents", &PyVectorEnv::N)
       .def_property_readonly("case_seed", [](const PyWorld& w) { return w.vec_->case_seed(0); })

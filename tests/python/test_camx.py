@@ -210,6 +210,19 @@ def test_bad_arguments_raise_with_the_command_lines_message(tmp_path):
         camx.load_model(tmp_path / "none.safetensors")
     with pytest.raises(ValueError, match="single-agent world"):
         camx.World("point")
+    # arguments of the module's own: named, not pybind's list of signatures
+    with pytest.raises(ValueError, match="num_envs must be at least 1, got 0"):
+        camx.VectorEnv("car", 0)
+    for bad in (-1, 2**64, 1.5, "0", True):
+        with pytest.raises(ValueError, match=r"seed must be an integer in \[0, 2\^64\)"):
+            camx.World("car", seed=bad, agents=2)
+    with pytest.raises(ValueError, match="seed must be"):
+        camx.World("car", agents=2).reset(seed=-5)
+    with pytest.raises(ValueError, match="seed must be"):
+        camx.VectorEnv("car", 2, agents=2).reset(seed=-5)
+    with pytest.raises(ValueError, match="seed must be"):
+        camx.World.from_arrays("car", np.zeros((2, 3), dtype=np.float32), seed=-1)
+    assert camx.World("car", seed=2**64 - 1, agents=2).case_seed == 2**64 - 1
 
 
 def test_bad_actions_raise_naming_what_was_expected():
