@@ -1,6 +1,7 @@
 # Training the UR5 CAM (SPEC sections 5 and 7): 2 arms on a random ordered pair of the 4 bases,
 # random collision-free starts and goals in U(-3, 3)^5, 256 steps (an arm at its goal holds
-# still), exploration 0.1, 20 updates of mini-batches of 256 every 10 episodes, 12000 episodes;
+# still), exploration 0.2 (SPEC: 0.1; with 0.1 the arms stopped short of their goals far more
+# often), 20 updates of mini-batches of 256 every 10 episodes, 12000 episodes;
 # the drone's loss margins (free 0, danger 0.1, pairs 0.01; with the car's 0.01 / 0.01 / 0.01
 # the validations swung between unsafe 0.01 and 0.48). Validation: the fixed test starts and
 # goals with 3 arms (random triples), ranked by unsafe rate plus missed-goal rate (select:
@@ -13,7 +14,7 @@ hidden: 128
 layers: 3
 max_steps: 256
 candidates: 2000
-explore: 0.1
+explore: 0.2
 update_every: 10
 updates: 20
 batch: 256
