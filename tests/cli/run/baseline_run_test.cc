@@ -2,6 +2,7 @@
 // and MACBF training runs.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "cli/run/eval_plan.h"
@@ -73,9 +74,15 @@ TEST(BaselineRun, AnEvalOfABaselineRunsItsActorAndRefusesTheWrongFile) {
   ur5.flags.env = "ur5";
   ur5.flags.size.reset();
   EXPECT_NE(refusal(ur5).find("does not have"), std::string::npos) << refusal(ur5);
+  // without --model, the env's shipped file of that baseline
   EvalRequest none = request("ddpg", "");
   none.flags.model.reset();
-  EXPECT_NE(refusal(none).find("car_ddpg.safetensors"), std::string::npos) << refusal(none);
+  auto shipped = plan_eval(none);
+  ASSERT_TRUE(shipped.ok()) << shipped.error().message;
+  EXPECT_EQ(std::filesystem::weakly_canonical(shipped->swarm->model),
+            std::filesystem::weakly_canonical(std::string(CAMX_SOURCE_DIR) +
+                                              "/scenarios/models/car_ddpg.safetensors"));
+  EXPECT_EQ(shipped->swarm->baseline->method, Method::kDdpg);
 }
 
 TEST(BaselineRun, ASweepRunsEachBaselineWithTheModelOfItsName) {
