@@ -532,7 +532,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
   if (a.model) {
     model_path = *a.model;
   } else {
-    for (const std::string& p : {shipped_model_file("car.safetensors", {".", CAMX_SOURCE_DIR}),
+    for (const std::string& p : {shipped_model_file("car.safetensors"),
                                  a.reference_dir + "/models/car_v125.safetensors"}) {
       if (path_exists(p)) {
         model_path = fs::weakly_canonical(p).string();

@@ -23,7 +23,7 @@ std::string default_model(const std::string& world, const std::string& method = 
   std::string stem = world + (method.empty() ? "" : "_" + method);
   for (char& c : stem)
     if (c == '-') c = '_';
-  return shipped_model_file(stem + ".safetensors", {".", CAMX_SOURCE_DIR});
+  return shipped_model_file(stem + ".safetensors");
 }
 
 Status check_counts(int cases, int candidates, int max_steps, int threads) {
@@ -199,6 +199,10 @@ std::string shipped_model_file(const std::string& name, const std::vector<std::s
   for (const std::string& root : roots)
     if (path_exists(under(root))) return under(root);
   return under(roots.empty() ? "." : roots[0]);
+}
+
+std::string shipped_model_file(const std::string& name) {
+  return shipped_model_file(name, {".", CAMX_SOURCE_DIR});
 }
 
 Result<EvalOptions> merged_options(const EvalRequest& a) {

@@ -58,9 +58,12 @@ struct EvalPlan {
 };
 
 // scenarios/models/NAME under the first of the roots that has it ("." the working directory),
-// else under the first root: the shipped models are found from any working directory (roots
-// ".", then the source tree camx was built from), and a copy in the working directory wins
+// else under the first root
 std::string shipped_model_file(const std::string& name, const std::vector<std::string>& roots);
+
+// a shipped model file, found from any working directory: the roots ".", then the source tree
+// camx was built from (a copy in the working directory wins)
+std::string shipped_model_file(const std::string& name);
 
 // the scenario file's keys with the flags over them (nothing checked beyond the file's syntax)
 Result<EvalOptions> merged_options(const EvalRequest& request);
