@@ -31,6 +31,14 @@ void take(const cxxopts::ParseResult& r, const std::string& name, std::optional<
   const std::string text = r[name].as<std::string>();
   if constexpr (std::is_same_v<T, std::string>) {
     out = text;
+  } else if constexpr (std::is_same_v<T, bool>) {
+    // YAML's words (a scenario file says the same)
+    if (text == "true" || text == "yes" || text == "on")
+      out = true;
+    else if (text == "false" || text == "no" || text == "off")
+      out = false;
+    else
+      throw FlagError{"--" + name + ": expected true or false, got '" + text + "'"};
   } else {
     try {
       size_t used = 0;

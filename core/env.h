@@ -40,6 +40,7 @@ struct EnvSpec {
                                           // baselines that work on positions apply
   std::string state_kind = "positions";   // what the state is, for messages ("joint angles")
   bool measures_penetration = false;      // penetration() is implemented (recovery labels)
+  bool preferred_action = false;          // preferred_action() is implemented
   bool learned_baselines = false;         // goal edges, split contacts, a differentiable step and
                                           // edge features (DDPG-GNN and MACBF-GNN apply)
   bool robot_description = false;         // takes a robot description file (--urdf)
@@ -68,6 +69,8 @@ struct RunDefaults {
   int candidates = 2000;
   int max_steps = 512;
   bool obstacle_count = false;  // the setting takes a count of obstacles (--obstacles: static)
+  // one of the candidates is the env's preferred action (Env::preferred_action; ur5)
+  bool preferred_candidate = false;
 };
 
 struct Episode {
@@ -164,6 +167,13 @@ class Env {
   virtual bool preference_estimate(const Episode& ep, int agent, const float* actions, int n,
                                    float* cost, float* err) const {
     (void)ep, (void)agent, (void)actions, (void)n, (void)cost, (void)err;
+    return false;
+  }
+
+  // The action of the box [-1, 1]^A with the lowest preference cost for agent i => out (A),
+  // when the env knows it in closed form; false (the default): it does not. With the policy's
+  // preferred_candidate it replaces the last of an agent's uniform candidates.
+  virtual bool preferred_action(const Episode& /*ep*/, int /*agent*/, float* /*out*/) const {
     return false;
   }
 

@@ -69,6 +69,13 @@ void sample_candidates(uint64_t case_seed, int agent, int step, int n, int actio
   for (int i = 0; i < n * action_dim; ++i) out[i] = rng.uniform(-1.0f, 1.0f);
 }
 
+void make_candidates(const Env& env, const Episode& ep, bool preferred, uint64_t case_seed,
+                     int agent, int step, int n, float* out) {
+  const int A = env.spec().action_dim;
+  sample_candidates(case_seed, agent, step, n, A, out);
+  if (preferred) env.preferred_action(ep, agent, out + static_cast<size_t>(n - 1) * A);
+}
+
 namespace {
 
 // One agent's preference costs: the env's estimates (each within +-err of the exact cost)
@@ -383,7 +390,7 @@ void select_actions(const Env& env, const CamModel* model, const PolicyConfig& c
   for (int b = 0; b < n; ++b) {
     float* cand = s.cand.data() + static_cast<size_t>(b) * nc * A;
     float* cost = s.cost.data() + static_cast<size_t>(b) * nc;
-    sample_candidates(case_seed, first + b, step, nc, A, cand);
+    make_candidates(env, ep, cfg.preferred_candidate, case_seed, first + b, step, nc, cand);
     s.estimated[b] = env.preference_estimate(ep, first + b, cand, nc, cost,
                                              s.cost_err.data() + static_cast<size_t>(b) * nc);
     if (!s.estimated[b]) env.preference(ep, first + b, cand, nc, cost);

@@ -42,6 +42,9 @@ struct PolicyConfig {
   // score candidates best-preference first and stop at the first admissible one; the choice is
   // identical to scoring every candidate on every subgraph
   bool early_exit = true;
+  // the last candidate of each agent is the env's preferred action, where it has one
+  // (make_candidates; the env's default: RunDefaults::preferred_candidate)
+  bool preferred_candidate = false;
   // the potential field: whether agents repel as obstacles do (the baseline: yes; the learned
   // baselines' exploration and reference action: obstacles only), and the distance below which
   // the repulsion stops growing (the learned baselines: 0.1)
@@ -90,6 +93,12 @@ struct ActionChoice {
 
 // Candidates of (case seed, agent, step) drawn uniformly in [-1, 1]^A: (n x A).
 void sample_candidates(uint64_t case_seed, int agent, int step, int n, int action_dim, float* out);
+
+// Agent i's candidates at (case seed, step), as the policy and training draw them: uniform
+// (sample_candidates), the last replaced by the env's preferred action when `preferred` and the
+// env knows it (Env::preferred_action): (n x A).
+void make_candidates(const Env& env, const Episode& ep, bool preferred, uint64_t case_seed,
+                     int agent, int step, int n, float* out);
 
 // Actions of the n consecutive agents first .. first + n - 1 => actions (n x A) and, when
 // choices is not null, what was chosen (n). model may be null for kGreedy. Early exit and full

@@ -21,6 +21,7 @@ struct EvalOptions {
   std::optional<int> agents, obstacles, size, cases, candidates, max_steps, threads, video_case;
   std::optional<double> density, threshold;
   std::optional<uint64_t> seed;
+  std::optional<bool> preferred_candidate;
 
   // Calls f(key, help, field_of_o...) for every field, once, for any number of EvalOptions.
   // The key is the YAML key; the flag is the key with '-' for '_'.
@@ -37,6 +38,10 @@ struct EvalOptions {
     f("method", kMethodNames, o.method...);
     f("model", "model file (.safetensors): a CAM, or the ddpg or macbf baseline's", o.model...);
     f("candidates", "candidate actions per agent and step", o.candidates...);
+    f("preferred_candidate",
+      "true: the last candidate is the env's preferred action, where it has one (default: the "
+      "env's; ur5 true)",
+      o.preferred_candidate...);
     f("threshold", "admissible: phi > threshold (default: the model's)", o.threshold...);
     f("max_steps", "step limit per episode", o.max_steps...);
     f("threads", "worker threads (0: all cores)", o.threads...);
@@ -61,7 +66,7 @@ struct TrainOptions {
       validation_agents, validation_max_steps, plateau_patience, alternate, warmup, mix_every;
   std::optional<std::string> setting, mix_setting, init, validation_setting, method, select, urdf,
       package_path;
-  std::optional<bool> recovery, applied_actions;
+  std::optional<bool> recovery, applied_actions, preferred_candidate;
   std::optional<double> explore, lr, weight_decay, clip, gamma_free, gamma_danger, gamma_pair,
       lambda, threshold, plateau_factor, min_lr, noise, greedy_agents, mix_density,
       mix_greedy_agents;
@@ -99,6 +104,10 @@ struct TrainOptions {
     f("layers", "message-passing layers K", o.layers...);
     f("max_steps", "steps per training episode", o.max_steps...);
     f("candidates", "candidate actions per agent and step", o.candidates...);
+    f("preferred_candidate",
+      "cam: true: the last candidate is the env's preferred action, where it has one (default: "
+      "the env's; ur5 true)",
+      o.preferred_candidate...);
     f("explore", "probability of a random candidate", o.explore...);
     f("greedy_agents",
       "cam: probability that a training agent ignores phi for its episode and always takes its "

@@ -61,33 +61,34 @@ std::string scene_text(const SceneParams& s) {
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainConfig& c) {
-  std::vector<std::pair<std::string, std::string>> f = {{"env", c.env},
-          {"scene", scene_text(c.scene)},
-          {"hidden", std::to_string(c.hidden)},
-          {"layers", std::to_string(c.layers)},
-          {"seed", std::to_string(c.seed)},
-          {"max_steps", std::to_string(c.max_steps)},
-          {"candidates", std::to_string(c.candidates)},
-          {"explore", exact_text(c.explore)},
-          {"update_every", std::to_string(c.update_every)},
-          {"updates", std::to_string(c.updates)},
-          {"batch", std::to_string(c.batch)},
-          {"buffer", std::to_string(c.buffer)},
-          {"lr", exact_text(c.lr)},
-          {"weight_decay", exact_text(c.weight_decay)},
-          {"clip", exact_text(c.clip)},
-          {"gamma_free", exact_text(c.loss.gamma_free)},
-          {"gamma_danger", exact_text(c.loss.gamma_danger)},
-          {"gamma_pair", exact_text(c.loss.gamma_pair)},
-          {"lambda", exact_text(c.loss.lambda)},
-          {"threshold", exact_text(c.threshold)},
-          {"validate_every", std::to_string(c.validate_every)},
-          {"validation_scenes", std::to_string(c.validation_scenes)},
-          {"validation_scene", scene_text(c.validation_scene)},
-          {"validation_max_steps", std::to_string(c.validation_max_steps)},
-          {"plateau_patience", std::to_string(c.plateau_patience)},
-          {"plateau_factor", exact_text(c.plateau_factor)},
-          {"min_lr", exact_text(c.min_lr)}};
+  std::vector<std::pair<std::string, std::string>> f = {
+      {"env", c.env},
+      {"scene", scene_text(c.scene)},
+      {"hidden", std::to_string(c.hidden)},
+      {"layers", std::to_string(c.layers)},
+      {"seed", std::to_string(c.seed)},
+      {"max_steps", std::to_string(c.max_steps)},
+      {"candidates", std::to_string(c.candidates)},
+      {"explore", exact_text(c.explore)},
+      {"update_every", std::to_string(c.update_every)},
+      {"updates", std::to_string(c.updates)},
+      {"batch", std::to_string(c.batch)},
+      {"buffer", std::to_string(c.buffer)},
+      {"lr", exact_text(c.lr)},
+      {"weight_decay", exact_text(c.weight_decay)},
+      {"clip", exact_text(c.clip)},
+      {"gamma_free", exact_text(c.loss.gamma_free)},
+      {"gamma_danger", exact_text(c.loss.gamma_danger)},
+      {"gamma_pair", exact_text(c.loss.gamma_pair)},
+      {"lambda", exact_text(c.loss.lambda)},
+      {"threshold", exact_text(c.threshold)},
+      {"validate_every", std::to_string(c.validate_every)},
+      {"validation_scenes", std::to_string(c.validation_scenes)},
+      {"validation_scene", scene_text(c.validation_scene)},
+      {"validation_max_steps", std::to_string(c.validation_max_steps)},
+      {"plateau_patience", std::to_string(c.plateau_patience)},
+      {"plateau_factor", exact_text(c.plateau_factor)},
+      {"min_lr", exact_text(c.min_lr)}};
   // the learned baselines came later: a CAM run's fingerprint does not name its method
   if (c.method != Method::kCam) f.emplace_back("method", method_name(c.method));
   if (c.method == Method::kMacbf) f.emplace_back("alternate", std::to_string(c.alternate));
@@ -98,6 +99,8 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   // recovery labels came later: runs without them keep their fingerprint
   if (c.recovery) f.emplace_back("recovery", "true");
   if (c.applied_actions) f.emplace_back("applied_actions", "true");
+  // and the env's preferred action among the candidates
+  if (c.preferred_candidate) f.emplace_back("preferred_candidate", "true");
   // and the selection by safety and success
   if (c.select != Selection::kSafety) f.emplace_back("select", selection_name(c.select));
   // and other robot descriptions
@@ -243,7 +246,7 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
     env.build_graph(ep, g, es);
     for (int i = 0; i < N; ++i) {
       const int off = g.offset[i], n = g.edges_of(i);
-      sample_candidates(case_seed, i, t, nc, A, cand.data());
+      make_candidates(env, ep, cfg.preferred_candidate, case_seed, i, t, nc, cand.data());
       env.preference(ep, i, cand.data(), nc, cost.data());
       score_all(m, g.feature.data() + static_cast<size_t>(off) * E, g.type.data() + off, n, cand.data(), nc, score_scratch, phi);
       Stream rng(case_seed, 0, i, t, StreamPurpose::kExplore);
@@ -325,6 +328,7 @@ EvalConfig validation_config(const TrainConfig& cfg, Method method) {
   ec.scene = cfg.validation_scene.agents > 0 ? cfg.validation_scene : cfg.scene;
   ec.policy.method = method;
   ec.policy.candidates = cfg.candidates;
+  ec.policy.preferred_candidate = cfg.preferred_candidate;
   ec.cases = cfg.validation_scenes;
   ec.seed = Stream(cfg.seed, 0, 0, 0, StreamPurpose::kValidation).next();
   ec.max_steps = cfg.validation_max_steps;

@@ -42,6 +42,7 @@ struct TrainConfig {
   int episodes = 2000;        // training episodes in all
   int max_steps = 256;        // per episode
   int candidates = 2000;
+  bool preferred_candidate = false;  // the policy's (PolicyConfig::preferred_candidate)
   double explore = 0.1;       // probability of a random admissible (or any) candidate
   // CAM: probability that an agent of a training scene ignores phi for the whole episode and
   // always takes its goal-preferred candidate (its transitions are labelled and learned as the

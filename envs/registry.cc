@@ -49,6 +49,13 @@ std::string world_names_text() {
   return names;
 }
 
+std::string env_names_with(bool EnvSpec::*capability) {
+  std::string names;
+  for (const auto& e : swarm_table())
+    if (e->spec().*capability) names += (names.empty() ? "" : ", ") + e->spec().name;
+  return names;
+}
+
 std::string settings_text() {
   // envs with the same settings share one group
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;

@@ -36,6 +36,8 @@ std::string settings_text();
 // the swarm env of that name, or null
 const Env* find_env(const std::string& name);
 std::vector<std::string> env_names();
+// the swarm envs with a capability of EnvSpec, e.g. &EnvSpec::measures_penetration: "car, dubins"
+std::string env_names_with(bool EnvSpec::*capability);
 // the single-agent world of that name, or null
 const SingleWorld* find_single_world(const std::string& name);
 

@@ -113,6 +113,7 @@ EnvSpec ur5_spec() {
   spec_.action_dim = ur5::kDof;
   spec_.edge_dim = 2 * (ur5::kArms + ur5::kDof);
   spec_.goal_dist = 0.3f;
+  spec_.preferred_action = true;
   spec_.danger_dist = 0.0f;  // contact
   spec_.state_names = {"pan", "lift", "elbow", "wrist_1", "wrist_2"};
   spec_.action_names = {"pan rate", "lift rate", "elbow rate", "wrist_1 rate", "wrist_2 rate"};
@@ -165,6 +166,7 @@ RunDefaults Ur5Env::defaults(const std::string& setting) const {
   d.agents = setting == "ur5" ? 4 : 2;
   d.candidates = 20000;
   d.max_steps = 256;
+  d.preferred_candidate = true;
   return d;
 }
 
@@ -352,6 +354,12 @@ void Ur5Env::preference(const Episode& ep, int i, const float* a, int n, float* 
     }
     cost[j] = c;
   }
+}
+
+bool Ur5Env::preferred_action(const Episode& ep, int i, float* out) const {
+  for (int k = 0; k < ur5::kDof; ++k)
+    out[k] = clampf((ep.goal_dim(k)[i] - ep.var(k)[i]) / kRate, -1, 1);
+  return true;
 }
 
 namespace {

@@ -51,12 +51,16 @@ class Ur5Env : public Env {
   Result<std::shared_ptr<const Robot>> robot() const;
   Result<SceneParams> setting_params(const std::string& setting, int agents,
                                      int obstacles) const override;
-  // 4 arms (2 in training), 20000 candidates, 256 steps (SPEC sections 5 and 6)
+  // 4 arms (2 in training), 20000 candidates one of which is the preferred action, 256 steps
+  // (SPEC sections 5 and 6)
   RunDefaults defaults(const std::string& setting) const override;
   Result<Episode> make_scene(const SceneParams& params, uint64_t case_seed) const override;
   void build_topology(const Episode& ep, SwarmGraph& graph, EnvScratch& scratch) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
+  // the straight step to the goal, clip((q_goal - q) / 0.1, -1, 1): the cost is a sum over the
+  // joints of a function of each joint's rate alone, each lowest there
+  bool preferred_action(const Episode& ep, int agent, float* out) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,
                       float* pos) const override;
   void step(Episode& ep, const float* actions) const override;

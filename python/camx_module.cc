@@ -150,6 +150,10 @@ void take_value(const py::handle& v, const std::string& key, std::optional<T>& f
   const std::string type = py::str(v.get_type().attr("__name__"));
   if constexpr (std::is_same_v<T, std::string>) {
     field = path_or_str(v, key);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (!py::isinstance<py::bool_>(v))
+      raise_message("key '" + key + "' must be True or False, not " + type);
+    field = v.cast<bool>();
   } else if constexpr (std::is_floating_point_v<T>) {
     if (py::isinstance<py::bool_>(v) ||
         !(py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)))

@@ -14,6 +14,9 @@ hidden: 128
 layers: 3
 max_steps: 256
 candidates: 2000
+# the training rollouts' candidates are uniform only (camx eval adds the preferred action for
+# ur5; this model was trained before that existed)
+preferred_candidate: false
 explore: 0.2
 update_every: 10
 updates: 20

@@ -51,6 +51,7 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   EvalConfig& cfg = s.config;
   cfg.cases = o.cases.value_or(100);
   cfg.policy.candidates = o.candidates.value_or(d.candidates);
+  cfg.policy.preferred_candidate = o.preferred_candidate.value_or(d.preferred_candidate);
   cfg.max_steps = o.max_steps.value_or(d.max_steps);
   cfg.threads = o.threads.value_or(0);
   cfg.seed = o.seed.value_or(0);
@@ -63,6 +64,9 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
     return Error{"--agents must be a positive integer, got " + std::to_string(agents)};
   if (auto st = check_counts(cfg.cases, cfg.policy.candidates, cfg.max_steps, cfg.threads); !st)
     return st.error();
+  if (cfg.policy.preferred_candidate && !spec0.preferred_action)
+    return Error{"--preferred-candidate: the " + spec0.name + " env has no preferred action (" +
+                 env_names_with(&EnvSpec::preferred_action) + " has)"};
   if (o.obstacles && !d.obstacle_count)
     return Error{"--obstacles applies to the static setting only"};
   if (o.obstacles && *o.obstacles < 0)

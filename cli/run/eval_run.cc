@@ -78,7 +78,8 @@ RunStatus run_swarm(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& ou
             std::to_string(cfg.scene.agents) + " agents, map " + std::to_string(cfg.scene.size) +
             "x" + std::to_string(cfg.scene.size) + ", method " + s.method +
             (s.needs_model ? ", model " + s.model : "") + ", " + std::to_string(cfg.cases) +
-            " cases, " + std::to_string(cfg.policy.candidates) + " candidates");
+            " cases, " + std::to_string(cfg.policy.candidates) + " candidates" +
+            (cfg.policy.preferred_candidate ? " (the last the preferred action)" : ""));
   EngineProgress own;
   EngineProgress& progress = hooks.progress ? *hooks.progress : own;
   const auto t0 = std::chrono::steady_clock::now();

@@ -25,8 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kTopKeys = {
-    "env",  "setting",   "methods",    "model",   "models", "grid",   "cases",
-    "seed", "max_steps", "candidates", "threads", "out",    "traces", "threshold"};
+    "env",     "setting", "methods", "model",     "models",
+    "grid",    "cases",   "seed",    "max_steps", "candidates",
+    "threads", "out",     "traces",  "threshold", "preferred_candidate"};
 const std::vector<std::string> kTraceKeys = {"cases", "agents", "video"};
 const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
 const std::vector<std::string> kModelKeys = {"path", "threshold"};
@@ -139,11 +140,17 @@ Status read_scalars(const Reader& r, YAML::Node root, SweepSpec& s) {
   EvalConfig& b = s.base;
   b.max_steps = defaults.max_steps;
   b.policy.candidates = defaults.candidates;
-  for (Status st :
-       {get("cases", b.cases), get("seed", b.seed), get("max_steps", b.max_steps),
-        get("candidates", b.policy.candidates), get("threads", b.threads), get("out", s.out)}) {
+  b.policy.preferred_candidate = defaults.preferred_candidate;
+  for (Status st : {get("cases", b.cases), get("seed", b.seed), get("max_steps", b.max_steps),
+                    get("candidates", b.policy.candidates),
+                    get("preferred_candidate", b.policy.preferred_candidate),
+                    get("threads", b.threads), get("out", s.out)}) {
     if (!st) return st.error();
   }
+  if (b.policy.preferred_candidate && !env->spec().preferred_action)
+    return r.at(root["preferred_candidate"],
+                "key 'preferred_candidate': the " + s.env + " env has no preferred action (" +
+                    env_names_with(&EnvSpec::preferred_action) + " has)");
   b.task = &task_of_setting(s.setting);
   if (root["threshold"]) {
     auto v = r.scalar<double>(root["threshold"], "threshold");

@@ -262,6 +262,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (auto st = validate_scene_params(*tp); !st)
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
+  cfg.preferred_candidate =
+      o.preferred_candidate.value_or(env.defaults(tp->setting).preferred_candidate);
   if (o.init) {
     auto m = load_cam_model(*o.init);
     if (!m) return Error{f + ": key 'init': " + m.error().message};
@@ -294,13 +296,14 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     cfg.mix_scene = *mp;
     if (!o.mix_every) cfg.mix_every = 2;
   }
-  if (cfg.recovery && !env.spec().measures_penetration) {
-    std::string which;
-    for (const std::string& n : env_names())
-      if (find_env(n)->spec().measures_penetration) which += (which.empty() ? "" : ", ") + n;
+  if (cfg.recovery && !env.spec().measures_penetration)
     return Error{f + ": key 'recovery': the " + cfg.env +
-                 " env does not measure penetration (recovery labels need it; " + which + " do)"};
-  }
+                 " env does not measure penetration (recovery labels need it; " +
+                 env_names_with(&EnvSpec::measures_penetration) + " do)"};
+  if (cfg.preferred_candidate && !env.spec().preferred_action)
+    return Error{f + ": key 'preferred_candidate': the " + cfg.env +
+                 " env has no preferred action (" + env_names_with(&EnvSpec::preferred_action) +
+                 " has)"};
   // the validation scenes: the env's validation setting by default
   const std::string vs = o.validation_setting.value_or(env.spec().validation_setting);
   auto vp = env.setting_params(vs, o.validation_agents.value_or(env.defaults(vs).agents), -1);

@@ -92,6 +92,15 @@ TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
   expect_refused("eval --method greedy --out /proc/camx-cannot-write", "cannot write to the output directory");
   expect_refused("eval --method greedy --threshold 0.1" + out, "--threshold applies to the CAM methods");
   expect_refused("eval --model " + small_model(dir, "car") + " --threshold nan" + out, "--threshold must be a finite number");
+  expect_refused("eval --env ur5 --method greedy --preferred-candidate maybe" + out,
+                 "--preferred-candidate: expected true or false, got 'maybe'");
+  expect_refused("eval --method greedy --preferred-candidate true" + out,
+                 "the car env has no preferred action");
+  {
+    std::ofstream(dir + "/pref.yaml") << "env: ur5\nmethod: greedy\npreferred_candidate: 2\n";
+    expect_refused("eval " + dir + "/pref.yaml" + out,
+                   "pref.yaml:3:22: key 'preferred_candidate': expected true or false, got '2'");
+  }
   {
     std::ofstream(dir + "/bad.yaml") << "env: car\nagnts: 5\n";
     expect_refused("eval " + dir + "/bad.yaml" + out, "bad.yaml:2:1: unknown key 'agnts' (did you mean 'agents'?)");

@@ -12,7 +12,9 @@
 #include "envs/car.h"
 #include "envs/drone.h"
 #include "envs/dubins.h"
+#include "envs/registry.h"
 #include "envs/swarm_scene.h"
+#include "envs/ur5.h"
 #include "test_util.h"
 
 namespace camx {
@@ -424,6 +426,56 @@ TEST(Policy, CandidatesAreUniformInTheActionBoxAndKeyedByCaseAgentStep) {
     mean += v;
   }
   EXPECT_NEAR(mean / a.size(), 0.0, 0.05);
+}
+
+// with preferred_candidate the last candidate is the env's preferred action and the others are
+// the uniform ones; an env without one (the car) keeps its uniform candidates; greedy then
+// takes the preferred action, the lowest cost of the box
+TEST(Policy, ThePreferredCandidateReplacesTheLastUniformOne) {
+  const Env* ur5 = find_env("ur5");
+  const std::vector<float> q = {0.5f, -1.0f, 1.0f, 0.0f, 0.2f, 0.0f, -1.5f, 1.5f, -1.0f, 0.0f};
+  std::vector<float> g = q;
+  for (int k = 0; k < 10; ++k) g[k] += 0.04f * static_cast<float>(k % 5) - 0.3f;
+  Episode ep = Ur5Env::make_episode({0, 2}, q, g);
+  const int n = 500, A = 5;
+  std::vector<float> uniform(n * A), with(n * A), without(n * A);
+  sample_candidates(9, 1, 4, n, A, uniform.data());
+  make_candidates(*ur5, ep, true, 9, 1, 4, n, with.data());
+  make_candidates(*ur5, ep, false, 9, 1, 4, n, without.data());
+  EXPECT_EQ(without, uniform);
+  EXPECT_TRUE(std::equal(with.begin(), with.end() - A, uniform.begin()));
+  float pref[A];
+  ASSERT_TRUE(ur5->preferred_action(ep, 1, pref));
+  EXPECT_TRUE(std::equal(pref, pref + A, with.end() - A));
+  EXPECT_FALSE(std::equal(pref, pref + A, uniform.end() - A));
+
+  CarEnv car;
+  Episode cep = CarEnv::make_episode({1.0f}, {1.0f}, {0.0f}, {}, {}, 4, 1.5f);
+  std::vector<float> car_cand(n);
+  make_candidates(car, cep, true, 9, 0, 4, n, car_cand.data());
+  std::vector<float> car_uniform(n);
+  sample_candidates(9, 0, 4, n, 1, car_uniform.data());
+  EXPECT_EQ(car_cand, car_uniform);
+
+  SwarmGraph graph;
+  EnvScratch es;
+  ur5->build_graph(ep, graph, es);
+  PolicyConfig cfg;
+  cfg.method = Method::kGreedy;
+  cfg.candidates = n;
+  cfg.preferred_candidate = true;
+  PolicyScratch s;
+  float actions[2 * A];
+  ActionChoice choices[2];
+  select_actions(*ur5, nullptr, cfg, ep, graph, 0, 2, 9, 4, s, actions, choices);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(choices[i].candidate, n - 1) << i;
+    ASSERT_TRUE(ur5->preferred_action(ep, i, pref));
+    for (int k = 0; k < A; ++k) EXPECT_FLOAT_EQ(actions[i * A + k], pref[k]) << i << " " << k;
+  }
+  cfg.preferred_candidate = false;
+  select_actions(*ur5, nullptr, cfg, ep, graph, 0, 2, 9, 4, s, actions, choices);
+  for (int i = 0; i < 2; ++i) EXPECT_NE(choices[i].candidate, n - 1) << i;
 }
 
 }  // namespace camx

@@ -265,6 +265,48 @@ TEST(Ur5, StepMovesByATenthOfTheRateWithinTheJointLimitsAndPreferenceIsTheGoalDi
   EXPECT_NEAR(cost, want, 1e-5);
 }
 
+// the preferred action is the lowest-cost action of the whole box: no uniform candidate and no
+// small change of it costs less, also with goals beyond a rate's reach and joints at their
+// limits
+TEST(Ur5, ThePreferredActionIsTheLowestCostActionOfTheBox) {
+  const Env* env = find_env("ur5");
+  ASSERT_TRUE(env->spec().preferred_action);
+  Stream rng(7, 0, 0, 0, StreamPurpose::kScene);
+  std::vector<float> cand(2000 * 5), cost(2000);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<float> q(10), g(10);
+    for (int k = 0; k < 10; ++k) {
+      q[k] = rng.uniform(-3.0f, 3.0f);
+      // half the joints a fraction of a step from the goal, the others far
+      g[k] = k % 2 ? q[k] + rng.uniform(-0.05f, 0.05f) : rng.uniform(-3.0f, 3.0f);
+    }
+    q[2] = 3.14159265f;  // the elbow at its limit
+    Episode ep = Ur5Env::make_episode({0, 3}, q, g);
+    for (int i = 0; i < 2; ++i) {
+      float best[5];
+      ASSERT_TRUE(env->preferred_action(ep, i, best));
+      float c_best;
+      env->preference(ep, i, best, 1, &c_best);
+      for (int k = 0; k < 5; ++k) {
+        EXPECT_GE(best[k], -1.0f);
+        EXPECT_LE(best[k], 1.0f);
+      }
+      for (float& v : cand) v = rng.uniform(-1.0f, 1.0f);
+      env->preference(ep, i, cand.data(), 2000, cost.data());
+      EXPECT_LE(c_best, *std::min_element(cost.begin(), cost.end()) + 1e-6f);
+      for (int k = 0; k < 5; ++k)
+        for (float d : {-0.01f, 0.01f}) {
+          float moved[5];
+          std::copy(best, best + 5, moved);
+          moved[k] = std::clamp(moved[k] + d, -1.0f, 1.0f);
+          float c;
+          env->preference(ep, i, moved, 1, &c);
+          EXPECT_LE(c_best, c + 1e-6f) << "trial " << trial << " arm " << i << " joint " << k;
+        }
+    }
+  }
+}
+
 // an arm within the goal distance of its goal is done: it holds still whatever its action, the
 // others move on, and the episode (navigation: every agent at its goal) can end
 TEST(Ur5, AnArmAtItsGoalHoldsStillWhileTheOthersMove) {

@@ -223,6 +223,19 @@ def test_bad_arguments_raise_with_the_command_lines_message(tmp_path):
     with pytest.raises(ValueError, match="seed must be"):
         camx.World.from_arrays("car", np.zeros((2, 3), dtype=np.float32), seed=-1)
     assert camx.World("car", seed=2**64 - 1, agents=2).case_seed == 2**64 - 1
+    with pytest.raises(ValueError, match="'preferred_candidate' must be True or False, not int"):
+        camx.World("ur5", agents=2, preferred_candidate=1)
+    with pytest.raises(ValueError, match="the car env has no preferred action"):
+        camx.World("car", agents=2, preferred_candidate=True)
+
+
+def test_the_arms_preferred_action_is_a_candidate_unless_switched_off():
+    # greedy takes the lowest-cost candidate: the straight step to the goal when it is one
+    w = camx.World("ur5", agents=2)
+    straight = np.clip((w.goal - w.state) / 0.1, -1, 1)
+    assert np.allclose(w.policy_actions(None, method="greedy"), straight, atol=1e-6)
+    u = camx.World("ur5", agents=2, preferred_candidate=False)
+    assert not np.allclose(u.policy_actions(None, method="greedy"), straight, atol=1e-3)
 
 
 def test_bad_actions_raise_naming_what_was_expected():

@@ -53,6 +53,8 @@ TEST(EvalPlan, ASwarmEnvsDefaultsComeFromTheEnv) {
   EXPECT_EQ(u->swarm->config.scene.agents, 4);
   EXPECT_EQ(u->swarm->config.policy.candidates, 20000);
   EXPECT_EQ(u->swarm->config.max_steps, 256);
+  EXPECT_TRUE(u->swarm->config.policy.preferred_candidate);   // the ur5's preferred action
+  EXPECT_FALSE(p->swarm->config.policy.preferred_candidate);  // the car has none
   EXPECT_FALSE(u->swarm->needs_model);
 
   EvalRequest chase = request("drone", "drone.safetensors");
@@ -96,6 +98,12 @@ TEST(EvalPlan, FlagsOverrideTheEnvsDefaults) {
   r.flags.seed = 11;
   r.flags.threshold = 0.25;
   r.flags.out = "/tmp/x";
+  EvalRequest arms = request("ur5");
+  arms.flags.method = "greedy";
+  arms.flags.preferred_candidate = false;
+  auto u = plan_eval(arms);
+  ASSERT_TRUE(u.ok()) << u.error().message;
+  EXPECT_FALSE(u->swarm->config.policy.preferred_candidate);
   auto p = plan_eval(r);
   ASSERT_TRUE(p.ok()) << p.error().message;
   const EvalConfig& cfg = p->swarm->config;
@@ -140,6 +148,12 @@ TEST(EvalPlan, RefusalsNameWhatIsWrong) {
   tau.flags.method = "greedy";
   tau.flags.threshold = 0.1;
   EXPECT_NE(refusal(tau).find("--threshold applies to the CAM methods"), std::string::npos);
+  EvalRequest pref = request("car", "car.safetensors");
+  pref.flags.preferred_candidate = true;
+  EXPECT_NE(refusal(pref).find("--preferred-candidate: the car env has no preferred action (ur5 "
+                               "has)"),
+            std::string::npos)
+      << refusal(pref);
   EvalRequest cases = request("car", "car.safetensors");
   cases.flags.cases = 0;
   EXPECT_NE(refusal(cases).find("--cases"), std::string::npos);

@@ -37,6 +37,21 @@ TEST(SweepFile, TheEnvsDefaultsFillWhatTheFileLeavesOut) {
   EXPECT_EQ(arms->points.at(0).agents, 4);
   EXPECT_EQ(arms->base.policy.candidates, 20000);
   EXPECT_EQ(arms->base.max_steps, 256);
+  EXPECT_TRUE(arms->base.policy.preferred_candidate);
+  std::ofstream(dir + "/uniform.yaml")
+      << "env: ur5\nmethods: [greedy]\npreferred_candidate: false\n";
+  auto uniform = read_sweep(dir + "/uniform.yaml");
+  ASSERT_TRUE(uniform.ok()) << uniform.error().message;
+  EXPECT_FALSE(uniform->base.policy.preferred_candidate);
+  std::ofstream(dir + "/carpref.yaml")
+      << "env: car\nmethods: [greedy]\npreferred_candidate: true\n";
+  auto carpref = read_sweep(dir + "/carpref.yaml");
+  ASSERT_FALSE(carpref.ok());
+  EXPECT_NE(
+      carpref.error().message.find("carpref.yaml:3:22: key 'preferred_candidate': the car env "
+                                   "has no preferred action"),
+      std::string::npos)
+      << carpref.error().message;
   std::ofstream(dir + "/chase.yaml") << "env: drone\nsetting: chase\nmethods: [greedy]\n"
                                         "grid:\n  agents: [16]\n  density: [0, 5]\n";
   auto chase = read_sweep(dir + "/chase.yaml");

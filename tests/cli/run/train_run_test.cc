@@ -102,6 +102,11 @@ TEST(TrainPlan, EveryKeyLandsInTheConfig) {
   EXPECT_EQ(arms->config.validation_scene.setting, "ur5");
   EXPECT_EQ(arms->config.validation_scene.agents, 4);
   EXPECT_EQ(arms->config.select, Selection::kSafety);
+  EXPECT_TRUE(arms->config.preferred_candidate);  // the env's default
+  EXPECT_FALSE(c.preferred_candidate);
+  auto uniform = plan(dir, "env: ur5\npreferred_candidate: false\n");
+  ASSERT_TRUE(uniform.ok()) << uniform.error().message;
+  EXPECT_FALSE(uniform->config.preferred_candidate);
   auto ranked = plan(dir, "env: ur5\nselect: safety+success\n");
   ASSERT_TRUE(ranked.ok()) << ranked.error().message;
   EXPECT_EQ(ranked->config.select, Selection::kSafetyAndSuccess);
@@ -121,6 +126,10 @@ TEST(TrainPlan, OutOfRangeAndNonFiniteValuesAreRefusedNamingTheKey) {
            {"validation_agents: 0\n", "key 'validation_agents': expected a positive integer"},
            {"env: nowhere\n", "car, dubins, drone, ur5, point, dubins-single"},
            {"env: ur5\nrecovery: true\n", "the ur5 env does not measure penetration"},
+           {"preferred_candidate: true\n",
+            "key 'preferred_candidate': the car env has no preferred action (ur5 has)"},
+           {"env: ur5\npreferred_candidate: sometimes\n",
+            "key 'preferred_candidate': expected true or false, got 'sometimes'"},
            {"validation_scenes: 4\nvalidation_free_scenes: 5\n",
             "key 'validation_free_scenes': expected at most validation_scenes (4), got 5"},
            {"env: point\nvalidation_free_scenes: 1\n",
