@@ -217,18 +217,23 @@ Result<TraceFile> read_trace(const std::string& path) {
   t.chase = r.opt<bool>("chase", V::boolean, false);
   if (!r.bad.empty()) return Error{"trace " + path + ": " + r.bad};
   f.info.env = env->get<std::string>();
-  if (*n < 1 || *n > kMaxAgents || *sd < 2 || *sd > 64 || *pd < 2 || *pd > 3 || *pd > *sd)
+  if (*n < 1 || *n > kMaxAgents || *sd < 2 || *sd > 64 || *pd < 2 || *pd > *sd)
     return Error{"trace " + path + ": keys 'agents', 'state_dim', 'pos_dim' must be in [1, " +
-                 std::to_string(kMaxAgents) + "], [2, 64] and [2, min(3, state_dim)]"};
+                 std::to_string(kMaxAgents) + "], [2, 64] and [2, state_dim]"};
   t.n_agents = n->get<int>();
   t.state_dim = sd->get<int>();
   t.pos_dim = pd->get<int>();
-  if (const Env* e = find_env(f.info.env);
-      e && (e->spec().state_dim != t.state_dim || e->spec().pos_dim != t.pos_dim))
+  const Env* e = find_env(f.info.env);
+  if (e && (e->spec().state_dim != t.state_dim || e->spec().pos_dim != t.pos_dim))
     return Error{"trace " + path + ": env '" + f.info.env + "' has state_dim " +
                  std::to_string(e->spec().state_dim) + " and pos_dim " +
                  std::to_string(e->spec().pos_dim) + ", the trace says " +
                  std::to_string(t.state_dim) + " and " + std::to_string(t.pos_dim)};
+  // an env's own dims may be any (the arms' goal is a joint configuration); another env's
+  // trace is drawn as positions on a map
+  if (!e && t.pos_dim > 3)
+    return Error{"trace " + path + ": key 'pos_dim' must be 2 or 3 for env '" + f.info.env +
+                 "' (not one of camx's), got " + std::to_string(t.pos_dim)};
   const double side = size->get<double>();
   if (!(side > 0) || side > kMaxMapSide)
     return Error{"trace " + path + ": key 'map_size' must be in (0, " +

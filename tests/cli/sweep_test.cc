@@ -274,6 +274,22 @@ TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
   EXPECT_NE(out.find("not running as a Slurm array task"), std::string::npos) << out;
 }
 
+// the arms' traces (joint-space goals, pos_dim 5) are read back and rendered as the swarms' are
+TEST(SweepCli, AnArmsSweepWritesItsTraceAndVideo) {
+  const std::string dir = test::temp_dir("sweep-ur5");
+  const std::string file =
+      write_sweep(dir,
+                  "env: ur5\nmethods: [greedy]\ngrid:\n  agents: [2]\ncases: 1\n"
+                  "max_steps: 4\ntraces:\n  cases: [0]\n  agents: [2]\n  video: true\n");
+  std::string out;
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/o", &out), 0) << out;
+  const auto t = nlohmann::json::parse(test::read_text(dir + "/o/traces/p0-greedy-case0.json"));
+  EXPECT_EQ(t["pos_dim"], 5);
+  auto video = render::probe_video(dir + "/o/videos/p0-greedy-case0.mp4");
+  ASSERT_TRUE(video.ok()) << video.error().message;
+  EXPECT_EQ(video->frames, static_cast<int64_t>(t["states"].size()));
+}
+
 TEST(SweepCli, TracesHoldEveryStateOfTheChosenEpisodes) {
   const std::string dir = test::temp_dir("sweep");
   const std::string file =

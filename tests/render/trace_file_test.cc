@@ -62,6 +62,30 @@ TEST(TraceFile, WrittenAndReadBackIsTheSameEpisode) {
   EXPECT_EQ(r->trace.at_goal, t.at_goal);
 }
 
+// the arms' trace: 5 joint angles, the goal a joint configuration (pos_dim 5), fixed places
+TEST(TraceFile, AnArmsTraceIsReadBackWithItsJointSpaceGoals) {
+  const std::string dir = test::temp_dir("trace-ur5");
+  TraceInfo info;
+  info.env = std::string("ur5");
+  EpisodeTrace t;
+  t.n_agents = 2;
+  t.state_dim = 5;
+  t.pos_dim = 5;
+  t.map_size = 2;
+  t.slot = {0, 3};
+  t.goal = {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, -0.1f, -0.2f, -0.3f, -0.4f, -0.5f};
+  t.state = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  t.danger = {0, 1};
+  t.at_goal = {0, 0};
+  write(dir + "/arms.json", trace_json(info, t));
+  auto r = read_trace(dir + "/arms.json");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->trace.pos_dim, 5);
+  EXPECT_EQ(r->trace.goal, t.goal);
+  EXPECT_EQ(r->trace.state, t.state);
+  EXPECT_EQ(r->trace.slot, t.slot);
+}
+
 TEST(TraceFile, DamagedFilesAreRefusedNamingTheFileAndKey) {
   const std::string dir = test::temp_dir("trace-bad");
   TraceInfo info;
@@ -119,6 +143,14 @@ TEST(TraceFile, DeclaredShapesAndOptionalKeysAreCheckedBeforeUse) {
   refused([](auto& j) { j["danger"][1] = {1}; }, "key 'danger' state 1 must hold 2 flags");
   refused([](auto& j) { j["at_goal"][0][1] = "x"; }, "key 'at_goal' state 0");
   refused([](auto& j) { j["slot"] = {0, 1}; }, "env 'car' has no fixed places");
+  refused(
+      [](auto& j) {
+        j["env"] = "boat";
+        j["state_dim"] = 5;
+        j["pos_dim"] = 4;
+      },
+      "key 'pos_dim' must be 2 or 3 for env 'boat'");
+  refused([](auto& j) { j["pos_dim"] = 4; }, "[2, state_dim]");
   // an overflowing literal is refused too (nlohmann's parser: not JSON)
   write(dir + "/inf.json",
         std::regex_replace(good.dump(), std::regex("\"map_size\":[0-9.]+"), "\"map_size\":1e999"));
