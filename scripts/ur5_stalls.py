@@ -5,7 +5,7 @@ it at the same case seeds).
 
     PYTHONPATH=build/python /usr/bin/python3 scripts/ur5_stalls.py \
         [--model scenarios/models/ur5.safetensors] [--threshold T] [--agents 3] [--cases 100] \
-        [--seed 0] [--urdf PATH] [--details 3]
+        [--seed 0] [--urdf PATH] [--details 3] [--preferred-candidate true|false]
 
 Prints, per subset of bases (2 and 3 arms are random subsets of the four), its number of cases
 and, per base, how many of them end with that arm never at its goal and how many put it in
@@ -87,6 +87,8 @@ def main():
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--urdf", default=None)
     p.add_argument("--details", type=int, default=3)
+    p.add_argument("--preferred-candidate", choices=["true", "false"], default=None,
+                   help="the straight step as the last candidate (default: the env's, true)")
     a = p.parse_args()
     model = camx.load_model(a.model)
     scratch = tempfile.TemporaryDirectory()
@@ -97,6 +99,8 @@ def main():
     keys = {"agents": a.agents}
     if a.urdf:
         keys["urdf"] = a.urdf
+    if a.preferred_candidate is not None:
+        keys["preferred_candidate"] = a.preferred_candidate == "true"
     goal_dist = camx.env_spec("ur5")["goal_dist"]
     cases, missed, danger = Counter(), Counter(), Counter()
     stalled = []
