@@ -105,8 +105,8 @@ struct TrainOptions {
     f("max_steps", "steps per training episode", o.max_steps...);
     f("candidates", "candidate actions per agent and step", o.candidates...);
     f("preferred_candidate",
-      "cam: true: the last candidate is the env's preferred action, where it has one (default: "
-      "the env's; ur5 true)",
+      "cam: true: the last candidate of the rollouts and validations is the env's preferred "
+      "action, where it has one (default false)",
       o.preferred_candidate...);
     f("explore", "probability of a random candidate", o.explore...);
     f("greedy_agents",

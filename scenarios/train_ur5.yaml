@@ -14,8 +14,8 @@ hidden: 128
 layers: 3
 max_steps: 256
 candidates: 2000
-# the training rollouts' candidates are uniform only (camx eval adds the preferred action for
-# ur5; this model was trained before that existed)
+# uniform candidates in the rollouts and validations (the default; camx eval adds the straight
+# step to the goal for the ur5, and training with it too was worse)
 preferred_candidate: false
 explore: 0.2
 update_every: 10

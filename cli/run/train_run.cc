@@ -262,8 +262,9 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (auto st = validate_scene_params(*tp); !st)
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
-  cfg.preferred_candidate =
-      o.preferred_candidate.value_or(env.defaults(tp->setting).preferred_candidate);
+  // uniform candidates unless asked (SPEC section 7): with the ur5's straight step in the rollouts
+  // its training was worse (README "UR5 arms")
+  cfg.preferred_candidate = o.preferred_candidate.value_or(false);
   if (o.init) {
     auto m = load_cam_model(*o.init);
     if (!m) return Error{f + ": key 'init': " + m.error().message};

@@ -102,11 +102,10 @@ TEST(TrainPlan, EveryKeyLandsInTheConfig) {
   EXPECT_EQ(arms->config.validation_scene.setting, "ur5");
   EXPECT_EQ(arms->config.validation_scene.agents, 4);
   EXPECT_EQ(arms->config.select, Selection::kSafety);
-  EXPECT_TRUE(arms->config.preferred_candidate);  // the env's default
-  EXPECT_FALSE(c.preferred_candidate);
-  auto uniform = plan(dir, "env: ur5\npreferred_candidate: false\n");
-  ASSERT_TRUE(uniform.ok()) << uniform.error().message;
-  EXPECT_FALSE(uniform->config.preferred_candidate);
+  EXPECT_FALSE(arms->config.preferred_candidate);  // uniform candidates unless asked
+  auto preferred = plan(dir, "env: ur5\npreferred_candidate: true\n");
+  ASSERT_TRUE(preferred.ok()) << preferred.error().message;
+  EXPECT_TRUE(preferred->config.preferred_candidate);
   auto ranked = plan(dir, "env: ur5\nselect: safety+success\n");
   ASSERT_TRUE(ranked.ok()) << ranked.error().message;
   EXPECT_EQ(ranked->config.select, Selection::kSafetyAndSuccess);
