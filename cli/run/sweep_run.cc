@@ -258,11 +258,22 @@ RunStatus SweepSession::open() {
     }
     const std::string old_hash = manifest.value("/scenario/fnv1a64"_json_pointer, std::string());
     const std::string old_shard = manifest.value("shard", std::string("1/1"));
-    if (old_hash != hash_ || old_shard != shard_) {
-      const std::string why =
-          old_hash != hash_ ? "results of another version of the scenario file (fingerprint " +
-                                  old_hash + ", now " + hash_ + ")"
-                            : "results of shard " + old_shard + ", not " + shard_;
+    // the env's default candidates may change between versions of camx (the file's text does
+    // not say): rows drawn otherwise are not resumed
+    const bool old_pref = manifest.value("preferred_candidate", false);
+    const bool pref = spec_.base.policy.preferred_candidate;
+    std::string why;
+    if (old_hash != hash_)
+      why = "results of another version of the scenario file (fingerprint " + old_hash + ", now " +
+            hash_ + ")";
+    else if (old_shard != shard_)
+      why = "results of shard " + old_shard + ", not " + shard_;
+    else if (old_pref != pref)
+      why = std::string("results drawn ") +
+            (old_pref ? "with the env's preferred action as a candidate"
+                      : "with uniform candidates only") +
+            " (preferred_candidate: " + (pref ? "true" : "false") + " now)";
+    if (!why.empty()) {
       if (!a_.force)
         return bad_input(out_.string() + " holds " + why +
                          "; pass --force to move them aside and start over");
@@ -319,6 +330,7 @@ void SweepSession::write_manifest(const std::string& status) {
             {"shard", shard_},
             {"episodes_total", spec_.jobs()},
             {"episodes_done", static_cast<int64_t>(rows_.size())}};
+  if (spec_.base.policy.preferred_candidate) m["preferred_candidate"] = true;
   json s = session_;
   s["end"] = utc_now();
   s["episodes_run"] = ran_;
@@ -527,6 +539,7 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
   int shards = 0;  // the n every directory's shard shares; -1 when they differ
   std::optional<SweepSpec> spec;
   std::string hash;
+  bool pref = false;  // the shards' candidates (preferred_candidate in their manifests)
   json sessions = json::array();
   std::vector<SweepRow> rows;
   std::map<int64_t, std::string> by_job;
@@ -546,10 +559,16 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
       if (!s) return bad_input(s.error().message);
       spec = std::move(*s);
       hash = h;
+      pref = m.value("preferred_candidate", false);
       wall.assign(spec->points.size(), 0.0);
     } else if (h != hash) {
       return bad_input(d + " holds results of another scenario (fingerprint " + h + ", not " +
                        hash + ")");
+    } else if (m.value("preferred_candidate", false) != pref) {
+      return bad_input(d + " holds results drawn " +
+                       (pref ? "with uniform candidates only" : "with the preferred candidate") +
+                       ", " + dirs[0] + " " +
+                       (pref ? "with the preferred candidate" : "without it"));
     }
     const auto [shard, n] = shard_of(m.value("shard", std::string("1/1")));
     shards = (shards == 0 || shards == n) && n > 0 ? n : -1;
@@ -605,6 +624,7 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
                    {"episodes_total", spec->jobs()},
                    {"episodes_done", static_cast<int64_t>(rows.size())},
                    {"sessions", sessions}};
+  if (pref) manifest["preferred_candidate"] = true;
   manifest["points"] = json::array();
   for (size_t p = 0; p < spec->points.size(); ++p)
     manifest["points"].push_back(point_json(*spec, static_cast<int>(p), wall[p]));

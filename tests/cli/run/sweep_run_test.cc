@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "cli/run/sweep_file.h"
 #include "run_test_util.h"
@@ -69,6 +70,42 @@ TEST(SweepRun, CheckCountsTheEpisodesAndRefusesABadFile) {
   const RunStatus st = check_sweep(dir + "/bad.yaml", report);
   EXPECT_EQ(st.code, kBadInput);
   EXPECT_NE(st.message.find("bad.yaml:2"), std::string::npos) << st.message;
+}
+
+// rows drawn with other candidates than the file now gives (the ur5's preferred action came in
+// a later version, the file's text unchanged) are neither resumed nor merged
+TEST(SweepRun, RowsOfOtherCandidatesAreNeitherResumedNorMerged) {
+  const std::string dir = test::temp_dir("sweep-pref");
+  const std::string file = dir + "/arms.yaml";
+  std::ofstream(file) << "env: ur5\nmethods: [greedy]\ngrid:\n  agents: [2]\ncases: 2\n"
+                         "max_steps: 3\n";
+  ASSERT_TRUE(sweep(file, dir + "/a").ok());
+  const std::string manifest = test::read_text(dir + "/a/manifest.json");
+  EXPECT_NE(manifest.find("\"preferred_candidate\": true"), std::string::npos) << manifest;
+  // the manifest of a version before the preferred candidate
+  auto old = nlohmann::json::parse(manifest);
+  old.erase("preferred_candidate");
+  std::ofstream(dir + "/a/manifest.json") << old.dump(2);
+  const RunStatus st = sweep(file, dir + "/a");
+  EXPECT_EQ(st.code, kBadInput);
+  EXPECT_NE(st.message.find("results drawn with uniform candidates only (preferred_candidate: "
+                            "true now); pass --force"),
+            std::string::npos)
+      << st.message;
+  // shards drawn both ways do not merge
+  ASSERT_TRUE(sweep(file, dir + "/s1", 1, 2).ok());
+  ASSERT_TRUE(sweep(file, dir + "/s2", 2, 2).ok());
+  std::string report;
+  ASSERT_TRUE(merge_sweeps({dir + "/s1", dir + "/s2"}, dir + "/m", true, report).ok());
+  auto s2 = nlohmann::json::parse(test::read_text(dir + "/s2/manifest.json"));
+  s2.erase("preferred_candidate");
+  std::ofstream(dir + "/s2/manifest.json") << s2.dump(2);
+  const RunStatus mixed = merge_sweeps({dir + "/s1", dir + "/s2"}, dir + "/m2", true, report);
+  EXPECT_EQ(mixed.code, kBadInput);
+  EXPECT_NE(mixed.message.find("s2 holds results drawn with uniform candidates only"),
+            std::string::npos)
+      << mixed.message;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/m2/episodes.csv"));
 }
 
 }  // namespace camx::run
