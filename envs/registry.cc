@@ -56,6 +56,12 @@ std::string env_names_with(bool EnvSpec::*capability) {
   return names;
 }
 
+Status preferred_action_applies(const EnvSpec& spec) {
+  if (spec.preferred_action) return Ok{};
+  return Error{"the " + spec.name + " env has no preferred action (" +
+               env_names_with(&EnvSpec::preferred_action) + " has)"};
+}
+
 std::string settings_text() {
   // envs with the same settings share one group
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;

@@ -38,6 +38,9 @@ const Env* find_env(const std::string& name);
 std::vector<std::string> env_names();
 // the swarm envs with a capability of EnvSpec, e.g. &EnvSpec::measures_penetration: "car, dubins"
 std::string env_names_with(bool EnvSpec::*capability);
+// the env has a preferred action (Env::preferred_action), else why not: "the car env has no
+// preferred action (ur5 has)"
+Status preferred_action_applies(const EnvSpec& spec);
 // the single-agent world of that name, or null
 const SingleWorld* find_single_world(const std::string& name);
 

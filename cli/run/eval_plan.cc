@@ -64,9 +64,9 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
     return Error{"--agents must be a positive integer, got " + std::to_string(agents)};
   if (auto st = check_counts(cfg.cases, cfg.policy.candidates, cfg.max_steps, cfg.threads); !st)
     return st.error();
-  if (cfg.policy.preferred_candidate && !spec0.preferred_action)
-    return Error{"--preferred-candidate: the " + spec0.name + " env has no preferred action (" +
-                 env_names_with(&EnvSpec::preferred_action) + " has)"};
+  if (cfg.policy.preferred_candidate)
+    if (auto st = preferred_action_applies(spec0); !st)
+      return Error{"--preferred-candidate: " + st.error().message};
   if (o.obstacles && !d.obstacle_count)
     return Error{"--obstacles applies to the static setting only"};
   if (o.obstacles && *o.obstacles < 0)

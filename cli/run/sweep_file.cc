@@ -147,10 +147,9 @@ Status read_scalars(const Reader& r, YAML::Node root, SweepSpec& s) {
                     get("threads", b.threads), get("out", s.out)}) {
     if (!st) return st.error();
   }
-  if (b.policy.preferred_candidate && !env->spec().preferred_action)
-    return r.at(root["preferred_candidate"],
-                "key 'preferred_candidate': the " + s.env + " env has no preferred action (" +
-                    env_names_with(&EnvSpec::preferred_action) + " has)");
+  if (b.policy.preferred_candidate)
+    if (auto st = preferred_action_applies(env->spec()); !st)
+      return r.at(root["preferred_candidate"], "key 'preferred_candidate': " + st.error().message);
   b.task = &task_of_setting(s.setting);
   if (root["threshold"]) {
     auto v = r.scalar<double>(root["threshold"], "threshold");

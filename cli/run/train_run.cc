@@ -301,10 +301,9 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return Error{f + ": key 'recovery': the " + cfg.env +
                  " env does not measure penetration (recovery labels need it; " +
                  env_names_with(&EnvSpec::measures_penetration) + " do)"};
-  if (cfg.preferred_candidate && !env.spec().preferred_action)
-    return Error{f + ": key 'preferred_candidate': the " + cfg.env +
-                 " env has no preferred action (" + env_names_with(&EnvSpec::preferred_action) +
-                 " has)"};
+  if (cfg.preferred_candidate)
+    if (auto st = preferred_action_applies(env.spec()); !st)
+      return Error{f + ": key 'preferred_candidate': " + st.error().message};
   // the validation scenes: the env's validation setting by default
   const std::string vs = o.validation_setting.value_or(env.spec().validation_setting);
   auto vp = env.setting_params(vs, o.validation_agents.value_or(env.defaults(vs).agents), -1);
