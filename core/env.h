@@ -44,6 +44,9 @@ struct EnvSpec {
   bool learned_baselines = false;         // goal edges, split contacts, a differentiable step and
                                           // edge features (DDPG-GNN and MACBF-GNN apply)
   bool robot_description = false;         // takes a robot description file (--urdf)
+  int cam_min_agents = 1;                 // fewest agents a CAM can drive: an agent whose graph
+                                          // holds only the other agents sees its own state
+                                          // through their edges alone (UR5: 2)
   int slots = 0;                          // fixed places agents stand on (UR5: the arm bases),
                                           // 0 for none
   std::string default_setting = "mixed";  // of an evaluation

@@ -52,6 +52,18 @@ Status method_applies(Method m, const EnvSpec& spec) {
   return Ok{};
 }
 
+Status method_applies(Method m, const EnvSpec& spec, int agents) {
+  if (auto st = method_applies(m, spec); !st) return st;
+  if (uses_model(m) && agents < spec.cam_min_agents)
+    return Error{"a CAM needs at least " + std::to_string(spec.cam_min_agents) + " agents in the " +
+                 spec.name + " env, got " + std::to_string(agents) + ": an agent sees its own " +
+                 spec.state_kind +
+                 " only through its edges to the other agents, so alone its graph is empty and "
+                 "phi the same for all of its states (greedy runs with " +
+                 std::to_string(agents) + ")"};
+  return Ok{};
+}
+
 Status model_fits_env(const CamModel& m, const EnvSpec& spec) {
   return dims_fit_env(m.env, m.edge_dim, m.action_dim, spec);
 }

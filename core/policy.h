@@ -29,6 +29,8 @@ inline constexpr Method kMethods[] = {Method::kCam,    Method::kCamNoDecomp,
 inline bool uses_model(Method m) { return m == Method::kCam || m == Method::kCamNoDecomp; }
 // whether a method works in an env (the potential field needs positions as state), else why not
 Status method_applies(Method m, const EnvSpec& spec);
+// the same with that many agents (a CAM needs EnvSpec::cam_min_agents)
+Status method_applies(Method m, const EnvSpec& spec, int agents);
 // whether a CAM was trained for an env (its name, edge and action dimensions), else
 // "was trained for env 'drone' (edge_dim 20, action_dim 4), not for 'car' (...)"
 Status model_fits_env(const CamModel& model, const EnvSpec& spec);

@@ -122,6 +122,9 @@ EnvSpec ur5_spec() {
   spec_.positions_as_state = false;
   spec_.state_kind = "joint angles";
   spec_.robot_description = true;
+  // the cubes are not in the graph: an arm's joints reach phi only through its edges to the
+  // other arms, so a lone arm's graph is empty and phi the same for all of its states
+  spec_.cam_min_agents = 2;
   spec_.default_setting = "ur5";
   spec_.validation_setting = "ur5";
   spec_.settings = {"ur5", "train", "train-near", "train-parked"};

@@ -656,13 +656,13 @@ Scenes plan_scenes(const std::string& env, int batch, const py::kwargs& kwargs,
   return s;
 }
 
-Method method_of(const std::string& name, const EnvSpec& spec, bool cam_only) {
+Method method_of(const std::string& name, const EnvSpec& spec, int agents, bool cam_only) {
   const Method m = value_or_raise(parse_method(name));
   if (is_baseline(m))
     raise_message("method '" + name + "': the learned baselines run in evaluate() and sweep()");
   if (cam_only && !uses_model(m))
     raise_message("method '" + name + "': phi is scored by the CAM methods (cam, cam-nodecomp)");
-  check_or_raise(method_applies(m, spec));
+  check_or_raise(method_applies(m, spec, agents));
   return m;
 }
 
@@ -725,7 +725,7 @@ class PyVectorEnv {
   py::array_t<float> policy_actions(const Model* model, const std::string& method,
                                     std::optional<int> candidates) {
     if (!vec_->started()) raise_message("policy_actions() before reset()");
-    const Method m = method_of(method, spec(), false);
+    const Method m = method_of(method, spec(), N(), false);
     PolicyConfig pc = scenes_->plan.swarm->config.policy;
     pc.method = m;
     if (candidates) {
@@ -747,7 +747,7 @@ class PyVectorEnv {
   py::array_t<float> phi(const Model& model, const py::object& actions_obj,
                          const std::string& method) {
     if (!vec_->started()) raise_message("phi() before reset()");
-    const Method m = method_of(method, spec(), true);
+    const Method m = method_of(method, spec(), N(), true);
     const CamModel* cam = cam_of(&model, m, spec());
     Array<float> a = Array<float>::ensure(actions_obj);
     if (!a) raise_message("actions must be an array of numbers");

@@ -59,9 +59,9 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   // validate everything before any work
   auto m = parse_method(s.method);
   if (!m) return m.error();
-  if (auto st = method_applies(*m, spec0); !st) return st.error();
   if (agents <= 0)
     return Error{"--agents must be a positive integer, got " + std::to_string(agents)};
+  if (auto st = method_applies(*m, spec0, agents); !st) return st.error();
   if (auto st = check_counts(cfg.cases, cfg.policy.candidates, cfg.max_steps, cfg.threads); !st)
     return st.error();
   if (cfg.policy.preferred_candidate)

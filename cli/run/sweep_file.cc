@@ -441,6 +441,12 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   if (check_models)
     if (Status st = load_models(r, model_nodes, env, s); !st) return st.error();
   if (Status st = read_grid(r, root, env, s); !st) return st.error();
+  for (const SweepPoint& p : s.points)
+    for (const SweepRun& run : s.runs)
+      if (auto st = method_applies(run.method, env.spec(), p.agents); !st)
+        return r.at(root["grid"] ? root["grid"] : root,
+                    "grid point (agents " + std::to_string(p.agents) + "), method " +
+                        method_name(run.method) + ": " + st.error().message);
   return s;
 }
 

@@ -241,8 +241,6 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     cfg.robot_description = *o.urdf;
   }
   const Env& env = *plan.env;
-  if (auto st = method_applies(cfg.method, env.spec()); !st)
-    return Error{f + ": key 'method': " + st.error().message};
   // keys of CAM training only: the key, whether it is given, what it gives
   const std::tuple<const char*, bool, const char*> cam_only[] = {
       {"recovery", cfg.recovery, "recovery labels are"},
@@ -262,6 +260,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (auto st = validate_scene_params(*tp); !st)
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
+  if (auto st = method_applies(cfg.method, env.spec(), tp->agents); !st)
+    return Error{f + ": key '" + (o.agents ? "agents" : "method") + "': " + st.error().message};
   // uniform candidates unless asked (SPEC section 7): with the ur5's straight step in the rollouts
   // its training was worse (README "UR5 arms")
   cfg.preferred_candidate = o.preferred_candidate.value_or(false);
@@ -309,6 +309,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   auto vp = env.setting_params(vs, o.validation_agents.value_or(env.defaults(vs).agents), -1);
   if (!vp) return Error{f + ": key 'validation_setting': " + vp.error().message};
   if (auto st = validate_scene_params(*vp); !st)
+    return Error{f + ": key 'validation_agents': " + st.error().message};
+  if (auto st = method_applies(cfg.method, env.spec(), vp->agents); !st)
     return Error{f + ": key 'validation_agents': " + st.error().message};
   cfg.validation_scene = *vp;
   if (Status st = check_train_memory(cfg, env); !st) return Error{f + ": " + st.error().message};

@@ -36,7 +36,18 @@ TEST(Ur5Cli, GreedyArmsWriteTheirCsvAndVideoAndBadDescriptionsAreRefused) {
   EXPECT_NE(out.find("expected ur5, train, train-near or train-parked"), std::string::npos) << out;
   EXPECT_EQ(camx("eval --env ur5 --method potential-field --out " + dir + "/p", &out), 2);
   EXPECT_NE(out.find("joint angles"), std::string::npos) << out;
+  // one arm: its graph is empty (the cubes are not in it), so a CAM is refused and greedy runs
+  EXPECT_EQ(camx("eval --env ur5 --agents 1 --out " + dir + "/p", &out), 2);
+  EXPECT_NE(out.find("a CAM needs at least 2 agents in the ur5 env, got 1"), std::string::npos)
+      << out;
+  EXPECT_EQ(camx("eval --env ur5 --agents 1 --method cam-nodecomp --out " + dir + "/p", &out), 2);
   EXPECT_FALSE(std::filesystem::exists(dir + "/p/summary.csv"));
+  EXPECT_EQ(
+      camx("eval --env ur5 --agents 1 --cases 1 --max-steps 5 --method greedy --quiet --out " +
+               dir + "/g",
+           &out),
+      0)
+      << out;
   ASSERT_EQ(camx("check " + std::string(CAMX_SOURCE_DIR) + "/scenarios/ur5_sweep.yaml", &out), 0) << out;
 }
 

@@ -238,6 +238,20 @@ def test_the_arms_preferred_action_is_a_candidate_unless_switched_off():
     assert not np.allclose(u.policy_actions(None, method="greedy"), straight, atol=1e-3)
 
 
+def test_a_cam_is_refused_for_a_lone_arm_whose_graph_is_empty():
+    # the cubes are not in the arms' graph: one arm has no edge, so phi cannot see its joints
+    model = camx.load_model(SOURCE / "scenarios" / "models" / "ur5.safetensors")
+    w = camx.World("ur5", agents=1)
+    assert len(np.asarray(w.graph()["edge_attr"])) == 0
+    for call in (lambda: w.policy_actions(model), lambda: w.phi(model, np.zeros((3, 5), np.float32)),
+                 lambda: w.policy_actions(model, method="cam-nodecomp")):
+        with pytest.raises(ValueError, match="a CAM needs at least 2 agents in the ur5 env, got 1"):
+            call()
+    assert w.policy_actions(None, method="greedy").shape == (1, 5)
+    two = camx.World("ur5", agents=2)
+    assert two.policy_actions(model).shape == (2, 5)
+
+
 def test_bad_actions_raise_naming_what_was_expected():
     v = camx.VectorEnv("car", 2, agents=3)
     with pytest.raises(ValueError, match="before reset"):

@@ -70,6 +70,18 @@ TEST(SweepFile, TheEnvsDefaultsFillWhatTheFileLeavesOut) {
   auto pf = read_sweep(dir + "/pf.yaml");
   ASSERT_FALSE(pf.ok());
   EXPECT_NE(pf.error().message.find("joint angles"), std::string::npos);
+  // a lone arm's graph is empty: a CAM cannot drive it, greedy can
+  std::ofstream(dir + "/one.yaml") << "env: ur5\nmethods: [greedy, cam]\nmodel: " << CAMX_SOURCE_DIR
+                                   << "/scenarios/models/ur5.safetensors\n"
+                                   << "grid:\n  agents: [2, 1]\n";
+  auto one = read_sweep(dir + "/one.yaml");
+  ASSERT_FALSE(one.ok());
+  EXPECT_NE(one.error().message.find("one.yaml:5:3: grid point (agents 1), method cam: a CAM needs "
+                                     "at least 2 agents in the ur5 env, got 1"),
+            std::string::npos)
+      << one.error().message;
+  std::ofstream(dir + "/one_greedy.yaml") << "env: ur5\nmethods: [greedy]\ngrid:\n  agents: [1]\n";
+  EXPECT_TRUE(read_sweep(dir + "/one_greedy.yaml").ok());
 }
 
 }  // namespace camx::run

@@ -125,6 +125,8 @@ TEST(TrainPlan, OutOfRangeAndNonFiniteValuesAreRefusedNamingTheKey) {
            {"validation_agents: 0\n", "key 'validation_agents': expected a positive integer"},
            {"env: nowhere\n", "car, dubins, drone, ur5, point, dubins-single"},
            {"env: ur5\nrecovery: true\n", "the ur5 env does not measure penetration"},
+           {"env: ur5\nvalidation_agents: 1\n",
+            "key 'validation_agents': a CAM needs at least 2 agents in the ur5 env, got 1"},
            {"preferred_candidate: true\n",
             "key 'preferred_candidate': the car env has no preferred action (ur5 has)"},
            {"env: ur5\npreferred_candidate: sometimes\n",
