@@ -211,8 +211,9 @@ def test_bad_arguments_raise_with_the_command_lines_message(tmp_path):
     with pytest.raises(ValueError, match="single-agent world"):
         camx.World("point")
     # arguments of the module's own: named, not pybind's list of signatures
-    with pytest.raises(ValueError, match="num_envs must be at least 1, got 0"):
-        camx.VectorEnv("car", 0)
+    for bad in (0, 10**9):
+        with pytest.raises(ValueError, match=rf"num_envs must be in \[1, 1000000\], got {bad}"):
+            camx.VectorEnv("car", bad)
     for bad in (-1, 2**64, 1.5, "0", True):
         with pytest.raises(ValueError, match=r"seed must be an integer in \[0, 2\^64\)"):
             camx.World("car", seed=bad, agents=2)
