@@ -44,6 +44,12 @@ Result<TensorFile> read_safetensors(const std::string& path) {
   if (in.bad()) return fail(path, "read error");
   const uint64_t size = bytes.size();
   if (size < 8) return fail(path, "truncated: shorter than the 8-byte safetensors header length");
+  // torch.save writes a zip archive: say so, and how to convert it
+  if (std::memcmp(bytes.data(), "PK\x03\x04", 4) == 0)
+    return fail(path,
+                "a zip archive, as torch.save writes (a PyTorch .pt file), not a safetensors "
+                "file: convert a state_dict with the Python module, camx.save_model(OUT, "
+                "torch.load(FILE), ENV, threshold=T)");
   uint64_t header_len = 0;
   std::memcpy(&header_len, bytes.data(), 8);
   if (header_len > size - 8) {

@@ -77,6 +77,17 @@ TEST(Safetensors, ShortAndLyingHeadersAreRefused) {
     EXPECT_NE(r.error().message.find("exceeds the file size"), std::string::npos);
   }
   {
+    // a PyTorch .pt file (torch.save's zip archive): named, with the way to convert it
+    const std::string path = dir + "/model.pt";
+    std::ofstream(path, std::ios::binary) << std::string("PK\x03\x04", 4) << std::string(60, '\0');
+    auto r = read_safetensors(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("model.pt: a zip archive, as torch.save writes"),
+              std::string::npos)
+        << r.error().message;
+    EXPECT_NE(r.error().message.find("camx.save_model("), std::string::npos);
+  }
+  {
     auto r = read_safetensors(write_raw(dir, "json.safetensors", "{not json", 0));
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().message.find("not valid JSON"), std::string::npos);

@@ -448,6 +448,20 @@ def test_a_pytorch_cam_fed_camx_graphs_reproduces_camx_phi():
     assert_torch_phi(m, net, camx.World("car", seed=3, setting="mixed", agents=24), actions, 2e-5)
 
 
+@pytest.mark.skipif(torch is None or not REFERENCE.with_suffix(".pt").exists(),
+                    reason="needs torch (python3-torch) and ../shared/reference (car_v125.pt)")
+def test_the_reference_pt_file_converts_as_the_refusal_says(tmp_path):
+    pt = REFERENCE.with_suffix(".pt")
+    with pytest.raises(ValueError, match="a zip archive, as torch.save writes"):
+        camx.load_model(pt)
+    ref = camx.load_model(REFERENCE)
+    out = tmp_path / "car_v125.safetensors"
+    m = camx.save_model(out, torch.load(pt, map_location="cpu"), "car", threshold=ref.threshold)
+    w = camx.World("car", seed=1, setting="mixed", agents=16)
+    actions = np.linspace(-1, 1, 9, dtype=np.float32).reshape(-1, 1)
+    np.testing.assert_array_equal(w.phi(m, actions), w.phi(ref, actions))
+
+
 @pytest.mark.skipif(torch is None, reason="needs torch in /usr/bin/python3 (python3-torch)")
 def test_a_model_written_from_torch_tensors_loads_and_evaluates(tmp_path):
     torch.manual_seed(0)
