@@ -94,6 +94,10 @@ Result<SceneParams> setting_params(const EnvSpec& spec, const std::string& setti
     // the chasing game as the reference plays it: side max(3, floor(sqrt N)) (car) or
     // max(3, floor(2 sqrt N)) (3-D worlds), obstacles at a density ~ U(0, 30) per scene placed
     // as in training (a given density fixes it; 0: none)
+    if (agents == 1)
+      return Error{
+          "the chasing game needs at least 2 agents, got 1: agent i chases agent "
+          "(i - 1) mod N, so a lone agent would chase itself"};
     p.agents = agents;
     const double k = spec.pos_dim == 3 ? 2.0 : 1.0;
     p.size =

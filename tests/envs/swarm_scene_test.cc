@@ -158,4 +158,16 @@ TEST(SwarmScene, TheChasingGameHasTheReferencesObstaclesAndCarsHeadingAlongX) {
   EXPECT_EQ(mean_obstacles(none, 5), 0.0);
 }
 
+TEST(SwarmScene, TheChasingGameRefusesALoneAgentThatWouldChaseItself) {
+  // with one agent the target is the agent itself: the episode would end at its first state
+  // and be scored by the navigation formula (reward 9.99)
+  CarEnv car;
+  auto one = setting_params(car.spec(), "chase", 1, -1);
+  ASSERT_FALSE(one.ok());
+  EXPECT_NE(one.error().message.find("the chasing game needs at least 2 agents, got 1"),
+            std::string::npos)
+      << one.error().message;
+  EXPECT_EQ(params("chase", 2).size, 3);
+}
+
 }  // namespace camx
