@@ -241,6 +241,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     cfg.robot_description = *o.urdf;
   }
   const Env& env = *plan.env;
+  if (auto st = method_applies(cfg.method, env.spec()); !st)
+    return Error{f + ": key 'method': " + st.error().message};
   // keys of CAM training only: the key, whether it is given, what it gives
   const std::tuple<const char*, bool, const char*> cam_only[] = {
       {"recovery", cfg.recovery, "recovery labels are"},
@@ -261,7 +263,7 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
   if (auto st = method_applies(cfg.method, env.spec(), tp->agents); !st)
-    return Error{f + ": key '" + (o.agents ? "agents" : "method") + "': " + st.error().message};
+    return Error{f + ": key '" + (o.agents ? "agents" : "setting") + "': " + st.error().message};
   // uniform candidates unless asked (SPEC section 7): with the ur5's straight step in the rollouts
   // its training was worse (README "UR5 arms")
   cfg.preferred_candidate = o.preferred_candidate.value_or(false);

@@ -157,6 +157,7 @@ TEST(BaselineRun, AMacbfRunResumedFromItsCheckpointEndsWithTheUninterruptedRunsB
       {"env: car\nmethod: macbf\nrecovery: true\n", "'recovery'"},
       {"env: car\nalternate: 3\n", "'alternate'"},
       {"env: ur5\nmethod: macbf\n", "'method'"},
+      {"env: ur5\nmethod: ddpg\nagents: 3\n", "key 'method': the learned baseline ddpg"},
       {"env: point\nmethod: macbf\n", "'method'"}};
   for (const auto& [yaml, key] : bad) {
     std::ofstream(dir + "/bad.yaml") << yaml;
