@@ -629,8 +629,9 @@ struct Scenes {
 Scenes plan_scenes(const std::string& env, int batch, const py::kwargs& kwargs,
                    const std::string& call) {
   // the scenes are the cases of an evaluation, whose count has the same bounds
-  if (batch < 1 || batch > 1000000)
-    raise_message(call + ": num_envs must be in [1, 1000000], got " + std::to_string(batch));
+  if (batch < 1 || batch > run::kMaxCases)
+    raise_message(call + ": num_envs must be in [1, " + std::to_string(run::kMaxCases) + "], got " +
+                  std::to_string(batch));
   run::EvalRequest request;
   request.flags = eval_options(kwargs, call);
   for (const char* k : {"method", "model", "cases", "candidates", "threshold", "out", "video",

@@ -28,9 +28,9 @@ std::string default_model(const std::string& world, const std::string& method = 
 
 Status check_counts(int cases, int candidates, int max_steps, int threads) {
   // the documented maxima, as a sweep file's
-  if (cases <= 0 || cases > 1000000)
-    return Error{"--cases must be a positive integer (at most 1000000), got " +
-                 std::to_string(cases)};
+  if (cases <= 0 || cases > kMaxCases)
+    return Error{"--cases must be a positive integer (at most " + std::to_string(kMaxCases) +
+                 "), got " + std::to_string(cases)};
   if (candidates <= 0 || candidates > 1000000)
     return Error{"--candidates must be in [1, 1000000], got " + std::to_string(candidates)};
   if (max_steps <= 0 || max_steps > 1000000)

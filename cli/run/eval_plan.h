@@ -19,6 +19,9 @@
 
 namespace camx::run {
 
+// the most cases of an evaluation (the scenes of a Python VectorEnv too)
+inline constexpr int kMaxCases = 1000000;
+
 // what an evaluation is told: a scenario file, flags over its keys, the video's frames
 struct EvalRequest {
   std::optional<std::string> scenario;  // YAML file; flags override its keys
