@@ -90,12 +90,21 @@ add_library(camx_core
   core/train_loss.cc
   core/replay.cc
   core/train.cc
+  core/trainer.cc
   core/param_io.cc
   core/input_file.cc
   core/output_file.cc
   core/memory.cc
   core/spatial_grid.cc
-  core/policy.cc
+  core/policy/method.cc
+  core/policy/candidates.cc
+  core/policy/cam.cc
+  core/policy/greedy.cc
+  core/policy/potential_field.cc
+  core/policy/learned.cc
+  core/policy/ddpg.cc
+  core/policy/macbf.cc
+  core/episode_run.cc
   core/engine.cc
   core/vector_env.cc
   core/metrics.cc

@@ -24,14 +24,13 @@ std::vector<TensorSpec> net_tensors(const std::string& p, int H, int K, int E, i
   return s;
 }
 
-// the two networks' shapes: DDPG's actor squashes, its critic reads the action and pools over
-// the agents of its state
+// the two networks' shapes, as the method gives them
 struct Shapes {
   int actor_out, critic_in;
   bool squash, pool;
 };
-Shapes shapes_of(Method m, int A) {
-  return m == Method::kDdpg ? Shapes{A, A, true, true} : Shapes{A, 0, false, false};
+Shapes shapes_of(const LearnedMethod& m, int A) {
+  return Shapes{A, m.second_reads_action() ? A : 0, m.actor_squashes(), m.second_pools()};
 }
 
 void put_net(TensorFile& f, const std::string& prefix, const RlNetParams<float>& p) {
@@ -58,10 +57,10 @@ RlNetParams<float> get_net(const TensorFile& f, const std::string& prefix, int H
 
 }  // namespace
 
-BaselineModel make_random_baseline(Method method, const EnvSpec& spec, int hidden, int layers,
-                                   uint64_t seed) {
+BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& spec, int hidden,
+                                   int layers, uint64_t seed) {
   BaselineModel m;
-  m.method = method;
+  m.method = &method;
   m.env = spec.name;
   m.hidden = hidden;
   m.layers = layers;
@@ -79,7 +78,7 @@ TensorFile baseline_model_to_tensors(const BaselineModel& m) {
   put_net(f, "actor", m.actor);
   put_net(f, m.second(), m.critic);
   f.metadata = m.metadata;
-  f.metadata["method"] = method_name(m.method);
+  f.metadata["method"] = m.method->name();
   f.metadata["env"] = m.env;
   f.metadata["hidden"] = std::to_string(m.hidden);
   f.metadata["layers"] = std::to_string(m.layers);
@@ -94,11 +93,10 @@ Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std
   if (method == f.metadata.end())
     return Error{path + ": metadata key 'method' is missing (expected ddpg or macbf: a learned "
                         "baseline's model; CAM files are for the cam methods)"};
-  auto parsed = parse_method(method->second);
-  if (!parsed || !is_baseline(*parsed))
+  m.method = find_learned_method(method->second);
+  if (!m.method)
     return Error{path + ": metadata key 'method' is '" + method->second +
                  "', expected ddpg or macbf"};
-  m.method = *parsed;
   auto n = parse_net_sizes(f, path);
   if (!n) return n.error();
   if (n->layers > 16)
@@ -113,12 +111,12 @@ Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std
   m.edge_dim = n->edge_dim;
   m.action_dim = n->action_dim;
   m.metadata = f.metadata;
-  const Shapes s = shapes_of(m.method, m.action_dim);
+  const Shapes s = shapes_of(*m.method, m.action_dim);
   std::vector<TensorSpec> specs =
       net_tensors("actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out, false);
   const auto second = net_tensors(m.second(), m.hidden, m.layers, m.edge_dim, s.critic_in, 1, s.pool);
   specs.insert(specs.end(), second.begin(), second.end());
-  if (auto st = check_tensor_set(f, path, specs, std::string(method_name(m.method)) + " model");
+  if (auto st = check_tensor_set(f, path, specs, std::string(m.method->name()) + " model");
       !st)
     return st.error();
   m.actor = get_net(f, "actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out, s.squash, false);
@@ -132,10 +130,10 @@ Result<BaselineModel> load_baseline_model(const std::string& path) {
   return baseline_model_from_tensors(*file, path);
 }
 
-Status baseline_fits(const BaselineModel& m, Method method, const EnvSpec& spec) {
-  if (m.method != method)
-    return Error{std::string("is a ") + method_name(m.method) + " model (metadata 'method'), not " +
-                 method_name(method)};
+Status baseline_fits(const BaselineModel& m, const Method& method, const EnvSpec& spec) {
+  if (m.method != &method)
+    return Error{std::string("is a ") + m.method->name() + " model (metadata 'method'), not " +
+                 method.name()};
   return dims_fit_env(m.env, m.edge_dim, m.action_dim, spec);
 }
 

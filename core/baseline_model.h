@@ -8,29 +8,26 @@
 
 #include "core/env.h"
 #include "core/graph.h"
-#include "core/policy.h"
+#include "core/policy/learned.h"
 #include "core/result.h"
 #include "core/rl_net.h"
 #include "core/safetensors.h"
 
 namespace camx {
 
-// is the method one of the learned baselines (DDPG-GNN, MACBF-GNN)
-inline bool is_baseline(Method m) { return m == Method::kDdpg || m == Method::kMacbf; }
-
 struct BaselineModel {
-  Method method = Method::kMacbf;  // kDdpg or kMacbf
+  const LearnedMethod* method = nullptr;  // ddpg or macbf
   std::string env;
   int hidden = 0, layers = 0, edge_dim = 0, action_dim = 0;
   RlNetParams<float> actor;   // the policy: A outputs (DDPG: tanh-squashed)
   RlNetParams<float> critic;  // DDPG: Q(x, a), one output; MACBF: the barrier h(x), one output
   std::map<std::string, std::string> metadata;
   // the second network's name in files and messages: "critic" or "barrier"
-  const char* second() const { return method == Method::kDdpg ? "critic" : "barrier"; }
+  const char* second() const { return method->second_network(); }
 };
 
 // random networks of the method's shapes (seeded; the actor and the second network drawn apart)
-BaselineModel make_random_baseline(Method method, const EnvSpec& spec, int hidden, int layers,
+BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& spec, int hidden, int layers,
                                    uint64_t seed);
 
 TensorFile baseline_model_to_tensors(const BaselineModel& m);
@@ -41,7 +38,7 @@ Result<BaselineModel> load_baseline_model(const std::string& path);
 
 // "was trained for env 'drone' (edge_dim 20, action_dim 4), not for 'car' (...)", or a method
 // that is not the model's
-Status baseline_fits(const BaselineModel& m, Method method, const EnvSpec& spec);
+Status baseline_fits(const BaselineModel& m, const Method& method, const EnvSpec& spec);
 
 // The actor's actions of agents first .. first + n - 1 of graph g (the env's graph without goal
 // edges), clipped to [-1, 1] => actions (n x A).

@@ -2,6 +2,7 @@
 
 #include "core/engine.h"
 #include "core/param_io.h"
+#include "core/policy/potential_field.h"
 #include "core/task.h"
 
 namespace camx {
@@ -9,19 +10,20 @@ namespace camx {
 void reference_actions(const Env& env, const Episode& ep, const SwarmGraph& g, uint64_t case_seed,
                        int step, float* actions) {
   PolicyConfig pf;
-  pf.method = Method::kPotentialField;
+  pf.method = &potential_field_method();
   pf.candidates = 2000;
   pf.field_agents = false;
   pf.field_min_distance = 0.1f;
   PolicyScratch scratch;
-  select_actions(env, nullptr, pf, ep, g, 0, ep.n_agents, case_seed, step, scratch, actions);
+  act_agents(env, nullptr, pf, ep, g, 0, ep.n_agents, case_seed, step, scratch, actions);
 }
 
 uint64_t training_case_seed(const TrainConfig& cfg, int episode) {
   return Stream(cfg.seed, static_cast<uint64_t>(episode), 0, 0, StreamPurpose::kScene).next();
 }
 
-BaselineTrainer::BaselineTrainer(const Env& env, const TrainConfig& cfg, Method method)
+BaselineTrainer::BaselineTrainer(const Env& env, const TrainConfig& cfg,
+                                 const LearnedMethod& method)
     : env_(env),
       cfg_(cfg),
       method_(method),
@@ -51,6 +53,17 @@ void BaselineTrainer::episode_of(const StoredState& s, bool next, Episode& ep,
   env_.build_graph(ep, g, scratch);
   add_goal_edges(env_, ep, g, graph);
 }
+
+std::optional<ValidationSummary> BaselineTrainer::best_summary() const {
+  if (!best_) return std::nullopt;
+  return summary_of(*best_);
+}
+
+TensorFile BaselineTrainer::best_model_file() const {
+  return baseline_model_to_tensors(best_model());
+}
+
+TensorFile BaselineTrainer::last_model_file() const { return baseline_model_to_tensors(model_); }
 
 Validation BaselineTrainer::validate() const {
   EvalConfig ec = validation_config(cfg_, method_);

@@ -33,11 +33,14 @@ struct StoredState {
   std::vector<float> state, goal, rows, next;
 };
 
-class BaselineTrainer {
+class BaselineTrainer : public Trainer {
  public:
-  BaselineTrainer(const Env& env, const TrainConfig& cfg, Method method);
-  bool done() const { return episode_ >= cfg_.episodes; }
-  int episode() const { return episode_; }
+  BaselineTrainer(const Env& env, const TrainConfig& cfg, const LearnedMethod& method);
+  bool done() const override { return episode_ >= cfg_.episodes; }
+  int episode() const override { return episode_; }
+  std::optional<ValidationSummary> best_summary() const override;
+  TensorFile best_model_file() const override;
+  TensorFile last_model_file() const override;
   const BaselineModel& model() const { return model_; }
   BaselineModel best_model() const { return best_ ? best_model_ : model_; }
   const std::optional<Validation>& best_validation() const { return best_; }
@@ -76,7 +79,7 @@ class BaselineTrainer {
 
   const Env& env_;
   TrainConfig cfg_;
-  Method method_;
+  const LearnedMethod& method_;
   BaselineModel model_;
   RlAdam adam_actor_, adam_critic_;  // the critic's: DDPG's Q, MACBF's barrier
   std::map<int, std::shared_ptr<const Episode>> scenes_;

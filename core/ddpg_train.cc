@@ -1,10 +1,14 @@
 #include "core/ddpg_train.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 
 #include "core/ddpg.h"
+#include "core/policy/ddpg.h"
 #include "core/engine.h"
+#include "core/episode_run.h"
+#include "core/task.h"
 #include "core/metrics.h"
 #include "core/replay.h"
 
@@ -12,7 +16,7 @@ namespace camx {
 
 
 DdpgTrainer::DdpgTrainer(const Env& env, const TrainConfig& cfg)
-    : BaselineTrainer(env, cfg, Method::kDdpg),
+    : BaselineTrainer(env, cfg, ddpg_method()),
       target_actor_(model_.actor),
       target_critic_(model_.critic) {}
 
@@ -25,38 +29,41 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
   const int N = ep.n_agents;
   r.agents = N;
   if (N == 0) return r;
-  std::vector<uint8_t> danger(N), at_goal(N), with_agent(N), with_obstacle(N), hit(N, 0);
-  std::vector<float> act(static_cast<size_t>(N) * A), reward(N), before, after;
-  SwarmGraph g;
-  EnvScratch es;
-  EpisodeTally tally(N);
-  env_.check(ep, danger.data(), at_goal.data(), es);
-  tally.observe(danger.data(), at_goal.data());
+  std::vector<uint8_t> with_agent(N), with_obstacle(N), hit(N, 0);
+  std::vector<float> reward(N), before, after;
+  EpisodeRun run(env_, task_of_setting(cfg_.scene.setting), ep);
   goal_distances(spec, ep, before);
-  for (int t = 0; t < cfg_.max_steps; ++t) {
-    env_.build_graph(ep, g, es);
+  StoredState s;
+  // the potential field while warming up, then the actor with Gaussian noise
+  auto act = [&](const SwarmGraph& g, const Episode& now, float* a) {
+    const int t = run.steps();
     if (e < cfg_.warmup) {
-      reference_actions(env_, ep, g, case_seed, t, act.data());
+      reference_actions(env_, now, g, case_seed, t, a);
     } else {
-      baseline_actions(env_, model_, ep, g, 0, N, act.data());
+      baseline_actions(env_, model_, now, g, 0, N, a);
       Stream rng(case_seed, 0, 0, static_cast<uint64_t>(t), StreamPurpose::kExplore);
-      for (float& a : act) a = std::clamp(a + static_cast<float>(cfg_.noise * rng.normal()), -1.0f, 1.0f);
+      for (int k = 0; k < N * A; ++k)
+        a[k] = std::clamp(a[k] + static_cast<float>(cfg_.noise * rng.normal()), -1.0f, 1.0f);
     }
-    StoredState s{e, N, ep.state, ep.goal, {}, {}};
-    env_.step(ep, act.data());
-    env_.contacts(ep, with_agent.data(), with_obstacle.data(), es);
-    env_.check(ep, danger.data(), at_goal.data(), es);
-    const bool all_at_goal = tally.observe(danger.data(), at_goal.data());
+    s = StoredState{e, N, now.state, now.goal, {}, {}};
+  };
+  while (run.steps() < cfg_.max_steps) {
+    run.step(act);
+    env_.contacts(ep, with_agent.data(), with_obstacle.data(), run.scratch());
+    const uint8_t* danger = run.danger();
+    const bool all_at_goal = run.done();
     goal_distances(spec, ep, after);
     ddpg_rewards(N, with_agent.data(), with_obstacle.data(), before.data(), after.data(), all_at_goal,
                  reward.data());
-    const bool collided = std::any_of(danger.begin(), danger.end(), [](uint8_t d) { return d != 0; });
-    // a collision or every agent at its goal ends the episode: no value after it; the step
-    // limit does not (its last state is bootstrapped)
+    const bool collided = std::any_of(danger, danger + N, [](uint8_t d) { return d != 0; });
+    // a collision or the end of the task ends the episode: no value after it; the step limit
+    // does not (its last state is bootstrapped)
     const bool finished = collided || all_at_goal;
+    const float* act_taken = run.actions();
     double mean = 0;
     for (int i = 0; i < N; ++i) {
-      s.rows.insert(s.rows.end(), act.begin() + static_cast<size_t>(i) * A, act.begin() + static_cast<size_t>(i + 1) * A);
+      s.rows.insert(s.rows.end(), act_taken + static_cast<size_t>(i) * A,
+                    act_taken + static_cast<size_t>(i + 1) * A);
       s.rows.push_back(reward[i]);
       s.rows.push_back(finished ? 1.0f : 0.0f);
       hit[i] |= danger[i];
@@ -72,7 +79,7 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
     }
   }
   r.collided_agents = static_cast<int>(std::count(hit.begin(), hit.end(), 1));
-  r.successes = tally.finish().successes;
+  r.successes = run.task().finish(run.steps()).successes;
   return r;
 }
 
@@ -222,6 +229,27 @@ Status DdpgTrainer::restore(const TensorFile& f, const std::string& path) {
   replay_ = std::move(replay);
   round_ = static_cast<int>(round);
   return Ok{};
+}
+
+}  // namespace camx
+
+namespace camx {
+
+std::string DdpgTrainer::log_header() const {
+  return "episode,loss_critic,loss_actor,loss,warmup,lr,unsafe_rate,success_rate,return,"
+         "transitions,val_unsafe_rate,val_success_rate,val_reward,val_collisions,val_best\n";
+}
+
+RoundReport DdpgTrainer::next_round() {
+  const DdpgLogRow r = round();
+  char line[320];
+  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%d,%.3g,%.6f,%.6f,%.4f,%zu,", r.episode,
+                r.loss.critic, r.loss.actor, r.loss.total(), r.warmup ? 1 : 0, r.lr, r.unsafe_rate,
+                r.success_rate, r.reward, r.transitions);
+  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr,
+                  line + validation_cells(r.validation, true), std::nullopt};
+  if (r.validation) rep.validation = summary_of(*r.validation);
+  return rep;
 }
 
 }  // namespace camx

@@ -39,8 +39,11 @@ class DdpgTrainer : public BaselineTrainer {
  public:
   DdpgTrainer(const Env& env, const TrainConfig& cfg);
   DdpgLogRow round();
-  TensorFile state() const;
-  Status restore(const TensorFile& state, const std::string& path);
+  const char* arch() const override { return "ddpg-gnn"; }
+  std::string log_header() const override;
+  RoundReport next_round() override;
+  TensorFile state() const override;
+  Status restore(const TensorFile& state, const std::string& path) override;
 
   // one update on the given transitions (rows: actions, rewards, the finished flag) => the
   // losses; public for tests

@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "core/episode_run.h"
 #include "core/memory.h"
 
 namespace camx {
@@ -85,57 +86,51 @@ struct ThreadLimit {
 // waits on other tasks, so no two tasks share one at a time
 using PolicyArenas = std::vector<PolicyScratch>;
 
+// a recorded episode's scene, its states to come
+std::shared_ptr<EpisodeTrace> start_trace(const Episode& ep, const Task& task) {
+  auto trace = std::make_shared<EpisodeTrace>();
+  trace->n_agents = ep.n_agents;
+  trace->n_obstacles = ep.n_obstacles;
+  trace->state_dim = ep.state_dim;
+  trace->pos_dim = ep.pos_dim;
+  trace->map_size = ep.map_size;
+  trace->goal = ep.goal;
+  trace->obstacle = ep.obstacle;
+  trace->slot = ep.slot;
+  trace->chase = task.goals_are_agents();
+  return trace;
+}
+
+// the run's current state and flags appended to the trace
+void keep_state(const EpisodeRun& run, EpisodeTrace& trace) {
+  const int N = run.episode().n_agents;
+  const auto& state = run.episode().state;
+  trace.state.insert(trace.state.end(), state.begin(), state.end());
+  trace.danger.insert(trace.danger.end(), run.danger(), run.danger() + N);
+  trace.at_goal.insert(trace.at_goal.end(), run.at_goal(), run.at_goal() + N);
+}
+
 EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& cfg, Episode ep,
                       uint64_t case_seed, EngineProgress* progress, PolicyArenas& arenas) {
   const auto t0 = std::chrono::steady_clock::now();
   const int N = ep.n_agents, A = env.spec().action_dim;
-  std::vector<float> actions(static_cast<size_t>(N) * A);  // (N x A)
-  std::vector<uint8_t> danger(N), at_goal(N);              // (N)
-  SwarmGraph graph;
-  EnvScratch env_scratch;
   const Task& task = cfg.task ? *cfg.task : navigation_task();
-  std::unique_ptr<TaskEpisode> goal = task.start(ep);
-
-  std::shared_ptr<EpisodeTrace> trace;
-  if (cfg.record) {
-    trace = std::make_shared<EpisodeTrace>();
-    trace->n_agents = N;
-    trace->n_obstacles = ep.n_obstacles;
-    trace->state_dim = ep.state_dim;
-    trace->pos_dim = ep.pos_dim;
-    trace->map_size = ep.map_size;
-    trace->goal = ep.goal;
-    trace->obstacle = ep.obstacle;
-    trace->slot = ep.slot;
-    trace->chase = task.goals_are_agents();
-  }
-  auto keep = [&] {
-    if (!trace) return;
-    trace->state.insert(trace->state.end(), ep.state.begin(), ep.state.end());
-    trace->danger.insert(trace->danger.end(), danger.begin(), danger.end());
-    trace->at_goal.insert(trace->at_goal.end(), at_goal.begin(), at_goal.end());
-  };
-  goal->place_goals(ep);
-  env.check(ep, danger.data(), at_goal.data(), env_scratch);
-  bool done = goal->observe(ep, 0, danger.data(), at_goal.data());
-  keep();
-  int steps = 0;
-  while (!done && steps < cfg.max_steps) {
-    if (progress && progress->stop.load(std::memory_order_relaxed)) break;
-    // state => graphs => actions (agents in parallel) => next state => goals => checks
-    env.build_graph(ep, graph, env_scratch);
+  std::shared_ptr<EpisodeTrace> trace = cfg.record ? start_trace(ep, task) : nullptr;
+  EpisodeRun run(env, task, ep);
+  if (trace) keep_state(run, *trace);
+  // per block of agents, in parallel: the method's actions
+  auto act = [&](const SwarmGraph& graph, const Episode& e, float* actions) {
     const int blocks = (N + kAgentBlock - 1) / kAgentBlock;
     for_each_index(blocks, [&](int b, int worker) {
       const int first = b * kAgentBlock, n = std::min(kAgentBlock, N - first);
-      select_actions(env, model, cfg.policy, ep, graph, first, n, case_seed, steps, arenas[worker],
-                     actions.data() + static_cast<size_t>(first) * A);
+      act_agents(env, model, cfg.policy, e, graph, first, n, case_seed, run.steps(),
+                 arenas[worker], actions + static_cast<size_t>(first) * A);
     });
-    env.step(ep, actions.data());
-    ++steps;
-    goal->place_goals(ep);
-    env.check(ep, danger.data(), at_goal.data(), env_scratch);
-    done = goal->observe(ep, steps, danger.data(), at_goal.data());
-    keep();
+  };
+  while (!run.done() && run.steps() < cfg.max_steps) {
+    if (progress && progress->stop.load(std::memory_order_relaxed)) break;
+    run.step(act);
+    if (trace) keep_state(run, *trace);
     if (progress) progress->agent_steps.fetch_add(N, std::memory_order_relaxed);
   }
 
@@ -143,8 +138,8 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
   r.case_seed = case_seed;
   r.agents = N;
   r.obstacles = ep.n_obstacles;
-  r.steps = steps;
-  r.metrics = goal->finish(steps);
+  r.steps = run.steps();
+  r.metrics = run.task().finish(run.steps());
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.trace = std::move(trace);
   return r;

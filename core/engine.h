@@ -11,7 +11,7 @@
 #include "core/cam_model.h"
 #include "core/env.h"
 #include "core/metrics.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "core/result.h"
 #include "core/task.h"
 

@@ -32,6 +32,9 @@ struct EnvSpec {
   float field_radius = 0.4f;              // D of the potential-field baseline (0.4 car, 0.5 drone)
   std::vector<std::string> state_names;   // (state_dim) for labels and landscape axes
   std::vector<std::string> action_names;  // (action_dim)
+  // (state_dim, or empty: 0.5 each) how far a landscape's state axis reaches either side of the
+  // state: the full turn (pi) for an angle, 0.5 for a position, a speed or a joint
+  std::vector<float> state_reach;
   bool one_agent_per_subgraph = false;    // decomposition keeps one agent edge per subgraph
                                           // (UR5: one other arm)
   // what the rest of camx asks of an env instead of comparing its name

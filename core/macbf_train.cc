@@ -1,8 +1,12 @@
 #include "core/macbf_train.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/engine.h"
+#include "core/episode_run.h"
+#include "core/task.h"
+#include "core/policy/macbf.h"
 #include "core/metrics.h"
 #include "core/replay.h"
 
@@ -18,7 +22,7 @@ void push_bounded(std::deque<StoredState>& buf, StoredState s, size_t capacity) 
 }  // namespace
 
 MacbfTrainer::MacbfTrainer(const Env& env, const TrainConfig& cfg)
-    : BaselineTrainer(env, cfg, Method::kMacbf) {}
+    : BaselineTrainer(env, cfg, macbf_method()) {}
 
 MacbfSample MacbfTrainer::sample_of(const StoredState& s) const {
   const int A = env_.spec().action_dim;
@@ -41,33 +45,30 @@ MacbfLogRow MacbfTrainer::round() {
   Episode ep = scene(e);
   const int N = ep.n_agents;
   if (N > 0) {
-    std::vector<uint8_t> danger(N), at_goal(N);
-    std::vector<float> act(static_cast<size_t>(N) * A), ref(act.size());
-    SwarmGraph g;
-    EnvScratch es;
-    EpisodeTally tally(N);
-    env_.check(ep, danger.data(), at_goal.data(), es);
-    bool all_at_goal = tally.observe(danger.data(), at_goal.data());
+    std::vector<float> ref(static_cast<size_t>(N) * A);
+    EpisodeRun run(env_, task_of_setting(cfg_.scene.setting), ep);
     int64_t states = 0, in_danger = 0;
-    for (int t = 0; t < cfg_.max_steps && !all_at_goal; ++t) {
-      env_.build_graph(ep, g, es);
-      baseline_actions(env_, model_, ep, g, 0, N, act.data());
-      reference_actions(env_, ep, g, case_seed, t, ref.data());
-      StoredState s{e, N, ep.state, ep.goal, {}, {}};
+    // the actor's actions; the state with its reference actions and flags into a buffer
+    auto act = [&](const SwarmGraph& g, const Episode& now, float* a) {
+      baseline_actions(env_, model_, now, g, 0, N, a);
+      reference_actions(env_, now, g, case_seed, run.steps(), ref.data());
+      StoredState s{e, N, now.state, now.goal, {}, {}};
+      const uint8_t* danger = run.danger();
       for (int i = 0; i < N; ++i) {
-        s.rows.insert(s.rows.end(), ref.begin() + static_cast<size_t>(i) * A, ref.begin() + static_cast<size_t>(i + 1) * A);
+        s.rows.insert(s.rows.end(), ref.begin() + static_cast<size_t>(i) * A,
+                      ref.begin() + static_cast<size_t>(i + 1) * A);
         s.rows.push_back(danger[i] ? 1.0f : 0.0f);
       }
-      const bool any = std::any_of(danger.begin(), danger.end(), [](uint8_t d) { return d != 0; });
+      const bool any = std::any_of(danger, danger + N, [](uint8_t d) { return d != 0; });
       push_bounded(any ? danger_ : free_, std::move(s), cfg_.buffer);
-      env_.step(ep, act.data());
-      env_.check(ep, danger.data(), at_goal.data(), es);
-      all_at_goal = tally.observe(danger.data(), at_goal.data());
+    };
+    while (run.steps() < cfg_.max_steps && !run.done()) {
+      run.step(act);
       states += N;
-      in_danger += std::count(danger.begin(), danger.end(), 1);
+      in_danger += std::count(run.danger(), run.danger() + N, 1);
     }
     row.unsafe_rate = states > 0 ? static_cast<double>(in_danger) / states : 0.0;
-    row.success_rate = tally.finish().success_rate;
+    row.success_rate = run.task().finish(run.steps()).success_rate;
   }
   ++episode_;
   // iterations on batches of both buffers, one network learning
@@ -123,6 +124,29 @@ Status MacbfTrainer::restore(const TensorFile& f, const std::string& path) {
   free_ = std::move(free);
   danger_ = std::move(danger);
   return Ok{};
+}
+
+}  // namespace camx
+
+namespace camx {
+
+std::string MacbfTrainer::log_header() const {
+  return "episode,loss_safe,loss_danger,loss_deriv,loss_reference,loss,network,lr,unsafe_rate,"
+         "success_rate,free_states,danger_states,val_unsafe_rate,val_success_rate,val_reward,"
+         "val_collisions,val_best\n";
+}
+
+RoundReport MacbfTrainer::next_round() {
+  const MacbfLogRow r = round();
+  char line[320];
+  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.3g,%.6f,%.6f,%zu,%zu,",
+                r.episode, r.loss.safe, r.loss.danger, r.loss.deriv, r.loss.reference,
+                r.loss.total(), r.barrier ? "barrier" : "actor", r.lr, r.unsafe_rate,
+                r.success_rate, r.free, r.danger);
+  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr,
+                  line + validation_cells(r.validation, true), std::nullopt};
+  if (r.validation) rep.validation = summary_of(*r.validation);
+  return rep;
 }
 
 }  // namespace camx

@@ -26,8 +26,11 @@ class MacbfTrainer : public BaselineTrainer {
  public:
   MacbfTrainer(const Env& env, const TrainConfig& cfg);
   MacbfLogRow round();
-  TensorFile state() const;
-  Status restore(const TensorFile& state, const std::string& path);
+  const char* arch() const override { return "macbf-gnn"; }
+  std::string log_header() const override;
+  RoundReport next_round() override;
+  TensorFile state() const override;
+  Status restore(const TensorFile& state, const std::string& path) override;
 
  private:
   // a stored state (rows: the reference action, then the danger flag) as the loss's sample

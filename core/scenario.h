@@ -11,9 +11,8 @@
 
 namespace camx {
 
-// the names of camx eval's methods (core/policy.h's kMethods), as help and errors list them
-inline constexpr const char* kMethodNames =
-    "cam, cam-nodecomp, greedy, potential-field, ddpg or macbf";
+// the names of camx eval's methods, as help and errors list them (core/policy/method.h)
+const char* method_names();
 
 // What an evaluation may be told, by a scenario file or by flags; unset fields take defaults.
 struct EvalOptions {
@@ -35,12 +34,12 @@ struct EvalOptions {
     f("density", "obstacle candidates per unit area, overrides the setting's", o.density...);
     f("cases", "number of episodes (case seeds seed .. seed+cases-1)", o.cases...);
     f("seed", "base case seed", o.seed...);
-    f("method", kMethodNames, o.method...);
+    f("method", method_names(), o.method...);
     f("model", "model file (.safetensors): a CAM, or the ddpg or macbf baseline's", o.model...);
     f("candidates", "candidate actions per agent and step", o.candidates...);
     f("preferred_candidate",
       "true: the last candidate is the env's preferred action, where it has one (default: the "
-      "env's; ur5 true)",
+      "env's)",
       o.preferred_candidate...);
     f("threshold", "admissible: phi > threshold (default: the model's)", o.threshold...);
     f("max_steps", "step limit per episode", o.max_steps...);
@@ -48,8 +47,9 @@ struct EvalOptions {
     f("out", "output directory", o.out...);
     f("video", "also render one episode as an H.264 MP4 video to this file", o.video...);
     f("video_case", "the case of the video (0 .. cases-1)", o.video_case...);
-    f("urdf", "ur5: a robot description (URDF with meshes) instead of the built-in one", o.urdf...);
-    f("package_path", "ur5: directories for package:// mesh URIs, ':'-separated",
+    f("urdf", "a robot description (URDF with meshes) instead of the env's built-in one",
+      o.urdf...);
+    f("package_path", "directories for the description's package:// mesh URIs, ':'-separated",
       o.package_path...);
   }
 
@@ -78,9 +78,9 @@ struct TrainOptions {
       o.method...);
     f("seed", "training seed", o.seed...);
     f("episodes", "training episodes", o.episodes...);
-    f("setting", "the training scenes' setting: train (default; ur5 also train-near, train-parked)",
+    f("setting", "the training scenes' setting (default train; camx eval --help lists each env's)",
       o.setting...);
-    f("agents", "agents of the training scenes (default: the setting's; ur5 2 to 4 arms)",
+    f("agents", "agents of the training scenes (default: the setting's)",
       o.agents...);
     f("mix_setting",
       "cam: a second setting (e.g. chase) of every mix_every-th training scene, with the same "
@@ -146,10 +146,10 @@ struct TrainOptions {
       "lowest unsafe rate) or safety+success (the lowest unsafe rate plus missed-goal rate)",
       o.select...);
     f("urdf",
-      "ur5: train (and validate) with this robot description (URDF with meshes) instead of the "
+      "train (and validate) with this robot description (URDF with meshes) instead of the env's "
       "built-in one; relative to the config file",
       o.urdf...);
-    f("package_path", "ur5: directories for package:// mesh URIs, ':'-separated",
+    f("package_path", "directories for the description's package:// mesh URIs, ':'-separated",
       o.package_path...);
     f("plateau_patience", "validations without improvement before the lr drops",
       o.plateau_patience...);

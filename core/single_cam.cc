@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "core/engine.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "core/replay.h"
 
 namespace camx {
@@ -279,6 +279,60 @@ SingleTrainer::Round SingleTrainer::round() {
     row.validation = v;
   }
   return row;
+}
+
+}  // namespace camx
+
+namespace camx {
+
+namespace {
+
+ValidationSummary summary_of(const SingleValidation& v) {
+  ValidationSummary s;
+  s.episode = v.episode;
+  s.unsafe_rate = v.unsafe_rate;
+  s.success_rate = v.success_rate;
+  s.best = v.best;
+  s.leaving_share = v.leaving_share;
+  return s;
+}
+
+}  // namespace
+
+std::string SingleTrainer::log_header() const {
+  return "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,"
+         "val_unsafe_rate,val_success_rate,val_leaving_share,val_best\n";
+}
+
+RoundReport SingleTrainer::next_round() {
+  const Round r = round();
+  char line[320];
+  const int len = std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,",
+                                r.episode, r.loss.free, r.loss.danger, r.loss.pair,
+                                r.loss.total(), r.lr, r.unsafe_rate, r.success_rate);
+  if (r.validation)
+    std::snprintf(line + len, sizeof line - len, "%.6f,%.6f,%.6f,%d\n", r.validation->unsafe_rate,
+                  r.validation->success_rate, r.validation->leaving_share,
+                  r.validation->best ? 1 : 0);
+  else
+    std::snprintf(line + len, sizeof line - len, ",,,\n");
+  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr, line,
+                  std::nullopt};
+  if (r.validation) rep.validation = summary_of(*r.validation);
+  return rep;
+}
+
+std::optional<ValidationSummary> SingleTrainer::best_summary() const {
+  if (!best_) return std::nullopt;
+  return summary_of(*best_);
+}
+
+TensorFile SingleTrainer::best_model_file() const { return mlp_cam_to_tensors(best_model()); }
+
+TensorFile SingleTrainer::last_model_file() const {
+  MlpCam last = model_;
+  last.threshold = cfg_.threshold;
+  return mlp_cam_to_tensors(last);
 }
 
 }  // namespace camx

@@ -92,7 +92,7 @@ struct SingleValidation {
 // the training distribution, exploration), labels from the next state, relabelling, replay
 // buffers of [features, action] rows, `updates` Adam steps of the three-term loss; validation
 // on fixed evaluation-start episodes, the best kept by (unsafe rate, success, leaving share).
-class SingleTrainer {
+class SingleTrainer : public Trainer {
  public:
   SingleTrainer(const SingleWorld& world, const TrainConfig& cfg);
   struct Round {
@@ -102,7 +102,15 @@ class SingleTrainer {
     std::optional<SingleValidation> validation;
   };
   Round round();
-  bool done() const { return episode_ >= cfg_.episodes; }
+  bool done() const override { return episode_ >= cfg_.episodes; }
+  int episode() const override { return episode_; }
+  const char* arch() const override { return "cam-mlp"; }
+  std::string log_header() const override;
+  RoundReport next_round() override;
+  std::optional<ValidationSummary> best_summary() const override;
+  TensorFile best_model_file() const override;
+  TensorFile last_model_file() const override;
+  bool resumable() const override { return false; }
   const MlpCam& model() const { return model_; }
   // the best validation's weights with the evaluation threshold
   MlpCam best_model() const;

@@ -9,9 +9,12 @@
 #include "core/cam_net.h"
 #include "core/decompose.h"
 #include "core/engine.h"
+#include "core/episode_run.h"
 #include "core/metrics.h"
+#include "core/policy/cam.h"
+#include "core/policy/learned.h"
 #include "core/param_io.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "core/score_kernel.h"
 
 namespace camx {
@@ -58,6 +61,14 @@ std::string scene_text(const SceneParams& s) {
          std::to_string(s.max_dist);
 }
 
+// the value of a key of one learned baseline's training (LearnedMethod::own_train_keys)
+std::string own_key_text(const TrainConfig& c, const std::string& key) {
+  if (key == "alternate") return std::to_string(c.alternate);
+  if (key == "noise") return exact_text(c.noise);
+  if (key == "warmup") return std::to_string(c.warmup);
+  return "";
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainConfig& c) {
@@ -90,11 +101,9 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
       {"plateau_factor", exact_text(c.plateau_factor)},
       {"min_lr", exact_text(c.min_lr)}};
   // the learned baselines came later: a CAM run's fingerprint does not name its method
-  if (c.method != Method::kCam) f.emplace_back("method", method_name(c.method));
-  if (c.method == Method::kMacbf) f.emplace_back("alternate", std::to_string(c.alternate));
-  if (c.method == Method::kDdpg) {
-    f.emplace_back("noise", exact_text(c.noise));
-    f.emplace_back("warmup", std::to_string(c.warmup));
+  if (const LearnedMethod* l = c.method->learned()) {
+    f.emplace_back("method", l->name());
+    for (const std::string& key : l->own_train_keys()) f.emplace_back(key, own_key_text(c, key));
   }
   // recovery labels came later: runs without them keep their fingerprint
   if (c.recovery) f.emplace_back("recovery", "true");
@@ -207,34 +216,12 @@ const SceneParams& training_scene(const TrainConfig& cfg, int episode) {
   return mix_episode(cfg, episode) ? cfg.mix_scene : cfg.scene;
 }
 
-std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const TrainConfig& cfg,
-                                     int episode, RolloutStats& st) {
-  const EnvSpec& spec = env.spec();
-  const int A = spec.action_dim, E = spec.edge_dim, nc = cfg.candidates;
-  const uint64_t case_seed = Stream(cfg.seed, static_cast<uint64_t>(episode), 0, 0, StreamPurpose::kScene).next();
-  const SceneParams& sp = training_scene(cfg, episode);
-  auto scene = env.make_scene(sp, case_seed);
-  if (!scene) return {};
-  Episode& ep = *scene;
-  const int N = ep.n_agents;
-  std::vector<AgentTrajectory> traj(N);
-  std::vector<float> actions(static_cast<size_t>(N) * A), cand(static_cast<size_t>(nc) * A), cost(nc), phi;
-  std::vector<uint8_t> danger(N), at_goal(N);
-  std::vector<float> depth(N, 0.0f), depth_next(N, 0.0f);
-  std::vector<int> admissible;
-  SwarmGraph g;
-  EnvScratch es;
-  ScoreScratch score_scratch;
-  // the setting's task moves the goals (the chasing game's targets) as in the engine
-  std::unique_ptr<TaskEpisode> task = task_of_setting(sp.setting).start(ep);
-  task->place_goals(ep);
-  env.check(ep, danger.data(), at_goal.data(), es);
-  if (cfg.recovery) env.penetration(ep, depth.data(), es);
-  bool done = task->observe(ep, 0, danger.data(), at_goal.data());
-  st = RolloutStats{};
-  st.agents = N;
-  const float tau = m.threshold;
-  // the agents that ignore phi this episode (a stream of their own: the others' draws unchanged)
+namespace {
+
+// the agents that ignore phi in a training episode (a stream of their own: the others' draws
+// unchanged)
+std::vector<uint8_t> greedy_agents(const TrainConfig& cfg, int episode, uint64_t case_seed,
+                                   int N) {
   std::vector<uint8_t> greedy(N, 0);
   const double p_greedy = mix_episode(cfg, episode) && cfg.mix_greedy_agents >= 0
                               ? cfg.mix_greedy_agents
@@ -242,20 +229,52 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   if (p_greedy > 0)
     for (int i = 0; i < N; ++i)
       greedy[i] = Stream(case_seed, 1, i, 0, StreamPurpose::kExplore).uniform_double() < p_greedy;
-  for (int t = 0; t < cfg.max_steps && !done; ++t) {
-    env.build_graph(ep, g, es);
+  return greedy;
+}
+
+}  // namespace
+
+std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const TrainConfig& cfg,
+                                     int episode, RolloutStats& st) {
+  const EnvSpec& spec = env.spec();
+  const int A = spec.action_dim, E = spec.edge_dim, nc = cfg.candidates;
+  const uint64_t case_seed =
+      Stream(cfg.seed, static_cast<uint64_t>(episode), 0, 0, StreamPurpose::kScene).next();
+  const SceneParams& sp = training_scene(cfg, episode);
+  auto scene = env.make_scene(sp, case_seed);
+  if (!scene) return {};
+  Episode& ep = *scene;
+  const int N = ep.n_agents;
+  std::vector<AgentTrajectory> traj(N);
+  std::vector<float> cand(static_cast<size_t>(nc) * A), cost(nc), phi;
+  std::vector<float> depth(N, 0.0f), depth_next(N, 0.0f);
+  std::vector<int> admissible;
+  ScoreScratch score_scratch;
+  // the setting's task moves the goals (the chasing game's targets) as in the engine
+  EpisodeRun run(env, task_of_setting(sp.setting), ep);
+  if (cfg.recovery) env.penetration(ep, depth.data(), run.scratch());
+  st = RolloutStats{};
+  st.agents = N;
+  const float tau = m.threshold;
+  const std::vector<uint8_t> greedy = greedy_agents(cfg, episode, case_seed, N);
+  // every agent's choice by phi (explored), its graph and feasibility recorded
+  auto act = [&](const SwarmGraph& g, const Episode& e, float* actions) {
+    const int t = run.steps();
     for (int i = 0; i < N; ++i) {
       const int off = g.offset[i], n = g.edges_of(i);
-      make_candidates(env, ep, cfg.preferred_candidate, case_seed, i, t, nc, cand.data());
-      env.preference(ep, i, cand.data(), nc, cost.data());
-      score_all(m, g.feature.data() + static_cast<size_t>(off) * E, g.type.data() + off, n, cand.data(), nc, score_scratch, phi);
+      make_candidates(env, e, cfg.preferred_candidate, case_seed, i, t, nc, cand.data());
+      env.preference(e, i, cand.data(), nc, cost.data());
+      score_all(m, g.feature.data() + static_cast<size_t>(off) * E, g.type.data() + off, n,
+                cand.data(), nc, score_scratch, phi);
       Stream rng(case_seed, 0, i, t, StreamPurpose::kExplore);
       int pick = choose_candidate(phi.data(), cost.data(), nc, tau, cfg.explore, rng, admissible);
       if (greedy[i])
         pick = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
-      std::memcpy(actions.data() + static_cast<size_t>(i) * A, cand.data() + static_cast<size_t>(pick) * A, sizeof(float) * A);
+      std::memcpy(actions + static_cast<size_t>(i) * A, cand.data() + static_cast<size_t>(pick) * A,
+                  sizeof(float) * A);
       GraphSample s;
-      s.feature.assign(g.feature.begin() + static_cast<size_t>(off) * E, g.feature.begin() + static_cast<size_t>(off + n) * E);
+      s.feature.assign(g.feature.begin() + static_cast<size_t>(off) * E,
+                       g.feature.begin() + static_cast<size_t>(off + n) * E);
       s.type.assign(g.type.begin() + off, g.type.begin() + off + n);
       traj[i].samples.push_back(std::move(s));
       traj[i].feasible.push_back(admissible.empty() ? 0 : 1);
@@ -263,28 +282,29 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
     }
     // each transition records the action as chosen or, with applied_actions, as the env applies
     // it (an arm at its goal holds still: zero rates)
-    if (cfg.applied_actions) env.applied_actions(ep, actions.data());
+    if (cfg.applied_actions) env.applied_actions(e, actions);
     for (int i = 0; i < N; ++i)
-      traj[i].samples.back().action.assign(actions.begin() + static_cast<size_t>(i) * A,
-                                           actions.begin() + static_cast<size_t>(i + 1) * A);
-    env.step(ep, actions.data());
-    task->place_goals(ep);
-    env.check(ep, danger.data(), at_goal.data(), es);
-    done = task->observe(ep, t + 1, danger.data(), at_goal.data());
+      traj[i].samples.back().action.assign(actions + static_cast<size_t>(i) * A,
+                                           actions + static_cast<size_t>(i + 1) * A);
+  };
+  while (run.steps() < cfg.max_steps && !run.done()) {
+    run.step(act);
     // label of each transition: the next state is in danger (unless a recovery)
-    if (cfg.recovery) env.penetration(ep, depth_next.data(), es);
+    if (cfg.recovery) env.penetration(ep, depth_next.data(), run.scratch());
     for (int i = 0; i < N; ++i) {
-      traj[i].danger.push_back(transition_label(danger[i], cfg.recovery, depth[i], depth_next[i]));
-      st.danger += danger[i];
+      traj[i].danger.push_back(
+          transition_label(run.danger()[i], cfg.recovery, depth[i], depth_next[i]));
+      st.danger += run.danger()[i];
     }
     depth.swap(depth_next);
     ++st.steps;
   }
   for (auto& tr : traj) {
     st.transitions += static_cast<int64_t>(tr.danger.size());
-    if (std::find(tr.danger.begin(), tr.danger.end(), 1) != tr.danger.end()) st.relabelled += relabel(tr);
+    if (std::find(tr.danger.begin(), tr.danger.end(), 1) != tr.danger.end())
+      st.relabelled += relabel(tr);
   }
-  st.successes = task->finish(st.steps).successes;
+  st.successes = run.task().finish(st.steps).successes;
   return traj;
 }
 
@@ -304,7 +324,7 @@ CamModel initial_model(const Env& env, const TrainConfig& cfg) {
 
 }  // namespace
 
-Trainer::Trainer(const Env& env, const TrainConfig& cfg)
+CamTrainer::CamTrainer(const Env& env, const TrainConfig& cfg)
     : env_(env),
       cfg_(cfg),
       model_(initial_model(env, cfg)),
@@ -316,17 +336,17 @@ Trainer::Trainer(const Env& env, const TrainConfig& cfg)
       plateau_(cfg.plateau_factor, cfg.plateau_patience, cfg.min_lr),
       best_params_(params_) {}
 
-CamModel Trainer::best_model() const {
+CamModel CamTrainer::best_model() const {
   CamModel m = model_;
   if (best_) set_params(m, best_params_);
   m.threshold = cfg_.threshold;
   return m;
 }
 
-EvalConfig validation_config(const TrainConfig& cfg, Method method) {
+EvalConfig validation_config(const TrainConfig& cfg, const Method& method) {
   EvalConfig ec;
   ec.scene = cfg.validation_scene.agents > 0 ? cfg.validation_scene : cfg.scene;
-  ec.policy.method = method;
+  ec.policy.method = &method;
   ec.policy.candidates = cfg.candidates;
   ec.policy.preferred_candidate = cfg.preferred_candidate;
   ec.cases = cfg.validation_scenes;
@@ -356,10 +376,10 @@ Validation validation_of(Result<std::vector<EpisodeResult>> results, int episode
   return v;
 }
 
-Validation Trainer::validate() const {
+Validation CamTrainer::validate() const {
   CamModel m = model_;
   m.threshold = cfg_.threshold;
-  const EvalConfig ec = validation_config(cfg_, Method::kCam);
+  const EvalConfig ec = validation_config(cfg_, cam_method());
   auto results = run_episodes(env_, &m, ec);
   if (results && cfg_.validation_free_scenes > 0) {
     // the first scenes once more, their obstacles removed (the same starts and goals)
@@ -375,7 +395,7 @@ Validation Trainer::validate() const {
   return validation_of(std::move(results), episode_);
 }
 
-TrainLogRow Trainer::round() {
+TrainLogRow CamTrainer::round() {
   const int M = std::min(cfg_.update_every, cfg_.episodes - episode_);
   std::vector<std::vector<AgentTrajectory>> trajs(M);
   std::vector<RolloutStats> stats(M);
@@ -441,7 +461,7 @@ TrainLogRow Trainer::round() {
   return row;
 }
 
-TensorFile Trainer::state() const {
+TensorFile CamTrainer::state() const {
   TensorFile f;
   put_state_header(f, "camx-train-state-1", cfg_);
   f.metadata["episode"] = std::to_string(episode_);
@@ -462,7 +482,7 @@ TensorFile Trainer::state() const {
   return f;
 }
 
-Status Trainer::restore(const TensorFile& f, const std::string& path) {
+Status CamTrainer::restore(const TensorFile& f, const std::string& path) {
   if (auto st = check_state_header(f, path, "camx-train-state-1", config_fingerprint(cfg_)); !st)
     return st;
   StateMeta meta(f, path);
@@ -506,6 +526,62 @@ Status Trainer::restore(const TensorFile& f, const std::string& path) {
   round_ = static_cast<int>(round);
   set_params(model_, params_);
   return Ok{};
+}
+
+}  // namespace camx
+
+namespace camx {
+
+ValidationSummary summary_of(const Validation& v) {
+  ValidationSummary s;
+  s.episode = v.episode;
+  s.unsafe_rate = v.unsafe_rate;
+  s.success_rate = v.success_rate;
+  s.reward = v.reward;
+  s.best = v.best;
+  return s;
+}
+
+std::string validation_cells(const std::optional<Validation>& v, bool collisions) {
+  char line[160];
+  if (!v) return collisions ? ",,,,\n" : ",,,\n";
+  if (collisions)
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.3f,%d\n", v->unsafe_rate, v->success_rate,
+                  v->reward, v->collisions, v->best ? 1 : 0);
+  else
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%d\n", v->unsafe_rate, v->success_rate,
+                  v->reward, v->best ? 1 : 0);
+  return line;
+}
+
+std::string CamTrainer::log_header() const {
+  return "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
+         "admissible_ratio,val_unsafe_rate,val_success_rate,val_reward,val_best\n";
+}
+
+RoundReport CamTrainer::next_round() {
+  const TrainLogRow r = round();
+  char line[320];
+  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,", r.episode,
+                r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(), r.lr, r.unsafe_rate,
+                r.success_rate, static_cast<long long>(r.relabelled), r.admissible_ratio);
+  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr,
+                  line + validation_cells(r.validation, false), std::nullopt};
+  if (r.validation) rep.validation = summary_of(*r.validation);
+  return rep;
+}
+
+std::optional<ValidationSummary> CamTrainer::best_summary() const {
+  if (!best_) return std::nullopt;
+  return summary_of(*best_);
+}
+
+TensorFile CamTrainer::best_model_file() const { return cam_model_to_tensors(best_model()); }
+
+TensorFile CamTrainer::last_model_file() const {
+  CamModel m = model_;
+  m.threshold = cfg_.threshold;
+  return cam_model_to_tensors(m);
 }
 
 }  // namespace camx

@@ -13,10 +13,11 @@
 #include "core/engine.h"
 #include "core/env.h"
 #include "core/param_io.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "core/replay.h"
 #include "core/rng.h"
 #include "core/train_loss.h"
+#include "core/trainer.h"
 
 namespace camx {
 
@@ -28,7 +29,8 @@ std::optional<Selection> parse_selection(const std::string& name);
 
 struct TrainConfig {
   std::string env = "car";
-  Method method = Method::kCam;  // what is trained: a CAM, or a learned baseline (ddpg, macbf)
+  // what is trained: a CAM (cam), or a learned baseline (ddpg, macbf)
+  const Method* method = &default_method();
   SceneParams scene;          // the training distribution (the cli fills it from the env)
   // CAM: with mix_every = k > 0, every k-th training scene (episodes k-1, 2k-1, ...) is drawn
   // from mix_scene instead (another setting, say the chasing game)
@@ -93,7 +95,7 @@ struct Validation {
 
 // the engine's config of a validation of `method` on the config's fixed scenes, and its
 // results as a Validation (an error counts as unsafe)
-EvalConfig validation_config(const TrainConfig& cfg, Method method);
+EvalConfig validation_config(const TrainConfig& cfg, const Method& method);
 Validation validation_of(Result<std::vector<EpisodeResult>> results, int episode);
 
 // What every trainer's state file holds alike: the format and configuration, the plateau
@@ -146,14 +148,26 @@ const SceneParams& training_scene(const TrainConfig& cfg, int episode);
 std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& model,
                                      const TrainConfig& cfg, int episode, RolloutStats& stats);
 
-class Trainer {
+// a Validation as the run reports it
+ValidationSummary summary_of(const Validation& v);
+// a validation's cells of a train_log.csv row (with the mean collisions: the baselines'), or
+// empty cells, '\n'-terminated
+std::string validation_cells(const std::optional<Validation>& v, bool collisions);
+
+class CamTrainer : public Trainer {
  public:
-  Trainer(const Env& env, const TrainConfig& cfg);
+  CamTrainer(const Env& env, const TrainConfig& cfg);
   // runs the next round: update_every episodes in parallel, then the updates, then a
   // validation when the round reaches a multiple of validate_every (or the last episode)
   TrainLogRow round();
-  bool done() const { return episode_ >= cfg_.episodes; }
-  int episode() const { return episode_; }
+  bool done() const override { return episode_ >= cfg_.episodes; }
+  int episode() const override { return episode_; }
+  const char* arch() const override { return "cam-gnn"; }
+  std::string log_header() const override;
+  RoundReport next_round() override;
+  std::optional<ValidationSummary> best_summary() const override;
+  TensorFile best_model_file() const override;
+  TensorFile last_model_file() const override;
   // the current weights (threshold 0, as the rollouts use them)
   const CamModel& model() const { return model_; }
   // the weights of the best validation so far (the current ones before any), with the
@@ -165,10 +179,10 @@ class Trainer {
 
   // everything a resumed run needs to continue exactly: weights, optimiser and scheduler,
   // replay buffers, counters, the best checkpoint, and the configuration it depends on
-  TensorFile state() const;
+  TensorFile state() const override;
   // the inverse; a state written with another configuration (or damaged) is an error naming
   // the file and key, and leaves the trainer as it was
-  Status restore(const TensorFile& state, const std::string& path);
+  Status restore(const TensorFile& state, const std::string& path) override;
 
  private:
   const Env& env_;

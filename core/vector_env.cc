@@ -5,18 +5,16 @@
 #include <string>
 
 #include "core/engine.h"
+#include "core/episode_run.h"
+#include "core/policy/cam.h"
 
 namespace camx {
 
 struct VectorEnv::Slot {
   // shared: a caller's views of an episode keep it alive after its slot has moved on
   std::shared_ptr<Episode> ep = std::make_shared<Episode>();
-  SwarmGraph graph;
-  EnvScratch scratch;
-  std::unique_ptr<TaskEpisode> task;
-  std::vector<uint8_t> danger, at_goal;  // (N)
-  std::vector<float> reward;             // (N)
-  int steps = 0;
+  std::unique_ptr<EpisodeRun> run;  // the episode's steps, flags, graph and task
+  std::vector<float> reward;        // (N)
   int64_t episodes = 0;  // episodes started in this slot
   uint64_t case_seed = 0;
   bool terminated = false, truncated = false, restarted = false;
@@ -48,36 +46,33 @@ Status VectorEnv::start(Slot& s, int b, Episode* given, bool features) {
   s.ep = std::make_shared<Episode>(std::move(*scene));
   s.case_seed = seed;
   ++s.episodes;
-  s.steps = 0;
   const int N = s.ep->n_agents;
-  s.danger.assign(N, 0);
-  s.at_goal.assign(N, 0);
   s.reward.assign(N, 0.0f);
-  s.task = task_->start(*s.ep);
+  s.run = std::make_unique<EpisodeRun>(env_, *task_, *s.ep);
   s.restarted = true;
   observe(s, features);
   return Ok{};
 }
 
-// the state just reached => goals, flags, rewards, whether the episode ended, the graph
+// the state just reached (its goals, flags and the task's observation made by the run) =>
+// rewards, whether the episode ended, the graph
 void VectorEnv::observe(Slot& s, bool features) {
-  Episode& ep = *s.ep;
-  s.task->place_goals(ep);
-  env_.check(ep, s.danger.data(), s.at_goal.data(), s.scratch);
-  s.terminated = s.task->observe(ep, s.steps, s.danger.data(), s.at_goal.data());
-  s.truncated = !s.terminated && s.steps >= config_.max_steps;
-  s.task->rewards(s.reward.data());
+  EpisodeRun& run = *s.run;
+  s.terminated = run.done();
+  s.truncated = !s.terminated && run.steps() >= config_.max_steps;
+  run.task().rewards(s.reward.data());
   if (features)
-    env_.build_graph(ep, s.graph, s.scratch);
+    run.build_graph();
   else
-    env_.build_topology(ep, s.graph, s.scratch);
+    env_.build_topology(run.episode(), run.graph(), run.scratch());
 }
 
 // every slot's graph with its features (after a step that left them out)
 void VectorEnv::complete_graphs() {
   bool all = true;
-  for (const auto& s : slots_) all = all && s->graph.features;
-  if (!all) for_each_slot([&](int b) { env_.complete_graph(*slots_[b]->ep, slots_[b]->graph); });
+  for (const auto& s : slots_) all = all && s->run->graph().features;
+  if (!all)
+    for_each_slot([&](int b) { env_.complete_graph(*slots_[b]->ep, slots_[b]->run->graph()); });
 }
 
 Status VectorEnv::reset(uint64_t seed) {
@@ -117,8 +112,7 @@ Status VectorEnv::step(const float* actions, bool features) {
     }
     s.error = Ok{};
     s.restarted = false;
-    env_.step(*s.ep, actions + static_cast<size_t>(b) * N * A);
-    ++s.steps;
+    s.run->advance(actions + static_cast<size_t>(b) * N * A);
     observe(s, features);
   });
   for (auto& s : slots_) {
@@ -139,19 +133,20 @@ void VectorEnv::policy_actions(const CamModel* model, const PolicyConfig& policy
     const int b = i / blocks, first = (i % blocks) * kAgentBlock;
     const int n = std::min(kAgentBlock, N - first);
     const Slot& s = *slots_[b];
-    select_actions(env_, model, policy, *s.ep, s.graph, first, n, s.case_seed, s.steps,
+    act_agents(env_, model, policy, *s.ep, s.run->graph(), first, n, s.case_seed, s.run->steps(),
                    policy_scratch_[worker], actions + (static_cast<size_t>(b) * N + first) * A);
   });
 }
 
-void VectorEnv::phi(const CamModel& model, Method method, const DecomposeLimits& limits,
+void VectorEnv::phi(const CamModel& model, const Method& method, const DecomposeLimits& limits,
                     const float* actions, int n, float* out) {
   assert(started_);
   complete_graphs();
   const int N = agents(), A = env_.spec().action_dim;
   parallel_workers(batch() * N, config_.threads, [&](int i, int worker) {
     const Slot& s = *slots_[i / N];
-    agent_phi(env_, model, method, limits, s.graph, i % N, s.case_seed, s.steps,
+    agent_phi(env_, model, method.decomposes(), limits, s.run->graph(), i % N, s.case_seed,
+              s.run->steps(),
               actions + static_cast<size_t>(i) * n * A, n, phi_scratch_[worker],
               out + static_cast<size_t>(i) * n);
   });
@@ -159,16 +154,18 @@ void VectorEnv::phi(const CamModel& model, Method method, const DecomposeLimits&
 
 const Episode& VectorEnv::episode(int b) const { return *slots_[b]->ep; }
 std::shared_ptr<const Episode> VectorEnv::shared_episode(int b) const { return slots_[b]->ep; }
-const SwarmGraph& VectorEnv::graph(int b) const { return slots_[b]->graph; }
-const uint8_t* VectorEnv::danger(int b) const { return slots_[b]->danger.data(); }
-const uint8_t* VectorEnv::at_goal(int b) const { return slots_[b]->at_goal.data(); }
+const SwarmGraph& VectorEnv::graph(int b) const { return slots_[b]->run->graph(); }
+const uint8_t* VectorEnv::danger(int b) const { return slots_[b]->run->danger(); }
+const uint8_t* VectorEnv::at_goal(int b) const { return slots_[b]->run->at_goal(); }
 const float* VectorEnv::reward(int b) const { return slots_[b]->reward.data(); }
-int VectorEnv::steps(int b) const { return slots_[b]->steps; }
+int VectorEnv::steps(int b) const { return slots_[b]->run->steps(); }
 uint64_t VectorEnv::case_seed(int b) const { return slots_[b]->case_seed; }
 bool VectorEnv::terminated(int b) const { return slots_[b]->terminated; }
 bool VectorEnv::truncated(int b) const { return slots_[b]->truncated; }
 bool VectorEnv::restarted(int b) const { return slots_[b]->restarted; }
-EpisodeMetrics VectorEnv::metrics(int b) const { return slots_[b]->task->finish(slots_[b]->steps); }
+EpisodeMetrics VectorEnv::metrics(int b) const {
+  return slots_[b]->run->task().finish(slots_[b]->run->steps());
+}
 
 void VectorEnv::for_each_slot(const std::function<void(int)>& f) const {
   parallel_indices(batch(), config_.threads, f);

@@ -16,7 +16,7 @@
 #include "core/cam_model.h"
 #include "core/env.h"
 #include "core/metrics.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "core/result.h"
 #include "core/task.h"
 
@@ -53,7 +53,7 @@ class VectorEnv {
   // it at the same case seed and step (model: the CAM methods'; null for the others)
   void policy_actions(const CamModel* model, const PolicyConfig& policy, float* actions);
   // the composed phi of n given actions (B x N x n x A) at the current states => out (B x N x n)
-  void phi(const CamModel& model, Method method, const DecomposeLimits& limits,
+  void phi(const CamModel& model, const Method& method, const DecomposeLimits& limits,
            const float* actions, int n, float* out);
 
   int batch() const { return config_.batch; }

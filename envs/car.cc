@@ -19,6 +19,7 @@ CarEnv::CarEnv() {
   spec_.edge_dim = 9;
   spec_.min_goal_dist = 2;
   spec_.state_names = {"x", "y", "theta"};
+  spec_.state_reach = {0.5f, 0.5f, 3.14159265f};
   spec_.action_names = {"turn"};
 }
 

@@ -32,6 +32,7 @@ DroneEnv::DroneEnv() {
   spec_.min_goal_dist = 1;
   spec_.field_radius = 0.5f;
   spec_.state_names = {"x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw"};
+  spec_.state_reach = {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 3.14159265f, 3.14159265f, 3.14159265f};
   spec_.action_names = {"thrust", "roll_rate", "pitch_rate", "yaw_rate"};
 
   // the dynamics linearised at hover, discretised with dt 0.01 (SPEC section 4)

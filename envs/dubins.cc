@@ -29,6 +29,7 @@ DubinsEnv::DubinsEnv() {
   spec_.edge_dim = 11;
   spec_.min_goal_dist = 1;
   spec_.state_names = {"x", "y", "v", "theta"};
+  spec_.state_reach = {0.5f, 0.5f, 0.5f, 3.14159265f};
   spec_.action_names = {"accel", "turn"};
 }
 

@@ -62,6 +62,18 @@ Status preferred_action_applies(const EnvSpec& spec) {
                env_names_with(&EnvSpec::preferred_action) + " has)"};
 }
 
+Status method_applies(const Method& method, const EnvSpec& spec) {
+  Status st = method.applies(spec);
+  if (!st && method.learned())
+    return Error{st.error().message + " (" + env_names_with(&EnvSpec::learned_baselines) + " do)"};
+  return st;
+}
+
+Status method_applies(const Method& method, const EnvSpec& spec, int agents) {
+  if (Status st = method_applies(method, spec); !st) return st;
+  return method.applies(spec, agents);
+}
+
 std::string settings_text() {
   // envs with the same settings share one group
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;
@@ -124,6 +136,12 @@ Result<std::shared_ptr<const Env>> env_with_robot(const Env& env, const std::str
   auto robot = load_env_robot(env, urdf, package_path, warnings);
   if (!robot) return robot.error();
   return std::shared_ptr<const Env>(std::make_shared<Ur5Env>(*robot));
+}
+
+const ArmFixtures* env_fixtures(const Env& env) {
+  if (!dynamic_cast<const Ur5Env*>(&env)) return nullptr;
+  static const ArmFixtures f{ur5::bases(), ur5::cubes(), ur5::kDof};
+  return &f;
 }
 
 std::shared_ptr<const Robot> env_robot(const Env& env) {

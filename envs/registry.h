@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "core/env.h"
+#include "core/policy/method.h"
 #include "core/result.h"
 #include "core/single_world.h"
+#include "envs/arm_collision.h"
 #include "envs/robot.h"
 
 namespace camx {
@@ -41,6 +43,12 @@ std::string env_names_with(bool EnvSpec::*capability);
 // the env has a preferred action (Env::preferred_action), else why not: "the car env has no
 // preferred action (ur5 has)"
 Status preferred_action_applies(const EnvSpec& spec);
+
+// whether a method works in an env with that many agents (Method::applies), the refusal of a
+// learned baseline naming the envs that have what it needs: the one check of eval, sweeps,
+// training and Python
+Status method_applies(const Method& method, const EnvSpec& spec, int agents);
+Status method_applies(const Method& method, const EnvSpec& spec);
 // the single-agent world of that name, or null
 const SingleWorld* find_single_world(const std::string& name);
 
@@ -56,5 +64,15 @@ Result<std::shared_ptr<const Robot>> load_env_robot(const Env& env, const std::s
                                                     std::vector<std::string>* warnings);
 // the description an env's frames draw (null for envs without one, or when it cannot load)
 std::shared_ptr<const Robot> env_robot(const Env& env);
+
+// what the frames of an env of robot arms draw besides the arms: each slot's base pose, the
+// fixed boxes of the workspace, the joints per arm
+struct ArmFixtures {
+  std::vector<Eigen::Isometry3d> bases;  // (slots)
+  std::vector<ArmBox> boxes;
+  int dof = 0;
+};
+// null for envs without arms
+const ArmFixtures* env_fixtures(const Env& env);
 
 }  // namespace camx

@@ -23,7 +23,7 @@
 #include "core/engine.h"
 #include "core/input_file.h"
 #include "core/mlp_cam.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "core/safetensors.h"
 #include "core/scenario.h"
 #include "core/vector_env.h"
@@ -658,20 +658,20 @@ Scenes plan_scenes(const std::string& env, int batch, const py::kwargs& kwargs,
   return s;
 }
 
-Method method_of(const std::string& name, const EnvSpec& spec, int agents, bool cam_only) {
-  const Method m = value_or_raise(parse_method(name));
-  if (is_baseline(m))
+const Method& method_of(const std::string& name, const EnvSpec& spec, int agents, bool cam_only) {
+  const Method& m = *value_or_raise(find_method(name));
+  if (m.learned())
     raise_message("method '" + name + "': the learned baselines run in evaluate() and sweep()");
-  if (cam_only && !uses_model(m))
+  if (cam_only && !m.uses_cam())
     raise_message("method '" + name + "': phi is scored by the CAM methods (cam, cam-nodecomp)");
   check_or_raise(method_applies(m, spec, agents));
   return m;
 }
 
-const CamModel* cam_of(const Model* model, Method m, const EnvSpec& spec) {
-  if (!uses_model(m)) return nullptr;
+const CamModel* cam_of(const Model* model, const Method& m, const EnvSpec& spec) {
+  if (!m.uses_cam()) return nullptr;
   if (!model || !model->cam)
-    raise_message(std::string("method '") + method_name(m) + "' needs a CAM model (load_model)");
+    raise_message(std::string("method '") + m.name() + "' needs a CAM model (load_model)");
   check_or_raise(model_fits_env(*model->cam, spec));
   return &*model->cam;
 }
@@ -727,9 +727,9 @@ class PyVectorEnv {
   py::array_t<float> policy_actions(const Model* model, const std::string& method,
                                     std::optional<int> candidates) {
     if (!vec_->started()) raise_message("policy_actions() before reset()");
-    const Method m = method_of(method, spec(), N(), false);
+    const Method& m = method_of(method, spec(), N(), false);
     PolicyConfig pc = scenes_->plan.swarm->config.policy;
-    pc.method = m;
+    pc.method = &m;
     if (candidates) {
       if (*candidates < 1 || *candidates > 1000000)
         raise_message("candidates must be in 1 .. 1000000, not " + std::to_string(*candidates));
@@ -749,7 +749,7 @@ class PyVectorEnv {
   py::array_t<float> phi(const Model& model, const py::object& actions_obj,
                          const std::string& method) {
     if (!vec_->started()) raise_message("phi() before reset()");
-    const Method m = method_of(method, spec(), N(), true);
+    const Method& m = method_of(method, spec(), N(), true);
     const CamModel* cam = cam_of(&model, m, spec());
     Array<float> a = Array<float>::ensure(actions_obj);
     if (!a) raise_message("actions must be an array of numbers");

@@ -10,7 +10,6 @@
 #include <mutex>
 
 #include "envs/registry.h"
-#include "envs/ur5.h"
 #include "render/video.h"
 
 namespace camx::render {
@@ -197,25 +196,29 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   s.look_at(eye, target, {0, 0, 1}, 75.0f, 0.05f, 20.0f);
   s.light = Eigen::Vector3f(0.4f, -0.6f, 1.0f);
   const Rgba cube{0.86f, 0.6f, 0.3f, 1};
-  for (const ArmBox& b : ur5::cubes())
-    s.box(b.center.cast<float>(), b.half.cast<float>(), Eigen::Matrix3f::Identity(), cube);
-  if (!robot) {
+  const Env* env = find_env(f.info.env);
+  const ArmFixtures* fixtures = env ? env_fixtures(*env) : nullptr;
+  if (fixtures)
+    for (const ArmBox& b : fixtures->boxes)
+      s.box(b.center.cast<float>(), b.half.cast<float>(), Eigen::Matrix3f::Identity(), cube);
+  if (!robot || !fixtures) {
     title_line(f, k, o, title_h, s);
     return;
   }
   const int ee = effector_link(*robot);
   std::vector<Eigen::Isometry3d> poses(robot->links.size());
+  const int slots = static_cast<int>(fixtures->bases.size());
   auto slot = [&](int i) {
-    return i < static_cast<int>(t.slot.size()) ? t.slot[i] : i % ur5::kArms;
+    return i < static_cast<int>(t.slot.size()) ? t.slot[i] : i % slots;
   };
   // hues between red and each other, so that the red of a collision stands out
-  auto arm_hue = [&](int i) { return hue_color((slot(i) + 0.5f) / ur5::kArms); };
+  auto arm_hue = [&](int i) { return hue_color((slot(i) + 0.5f) / slots); };
   auto pose_at = [&](int i, int state, const float* goal) {
-    double q[ur5::kDof];
-    for (int c = 0; c < ur5::kDof; ++c)
+    double q[8];  // (dof <= 8)
+    for (int c = 0; c < fixtures->dof; ++c)
       q[c] = goal ? goal[static_cast<size_t>(c) * N + i]
                   : t.state[(static_cast<size_t>(state) * D + c) * N + i];
-    robot->link_poses(ur5::bases()[slot(i)], q, poses.data());
+    robot->link_poses(fixtures->bases[slot(i)], q, poses.data());
   };
   const uint8_t* danger = t.danger.data() + static_cast<size_t>(k) * N;
   for (int i = 0; i < N; ++i) {

@@ -15,6 +15,8 @@
 #include "core/engine.h"
 #include "core/input_file.h"
 #include "core/landscape.h"
+#include "core/policy/cam.h"
+#include "core/policy/greedy.h"
 #include "core/score_kernel.h"
 #include "envs/registry.h"
 #include "envs/robot.h"
@@ -251,14 +253,14 @@ Dense bench_dense(const Env& env, const CamModel& m, const std::string& setting,
     scenes.push_back(std::move(*env.make_scene(*params, k)));
     d.obstacles += scenes.back().n_obstacles / static_cast<double>(cases);
   }
-  for (const Method method : {Method::kCam, Method::kCamNoDecomp}) {
+  for (const Method* method : {&cam_method(), &cam_nodecomp_method()}) {
     EvalConfig cfg;
     cfg.scene = *params;
     cfg.policy.method = method;
     cfg.max_steps = steps;
     cfg.threads = threads;
     cfg.task = &task_of_setting(setting);
-    (method == Method::kCam ? d.ms_per_agent_step : d.nodecomp_ms_per_agent_step) =
+    (method->decomposes() ? d.ms_per_agent_step : d.nodecomp_ms_per_agent_step) =
         ms_per_agent_step(env, m, cfg, scenes);
   }
   return d;
@@ -435,7 +437,7 @@ UrRenderFigures bench_ur5_render(const Env* env, const MeshArm& mesh) {
   }
   EvalConfig cfg;
   cfg.scene = *env->setting_params(env->spec().default_setting, 4, -1);
-  cfg.policy.method = Method::kGreedy;
+  cfg.policy.method = &greedy_method();
   cfg.max_steps = 40;
   cfg.record = true;
   render::TraceFile trace;

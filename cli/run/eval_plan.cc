@@ -7,7 +7,7 @@
 #include "cli/run/output.h"
 #include "core/input_file.h"
 #include "core/memory.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 
@@ -57,11 +57,11 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   cfg.seed = o.seed.value_or(0);
 
   // validate everything before any work
-  auto m = parse_method(s.method);
+  auto m = find_method(s.method);
   if (!m) return m.error();
   if (agents <= 0)
     return Error{"--agents must be a positive integer, got " + std::to_string(agents)};
-  if (auto st = method_applies(*m, spec0, agents); !st) return st.error();
+  if (auto st = method_applies(**m, spec0, agents); !st) return st.error();
   if (auto st = check_counts(cfg.cases, cfg.policy.candidates, cfg.max_steps, cfg.threads); !st)
     return st.error();
   if (cfg.policy.preferred_candidate)
@@ -106,20 +106,20 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   cfg.policy.method = *m;
   cfg.task = &task_of_setting(s.setting);
 
-  s.needs_model = uses_model(*m) || is_baseline(*m);
-  if (o.threshold && !uses_model(*m))
+  s.needs_model = (*m)->uses_model();
+  if (o.threshold && !(*m)->uses_cam())
     return Error{"--threshold applies to the CAM methods (cam, cam-nodecomp), not '" + s.method +
                  "'"};
   if (o.threshold && !std::isfinite(*o.threshold))
     return Error{"--threshold must be a finite number"};
-  if (is_baseline(*m)) {
+  if ((*m)->learned()) {
     s.model = o.model.value_or(default_model(spec0.name, s.method));
     if (!o.model && !path_exists(s.model))
       return Error{"the default model " + s.model + " is not there (it comes from `camx train " +
                    "scenarios/train_" + spec0.name + "_" + s.method + ".yaml`); pass --model PATH"};
     auto loaded = load_baseline_model(s.model);
     if (!loaded) return loaded.error();
-    if (auto st = baseline_fits(*loaded, *m, spec0); !st)
+    if (auto st = baseline_fits(*loaded, **m, spec0); !st)
       return Error{s.model + ": the model " + st.error().message};
     s.baseline = std::make_shared<const BaselineModel>(std::move(*loaded));
     cfg.policy.baseline = s.baseline.get();

@@ -39,7 +39,7 @@ struct SwarmEval {
   bool needs_model = false;  // the method reads a model file (a CAM or a baseline's)
   EvalConfig config;
   // the engine's CAM argument: the model for the CAM methods, else null
-  const CamModel* cam_model() const { return uses_model(config.policy.method) ? &cam : nullptr; }
+  const CamModel* cam_model() const { return config.policy.method->uses_cam() ? &cam : nullptr; }
 };
 
 // a single-agent world's evaluation

@@ -40,9 +40,8 @@ Result<LandscapeAxis> axis_named(const EnvSpec& spec, const std::string& name) {
     if (name == spec.state_names[i]) {
       ax.action = false;
       ax.index = i;
-      const bool angle = name == "theta" || name == "psi" || name == "phi";
-      ax.lo = angle ? -3.14159265f : -0.5f;
-      ax.hi = -ax.lo;
+      ax.hi = spec.state_reach.empty() ? 0.5f : spec.state_reach.at(i);
+      ax.lo = -ax.hi;
       return ax;
     }
   std::string names;
@@ -99,7 +98,7 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
   ls.nx = ls.ny = a.grid;
   ls.agent = a.agent;
   ls.action.assign(spec.action_dim, 0.0f);
-  ls.decompose = a.decompose && sw.config.policy.method == Method::kCam;
+  ls.decompose = a.decompose && sw.config.policy.method->decomposes();
   ls.limits = sw.config.policy.limits;
   ls.case_seed = sw.config.seed + static_cast<uint64_t>(a.case_index);
   if (a.agent >= sw.config.scene.agents)

@@ -17,7 +17,5 @@ RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::stri
 // the maps of plan.single at the request's case and step
 RunStatus run_single_maps(const LandscapeRequest& request, const EvalPlan& plan,
                           const RunHooks& hooks, std::string& report);
-// an MLP CAM trained on plan.world->single
-RunStatus run_single_train(const TrainPlan& plan, const RunHooks& hooks, std::string& report);
 
 }  // namespace camx::run

@@ -12,6 +12,8 @@
 
 #include "cli/run/output.h"
 #include "core/cam_model.h"
+#include "core/policy/cam.h"
+#include "core/policy/learned.h"
 #include "core/input_file.h"
 #include "core/scenario.h"
 #include "core/yaml_keys.h"
@@ -217,7 +219,7 @@ Status read_models(const Reader& r, YAML::Node root, SweepSpec& s,
           if (!v) return v.error();
           if (!std::isfinite(*v))
             return r.at(t, "key '" + key + ".threshold': expected a finite number");
-          if (auto kind = parse_method(*name); kind && is_baseline(*kind))
+          if (find_learned_method(*name))
             return r.at(t, "key '" + key + ".threshold': applies to CAM models; " + *name +
                                " is a learned baseline");
           threshold = *v;
@@ -244,28 +246,28 @@ Status read_methods(const Reader& r, YAML::Node root, const Env& env, SweepSpec&
     methods = *m;
   }
   for (size_t i = 0; i < methods.size(); ++i) {
-    auto m = parse_method(methods[i]);
+    auto m = find_method(methods[i]);
     const YAML::Node where =
         root["methods"] && root["methods"].IsSequence() ? root["methods"][i] : root["methods"];
     if (!m) return r.at(where, "key 'methods': " + m.error().message);
-    if (auto st = method_applies(*m, env.spec()); !st)
+    if (auto st = method_applies(**m, env.spec()); !st)
       return r.at(where, "key 'methods': " + st.error().message);
     for (const SweepRun& run : s.runs) {
       if (run.method == *m)
         return r.at(where, "key 'methods': '" + methods[i] + "' is listed twice");
     }
-    const bool learned = uses_model(*m) || is_baseline(*m);
+    const bool learned = (*m)->uses_model();
     const size_t before = s.runs.size();
     for (const SweepModel& model : s.models)
-      if (learned && model.serves(*m)) s.runs.push_back({*m, model.name});
+      if (learned && model.serves(**m)) s.runs.push_back({*m, model.name});
     if (!learned) s.runs.push_back({*m, ""});
     if (s.runs.size() == before)
       return r.at(where, "key 'methods': method '" + methods[i] + "' needs a model: add " +
-                             (is_baseline(*m) ? "'" + methods[i] + ": PATH' under 'models:'"
+                             ((*m)->learned() ? "'" + methods[i] + ": PATH' under 'models:'"
                                               : std::string("'model: PATH' or 'models:'")));
   }
   const bool cams = std::any_of(s.models.begin(), s.models.end(),
-                                [](const SweepModel& m) { return m.serves(Method::kCam); });
+                                [](const SweepModel& m) { return m.serves(cam_method()); });
   if (s.threshold && !cams)
     return r.at(root["threshold"],
                 "key 'threshold': applies to the CAM methods; the sweep has no model");
@@ -276,7 +278,7 @@ Status read_methods(const Reader& r, YAML::Node root, const Env& env, SweepSpec&
 Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, const Env& env,
                    SweepSpec& s) {
   for (size_t i = 0; i < s.models.size(); ++i) {
-    if (auto kind = parse_method(s.models[i].name); kind && is_baseline(*kind)) {
+    if (const LearnedMethod* kind = find_learned_method(s.models[i].name)) {
       auto b = load_baseline_model(s.models[i].path);
       if (!b) return r.at(model_nodes[i], "model '" + s.models[i].name + "': " + b.error().message);
       if (auto st = baseline_fits(*b, *kind, env.spec()); !st)
@@ -443,10 +445,10 @@ Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   if (Status st = read_grid(r, root, env, s); !st) return st.error();
   for (const SweepPoint& p : s.points)
     for (const SweepRun& run : s.runs)
-      if (auto st = method_applies(run.method, env.spec(), p.agents); !st)
+      if (auto st = method_applies(*run.method, env.spec(), p.agents); !st)
         return r.at(root["grid"] ? root["grid"] : root,
                     "grid point (agents " + std::to_string(p.agents) + "), method " +
-                        method_name(run.method) + ": " + st.error().message);
+                        run.method->name() + ": " + st.error().message);
   return s;
 }
 
@@ -455,15 +457,14 @@ EvalConfig SweepSpec::config(int point, int run) const {
   cfg.scene = points[point].scene;
   cfg.policy.method = runs[run].method;
   for (const SweepModel& m : models)
-    if (m.name == runs[run].model && is_baseline(runs[run].method))
+    if (m.name == runs[run].model && runs[run].method->learned())
       cfg.policy.baseline = m.baseline.get();
   return cfg;
 }
 
-bool SweepModel::serves(Method m) const {
-  auto kind = parse_method(name);
-  if (kind && is_baseline(*kind)) return m == *kind;
-  return uses_model(m);
+bool SweepModel::serves(const Method& m) const {
+  if (const LearnedMethod* kind = find_learned_method(name)) return &m == kind;
+  return m.uses_cam();
 }
 
 bool SweepSpec::traced(int point, int case_index) const {
@@ -486,7 +487,7 @@ std::string sweep_episode_row(const SweepSpec& s, int point, int run, int case_i
   const SweepRun& r = s.runs[run];
   std::ostringstream o;
   o << point << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ','
-    << p.size << ',' << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ','
+    << p.size << ',' << fmt_g(p.density) << ',' << r.method->name() << ',' << r.model << ','
     << case_index << ',' << case_seed << ',' << obstacles << ',' << steps << ','
     << fmt6(m.safety_rate) << ',' << fmt6(m.reward) << ',' << fmt6(m.success_rate) << ','
     << m.collisions;
@@ -519,7 +520,7 @@ Result<SweepRow> parse_sweep_row(const SweepSpec& s, const std::string& line) {
   }
   row.run = -1;
   for (size_t k = 0; k < s.runs.size(); ++k) {
-    if (f[7] == method_name(s.runs[k].method) && f[8] == s.runs[k].model)
+    if (f[7] == s.runs[k].method->name() && f[8] == s.runs[k].model)
       row.run = static_cast<int>(k);
   }
   if (row.run < 0)
@@ -582,7 +583,7 @@ std::string sweep_summary(const SweepSpec& s, const std::vector<SweepRow>& rows)
     const SweepPoint& p = s.points[g.point];
     const SweepRun& r = s.runs[g.run];
     o << g.point << ',' << s.env << ',' << s.setting << ',' << p.agents << ',' << p.obstacles << ','
-      << p.size << ',' << fmt_g(p.density) << ',' << method_name(r.method) << ',' << r.model << ','
+      << p.size << ',' << fmt_g(p.density) << ',' << r.method->name() << ',' << r.model << ','
       << g.episodes << ',' << fmt6(g.safety.mean) << ',' << fmt6(g.safety.std) << ','
       << fmt6(g.reward.mean) << ',' << fmt6(g.reward.std) << ',' << fmt6(g.success.mean) << ','
       << fmt6(g.success.std) << ',' << fmt6(g.collisions.mean) << ',' << fmt6(g.collisions.std)
@@ -605,7 +606,7 @@ std::string sweep_summary_markdown(const SweepSpec& s, const std::vector<SweepRo
                   "| %d | %s | %dx%d | %s | %s | %zu | %.5f +- %.5f | %.3f +- %.3f | %.3f +- %.3f "
                   "| %.2f | %.1f | %.1f |\n",
                   p.agents, p.obstacles >= 0 ? std::to_string(p.obstacles).c_str() : "-", p.size,
-                  p.size, method_name(r.method), r.model.empty() ? "-" : r.model.c_str(),
+                  p.size, r.method->name(), r.model.empty() ? "-" : r.model.c_str(),
                   g.episodes, g.safety.mean, g.safety.std, g.reward.mean, g.reward.std,
                   g.success.mean, g.success.std, g.collisions.mean, g.steps, g.obstacles);
     o << buf;

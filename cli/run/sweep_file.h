@@ -16,7 +16,7 @@
 #include "core/engine.h"
 #include "core/env.h"
 #include "core/metrics.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "core/result.h"
 
 namespace camx::run {
@@ -31,13 +31,13 @@ struct SweepModel {
   std::shared_ptr<const CamModel> model;  // loaded and checked by read_sweep (check_models)
   std::shared_ptr<const BaselineModel> baseline;  // the same, for a baseline's name
   // the methods it serves: the CAM methods, or the baseline of its name
-  bool serves(Method m) const;
+  bool serves(const Method& m) const;
 };
 
 // one (method, model) pair: CAM methods run once per CAM model, a learned baseline with the
 // model of its name, the others once with model ""
 struct SweepRun {
-  Method method = Method::kCam;
+  const Method* method = &default_method();
   std::string model;  // a SweepModel name, or "" for methods without a model
 };
 

@@ -159,7 +159,7 @@ Status check_scenes(const SweepSpec& spec, const Env& env) {
 std::string trace_name(const SweepSpec& spec, int point, int run, int case_index) {
   const SweepRun& r = spec.runs[run];
   std::ostringstream name;
-  name << 'p' << point << '-' << method_name(r.method) << (r.model.empty() ? "" : "-") << r.model
+  name << 'p' << point << '-' << r.method->name() << (r.model.empty() ? "" : "-") << r.model
        << "-case" << case_index << ".json";
   return name.str();
 }
@@ -172,7 +172,7 @@ std::string sweep_trace_json(const SweepSpec& spec, int point, int run, int case
   info.env = spec.env;
   info.setting = spec.setting;
   info.point = point;
-  info.method = method_name(r.method);
+  info.method = r.method->name();
   info.model = r.model;
   info.case_index = case_index;
   info.case_seed = res.case_seed;
@@ -361,7 +361,7 @@ std::string SweepSession::run_cases_of(int p, int r, bool traced, LineAppender& 
   if (seeds.empty()) return "";
   const CamModel* model = nullptr;
   for (const SweepModel& m : spec_.models) {
-    if (m.name == spec_.runs[r].model && uses_model(spec_.runs[r].method)) model = m.model.get();
+    if (m.name == spec_.runs[r].model && spec_.runs[r].method->uses_cam()) model = m.model.get();
   }
   EvalConfig cfg = spec_.config(p, r);
   cfg.record = traced;

@@ -12,11 +12,12 @@
 #include <type_traits>
 
 #include "cli/run/output.h"
-#include "cli/run/single_run.h"
-#include "core/ddpg_train.h"
+#include "core/trainer.h"
 #include "core/input_file.h"
-#include "core/macbf_train.h"
 #include "core/memory.h"
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/macbf.h"
 #include "core/output_file.h"
 #include "core/scenario.h"
 #include "core/task.h"
@@ -125,9 +126,9 @@ Status check_train_memory(const TrainConfig& cfg, const Env& env) {
   const EnvSpec& s = env.spec();
   const uint64_t n = static_cast<uint64_t>(std::max(cfg.scene.agents, 1));
   const uint64_t state = n * 4 * (2 * s.state_dim + s.pos_dim + s.action_dim) + 128;
-  const uint64_t per_sample = cfg.method == Method::kDdpg ? 2 * state : state;
-  const uint64_t buffers =
-      mul_sat(mul_sat(cfg.method == Method::kDdpg ? 1 : 2, cfg.buffer), per_sample);
+  const bool transitions = cfg.method->learned() && cfg.method->learned()->second_reads_action();
+  const uint64_t per_sample = transitions ? 2 * state : state;
+  const uint64_t buffers = mul_sat(mul_sat(transitions ? 1 : 2, cfg.buffer), per_sample);
   // a graph of n agents with ~8 edges each through `layers` layers of width `hidden`: values,
   // gradients and the tape, for both sets of a batch (and the next states of MACBF)
   const uint64_t edges = n * 8 + n;
@@ -144,17 +145,21 @@ Status check_train_memory(const TrainConfig& cfg, const Env& env) {
                       "lower 'buffer', 'batch', 'hidden' or 'validation_scenes'");
 }
 
+// the learned baseline a training key belongs to (LearnedMethod::own_train_keys)
+std::string own_key_method(const std::string& key) {
+  for (const Method* m : methods())
+    if (const LearnedMethod* l = m->learned())
+      for (const std::string& k : l->own_train_keys())
+        if (k == key) return l->name();
+  return "";
+}
+
 }  // namespace
 
-Result<TrainPlan> plan_train(const TrainRequest& a) {
-  auto loaded = read_train_config(a.config);
-  if (!loaded) return loaded.error();
-  TrainOptions o = *loaded;
-  if (a.episodes) o.episodes = a.episodes;
-  if (a.threads) o.threads = a.threads;
-  const std::string& f = a.config;
-  TrainPlan plan;
-  plan.request = a;
+namespace {
+
+// the keys every trainer reads, the method and the world => plan.config, plan.world
+Status plan_common(const std::string& f, const TrainOptions& o, TrainPlan& plan) {
   TrainConfig& cfg = plan.config;
   if (const std::string msg = apply_options(f, o, cfg); !msg.empty()) return Error{msg};
   if (cfg.validation_free_scenes > cfg.validation_scenes)
@@ -168,8 +173,8 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     return Error{f + ": key 'validation_agents': expected a positive integer, got " +
                  std::to_string(*o.validation_agents)};
   if (o.method) {
-    auto m = parse_method(*o.method);
-    if (!m || (*m != Method::kCam && !is_baseline(*m)))
+    auto m = find_method(*o.method);
+    if (!m || !is_trained(**m))
       return Error{f + ": key 'method': expected cam, ddpg or macbf (what is trained), got '" +
                    *o.method + "'"};
     cfg.method = *m;
@@ -181,15 +186,14 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
                    "'"};
     cfg.select = *sel;
   }
-  // keys of one method only
-  const std::pair<const char*, bool> only[] = {
-      {"alternate", o.alternate && cfg.method != Method::kMacbf},
-      {"noise", o.noise && cfg.method != Method::kDdpg},
-      {"warmup", o.warmup && cfg.method != Method::kDdpg}};
-  for (const auto& [key, misplaced] : only)
-    if (misplaced)
-      return Error{f + ": key '" + key + "': applies to method " +
-                   (std::string(key) == "alternate" ? "macbf" : "ddpg") + " only"};
+  // keys of one learned baseline only
+  const std::pair<const char*, bool> own[] = {
+      {"alternate", o.alternate.has_value()}, {"noise", o.noise.has_value()},
+      {"warmup", o.warmup.has_value()}};
+  for (const auto& [key, given] : own)
+    if (given)
+      if (const std::string owner = own_key_method(key); owner != cfg.method->name())
+        return Error{f + ": key '" + key + "': applies to method " + owner + " only"};
   cfg.env = o.env.value_or(kDefaultWorld);
   plan.world = find_world(cfg.env);
   if (!plan.world)
@@ -200,36 +204,45 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (o.mix_density && !(std::isfinite(*o.mix_density) && *o.mix_density >= 0))
     return Error{f + ": key 'mix_density': expected a non-negative number, got " +
                  std::to_string(*o.mix_density)};
-  if (plan.world->single) {
-    if (cfg.method != Method::kCam)
-      return Error{f + ": key 'method': the single-agent world " + cfg.env +
-                   " trains MLP CAMs only"};
-    if (o.setting || o.agents || o.mix_setting || o.validation_setting || o.validation_agents ||
-        cfg.validation_free_scenes > 0)
-      return Error{f + ": key '" +
-                   (o.setting              ? "setting"
-                    : o.agents             ? "agents"
-                    : o.mix_setting        ? "mix_setting"
-                    : o.validation_setting ? "validation_setting"
-                    : o.validation_agents  ? "validation_agents"
-                                           : "validation_free_scenes") +
-                   "': the single-agent world " + cfg.env +
-                   " validates on its evaluation starts (there are no settings)"};
-    if (o.greedy_agents)
-      return Error{f + ": key 'greedy_agents': the single-agent world " + cfg.env +
-                   " has no other agents"};
-    if (o.init)
-      return Error{f + ": key 'init': the single-agent world " + cfg.env +
-                   " trains its MLP CAMs from random weights"};
-    if (o.urdf || o.package_path)
-      return Error{f + ": key '" + (o.urdf ? "urdf" : "package_path") + "': the single-agent world " +
-                   cfg.env + " has no robot description"};
-    if (o.select)
-      return Error{f + ": key 'select': the single-agent world " + cfg.env +
-                   " ranks validations by collisions, goals missed and states leaving the "
-                   "admissible set"};
-    return plan;
-  }
+  return Ok{};
+}
+
+// a single-agent world's run: the keys of the swarm envs refused
+Status check_single_keys(const std::string& f, const TrainOptions& o, const TrainConfig& cfg) {
+  if (cfg.method != &cam_method())
+    return Error{f + ": key 'method': the single-agent world " + cfg.env +
+                 " trains MLP CAMs only"};
+  if (o.setting || o.agents || o.mix_setting || o.validation_setting || o.validation_agents ||
+      cfg.validation_free_scenes > 0)
+    return Error{f + ": key '" +
+                 (o.setting              ? "setting"
+                  : o.agents             ? "agents"
+                  : o.mix_setting        ? "mix_setting"
+                  : o.validation_setting ? "validation_setting"
+                  : o.validation_agents  ? "validation_agents"
+                                         : "validation_free_scenes") +
+                 "': the single-agent world " + cfg.env +
+                 " validates on its evaluation starts (there are no settings)"};
+  if (o.greedy_agents)
+    return Error{f + ": key 'greedy_agents': the single-agent world " + cfg.env +
+                 " has no other agents"};
+  if (o.init)
+    return Error{f + ": key 'init': the single-agent world " + cfg.env +
+                 " trains its MLP CAMs from random weights"};
+  if (o.urdf || o.package_path)
+    return Error{f + ": key '" + (o.urdf ? "urdf" : "package_path") + "': the single-agent world " +
+                 cfg.env + " has no robot description"};
+  if (o.select)
+    return Error{f + ": key 'select': the single-agent world " + cfg.env +
+                 " ranks validations by collisions, goals missed and states leaving the "
+                 "admissible set"};
+  return Ok{};
+}
+
+// a swarm env's run: its robot description, the method's fit, the training scenes and
+// the initial weights
+Status plan_swarm_scenes(const std::string& f, const TrainOptions& o, TrainPlan& plan) {
+  TrainConfig& cfg = plan.config;
   // (a registry env lives as long as the program; an env with the config's description is owned)
   plan.env = std::shared_ptr<const Env>(std::shared_ptr<const Env>(), plan.world->swarm);
   if (o.urdf || o.package_path) {
@@ -241,19 +254,17 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     cfg.robot_description = *o.urdf;
   }
   const Env& env = *plan.env;
-  if (auto st = method_applies(cfg.method, env.spec()); !st)
+  if (auto st = method_applies(*cfg.method, env.spec()); !st)
     return Error{f + ": key 'method': " + st.error().message};
   // keys of CAM training only: the key, whether it is given, what it gives
   const std::tuple<const char*, bool, const char*> cam_only[] = {
       {"recovery", cfg.recovery, "recovery labels are"},
       {"applied_actions", cfg.applied_actions, "actions recorded as applied are"},
-      {"setting", o.setting && task_of_setting(*o.setting).goals_are_agents(),
-       "the chasing game's moving targets are"},
       {"init", o.init.has_value(), "initial weights from a file are"},
       {"mix_setting", o.mix_setting.has_value(), "a second training setting is"},
       {"greedy_agents", cfg.greedy_agents > 0, "agents that ignore phi are"},
       {"mix_greedy_agents", o.mix_greedy_agents.has_value(), "agents that ignore phi are"}};
-  if (cfg.method != Method::kCam)
+  if (cfg.method != &cam_method())
     for (const auto& [key, given, what] : cam_only)
       if (given) return Error{f + ": key '" + key + "': " + what + " a CAM training option"};
   auto tp = env.setting_params(o.setting.value_or("train"), o.agents.value_or(-1), -1);
@@ -262,7 +273,7 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (auto st = validate_scene_params(*tp); !st)
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
-  if (auto st = method_applies(cfg.method, env.spec(), tp->agents); !st)
+  if (auto st = method_applies(*cfg.method, env.spec(), tp->agents); !st)
     return Error{f + ": key '" + (o.agents ? "agents" : "setting") + "': " + st.error().message};
   // uniform candidates unless asked (SPEC section 7): with the ur5's straight step in the rollouts
   // its training was worse (README "UR5 arms")
@@ -280,6 +291,14 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
     cfg.init = std::make_shared<const CamModel>(std::move(*m));
     cfg.init_file = *o.init;
   }
+  return Ok{};
+}
+
+// the second training setting, the validation scenes and the memory the run needs
+Status plan_mix_and_validation(const std::string& f, const TrainOptions& o, TrainPlan& plan) {
+  TrainConfig& cfg = plan.config;
+  const Env& env = *plan.env;
+  const SceneParams* tp = &cfg.scene;
   if (o.mix_every && !o.mix_setting) return Error{f + ": key 'mix_every' needs key 'mix_setting'"};
   if (o.mix_greedy_agents && !o.mix_setting)
     return Error{f + ": key 'mix_greedy_agents' needs key 'mix_setting'"};
@@ -312,209 +331,209 @@ Result<TrainPlan> plan_train(const TrainRequest& a) {
   if (!vp) return Error{f + ": key 'validation_setting': " + vp.error().message};
   if (auto st = validate_scene_params(*vp); !st)
     return Error{f + ": key 'validation_agents': " + st.error().message};
-  if (auto st = method_applies(cfg.method, env.spec(), vp->agents); !st)
+  if (auto st = method_applies(*cfg.method, env.spec(), vp->agents); !st)
     return Error{f + ": key 'validation_agents': " + st.error().message};
   cfg.validation_scene = *vp;
   if (Status st = check_train_memory(cfg, env); !st) return Error{f + ": " + st.error().message};
+  return Ok{};
+}
+
+}  // namespace
+
+Result<TrainPlan> plan_train(const TrainRequest& a) {
+  auto loaded = read_train_config(a.config);
+  if (!loaded) return loaded.error();
+  TrainOptions o = *loaded;
+  if (a.episodes) o.episodes = a.episodes;
+  if (a.threads) o.threads = a.threads;
+  const std::string& f = a.config;
+  TrainPlan plan;
+  plan.request = a;
+  if (Status st = plan_common(f, o, plan); !st) return st.error();
+  if (plan.world->single) {
+    if (Status st = check_single_keys(f, o, plan.config); !st) return st.error();
+    return plan;
+  }
+  if (Status st = plan_swarm_scenes(f, o, plan); !st) return st.error();
+  if (Status st = plan_mix_and_validation(f, o, plan); !st) return st.error();
   return plan;
 }
 
 namespace {
 
-// what differs between the trainers: the log's columns, a round's row, the model files
-std::string log_header(const Trainer&) {
-  return "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
-         "admissible_ratio,val_unsafe_rate,val_success_rate,val_reward,val_best\n";
-}
-std::string log_header(const MacbfTrainer&) {
-  return "episode,loss_safe,loss_danger,loss_deriv,loss_reference,loss,network,lr,unsafe_rate,"
-         "success_rate,free_states,danger_states,val_unsafe_rate,val_success_rate,val_reward,"
-         "val_collisions,val_best\n";
-}
-
-std::string log_header(const DdpgTrainer&) {
-  return "episode,loss_critic,loss_actor,loss,warmup,lr,unsafe_rate,success_rate,return,"
-         "transitions,val_unsafe_rate,val_success_rate,val_reward,val_collisions,val_best\n";
-}
-
-std::string validation_cells(const std::optional<Validation>& v, bool collisions) {
-  char line[160];
-  if (!v) return collisions ? ",,,,\n" : ",,,\n";
-  if (collisions)
-    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.3f,%d\n", v->unsafe_rate, v->success_rate,
-                  v->reward, v->collisions, v->best ? 1 : 0);
-  else
-    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%d\n", v->unsafe_rate, v->success_rate,
-                  v->reward, v->best ? 1 : 0);
-  return line;
+// a trained model with the metadata of SPEC: arch, seed, episodes, version, its validation
+TensorFile described(TensorFile m, const Trainer& trainer, const TrainConfig& cfg,
+                     const std::optional<ValidationSummary>& v) {
+  m.metadata["arch"] = trainer.arch();
+  m.metadata["seed"] = std::to_string(cfg.seed);
+  m.metadata["episodes"] = std::to_string(trainer.episode());
+  m.metadata["camx_version"] = CAMX_VERSION;
+  if (v) {
+    m.metadata["validation_episode"] = std::to_string(v->episode);
+    m.metadata["validation_safety_rate"] = std::to_string(1.0 - v->unsafe_rate);
+    m.metadata["validation_success_rate"] = std::to_string(v->success_rate);
+    if (v->leaving_share)
+      m.metadata["validation_leaving_share"] = std::to_string(*v->leaving_share);
+    else
+      m.metadata["validation_reward"] = std::to_string(v->reward);
+  }
+  return m;
 }
 
-std::string log_line(const TrainLogRow& r) {
-  char line[320];
-  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,", r.episode,
-                r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(), r.lr, r.unsafe_rate,
-                r.success_rate, static_cast<long long>(r.relabelled), r.admissible_ratio);
-  return line + validation_cells(r.validation, false);
-}
-std::string log_line(const MacbfLogRow& r) {
-  char line[320];
-  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.3g,%.6f,%.6f,%zu,%zu,",
-                r.episode, r.loss.safe, r.loss.danger, r.loss.deriv, r.loss.reference,
-                r.loss.total(), r.barrier ? "barrier" : "actor", r.lr, r.unsafe_rate,
-                r.success_rate, r.free, r.danger);
-  return line + validation_cells(r.validation, true);
+struct RunFiles {
+  fs::path state, log, model, last;
+  explicit RunFiles(const fs::path& out)
+      : state(out / "state.safetensors"),
+        log(out / "train_log.csv"),
+        model(out / "model.safetensors"),
+        last(out / "checkpoint.safetensors") {}
+};
+
+// --resume: the trainer restored from the state file, the log cut back to its episode => the
+// seconds the run spent before
+Result<double> resume_run(Trainer& trainer, const TrainPlan& plan, const RunFiles& files,
+                          const RunHooks& hooks) {
+  if (!trainer.resumable())
+    return Error{"--resume: single-agent runs (" + plan.config.env +
+                 ") take minutes and are not checkpointed for resuming; start over with --force"};
+  auto state = read_safetensors(files.state.string());
+  if (!state) return Error{"--resume: " + state.error().message};
+  if (auto st = trainer.restore(*state, files.state.string()); !st) return st.error();
+  const double wall_before = std::strtod(state->metadata["wall_s"].c_str(), nullptr);
+  // rows written after the checkpoint are redone: keep the header and the rows up to it
+  std::ifstream in(files.log);
+  if (!in) return Error{"--resume: cannot read " + files.log.string()};
+  std::string kept, line;
+  for (int n = 0; std::getline(in, line); ++n) {
+    if (n > 0 && std::atol(line.c_str()) > trainer.episode()) break;
+    kept += line + "\n";
+  }
+  std::string err;
+  if (!write_atomic(files.log, kept, err))
+    return Error{"--resume: cannot rewrite the log: " + err};
+  hooks.say("resuming " + files.state.string() + " at episode " +
+            std::to_string(trainer.episode()));
+  return wall_before;
 }
 
-std::string log_line(const DdpgLogRow& r) {
-  char line[320];
-  std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%d,%.3g,%.6f,%.6f,%.4f,%zu,", r.episode,
-                r.loss.critic, r.loss.actor, r.loss.total(), r.warmup ? 1 : 0, r.lr, r.unsafe_rate,
-                r.success_rate, r.reward, r.transitions);
-  return line + validation_cells(r.validation, true);
+// a new run: refused over another run's files (unless --force), the folder and the log's header
+RunStatus start_run(const Trainer& trainer, const TrainRequest& a, const RunFiles& files) {
+  const fs::path& held = trainer.resumable() ? files.state : files.model;
+  if (path_exists(held) && !a.force)
+    return bad_input(a.out + " already holds a training run (" + held.string() + "); pass " +
+                     (trainer.resumable() ? "--resume to continue it or --force" : "--force") +
+                     " to start over");
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  if (ec) return bad_input("cannot write to the output directory " + a.out + ": " + ec.message());
+  std::string err;
+  if (!write_atomic(files.log, trainer.log_header(), err)) return failed(err);
+  return {};
 }
 
-// the best validation's model and the latest weights, as files
-TensorFile best_file(const Trainer& t) { return cam_model_to_tensors(t.best_model()); }
-TensorFile last_file(const Trainer& t, const TrainConfig& cfg) {
-  CamModel m = t.model();
-  m.threshold = cfg.threshold;
-  return cam_model_to_tensors(m);
+// a validation's checkpoint: the best model, the latest weights, then the state that resumes
+// the run
+Status checkpoint(const Trainer& trainer, const TrainConfig& cfg, const RunFiles& files,
+                  const ValidationSummary& v, double wall) {
+  if (v.best)
+    if (Status st = write_safetensors(
+            files.model.string(),
+            described(trainer.best_model_file(), trainer, cfg, trainer.best_summary()));
+        !st)
+      return st;
+  if (Status st = write_safetensors(files.last.string(),
+                                    described(trainer.last_model_file(), trainer, cfg, v));
+      !st)
+    return st;
+  if (!trainer.resumable()) return Ok{};
+  TensorFile state = trainer.state();
+  state.metadata["wall_s"] = std::to_string(wall);
+  return write_safetensors(files.state.string(), state);
 }
-TensorFile best_file(const BaselineTrainer& t) { return baseline_model_to_tensors(t.best_model()); }
-TensorFile last_file(const BaselineTrainer& t, const TrainConfig&) {
-  return baseline_model_to_tensors(t.model());
-}
-const char* arch_of(const Trainer&) { return "cam-gnn"; }
-const char* arch_of(const MacbfTrainer&) { return "macbf-gnn"; }
-const char* arch_of(const DdpgTrainer&) { return "ddpg-gnn"; }
 
-template <class T>
-RunStatus run_rounds(T& trainer, const TrainPlan& plan, const RunHooks& hooks,
+// the status line after a round
+std::string status_text(const RoundReport& r, int episodes, double rate) {
+  std::string text =
+      train_progress_text(r.episode, episodes, rate, r.unsafe_rate, r.success_rate, r.loss, r.lr);
+  if (r.validation) {
+    char line[200];
+    const ValidationSummary& v = *r.validation;
+    char leaving[40] = "";
+    if (v.leaving_share) std::snprintf(leaving, sizeof leaving, " leaving %.4f", *v.leaving_share);
+    std::snprintf(line, sizeof line, "  | validation unsafe %.4f success %.3f%s%s", v.unsafe_rate,
+                  v.success_rate, leaving, v.best ? " (best)" : "");
+    text += line;
+  }
+  return text;
+}
+
+std::string final_report(const Trainer& trainer, const RunFiles& files, double wall) {
+  const auto b = trainer.best_summary();
+  std::ostringstream o;
+  o << "trained " << trainer.episode() << " episodes in " << static_cast<long>(wall + 0.5) << " s; "
+    << files.model.string();
+  if (b) {
+    o << " is the checkpoint of episode " << b->episode << " (validation safety "
+      << 1.0 - b->unsafe_rate << ", success " << b->success_rate;
+    if (b->leaving_share) o << ", leaving " << *b->leaving_share;
+    o << ")";
+  }
+  o << "; log " << files.log.string() << "\n";
+  return o.str();
+}
+
+// The round schedule of every trainer: rounds until done, each logged; at each validation a
+// checkpoint; the best model as the run's model.
+RunStatus run_rounds(Trainer& trainer, const TrainPlan& plan, const RunHooks& hooks,
                      std::string& report) {
   const TrainRequest& a = plan.request;
   const TrainConfig& cfg = plan.config;
-  const fs::path out(a.out);
-  const fs::path state_path = out / "state.safetensors", log_path = out / "train_log.csv";
-  const fs::path model_path = out / "model.safetensors", last_path = out / "checkpoint.safetensors";
+  const RunFiles files{fs::path(a.out)};
   double wall_before = 0;  // seconds spent by the run before this process (resumed runs)
-  std::error_code ec;
   if (a.resume) {
-    auto state = read_safetensors(state_path.string());
-    if (!state) return bad_input("--resume: " + state.error().message);
-    if (auto st = trainer.restore(*state, state_path.string()); !st)
-      return bad_input(st.error().message);
-    wall_before = std::strtod(state->metadata["wall_s"].c_str(), nullptr);
-    // rows written after the checkpoint are redone: keep the header and the rows up to it
-    std::ifstream in(log_path);
-    if (!in) return bad_input("--resume: cannot read " + log_path.string());
-    std::string kept, line;
-    for (int n = 0; std::getline(in, line); ++n) {
-      if (n > 0 && std::atol(line.c_str()) > trainer.episode()) break;
-      kept += line + "\n";
-    }
-    std::string err;
-    if (!write_atomic(log_path, kept, err))
-      return bad_input("--resume: cannot rewrite the log: " + err);
-    hooks.say("resuming " + state_path.string() + " at episode " +
-              std::to_string(trainer.episode()));
-  } else {
-    if (path_exists(state_path) && !a.force) {
-      return bad_input(a.out + " already holds a training run (" + state_path.string() +
-                       "); pass --resume to continue it or --force to start over");
-    }
-    fs::create_directories(out, ec);
-    if (ec) return bad_input("cannot write to the output directory " + a.out + ": " + ec.message());
-    std::string err;
-    if (!write_atomic(log_path, log_header(trainer), err)) return failed(err);
+    auto before = resume_run(trainer, plan, files, hooks);
+    if (!before) return bad_input(before.error().message);
+    wall_before = *before;
+  } else if (RunStatus st = start_run(trainer, a, files); !st.ok()) {
+    return st;
   }
-  auto log = LineAppender::open(log_path.string());
+  auto log = LineAppender::open(files.log.string());
   if (!log) return failed(log.error().message);
-
-  // a trained model with the metadata of SPEC / the issue: env, dims, threshold, seed, ...
-  auto described = [&](TensorFile m, const std::optional<Validation>& v) {
-    m.metadata["arch"] = arch_of(trainer);
-    m.metadata["seed"] = std::to_string(cfg.seed);
-    m.metadata["episodes"] = std::to_string(trainer.episode());
-    m.metadata["camx_version"] = CAMX_VERSION;
-    if (v) {
-      m.metadata["validation_episode"] = std::to_string(v->episode);
-      m.metadata["validation_safety_rate"] = std::to_string(1.0 - v->unsafe_rate);
-      m.metadata["validation_success_rate"] = std::to_string(v->success_rate);
-      m.metadata["validation_reward"] = std::to_string(v->reward);
-    }
-    return m;
-  };
-  auto write_model = [&](const fs::path& path, const TensorFile& m) -> Status {
-    return write_safetensors(path.string(), m);
-  };
   const auto t0 = std::chrono::steady_clock::now();
   const int first_episode = trainer.episode();
   while (!trainer.done()) {
-    const auto r = trainer.round();
-    char line[320];
+    const RoundReport r = trainer.next_round();
     // a log row the disk cannot take stops the run; the last checkpoint resumes it
-    if (Status st = log->append(log_line(r)); !st)
-      return failed(st.error().message + "; --resume continues from the last checkpoint");
+    if (Status st = log->append(r.log_row); !st)
+      return failed(st.error().message +
+                    (trainer.resumable() ? "; --resume continues from the last checkpoint" : ""));
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (r.validation) {
-      // checkpoint: the best model, the latest weights, then the state that resumes the run
-      if (r.validation->best)
-        if (Status st =
-                write_model(model_path, described(best_file(trainer), trainer.best_validation()));
-            !st)
-          return failed(st.error().message);
-      if (Status st = write_model(last_path, described(last_file(trainer, cfg), r.validation)); !st)
+    if (r.validation)
+      if (Status st = checkpoint(trainer, cfg, files, *r.validation, wall_before + el); !st)
         return failed(st.error().message);
-      TensorFile state = trainer.state();
-      state.metadata["wall_s"] = std::to_string(wall_before + el);
-      if (auto st = write_safetensors(state_path.string(), state); !st)
-        return failed(st.error().message);
-    }
-    if (hooks.status) {
-      const double rate = (r.episode - first_episode) / std::max(el, 1e-9);
-      std::string text = train_progress_text(r.episode, cfg.episodes, rate, r.unsafe_rate,
-                                             r.success_rate, r.loss.total(), r.lr);
-      if (r.validation) {
-        std::snprintf(line, sizeof line, "  | validation unsafe %.4f success %.3f%s",
-                      r.validation->unsafe_rate, r.validation->success_rate,
-                      r.validation->best ? " (best)" : "");
-        text += line;
-      }
-      hooks.status(text, trainer.done() || r.validation.has_value());
-    }
+    if (hooks.status)
+      hooks.status(status_text(r, cfg.episodes, (r.episode - first_episode) / std::max(el, 1e-9)),
+                   trainer.done() || r.validation.has_value());
   }
   const double wall =
       wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // the final model is the best validation's checkpoint (it was written when it became best)
-  if (!trainer.best_validation())
-    if (Status st = write_model(model_path, described(best_file(trainer), std::nullopt)); !st)
+  if (!trainer.best_summary())
+    if (Status st = write_safetensors(
+            files.model.string(), described(trainer.best_model_file(), trainer, cfg, std::nullopt));
+        !st)
       return failed(st.error().message);
-  const auto& b = trainer.best_validation();
-  std::ostringstream o;
-  o << "trained " << trainer.episode() << " episodes in " << static_cast<long>(wall + 0.5) << " s; "
-    << model_path.string();
-  if (b)
-    o << " is the checkpoint of episode " << b->episode << " (validation safety "
-      << 1.0 - b->unsafe_rate << ", success " << b->success_rate << ")";
-  o << "; log " << log_path.string() << "\n";
-  report = o.str();
+  report = final_report(trainer, files, wall);
   return {};
 }
 
 }  // namespace
 
 RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& report) {
-  if (plan.world->single) return run_single_train(plan, hooks, report);
-  if (plan.config.method == Method::kMacbf) {
-    MacbfTrainer trainer(*plan.env, plan.config);
-    return run_rounds(trainer, plan, hooks, report);
-  }
-  if (plan.config.method == Method::kDdpg) {
-    DdpgTrainer trainer(*plan.env, plan.config);
-    return run_rounds(trainer, plan, hooks, report);
-  }
-  Trainer trainer(*plan.env, plan.config);
-  return run_rounds(trainer, plan, hooks, report);
+  std::unique_ptr<Trainer> trainer =
+      make_trainer(plan.env.get(), plan.world->single, plan.config);
+  if (!trainer) return failed("no trainer for method " + std::string(plan.config.method->name()));
+  return run_rounds(*trainer, plan, hooks, report);
 }
 
 }  // namespace camx::run

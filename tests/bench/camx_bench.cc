@@ -2,10 +2,15 @@
 // Each kernel is measured beside its plain reference or baseline form in the same run.
 #include <benchmark/benchmark.h>
 
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "core/cam_model.h"
 #include "core/cam_net.h"
 #include "core/decompose.h"
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "core/score_kernel.h"
 #include "envs/car.h"
 #include "envs/swarm_scene.h"
@@ -90,7 +95,7 @@ void BM_SelectActionsBlock(benchmark::State& state) {
   std::vector<float> actions(kAgentBlock);
   int first = 0;
   for (auto _ : state) {
-    select_actions(s.car, &model(), cfg, s.ep, s.g, first, kAgentBlock, 0, 0, scratch, actions.data());
+    act_agents(s.car, &model(), cfg, s.ep, s.g, first, kAgentBlock, 0, 0, scratch, actions.data());
     first = (first + kAgentBlock) % (s.ep.n_agents - kAgentBlock);
   }
   state.SetItemsProcessed(state.iterations() * kAgentBlock);

@@ -50,8 +50,6 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
         Case{"env: ur5\nagents: 5\n", "key 'agents': the ur5 setting train has 2 to 4 arms, got 5"},
         Case{"agents: 10\n", "key 'agents': a 3x3 map has 9 cells, too few for 10"},
         Case{"agents: 0\n", "key 'agents': expected a positive integer, got 0"},
-        Case{"method: ddpg\nsetting: chase\n",
-             "key 'setting': the chasing game's moving targets are a CAM training option"},
         Case{"init: /nonexistent/car.safetensors\n", "key 'init': "},
         Case{"init: " + std::string(CAMX_SOURCE_DIR) + "/scenarios/models/drone.safetensors\n",
              "key 'init': " + std::string(CAMX_SOURCE_DIR) +

@@ -1,3 +1,8 @@
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "core/baseline_model.h"
 
 #include <gtest/gtest.h>
@@ -28,8 +33,8 @@ std::vector<float> flat(const RlNetParams<float>& p) {
 
 TEST(BaselineModel, FilesRoundTripBothNetworksAndTheirMethod) {
   CarEnv car;
-  for (Method m : {Method::kDdpg, Method::kMacbf}) {
-    BaselineModel b = make_random_baseline(m, car.spec(), 16, 2, 5);
+  for (const LearnedMethod* m : {&ddpg_method(), &macbf_method()}) {
+    BaselineModel b = make_random_baseline(*m, car.spec(), 16, 2, 5);
     b.metadata["seed"] = "5";
     const std::string path = test::temp_dir("baseline") + "/m.safetensors";
     ASSERT_TRUE(write_safetensors(path, baseline_model_to_tensors(b)).ok());
@@ -40,15 +45,15 @@ TEST(BaselineModel, FilesRoundTripBothNetworksAndTheirMethod) {
     EXPECT_EQ(back->metadata.at("seed"), "5");
     EXPECT_EQ(flat(back->actor), flat(b.actor));
     EXPECT_EQ(flat(back->critic), flat(b.critic));
-    EXPECT_EQ(back->actor.squash, m == Method::kDdpg);
-    EXPECT_EQ(back->critic.action_in, m == Method::kDdpg ? car.spec().action_dim : 0);
-    EXPECT_TRUE(baseline_fits(*back, m, car.spec()).ok());
+    EXPECT_EQ(back->actor.squash, m == &ddpg_method());
+    EXPECT_EQ(back->critic.action_in, m == &ddpg_method() ? car.spec().action_dim : 0);
+    EXPECT_TRUE(baseline_fits(*back, *m, car.spec()).ok());
     // the other baseline's method, another env
-    auto wrong = baseline_fits(*back, m == Method::kDdpg ? Method::kMacbf : Method::kDdpg, car.spec());
+    auto wrong = baseline_fits(*back, m == &ddpg_method() ? macbf_method() : ddpg_method(), car.spec());
     ASSERT_FALSE(wrong.ok());
     EXPECT_NE(wrong.error().message.find("metadata 'method'"), std::string::npos);
     DroneEnv drone;
-    auto other = baseline_fits(*back, m, drone.spec());
+    auto other = baseline_fits(*back, *m, drone.spec());
     ASSERT_FALSE(other.ok());
     EXPECT_NE(other.error().message.find("not for 'drone'"), std::string::npos);
     // a CAM reader refuses it, naming the method
@@ -60,7 +65,7 @@ TEST(BaselineModel, FilesRoundTripBothNetworksAndTheirMethod) {
 
 TEST(BaselineModel, BadFilesAreRefusedNamingTheFileAndKey) {
   CarEnv car;
-  const BaselineModel b = make_random_baseline(Method::kMacbf, car.spec(), 8, 1, 2);
+  const BaselineModel b = make_random_baseline(macbf_method(), car.spec(), 8, 1, 2);
   const TensorFile good = baseline_model_to_tensors(b);
   auto refused = [&](TensorFile f, const std::string& words) {
     auto r = baseline_model_from_tensors(f, "x.safetensors");
@@ -94,7 +99,7 @@ TEST(BaselineModel, BadFilesAreRefusedNamingTheFileAndKey) {
 TEST(BaselineModel, TheEnginesActionIsTheActorsOutputClippedAndThreadCountFree) {
   CarEnv car;
   // MACBF's actor is unbounded: large outputs for some agents, clipped when executed
-  BaselineModel b = make_random_baseline(Method::kMacbf, car.spec(), 16, 2, 9);
+  BaselineModel b = make_random_baseline(macbf_method(), car.spec(), 16, 2, 9);
   b.actor.head.l2.w *= 20.0f;
   auto params = car.setting_params("mixed", 8, -1);
   ASSERT_TRUE(params.ok());
@@ -107,12 +112,12 @@ TEST(BaselineModel, TheEnginesActionIsTheActorsOutputClippedAndThreadCountFree) 
   ASSERT_TRUE(add_goal_edges(car, *ep, g, with_goals));
   const MatT<float> y = rl_forward(b.actor, agent_graphs(with_goals));
   PolicyConfig pc;
-  pc.method = Method::kMacbf;
+  pc.method = &macbf_method();
   pc.baseline = &b;
   PolicyScratch s;
   const int A = car.spec().action_dim;
   std::vector<float> a(8 * A);
-  select_actions(car, nullptr, pc, *ep, g, 0, 8, 3, 0, s, a.data());
+  act_agents(car, nullptr, pc, *ep, g, 0, 8, 3, 0, s, a.data());
   int clipped = 0;
   for (int i = 0; i < 8; ++i) {
     for (int c = 0; c < A; ++c) {

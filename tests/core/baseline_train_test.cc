@@ -1,3 +1,8 @@
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "core/ddpg_train.h"
 #include "core/macbf_train.h"
 
@@ -14,7 +19,7 @@ namespace {
 TrainConfig tiny_macbf(int threads) {
   CarEnv car;
   TrainConfig cfg;
-  cfg.method = Method::kMacbf;
+  cfg.method = &macbf_method();
   cfg.scene = *setting_params(car.spec(), "train", 3, -1);
   cfg.hidden = 8;
   cfg.layers = 2;
@@ -35,7 +40,7 @@ TrainConfig tiny_macbf(int threads) {
 
 TrainConfig tiny_ddpg(int threads) {
   TrainConfig cfg = tiny_macbf(threads);
-  cfg.method = Method::kDdpg;
+  cfg.method = &ddpg_method();
   cfg.episodes = 12;
   cfg.update_every = 4;
   cfg.updates = 3;
@@ -227,6 +232,37 @@ TEST(DdpgTrain, UpdatesOnOneBatchLowerTheCriticsError) {
   double last = first;
   for (int k = 0; k < 200; ++k) last = probe.update(batch, 1).critic;
   EXPECT_LT(last, 0.5 * first) << first << " -> " << last;
+}
+
+// the baselines' rollouts run through the one episode step with the setting's task: on the
+// chasing game the stored goals move with the chased agents within an episode (navigation
+// keeps one goal per episode)
+TEST(BaselineTrainers, RolloutsFollowTheSettingsTask) {
+  CarEnv car;
+  for (const bool chase : {false, true}) {
+    TrainConfig cfg = tiny_ddpg(1);
+    cfg.scene = *setting_params(car.spec(), chase ? "chase" : "train", 3, -1);
+    cfg.episodes = 4;
+    cfg.validate_every = 4;
+    cfg.warmup = 4;
+    DdpgTrainer tr(car, cfg);
+    while (!tr.done()) tr.next_round();
+    const TensorFile f = tr.state();
+    const Tensor& scene = f.tensors.at("replay.scene");
+    const Tensor& goal = f.tensors.at("replay.goal");
+    ASSERT_GT(scene.ints.size(), 2u);
+    const size_t width = goal.data.size() / scene.ints.size();
+    int moved = 0;
+    for (size_t k = 1; k < scene.ints.size(); ++k)
+      if (scene.ints[k] == scene.ints[k - 1] &&
+          !std::equal(goal.data.begin() + k * width, goal.data.begin() + (k + 1) * width,
+                      goal.data.begin() + (k - 1) * width))
+        ++moved;
+    if (chase)
+      EXPECT_GT(moved, 0);
+    else
+      EXPECT_EQ(moved, 0);
+  }
 }
 
 }  // namespace camx

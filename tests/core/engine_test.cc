@@ -1,3 +1,8 @@
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "core/engine.h"
 
 #include <gtest/gtest.h>
@@ -50,7 +55,7 @@ TEST(Engine, AStepAllocatesNothingOnceItsBuffersHaveGrown) {
   auto step = [&](Episode& ep, int t) {
     car.build_graph(ep, graph, env_scratch);
     for (int first = 0; first < N; first += kAgentBlock) {
-      select_actions(car, &model, cfg, ep, graph, first, std::min(kAgentBlock, N - first), 4, t,
+      act_agents(car, &model, cfg, ep, graph, first, std::min(kAgentBlock, N - first), 4, t,
                      scratch, actions.data() + first);
     }
     car.step(ep, actions.data());
@@ -72,7 +77,7 @@ TEST(Engine, AStepAllocatesNothingOnceItsBuffersHaveGrown) {
   PolicyScratch fresh;
   g_allocations = 0;
   g_counting = true;
-  select_actions(car, &model, cfg, ep, graph, 0, kAgentBlock, 4, 21, fresh, actions.data());
+  act_agents(car, &model, cfg, ep, graph, 0, kAgentBlock, 4, 21, fresh, actions.data());
   g_counting = false;
   EXPECT_GT(g_allocations, 0);
 }
@@ -162,7 +167,7 @@ TEST(Engine, TheChasingGameFollowsTheChasedAgentsAndScoresProgress) {
   EXPECT_TRUE(p->random_density);
   EvalConfig cfg;
   cfg.scene = *p;
-  cfg.policy.method = Method::kGreedy;
+  cfg.policy.method = &greedy_method();
   cfg.max_steps = 40;
   cfg.task = &task_of_setting("chase");
   cfg.record = true;

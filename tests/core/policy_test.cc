@@ -1,4 +1,9 @@
-#include "core/policy.h"
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
+#include "core/policy/method.h"
 
 #include <gtest/gtest.h>
 
@@ -61,10 +66,10 @@ Tally compare_early_exit(const Env& env, const CamModel& model, int scenes, int 
       env.build_graph(*ep, g, es);
       for (int i = 0; i < ep->n_agents; ++i) {
         float a1 = 0, a2 = 0;
-        for (Method m : {Method::kCam, Method::kCamNoDecomp}) {
+        for (const Method* m : {&cam_method(), &cam_nodecomp_method()}) {
           early.method = full.method = m;
-          const ActionChoice c1 = select_action(env, &model, early, *ep, g, i, k, step, s1, &a1);
-          const ActionChoice c2 = select_action(env, &model, full, *ep, g, i, k, step, s2, &a2);
+          const ActionChoice c1 = act_agent(env, &model, early, *ep, g, i, k, step, s1, &a1);
+          const ActionChoice c2 = act_agent(env, &model, full, *ep, g, i, k, step, s2, &a2);
           EXPECT_EQ(c1.candidate, c2.candidate) << "scene " << k << " agent " << i;
           EXPECT_EQ(c1.admissible, c2.admissible);
           EXPECT_EQ(c1.phi, c2.phi);
@@ -79,7 +84,7 @@ Tally compare_early_exit(const Env& env, const CamModel& model, int scenes, int 
             }
             t.deep += rank >= kScoreBlock;
           }
-          if (m == Method::kCam) actions[i] = a1;
+          if (m == &cam_method()) actions[i] = a1;
         }
       }
       env.step(*ep, actions.data());
@@ -109,7 +114,7 @@ TEST(Policy, EarlyExitChoosesExactlyWhatFullEvaluationChooses) {
     float a;
     // with an unreachable threshold phi is each agent's best composed score
     m.threshold = 1e9f;
-    for (int i = 0; i < ep->n_agents; ++i) phis.push_back(select_action(car, &m, full, *ep, g, i, 0, 0, s, &a).phi);
+    for (int i = 0; i < ep->n_agents; ++i) phis.push_back(act_agent(car, &m, full, *ep, g, i, 0, 0, s, &a).phi);
     std::sort(phis.begin(), phis.end());
     m.threshold = phis[phis.size() / 2];
   }
@@ -199,10 +204,10 @@ TEST(Policy, EstimatedPreferenceCostsChooseWhatExactCostsChoose) {
         SwarmGraph g;
         EnvScratch es;
         dubins.build_graph(*ep, g, es);
-        for (Method method :
-             {Method::kCam, Method::kCamNoDecomp, Method::kGreedy, Method::kPotentialField}) {
+        for (const Method* method :
+             {&cam_method(), &cam_nodecomp_method(), &greedy_method(), &potential_field_method()}) {
           for (bool early : {true, false}) {
-            if (!early && (method == Method::kGreedy || method == Method::kPotentialField))
+            if (!early && (method == &greedy_method() || method == &potential_field_method()))
               continue;
             PolicyConfig cfg;
             cfg.method = method;
@@ -211,20 +216,20 @@ TEST(Policy, EstimatedPreferenceCostsChooseWhatExactCostsChoose) {
             PolicyScratch s1, s2;
             std::vector<float> a1(2 * ep->n_agents), a2(2 * ep->n_agents);
             std::vector<ActionChoice> c1(ep->n_agents), c2(ep->n_agents);
-            select_actions(*env, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(),
+            act_agents(*env, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(),
                            c1.data());
-            select_actions(*reference, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s2, a2.data(),
+            act_agents(*reference, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s2, a2.data(),
                            c2.data());
             for (int i = 0; i < ep->n_agents; ++i) {
               ASSERT_EQ(c1[i].candidate, c2[i].candidate)
-                  << method_name(method) << " early " << early << " scene " << k << " step " << step
+                  << method->name() << " early " << early << " scene " << k << " step " << step
                   << " agent " << i;
               ASSERT_EQ(c1[i].admissible, c2[i].admissible);
               ASSERT_EQ(c1[i].phi, c2[i].phi);
               ++compared;
             }
             ASSERT_EQ(a1, a2);
-            if (method == Method::kGreedy) {
+            if (method == &greedy_method()) {
               std::vector<float> cost(cfg.candidates), err(cfg.candidates),
                   cand(2 * cfg.candidates);
               for (int i = 0; i < ep->n_agents; ++i) {
@@ -233,7 +238,7 @@ TEST(Policy, EstimatedPreferenceCostsChooseWhatExactCostsChoose) {
                                                       cost.data(), err.data());
               }
             }
-            if (method == Method::kCam && early) drive = a1;
+            if (method == &cam_method() && early) drive = a1;
           }
         }
         dubins.step(*ep, drive.data());
@@ -309,14 +314,14 @@ TEST(Policy, PotentialFieldSkipsOnlyDronesWhoseFieldIsZero) {
       EnvScratch es;
       drone.build_graph(*ep, g, es);
       PolicyConfig cfg;
-      cfg.method = Method::kPotentialField;
+      cfg.method = &potential_field_method();
       cfg.candidates = 300;
       PolicyScratch s1, s2;
       std::vector<float> a1(4 * ep->n_agents), a2(4 * ep->n_agents);
       std::vector<ActionChoice> c1(ep->n_agents), c2(ep->n_agents);
-      select_actions(drone, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(),
+      act_agents(drone, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(),
                      c1.data());
-      select_actions(reference, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s2, a2.data(),
+      act_agents(reference, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s2, a2.data(),
                      c2.data());
       for (int i = 0; i < ep->n_agents; ++i) {
         ASSERT_EQ(c1[i].candidate, c2[i].candidate)
@@ -332,18 +337,65 @@ TEST(Policy, PotentialFieldSkipsOnlyDronesWhoseFieldIsZero) {
   EXPECT_LT(drone.calls, compared * 9 / 10);
 }
 
-// the list that help and errors print names every method, in kMethods' order
-TEST(Policy, TheMethodListNamesEveryMethod) {
+// the registry: every method once, found by its name, with help; the list that help and errors
+// print names every method in the registry's order
+TEST(MethodRegistry, NamesEveryMethodOnceInOrder) {
   std::string list;
-  for (size_t i = 0; i < std::size(kMethods); ++i) {
-    list += i == 0 ? "" : i + 1 == std::size(kMethods) ? " or " : ", ";
-    list += method_name(kMethods[i]);
-    EXPECT_TRUE(parse_method(method_name(kMethods[i])).ok());
+  const auto all = methods();
+  ASSERT_EQ(all.size(), 6u);
+  EXPECT_EQ(all[0], &default_method());
+  for (size_t i = 0; i < all.size(); ++i) {
+    list += i == 0 ? "" : i + 1 == all.size() ? " or " : ", ";
+    list += all[i]->name();
+    auto found = find_method(all[i]->name());
+    ASSERT_TRUE(found.ok());
+    EXPECT_EQ(*found, all[i]);
+    EXPECT_GT(std::string(all[i]->help()).size(), 10u) << all[i]->name();
   }
-  EXPECT_EQ(list, kMethodNames);
-  const auto bad = parse_method("ppo");
+  EXPECT_EQ(list, "cam, cam-nodecomp, greedy, potential-field, ddpg or macbf");
+  EXPECT_EQ(list, method_names());
+  const auto bad = find_method("ppo");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().message.find(kMethodNames), std::string::npos);
+  EXPECT_NE(bad.error().message.find(method_names()), std::string::npos);
+}
+
+// what each method needs is asked of it: its model kind, decomposition, its networks
+TEST(MethodRegistry, EachMethodStatesWhatItNeeds) {
+  EXPECT_EQ(cam_method().model_kind(), ModelKind::kCam);
+  EXPECT_TRUE(cam_method().decomposes());
+  EXPECT_EQ(cam_nodecomp_method().model_kind(), ModelKind::kCam);
+  EXPECT_FALSE(cam_nodecomp_method().decomposes());
+  EXPECT_FALSE(greedy_method().uses_model());
+  EXPECT_FALSE(potential_field_method().uses_model());
+  for (const Method* m : {&cam_method(), &cam_nodecomp_method(), &greedy_method(),
+                          &potential_field_method()})
+    EXPECT_EQ(m->learned(), nullptr) << m->name();
+  ASSERT_EQ(ddpg_method().learned(), &ddpg_method());
+  EXPECT_EQ(ddpg_method().model_kind(), ModelKind::kBaseline);
+  EXPECT_STREQ(ddpg_method().second_network(), "critic");
+  EXPECT_TRUE(ddpg_method().second_reads_action());
+  EXPECT_STREQ(macbf_method().second_network(), "barrier");
+  EXPECT_FALSE(macbf_method().second_reads_action());
+  EXPECT_EQ(find_learned_method("macbf"), &macbf_method());
+  EXPECT_EQ(find_learned_method("cam"), nullptr);
+}
+
+// where a method applies: the potential field needs positions, the learned baselines goal
+// edges and a differentiable step, a CAM enough agents; the refusal names the envs that do
+TEST(MethodRegistry, AMethodThatDoesNotFitTheEnvIsRefusedWithTheReason) {
+  const Env* ur5 = find_env("ur5");
+  const Env* car = find_env("car");
+  ASSERT_TRUE(ur5 && car);
+  for (const Method* m : methods()) EXPECT_TRUE(method_applies(*m, car->spec(), 8).ok());
+  auto pf = method_applies(potential_field_method(), ur5->spec(), 3);
+  ASSERT_FALSE(pf.ok());
+  EXPECT_NE(pf.error().message.find("works on positions"), std::string::npos);
+  auto ddpg = method_applies(ddpg_method(), ur5->spec(), 3);
+  ASSERT_FALSE(ddpg.ok());
+  EXPECT_NE(ddpg.error().message.find("(car, dubins, drone do)"), std::string::npos)
+      << ddpg.error().message;
+  EXPECT_FALSE(method_applies(cam_method(), ur5->spec(), 1).ok());
+  EXPECT_TRUE(method_applies(greedy_method(), ur5->spec(), 1).ok());
 }
 
 TEST(Policy, GreedyTakesTheLowestCostCandidate) {
@@ -354,11 +406,11 @@ TEST(Policy, GreedyTakesTheLowestCostCandidate) {
   EnvScratch es;
   car.build_graph(ep, g, es);
   PolicyConfig cfg;
-  cfg.method = Method::kGreedy;
+  cfg.method = &greedy_method();
   cfg.candidates = 2000;
   PolicyScratch s;
   float a = 0;
-  const ActionChoice c = select_action(car, nullptr, cfg, ep, g, 0, 5, 0, s, &a);
+  const ActionChoice c = act_agent(car, nullptr, cfg, ep, g, 0, 5, 0, s, &a);
   EXPECT_NEAR(a, 0.75f, 0.01f);
   for (int j = 0; j < cfg.candidates; ++j) EXPECT_LE(s.cost[c.candidate], s.cost[j]);
 }
@@ -373,12 +425,12 @@ TEST(Policy, PotentialFieldCanIgnoreAgentsAndCapItsRepulsion) {
   EnvScratch es;
   car.build_graph(ep, g, es);
   PolicyConfig cfg;
-  cfg.method = Method::kPotentialField;
+  cfg.method = &potential_field_method();
   cfg.candidates = 2000;
   PolicyScratch s;
   auto field_action = [&](const PolicyConfig& c) {
     float a = 0;
-    select_action(car, nullptr, c, ep, g, 0, 5, 0, s, &a);
+    act_agent(car, nullptr, c, ep, g, 0, 5, 0, s, &a);
     return a;
   };
   const float both = field_action(cfg);
@@ -392,7 +444,7 @@ TEST(Policy, PotentialFieldCanIgnoreAgentsAndCapItsRepulsion) {
   SwarmGraph ga;
   car.build_graph(alone, ga, es);
   float a_alone = 0;
-  select_action(car, nullptr, cfg, alone, ga, 0, 5, 0, s, &a_alone);
+  act_agent(car, nullptr, cfg, alone, ga, 0, 5, 0, s, &a_alone);
   EXPECT_EQ(obstacles, a_alone);
   // capped at 0.1: an obstacle on the car is 0.05 from every next position, below the cap, so
   // every candidate's cost is 0.03 x its preference + 0.1 (1/0.1 - 1/0.4)^2
@@ -403,7 +455,7 @@ TEST(Policy, PotentialFieldCanIgnoreAgentsAndCapItsRepulsion) {
   SwarmGraph go;
   car.build_graph(on, go, es);
   float a = 0;
-  select_action(car, nullptr, capped, on, go, 0, 5, 0, s, &a);
+  act_agent(car, nullptr, capped, on, go, 0, 5, 0, s, &a);
   std::vector<float> capped_cost(s.cost.begin(), s.cost.begin() + cfg.candidates);
   std::vector<float> pref(cfg.candidates), cand(cfg.candidates);
   sample_candidates(5, 0, 0, cfg.candidates, 1, cand.data());
@@ -461,20 +513,20 @@ TEST(Policy, ThePreferredCandidateReplacesTheLastUniformOne) {
   EnvScratch es;
   ur5->build_graph(ep, graph, es);
   PolicyConfig cfg;
-  cfg.method = Method::kGreedy;
+  cfg.method = &greedy_method();
   cfg.candidates = n;
   cfg.preferred_candidate = true;
   PolicyScratch s;
   float actions[2 * A];
   ActionChoice choices[2];
-  select_actions(*ur5, nullptr, cfg, ep, graph, 0, 2, 9, 4, s, actions, choices);
+  act_agents(*ur5, nullptr, cfg, ep, graph, 0, 2, 9, 4, s, actions, choices);
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(choices[i].candidate, n - 1) << i;
     ASSERT_TRUE(ur5->preferred_action(ep, i, pref));
     for (int k = 0; k < A; ++k) EXPECT_FLOAT_EQ(actions[i * A + k], pref[k]) << i << " " << k;
   }
   cfg.preferred_candidate = false;
-  select_actions(*ur5, nullptr, cfg, ep, graph, 0, 2, 9, 4, s, actions, choices);
+  act_agents(*ur5, nullptr, cfg, ep, graph, 0, 2, 9, 4, s, actions, choices);
   for (int i = 0; i < 2; ++i) EXPECT_NE(choices[i].candidate, n - 1) << i;
 }
 

@@ -1,3 +1,8 @@
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "core/train.h"
 
 #include <gtest/gtest.h>
@@ -34,7 +39,7 @@ TrainConfig tiny_config(int threads) {
 }
 
 // the engine's config of one-thread episodes of `method` on a training config's scenes
-EvalConfig engine_config(const TrainConfig& cfg, Method method) {
+EvalConfig engine_config(const TrainConfig& cfg, const Method* method) {
   EvalConfig ec;
   ec.scene = cfg.scene;
   ec.policy.method = method;
@@ -138,7 +143,7 @@ TEST(Train, ChaseRolloutsChaseTheMovingTargetsAsTheEngineDoes) {
   cfg.scene = *setting_params(car.spec(), "chase", 3, -1);
   cfg.explore = 0.0;
   const CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
-  EvalConfig ec = engine_config(cfg, Method::kCamNoDecomp);
+  EvalConfig ec = engine_config(cfg, &cam_nodecomp_method());
   int differs_from_navigation = 0;
   for (int e = 0; e < 6; ++e) {
     RolloutStats st;
@@ -171,7 +176,7 @@ TEST(Train, GreedyAgentsTakeTheirGoalPreferredCandidateWhateverPhiSays) {
   // (but by chance) its goal-preferred candidate
   CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
   m.threshold = 1e9f;
-  EvalConfig ec = engine_config(cfg, Method::kGreedy);
+  EvalConfig ec = engine_config(cfg, &greedy_method());
   ec.task = &navigation_task();
   int differs_from_cam = 0;
   for (int e = 0; e < 6; ++e) {
@@ -286,12 +291,12 @@ TEST(Train, AnInitModelGivesTheFirstWeightsAndNothingElseOfIt) {
   CamModel m = make_random_cam_model(16, 3, 9, 1, 99, "car", 0.3f);
   m.metadata["validation_episode"] = "7";
   cfg.init = std::make_shared<const CamModel>(m);
-  Trainer from_init(car, cfg);
+  CamTrainer from_init(car, cfg);
   EXPECT_EQ(weights(from_init.model()), weights(m));
   EXPECT_EQ(from_init.model().threshold, 0.0f);  // the rollouts' threshold, not the file's
   EXPECT_TRUE(from_init.model().metadata.empty());
   cfg.init = nullptr;
-  Trainer random(car, cfg);
+  CamTrainer random(car, cfg);
   EXPECT_NE(weights(random.model()), weights(m));
 }
 
@@ -332,7 +337,7 @@ TEST(Train, SameSeedSameModelForAnyThreadCount) {
   CarEnv car;
   std::vector<float> reference;
   for (int threads : {1, 2}) {
-    Trainer tr(car, tiny_config(threads));
+    CamTrainer tr(car, tiny_config(threads));
     TrainLogRow last;
     while (!tr.done()) last = tr.round();
     EXPECT_EQ(last.episode, 8);
@@ -357,7 +362,7 @@ TEST(Train, ValidatesAtItsIntervalAndKeepsTheBestCheckpoint) {
   CarEnv car;
   TrainConfig cfg = tiny_config(2);
   cfg.episodes = 12;
-  Trainer tr(car, cfg);
+  CamTrainer tr(car, cfg);
   std::vector<Validation> seen;
   while (!tr.done()) {
     const TrainLogRow r = tr.round();
@@ -387,13 +392,13 @@ TEST(Train, RestoredStateContinuesExactlyAsAnUninterruptedRun) {
   CarEnv car;
   TrainConfig cfg = tiny_config(2);
   cfg.episodes = 12;
-  Trainer whole(car, cfg);
+  CamTrainer whole(car, cfg);
   while (!whole.done()) whole.round();
-  Trainer first(car, cfg);
+  CamTrainer first(car, cfg);
   first.round();
   first.round();
   const TensorFile state = first.state();
-  Trainer resumed(car, cfg);
+  CamTrainer resumed(car, cfg);
   ASSERT_TRUE(resumed.restore(state, "state.safetensors").ok());
   EXPECT_EQ(resumed.episode(), 8);
   while (!resumed.done()) resumed.round();
@@ -406,33 +411,33 @@ TEST(Train, RestoredStateContinuesExactlyAsAnUninterruptedRun) {
 TEST(Train, AStateOfAnotherConfigOrDamagedIsRefusedNamingTheKey) {
   CarEnv car;
   TrainConfig cfg = tiny_config(1);
-  Trainer tr(car, cfg);
+  CamTrainer tr(car, cfg);
   tr.round();
   const TensorFile state = tr.state();
   TrainConfig other = cfg;
   other.updates = 5;
-  Trainer b(car, other);
+  CamTrainer b(car, other);
   auto st = b.restore(state, "s.safetensors");
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message.find("updates = 3 but the config now says 5"), std::string::npos) << st.error().message;
   EXPECT_EQ(b.episode(), 0);
   TensorFile damaged = state;
   damaged.tensors.erase("adam.m.004");
-  st = Trainer(car, cfg).restore(damaged, "s.safetensors");
+  st = CamTrainer(car, cfg).restore(damaged, "s.safetensors");
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message.find("s.safetensors: key 'adam.m.004'"), std::string::npos) << st.error().message;
   damaged = state;
   damaged.tensors["free.offset"].ints.back() += 1;
-  st = Trainer(car, cfg).restore(damaged, "s.safetensors");
+  st = CamTrainer(car, cfg).restore(damaged, "s.safetensors");
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message.find("key 'free."), std::string::npos) << st.error().message;
   damaged = state;
   damaged.metadata["episode"] = "four";
-  st = Trainer(car, cfg).restore(damaged, "s.safetensors");
+  st = CamTrainer(car, cfg).restore(damaged, "s.safetensors");
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message.find("metadata 'episode'"), std::string::npos) << st.error().message;
   // and an intact state restores
-  EXPECT_TRUE(Trainer(car, cfg).restore(state, "s.safetensors").ok());
+  EXPECT_TRUE(CamTrainer(car, cfg).restore(state, "s.safetensors").ok());
 }
 
 // validation_free_scenes: the first k validation scenes run once more with their obstacles
@@ -443,9 +448,9 @@ TEST(Train, ObstacleFreeValidationScenesRepeatTheFirstScenesWithoutObstacles) {
   cfg.validation_scene = *setting_params(car.spec(), "chase", 4, -1);
   cfg.validation_scenes = 3;
   cfg.validation_max_steps = 40;
-  const Validation plain = Trainer(car, cfg).validate();
+  const Validation plain = CamTrainer(car, cfg).validate();
   cfg.validation_free_scenes = 2;
-  const Validation with_free = Trainer(car, cfg).validate();
+  const Validation with_free = CamTrainer(car, cfg).validate();
   // the same episodes run directly: 3 chase scenes, then scenes 0 and 1 without obstacles
   CamModel m = make_random_cam_model(cfg.hidden, cfg.layers, 9, 1, cfg.seed, "car", 0.0f);
   m.threshold = cfg.threshold;
@@ -500,9 +505,9 @@ TEST(Train, SelectionRanksValidationsBySafetyOrBySafetyAndSuccess) {
 
   CarEnv car;
   TrainConfig cfg = tiny_config(1);
-  const TensorFile state = Trainer(car, cfg).state();
+  const TensorFile state = CamTrainer(car, cfg).state();
   cfg.select = Selection::kSafetyAndSuccess;
-  const Status st = Trainer(car, cfg).restore(state, "s.safetensors");
+  const Status st = CamTrainer(car, cfg).restore(state, "s.safetensors");
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message.find("select"), std::string::npos) << st.error().message;
 }

@@ -1,3 +1,8 @@
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "core/vector_env.h"
 
 #include <gtest/gtest.h>
@@ -104,8 +109,8 @@ TEST(VectorEnv, ComposedPhiIsTheMinOverThePolicysSubgraphs) {
   std::vector<float> a(static_cast<size_t>(N) * K);
   for (size_t k = 0; k < a.size(); ++k) a[k] = -1.0f + 2.0f * static_cast<float>(k % K) / (K - 1);
   std::vector<float> composed(a.size()), full(a.size());
-  v.phi(model, Method::kCam, DecomposeLimits{}, a.data(), K, composed.data());
-  v.phi(model, Method::kCamNoDecomp, DecomposeLimits{}, a.data(), K, full.data());
+  v.phi(model, cam_method(), DecomposeLimits{}, a.data(), K, composed.data());
+  v.phi(model, cam_nodecomp_method(), DecomposeLimits{}, a.data(), K, full.data());
   const SwarmGraph& g = v.graph(0);
   for (int i = 0; i < N; ++i) {
     // the plain reference of the full graph

@@ -93,4 +93,29 @@ TEST(Registry, RobotDescriptionsBelongToTheEnvsThatTakeThem) {
   EXPECT_FALSE(arms.spec().positions_as_state);
 }
 
+// the frames of an env of arms ask it for the fixed parts of its workspace: a base per slot,
+// the boxes, the joints per arm; the other envs have none
+TEST(Registry, ArmFixturesComeFromTheEnvOfArms) {
+  const ArmFixtures* f = env_fixtures(*find_env("ur5"));
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(static_cast<int>(f->bases.size()), find_env("ur5")->spec().slots);
+  EXPECT_EQ(f->boxes.size(), 4u);
+  EXPECT_EQ(f->dof, find_env("ur5")->spec().state_dim);
+  for (const char* name : {"car", "dubins", "drone"}) EXPECT_EQ(env_fixtures(*find_env(name)), nullptr);
+}
+
+// how far a landscape's state axis reaches is the env's: a full turn for its angles
+TEST(Registry, EveryEnvGivesTheReachOfEachStateVariable) {
+  for (const std::string& name : env_names()) {
+    const EnvSpec& s = find_env(name)->spec();
+    if (s.state_reach.empty()) continue;
+    ASSERT_EQ(static_cast<int>(s.state_reach.size()), s.state_dim) << name;
+    for (float r : s.state_reach) EXPECT_GT(r, 0.0f) << name;
+  }
+  const EnvSpec& drone = find_env("drone")->spec();
+  for (int i = 6; i < 9; ++i) EXPECT_NEAR(drone.state_reach.at(i), 3.14159265f, 1e-6f);
+  EXPECT_NEAR(find_env("car")->spec().state_reach.at(2), 3.14159265f, 1e-6f);
+  EXPECT_FLOAT_EQ(find_env("car")->spec().state_reach.at(0), 0.5f);
+}
+
 }  // namespace camx

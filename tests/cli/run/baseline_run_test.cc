@@ -5,6 +5,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "cli/run/eval_plan.h"
 #include "cli/run/eval_run.h"
 #include "cli/run/sweep_file.h"
@@ -19,9 +24,10 @@ namespace camx::run {
 namespace {
 
 // a random baseline model of the car written to dir
-std::string baseline_file(const std::string& dir, Method m, const std::string& env = "car") {
-  const std::string path = dir + "/" + env + "_" + method_name(m) + ".safetensors";
-  const BaselineModel b = make_random_baseline(m, find_env(env)->spec(), 8, 2, 3);
+std::string baseline_file(const std::string& dir, const LearnedMethod* m,
+                          const std::string& env = "car") {
+  const std::string path = dir + "/" + env + "_" + m->name() + ".safetensors";
+  const BaselineModel b = make_random_baseline(*m, find_env(env)->spec(), 8, 2, 3);
   EXPECT_TRUE(write_safetensors(path, baseline_model_to_tensors(b)).ok());
   return path;
 }
@@ -47,7 +53,7 @@ std::string refusal(const EvalRequest& r) {
 
 TEST(BaselineRun, AnEvalOfABaselineRunsItsActorAndRefusesTheWrongFile) {
   const std::string dir = test::temp_dir("baseline-run");
-  const std::string macbf = baseline_file(dir, Method::kMacbf);
+  const std::string macbf = baseline_file(dir, &macbf_method());
   EvalRequest r = request("macbf", macbf);
   r.flags.out = dir + "/out";
   auto plan = plan_eval(r);
@@ -82,13 +88,13 @@ TEST(BaselineRun, AnEvalOfABaselineRunsItsActorAndRefusesTheWrongFile) {
   EXPECT_EQ(std::filesystem::weakly_canonical(shipped->swarm->model),
             std::filesystem::weakly_canonical(std::string(CAMX_SOURCE_DIR) +
                                               "/scenarios/models/car_ddpg.safetensors"));
-  EXPECT_EQ(shipped->swarm->baseline->method, Method::kDdpg);
+  EXPECT_EQ(shipped->swarm->baseline->method, &ddpg_method());
 }
 
 TEST(BaselineRun, ASweepRunsEachBaselineWithTheModelOfItsName) {
   const std::string dir = test::temp_dir("baseline-sweep");
-  const std::string macbf = baseline_file(dir, Method::kMacbf);
-  const std::string ddpg = baseline_file(dir, Method::kDdpg);
+  const std::string macbf = baseline_file(dir, &macbf_method());
+  const std::string ddpg = baseline_file(dir, &ddpg_method());
   const std::string cam = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors";
   std::ofstream(dir + "/s.yaml") << "env: car\nsetting: static\nmethods: [cam, macbf, ddpg, greedy]\n"
                                     "models: {cam: " << cam << ", macbf: " << macbf << ", ddpg: " << ddpg
@@ -99,7 +105,7 @@ TEST(BaselineRun, ASweepRunsEachBaselineWithTheModelOfItsName) {
   ASSERT_EQ(spec->runs.size(), 4u);
   EXPECT_EQ(spec->runs[1].model, "macbf");
   EXPECT_EQ(spec->config(0, 1).policy.baseline, spec->models[1].baseline.get());
-  EXPECT_EQ(spec->config(0, 2).policy.baseline->method, Method::kDdpg);
+  EXPECT_EQ(spec->config(0, 2).policy.baseline->method, &ddpg_method());
   EXPECT_EQ(spec->config(0, 0).policy.baseline, nullptr);
   SweepRequest req;
   req.file = dir + "/s.yaml";
@@ -132,7 +138,7 @@ TEST(BaselineRun, AMacbfRunResumedFromItsCheckpointEndsWithTheUninterruptedRunsB
   whole.out = dir + "/whole";
   auto p = plan_train(whole);
   ASSERT_TRUE(p.ok()) << p.error().message;
-  EXPECT_EQ(p->config.method, Method::kMacbf);
+  EXPECT_EQ(p->config.method, &macbf_method());
   std::string report;
   ASSERT_TRUE(run_train(*p, RunHooks{}, report).ok()) << report;
   TrainRequest first = whole;
@@ -147,7 +153,7 @@ TEST(BaselineRun, AMacbfRunResumedFromItsCheckpointEndsWithTheUninterruptedRunsB
     EXPECT_EQ(test::read_text(dir + "/parts/" + f), test::read_text(dir + "/whole/" + f)) << f;
   auto m = load_baseline_model(dir + "/whole/model.safetensors");
   ASSERT_TRUE(m.ok()) << m.error().message;
-  EXPECT_EQ(m->method, Method::kMacbf);
+  EXPECT_EQ(m->method, &macbf_method());
   EXPECT_EQ(m->metadata.at("arch"), "macbf-gnn");
   EXPECT_NE(test::read_text(dir + "/whole/train_log.csv").find("loss_deriv"), std::string::npos);
   // keys that do not apply, each refused naming the key

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/policy.h"
+#include "core/policy/method.h"
 #include "test_util.h"
 
 namespace camx::run {

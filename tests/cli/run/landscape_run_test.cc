@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 #include "run_test_util.h"
 #include "test_util.h"
@@ -37,6 +40,43 @@ TEST(LandscapeRun, WritesTheFigureAndOneCsvRowPerGridPoint) {
   const RunStatus axis = run_landscape(r, RunHooks{}, report);
   EXPECT_EQ(axis.code, kBadInput);
   EXPECT_NE(axis.message.find("accel"), std::string::npos) << axis.message;
+}
+
+// a state axis reaches as far as the env says (EnvSpec::state_reach): the drone's roll, pitch
+// and yaw a full turn either side, its position 0.5
+TEST(LandscapeRun, AStateAxisSpansTheEnvsReachOfThatVariable) {
+  const std::string dir = test::temp_dir("landscape-reach");
+  LandscapeRequest r;
+  r.scenario = scenario(dir, "drone", "drone.safetensors");
+  r.out = dir + "/land.png";
+  r.csv = dir + "/land.csv";
+  r.grid = 3;
+  r.width = 300;
+  r.height = 200;
+  r.x.emplace("x");
+  const std::vector<std::string> angles = {"roll", "pitch", "yaw"};
+  for (const std::string& angle : angles) {
+    r.y = angle;
+    std::string report;
+    const RunStatus st = run_landscape(r, RunHooks{}, report);
+    ASSERT_TRUE(st.ok()) << st.message;
+    std::istringstream csv(test::read_text(*r.csv));
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line.substr(0, 2), "x,");
+    EXPECT_NE(line.find(angle), std::string::npos) << line;
+    std::vector<std::pair<double, double>> xy;
+    while (std::getline(csv, line)) {
+      double x = 0, y = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf", &x, &y), 2) << line;
+      xy.emplace_back(x, y);
+    }
+    ASSERT_EQ(xy.size(), 9u);
+    EXPECT_NEAR(xy.front().first, -0.5, 1e-6);
+    EXPECT_NEAR(xy.back().first, 0.5, 1e-6);
+    EXPECT_NEAR(xy.front().second, -3.14159265, 1e-5) << angle;
+    EXPECT_NEAR(xy.back().second, 3.14159265, 1e-5) << angle;
+  }
 }
 
 }  // namespace camx::run

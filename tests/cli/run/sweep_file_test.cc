@@ -1,3 +1,8 @@
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "cli/run/sweep_file.h"
 
 #include <gtest/gtest.h>
@@ -23,7 +28,7 @@ TEST(SweepFile, AFilesGridIsItsPointsAndItsRunConfigTheEnvsDefaultsOverridden) {
   EXPECT_EQ(spec->base.policy.candidates, 2000);  // the car's default
   const EvalConfig c = spec->config(1, 1);
   EXPECT_EQ(c.scene.min_obstacles, 4);
-  EXPECT_EQ(c.policy.method, Method::kGreedy);
+  EXPECT_EQ(c.policy.method, &greedy_method());
   EXPECT_EQ(c.cases, 3);
   EXPECT_EQ(sweep_job(*spec, 1, 1, 2), 11);
 }

@@ -1,0 +1,31 @@
+#include "core/policy/learned.h"
+
+#include <cassert>
+
+#include "core/baseline_model.h"
+
+namespace camx {
+
+Status LearnedMethod::applies(const EnvSpec& spec) const {
+  if (!spec.learned_baselines)
+    return Error{std::string("the learned baseline ") + name() +
+                 " needs goal edges and a differentiable step, which the " + spec.name +
+                 " env does not have"};
+  return Ok{};
+}
+
+void LearnedMethod::act(const ActInput& in, int first, int n, PolicyScratch&, float* actions,
+                        ActionChoice* choices) const {
+  const BaselineModel* model = in.config.baseline;
+  assert(model != nullptr && model->action_dim == in.env.spec().action_dim);
+  baseline_actions(in.env, *model, in.ep, in.graph, first, n, actions);
+  if (choices)
+    for (int b = 0; b < n; ++b) choices[b] = ActionChoice{-1, true, 0, 0.0f};
+}
+
+const LearnedMethod* find_learned_method(const std::string& name) {
+  auto m = find_method(name);
+  return m ? (*m)->learned() : nullptr;
+}
+
+}  // namespace camx

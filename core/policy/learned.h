@@ -1,0 +1,32 @@
+// The learned baselines' common shape (DDPG-GNN and MACBF-GNN): an actor network on the graph
+// with goal edges whose clipped output is the action, and a second network trained beside it
+// (DDPG: the critic Q(x, a); MACBF: the barrier h(x)), both in a model file of their own.
+#pragma once
+
+#include "core/policy/method.h"
+
+namespace camx {
+
+class LearnedMethod : public Method {
+ public:
+  ModelKind model_kind() const override { return ModelKind::kBaseline; }
+  const LearnedMethod* learned() const override { return this; }
+  Status applies(const EnvSpec& spec) const override;
+  void act(const ActInput& in, int first, int n, PolicyScratch& s, float* actions,
+           ActionChoice* choices) const override;
+
+  // the second network's name in files and messages: "critic" or "barrier"
+  virtual const char* second_network() const = 0;
+  // the networks' shapes: whether the actor squashes its output (tanh), whether the second
+  // network reads the action and pools over the agents of its state
+  virtual bool actor_squashes() const = 0;
+  virtual bool second_reads_action() const = 0;
+  virtual bool second_pools() const = 0;
+  // the training keys only this method takes (ddpg: noise, warmup; macbf: alternate)
+  virtual std::vector<std::string> own_train_keys() const = 0;
+};
+
+// the learned baseline of a name (ddpg, macbf), else null
+const LearnedMethod* find_learned_method(const std::string& name);
+
+}  // namespace camx
