@@ -73,29 +73,23 @@ endfunction()
 
 # core: the method (model files, network, decomposition, policy, engine, metrics)
 add_library(camx_core
-  core/safetensors.cc
-  core/cam_model.cc
-  core/cam_net.cc
-  core/score_kernel.cc
-  core/decompose.cc
-  core/cam_grad.cc
-  core/gnn_grad.cc
-  core/rl_net.cc
-  core/ddpg.cc
-  core/macbf.cc
-  core/baseline_model.cc
-  core/baseline_train.cc
-  core/macbf_train.cc
-  core/ddpg_train.cc
-  core/train_loss.cc
-  core/replay.cc
-  core/train.cc
-  core/trainer.cc
-  core/param_io.cc
-  core/input_file.cc
-  core/output_file.cc
-  core/memory.cc
-  core/spatial_grid.cc
+  # io: model files, readers and atomic writers, scenario keys, memory estimates
+  core/io/safetensors.cc
+  core/io/input_file.cc
+  core/io/output_file.cc
+  core/io/memory.cc
+  core/io/scenario.cc
+  # base: the spatial grid (the Env, Episode and graph headers are header-only)
+  core/base/spatial_grid.cc
+  # nn: the CAM network, its kernels and gradients, the baselines' and the MLP networks
+  core/nn/cam_model.cc
+  core/nn/cam_net.cc
+  core/nn/score_kernel.cc
+  core/nn/cam_grad.cc
+  core/nn/gnn_grad.cc
+  core/nn/rl_net.cc
+  core/nn/mlp_cam.cc
+  # policy: the methods and their registry, candidates, decomposition, landscapes
   core/policy/method.cc
   core/policy/candidates.cc
   core/policy/cam.cc
@@ -104,18 +98,30 @@ add_library(camx_core
   core/policy/learned.cc
   core/policy/ddpg.cc
   core/policy/macbf.cc
-  core/episode_run.cc
-  core/engine.cc
-  core/vector_env.cc
-  core/metrics.cc
-  core/landscape.cc
-  core/lqr.cc
-  core/mlp_cam.cc
-  core/single_cam.cc
-  core/scenario.cc
-  core/task.cc
-  core/navigation_task.cc
-  core/chase_task.cc
+  core/policy/baseline_model.cc
+  core/policy/decompose.cc
+  core/policy/landscape.cc
+  # engine: the one episode step, the batch engine (the only TBB file), the vector env, tasks
+  core/engine/episode_run.cc
+  core/engine/engine.cc
+  core/engine/vector_env.cc
+  core/engine/metrics.cc
+  core/engine/task.cc
+  core/engine/navigation_task.cc
+  core/engine/chase_task.cc
+  # train: the Trainer interface and registry, the CAM trainer, losses, buffers, state files
+  core/train/trainer.cc
+  core/train/train.cc
+  core/train/train_loss.cc
+  core/train/replay.cc
+  core/train/param_io.cc
+  core/train/single_cam.cc
+  # baselines: DDPG-GNN and MACBF-GNN models, losses and trainers
+  core/baselines/baseline_train.cc
+  core/baselines/ddpg.cc
+  core/baselines/ddpg_train.cc
+  core/baselines/macbf.cc
+  core/baselines/macbf_train.cc
 )
 target_include_directories(camx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(camx_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json yaml-cpp)
@@ -124,6 +130,7 @@ target_compile_definitions(camx_core PUBLIC CAMX_VERSION="${PROJECT_VERSION}")
 
 # envs: one env per file pair, registered in one table
 add_library(camx_envs
+  envs/lqr.cc
   envs/swarm_scene.cc
   envs/car.cc
   envs/planar.cc

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "cli/run/output.h"
-#include "core/memory.h"
+#include "core/io/memory.h"
 
 namespace camx::cli {
 

@@ -12,7 +12,7 @@
 #include <type_traits>
 
 #include "cli/run/hooks.h"
-#include "core/scenario.h"
+#include "core/io/scenario.h"
 #include "render/swarm_view.h"
 
 namespace camx::cli {

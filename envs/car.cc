@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/fastmath.h"
+#include "envs/fastmath.h"
 #include "envs/planar.h"
 #include "envs/swarm_scene.h"
 

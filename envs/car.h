@@ -1,7 +1,7 @@
 // Dubins car swarm (SPEC section 5): state (x, y, theta), one turn action, 9-float edges.
 #pragma once
 
-#include "core/env.h"
+#include "core/base/env.h"
 #include "envs/swarm_scene.h"
 
 namespace camx {

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "core/lqr.h"
+#include "envs/lqr.h"
 #include "envs/drone_substep.h"
 #include "envs/planar.h"
 #include "envs/swarm_scene.h"

@@ -5,7 +5,7 @@
 
 #include <array>
 
-#include "core/env.h"
+#include "core/base/env.h"
 #include "envs/swarm_scene.h"
 
 namespace camx {

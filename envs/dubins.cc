@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "core/fastmath.h"
+#include "envs/fastmath.h"
 #include "envs/planar.h"
 #include "envs/swarm_scene.h"
 

@@ -2,7 +2,7 @@
 // 11-float edges; the preference adds a heading term to the distance to the goal.
 #pragma once
 
-#include "core/env.h"
+#include "core/base/env.h"
 #include "envs/swarm_scene.h"
 
 namespace camx {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cassert>
 
-#include "core/env.h"
+#include "core/base/env.h"
 
 namespace camx {
 

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "core/env.h"
+#include "core/base/env.h"
 #include "core/policy/method.h"
-#include "core/result.h"
-#include "core/single_world.h"
+#include "core/base/result.h"
+#include "core/base/single_world.h"
 #include "envs/arm_collision.h"
 #include "envs/robot.h"
 

@@ -13,7 +13,7 @@
 #include <map>
 #include <mutex>
 
-#include "core/input_file.h"
+#include "core/io/input_file.h"
 
 namespace camx {
 

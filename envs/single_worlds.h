@@ -3,7 +3,7 @@
 // three fixed rectangles.
 #pragma once
 
-#include "core/single_world.h"
+#include "core/base/single_world.h"
 
 namespace camx {
 

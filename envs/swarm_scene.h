@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/env.h"
-#include "core/result.h"
-#include "core/rng.h"
+#include "core/base/env.h"
+#include "core/base/result.h"
+#include "core/base/rng.h"
 
 namespace camx {
 

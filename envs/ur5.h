@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/env.h"
+#include "core/base/env.h"
 #include "envs/arm_collision.h"
 
 namespace camx::ur5 {

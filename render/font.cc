@@ -2,7 +2,7 @@
 
 #include <ft2build.h>
 
-#include "core/input_file.h"
+#include "core/io/input_file.h"
 #include FT_FREETYPE_H
 
 #include <algorithm>

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "core/landscape.h"
+#include "core/policy/landscape.h"
 #include "render/renderer.h"
 
 namespace camx::render {

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "core/result.h"
+#include "core/base/result.h"
 #include "render/font.h"
 #include "render/image.h"
 #include "render/scene.h"

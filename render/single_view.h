@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "core/single_cam.h"
+#include "core/train/single_cam.h"
 #include "render/scene.h"
 
 namespace camx::render {

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/input_file.h"
+#include "core/io/input_file.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "core/engine.h"
-#include "core/result.h"
+#include "core/engine/engine.h"
+#include "core/base/result.h"
 
 namespace camx::render {
 

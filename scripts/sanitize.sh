@@ -21,7 +21,7 @@ case "$kind" in
     ;;
   thread)
     dir=build-tsan
-    echo "sanitize: TSan build in $dir (the engine runs on plain threads there, see core/engine.cc)"
+    echo "sanitize: TSan build in $dir (the engine runs on plain threads there, see core/engine/engine.cc)"
     cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMX_SANITIZE=thread >/dev/null
     cmake --build "$dir" -j "$jobs" >/dev/null
     TSAN_OPTIONS=halt_on_error=1 "$dir"/tests/camx_tests \

@@ -4,34 +4,34 @@ find_package(GTest REQUIRED)
 get_filename_component(CAMX_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 
 add_executable(camx_tests
-  core/rng_test.cc
-  core/fastmath_test.cc
-  core/score_kernel_test.cc
-  core/safetensors_test.cc
-  core/cam_model_test.cc
-  core/cam_net_test.cc
-  core/decompose_test.cc
-  core/spatial_grid_test.cc
-  core/policy_test.cc
-  core/cam_grad_test.cc
-  core/rl_net_test.cc
-  core/ddpg_test.cc
-  core/macbf_test.cc
-  core/baseline_model_test.cc
-  core/input_file_test.cc
-  core/memory_test.cc
-  core/baseline_train_test.cc
-  core/train_loss_test.cc
-  core/replay_test.cc
-  core/train_test.cc
-  core/engine_test.cc
-  core/vector_env_test.cc
-  core/metrics_test.cc
-  core/scenario_test.cc
-  core/landscape_test.cc
-  core/lqr_test.cc
-  core/single_cam_test.cc
-  core/task_test.cc
+  core/base/rng_test.cc
+  envs/fastmath_test.cc
+  core/nn/score_kernel_test.cc
+  core/io/safetensors_test.cc
+  core/nn/cam_model_test.cc
+  core/nn/cam_net_test.cc
+  core/policy/decompose_test.cc
+  core/base/spatial_grid_test.cc
+  core/policy/method_test.cc
+  core/nn/cam_grad_test.cc
+  core/nn/rl_net_test.cc
+  core/baselines/ddpg_test.cc
+  core/baselines/macbf_test.cc
+  core/policy/baseline_model_test.cc
+  core/io/input_file_test.cc
+  core/io/memory_test.cc
+  core/baselines/baseline_train_test.cc
+  core/train/train_loss_test.cc
+  core/train/replay_test.cc
+  core/train/train_test.cc
+  core/engine/engine_test.cc
+  core/engine/vector_env_test.cc
+  core/engine/metrics_test.cc
+  core/io/scenario_test.cc
+  core/policy/landscape_test.cc
+  envs/lqr_test.cc
+  core/train/single_cam_test.cc
+  core/engine/task_test.cc
   envs/car_test.cc
   envs/dubins_test.cc
   envs/drone_test.cc

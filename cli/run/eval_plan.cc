@@ -5,8 +5,8 @@
 #include <thread>
 
 #include "cli/run/output.h"
-#include "core/input_file.h"
-#include "core/memory.h"
+#include "core/io/input_file.h"
+#include "core/io/memory.h"
 #include "core/policy/method.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"

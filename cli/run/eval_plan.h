@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "core/baseline_model.h"
-#include "core/cam_model.h"
-#include "core/engine.h"
-#include "core/env.h"
-#include "core/mlp_cam.h"
-#include "core/scenario.h"
-#include "core/single_cam.h"
+#include "core/policy/baseline_model.h"
+#include "core/nn/cam_model.h"
+#include "core/engine/engine.h"
+#include "core/base/env.h"
+#include "core/nn/mlp_cam.h"
+#include "core/io/scenario.h"
+#include "core/train/single_cam.h"
 #include "render/swarm_view.h"
 
 namespace camx::run {

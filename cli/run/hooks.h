@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "core/engine.h"
+#include "core/engine/engine.h"
 
 namespace camx::run {
 

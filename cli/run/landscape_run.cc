@@ -9,7 +9,7 @@
 #include "cli/run/eval_run.h"
 #include "cli/run/output.h"
 #include "cli/run/single_run.h"
-#include "core/landscape.h"
+#include "core/policy/landscape.h"
 #include "render/landscape_view.h"
 #include "render/plot.h"
 

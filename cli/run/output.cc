@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/input_file.h"
-#include "core/output_file.h"
+#include "core/io/input_file.h"
+#include "core/io/output_file.h"
 
 namespace camx::run {
 

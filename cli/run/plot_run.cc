@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cli/run/output.h"
-#include "core/input_file.h"
+#include "core/io/input_file.h"
 #include "render/plot.h"
 
 namespace camx::run {

@@ -7,8 +7,8 @@
 #include "cli/run/eval_plan.h"
 #include "cli/run/eval_run.h"
 #include "cli/run/output.h"
-#include "core/input_file.h"
-#include "core/memory.h"
+#include "core/io/input_file.h"
+#include "core/io/memory.h"
 #include "envs/registry.h"
 
 namespace camx::run {

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "cli/run/output.h"
-#include "core/input_file.h"
-#include "core/output_file.h"
-#include "core/scenario.h"
+#include "core/io/input_file.h"
+#include "core/io/output_file.h"
+#include "core/io/scenario.h"
 #include "render/image.h"
 #include "render/renderer.h"
 #include "render/single_view.h"

@@ -11,12 +11,12 @@
 #include <sstream>
 
 #include "cli/run/output.h"
-#include "core/cam_model.h"
+#include "core/nn/cam_model.h"
 #include "core/policy/cam.h"
 #include "core/policy/learned.h"
-#include "core/input_file.h"
-#include "core/scenario.h"
-#include "core/yaml_keys.h"
+#include "core/io/input_file.h"
+#include "core/io/scenario.h"
+#include "core/io/yaml_keys.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/baseline_model.h"
-#include "core/cam_model.h"
-#include "core/engine.h"
-#include "core/env.h"
-#include "core/metrics.h"
+#include "core/policy/baseline_model.h"
+#include "core/nn/cam_model.h"
+#include "core/engine/engine.h"
+#include "core/base/env.h"
+#include "core/engine/metrics.h"
 #include "core/policy/method.h"
-#include "core/result.h"
+#include "core/base/result.h"
 
 namespace camx::run {
 

@@ -12,15 +12,15 @@
 #include <type_traits>
 
 #include "cli/run/output.h"
-#include "core/trainer.h"
-#include "core/input_file.h"
-#include "core/memory.h"
+#include "core/train/trainer.h"
+#include "core/io/input_file.h"
+#include "core/io/memory.h"
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/macbf.h"
-#include "core/output_file.h"
-#include "core/scenario.h"
-#include "core/task.h"
+#include "core/io/output_file.h"
+#include "core/io/scenario.h"
+#include "core/engine/task.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 

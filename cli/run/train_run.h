@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cli/run/hooks.h"
-#include "core/train.h"
+#include "core/train/train.h"
 #include "envs/registry.h"
 
 namespace camx::run {

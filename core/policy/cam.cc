@@ -8,7 +8,7 @@
 #include <limits>
 #include <numeric>
 
-#include "core/rng.h"
+#include "core/base/rng.h"
 
 namespace camx {
 

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <limits>
 
-#include "core/rng.h"
+#include "core/base/rng.h"
 
 namespace camx {
 

@@ -5,10 +5,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/cam_net.h"
-#include "core/decompose.h"
-#include "core/env.h"
-#include "core/score_kernel.h"
+#include "core/nn/cam_net.h"
+#include "core/policy/decompose.h"
+#include "core/base/env.h"
+#include "core/nn/score_kernel.h"
 
 namespace camx {
 

@@ -2,7 +2,7 @@
 
 #include <cassert>
 
-#include "core/baseline_model.h"
+#include "core/policy/baseline_model.h"
 
 namespace camx {
 

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/cam_model.h"
+#include "core/nn/cam_model.h"
 #include "test_util.h"
 
 namespace camx {

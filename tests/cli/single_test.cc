@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/cam_model.h"
-#include "core/mlp_cam.h"
+#include "core/nn/cam_model.h"
+#include "core/nn/mlp_cam.h"
 #include "render/image.h"
 #include "test_util.h"
 

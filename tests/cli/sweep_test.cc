@@ -15,7 +15,7 @@
 #include <sstream>
 #include <thread>
 
-#include "core/cam_model.h"
+#include "core/nn/cam_model.h"
 #include "render/video.h"
 #include "test_util.h"
 

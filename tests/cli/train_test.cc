@@ -10,7 +10,7 @@
 #include <fstream>
 #include <thread>
 
-#include "core/cam_model.h"
+#include "core/nn/cam_model.h"
 #include "test_util.h"
 
 namespace camx {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/env.h"
-#include "core/rng.h"
+#include "core/base/env.h"
+#include "core/base/rng.h"
 #include "envs/registry.h"
 
 namespace camx {

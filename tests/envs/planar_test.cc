@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/rng.h"
+#include "core/base/rng.h"
 #include "envs/car.h"
 
 namespace camx {

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "core/rng.h"
+#include "core/base/rng.h"
 #include "envs/arm_collision.h"
 #include "envs/robot.h"
 #include "envs/ur5.h"

@@ -15,7 +15,7 @@
 #include "cli/run/sweep_file.h"
 #include "cli/run/sweep_run.h"
 #include "cli/run/train_run.h"
-#include "core/baseline_model.h"
+#include "core/policy/baseline_model.h"
 #include "envs/registry.h"
 #include "test_util.h"
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/cam_model.h"
+#include "core/nn/cam_model.h"
 #include "envs/ur5.h"
 #include "test_util.h"
 

@@ -1,0 +1,66 @@
+// Training DDPG-GNN (the learned baseline trained by reward): episodes of the potential field
+// (the first warm-up episodes) or the actor with Gaussian noise, ending at any collision, when
+// every agent is at its goal or at max_steps; every transition into a FIFO replay; every
+// update_every episodes `updates` TD3-smoothed updates of the critic and then the actor on
+// mini-batches of states, Polyak-averaged target networks; validation, checkpoints and resume
+// as the CAM's trainer.
+#pragma once
+
+#include "core/baselines/baseline_train.h"
+
+namespace camx {
+
+struct DdpgTerms {
+  double critic = 0, actor = 0;  // (Q - y)^2; -Q + 0.1 ||a||^2
+  double total() const { return critic + actor; }
+};
+
+// one row of a DDPG run's train_log.csv (after a round of episodes and updates)
+struct DdpgLogRow {
+  int episode = 0;
+  DdpgTerms loss;           // mean over the round's updates
+  double lr = 0;
+  double unsafe_rate = 0;   // the round's agents that collided
+  double success_rate = 0;
+  double reward = 0;        // mean over the round's episodes of the per-agent return
+  bool warmup = false;      // the round explored with the potential field
+  size_t transitions = 0;   // in the replay
+  std::optional<Validation> validation;
+};
+
+// the reference's hyper-parameters that are no config keys
+struct DdpgConstants {
+  static constexpr double kDiscount = 0.95, kPolyak = 0.995;
+  static constexpr double kTargetNoise = 0.2, kTargetClip = 0.5;
+  static constexpr double kActionPenalty = 0.1;
+};
+
+class DdpgTrainer : public BaselineTrainer {
+ public:
+  DdpgTrainer(const Env& env, const TrainConfig& cfg);
+  DdpgLogRow round();
+  const char* arch() const override { return "ddpg-gnn"; }
+  std::string log_header() const override;
+  RoundReport next_round() override;
+  TensorFile state() const override;
+  Status restore(const TensorFile& state, const std::string& path) override;
+
+  // one update on the given transitions (rows: actions, rewards, the finished flag) => the
+  // losses; public for tests
+  DdpgTerms update(const std::vector<const StoredState*>& batch, uint64_t noise_seed);
+
+ private:
+  struct Rollout {
+    std::vector<StoredState> transitions;
+    bool collided = false;
+    int agents = 0, collided_agents = 0, successes = 0;
+    double reward = 0;
+  };
+  Rollout rollout(int episode, const Episode& start) const;
+
+  RlNetParams<float> target_actor_, target_critic_;
+  std::deque<StoredState> replay_;
+  int round_ = 0;
+};
+
+}  // namespace camx

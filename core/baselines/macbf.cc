@@ -1,0 +1,245 @@
+#include "core/baselines/macbf.h"
+
+#include <algorithm>
+
+#include "core/engine/engine.h"
+
+namespace camx {
+
+bool next_edges(const Env& env, const Episode& ep, const SwarmGraph& g, const float* actions,
+                NextEdges& out) {
+  const EnvSpec& spec = env.spec();
+  const int N = ep.n_agents, S = spec.state_dim, A = spec.action_dim, E = spec.edge_dim;
+  // every agent's next state and d(next)/d(action)
+  std::vector<float> next(static_cast<size_t>(N) * S), jac(static_cast<size_t>(N) * S * A);
+  std::vector<float> state(S);
+  for (int i = 0; i < N; ++i) {
+    for (int v = 0; v < S; ++v) state[v] = ep.var(v)[i];
+    if (!env.step_agent(state.data(), actions + static_cast<size_t>(i) * A,
+                        next.data() + static_cast<size_t>(i) * S, jac.data() + static_cast<size_t>(i) * S * A))
+      return false;
+  }
+  const int n_edges = g.offset[N];
+  out.edge_dim = E;
+  out.action_dim = A;
+  out.feature.assign(static_cast<size_t>(n_edges) * E, 0.0f);
+  out.d_receiver.assign(static_cast<size_t>(n_edges) * E * A, 0.0f);
+  out.d_sender.assign(static_cast<size_t>(n_edges) * E * A, 0.0f);
+  std::vector<float> dr(static_cast<size_t>(E) * S), ds(static_cast<size_t>(E) * S);
+  const float* ox = ep.obstacle_x();
+  const float* oy = ep.obstacle_y();
+  for (int i = 0; i < N; ++i) {
+    const float* ri = next.data() + static_cast<size_t>(i) * S;
+    const float* ji = jac.data() + static_cast<size_t>(i) * S * A;
+    for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {
+      const EdgeType type = static_cast<EdgeType>(g.type[e]);
+      const int j = g.source[e];
+      float fixed[3] = {0, 0, 0};  // an obstacle's position or the goal
+      const float* sender = fixed;
+      if (type == kAgentEdge) {
+        sender = next.data() + static_cast<size_t>(j) * S;
+      } else if (type == kObstacleEdge) {
+        fixed[0] = ox[j], fixed[1] = oy[j];
+      } else {
+        for (int d = 0; d < spec.pos_dim; ++d) fixed[d] = ep.goal_dim(d)[i];
+      }
+      env.edge_features(type, ri, sender, out.feature.data() + static_cast<size_t>(e) * E, dr.data(),
+                        type == kAgentEdge ? ds.data() : nullptr);
+      // chain rule: (E x S) (S x A)
+      float* fr = out.d_receiver.data() + static_cast<size_t>(e) * E * A;
+      float* fs = out.d_sender.data() + static_cast<size_t>(e) * E * A;
+      const float* jj = jac.data() + static_cast<size_t>(j) * S * A;
+      for (int k = 0; k < E; ++k) {
+        for (int v = 0; v < S; ++v) {
+          const float a = dr[static_cast<size_t>(k) * S + v];
+          const float b = type == kAgentEdge ? ds[static_cast<size_t>(k) * S + v] : 0.0f;
+          for (int c = 0; c < A; ++c) {
+            fr[k * A + c] += a * ji[v * A + c];
+            if (type == kAgentEdge) fs[k * A + c] += b * jj[v * A + c];
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+void next_edges_backward(const SwarmGraph& g, const NextEdges& ne, const float* d_feature,
+                         float* d_actions) {
+  const int E = ne.edge_dim, A = ne.action_dim;
+  for (int i = 0; i < g.n_agents; ++i) {
+    for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {
+      const float* df = d_feature + static_cast<size_t>(e) * E;
+      const float* fr = ne.d_receiver.data() + static_cast<size_t>(e) * E * A;
+      const float* fs = ne.d_sender.data() + static_cast<size_t>(e) * E * A;
+      float* ai = d_actions + static_cast<size_t>(i) * A;
+      float* aj = g.type[e] == kAgentEdge ? d_actions + static_cast<size_t>(g.source[e]) * A : nullptr;
+      for (int k = 0; k < E; ++k) {
+        for (int c = 0; c < A; ++c) {
+          ai[c] += df[k] * fr[k * A + c];
+          if (aj) aj[c] += df[k] * fs[k * A + c];
+        }
+      }
+    }
+  }
+}
+
+GraphBatch agent_graphs(const SwarmGraph& g) {
+  GraphBatch b;
+  b.n_graphs = g.n_agents;
+  b.edge_dim = g.edge_dim;
+  b.offset = g.offset;
+  b.feature = g.feature;
+  b.type = g.type;
+  return b;
+}
+
+namespace {
+
+// the graphs of consecutive samples in one batch: sample k's agents are graphs
+// graph0[k] .. graph0[k + 1] - 1, its edges start at edge0[k]
+struct Chunk {
+  GraphBatch now;
+  std::vector<int> graph0, edge0;
+};
+
+Chunk chunk_of(const std::vector<const MacbfSample*>& batch, size_t lo, size_t hi) {
+  Chunk c;
+  for (size_t k = lo; k < hi; ++k) {
+    c.graph0.push_back(c.now.n_graphs);
+    c.edge0.push_back(c.now.offset.empty() ? 0 : c.now.offset.back());
+    append_state(c.now, batch[k]->graph);
+  }
+  c.graph0.push_back(c.now.n_graphs);
+  c.edge0.push_back(c.now.offset.empty() ? 0 : c.now.offset.back());
+  return c;
+}
+
+struct Counts {
+  int safe = 0, danger = 0, all = 0;
+};
+
+// the losses of samples lo .. hi - 1 (their terms divided by the whole batch's counts), the
+// gradients added into gb (the barrier's, always given) and ga (the actor's, when given)
+MacbfTerms chunk_loss(const Env& env, const RlNetParams<float>& barrier,
+                      const RlNetParams<float>& actor, const std::vector<const MacbfSample*>& batch,
+                      size_t lo, size_t hi, const Counts& n, bool barrier_learns,
+                      RlNetParams<float>& gb, RlNetParams<float>* ga) {
+  const int A = env.spec().action_dim;
+  constexpr float kMargin = 0.01f, kAlpha = 0.1f, kReference = 0.1f;
+  MacbfTerms t;
+  const Chunk c = chunk_of(batch, lo, hi);
+  const int G = c.now.n_graphs;
+  const RlTape<float> hb = rl_record(barrier, c.now);
+  const RlTape<float> pa = rl_record(actor, c.now);
+  std::vector<float> act(static_cast<size_t>(G) * A);
+  for (int i = 0; i < G; ++i) {
+    for (int a = 0; a < A; ++a) act[static_cast<size_t>(i) * A + a] = std::clamp(pa.y(i, a), -1.0f, 1.0f);
+  }
+  // x': every sample's edges after one step of the executed actions
+  std::vector<NextEdges> ne(hi - lo);
+  GraphBatch next = c.now;
+  for (size_t k = lo; k < hi; ++k) {
+    const size_t j = k - lo;
+    if (!next_edges(env, batch[k]->ep, batch[k]->graph, act.data() + static_cast<size_t>(c.graph0[j]) * A, ne[j]))
+      return t;
+    std::copy(ne[j].feature.begin(), ne[j].feature.end(),
+              next.feature.begin() + static_cast<size_t>(c.edge0[j]) * c.now.edge_dim);
+  }
+  const RlTape<float> hn = rl_record(barrier, next);
+  MatT<float> dh = MatT<float>::Zero(G, 1), dhn = MatT<float>::Zero(G, 1), dpi = MatT<float>::Zero(G, A);
+  for (size_t k = lo; k < hi; ++k) {
+    const MacbfSample& s = *batch[k];
+    for (int a = 0; a < s.ep.n_agents; ++a) {
+      const int i = c.graph0[k - lo] + a;
+      const float h = hb.y(i, 0), h2 = hn.y(i, 0);
+      if (s.danger[a]) {
+        if (kMargin + h > 0) {
+          t.danger += (kMargin + h) / n.danger;
+          dh(i, 0) += 1.0f / n.danger;
+        }
+      } else {
+        if (kMargin - h > 0) {
+          t.safe += (kMargin - h) / n.safe;
+          dh(i, 0) -= 1.0f / n.safe;
+        }
+        for (int d = 0; d < A; ++d) {
+          const float r = pa.y(i, d) - s.reference[static_cast<size_t>(a) * A + d];
+          t.reference += kReference * r * r / n.safe;
+          dpi(i, d) += 2.0f * kReference * r / n.safe;
+        }
+      }
+      const float deriv = h2 - h + kAlpha * h;
+      if (kMargin - deriv > 0) {
+        t.deriv += (kMargin - deriv) / n.all;
+        dhn(i, 0) -= 1.0f / n.all;
+        dh(i, 0) -= (kAlpha - 1.0f) / n.all;
+      }
+    }
+  }
+  if (barrier_learns) rl_backward(barrier, hb, dh, gb);
+  MatT<float> dfeat;
+  if (barrier_learns || ga)
+    rl_backward(barrier, hn, dhn, gb, static_cast<MatT<float>*>(nullptr), ga ? &dfeat : nullptr);
+  if (ga) {
+    // h(x') -> x' edges -> the executed actions (zero where the clip holds) -> pi
+    std::vector<float> dact(act.size(), 0.0f);
+    for (size_t k = lo; k < hi; ++k) {
+      const size_t j = k - lo;
+      next_edges_backward(batch[k]->graph, ne[j], dfeat.data() + static_cast<size_t>(c.edge0[j]) * c.now.edge_dim,
+                          dact.data() + static_cast<size_t>(c.graph0[j]) * A);
+    }
+    for (int i = 0; i < G; ++i) {
+      for (int d = 0; d < A; ++d) {
+        const float y = pa.y(i, d);
+        if (y > -1.0f && y < 1.0f) dpi(i, d) += dact[static_cast<size_t>(i) * A + d];
+      }
+    }
+    rl_backward(actor, pa, dpi, *ga);
+  }
+  return t;
+}
+
+}  // namespace
+
+MacbfTerms macbf_loss(const Env& env, const RlNetParams<float>& barrier,
+                      const RlNetParams<float>& actor, const std::vector<const MacbfSample*>& batch,
+                      RlNetParams<float>* grad_barrier, RlNetParams<float>* grad_actor,
+                      int threads) {
+  // the counts of the means, over the whole batch
+  Counts n;
+  for (const MacbfSample* s : batch) {
+    for (uint8_t d : s->danger) (d ? n.danger : n.safe)++;
+    n.all += s->ep.n_agents;
+  }
+  // fixed chunks of samples, each with its own gradients, summed in chunk order: the same
+  // result for any thread count
+  constexpr size_t kChunk = 16;
+  const int chunks = static_cast<int>((batch.size() + kChunk - 1) / kChunk);
+  std::vector<MacbfTerms> terms(chunks);
+  std::vector<RlNetParams<float>> gb(chunks), ga(grad_actor ? chunks : 0);
+  parallel_indices(chunks, threads, [&](int k) {
+    gb[k] = barrier.zeros_like();
+    if (grad_actor) ga[k] = actor.zeros_like();
+    const size_t lo = k * kChunk, hi = std::min(batch.size(), lo + kChunk);
+    terms[k] = chunk_loss(env, barrier, actor, batch, lo, hi, n, grad_barrier != nullptr, gb[k],
+                          grad_actor ? &ga[k] : nullptr);
+  });
+  MacbfTerms t;
+  auto add_into = [](RlNetParams<float>& dst, const RlNetParams<float>& src) {
+    zip_arrays(dst, src, [](float* d, const float* s, Eigen::Index n) {
+      for (Eigen::Index i = 0; i < n; ++i) d[i] += s[i];
+    });
+  };
+  for (int k = 0; k < chunks; ++k) {
+    t.safe += terms[k].safe;
+    t.danger += terms[k].danger;
+    t.deriv += terms[k].deriv;
+    t.reference += terms[k].reference;
+    if (grad_barrier) add_into(*grad_barrier, gb[k]);
+    if (grad_actor) add_into(*grad_actor, ga[k]);
+  }
+  return t;
+}
+
+}  // namespace camx

@@ -1,0 +1,48 @@
+// The learned baselines' model files (DDPG-GNN: actor and critic; MACBF-GNN: actor and barrier):
+// both networks under `actor.` and `critic.` / `barrier.` in a safetensors file whose metadata
+// names the method, the env and the sizes; the actor's deterministic action for evaluation.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "core/base/env.h"
+#include "core/base/graph.h"
+#include "core/policy/learned.h"
+#include "core/base/result.h"
+#include "core/nn/rl_net.h"
+#include "core/io/safetensors.h"
+
+namespace camx {
+
+struct BaselineModel {
+  const LearnedMethod* method = nullptr;  // ddpg or macbf
+  std::string env;
+  int hidden = 0, layers = 0, edge_dim = 0, action_dim = 0;
+  RlNetParams<float> actor;   // the policy: A outputs (DDPG: tanh-squashed)
+  RlNetParams<float> critic;  // DDPG: Q(x, a), one output; MACBF: the barrier h(x), one output
+  std::map<std::string, std::string> metadata;
+  // the second network's name in files and messages: "critic" or "barrier"
+  const char* second() const { return method->second_network(); }
+};
+
+// random networks of the method's shapes (seeded; the actor and the second network drawn apart)
+BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& spec, int hidden, int layers,
+                                   uint64_t seed);
+
+TensorFile baseline_model_to_tensors(const BaselineModel& m);
+// every key, dtype and shape against the metadata (method, env, hidden, layers, edge_dim,
+// action_dim), finite weights, no key outside the networks; errors name the file and key
+Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std::string& path);
+Result<BaselineModel> load_baseline_model(const std::string& path);
+
+// "was trained for env 'drone' (edge_dim 20, action_dim 4), not for 'car' (...)", or a method
+// that is not the model's
+Status baseline_fits(const BaselineModel& m, const Method& method, const EnvSpec& spec);
+
+// The actor's actions of agents first .. first + n - 1 of graph g (the env's graph without goal
+// edges), clipped to [-1, 1] => actions (n x A).
+void baseline_actions(const Env& env, const BaselineModel& m, const Episode& ep,
+                      const SwarmGraph& g, int first, int n, float* actions);
+
+}  // namespace camx

@@ -1,0 +1,268 @@
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
+#include "core/baselines/ddpg_train.h"
+#include "core/baselines/macbf_train.h"
+
+#include <gtest/gtest.h>
+
+#include "core/engine/engine.h"
+#include "envs/car.h"
+#include "envs/swarm_scene.h"
+
+namespace camx {
+
+namespace {
+
+TrainConfig tiny_macbf(int threads) {
+  CarEnv car;
+  TrainConfig cfg;
+  cfg.method = &macbf_method();
+  cfg.scene = *setting_params(car.spec(), "train", 3, -1);
+  cfg.hidden = 8;
+  cfg.layers = 2;
+  cfg.episodes = 6;
+  cfg.updates = 2;
+  cfg.batch = 12;
+  cfg.buffer = 500;
+  cfg.lr = 3e-4;
+  cfg.alternate = 2;
+  cfg.max_steps = 25;
+  cfg.seed = 4;
+  cfg.validate_every = 3;
+  cfg.validation_scenes = 2;
+  cfg.validation_max_steps = 25;
+  cfg.threads = threads;
+  return cfg;
+}
+
+TrainConfig tiny_ddpg(int threads) {
+  TrainConfig cfg = tiny_macbf(threads);
+  cfg.method = &ddpg_method();
+  cfg.episodes = 12;
+  cfg.update_every = 4;
+  cfg.updates = 3;
+  cfg.batch = 8;
+  cfg.warmup = 4;
+  cfg.clip = 0.5;
+  cfg.validate_every = 8;
+  return cfg;
+}
+
+std::vector<float> flat_of(const RlNetParams<float>& p) {
+  std::vector<float> v;
+  p.for_each([&](const auto& a) { v.insert(v.end(), a.data(), a.data() + a.size()); });
+  return v;
+}
+
+std::vector<float> weights(const BaselineModel& m) {
+  std::vector<float> v;
+  for (const auto& [k, t] : baseline_model_to_tensors(m).tensors) v.insert(v.end(), t.data.begin(), t.data.end());
+  return v;
+}
+
+}  // namespace
+
+TEST(MacbfTrain, AlternatesTheNetworksAndFillsBothBuffers) {
+  CarEnv car;
+  MacbfTrainer tr(car, tiny_macbf(1));
+  std::vector<MacbfLogRow> rows;
+  // episodes 0, 1 update the barrier, 2, 3 the actor, 4, 5 the barrier: each round changes
+  // exactly the network of its phase
+  const bool expect[] = {true, true, false, false, true, true};
+  while (!tr.done()) {
+    const BaselineModel before = tr.model();
+    rows.push_back(tr.round());
+    const bool barrier = expect[rows.size() - 1];
+    EXPECT_EQ(rows.back().barrier, barrier);
+    EXPECT_EQ(flat_of(tr.model().actor) == flat_of(before.actor), barrier) << rows.size();
+    EXPECT_EQ(flat_of(tr.model().critic) == flat_of(before.critic), !barrier) << rows.size();
+  }
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_GT(rows.back().free + rows.back().danger, 0u);
+  EXPECT_GT(rows[0].loss.total(), 0.0);
+  ASSERT_TRUE(rows[2].validation.has_value());
+  ASSERT_TRUE(rows[5].validation.has_value());
+  EXPECT_FALSE(rows[3].validation.has_value());
+  ASSERT_TRUE(tr.best_validation().has_value());
+}
+
+TEST(MacbfTrain, SameSeedSameModelForAnyThreadCount) {
+  CarEnv car;
+  std::vector<float> w[2];
+  for (int threads : {1, 2}) {
+    MacbfTrainer tr(car, tiny_macbf(threads));
+    while (!tr.done()) tr.round();
+    w[threads - 1] = weights(tr.model());
+  }
+  EXPECT_EQ(w[0], w[1]);
+}
+
+TEST(MacbfTrain, RestoredStateContinuesExactlyAsAnUninterruptedRun) {
+  CarEnv car;
+  const TrainConfig cfg = tiny_macbf(2);
+  MacbfTrainer whole(car, cfg);
+  while (!whole.done()) whole.round();
+  MacbfTrainer first(car, cfg);
+  for (int i = 0; i < 4; ++i) first.round();
+  MacbfTrainer resumed(car, cfg);
+  ASSERT_TRUE(resumed.restore(first.state(), "state.safetensors").ok());
+  EXPECT_EQ(resumed.episode(), 4);
+  while (!resumed.done()) resumed.round();
+  EXPECT_EQ(weights(resumed.model()), weights(whole.model()));
+  EXPECT_EQ(weights(resumed.best_model()), weights(whole.best_model()));
+  EXPECT_EQ(resumed.state().metadata, whole.state().metadata);
+  // another configuration's state, a damaged one
+  TrainConfig other = cfg;
+  other.alternate = 3;
+  MacbfTrainer mismatch(car, other);
+  auto st = mismatch.restore(first.state(), "state.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("alternate"), std::string::npos) << st.error().message;
+  TensorFile damaged = first.state();
+  damaged.tensors["danger.agents"].ints.push_back(3);  // more counts than states
+  MacbfTrainer d(car, cfg);
+  auto sd = d.restore(damaged, "state.safetensors");
+  ASSERT_FALSE(sd.ok());
+  EXPECT_NE(sd.error().message.find("danger.agents"), std::string::npos) << sd.error().message;
+  EXPECT_EQ(d.episode(), 0);
+}
+
+TEST(MacbfLoss, ChunksGiveTheSameLossAndGradientsForAnyThreadCount) {
+  CarEnv car;
+  const int A = car.spec().action_dim, E = car.spec().edge_dim;
+  auto params = setting_params(car.spec(), "train", 3, -1);
+  std::vector<MacbfSample> samples;
+  for (int k = 0; k < 40; ++k) {  // more than two chunks
+    auto ep = car.make_scene(*params, 100 + k);
+    ASSERT_TRUE(ep.ok());
+    MacbfSample s;
+    s.ep = *ep;
+    SwarmGraph g;
+    EnvScratch es;
+    car.build_graph(s.ep, g, es);
+    ASSERT_TRUE(add_goal_edges(car, s.ep, g, s.graph));
+    s.reference.assign(static_cast<size_t>(s.ep.n_agents) * A, 0.25f);
+    std::vector<uint8_t> at_goal(s.ep.n_agents);
+    s.danger.resize(s.ep.n_agents);
+    car.check(s.ep, s.danger.data(), at_goal.data(), es);
+    samples.push_back(std::move(s));
+  }
+  std::vector<const MacbfSample*> batch;
+  for (const auto& s : samples) batch.push_back(&s);
+  const RlNetParams<float> barrier = make_random_rl_net(8, 2, E, 0, 1, false, 1);
+  const RlNetParams<float> actor = make_random_rl_net(8, 2, E, 0, A, false, 2);
+  RlNetParams<float> gb[2] = {barrier.zeros_like(), barrier.zeros_like()};
+  RlNetParams<float> ga[2] = {actor.zeros_like(), actor.zeros_like()};
+  double total[2];
+  for (int t = 0; t < 2; ++t) total[t] = macbf_loss(car, barrier, actor, batch, &gb[t], &ga[t], t + 1).total();
+  EXPECT_EQ(total[0], total[1]);
+  EXPECT_EQ(flat_of(gb[0]), flat_of(gb[1]));
+  EXPECT_EQ(flat_of(ga[0]), flat_of(ga[1]));
+  // the means are over the whole batch, not per chunk: every sample twice (other chunk
+  // boundaries) is the same loss
+  std::vector<const MacbfSample*> twice = batch;
+  twice.insert(twice.end(), batch.begin(), batch.end());
+  EXPECT_NEAR(macbf_loss(car, barrier, actor, twice, nullptr, nullptr, 2).total(), total[0], 1e-6 * total[0]);
+  EXPECT_GT(total[0], 0.0);
+}
+
+TEST(DdpgTrain, SameSeedSameModelForAnyThreadCountAndAResumeContinuesExactly) {
+  CarEnv car;
+  std::vector<float> w[2];
+  for (int threads : {1, 2}) {
+    DdpgTrainer tr(car, tiny_ddpg(threads));
+    while (!tr.done()) tr.round();
+    w[threads - 1] = weights(tr.model());
+  }
+  EXPECT_EQ(w[0], w[1]);
+  const TrainConfig cfg = tiny_ddpg(2);
+  DdpgTrainer whole(car, cfg);
+  std::vector<DdpgLogRow> rows;
+  while (!whole.done()) rows.push_back(whole.round());
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_TRUE(rows[0].warmup);
+  EXPECT_FALSE(rows[1].warmup);
+  EXPECT_GT(rows[0].transitions, 0u);
+  EXPECT_TRUE(rows[1].validation.has_value());  // episode 8
+  EXPECT_TRUE(rows[2].validation.has_value());  // the last
+  DdpgTrainer first(car, cfg);
+  first.round();
+  DdpgTrainer resumed(car, cfg);
+  ASSERT_TRUE(resumed.restore(first.state(), "state.safetensors").ok());
+  while (!resumed.done()) resumed.round();
+  EXPECT_EQ(weights(resumed.model()), weights(whole.model()));
+  EXPECT_EQ(resumed.state().metadata, whole.state().metadata);
+  // a MACBF state is not a DDPG one
+  MacbfTrainer macbf(car, tiny_macbf(1));
+  macbf.round();
+  auto st = resumed.restore(macbf.state(), "m.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("m.safetensors"), std::string::npos);
+}
+
+// repeated updates on one batch fit the critic to its (moving, Polyak-averaged) targets: the
+// TD error falls
+TEST(DdpgTrain, UpdatesOnOneBatchLowerTheCriticsError) {
+  CarEnv car;
+  TrainConfig cfg = tiny_ddpg(1);
+  cfg.updates = 0;  // rounds only collect
+  cfg.lr = 1e-2;
+  cfg.clip = 100.0;
+  DdpgTrainer tr(car, cfg);
+  tr.round();
+  TensorFile st = tr.state();
+  // the replay's first states as a batch
+  std::deque<StoredState> replay;
+  struct Probe : DdpgTrainer {
+    using DdpgTrainer::DdpgTrainer;
+    using DdpgTrainer::read_common;
+    using DdpgTrainer::read_states;
+  };
+  Probe probe(car, cfg);
+  ASSERT_TRUE(probe.restore(st, "s").ok());
+  auto staged = probe.read_common(st, "s", "camx-ddpg-state-1");
+  ASSERT_TRUE(staged.ok());
+  ASSERT_TRUE(probe.read_states(st, "s", "replay", car.spec().action_dim + 2, true, *staged, replay).ok());
+  std::vector<const StoredState*> batch;
+  for (size_t i = 0; i < replay.size() && i < 16; ++i) batch.push_back(&replay[i]);
+  const double first = probe.update(batch, 1).critic;
+  double last = first;
+  for (int k = 0; k < 200; ++k) last = probe.update(batch, 1).critic;
+  EXPECT_LT(last, 0.5 * first) << first << " -> " << last;
+}
+
+// the baselines' rollouts run through the one episode step with the setting's task: on the
+// chasing game the stored goals move with the chased agents within an episode (navigation
+// keeps one goal per episode)
+TEST(BaselineTrainers, RolloutsFollowTheSettingsTask) {
+  CarEnv car;
+  for (const bool chase : {false, true}) {
+    TrainConfig cfg = tiny_ddpg(1);
+    cfg.scene = *setting_params(car.spec(), chase ? "chase" : "train", 3, -1);
+    cfg.episodes = 4;
+    cfg.validate_every = 4;
+    cfg.warmup = 4;
+    DdpgTrainer tr(car, cfg);
+    while (!tr.done()) tr.next_round();
+    const TensorFile f = tr.state();
+    const Tensor& scene = f.tensors.at("replay.scene");
+    const Tensor& goal = f.tensors.at("replay.goal");
+    ASSERT_GT(scene.ints.size(), 2u);
+    const size_t width = goal.data.size() / scene.ints.size();
+    int moved = 0;
+    for (size_t k = 1; k < scene.ints.size(); ++k)
+      if (scene.ints[k] == scene.ints[k - 1] &&
+          !std::equal(goal.data.begin() + k * width, goal.data.begin() + (k + 1) * width,
+                      goal.data.begin() + (k - 1) * width))
+        ++moved;
+    if (chase)
+      EXPECT_GT(moved, 0);
+    else
+      EXPECT_EQ(moved, 0);
+  }
+}
+
+}  // namespace camx
