@@ -211,7 +211,8 @@ if(CAMX_PYTHON)
   find_package(Python3 COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG)
   if(pybind11_FOUND AND Python3_FOUND)
-    pybind11_add_module(camx_python MODULE NO_EXTRAS python/camx_module.cc)
+    pybind11_add_module(camx_python MODULE NO_EXTRAS python/module.cc python/models.cc
+      python/worlds.cc python/runs.cc)
     set_target_properties(camx_python PROPERTIES OUTPUT_NAME camx
       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
     target_link_libraries(camx_python PRIVATE camx_run)

@@ -89,7 +89,7 @@ add_executable(camx_microbench bench/camx_bench.cc)
 target_link_libraries(camx_microbench PRIVATE camx_envs camx_core benchmark::benchmark)
 set_target_properties(camx_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# a real one-node Slurm (munged, slurmctld, slurmd) running scripts/slurm_submit.sh; skips
+# a real one-node Slurm (munged, slurmctld, slurmd) running scripts/slurm/slurm_submit.sh; skips
 # (exit 77) when not root or without the Slurm packages
 add_test(NAME SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:camx> ${CMAKE_SOURCE_DIR})

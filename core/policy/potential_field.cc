@@ -135,7 +135,7 @@ void field_costs(const ActInput& in, int first, int n, PolicyScratch& s) {
   }
 }
 
-class PotentialFieldMethod final : public Method {
+class PotentialFieldMethod final : public LowestCostMethod {
  public:
   const char* name() const override { return "potential-field"; }
   const char* help() const override {
@@ -148,14 +148,10 @@ class PotentialFieldMethod final : public Method {
                    " env's state is " + spec.state_kind + " (use greedy or a CAM)"};
     return Ok{};
   }
-  void act(const ActInput& in, int first, int n, PolicyScratch& s, float* actions,
-           ActionChoice* choices) const override {
-    const int nc = in.config.candidates;
-    assert(nc >= 1 && n >= 1);
-    draw_candidates(in.env, in.ep, in.config.preferred_candidate, in.case_seed, in.step, nc, first,
-                    n, s);
+
+ private:
+  void costs(const ActInput& in, int first, int n, PolicyScratch& s) const override {
     field_costs(in, first, n, s);
-    emit_lowest_costs(in.env.spec().action_dim, nc, n, s, actions, choices);
   }
 };
 

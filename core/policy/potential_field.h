@@ -3,7 +3,7 @@
 // the agent takes the lowest total (needs no model; positions as state).
 #pragma once
 
-#include "core/policy/method.h"
+#include "core/policy/greedy.h"
 
 namespace camx {
 

@@ -75,7 +75,7 @@ for axis in yaw roll; do
   run "landscape-drone-$axis" landscape "$out/landscape-drone.yaml" --grid 11 --x-axis x \
     --y-axis "$axis" --out "$out/landscape-drone-$axis.png" --csv "$out/landscape-drone-$axis.csv"
 done
-run landscape-point landscape "$src/scenarios/point.yaml" --grid 11 --out "$out/landscape-point.png" \
+run landscape-point landscape "$src/scenarios/eval/point.yaml" --grid 11 --out "$out/landscape-point.png" \
   --csv "$out/landscape-point.csv"
 fi
 

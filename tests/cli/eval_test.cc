@@ -242,7 +242,7 @@ TEST(EvalCli, TheShippedDubinsModelIsSafeAtItsEvaluationThreshold) {
   std::string out;
   // the shipped scenario (threshold 0.05) at 32 agents, a few cases
   ASSERT_EQ(test::run("cd " + std::string(CAMX_SOURCE_DIR) + " && " + kCamx +
-                          " eval scenarios/dubins_mixed_64.yaml --agents 32 --cases 3 --quiet --out " + dir + "/cam",
+                          " eval scenarios/eval/dubins_mixed_64.yaml --agents 32 --cases 3 --quiet --out " + dir + "/cam",
                       &out),
             0)
       << out;

@@ -242,7 +242,7 @@ TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
   const std::string file = small_sweep(dir);
   std::string out;
   ASSERT_EQ(run_sweep(file + " --out " + dir + "/whole", &out), 0) << out;
-  const std::string script = std::string(CAMX_SOURCE_DIR) + "/scripts/slurm_sweep.sh";
+  const std::string script = std::string(CAMX_SOURCE_DIR) + "/scripts/slurm/slurm_sweep.sh";
   for (int i = 1; i <= 2; ++i) {
     ASSERT_EQ(test::run("CAMX=" + kCamx + " SLURM_ARRAY_TASK_ID=" + std::to_string(i) +
                             " SLURM_ARRAY_TASK_COUNT=2 bash " + script + " " + file + " " + dir +
@@ -259,7 +259,7 @@ TEST(SweepCli, TheSlurmArrayScriptRunsOneShardPerTask) {
       << out;
   EXPECT_EQ(test::read_text(dir + "/m/summary.csv"), test::read_text(dir + "/whole/summary.csv"));
   // the merge job's script: OUT/merged when every shard is complete
-  const std::string merge = std::string(CAMX_SOURCE_DIR) + "/scripts/slurm_merge.sh";
+  const std::string merge = std::string(CAMX_SOURCE_DIR) + "/scripts/slurm/slurm_merge.sh";
   ASSERT_EQ(test::run("CAMX=" + kCamx + " bash " + merge + " " + dir + "/array 2", &out), 0) << out;
   EXPECT_EQ(test::read_text(dir + "/array/merged/episodes.csv"),
             test::read_text(dir + "/whole/episodes.csv"));

@@ -48,7 +48,7 @@ TEST(Ur5Cli, GreedyArmsWriteTheirCsvAndVideoAndBadDescriptionsAreRefused) {
            &out),
       0)
       << out;
-  ASSERT_EQ(camx("check " + std::string(CAMX_SOURCE_DIR) + "/scenarios/ur5_sweep.yaml", &out), 0) << out;
+  ASSERT_EQ(camx("check " + std::string(CAMX_SOURCE_DIR) + "/scenarios/sweeps/ur5_sweep.yaml", &out), 0) << out;
 }
 
 TEST(Ur5Cli, TheMeshDescriptionEvaluatesAndRendersLikeTheBuiltIn) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A real one-node Slurm cluster on this machine (munged, slurmctld, slurmd from Debian's
 # packages; a generated slurm.conf on 127.0.0.1 with free ports, process tracking without
-# cgroups, state, spool and logs in a temporary directory), then scripts/slurm_submit.sh:
+# cgroups, state, spool and logs in a temporary directory), then scripts/slurm/slurm_submit.sh:
 #   1. a small sweep as 3 shard tasks + the merge job: OUT/merged equals an unsharded run's
 #      episodes.csv and summary.csv byte for byte;
 #   2. the same with task 1 killed mid-run (scancel --signal=KILL) and requeued (scontrol
@@ -155,7 +155,7 @@ wait_job() {  # until job $1 has ended; prints its final state
 
 submit() {  # submit $1 => sets array and merge job ids
   local text
-  text=$(CAMX="$camx" bash "$src/scripts/slurm_submit.sh" "$sweep" "$1" 3 --cpus-per-task=1 2>&1) ||
+  text=$(CAMX="$camx" bash "$src/scripts/slurm/slurm_submit.sh" "$sweep" "$1" 3 --cpus-per-task=1 2>&1) ||
     fail "slurm_submit.sh failed: $text"
   echo "$text"
   array=$(sed -n 's/.*shard tasks: job \([0-9]*\).*/\1/p' <<< "$text")

@@ -12,7 +12,7 @@ MODEL = SOURCE / "scenarios" / "models" / "car.safetensors"
 
 
 def script(name):
-    spec = importlib.util.spec_from_file_location(name, SOURCE / "scripts" / f"{name}.py")
+    spec = importlib.util.spec_from_file_location(name, SOURCE / "scripts" / "analysis" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

@@ -16,10 +16,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// every shipped file, by folder: eval scenarios, sweeps, training configs, experiments (sweeps
+// that compare models)
 std::vector<fs::path> shipped() {
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(fs::path(CAMX_SOURCE_DIR) / "scenarios"))
-    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  for (const char* folder : {"eval", "sweeps", "train", "experiments"})
+    for (const auto& e : fs::directory_iterator(fs::path(CAMX_SOURCE_DIR) / "scenarios" / folder))
+      if (e.path().extension() == ".yaml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -39,13 +42,13 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
   const bool shared = fs::exists(fs::path(CAMX_SOURCE_DIR) / "../shared/reference/models");
   int evals = 0, sweeps = 0, trainings = 0, skipped = 0;
   for (const fs::path& p : files) {
-    const std::string name = p.filename().string();
-    SCOPED_TRACE(name);
+    const std::string name = p.filename().string(), folder = p.parent_path().filename().string();
+    SCOPED_TRACE(folder + "/" + name);
     if (needs_shared(p) && !shared) {
       ++skipped;
       continue;
     }
-    if (name.rfind("train_", 0) == 0) {
+    if (folder == "train") {
       TrainRequest r;
       r.config = p.string();
       r.out = "unused";
@@ -53,7 +56,7 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
       ASSERT_TRUE(plan.ok()) << plan.error().message;
       EXPECT_GT(plan->config.episodes, 0);
       ++trainings;
-    } else if (name.find("sweep") != std::string::npos || name.rfind("compare_", 0) == 0) {
+    } else if (folder == "sweeps" || folder == "experiments") {
       std::string report;
       const RunStatus st = check_sweep(p.string(), report);
       ASSERT_TRUE(st.ok()) << st.message;
@@ -77,6 +80,18 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
   EXPECT_EQ(evals + sweeps + trainings + skipped, static_cast<int>(files.size()));
   EXPECT_GE(evals, 5);
   EXPECT_GE(trainings, 6);
+}
+
+// the scenarios folder holds its four kinds of file in their folders, and the models and robot
+// descriptions they name
+TEST(ShippedScenarios, EveryFileIsInTheFolderOfItsKind) {
+  for (const auto& e : fs::directory_iterator(fs::path(CAMX_SOURCE_DIR) / "scenarios")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(e.is_directory()) << name << " is not in a folder of scenarios/";
+    EXPECT_TRUE(name == "eval" || name == "sweeps" || name == "train" || name == "experiments" ||
+                name == "models" || name == "robots")
+        << name;
+  }
 }
 
 }  // namespace camx::run

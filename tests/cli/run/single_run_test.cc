@@ -30,7 +30,7 @@ TEST(SingleRun, AnEvaluationOfASingleAgentWorldWritesOneRowPerTrajectory) {
   EXPECT_TRUE(out.episodes.empty());  // no swarm episodes
   // its maps through the landscape run, which dispatches here
   LandscapeRequest l;
-  l.scenario = std::string(CAMX_SOURCE_DIR) + "/scenarios/point.yaml";
+  l.scenario = std::string(CAMX_SOURCE_DIR) + "/scenarios/eval/point.yaml";
   l.out = dir + "/maps.png";
   l.grid = 5;
   l.width = 400;

@@ -59,7 +59,7 @@ TEST(Scenario, WrongTypesAndSyntaxErrorsAreReportedWithTheirPlace) {
 }
 
 TEST(Scenario, ShippedScenariosParse) {
-  for (const char* name : {"car_mixed_64.yaml"}) {
+  for (const char* name : {"eval/car_mixed_64.yaml"}) {
     auto s = read_scenario(std::string(CAMX_SOURCE_DIR) + "/scenarios/" + name);
     ASSERT_TRUE(s.ok()) << s.error().message;
   }

@@ -1,0 +1,21 @@
+# camx's Car model and the reference one at several admissibility thresholds (needs ../shared
+# next to the repository): the chasing game, 64 cars on 8 x 8, obstacles at a density ~ U(0, 30) per scene;
+# decomposition on, case seeds 0..9. Each model entry is (file, threshold); "own" is the file's
+# threshold (0.02 for both). See the README ("Admissibility threshold and the chase").
+#   build/camx sweep scenarios/experiments/compare_car_chase_thresholds.yaml
+env: car
+setting: chase
+methods: [cam]
+models:
+  camx: ../models/car.safetensors
+  camx-0.05: {path: ../models/car.safetensors, threshold: 0.05}
+  camx-0.07: {path: ../models/car.safetensors, threshold: 0.07}
+  reference: ../../../shared/reference/models/car_v125.safetensors
+  reference-0.05: {path: ../../../shared/reference/models/car_v125.safetensors, threshold: 0.05}
+grid:
+  agents: [64]
+cases: 10
+seed: 0
+max_steps: 256
+candidates: 2000
+out: runs/compare_car_chase_thresholds

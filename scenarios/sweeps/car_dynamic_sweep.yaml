@@ -1,0 +1,17 @@
+# The paper's Car dynamic sweep: N agents on a floor(sqrt(16 N)) map at obstacle density 10
+# (saturated), 100 cases per point, CAM with and without decomposition, the learned baselines,
+# greedy and the potential-field baseline.
+#   build/camx sweep scenarios/sweeps/car_dynamic_sweep.yaml
+# ddpg, macbf: the DDPG-GNN and MACBF-GNN baselines trained by camx (README, "Learned
+# baselines").
+env: car
+setting: dynamic
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+models: {cam: ../models/car.safetensors, ddpg: ../models/car_ddpg.safetensors, macbf: ../models/car_macbf.safetensors}
+grid:
+  agents: [1, 3, 8, 16, 32, 64, 128, 256]
+cases: 100
+seed: 0
+max_steps: 512
+candidates: 2000
+out: runs/car_dynamic_sweep

@@ -1,0 +1,18 @@
+# The paper's dynamic setting for the dubins with camx's dubins model, 100 cases per point.
+#   build/camx sweep scenarios/sweeps/dubins_dynamic_sweep.yaml
+# ddpg, macbf: the DDPG-GNN and MACBF-GNN baselines trained by camx (README, "Learned
+# baselines").
+env: dubins
+setting: dynamic
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+models: {cam: ../models/dubins.safetensors, ddpg: ../models/dubins_ddpg.safetensors, macbf: ../models/dubins_macbf.safetensors}
+grid:
+  agents: [1, 3, 8, 16, 32, 64, 128, 256]
+cases: 100
+seed: 0
+max_steps: 512
+candidates: 2000
+# admissible: phi > 0.05 (the model file says 0.02, its training validation's threshold; see the
+# README's Environments section)
+threshold: 0.05
+out: runs/dubins_dynamic_sweep

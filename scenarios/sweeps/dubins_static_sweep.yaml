@@ -1,0 +1,18 @@
+# The paper's static setting for the dubins with camx's dubins model, 100 cases per point.
+#   build/camx sweep scenarios/sweeps/dubins_static_sweep.yaml
+# ddpg, macbf: the DDPG-GNN and MACBF-GNN baselines trained by camx (README, "Learned
+# baselines").
+env: dubins
+setting: static
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+models: {cam: ../models/dubins.safetensors, ddpg: ../models/dubins_ddpg.safetensors, macbf: ../models/dubins_macbf.safetensors}
+grid:
+  obstacles: [0, 5, 10, 15, 20]
+cases: 100
+seed: 0
+max_steps: 512
+candidates: 2000
+# admissible: phi > 0.05 (the model file says 0.02, its training validation's threshold; see the
+# README's Environments section)
+threshold: 0.05
+out: runs/dubins_static_sweep
