@@ -526,54 +526,39 @@ const Env* arms_env() {
 
 }  // namespace
 
-RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::string&)>& text,
-                    nlohmann::json& j) {
-  // the Car, the default world, is the env of sections 1 to 5
-  const Env* env = find_env(kDefaultWorld);
-  std::string model_path;
-  if (a.model) {
-    model_path = *a.model;
-  } else {
-    for (const std::string& p : {shipped_model_file("car.safetensors"),
-                                 a.reference_dir + "/models/car_v125.safetensors"}) {
-      if (path_exists(p)) {
-        model_path = fs::weakly_canonical(p).string();
-        break;
-      }
-    }
-  }
-  CamModel m;
-  std::string model_name = model_path;
-  if (model_path.empty()) {
-    m = make_random_cam_model(128, 3, env->spec().edge_dim, env->spec().action_dim, 1,
-                              env->spec().name, 0.02f);
-    model_name = "random (no Car model file found)";
-    model_path = (fs::temp_directory_path() / "camx-bench-random.safetensors").string();
-    if (auto st = write_safetensors(model_path, cam_model_to_tensors(m)); !st)
-      return failed(st.error().message);
-  } else {
-    auto loaded = load_cam_model(model_path);
-    if (!loaded) return bad_input(loaded.error().message);
-    m = std::move(*loaded);
-  }
-  if (auto st = model_fits_env(m, env->spec()); !st)
-    return bad_input(model_path + ": a Car model is needed; this one " + st.error().message);
-  const int cores =
-      a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
-  const double secs = a.quick ? 0.02 : 1.0;
-  auto say = [&](const std::string& s) {
-    if (text) text(s);
-  };
-  auto num = [](const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return std::string(buf);
-  };
-  j = nlohmann::json::object();
-  j["model"] = model_name;
-  j["threads"] = cores;
-  say("camx bench: model " + model_name + ", " + std::to_string(cores) + " threads\n");
+namespace {
 
+// what every section of camx bench uses: the request, the Car env and model, the thread count,
+// the seconds per kernel measurement, the text and JSON written
+struct Bench {
+  const BenchRequest& a;
+  const Env* env = nullptr;
+  CamModel m;
+  std::string model_path, model_name;
+  int cores = 1;
+  double secs = 1.0;
+  const std::function<void(const std::string&)>& text;
+  nlohmann::json& j;
+  void say(const std::string& s) const {
+    if (text) text(s);
+  }
+};
+
+std::string num(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return std::string(buf);
+}
+
+// 1. the scoring kernel against plain Eigen and PyTorch
+void bench_section_kernel(Bench& b) {
+  const BenchRequest& a = b.a;
+  const CamModel& m = b.m;
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
+  const int cores = b.cores;
+  const double secs = b.secs;
+  const std::string& model_path = b.model_path;
   // 1. scoring kernel
   const int rows = 64, cands = 2048;
   say("\n1. scoring kernel, " + std::to_string(rows) + " subgraph rows x " + std::to_string(cands) +
@@ -609,7 +594,15 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
     if (t == cores && kj.contains("kernel_vs_torch")) j["kernel_vs_torch"] = kj["kernel_vs_torch"];
     if (cores == 1) break;
   }
+}
 
+// 2. the encoder against the GEMM peak
+void bench_section_encoder(Bench& b) {
+  const Env* env = b.env;
+  const CamModel& m = b.m;
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
+  const double secs = b.secs;
   // 2. encoder against the GEMM peak
   const EncoderFigures e = bench_encoder(*env, m, secs);
   j["encoder_gflops"] = e.gflops;
@@ -620,7 +613,15 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
       num("%.0f", e.rows_per_block) + " subgraph-edge rows per block): " + num("%.1f", e.gflops) +
       " GFLOP/s = " + num("%.0f", 100 * e.gflops / e.peak_gflops) + "% of the GEMM peak " +
       num("%.1f", e.peak_gflops) + " GFLOP/s\n");
+}
 
+// 3. end to end in the mixed setting, and its scaling
+void bench_section_e2e(Bench& b) {
+  const BenchRequest& a = b.a;
+  const Env* env = b.env;
+  const CamModel& m = b.m;
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
   // 3. end to end
   say("\n3. end to end, Car mixed setting, decomposition on (ms per agent-step)\n");
   std::vector<int> counts =
@@ -648,63 +649,95 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
         std::to_string(counts.back()) +
         " agents (the 32x32 map gets denser as agents are added)\n");
   }
-  {
-    // the dense cases: when no candidate is admissible on every subgraph, many more are scored
-    const double mixed512 =
-        j["ms_per_agent_step"]["mixed"]["2000"].value(a.quick ? "256" : "512", 0.0);
-    struct Case {
-      const char* setting;
-      int agents;
-      double density;
-      int cases, steps;
-    };
-    const Case cases[] = {{"chase", 64, 15.0, 2, a.quick ? 3 : 128},
-                          {"dynamic", 256, 10.0, 2, a.quick ? 3 : 40}};
-    for (const Case& c : cases) {
-      const Dense d =
-          bench_dense(*env, m, c.setting, c.agents, c.density, c.cases, c.steps, a.threads);
-      const std::string n = std::to_string(c.agents);
-      j["ms_per_agent_step"][c.setting][n] = d.ms_per_agent_step;
-      j["dense"][c.setting] = {{"agents", c.agents},
-                               {"density", c.density},
-                               {"obstacles", d.obstacles},
-                               {"ms_per_agent_step", d.ms_per_agent_step},
-                               {"nodecomp_ms_per_agent_step", d.nodecomp_ms_per_agent_step},
-                               {"vs_mixed_512", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0}};
-      say("   " + std::string(c.setting) + ", " + n + " agents at density " +
-          num("%.0f", c.density) + " (" + num("%.0f", d.obstacles) + " obstacles), " +
-          std::to_string(c.steps) + " steps: " + num("%.4f", d.ms_per_agent_step) + " (x" +
-          num("%.2f", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0) +
-          " the mixed 512-agent figure; the whole graph as one subgraph " +
-          num("%.4f", d.nodecomp_ms_per_agent_step) + ")\n");
-    }
-  }
-  {
-    // time per step at fixed agent and obstacle density: the linear-scaling figure
-    std::vector<int> series =
-        a.quick ? std::vector<int>{64, 128} : std::vector<int>{64, 128, 256, 512, 1024, 2048};
-    std::vector<double> fx, fy;
-    std::string line;
-    for (int n : series) {
-      const E2E r = bench_e2e(*env, m, n, 2000, a.quick ? 3 : 40, a.threads, true);
-      j["fixed_density_ms_per_agent_step"][std::to_string(n)] = r.ms_per_agent_step;
-      line += " " + std::to_string(n) + ":" + num("%.4f", r.ms_per_agent_step);
-      fx.push_back(n);
-      fy.push_back(r.ms_per_agent_step * n);
-    }
-    const double slope = loglog_slope(fx, fy);
-    j["scaling_exponent"] = slope;
-    say("   fixed density (map side sqrt(2 N), 2000 candidates), ms per agent-step:" + line +
-        "\n   time per step ~ agents^" + num("%.3f", slope) + " from " +
-        std::to_string(series.front()) + " to " + std::to_string(series.back()) + " agents\n");
-  }
+}
 
+// the dense cases: when no candidate is admissible on every subgraph, many more are scored
+void bench_section_dense(Bench& b) {
+  const BenchRequest& a = b.a;
+  const Env* env = b.env;
+  const CamModel& m = b.m;
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
+  // the dense cases: when no candidate is admissible on every subgraph, many more are scored
+  const double mixed512 =
+      j["ms_per_agent_step"]["mixed"]["2000"].value(a.quick ? "256" : "512", 0.0);
+  struct Case {
+    const char* setting;
+    int agents;
+    double density;
+    int cases, steps;
+  };
+  const Case cases[] = {{"chase", 64, 15.0, 2, a.quick ? 3 : 128},
+                        {"dynamic", 256, 10.0, 2, a.quick ? 3 : 40}};
+  for (const Case& c : cases) {
+    const Dense d =
+        bench_dense(*env, m, c.setting, c.agents, c.density, c.cases, c.steps, a.threads);
+    const std::string n = std::to_string(c.agents);
+    j["ms_per_agent_step"][c.setting][n] = d.ms_per_agent_step;
+    j["dense"][c.setting] = {{"agents", c.agents},
+                             {"density", c.density},
+                             {"obstacles", d.obstacles},
+                             {"ms_per_agent_step", d.ms_per_agent_step},
+                             {"nodecomp_ms_per_agent_step", d.nodecomp_ms_per_agent_step},
+                             {"vs_mixed_512", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0}};
+    say("   " + std::string(c.setting) + ", " + n + " agents at density " +
+        num("%.0f", c.density) + " (" + num("%.0f", d.obstacles) + " obstacles), " +
+        std::to_string(c.steps) + " steps: " + num("%.4f", d.ms_per_agent_step) + " (x" +
+        num("%.2f", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0) +
+        " the mixed 512-agent figure; the whole graph as one subgraph " +
+        num("%.4f", d.nodecomp_ms_per_agent_step) + ")\n");
+  }
+}
+
+// time per step at fixed agent and obstacle density: the linear-scaling figure
+void bench_section_fixed_density(Bench& b) {
+  const BenchRequest& a = b.a;
+  const Env* env = b.env;
+  const CamModel& m = b.m;
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
+  // time per step at fixed agent and obstacle density: the linear-scaling figure
+  std::vector<int> series =
+      a.quick ? std::vector<int>{64, 128} : std::vector<int>{64, 128, 256, 512, 1024, 2048};
+  std::vector<double> fx, fy;
+  std::string line;
+  for (int n : series) {
+    const E2E r = bench_e2e(*env, m, n, 2000, a.quick ? 3 : 40, a.threads, true);
+    j["fixed_density_ms_per_agent_step"][std::to_string(n)] = r.ms_per_agent_step;
+    line += ' ';
+    line += std::to_string(n);
+    line += ':';
+    line += num("%.4f", r.ms_per_agent_step);
+    fx.push_back(n);
+    fy.push_back(r.ms_per_agent_step * n);
+  }
+  const double slope = loglog_slope(fx, fy);
+  j["scaling_exponent"] = slope;
+  say("   fixed density (map side sqrt(2 N), 2000 candidates), ms per agent-step:" + line +
+      "\n   time per step ~ agents^" + num("%.3f", slope) + " from " +
+      std::to_string(series.front()) + " to " + std::to_string(series.back()) + " agents\n");
+}
+
+// 4. the environment alone
+void bench_section_env(Bench& b) {
+  const BenchRequest& a = b.a;
+  const Env* env = b.env;
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
   // 4. environment alone
   const double env_rate = bench_env(*env, a.quick ? 20 : 200);
   j["env_agent_steps_per_s"] = env_rate;
   say("\n4. environment alone (512 agents: dynamics, neighbour search, checks): " +
       num("%.3g", env_rate) + " agent-steps/s\n");
+}
 
+// 5. rendering: frames, video and a landscape
+void bench_section_render(Bench& b) {
+  const BenchRequest& a = b.a;
+  const Env* env = b.env;
+  const CamModel& m = b.m;
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
   // 5. rendering
   {
     const RenderFigures r = bench_render(*env, m, a.quick ? 64 : 512, a.quick ? 8 : 100, a.threads);
@@ -731,9 +764,14 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
           num("%.1f", 1000.0 / r.landscape_ms) + " under the 1 s target)\n");
     }
   }
+}
 
+// 5b. UR5 frames, with the reference meshes when they are there
+void bench_section_ur5_frames(Bench& b) {
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
+  const MeshArm mesh_arm = reference_arm(b.a.reference_dir);
   // 5b. UR5 frames (and 6. below), with the reference meshes when they are there
-  const MeshArm mesh_arm = reference_arm(a.reference_dir);
   {
     const UrRenderFigures u = bench_ur5_render(arms_env(), mesh_arm);
     if (!u.error.empty()) {
@@ -753,7 +791,14 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
           "\n");
     }
   }
+}
 
+// 6. UR5 collision checks
+void bench_section_ur5_collision(Bench& b) {
+  const BenchRequest& a = b.a;
+  nlohmann::json& j = b.j;
+  auto say = [&](const std::string& s) { b.say(s); };
+  const MeshArm mesh_arm = reference_arm(b.a.reference_dir);
   // 6. UR5 collision checks
   {
     const UrFigures u = bench_ur5_collision(arms_env(), a.quick ? 500 : 20000, mesh_arm);
@@ -778,7 +823,66 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
           "\n");
     }
   }
+}
 
+// the Car model of sections 1 to 5 (the Car, the default world, is their env): the given
+// file, the shipped one, the reference's, else a random one written to a temporary file
+RunStatus bench_model(Bench& b) {
+  const BenchRequest& a = b.a;
+  b.env = find_env(kDefaultWorld);
+  const Env* env = b.env;
+  std::string& model_path = b.model_path;
+  if (a.model) {
+    model_path = *a.model;
+  } else {
+    for (const std::string& p : {shipped_model_file("car.safetensors"),
+                                 a.reference_dir + "/models/car_v125.safetensors"}) {
+      if (path_exists(p)) {
+        model_path = fs::weakly_canonical(p).string();
+        break;
+      }
+    }
+  }
+  CamModel& m = b.m;
+  b.model_name = model_path;
+  if (model_path.empty()) {
+    m = make_random_cam_model(128, 3, env->spec().edge_dim, env->spec().action_dim, 1,
+                              env->spec().name, 0.02f);
+    b.model_name = "random (no Car model file found)";
+    model_path = (fs::temp_directory_path() / "camx-bench-random.safetensors").string();
+    if (auto st = write_safetensors(model_path, cam_model_to_tensors(m)); !st)
+      return failed(st.error().message);
+  } else {
+    auto loaded = load_cam_model(model_path);
+    if (!loaded) return bad_input(loaded.error().message);
+    m = std::move(*loaded);
+  }
+  if (auto st = model_fits_env(m, env->spec()); !st)
+    return bad_input(model_path + ": a Car model is needed; this one " + st.error().message);
+  b.cores = a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
+  b.secs = a.quick ? 0.02 : 1.0;
+  return {};
+}
+
+}  // namespace
+
+RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::string&)>& text,
+                    nlohmann::json& j) {
+  Bench b{a, nullptr, {}, {}, {}, 1, 1.0, text, j};
+  if (RunStatus st = bench_model(b); !st.ok()) return st;
+  j = nlohmann::json::object();
+  j["model"] = b.model_name;
+  j["threads"] = b.cores;
+  b.say("camx bench: model " + b.model_name + ", " + std::to_string(b.cores) + " threads\n");
+  bench_section_kernel(b);
+  bench_section_encoder(b);
+  bench_section_e2e(b);
+  bench_section_dense(b);
+  bench_section_fixed_density(b);
+  bench_section_env(b);
+  bench_section_render(b);
+  bench_section_ur5_frames(b);
+  bench_section_ur5_collision(b);
   return {};
 }
 

@@ -40,6 +40,43 @@ Status check_counts(int cases, int candidates, int max_steps, int threads) {
   return Ok{};
 }
 
+// the model file the method reads (a CAM, or a learned baseline's), loaded and matched to the env
+Status load_method_model(const EvalOptions& o, const Method& method, const EnvSpec& spec0,
+                         SwarmEval& s) {
+  s.needs_model = method.uses_model();
+  if (o.threshold && !method.uses_cam())
+    return Error{"--threshold applies to the CAM methods (cam, cam-nodecomp), not '" + s.method +
+                 "'"};
+  if (o.threshold && !std::isfinite(*o.threshold))
+    return Error{"--threshold must be a finite number"};
+  if (method.learned()) {
+    s.model = o.model.value_or(default_model(spec0.name, s.method));
+    if (!o.model && !path_exists(s.model))
+      return Error{"the default model " + s.model + " is not there (it comes from `camx train " +
+                   "scenarios/train/train_" + spec0.name + "_" + s.method + ".yaml`); pass --model PATH"};
+    auto loaded = load_baseline_model(s.model);
+    if (!loaded) return loaded.error();
+    if (auto st = baseline_fits(*loaded, method, spec0); !st)
+      return Error{s.model + ": the model " + st.error().message};
+    s.baseline = std::make_shared<const BaselineModel>(std::move(*loaded));
+    s.config.policy.baseline = s.baseline.get();
+  } else if (s.needs_model) {
+    s.model = o.model.value_or(default_model(spec0.name));
+    if (!o.model && !path_exists(s.model)) {
+      return Error{"the default model " + s.model + " is not there (camx's own " + spec0.name +
+                   " model comes from `camx train scenarios/train/train_" + spec0.name +
+                   ".yaml`); pass --model PATH"};
+    }
+    auto loaded = load_cam_model(s.model);
+    if (!loaded) return loaded.error();
+    s.cam = std::move(*loaded);
+    if (auto st = model_fits_env(s.cam, spec0); !st)
+      return Error{s.model + ": the model " + st.error().message};
+    if (o.threshold) s.cam.threshold = static_cast<float>(*o.threshold);
+  }
+  return Ok{};
+}
+
 Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPlan& plan) {
   SwarmEval s;
   const Env* e = &registered;
@@ -106,37 +143,7 @@ Result<SwarmEval> plan_swarm(const EvalOptions& o, const Env& registered, EvalPl
   cfg.policy.method = *m;
   cfg.task = &task_of_setting(s.setting);
 
-  s.needs_model = (*m)->uses_model();
-  if (o.threshold && !(*m)->uses_cam())
-    return Error{"--threshold applies to the CAM methods (cam, cam-nodecomp), not '" + s.method +
-                 "'"};
-  if (o.threshold && !std::isfinite(*o.threshold))
-    return Error{"--threshold must be a finite number"};
-  if ((*m)->learned()) {
-    s.model = o.model.value_or(default_model(spec0.name, s.method));
-    if (!o.model && !path_exists(s.model))
-      return Error{"the default model " + s.model + " is not there (it comes from `camx train " +
-                   "scenarios/train_" + spec0.name + "_" + s.method + ".yaml`); pass --model PATH"};
-    auto loaded = load_baseline_model(s.model);
-    if (!loaded) return loaded.error();
-    if (auto st = baseline_fits(*loaded, **m, spec0); !st)
-      return Error{s.model + ": the model " + st.error().message};
-    s.baseline = std::make_shared<const BaselineModel>(std::move(*loaded));
-    cfg.policy.baseline = s.baseline.get();
-  } else if (s.needs_model) {
-    s.model = o.model.value_or(default_model(spec0.name));
-    if (!o.model && !path_exists(s.model)) {
-      return Error{"the default model " + s.model + " is not there (camx's own " + spec0.name +
-                   " model comes from `camx train scenarios/train_" + spec0.name +
-                   ".yaml`); pass --model PATH"};
-    }
-    auto loaded = load_cam_model(s.model);
-    if (!loaded) return loaded.error();
-    s.cam = std::move(*loaded);
-    if (auto st = model_fits_env(s.cam, spec0); !st)
-      return Error{s.model + ": the model " + st.error().message};
-    if (o.threshold) s.cam.threshold = static_cast<float>(*o.threshold);
-  }
+  if (Status st = load_method_model(o, **m, spec0, s); !st) return st.error();
   plan.out = o.out.value_or("runs/eval-" + spec0.name + "-" + s.setting + "-" +
                             std::to_string(cfg.scene.agents));
   plan.video = o.video.value_or("");
@@ -174,7 +181,7 @@ Result<SingleEval> plan_single(const EvalOptions& o, const SingleWorld& w,
   if (!o.model && !path_exists(p.model_path)) {
     std::string stem = fs::path(p.model_path).stem().string();
     return Error{"the default model " + p.model_path + " is not there (it comes from `camx train " +
-                 "scenarios/train_" + stem + ".yaml`); pass --model PATH"};
+                 "scenarios/train/train_" + stem + ".yaml`); pass --model PATH"};
   }
   auto m = load_mlp_cam(p.model_path);
   if (!m) return m.error();
