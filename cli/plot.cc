@@ -7,11 +7,13 @@
 namespace camx::cli {
 
 int plot_main(int argc, char** argv) {
-  cxxopts::Options opts("camx plot",
-                        "Plot a sweep: safety rate and reward versus agents (or obstacles); or a training "
-                        "run: loss, unsafe and success rate versus episodes.");
+  cxxopts::Options opts(
+      "camx plot",
+      "Plot a sweep: safety rate and reward versus agents (or obstacles); or a training "
+      "run: loss, unsafe and success rate versus episodes.");
   opts.positional_help("DIR");
-  opts.add_options()("dir", "a sweep's or a training run's output directory", cxxopts::value<std::string>())(
+  opts.add_options()("dir", "a sweep's or a training run's output directory",
+                     cxxopts::value<std::string>())(
       "out", "PNG file (default DIR/figure.png, DIR/training.png)", cxxopts::value<std::string>())(
       "x-axis", "x axis: agents, obstacles, size or density (default: the one that varies)",
       cxxopts::value<std::string>())("width", "image width (default 1600)",

@@ -51,17 +51,19 @@ struct ArmCollision::Impl {
     Eigen::Isometry3d origin;
     std::unique_ptr<fcl::CollisionObjectd> object;
   };
-  std::vector<std::vector<Part>> arms;                      // (bases) the parts of each arm
+  std::vector<std::vector<Part>> arms;  // (bases) the parts of each arm
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> boxes;
-  std::vector<Eigen::Isometry3d> poses;                     // link poses of one arm
+  std::vector<Eigen::Isometry3d> poses;  // link poses of one arm
   // the broad phase's hierarchy: per listed arm and link, the union of its parts' boxes
-  std::vector<int> link_first;                              // (links + 1) parts of each link
-  std::vector<fcl::AABBd> arm_box, link_box;                // (n), (n x links)
+  std::vector<int> link_first;                // (links + 1) parts of each link
+  std::vector<fcl::AABBd> arm_box, link_box;  // (n), (n x links)
 };
 
 ArmCollision::ArmCollision(std::shared_ptr<const Robot> robot, std::vector<Eigen::Isometry3d> bases,
                            std::vector<ArmBox> boxes)
-    : robot_(std::move(robot)), bases_(std::move(bases)), boxes_(std::move(boxes)),
+    : robot_(std::move(robot)),
+      bases_(std::move(bases)),
+      boxes_(std::move(boxes)),
       impl_(std::make_unique<Impl>()) {
   std::vector<std::pair<int, std::pair<Eigen::Isometry3d, Geometry>>> shapes;
   for (size_t l = 0; l < robot_->links.size(); ++l)
@@ -70,7 +72,8 @@ ArmCollision::ArmCollision(std::shared_ptr<const Robot> robot, std::vector<Eigen
   // parts grouped by link (shapes are listed link by link)
   impl_->link_first.assign(robot_->links.size() + 1, 0);
   for (const auto& sh : shapes) ++impl_->link_first[sh.first + 1];
-  for (size_t l = 0; l < robot_->links.size(); ++l) impl_->link_first[l + 1] += impl_->link_first[l];
+  for (size_t l = 0; l < robot_->links.size(); ++l)
+    impl_->link_first[l + 1] += impl_->link_first[l];
   impl_->arms.resize(bases_.size());
   for (auto& arm : impl_->arms)
     for (const auto& [link, og] : shapes)
@@ -107,7 +110,8 @@ void ArmCollision::pose(const int* arms, int n, const double* q) {
         parts[p].object->setTransform(im.poses[l] * parts[p].origin);
         parts[p].object->computeAABB();
         lb = p == im.link_first[l] ? parts[p].object->getAABB() : lb + parts[p].object->getAABB();
-        im.arm_box[k] = first_part ? parts[p].object->getAABB() : im.arm_box[k] + parts[p].object->getAABB();
+        im.arm_box[k] =
+            first_part ? parts[p].object->getAABB() : im.arm_box[k] + parts[p].object->getAABB();
         first_part = false;
       }
     }
@@ -162,7 +166,8 @@ void ArmCollision::check(const int* arms, int n, const double* q, uint8_t* colli
       const auto& pm = im.arms[arms[m]];
       bool hit = false;
       for (int a = 0; a < L && !hit; ++a) {
-        if (!has_parts(a) || !im.link_box[static_cast<size_t>(k) * L + a].overlap(im.arm_box[m])) continue;
+        if (!has_parts(a) || !im.link_box[static_cast<size_t>(k) * L + a].overlap(im.arm_box[m]))
+          continue;
         for (int b = 0; b < L && !hit; ++b) {
           if (!has_parts(b) || !im.link_box[static_cast<size_t>(k) * L + a].overlap(
                                    im.link_box[static_cast<size_t>(m) * L + b]))
@@ -178,7 +183,8 @@ void ArmCollision::check(const int* arms, int n, const double* q, uint8_t* colli
     for (const auto& box : im.boxes) {
       if (!im.arm_box[k].overlap(box->getAABB())) continue;
       for (int a = 0; a < L && !collide[k]; ++a) {
-        if (!has_parts(a) || !im.link_box[static_cast<size_t>(k) * L + a].overlap(box->getAABB())) continue;
+        if (!has_parts(a) || !im.link_box[static_cast<size_t>(k) * L + a].overlap(box->getAABB()))
+          continue;
         for (int pa = im.link_first[a]; pa < im.link_first[a + 1] && !collide[k]; ++pa)
           collide[k] = touch(*pk[pa].object, *box);
       }

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "envs/lqr.h"
 #include "envs/drone_substep.h"
+#include "envs/lqr.h"
 #include "envs/planar.h"
 #include "envs/swarm_scene.h"
 
@@ -190,14 +190,15 @@ void DroneEnv::integrate(float* s, const float* a, float* jac) {
       std::copy_n(jac, 36, old);
       auto row = [&](float* m, int v) { return m + 4 * v; };
       // d acc / d (roll, pitch, f)
-      const float da[3][3] = {{0.0f, -cp * f, -sp}, {cp * cr * f, -sp * sr * f, cp * sr},
+      const float da[3][3] = {{0.0f, -cp * f, -sp},
+                              {cp * cr * f, -sp * sr * f, cp * sr},
                               {cp * sr * f, sp * cr * f, -cp * cr}};
       for (int d = 0; d < 3; ++d) {
         for (int c = 0; c < 4; ++c) {
           row(jac, kX + d)[c] = row(old, kX + d)[c] + kDt * row(old, kVx + d)[c];
-          row(jac, kVx + d)[c] = row(old, kVx + d)[c] +
-                                 kDt * (da[d][0] * row(old, kRoll)[c] + da[d][1] * row(old, kPitch)[c] +
-                                        (c == 0 ? da[d][2] * du[0] : 0.0f));
+          row(jac, kVx + d)[c] = row(old, kVx + d)[c] + kDt * (da[d][0] * row(old, kRoll)[c] +
+                                                               da[d][1] * row(old, kPitch)[c] +
+                                                               (c == 0 ? da[d][2] * du[0] : 0.0f));
           row(jac, kRoll + d)[c] = row(old, kRoll + d)[c] + (c == d + 1 ? kDt * du[c] : 0.0f);
         }
       }
@@ -278,7 +279,7 @@ bool DroneEnv::penetration(const Episode& ep, float* depth, EnvScratch& s) const
 }
 
 bool DroneEnv::contacts(const Episode& ep, uint8_t* with_agent, uint8_t* with_obstacle,
-                      EnvScratch& s) const {
+                        EnvScratch& s) const {
   contacts_planar(spec_, ep, ep.var(kX), ep.var(kY), ep.var(kZ), with_agent, with_obstacle, s);
   return true;
 }

@@ -8,8 +8,8 @@ namespace camx {
 
 struct DroneLanes {
   static constexpr int kLanes = 16;
-  float p[3][kLanes], v[3][kLanes], ang[3][kLanes];  // position, velocity, roll / pitch / yaw
-  float f[kLanes], rate[3][kLanes];                 // thrust and angle rates (4 x clipped a)
+  float p[3][kLanes], v[3][kLanes], ang[3][kLanes];      // position, velocity, roll / pitch / yaw
+  float f[kLanes], rate[3][kLanes];                      // thrust and angle rates (4 x clipped a)
   float sr[kLanes], cr[kLanes], sp[kLanes], cp[kLanes];  // sin / cos of roll and pitch
 };
 // (every lane is computed: a caller with fewer agents fills the rest with copies)

@@ -77,8 +77,8 @@ void dubins_own(const float* s, float* f, float* d) {
 
 }  // namespace
 
-bool DubinsEnv::edge_features(EdgeType type, const float* r, const float* s, float* out,
-                              float* dr, float* ds) const {
+bool DubinsEnv::edge_features(EdgeType type, const float* r, const float* s, float* out, float* dr,
+                              float* ds) const {
   planar_edge(11, 4, 3, dubins_own, type, r, s, out, dr, ds);
   return true;
 }
@@ -226,7 +226,7 @@ bool DubinsEnv::penetration(const Episode& ep, float* depth, EnvScratch& s) cons
 }
 
 bool DubinsEnv::contacts(const Episode& ep, uint8_t* with_agent, uint8_t* with_obstacle,
-                      EnvScratch& s) const {
+                         EnvScratch& s) const {
   contacts_planar(spec_, ep, ep.var(kX), ep.var(kY), nullptr, with_agent, with_obstacle, s);
   return true;
 }

@@ -15,9 +15,12 @@ inline void sincos_fast(float x, float& s, float& c) {
   r = r - q * 4.837512969970703125e-4f;
   r = r - q * 7.54978995489188216e-8f;
   const float r2 = r * r;
-  const float sr = r + r * r2 * (-1.6666654611e-1f + r2 * (8.3321608736e-3f + r2 * -1.9515295891e-4f));
-  const float cr = 1.0f - 0.5f * r2 +
-                   r2 * r2 * (4.166664568298827e-2f + r2 * (-1.388731625493765e-3f + r2 * 2.443315711809948e-5f));
+  const float sr =
+      r + r * r2 * (-1.6666654611e-1f + r2 * (8.3321608736e-3f + r2 * -1.9515295891e-4f));
+  const float cr =
+      1.0f - 0.5f * r2 +
+      r2 * r2 *
+          (4.166664568298827e-2f + r2 * (-1.388731625493765e-3f + r2 * 2.443315711809948e-5f));
   const bool odd = quad == 1.0f || quad == 3.0f;
   const float s0 = odd ? cr : sr;
   const float c0 = odd ? sr : cr;

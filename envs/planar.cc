@@ -96,9 +96,8 @@ void contacts_planar(const EnvSpec& spec, const Episode& ep, const float* x, con
   s.agent_grid.build(x, y, ep.n_agents, spec.radius);
   for (int i = 0; i < ep.n_agents; ++i) {
     with_agent[i] = with_obstacle[i] = 0;
-    for_each_hazard(spec, ep, x, y, z, i, s, [&](float, bool agent) {
-      (agent ? with_agent : with_obstacle)[i] = 1;
-    });
+    for_each_hazard(spec, ep, x, y, z, i, s,
+                    [&](float, bool agent) { (agent ? with_agent : with_obstacle)[i] = 1; });
   }
 }
 

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "core/base/env.h"
-#include "core/policy/method.h"
 #include "core/base/result.h"
 #include "core/base/single_world.h"
+#include "core/policy/method.h"
 #include "envs/arm_collision.h"
 #include "envs/robot.h"
 

@@ -14,9 +14,9 @@
 namespace camx {
 
 struct MeshData {
-  std::vector<float> vertices;     // (n x 3), the URDF's scale applied
-  std::vector<float> normals;      // (n x 3) per vertex
-  std::vector<uint32_t> triangles; // (t x 3)
+  std::vector<float> vertices;      // (n x 3), the URDF's scale applied
+  std::vector<float> normals;       // (n x 3) per vertex
+  std::vector<uint32_t> triangles;  // (t x 3)
   int vertex_count() const { return static_cast<int>(vertices.size() / 3); }
   int triangle_count() const { return static_cast<int>(triangles.size() / 3); }
 };
@@ -29,7 +29,7 @@ struct RobotShape {
   std::shared_ptr<const MeshData> mesh;            // kMesh
   std::string file;                                // kMesh: the resolved path
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // in the link frame
-  float rgba[4] = {0.7f, 0.7f, 0.7f, 1.0f};        // visual colour (the URDF material's)
+  float rgba[4] = {0.7f, 0.7f, 0.7f, 1.0f};                  // visual colour (the URDF material's)
 };
 
 struct RobotLink {
@@ -45,8 +45,8 @@ struct RobotJoint {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // parent link => joint frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double lower = -1e9, upper = 1e9;
-  int child = -1;     // link
-  int q_index = -1;   // which controlled angle drives it, -1 when fixed (or held at 0)
+  int child = -1;    // link
+  int q_index = -1;  // which controlled angle drives it, -1 when fixed (or held at 0)
 };
 
 struct Robot {

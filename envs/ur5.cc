@@ -411,8 +411,7 @@ void Ur5Env::check(const Episode& ep, uint8_t* danger, uint8_t* at_goal, EnvScra
   auto& w = *static_cast<Worker*>(s.env_state.get());
   w.q.resize(static_cast<size_t>(n) * ur5::kDof);
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < ur5::kDof; ++k)
-      w.q[static_cast<size_t>(i) * ur5::kDof + k] = ep.var(k)[i];
+    for (int k = 0; k < ur5::kDof; ++k) w.q[static_cast<size_t>(i) * ur5::kDof + k] = ep.var(k)[i];
     at_goal[i] = arm_at_goal(ep, i, spec_.goal_dist);
   }
   w.coll.check(ep.slot.data(), n, w.q.data(), danger);

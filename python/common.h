@@ -21,14 +21,14 @@
 #include "cli/run/output.h"
 #include "cli/run/sweep_file.h"
 #include "cli/run/sweep_run.h"
-#include "core/nn/cam_net.h"
 #include "core/engine/engine.h"
+#include "core/engine/vector_env.h"
 #include "core/io/input_file.h"
-#include "core/nn/mlp_cam.h"
-#include "core/policy/method.h"
 #include "core/io/safetensors.h"
 #include "core/io/scenario.h"
-#include "core/engine/vector_env.h"
+#include "core/nn/cam_net.h"
+#include "core/nn/mlp_cam.h"
+#include "core/policy/method.h"
 #include "envs/registry.h"
 
 namespace py = pybind11;
@@ -114,7 +114,8 @@ inline std::string shape_text(const py::array& a) {
 }
 
 // the array has exactly these dimensions (-1: any), else ValueError naming it
-inline void expect_shape(const py::array& a, const std::string& name, std::vector<py::ssize_t> want) {
+inline void expect_shape(const py::array& a, const std::string& name,
+                         std::vector<py::ssize_t> want) {
   bool ok = a.ndim() == static_cast<py::ssize_t>(want.size());
   for (size_t d = 0; ok && d < want.size(); ++d) ok = want[d] < 0 || a.shape(d) == want[d];
   if (ok) return;
@@ -201,7 +202,7 @@ inline EvalOptions eval_options(const py::kwargs& kwargs, const std::string& cal
 // progress(done, total) about every 0.1 s; KeyboardInterrupt (or an exception from progress)
 // sets the run's stop flag and is raised once the run has stopped
 inline RunStatus run_long(const std::function<RunStatus(const run::RunHooks&)>& body,
-                   const py::object& progress, std::vector<std::string>& warnings) {
+                          const py::object& progress, std::vector<std::string>& warnings) {
   struct Shared {
     std::mutex m;
     const EngineProgress* watched = nullptr;
@@ -276,7 +277,6 @@ inline RunStatus run_long(const std::function<RunStatus(const run::RunHooks&)>& 
 inline void emit_warnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1);
 }
-
 
 // the module's parts, each binding its names into m
 void bind_models(py::module_& m);

@@ -1,6 +1,7 @@
 // The `camx` Python module: models (load_model, save_model, Model and its phi).
-#include "python/common.h"
 #include "python/models.h"
+
+#include "python/common.h"
 
 namespace camx::python {
 
@@ -195,7 +196,6 @@ py::array_t<float> model_phi(const Model& m, const py::object& x, const py::obje
   }
   return out;
 }
-
 
 }  // namespace
 

@@ -145,7 +145,6 @@ py::dict sweep(const py::object& file, const std::optional<py::object>& out,
   return read_table((std::filesystem::path(dir) / "episodes.csv").string());
 }
 
-
 }  // namespace
 
 void bind_runs(py::module_& m) {

@@ -483,7 +483,6 @@ std::unique_ptr<PyWorld> world_from_arrays(const std::string& env, const py::obj
   return w;
 }
 
-
 }  // namespace
 
 namespace {

@@ -86,7 +86,8 @@ std::vector<MapPanelBox> single_maps_scene(const SingleMaps& m, const SingleWorl
            VAlign::kMiddle, true);
     s.text(b.x + P / 2, b.y - fs * 0.5f, names[p], fs * 0.95f, kBlack, HAlign::kCenter,
            VAlign::kBottom);
-    const float* mark = p < 2 && lab.threshold >= lo && lab.threshold <= hi ? &lab.threshold : nullptr;
+    const float* mark =
+        p < 2 && lab.threshold >= lo && lab.threshold <= hi ? &lab.threshold : nullptr;
     colour_bar(s, b.x + P + fs * 0.8f, b.y + fs * 0.8f, b.y + P, fs * 1.0f, lo, hi, fs,
                bar_names[p], mark);
   }

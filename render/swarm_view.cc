@@ -208,9 +208,7 @@ void arm_frame(const TraceFile& f, int k, const FrameOptions& o, Scene& s) {
   const int ee = effector_link(*robot);
   std::vector<Eigen::Isometry3d> poses(robot->links.size());
   const int slots = static_cast<int>(fixtures->bases.size());
-  auto slot = [&](int i) {
-    return i < static_cast<int>(t.slot.size()) ? t.slot[i] : i % slots;
-  };
+  auto slot = [&](int i) { return i < static_cast<int>(t.slot.size()) ? t.slot[i] : i % slots; };
   // hues between red and each other, so that the red of a collision stands out
   auto arm_hue = [&](int i) { return hue_color((slot(i) + 0.5f) / slots); };
   auto pose_at = [&](int i, int state, const float* goal) {

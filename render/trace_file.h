@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "core/engine/engine.h"
 #include "core/base/result.h"
+#include "core/engine/engine.h"
 
 namespace camx::render {
 

@@ -38,9 +38,9 @@ TempDirs& temp_dirs() {
 
 std::string temp_dir(const std::string& tag) {
   static int counter = 0;
-  const auto p = std::filesystem::temp_directory_path() /
-                 ("camx-test-" + tag + "-" + std::to_string(getpid()) + "-" +
-                  std::to_string(counter++));
+  const auto p =
+      std::filesystem::temp_directory_path() /
+      ("camx-test-" + tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   temp_dirs().made.push_back(p);

@@ -26,7 +26,8 @@ int spawn(const std::vector<std::string>& argv);
 }  // namespace camx::test
 
 // skips the current test when the shared reference data is missing
-#define CAMX_REQUIRE_REFERENCE(var, rel)                                                  \
-  const std::string var = ::camx::test::reference_file(rel);                              \
-  if (var.empty()) GTEST_SKIP() << "../shared/reference/" << rel                          \
-                                << " is not present; this test needs the reference data"
+#define CAMX_REQUIRE_REFERENCE(var, rel)                     \
+  const std::string var = ::camx::test::reference_file(rel); \
+  if (var.empty())                                           \
+  GTEST_SKIP() << "../shared/reference/" << rel              \
+               << " is not present; this test needs the reference data"

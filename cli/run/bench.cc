@@ -10,14 +10,14 @@
 #include <thread>
 
 #include "cli/run/eval_plan.h"
-#include "core/nn/cam_model.h"
-#include "core/nn/cam_net.h"
 #include "core/engine/engine.h"
 #include "core/io/input_file.h"
-#include "core/policy/landscape.h"
+#include "core/nn/cam_model.h"
+#include "core/nn/cam_net.h"
+#include "core/nn/score_kernel.h"
 #include "core/policy/cam.h"
 #include "core/policy/greedy.h"
-#include "core/nn/score_kernel.h"
+#include "core/policy/landscape.h"
 #include "envs/registry.h"
 #include "envs/robot.h"
 #include "envs/swarm_scene.h"
@@ -680,9 +680,9 @@ void bench_section_dense(Bench& b) {
                              {"ms_per_agent_step", d.ms_per_agent_step},
                              {"nodecomp_ms_per_agent_step", d.nodecomp_ms_per_agent_step},
                              {"vs_mixed_512", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0}};
-    say("   " + std::string(c.setting) + ", " + n + " agents at density " +
-        num("%.0f", c.density) + " (" + num("%.0f", d.obstacles) + " obstacles), " +
-        std::to_string(c.steps) + " steps: " + num("%.4f", d.ms_per_agent_step) + " (x" +
+    say("   " + std::string(c.setting) + ", " + n + " agents at density " + num("%.0f", c.density) +
+        " (" + num("%.0f", d.obstacles) + " obstacles), " + std::to_string(c.steps) +
+        " steps: " + num("%.4f", d.ms_per_agent_step) + " (x" +
         num("%.2f", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0) +
         " the mixed 512-agent figure; the whole graph as one subgraph " +
         num("%.4f", d.nodecomp_ms_per_agent_step) + ")\n");

@@ -53,7 +53,8 @@ Status load_method_model(const EvalOptions& o, const Method& method, const EnvSp
     s.model = o.model.value_or(default_model(spec0.name, s.method));
     if (!o.model && !path_exists(s.model))
       return Error{"the default model " + s.model + " is not there (it comes from `camx train " +
-                   "scenarios/train/train_" + spec0.name + "_" + s.method + ".yaml`); pass --model PATH"};
+                   "scenarios/train/train_" + spec0.name + "_" + s.method +
+                   ".yaml`); pass --model PATH"};
     auto loaded = load_baseline_model(s.model);
     if (!loaded) return loaded.error();
     if (auto st = baseline_fits(*loaded, method, spec0); !st)

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "core/policy/baseline_model.h"
-#include "core/nn/cam_model.h"
-#include "core/engine/engine.h"
 #include "core/base/env.h"
-#include "core/nn/mlp_cam.h"
+#include "core/engine/engine.h"
 #include "core/io/scenario.h"
+#include "core/nn/cam_model.h"
+#include "core/nn/mlp_cam.h"
+#include "core/policy/baseline_model.h"
 #include "core/train/single_cam.h"
 #include "render/swarm_view.h"
 

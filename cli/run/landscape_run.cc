@@ -60,6 +60,84 @@ std::string axis_label(const LandscapeAxis& ax) {
 
 }  // namespace
 
+namespace {
+
+// the request's axes and ranges, the agent and case => the landscape's spec, else what is wrong
+Result<LandscapeSpec> landscape_spec(const LandscapeRequest& a, const SwarmEval& sw) {
+  const EnvSpec& spec = sw.env->spec();
+  LandscapeSpec ls;
+  auto xa = axis_named(spec, a.x.value_or(spec.action_names.empty() ? "a0" : spec.action_names[0]));
+  if (!xa) return Error{"--x-axis: " + xa.error().message};
+  std::string ydefault =
+      spec.action_dim >= 2
+          ? (spec.action_names.size() > 1 ? spec.action_names[1] : action_index_name(1))
+      : spec.state_dim > spec.pos_dim ? spec.state_names.at(spec.pos_dim)
+                                      : "";
+  auto ya = axis_named(spec, a.y.value_or(ydefault));
+  if (!ya) return Error{"--y-axis: " + ya.error().message};
+  ls.x = *xa;
+  ls.y = *ya;
+  if (a.x_range) std::tie(ls.x.lo, ls.x.hi) = *a.x_range;
+  if (a.y_range) std::tie(ls.y.lo, ls.y.hi) = *a.y_range;
+  ls.nx = ls.ny = a.grid;
+  ls.agent = a.agent;
+  ls.action.assign(spec.action_dim, 0.0f);
+  ls.decompose = a.decompose && sw.config.policy.method->decomposes();
+  ls.limits = sw.config.policy.limits;
+  ls.case_seed = sw.config.seed + static_cast<uint64_t>(a.case_index);
+  if (a.agent >= sw.config.scene.agents)
+    return Error{"--agent " + std::to_string(a.agent) + " is not in the scene (" +
+                 std::to_string(sw.config.scene.agents) + " agents)"};
+  return ls;
+}
+
+// the figure of a landscape at the request's size => img, else why not
+Status draw_landscape(const LandscapeRequest& a, const SwarmEval& sw, const LandscapeSpec& ls,
+                      const Landscape& landscape, int state, render::Image& img) {
+  const EnvSpec& spec = sw.env->spec();
+  const Landscape* land = &landscape;
+  auto ren = render::Renderer::create(a.width, a.height, 4);
+  if (!ren) return ren.error();
+  render::LandscapeLabels lab;
+  lab.level = a.level;
+  char title[256], sub[256];
+  std::snprintf(title, sizeof title, "%s CAM landscape: agent %d at step %d", spec.name.c_str(),
+                a.agent, state);
+  std::snprintf(
+      sub, sizeof sub,
+      "%s, %d agents, case %d (seed %llu); %d edges, min over %d subgraph%s; %d x %d grid; "
+      "admissible: \xcf\x86 > %g",
+      sw.setting.c_str(), sw.config.scene.agents, a.case_index,
+      static_cast<unsigned long long>(ls.case_seed), land->edges, land->subgraphs,
+      land->subgraphs == 1 ? "" : "s", land->nx, land->ny, static_cast<double>(sw.cam.threshold));
+  lab.title = title;
+  lab.subtitle = sub;
+  lab.xlabel = axis_label(ls.x);
+  lab.ylabel = axis_label(ls.y);
+  render::Scene s(a.width, a.height);
+  render::landscape_scene(*land, lab, **ren, s);
+  (*ren)->render(s, img);
+  return Ok{};
+}
+
+// the grid as CSV rows (x, y, phi)
+Status write_landscape_csv(const std::string& path, const LandscapeSpec& ls,
+                           const Landscape& landscape) {
+  const Landscape* land = &landscape;
+  std::string text = ls.x.name + "," + ls.y.name + ",phi\n", err;
+  char row[96];
+  for (int j = 0; j < land->ny; ++j)
+    for (int i = 0; i < land->nx; ++i) {
+      std::snprintf(row, sizeof row, "%.6f,%.6f,%.6f\n", land->xs[i], land->ys[j],
+                    land->phi[static_cast<size_t>(j) * land->nx + i]);
+      text += row;
+    }
+  if (!write_atomic(path, text, err)) return Error{err};
+  return Ok{};
+}
+
+}  // namespace
+
 RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::string& report) {
   if (a.grid < 2 || a.grid > 2001)
     return bad_input("--grid must be in [2, 2001], got " + std::to_string(a.grid));
@@ -79,31 +157,9 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
   SwarmEval& sw = *plan.swarm;
   if (!sw.cam_model())
     return bad_input(a.scenario + ": the method '" + sw.method + "' has no CAM to draw");
-  const EnvSpec& spec = sw.env->spec();
-
-  LandscapeSpec ls;
-  auto xa = axis_named(spec, a.x.value_or(spec.action_names.empty() ? "a0" : spec.action_names[0]));
-  if (!xa) return bad_input("--x-axis: " + xa.error().message);
-  std::string ydefault =
-      spec.action_dim >= 2
-          ? (spec.action_names.size() > 1 ? spec.action_names[1] : action_index_name(1))
-      : spec.state_dim > spec.pos_dim ? spec.state_names.at(spec.pos_dim)
-                                      : "";
-  auto ya = axis_named(spec, a.y.value_or(ydefault));
-  if (!ya) return bad_input("--y-axis: " + ya.error().message);
-  ls.x = *xa;
-  ls.y = *ya;
-  if (a.x_range) std::tie(ls.x.lo, ls.x.hi) = *a.x_range;
-  if (a.y_range) std::tie(ls.y.lo, ls.y.hi) = *a.y_range;
-  ls.nx = ls.ny = a.grid;
-  ls.agent = a.agent;
-  ls.action.assign(spec.action_dim, 0.0f);
-  ls.decompose = a.decompose && sw.config.policy.method->decomposes();
-  ls.limits = sw.config.policy.limits;
-  ls.case_seed = sw.config.seed + static_cast<uint64_t>(a.case_index);
-  if (a.agent >= sw.config.scene.agents)
-    return bad_input("--agent " + std::to_string(a.agent) + " is not in the scene (" +
-                     std::to_string(sw.config.scene.agents) + " agents)");
+  auto spec_or = landscape_spec(a, sw);
+  if (!spec_or) return bad_input(spec_or.error().message);
+  LandscapeSpec& ls = *spec_or;
 
   // the state at the step: the episode run to it (or its last state, if it ends before)
   sw.config.max_steps = std::max(1, a.step);
@@ -125,41 +181,13 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
   if (!land) return bad_input(land.error().message);
   const auto t1 = std::chrono::steady_clock::now();
 
-  auto ren = render::Renderer::create(a.width, a.height, 4);
-  if (!ren) return bad_input(ren.error().message);
-  render::LandscapeLabels lab;
-  lab.level = a.level;
-  char title[256], sub[256];
-  std::snprintf(title, sizeof title, "%s CAM landscape: agent %d at step %d", spec.name.c_str(),
-                a.agent, state);
-  std::snprintf(
-      sub, sizeof sub,
-      "%s, %d agents, case %d (seed %llu); %d edges, min over %d subgraph%s; %d x %d grid; "
-      "admissible: \xcf\x86 > %g",
-      sw.setting.c_str(), sw.config.scene.agents, a.case_index,
-      static_cast<unsigned long long>(ls.case_seed), land->edges, land->subgraphs,
-      land->subgraphs == 1 ? "" : "s", land->nx, land->ny, static_cast<double>(sw.cam.threshold));
-  lab.title = title;
-  lab.subtitle = sub;
-  lab.xlabel = axis_label(ls.x);
-  lab.ylabel = axis_label(ls.y);
-  render::Scene s(a.width, a.height);
-  render::landscape_scene(*land, lab, **ren, s);
   render::Image img;
-  (*ren)->render(s, img);
+  if (Status st = draw_landscape(a, sw, ls, *land, state, img); !st)
+    return bad_input(st.error().message);
   const auto t2 = std::chrono::steady_clock::now();
   if (Status st = render::write_png(img, a.out); !st) return failed(st.error().message);
-  if (a.csv) {
-    std::string text = ls.x.name + "," + ls.y.name + ",phi\n", err;
-    char row[96];
-    for (int j = 0; j < land->ny; ++j)
-      for (int i = 0; i < land->nx; ++i) {
-        std::snprintf(row, sizeof row, "%.6f,%.6f,%.6f\n", land->xs[i], land->ys[j],
-                      land->phi[static_cast<size_t>(j) * land->nx + i]);
-        text += row;
-      }
-    if (!write_atomic(*a.csv, text, err)) return failed(err);
-  }
+  if (a.csv)
+    if (Status st = write_landscape_csv(*a.csv, ls, *land); !st) return failed(st.error().message);
   const double ms_phi = std::chrono::duration<double, std::milli>(t1 - t0).count();
   const double ms_draw = std::chrono::duration<double, std::milli>(t2 - t1).count();
   char text[512];

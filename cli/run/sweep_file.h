@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/policy/baseline_model.h"
-#include "core/nn/cam_model.h"
-#include "core/engine/engine.h"
 #include "core/base/env.h"
-#include "core/engine/metrics.h"
-#include "core/policy/method.h"
 #include "core/base/result.h"
+#include "core/engine/engine.h"
+#include "core/engine/metrics.h"
+#include "core/nn/cam_model.h"
+#include "core/policy/baseline_model.h"
+#include "core/policy/method.h"
 
 namespace camx::run {
 
@@ -28,7 +28,7 @@ struct SweepModel {
   // a CAM's admissibility threshold for this entry (`name: {path: P, threshold: T}`): over the
   // sweep's `threshold` and the file's own
   std::optional<double> threshold;
-  std::shared_ptr<const CamModel> model;  // loaded and checked by read_sweep (check_models)
+  std::shared_ptr<const CamModel> model;          // loaded and checked by read_sweep (check_models)
   std::shared_ptr<const BaselineModel> baseline;  // the same, for a baseline's name
   // the methods it serves: the CAM methods, or the baseline of its name
   bool serves(const Method& m) const;

@@ -12,15 +12,15 @@
 #include <type_traits>
 
 #include "cli/run/output.h"
-#include "core/train/trainer.h"
+#include "core/engine/task.h"
 #include "core/io/input_file.h"
 #include "core/io/memory.h"
+#include "core/io/output_file.h"
+#include "core/io/scenario.h"
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/macbf.h"
-#include "core/io/output_file.h"
-#include "core/io/scenario.h"
-#include "core/engine/task.h"
+#include "core/train/trainer.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 
@@ -187,9 +187,9 @@ Status plan_common(const std::string& f, const TrainOptions& o, TrainPlan& plan)
     cfg.select = *sel;
   }
   // keys of one learned baseline only
-  const std::pair<const char*, bool> own[] = {
-      {"alternate", o.alternate.has_value()}, {"noise", o.noise.has_value()},
-      {"warmup", o.warmup.has_value()}};
+  const std::pair<const char*, bool> own[] = {{"alternate", o.alternate.has_value()},
+                                              {"noise", o.noise.has_value()},
+                                              {"warmup", o.warmup.has_value()}};
   for (const auto& [key, given] : own)
     if (given)
       if (const std::string owner = own_key_method(key); owner != cfg.method->name())
@@ -210,8 +210,7 @@ Status plan_common(const std::string& f, const TrainOptions& o, TrainPlan& plan)
 // a single-agent world's run: the keys of the swarm envs refused
 Status check_single_keys(const std::string& f, const TrainOptions& o, const TrainConfig& cfg) {
   if (cfg.method != &cam_method())
-    return Error{f + ": key 'method': the single-agent world " + cfg.env +
-                 " trains MLP CAMs only"};
+    return Error{f + ": key 'method': the single-agent world " + cfg.env + " trains MLP CAMs only"};
   if (o.setting || o.agents || o.mix_setting || o.validation_setting || o.validation_agents ||
       cfg.validation_free_scenes > 0)
     return Error{f + ": key '" +
@@ -247,8 +246,8 @@ Status plan_swarm_scenes(const std::string& f, const TrainOptions& o, TrainPlan&
   plan.env = std::shared_ptr<const Env>(std::shared_ptr<const Env>(), plan.world->swarm);
   if (o.urdf || o.package_path) {
     if (!o.urdf) return Error{f + ": key 'package_path' needs key 'urdf'"};
-    auto owned = env_with_robot(*plan.world->swarm, *o.urdf, o.package_path.value_or(""),
-                                &plan.warnings);
+    auto owned =
+        env_with_robot(*plan.world->swarm, *o.urdf, o.package_path.value_or(""), &plan.warnings);
     if (!owned) return Error{f + ": key 'urdf': " + owned.error().message};
     plan.env = *owned;
     cfg.robot_description = *o.urdf;
@@ -409,8 +408,7 @@ Result<double> resume_run(Trainer& trainer, const TrainPlan& plan, const RunFile
     kept += line + "\n";
   }
   std::string err;
-  if (!write_atomic(files.log, kept, err))
-    return Error{"--resume: cannot rewrite the log: " + err};
+  if (!write_atomic(files.log, kept, err)) return Error{"--resume: cannot rewrite the log: " + err};
   hooks.say("resuming " + files.state.string() + " at episode " +
             std::to_string(trainer.episode()));
   return wall_before;
@@ -530,8 +528,7 @@ RunStatus run_rounds(Trainer& trainer, const TrainPlan& plan, const RunHooks& ho
 }  // namespace
 
 RunStatus run_train(const TrainPlan& plan, const RunHooks& hooks, std::string& report) {
-  std::unique_ptr<Trainer> trainer =
-      make_trainer(plan.env.get(), plan.world->single, plan.config);
+  std::unique_ptr<Trainer> trainer = make_trainer(plan.env.get(), plan.world->single, plan.config);
   if (!trainer) return failed("no trainer for method " + std::string(plan.config.method->name()));
   return run_rounds(*trainer, plan, hooks, report);
 }

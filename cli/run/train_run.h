@@ -22,7 +22,7 @@ struct TrainRequest {
 
 struct TrainPlan {
   TrainRequest request;
-  const World* world = nullptr;  // a swarm env or a single-agent world
+  const World* world = nullptr;    // a swarm env or a single-agent world
   std::shared_ptr<const Env> env;  // the swarm env trained, with the config's robot description
   TrainConfig config;
   std::vector<std::string> warnings;  // about the inputs (a robot description's)

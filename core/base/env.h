@@ -35,8 +35,8 @@ struct EnvSpec {
   // (state_dim, or empty: 0.5 each) how far a landscape's state axis reaches either side of the
   // state: the full turn (pi) for an angle, 0.5 for a position, a speed or a joint
   std::vector<float> state_reach;
-  bool one_agent_per_subgraph = false;    // decomposition keeps one agent edge per subgraph
-                                          // (UR5: one other arm)
+  bool one_agent_per_subgraph = false;  // decomposition keeps one agent edge per subgraph
+                                        // (UR5: one other arm)
   // what the rest of camx asks of an env instead of comparing its name
   EnvView view = EnvView::kPlanar;
   bool positions_as_state = true;         // state rows 0 .. pos_dim-1 are a position on the map, so

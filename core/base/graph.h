@@ -13,12 +13,12 @@ struct SwarmGraph {
   int n_agents = 0;
   int edge_dim = 0;  // E
   int n_edges = 0;
-  std::vector<int> offset;      // (n_agents + 1): agent i owns edges [offset[i], offset[i+1])
-  std::vector<int> source;      // (n_edges) sender: agent index or obstacle index, by type
-  std::vector<uint8_t> type;    // (n_edges) EdgeType
-  std::vector<float> feature;   // (n_edges x E)
-  bool features = true;         // false: the edges without their features (Env::build_topology);
-                                // feature is not filled
+  std::vector<int> offset;     // (n_agents + 1): agent i owns edges [offset[i], offset[i+1])
+  std::vector<int> source;     // (n_edges) sender: agent index or obstacle index, by type
+  std::vector<uint8_t> type;   // (n_edges) EdgeType
+  std::vector<float> feature;  // (n_edges x E)
+  bool features = true;        // false: the edges without their features (Env::build_topology);
+                               // feature is not filled
 
   int edges_of(int agent) const { return offset[agent + 1] - offset[agent]; }
 };

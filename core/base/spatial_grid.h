@@ -39,8 +39,8 @@ class SpatialGrid {
 
   int n_ = 0, nx_ = 0, ny_ = 0;
   float x0_ = 0, y0_ = 0, inv_cell_ = 1;
-  std::vector<int> start_;  // (nx * ny + 1) first item of each cell
-  std::vector<int> items_;  // (n) point indices, ascending within a cell
+  std::vector<int> start_;    // (nx * ny + 1) first item of each cell
+  std::vector<int> items_;    // (n) point indices, ascending within a cell
   std::vector<int> cell_of_;  // (n) cell of each point
   std::vector<int> cursor_;   // (nx * ny) write position per cell while binning
 };

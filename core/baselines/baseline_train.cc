@@ -1,9 +1,9 @@
 #include "core/baselines/baseline_train.h"
 
 #include "core/engine/engine.h"
-#include "core/train/param_io.h"
-#include "core/policy/potential_field.h"
 #include "core/engine/task.h"
+#include "core/policy/potential_field.h"
+#include "core/train/param_io.h"
 
 namespace camx {
 

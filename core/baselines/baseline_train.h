@@ -59,7 +59,8 @@ class BaselineTrainer : public Trainer {
   // state file pieces: the configuration, counters, networks, optimisers, scheduler and best
   // validation; a buffer of stored states
   TensorFile common_state(const std::string& format) const;
-  void put_states(TensorFile& f, const std::string& prefix, const std::deque<StoredState>& buf) const;
+  void put_states(TensorFile& f, const std::string& prefix,
+                  const std::deque<StoredState>& buf) const;
   // what a restore reads before it changes anything
   struct Staged {
     int episode = 0;

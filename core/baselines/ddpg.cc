@@ -17,8 +17,7 @@ void goal_distances(const EnvSpec& spec, const Episode& ep, std::vector<float>& 
 }
 
 void ddpg_rewards(int n, const uint8_t* with_agent, const uint8_t* with_obstacle,
-                  const float* dist_before, const float* dist_after, bool all_done,
-                  float* reward) {
+                  const float* dist_before, const float* dist_after, bool all_done, float* reward) {
   for (int i = 0; i < n; ++i) {
     reward[i] = -0.1f + 10.0f * (dist_before[i] - dist_after[i]) - (with_agent[i] ? 10.0f : 0.0f) -
                 (with_obstacle[i] ? 10.0f : 0.0f) + (all_done ? 10.0f : 0.0f);

@@ -15,7 +15,6 @@ void goal_distances(const EnvSpec& spec, const Episode& ep, std::vector<float>& 
 // agent, -10 for one with an obstacle (Env::contacts after the step), +10 x (d_t - d_{t+1}) of
 // its distance to its goal, +10 when every agent is at its goal after the step, -0.1.
 void ddpg_rewards(int n, const uint8_t* with_agent, const uint8_t* with_obstacle,
-                  const float* dist_before, const float* dist_after, bool all_done,
-                  float* reward);
+                  const float* dist_before, const float* dist_after, bool all_done, float* reward);
 
 }  // namespace camx

@@ -1,19 +1,18 @@
 #include "core/baselines/ddpg_train.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 
 #include "core/baselines/ddpg.h"
-#include "core/policy/ddpg.h"
 #include "core/engine/engine.h"
 #include "core/engine/episode_run.h"
-#include "core/engine/task.h"
 #include "core/engine/metrics.h"
+#include "core/engine/task.h"
+#include "core/policy/ddpg.h"
 #include "core/train/replay.h"
 
 namespace camx {
-
 
 DdpgTrainer::DdpgTrainer(const Env& env, const TrainConfig& cfg)
     : BaselineTrainer(env, cfg, ddpg_method()),
@@ -53,8 +52,8 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
     const uint8_t* danger = run.danger();
     const bool all_at_goal = run.done();
     goal_distances(spec, ep, after);
-    ddpg_rewards(N, with_agent.data(), with_obstacle.data(), before.data(), after.data(), all_at_goal,
-                 reward.data());
+    ddpg_rewards(N, with_agent.data(), with_obstacle.data(), before.data(), after.data(),
+                 all_at_goal, reward.data());
     const bool collided = std::any_of(danger, danger + N, [](uint8_t d) { return d != 0; });
     // a collision or the end of the task ends the episode: no value after it; the step limit
     // does not (its last state is bootstrapped)
@@ -112,7 +111,8 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
   next.action.resize(static_cast<size_t>(G) * A);
   for (int i = 0; i < G; ++i) {
     for (int c = 0; c < A; ++c) {
-      const float n = static_cast<float>(std::clamp(DC::kTargetNoise * rng.normal(), -DC::kTargetClip, DC::kTargetClip));
+      const float n = static_cast<float>(
+          std::clamp(DC::kTargetNoise * rng.normal(), -DC::kTargetClip, DC::kTargetClip));
       next.action[static_cast<size_t>(i) * A + c] = std::clamp(ta(i, c) + n, -1.0f, 1.0f);
     }
   }
@@ -153,7 +153,8 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
   adam_actor_.step(model_.actor, ga);
   // Polyak averaging of the targets
   auto polyak = [](RlNetParams<float>& target, const RlNetParams<float>& p) {
-    const float keep = static_cast<float>(DC::kPolyak), take = static_cast<float>(1.0 - DC::kPolyak);
+    const float keep = static_cast<float>(DC::kPolyak),
+                take = static_cast<float>(1.0 - DC::kPolyak);
     zip_arrays(target, p, [&](float* t, const float* s, Eigen::Index n) {
       for (Eigen::Index i = 0; i < n; ++i) t[i] = keep * t[i] + take * s[i];
     });
@@ -185,7 +186,8 @@ DdpgLogRow DdpgTrainer::round() {
   }
   episode_ += M;
   for (int u = 0; u < cfg_.updates && !replay_.empty(); ++u) {
-    Stream rng(cfg_.seed, static_cast<uint64_t>(round_), static_cast<uint64_t>(u), 0, StreamPurpose::kTrain);
+    Stream rng(cfg_.seed, static_cast<uint64_t>(round_), static_cast<uint64_t>(u), 0,
+               StreamPurpose::kTrain);
     std::vector<const StoredState*> batch;
     for (size_t i : draw_indices(replay_.size(), cfg_.batch, rng)) batch.push_back(&replay_[i]);
     const DdpgTerms t = update(batch, rng.next());
@@ -221,7 +223,8 @@ Status DdpgTrainer::restore(const TensorFile& f, const std::string& path) {
   if (auto st = get_params(f, path, "target_actor", ta); !st) return st;
   if (auto st = get_params(f, path, "target_critic", tc); !st) return st;
   std::deque<StoredState> replay;
-  if (auto st = read_states(f, path, "replay", env_.spec().action_dim + 2, true, *staged, replay); !st)
+  if (auto st = read_states(f, path, "replay", env_.spec().action_dim + 2, true, *staged, replay);
+      !st)
     return st;
   commit(std::move(*staged));
   target_actor_ = std::move(ta);
@@ -246,8 +249,9 @@ RoundReport DdpgTrainer::next_round() {
   std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%d,%.3g,%.6f,%.6f,%.4f,%zu,", r.episode,
                 r.loss.critic, r.loss.actor, r.loss.total(), r.warmup ? 1 : 0, r.lr, r.unsafe_rate,
                 r.success_rate, r.reward, r.transitions);
-  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr,
-                  line + validation_cells(r.validation, true), std::nullopt};
+  RoundReport rep{r.episode,      r.unsafe_rate, r.success_rate,
+                  r.loss.total(), r.lr,          line + validation_cells(r.validation, true),
+                  std::nullopt};
   if (r.validation) rep.validation = summary_of(*r.validation);
   return rep;
 }

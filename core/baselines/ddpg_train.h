@@ -18,13 +18,13 @@ struct DdpgTerms {
 // one row of a DDPG run's train_log.csv (after a round of episodes and updates)
 struct DdpgLogRow {
   int episode = 0;
-  DdpgTerms loss;           // mean over the round's updates
+  DdpgTerms loss;  // mean over the round's updates
   double lr = 0;
-  double unsafe_rate = 0;   // the round's agents that collided
+  double unsafe_rate = 0;  // the round's agents that collided
   double success_rate = 0;
-  double reward = 0;        // mean over the round's episodes of the per-agent return
-  bool warmup = false;      // the round explored with the potential field
-  size_t transitions = 0;   // in the replay
+  double reward = 0;       // mean over the round's episodes of the per-agent return
+  bool warmup = false;     // the round explored with the potential field
+  size_t transitions = 0;  // in the replay
   std::optional<Validation> validation;
 };
 

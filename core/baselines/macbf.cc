@@ -16,7 +16,8 @@ bool next_edges(const Env& env, const Episode& ep, const SwarmGraph& g, const fl
   for (int i = 0; i < N; ++i) {
     for (int v = 0; v < S; ++v) state[v] = ep.var(v)[i];
     if (!env.step_agent(state.data(), actions + static_cast<size_t>(i) * A,
-                        next.data() + static_cast<size_t>(i) * S, jac.data() + static_cast<size_t>(i) * S * A))
+                        next.data() + static_cast<size_t>(i) * S,
+                        jac.data() + static_cast<size_t>(i) * S * A))
       return false;
   }
   const int n_edges = g.offset[N];
@@ -43,8 +44,8 @@ bool next_edges(const Env& env, const Episode& ep, const SwarmGraph& g, const fl
       } else {
         for (int d = 0; d < spec.pos_dim; ++d) fixed[d] = ep.goal_dim(d)[i];
       }
-      env.edge_features(type, ri, sender, out.feature.data() + static_cast<size_t>(e) * E, dr.data(),
-                        type == kAgentEdge ? ds.data() : nullptr);
+      env.edge_features(type, ri, sender, out.feature.data() + static_cast<size_t>(e) * E,
+                        dr.data(), type == kAgentEdge ? ds.data() : nullptr);
       // chain rule: (E x S) (S x A)
       float* fr = out.d_receiver.data() + static_cast<size_t>(e) * E * A;
       float* fs = out.d_sender.data() + static_cast<size_t>(e) * E * A;
@@ -73,7 +74,8 @@ void next_edges_backward(const SwarmGraph& g, const NextEdges& ne, const float* 
       const float* fr = ne.d_receiver.data() + static_cast<size_t>(e) * E * A;
       const float* fs = ne.d_sender.data() + static_cast<size_t>(e) * E * A;
       float* ai = d_actions + static_cast<size_t>(i) * A;
-      float* aj = g.type[e] == kAgentEdge ? d_actions + static_cast<size_t>(g.source[e]) * A : nullptr;
+      float* aj =
+          g.type[e] == kAgentEdge ? d_actions + static_cast<size_t>(g.source[e]) * A : nullptr;
       for (int k = 0; k < E; ++k) {
         for (int c = 0; c < A; ++c) {
           ai[c] += df[k] * fr[k * A + c];
@@ -134,20 +136,23 @@ MacbfTerms chunk_loss(const Env& env, const RlNetParams<float>& barrier,
   const RlTape<float> pa = rl_record(actor, c.now);
   std::vector<float> act(static_cast<size_t>(G) * A);
   for (int i = 0; i < G; ++i) {
-    for (int a = 0; a < A; ++a) act[static_cast<size_t>(i) * A + a] = std::clamp(pa.y(i, a), -1.0f, 1.0f);
+    for (int a = 0; a < A; ++a)
+      act[static_cast<size_t>(i) * A + a] = std::clamp(pa.y(i, a), -1.0f, 1.0f);
   }
   // x': every sample's edges after one step of the executed actions
   std::vector<NextEdges> ne(hi - lo);
   GraphBatch next = c.now;
   for (size_t k = lo; k < hi; ++k) {
     const size_t j = k - lo;
-    if (!next_edges(env, batch[k]->ep, batch[k]->graph, act.data() + static_cast<size_t>(c.graph0[j]) * A, ne[j]))
+    if (!next_edges(env, batch[k]->ep, batch[k]->graph,
+                    act.data() + static_cast<size_t>(c.graph0[j]) * A, ne[j]))
       return t;
     std::copy(ne[j].feature.begin(), ne[j].feature.end(),
               next.feature.begin() + static_cast<size_t>(c.edge0[j]) * c.now.edge_dim);
   }
   const RlTape<float> hn = rl_record(barrier, next);
-  MatT<float> dh = MatT<float>::Zero(G, 1), dhn = MatT<float>::Zero(G, 1), dpi = MatT<float>::Zero(G, A);
+  MatT<float> dh = MatT<float>::Zero(G, 1), dhn = MatT<float>::Zero(G, 1),
+              dpi = MatT<float>::Zero(G, A);
   for (size_t k = lo; k < hi; ++k) {
     const MacbfSample& s = *batch[k];
     for (int a = 0; a < s.ep.n_agents; ++a) {
@@ -186,7 +191,8 @@ MacbfTerms chunk_loss(const Env& env, const RlNetParams<float>& barrier,
     std::vector<float> dact(act.size(), 0.0f);
     for (size_t k = lo; k < hi; ++k) {
       const size_t j = k - lo;
-      next_edges_backward(batch[k]->graph, ne[j], dfeat.data() + static_cast<size_t>(c.edge0[j]) * c.now.edge_dim,
+      next_edges_backward(batch[k]->graph, ne[j],
+                          dfeat.data() + static_cast<size_t>(c.edge0[j]) * c.now.edge_dim,
                           dact.data() + static_cast<size_t>(c.graph0[j]) * A);
     }
     for (int i = 0; i < G; ++i) {

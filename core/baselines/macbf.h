@@ -15,7 +15,8 @@ namespace camx {
 struct NextEdges {
   int edge_dim = 0, action_dim = 0;
   std::vector<float> feature;  // (n_edges x E)
-  std::vector<float> d_receiver, d_sender;  // (n_edges x E x A) each; d_sender zero but for agent edges
+  std::vector<float> d_receiver,
+      d_sender;  // (n_edges x E x A) each; d_sender zero but for agent edges
 };
 
 // g: an env's graph of ep, goal edges included or not (a goal edge keeps its goal). False when

@@ -5,9 +5,9 @@
 
 #include "core/engine/engine.h"
 #include "core/engine/episode_run.h"
+#include "core/engine/metrics.h"
 #include "core/engine/task.h"
 #include "core/policy/macbf.h"
-#include "core/engine/metrics.h"
 #include "core/train/replay.h"
 
 namespace camx {
@@ -74,7 +74,8 @@ MacbfLogRow MacbfTrainer::round() {
   // iterations on batches of both buffers, one network learning
   row.barrier = (e / cfg_.alternate) % 2 == 0;
   for (int u = 0; u < cfg_.updates; ++u) {
-    Stream rng(cfg_.seed, static_cast<uint64_t>(e), static_cast<uint64_t>(u), 0, StreamPurpose::kTrain);
+    Stream rng(cfg_.seed, static_cast<uint64_t>(e), static_cast<uint64_t>(u), 0,
+               StreamPurpose::kTrain);
     std::vector<const StoredState*> picked;
     for (size_t i : draw_indices(free_.size(), cfg_.batch, rng)) picked.push_back(&free_[i]);
     for (size_t i : draw_indices(danger_.size(), cfg_.batch, rng)) picked.push_back(&danger_[i]);
@@ -85,9 +86,9 @@ MacbfLogRow MacbfTrainer::round() {
     std::vector<const MacbfSample*> batch;
     for (const MacbfSample& s : samples) batch.push_back(&s);
     RlNetParams<float> grad = row.barrier ? model_.critic.zeros_like() : model_.actor.zeros_like();
-    const MacbfTerms t = macbf_loss(env_, model_.critic, model_.actor, batch,
-                                    row.barrier ? &grad : nullptr, row.barrier ? nullptr : &grad,
-                                    cfg_.threads);
+    const MacbfTerms t =
+        macbf_loss(env_, model_.critic, model_.actor, batch, row.barrier ? &grad : nullptr,
+                   row.barrier ? nullptr : &grad, cfg_.threads);
     clip_grad_norm(grad, cfg_.clip);
     if (row.barrier)
       adam_critic_.step(model_.critic, grad);
@@ -143,8 +144,9 @@ RoundReport MacbfTrainer::next_round() {
                 r.episode, r.loss.safe, r.loss.danger, r.loss.deriv, r.loss.reference,
                 r.loss.total(), r.barrier ? "barrier" : "actor", r.lr, r.unsafe_rate,
                 r.success_rate, r.free, r.danger);
-  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr,
-                  line + validation_cells(r.validation, true), std::nullopt};
+  RoundReport rep{r.episode,      r.unsafe_rate, r.success_rate,
+                  r.loss.total(), r.lr,          line + validation_cells(r.validation, true),
+                  std::nullopt};
   if (r.validation) rep.validation = summary_of(*r.validation);
   return rep;
 }

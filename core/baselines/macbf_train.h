@@ -13,10 +13,10 @@ namespace camx {
 // one row of a MACBF run's train_log.csv (after an episode and its updates)
 struct MacbfLogRow {
   int episode = 0;
-  MacbfTerms loss;          // mean over the iterations
-  bool barrier = true;      // which network learned
+  MacbfTerms loss;      // mean over the iterations
+  bool barrier = true;  // which network learned
   double lr = 0;
-  double unsafe_rate = 0;   // the episode's agent-states in danger
+  double unsafe_rate = 0;  // the episode's agent-states in danger
   double success_rate = 0;
   size_t free = 0, danger = 0;  // buffer sizes
   std::optional<Validation> validation;

@@ -123,8 +123,8 @@ EpisodeResult run_one(const Env& env, const CamModel* model, const EvalConfig& c
     const int blocks = (N + kAgentBlock - 1) / kAgentBlock;
     for_each_index(blocks, [&](int b, int worker) {
       const int first = b * kAgentBlock, n = std::min(kAgentBlock, N - first);
-      act_agents(env, model, cfg.policy, e, graph, first, n, case_seed, run.steps(),
-                 arenas[worker], actions + static_cast<size_t>(first) * A);
+      act_agents(env, model, cfg.policy, e, graph, first, n, case_seed, run.steps(), arenas[worker],
+                 actions + static_cast<size_t>(first) * A);
     });
   };
   while (!run.done() && run.steps() < cfg.max_steps) {

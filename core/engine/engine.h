@@ -8,12 +8,12 @@
 #include <memory>
 #include <vector>
 
-#include "core/nn/cam_model.h"
 #include "core/base/env.h"
-#include "core/engine/metrics.h"
-#include "core/policy/method.h"
 #include "core/base/result.h"
+#include "core/engine/metrics.h"
 #include "core/engine/task.h"
+#include "core/nn/cam_model.h"
+#include "core/policy/method.h"
 
 namespace camx {
 

@@ -26,8 +26,7 @@ class EpisodeRun {
   template <class Act>
   void step(Act&& act) {
     build_graph();
-    act(static_cast<const SwarmGraph&>(graph_), static_cast<const Episode&>(*ep_),
-        actions_.data());
+    act(static_cast<const SwarmGraph&>(graph_), static_cast<const Episode&>(*ep_), actions_.data());
     advance(actions_.data());
   }
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "core/base/env.h"
-#include "core/engine/metrics.h"
 #include "core/base/result.h"
+#include "core/engine/metrics.h"
 
 namespace camx {
 

@@ -15,7 +15,7 @@ struct VectorEnv::Slot {
   std::shared_ptr<Episode> ep = std::make_shared<Episode>();
   std::unique_ptr<EpisodeRun> run;  // the episode's steps, flags, graph and task
   std::vector<float> reward;        // (N)
-  int64_t episodes = 0;  // episodes started in this slot
+  int64_t episodes = 0;             // episodes started in this slot
   uint64_t case_seed = 0;
   bool terminated = false, truncated = false, restarted = false;
   Status error = Ok{};
@@ -134,7 +134,7 @@ void VectorEnv::policy_actions(const CamModel* model, const PolicyConfig& policy
     const int n = std::min(kAgentBlock, N - first);
     const Slot& s = *slots_[b];
     act_agents(env_, model, policy, *s.ep, s.run->graph(), first, n, s.case_seed, s.run->steps(),
-                   policy_scratch_[worker], actions + (static_cast<size_t>(b) * N + first) * A);
+               policy_scratch_[worker], actions + (static_cast<size_t>(b) * N + first) * A);
   });
 }
 
@@ -146,8 +146,7 @@ void VectorEnv::phi(const CamModel& model, const Method& method, const Decompose
   parallel_workers(batch() * N, config_.threads, [&](int i, int worker) {
     const Slot& s = *slots_[i / N];
     agent_phi(env_, model, method.decomposes(), limits, s.run->graph(), i % N, s.case_seed,
-              s.run->steps(),
-              actions + static_cast<size_t>(i) * n * A, n, phi_scratch_[worker],
+              s.run->steps(), actions + static_cast<size_t>(i) * n * A, n, phi_scratch_[worker],
               out + static_cast<size_t>(i) * n);
   });
 }

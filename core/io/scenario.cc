@@ -146,7 +146,8 @@ Result<Options> read_options(const std::string& path, const char* what) {
 namespace {
 
 // paths in the file are relative to the file
-void resolve_paths(const std::string& path, std::initializer_list<std::optional<std::string>*> fields) {
+void resolve_paths(const std::string& path,
+                   std::initializer_list<std::optional<std::string>*> fields) {
   for (std::optional<std::string>* f : fields)
     if (*f && !(*f)->empty() && std::filesystem::path(**f).is_relative())
       *f = (std::filesystem::path(path).parent_path() / **f).lexically_normal().string();

@@ -80,8 +80,7 @@ struct TrainOptions {
     f("episodes", "training episodes", o.episodes...);
     f("setting", "the training scenes' setting (default train; camx eval --help lists each env's)",
       o.setting...);
-    f("agents", "agents of the training scenes (default: the setting's)",
-      o.agents...);
+    f("agents", "agents of the training scenes (default: the setting's)", o.agents...);
     f("mix_setting",
       "cam: a second setting (e.g. chase) of every mix_every-th training scene, with the same "
       "agents",

@@ -14,7 +14,8 @@ CamTape<T> record(const CamParams<T>& p, const GraphBatch& b) {
   f.xa.resize(G, H + A);
   for (int g = 0; g < G; ++g) {
     f.xa.row(g).head(H) = f.body.m.row(g);
-    for (int a = 0; a < A; ++a) f.xa(g, H + a) = static_cast<T>(b.action[static_cast<size_t>(g) * A + a]);
+    for (int a = 0; a < A; ++a)
+      f.xa(g, H + a) = static_cast<T>(b.action[static_cast<size_t>(g) * A + a]);
   }
   f.y = lin(p.field.l0, f.xa);
   f.phi = lin(p.field.l2, relu(f.y)).col(0);
@@ -68,8 +69,8 @@ VecT<T> cam_forward(const CamParams<T>& p, const GraphBatch& b) {
 }
 
 template <class T>
-void cam_backward(const CamParams<T>& p, const CamTape<T>& f,
-                  const VecT<T>& dphi, CamParams<T>& grad) {
+void cam_backward(const CamParams<T>& p, const CamTape<T>& f, const VecT<T>& dphi,
+                  CamParams<T>& grad) {
   assert(dphi.size() == f.body.G);
   // head: phi = l2(relu(l0([h, a])))
   MatT<T> dout = dphi;  // (G x 1)
@@ -88,7 +89,9 @@ template VecT<float> cam_forward<float>(const CamParams<float>&, const GraphBatc
 template VecT<double> cam_forward<double>(const CamParams<double>&, const GraphBatch&);
 template CamTape<float> cam_record<float>(const CamParams<float>&, const GraphBatch&);
 template CamTape<double> cam_record<double>(const CamParams<double>&, const GraphBatch&);
-template void cam_backward<float>(const CamParams<float>&, const CamTape<float>&, const VecT<float>&, CamParams<float>&);
-template void cam_backward<double>(const CamParams<double>&, const CamTape<double>&, const VecT<double>&, CamParams<double>&);
+template void cam_backward<float>(const CamParams<float>&, const CamTape<float>&,
+                                  const VecT<float>&, CamParams<float>&);
+template void cam_backward<double>(const CamParams<double>&, const CamTape<double>&,
+                                   const VecT<double>&, CamParams<double>&);
 
 }  // namespace camx

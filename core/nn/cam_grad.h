@@ -46,7 +46,7 @@ VecT<T> cam_forward(const CamParams<T>& p, const GraphBatch& batch);
 
 // the gradient of sum_g dphi[g] * phi[g] added into grad, from a recorded forward pass
 template <class T>
-void cam_backward(const CamParams<T>& p, const CamTape<T>& tape,
-                  const VecT<T>& dphi, CamParams<T>& grad);
+void cam_backward(const CamParams<T>& p, const CamTape<T>& tape, const VecT<T>& dphi,
+                  CamParams<T>& grad);
 
 }  // namespace camx

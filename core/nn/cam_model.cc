@@ -18,7 +18,6 @@ std::string shape_str(const std::vector<int64_t>& s) {
   return r + "]";
 }
 
-
 std::string fx_prefix(int k, const char* type) {
   return "convs." + std::to_string(k) + ".convs." + type + ".fx";
 }
@@ -82,8 +81,7 @@ void transpose_once(Linear& l) { l.wt = l.w.transpose(); }
 
 }  // namespace
 
-void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in, int hid,
-              int out) {
+void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in, int hid, int out) {
   specs.push_back({prefix + ".0.weight", {hid, in}});
   specs.push_back({prefix + ".0.bias", {hid}});
   specs.push_back({prefix + ".2.weight", {out, hid}});
@@ -107,8 +105,10 @@ Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
 
 Result<NetSizes> parse_net_sizes(const TensorFile& f, const std::string& path) {
   NetSizes n;
-  for (auto [key, dst] : {std::pair{"hidden", &n.hidden}, {"layers", &n.layers},
-                          {"edge_dim", &n.edge_dim}, {"action_dim", &n.action_dim}}) {
+  for (auto [key, dst] : {std::pair{"hidden", &n.hidden},
+                          {"layers", &n.layers},
+                          {"edge_dim", &n.edge_dim},
+                          {"action_dim", &n.action_dim}}) {
     auto v = parse_positive_int(f, path, key);
     if (!v) return v.error();
     *dst = *v;
@@ -117,7 +117,7 @@ Result<NetSizes> parse_net_sizes(const TensorFile& f, const std::string& path) {
 }
 
 Status parse_threshold_and_env(const TensorFile& f, const std::string& path, float& threshold,
-                              std::string& env) {
+                               std::string& env) {
   auto thr = f.metadata.find("threshold");
   if (thr == f.metadata.end()) {
     return Error{path + ": metadata key 'threshold' is missing (expected a number)"};
@@ -149,8 +149,8 @@ Status check_tensor_set(const TensorFile& f, const std::string& path,
       return Error{path + ": key '" + s.key + "' has dtype " + t.dtype + ", expected F32"};
     }
     if (t.shape != s.shape) {
-      return Error{path + ": key '" + s.key + "' has shape " + shape_str(t.shape) +
-                   ", expected " + shape_str(s.shape) + " for the metadata's sizes"};
+      return Error{path + ": key '" + s.key + "' has shape " + shape_str(t.shape) + ", expected " +
+                   shape_str(s.shape) + " for the metadata's sizes"};
     }
     for (float v : t.data) {
       if (!std::isfinite(v)) return Error{path + ": key '" + s.key + "' holds NaN or Inf weights"};
@@ -268,8 +268,8 @@ TensorFile cam_model_to_tensors(const CamModel& m) {
   return f;
 }
 
-CamModel make_random_cam_model(int hidden, int layers, int edge_dim, int action_dim,
-                               uint64_t seed, const std::string& env, float threshold) {
+CamModel make_random_cam_model(int hidden, int layers, int edge_dim, int action_dim, uint64_t seed,
+                               const std::string& env, float threshold) {
   CamModel m;
   m.hidden = hidden;
   m.layers = layers;

@@ -31,10 +31,10 @@ struct Mlp2 {
 
 struct CamModel {
   // sizes first
-  int hidden = 0;      // H
-  int layers = 0;      // K message-passing layers
-  int edge_dim = 0;    // E
-  int action_dim = 0;  // A
+  int hidden = 0;          // H
+  int layers = 0;          // K message-passing layers
+  int edge_dim = 0;        // E
+  int action_dim = 0;      // A
   float threshold = 0.0f;  // admissible: phi > threshold
   std::string env;
   std::map<std::string, std::string> metadata;
@@ -46,12 +46,12 @@ struct CamModel {
   Mlp2 field;                  // head on [h, a]
 
   // derived once by finalize()
-  VecF m0;                    // (H) embedding of an agent node, input [1, 0, 0]
+  VecF m0;                      // (H) embedding of an agent node, input [1, 0, 0]
   std::vector<MatR> edge_wn_t;  // (K) (H x H): transposed n-part of edge_mlp[k].l0
   std::vector<MatR> edge_wm_t;  // (K) (H x H): transposed m-part of edge_mlp[k].l0
-  MatR field_wh_t;            // (H x H): transposed h-part of field.l0
-  MatR field_wa;              // (H x A): the a-part of field.l0
-  VecF field_w2;              // (H) field.l2 weights
+  MatR field_wh_t;              // (H x H): transposed h-part of field.l0
+  MatR field_wa;                // (H x A): the a-part of field.l0
+  VecF field_w2;                // (H) field.l2 weights
   float field_b2 = 0.0f;
 
   // number of distinct parameters (the shared fx counted once)
@@ -68,8 +68,7 @@ struct TensorSpec {
   std::vector<int64_t> shape;
 };
 // the four tensors of a two-layer MLP in -> hid -> out under prefix (.0/.2 .weight/.bias)
-void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in, int hid,
-              int out);
+void push_mlp(std::vector<TensorSpec>& specs, const std::string& prefix, int in, int hid, int out);
 Result<int> parse_positive_int(const TensorFile& f, const std::string& path,
                                const std::string& key);
 // the network sizes every model file's metadata gives: hidden, layers, edge_dim, action_dim
@@ -78,7 +77,7 @@ struct NetSizes {
 };
 Result<NetSizes> parse_net_sizes(const TensorFile& f, const std::string& path);
 Status parse_threshold_and_env(const TensorFile& f, const std::string& path, float& threshold,
-                              std::string& env);
+                               std::string& env);
 Status check_tensor_set(const TensorFile& f, const std::string& path,
                         const std::vector<TensorSpec>& specs, const std::string& network);
 
@@ -92,8 +91,7 @@ TensorFile cam_model_to_tensors(const CamModel& model);
 
 // A model with PyTorch's default Linear initialisation (uniform +-1/sqrt(fan_in)) drawn from
 // a seeded stream.
-CamModel make_random_cam_model(int hidden, int layers, int edge_dim, int action_dim,
-                               uint64_t seed, const std::string& env = "car",
-                               float threshold = 0.0f);
+CamModel make_random_cam_model(int hidden, int layers, int edge_dim, int action_dim, uint64_t seed,
+                               const std::string& env = "car", float threshold = 0.0f);
 
 }  // namespace camx

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "core/nn/cam_model.h"
 #include "core/base/graph.h"
+#include "core/nn/cam_model.h"
 
 namespace camx {
 

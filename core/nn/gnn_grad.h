@@ -41,7 +41,7 @@ inline MatT<T> relu(const MatT<T>& x) {
 // y = lin(x): dy => grads of l, and dx (when wanted)
 template <class T>
 inline void lin_back(const LinearP<T>& l, const MatT<T>& x, const MatT<T>& dy, LinearP<T>& g,
-              MatT<T>* dx) {
+                     MatT<T>* dx) {
   g.w.noalias() += dy.transpose() * x;
   g.b += dy.colwise().sum().transpose();
   if (dx) *dx = dy * l.w;
@@ -173,10 +173,10 @@ Mlp2P<float> make_random_mlp(int in, int hidden, int out, uint64_t seed);
 struct GraphBatch {
   int n_graphs = 0;
   int edge_dim = 0, action_dim = 0;
-  std::vector<int> offset;      // (n_graphs + 1) graph g owns edges [offset[g], offset[g+1])
-  std::vector<float> feature;   // (n_edges x E)
-  std::vector<uint8_t> type;    // (n_edges)
-  std::vector<float> action;    // (n_graphs x A)
+  std::vector<int> offset;     // (n_graphs + 1) graph g owns edges [offset[g], offset[g+1])
+  std::vector<float> feature;  // (n_edges x E)
+  std::vector<uint8_t> type;   // (n_edges)
+  std::vector<float> action;   // (n_graphs x A)
   // (n_groups + 1) graphs group[k] .. group[k + 1] - 1 are the agents of one state (the DDPG
   // critic pools over them); empty: every graph is a group of its own
   std::vector<int> group;

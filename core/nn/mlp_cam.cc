@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "core/nn/cam_model.h"
 #include "core/base/rng.h"
+#include "core/nn/cam_model.h"
 
 namespace camx {
 
@@ -50,8 +50,8 @@ void mlp_backward(const MlpParams<T>& p, const MlpTape<T>& t, const VecT<T>& dph
   lin_back<T>(p.l0, t.x, relu_back(t.z0, dh0), g.l0, nullptr);
 }
 
-void mlp_cam_phi(const MlpParams<float>& p, const float* f, const float* actions, int n,
-                 float* out, MlpScratch& s) {
+void mlp_cam_phi(const MlpParams<float>& p, const float* f, const float* actions, int n, float* out,
+                 MlpScratch& s) {
   const int F = p.input_dim, A = p.action_dim, H = p.hidden;
   const Eigen::Map<const VecF> fv(f, F);
   const VecF base = p.l0.w.leftCols(F) * fv + p.l0.b;
@@ -128,9 +128,9 @@ Result<MlpCam> mlp_cam_from_tensors(const TensorFile& f, const std::string& path
   m.p.action_dim = *A;
   m.p.hidden = *H;
   const int64_t in = *F + *A, hid = *H;
-  const std::vector<TensorSpec> specs = {
-      {"net.0.weight", {hid, in}}, {"net.0.bias", {hid}}, {"net.2.weight", {hid, hid}},
-      {"net.2.bias", {hid}},       {"net.4.weight", {1, hid}}, {"net.4.bias", {1}}};
+  const std::vector<TensorSpec> specs = {{"net.0.weight", {hid, in}},  {"net.0.bias", {hid}},
+                                         {"net.2.weight", {hid, hid}}, {"net.2.bias", {hid}},
+                                         {"net.4.weight", {1, hid}},   {"net.4.bias", {1}}};
   if (auto st = check_tensor_set(f, path, specs, "MLP CAM"); !st) return st.error();
   LinearP<float>* ls[3] = {&m.p.l0, &m.p.l1, &m.p.l2};
   for (int k = 0; k < 3; ++k) {
@@ -155,7 +155,7 @@ template MlpTape<float> mlp_record(const MlpParams<float>&, const MatT<float>&);
 template MlpTape<double> mlp_record(const MlpParams<double>&, const MatT<double>&);
 template void mlp_backward(const MlpParams<float>&, const MlpTape<float>&, const VecT<float>&,
                            MlpParams<float>&);
-template void mlp_backward(const MlpParams<double>&, const MlpTape<double>&,
-                           const VecT<double>&, MlpParams<double>&);
+template void mlp_backward(const MlpParams<double>&, const MlpTape<double>&, const VecT<double>&,
+                           MlpParams<double>&);
 
 }  // namespace camx

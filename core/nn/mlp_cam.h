@@ -9,16 +9,16 @@
 #include <map>
 #include <string>
 
-#include "core/nn/cam_grad.h"
 #include "core/base/result.h"
 #include "core/io/safetensors.h"
+#include "core/nn/cam_grad.h"
 
 namespace camx {
 
 template <class T>
 struct MlpParams : ParamSet<MlpParams<T>> {
   int input_dim = 0, action_dim = 0, hidden = 0;  // F, A, H
-  LinearP<T> l0, l1, l2;  // (H x (F+A)), (H x H), (1 x H)
+  LinearP<T> l0, l1, l2;                          // (H x (F+A)), (H x H), (1 x H)
 
   template <class P, class F>
   static void visit(P& p, F& f) {
@@ -42,9 +42,9 @@ struct MlpCam {
 // The forward pass of a batch of rows [f, a] with what the reverse pass needs.
 template <class T>
 struct MlpTape {
-  MatT<T> x;        // (n x (F+A))
-  MatT<T> z0, z1;   // (n x H) pre-activations
-  VecT<T> phi;      // (n)
+  MatT<T> x;       // (n x (F+A))
+  MatT<T> z0, z1;  // (n x H) pre-activations
+  VecT<T> phi;     // (n)
 };
 
 template <class T>
@@ -62,8 +62,8 @@ struct MlpScratch {
 
 // phi of n candidate actions (n x A) at one state with features f (F) into out (n): the
 // state part of the first layer is computed once
-void mlp_cam_phi(const MlpParams<float>& p, const float* f, const float* actions, int n,
-                 float* out, MlpScratch& scratch);
+void mlp_cam_phi(const MlpParams<float>& p, const float* f, const float* actions, int n, float* out,
+                 MlpScratch& scratch);
 
 // PyTorch's default Linear initialisation from a seeded stream
 MlpCam make_random_mlp_cam(int input_dim, int action_dim, int hidden, uint64_t seed,

@@ -41,7 +41,8 @@ RlTape<T> rl_record(const RlNetParams<T>& p, const GraphBatch& b) {
     f.pool_from.assign(static_cast<size_t>(G) * H, 0);
     const int groups = b.group.empty() ? G : static_cast<int>(b.group.size()) - 1;
     for (int k = 0; k < groups; ++k) {
-      const int lo = b.group.empty() ? k : b.group[k], hi = b.group.empty() ? k + 1 : b.group[k + 1];
+      const int lo = b.group.empty() ? k : b.group[k],
+                hi = b.group.empty() ? k + 1 : b.group[k + 1];
       for (int c = 0; c < H; ++c) {
         int arg = lo;
         for (int g = lo + 1; g < hi; ++g)
@@ -54,7 +55,8 @@ RlTape<T> rl_record(const RlNetParams<T>& p, const GraphBatch& b) {
     }
   }
   for (int g = 0; g < G; ++g) {
-    for (int a = 0; a < A; ++a) f.in(g, H + P + a) = static_cast<T>(b.action[static_cast<size_t>(g) * A + a]);
+    for (int a = 0; a < A; ++a)
+      f.in(g, H + P + a) = static_cast<T>(b.action[static_cast<size_t>(g) * A + a]);
   }
   f.pre = lin(p.head.l0, f.in);
   f.y = lin(p.head.l2, relu(f.pre));
@@ -68,8 +70,8 @@ MatT<T> rl_forward(const RlNetParams<T>& p, const GraphBatch& b) {
 }
 
 template <class T>
-void rl_backward(const RlNetParams<T>& p, const RlTape<T>& f, const MatT<T>& dy, RlNetParams<T>& grad,
-                 MatT<T>* daction, MatT<T>* dfeature) {
+void rl_backward(const RlNetParams<T>& p, const RlTape<T>& f, const MatT<T>& dy,
+                 RlNetParams<T>& grad, MatT<T>* daction, MatT<T>* dfeature) {
   const int H = p.hidden;
   assert(dy.rows() == f.body.G && dy.cols() == p.out);
   // tanh' = 1 - y^2
@@ -83,7 +85,8 @@ void rl_backward(const RlNetParams<T>& p, const RlTape<T>& f, const MatT<T>& dy,
   if (p.pool) {
     // each pooled value's gradient goes to the graph that gave it
     for (int g = 0; g < f.body.G; ++g)
-      for (int c = 0; c < H; ++c) dm(f.pool_from[static_cast<size_t>(g) * H + c], c) += din(g, H + c);
+      for (int c = 0; c < H; ++c)
+        dm(f.pool_from[static_cast<size_t>(g) * H + c], c) += din(g, H + c);
   }
   gnn_backward<T>(p, f.body, std::move(dm), grad, dfeature);
 }
@@ -155,9 +158,11 @@ template RlTape<float> rl_record<float>(const RlNetParams<float>&, const GraphBa
 template RlTape<double> rl_record<double>(const RlNetParams<double>&, const GraphBatch&);
 template MatT<float> rl_forward<float>(const RlNetParams<float>&, const GraphBatch&);
 template MatT<double> rl_forward<double>(const RlNetParams<double>&, const GraphBatch&);
-template void rl_backward<float>(const RlNetParams<float>&, const RlTape<float>&, const MatT<float>&,
-                                 RlNetParams<float>&, MatT<float>*, MatT<float>*);
-template void rl_backward<double>(const RlNetParams<double>&, const RlTape<double>&, const MatT<double>&,
-                                  RlNetParams<double>&, MatT<double>*, MatT<double>*);
+template void rl_backward<float>(const RlNetParams<float>&, const RlTape<float>&,
+                                 const MatT<float>&, RlNetParams<float>&, MatT<float>*,
+                                 MatT<float>*);
+template void rl_backward<double>(const RlNetParams<double>&, const RlTape<double>&,
+                                  const MatT<double>&, RlNetParams<double>&, MatT<double>*,
+                                  MatT<double>*);
 
 }  // namespace camx

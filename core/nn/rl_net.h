@@ -7,8 +7,8 @@
 #pragma once
 
 #include "core/base/env.h"
-#include "core/nn/gnn_grad.h"
 #include "core/base/graph.h"
+#include "core/nn/gnn_grad.h"
 
 namespace camx {
 
@@ -42,9 +42,9 @@ RlNetParams<float> make_random_rl_net(int hidden, int layers, int edge_dim, int 
 template <class T>
 struct RlTape {
   GnnTape<T> body;
-  MatT<T> in, pre;  // head input [h, pool, a] (G x head_in) and hidden pre-activation
+  MatT<T> in, pre;             // head input [h, pool, a] (G x head_in) and hidden pre-activation
   std::vector<int> pool_from;  // (G x H) with pooling: the graph whose h gave each pooled value
-  MatT<T> y;        // (G x out) the outputs (after tanh when squashed)
+  MatT<T> y;                   // (G x out) the outputs (after tanh when squashed)
 };
 
 // The forward pass over a batch (one graph per agent, batch.action read when the head takes it).

@@ -10,8 +10,8 @@
 
 namespace camx {
 
-void score_block_reference(const float* z, const float* u, const float* w2, float b2,
-                           int hidden, int n, float* phi) {
+void score_block_reference(const float* z, const float* u, const float* w2, float b2, int hidden,
+                           int n, float* phi) {
   for (int j = 0; j < n; ++j) {
     float acc = 0.0f;
     for (int h = 0; h < hidden; ++h) {

@@ -17,8 +17,8 @@ void score_block(const float* z, const float* u, const float* w2, float b2, int 
                  float* phi);
 
 // plain reference of score_block, scalar loops
-void score_block_reference(const float* z, const float* u, const float* w2, float b2,
-                           int hidden, int n, float* phi);
+void score_block_reference(const float* z, const float* u, const float* w2, float b2, int hidden,
+                           int n, float* phi);
 
 // U (H x kScoreBlock) = W_a (H x A) a_j for a block of candidates given transposed,
 // actions_t (A x kScoreBlock), candidate-minor; columns past n are zero.

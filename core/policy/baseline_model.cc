@@ -34,7 +34,8 @@ Shapes shapes_of(const LearnedMethod& m, int A) {
 }
 
 void put_net(TensorFile& f, const std::string& prefix, const RlNetParams<float>& p) {
-  const auto specs = net_tensors(prefix, p.hidden, p.layers, p.edge_dim, p.action_in, p.out, p.pool);
+  const auto specs =
+      net_tensors(prefix, p.hidden, p.layers, p.edge_dim, p.action_in, p.out, p.pool);
   size_t k = 0;
   p.for_each([&](const auto& a) {
     Tensor t{"F32", specs[k].shape, {}, {}};
@@ -91,8 +92,9 @@ Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std
   BaselineModel m;
   auto method = f.metadata.find("method");
   if (method == f.metadata.end())
-    return Error{path + ": metadata key 'method' is missing (expected ddpg or macbf: a learned "
-                        "baseline's model; CAM files are for the cam methods)"};
+    return Error{path +
+                 ": metadata key 'method' is missing (expected ddpg or macbf: a learned "
+                 "baseline's model; CAM files are for the cam methods)"};
   m.method = find_learned_method(method->second);
   if (!m.method)
     return Error{path + ": metadata key 'method' is '" + method->second +
@@ -114,10 +116,10 @@ Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std
   const Shapes s = shapes_of(*m.method, m.action_dim);
   std::vector<TensorSpec> specs =
       net_tensors("actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out, false);
-  const auto second = net_tensors(m.second(), m.hidden, m.layers, m.edge_dim, s.critic_in, 1, s.pool);
+  const auto second =
+      net_tensors(m.second(), m.hidden, m.layers, m.edge_dim, s.critic_in, 1, s.pool);
   specs.insert(specs.end(), second.begin(), second.end());
-  if (auto st = check_tensor_set(f, path, specs, std::string(m.method->name()) + " model");
-      !st)
+  if (auto st = check_tensor_set(f, path, specs, std::string(m.method->name()) + " model"); !st)
     return st.error();
   m.actor = get_net(f, "actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out, s.squash, false);
   m.critic = get_net(f, m.second(), m.hidden, m.layers, m.edge_dim, s.critic_in, 1, false, s.pool);
@@ -143,7 +145,8 @@ void baseline_actions(const Env& env, const BaselineModel& m, const Episode& ep,
   const MatT<float> y = rl_forward(m.actor, batch);
   const int A = m.action_dim;
   for (int b = 0; b < n; ++b) {
-    for (int c = 0; c < A; ++c) actions[static_cast<size_t>(b) * A + c] = std::clamp(y(b, c), -1.0f, 1.0f);
+    for (int c = 0; c < A; ++c)
+      actions[static_cast<size_t>(b) * A + c] = std::clamp(y(b, c), -1.0f, 1.0f);
   }
 }
 

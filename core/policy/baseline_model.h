@@ -8,10 +8,10 @@
 
 #include "core/base/env.h"
 #include "core/base/graph.h"
-#include "core/policy/learned.h"
 #include "core/base/result.h"
-#include "core/nn/rl_net.h"
 #include "core/io/safetensors.h"
+#include "core/nn/rl_net.h"
+#include "core/policy/learned.h"
 
 namespace camx {
 
@@ -27,8 +27,8 @@ struct BaselineModel {
 };
 
 // random networks of the method's shapes (seeded; the actor and the second network drawn apart)
-BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& spec, int hidden, int layers,
-                                   uint64_t seed);
+BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& spec, int hidden,
+                                   int layers, uint64_t seed);
 
 TensorFile baseline_model_to_tensors(const BaselineModel& m);
 // every key, dtype and shape against the metadata (method, env, hidden, layers, edge_dim,

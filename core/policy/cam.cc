@@ -187,8 +187,7 @@ void choose_early(const CamModel& m, const AgentView& v, int nc, PolicyScratch& 
 }
 
 // full evaluation: the admissible candidate with the lowest cost, else the highest phi
-void choose_full(const CamModel& m, const AgentView& v, int nc, PolicyScratch& s,
-                 ActionChoice& c) {
+void choose_full(const CamModel& m, const AgentView& v, int nc, PolicyScratch& s, ActionChoice& c) {
   const float tau = m.threshold;
   const auto better = [&](int a, int b) {
     return v.cost[a] < v.cost[b] || (v.cost[a] == v.cost[b] && a < b);

@@ -5,10 +5,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/nn/cam_net.h"
-#include "core/policy/decompose.h"
 #include "core/base/env.h"
+#include "core/nn/cam_net.h"
 #include "core/nn/score_kernel.h"
+#include "core/policy/decompose.h"
 
 namespace camx {
 
@@ -26,11 +26,11 @@ struct ActionChoice {
 
 // per-worker buffers, grown to the largest block and reused
 struct PolicyScratch {
-  std::vector<float> cand;       // (n_agents x n_cand x A) candidate actions
-  std::vector<float> cost;       // (n_agents x n_cand) preference costs
-  std::vector<float> cost_err;   // (n_agents x n_cand) bounds of estimated costs' errors
-  std::vector<uint8_t> estimated;                           // (n_agents) some costs are estimates
-  std::vector<int> window;                                  // candidates whose costs are made exact
+  std::vector<float> cand;         // (n_agents x n_cand x A) candidate actions
+  std::vector<float> cost;         // (n_agents x n_cand) preference costs
+  std::vector<float> cost_err;     // (n_agents x n_cand) bounds of estimated costs' errors
+  std::vector<uint8_t> estimated;  // (n_agents) some costs are estimates
+  std::vector<int> window;         // candidates whose costs are made exact
   std::vector<float> window_cand, window_cost, window_pos;  // their actions, costs, positions
   std::vector<float> next_pos;   // (n_cand x pos_dim) next positions (potential field)
   std::vector<int> order;        // (n_cand) candidate indices of the block being scored
@@ -76,8 +76,7 @@ struct LazyCosts {
   uint8_t& estimated;  // 0: every cost exact
 };
 // block agent b's costs of draw_candidates (agent first + b)
-LazyCosts lazy_costs(const Env& env, const Episode& ep, int nc, int first, int b,
-                     PolicyScratch& s);
+LazyCosts lazy_costs(const Env& env, const Episode& ep, int nc, int first, int b, PolicyScratch& s);
 
 // the exact costs of the candidates s.window => s.window_cost
 void make_window_exact(const LazyCosts& l, PolicyScratch& s);

@@ -18,8 +18,8 @@ void append_subgraphs(Subgraphs& dst, const Subgraphs& src, int shift) {
   dst.count += src.count;
 }
 
-void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& limits,
-                      Stream& rng, Subgraphs& out, std::vector<int>& scratch) {
+void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& limits, Stream& rng,
+                      Subgraphs& out, std::vector<int>& scratch) {
   out.clear();
   if (limits.one_agent_each) {
     for (int e = 0; e < n_edges; ++e) {
@@ -53,8 +53,7 @@ void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& l
     const size_t first = out.edge.size();
     if (rounds < max_rounds) {
       const int k_a = std::min<int>(n_a, static_cast<int>(rng.below(limits.max_agents + 1)));
-      const int k_o =
-          std::min<int>(n_o, 1 + static_cast<int>(rng.below(limits.max_obstacles)));
+      const int k_o = std::min<int>(n_o, 1 + static_cast<int>(rng.below(limits.max_obstacles)));
       // partial Fisher-Yates: the first k entries of each list become the sample
       for (int i = 0; i < k_a; ++i) {
         std::swap(agents[i], agents[i + rng.below(n_a - i)]);
@@ -84,7 +83,8 @@ void decompose_random(const uint8_t* type, int n_edges, const DecomposeLimits& l
     const auto size = out.edge.end() - drawn;
     bool repeat = false;
     for (int g = 0; g < out.count && !repeat; ++g) {
-      repeat = out.size(g) == size && std::equal(drawn, out.edge.end(), out.edge.begin() + out.offset[g]);
+      repeat = out.size(g) == size &&
+               std::equal(drawn, out.edge.end(), out.edge.begin() + out.offset[g]);
     }
     if (repeat) {
       out.edge.resize(first);

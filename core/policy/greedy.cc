@@ -4,12 +4,12 @@
 
 namespace camx {
 
-void LowestCostMethod::act(const ActInput& in, int first, int n, PolicyScratch& s,
-                           float* actions, ActionChoice* choices) const {
+void LowestCostMethod::act(const ActInput& in, int first, int n, PolicyScratch& s, float* actions,
+                           ActionChoice* choices) const {
   const int nc = in.config.candidates;
   assert(nc >= 1 && n >= 1);
-  draw_candidates(in.env, in.ep, in.config.preferred_candidate, in.case_seed, in.step, nc, first,
-                  n, s);
+  draw_candidates(in.env, in.ep, in.config.preferred_candidate, in.case_seed, in.step, nc, first, n,
+                  s);
   costs(in, first, n, s);
   emit_lowest_costs(in.env.spec().action_dim, nc, n, s, actions, choices);
 }

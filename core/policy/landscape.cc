@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <limits>
 
-#include "core/nn/cam_net.h"
 #include "core/base/rng.h"
+#include "core/nn/cam_net.h"
 #include "core/nn/score_kernel.h"
 
 namespace camx {

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "core/nn/cam_model.h"
-#include "core/policy/decompose.h"
 #include "core/base/env.h"
 #include "core/base/result.h"
+#include "core/nn/cam_model.h"
+#include "core/policy/decompose.h"
 
 namespace camx {
 

@@ -13,7 +13,7 @@ namespace {
 // the registry: every method, in the order help and messages list them (the first is the
 // default)
 const std::vector<const Method*>& registry() {
-  static const std::vector<const Method*> r = {&cam_method(),   &cam_nodecomp_method(),
+  static const std::vector<const Method*> r = {&cam_method(),    &cam_nodecomp_method(),
                                                &greedy_method(), &potential_field_method(),
                                                &ddpg_method(),   &macbf_method()};
   return r;

@@ -8,11 +8,11 @@
 #include <span>
 #include <string>
 
-#include "core/nn/cam_model.h"
 #include "core/base/env.h"
 #include "core/base/graph.h"
-#include "core/policy/candidates.h"
 #include "core/base/result.h"
+#include "core/nn/cam_model.h"
+#include "core/policy/candidates.h"
 
 namespace camx {
 

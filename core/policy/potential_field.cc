@@ -23,9 +23,8 @@ struct Field {
       : in(a),
         P(a.env.spec().pos_dim),
         D(a.env.spec().field_radius),
-        obstacle_rows(a.ep.n_obstacles > 0
-                          ? static_cast<int>(a.ep.obstacle.size()) / a.ep.n_obstacles
-                          : 0) {}
+        obstacle_rows(
+            a.ep.n_obstacles > 0 ? static_cast<int>(a.ep.obstacle.size()) / a.ep.n_obstacles : 0) {}
 
   // edge e's neighbour when the field counts it: its position in q, and how many of the
   // position's dimensions the distance uses (an obstacle has fewer rows than the position

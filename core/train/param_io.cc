@@ -15,7 +15,8 @@ int64_t StateMeta::integer(const std::string& key) {
   char* end = nullptr;
   const long long x = v ? std::strtoll(v->c_str(), &end, 10) : 0;
   if (!v || end == v->c_str() || *end != '\0' || x < 0) {
-    if (error_.empty()) error_ = path_ + ": metadata '" + key + "': expected a non-negative integer";
+    if (error_.empty())
+      error_ = path_ + ": metadata '" + key + "': expected a non-negative integer";
     return 0;
   }
   return x;

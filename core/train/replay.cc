@@ -48,8 +48,8 @@ GraphBatch make_graph_batch(const std::vector<const GraphSample*>& samples, int 
   return b;
 }
 
-void put_buffer(TensorFile& file, const std::string& prefix, const ReplayBuffer& buf,
-                int edge_dim, int action_dim) {
+void put_buffer(TensorFile& file, const std::string& prefix, const ReplayBuffer& buf, int edge_dim,
+                int action_dim) {
   Tensor offset{"I64", {static_cast<int64_t>(buf.size()) + 1}, {}, {0}};
   Tensor feature{"F32", {0, edge_dim}, {}, {}}, type{"I64", {0}, {}, {}};
   Tensor action{"F32", {static_cast<int64_t>(buf.size()), action_dim}, {}, {}};
@@ -81,22 +81,27 @@ Status get_buffer(const TensorFile& file, const std::string& path, const std::st
   if (n < 0 || offset->ints[0] != 0) return bad("offset': expected edge offsets starting at 0");
   const int64_t edges = offset->ints.back();
   if (type->numel() != edges || feature->numel() != edges * edge_dim) {
-    return bad("feature': expected " + std::to_string(edges) + " edges of " + std::to_string(edge_dim) + " values");
+    return bad("feature': expected " + std::to_string(edges) + " edges of " +
+               std::to_string(edge_dim) + " values");
   }
   if (action->numel() != n * action_dim) {
-    return bad("action': expected " + std::to_string(n) + " actions of " + std::to_string(action_dim) + " values");
+    return bad("action': expected " + std::to_string(n) + " actions of " +
+               std::to_string(action_dim) + " values");
   }
   buf.clear();
   for (int64_t i = 0; i < n; ++i) {
     const int64_t lo = offset->ints[i], hi = offset->ints[i + 1];
-    if (lo > hi || hi > edges) return bad("offset': offsets must be non-decreasing and within the edges");
+    if (lo > hi || hi > edges)
+      return bad("offset': offsets must be non-decreasing and within the edges");
     GraphSample s;
     s.feature.assign(feature->data.begin() + lo * edge_dim, feature->data.begin() + hi * edge_dim);
     for (int64_t e = lo; e < hi; ++e) {
-      if (type->ints[e] < 0 || type->ints[e] > 255) return bad("type': edge types must be in [0, 255]");
+      if (type->ints[e] < 0 || type->ints[e] > 255)
+        return bad("type': edge types must be in [0, 255]");
       s.type.push_back(static_cast<uint8_t>(type->ints[e]));
     }
-    s.action.assign(action->data.begin() + i * action_dim, action->data.begin() + (i + 1) * action_dim);
+    s.action.assign(action->data.begin() + i * action_dim,
+                    action->data.begin() + (i + 1) * action_dim);
     buf.push(std::move(s));
   }
   return Ok{};

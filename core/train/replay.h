@@ -6,10 +6,10 @@
 #include <deque>
 #include <vector>
 
-#include "core/nn/cam_grad.h"
 #include "core/base/result.h"
 #include "core/base/rng.h"
 #include "core/io/safetensors.h"
+#include "core/nn/cam_grad.h"
 
 namespace camx {
 
@@ -30,7 +30,8 @@ struct AgentTrajectory {
 // The label of transition x_t -> x_{t+1}, 1 for danger: x_{t+1} is in danger. With recovery
 // labels (a camx option, off in SPEC section 7), a transition from a danger state to one with a
 // strictly lower total penetration (Env::penetration) is free: the agent is getting out.
-inline uint8_t transition_label(bool next_danger, bool recovery, float depth_now, float depth_next) {
+inline uint8_t transition_label(bool next_danger, bool recovery, float depth_now,
+                                float depth_next) {
   if (!next_danger) return 0;
   return recovery && depth_now > 0.0f && depth_next < depth_now ? 0 : 1;
 }

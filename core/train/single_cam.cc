@@ -16,8 +16,8 @@ uint64_t episode_key(uint64_t seed, uint64_t episode) {
 }
 
 // phi of the step-t candidates at state x
-void score_state(const SingleWorld& w, const MlpCam& m, const float* x, uint64_t key, int t,
-                 int nc, std::vector<float>& cand, std::vector<float>& phi, MlpScratch& s) {
+void score_state(const SingleWorld& w, const MlpCam& m, const float* x, uint64_t key, int t, int nc,
+                 std::vector<float>& cand, std::vector<float>& phi, MlpScratch& s) {
   float f[16];
   w.features(x, f);
   cand.resize(static_cast<size_t>(nc) * w.action_dim);
@@ -47,8 +47,8 @@ SingleEpisode run_single_episode(const SingleWorld& w, const MlpCam& m, const fl
     score_state(w, m, x.data(), key, t, nc, cand, phi, scratch);
     for (int j = 0; j < nc; ++j) cost[j] = w.preference(x.data(), cand.data() + j * A, goal);
     Stream rng(key, 0, 0, t, StreamPurpose::kExplore);
-    const int pick = choose_candidate(phi.data(), cost.data(), nc, opt.threshold, opt.explore, rng,
-                                      admissible);
+    const int pick =
+        choose_candidate(phi.data(), cost.data(), nc, opt.threshold, opt.explore, rng, admissible);
     const int n_adm = static_cast<int>(admissible.size());
     e.feasible.push_back(n_adm > 0);
     e.boundary.push_back(n_adm > 0 && n_adm < nc);
@@ -89,8 +89,7 @@ void InvarianceStats::add(const SingleEpisode& e) {
 }
 
 std::vector<SingleEpisode> run_single_cases(const SingleWorld& w, const MlpCam& m,
-                                            const SingleRunOptions& opt, int cases,
-                                            int threads) {
+                                            const SingleRunOptions& opt, int cases, int threads) {
   std::vector<SingleEpisode> out(cases);
   parallel_indices(cases, threads, [&](int k) {
     Stream rng(opt.seed, static_cast<uint64_t>(k), 0, 0, StreamPurpose::kScene);
@@ -126,7 +125,8 @@ SingleMaps single_maps(const SingleWorld& w, const MlpCam& m, const float* state
       const size_t i = static_cast<size_t>(r) * grid + c;
       maps.max_phi[i] = *std::max_element(phi.begin(), phi.end());
       maps.min_phi[i] = *std::min_element(phi.begin(), phi.end());
-      const auto n = std::count_if(phi.begin(), phi.end(), [&](float p) { return p > m.threshold; });
+      const auto n =
+          std::count_if(phi.begin(), phi.end(), [&](float p) { return p > m.threshold; });
       maps.admissible[i] = static_cast<float>(n) / candidates;
     }
   });
@@ -174,11 +174,13 @@ SingleValidation SingleTrainer::validate() const {
   opt.invariance = true;
   opt.seed = Stream(cfg_.seed, 0, 0, 0, StreamPurpose::kValidation).next();
   InvarianceStats st;
-  for (const SingleEpisode& e : run_single_cases(world_, m, opt, cfg_.validation_scenes, cfg_.threads))
+  for (const SingleEpisode& e :
+       run_single_cases(world_, m, opt, cfg_.validation_scenes, cfg_.threads))
     st.add(e);
   SingleValidation v;
   v.episode = episode_;
-  v.unsafe_rate = static_cast<double>(st.collisions) / static_cast<double>(st.states + st.trajectories);
+  v.unsafe_rate =
+      static_cast<double>(st.collisions) / static_cast<double>(st.states + st.trajectories);
   v.success_rate = static_cast<double>(st.reached) / static_cast<double>(st.trajectories);
   v.leaving_share = st.leaving_share();
   return v;
@@ -238,13 +240,14 @@ SingleTrainer::Round SingleTrainer::round() {
   }
   episode_ += M;
   for (int u = 0; u < cfg_.updates; ++u) {
-    Stream rng(cfg_.seed, static_cast<uint64_t>(round_), static_cast<uint64_t>(u), 0, StreamPurpose::kTrain);
+    Stream rng(cfg_.seed, static_cast<uint64_t>(round_), static_cast<uint64_t>(u), 0,
+               StreamPurpose::kTrain);
     const std::vector<size_t> fi = draw_indices(free_.size(), cfg_.batch, rng);
     const std::vector<size_t> di = draw_indices(danger_.size(), cfg_.batch, rng);
     const std::vector<size_t> pi = draw_indices(pair_now_.size(), cfg_.batch, rng);
-    MlpTape<float> tape[4] = {mlp_record(model_.p, draw(free_, fi)), mlp_record(model_.p, draw(danger_, di)),
-                              mlp_record(model_.p, draw(pair_now_, pi)),
-                              mlp_record(model_.p, draw(pair_next_, pi))};
+    MlpTape<float> tape[4] = {
+        mlp_record(model_.p, draw(free_, fi)), mlp_record(model_.p, draw(danger_, di)),
+        mlp_record(model_.p, draw(pair_now_, pi)), mlp_record(model_.p, draw(pair_next_, pi))};
     const VecT<float>* phi[4] = {&tape[0].phi, &tape[1].phi, &tape[2].phi, &tape[3].phi};
     const int n_of[4] = {static_cast<int>(fi.size()), static_cast<int>(di.size()),
                          static_cast<int>(pi.size()), static_cast<int>(pi.size())};
@@ -275,7 +278,8 @@ SingleTrainer::Round SingleTrainer::round() {
       best_params_ = model_.p;
     }
     // the watched score: collisions, missed goals and boundary violations together
-    adam_.set_lr(plateau_.step(v.unsafe_rate + (1.0 - v.success_rate) + v.leaving_share, adam_.lr()));
+    adam_.set_lr(
+        plateau_.step(v.unsafe_rate + (1.0 - v.success_rate) + v.leaving_share, adam_.lr()));
     row.validation = v;
   }
   return row;
@@ -308,16 +312,16 @@ RoundReport SingleTrainer::next_round() {
   const Round r = round();
   char line[320];
   const int len = std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,",
-                                r.episode, r.loss.free, r.loss.danger, r.loss.pair,
-                                r.loss.total(), r.lr, r.unsafe_rate, r.success_rate);
+                                r.episode, r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(),
+                                r.lr, r.unsafe_rate, r.success_rate);
   if (r.validation)
     std::snprintf(line + len, sizeof line - len, "%.6f,%.6f,%.6f,%d\n", r.validation->unsafe_rate,
                   r.validation->success_rate, r.validation->leaving_share,
                   r.validation->best ? 1 : 0);
   else
     std::snprintf(line + len, sizeof line - len, ",,,\n");
-  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr, line,
-                  std::nullopt};
+  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(),
+                  r.lr,      line,          std::nullopt};
   if (r.validation) rep.validation = summary_of(*r.validation);
   return rep;
 }

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/nn/mlp_cam.h"
 #include "core/base/single_world.h"
+#include "core/nn/mlp_cam.h"
 #include "core/train/train.h"
 
 namespace camx {
@@ -17,19 +17,19 @@ namespace camx {
 struct SingleRunOptions {
   int candidates = 2000;
   int max_steps = 256;
-  float threshold = 0.0f;  // admissible: phi > threshold
-  double explore = 0.0;    // training's exploration probability (0 at evaluation)
-  bool invariance = false; // also score the argmax successor of every boundary state
-  uint64_t seed = 0;       // keys the candidate and exploration streams with the episode id
+  float threshold = 0.0f;   // admissible: phi > threshold
+  double explore = 0.0;     // training's exploration probability (0 at evaluation)
+  bool invariance = false;  // also score the argmax successor of every boundary state
+  uint64_t seed = 0;        // keys the candidate and exploration streams with the episode id
 };
 
 // one trajectory; state t of the (steps + 1) states, action t leads from state t to t + 1
 struct SingleEpisode {
   int state_dim = 0, action_dim = 0, steps = 0;
   float goal[2] = {0, 0};
-  std::vector<float> states;    // ((steps + 1) x state_dim)
-  std::vector<float> actions;   // (steps x action_dim)
-  std::vector<uint8_t> danger;  // (steps + 1) the state is in collision
+  std::vector<float> states;      // ((steps + 1) x state_dim)
+  std::vector<float> actions;     // (steps x action_dim)
+  std::vector<uint8_t> danger;    // (steps + 1) the state is in collision
   std::vector<uint8_t> feasible;  // (steps) some candidate at state t was admissible
   std::vector<uint8_t> boundary;  // (steps) some candidates admissible and some not
   std::vector<uint8_t> leaves;    // (steps) boundary state whose argmax-phi action leads to a
@@ -37,18 +37,16 @@ struct SingleEpisode {
   bool reached = false;           // the last state is at the goal
 
   const float* state(int t) const { return states.data() + static_cast<size_t>(t) * state_dim; }
-  const float* action(int t) const {
-    return actions.data() + static_cast<size_t>(t) * action_dim;
-  }
+  const float* action(int t) const { return actions.data() + static_cast<size_t>(t) * action_dim; }
 };
 
 // Runs one episode from `start` to `goal` with the CAM: every step samples the candidates,
 // takes the admissible one with the lowest preference (else the argmax of phi; with
 // exploration as in training); it ends at the goal or the step limit. A pure function of
 // (world, model, start, goal, options, episode id).
-SingleEpisode run_single_episode(const SingleWorld& world, const MlpCam& model,
-                                 const float* start, const float* goal,
-                                 const SingleRunOptions& opt, uint64_t episode_id);
+SingleEpisode run_single_episode(const SingleWorld& world, const MlpCam& model, const float* start,
+                                 const float* goal, const SingleRunOptions& opt,
+                                 uint64_t episode_id);
 
 // The forward-invariance statistics of the paper's appendix over states of trajectories.
 struct InvarianceStats {
@@ -69,18 +67,17 @@ struct InvarianceStats {
 // evaluation: `cases` episodes from the world's evaluation starts (case k's start is drawn
 // from stream (seed, k)), in parallel, results in case order
 std::vector<SingleEpisode> run_single_cases(const SingleWorld& world, const MlpCam& model,
-                                            const SingleRunOptions& opt, int cases,
-                                            int threads);
+                                            const SingleRunOptions& opt, int cases, int threads);
 
 // The maps of issue 6 over a grid of positions (the other state variables fixed): per cell,
 // the max and min of phi over the candidates and the share that is admissible.
 struct SingleMaps {
   int nx = 0, ny = 0;
-  float x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // cell centres span [x0, x1] x [y0, y1]
+  float x0 = 0, x1 = 0, y0 = 0, y1 = 0;             // cell centres span [x0, x1] x [y0, y1]
   std::vector<float> max_phi, min_phi, admissible;  // (ny x nx), row 0 at y0
 };
-SingleMaps single_maps(const SingleWorld& world, const MlpCam& model, const float* state,
-                       int grid, int candidates, uint64_t seed, int threads);
+SingleMaps single_maps(const SingleWorld& world, const MlpCam& model, const float* state, int grid,
+                       int candidates, uint64_t seed, int threads);
 
 struct SingleValidation {
   int episode = 0;

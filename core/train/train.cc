@@ -6,16 +6,16 @@
 #include <cstring>
 #include <numeric>
 
-#include "core/nn/cam_net.h"
-#include "core/policy/decompose.h"
 #include "core/engine/engine.h"
 #include "core/engine/episode_run.h"
 #include "core/engine/metrics.h"
-#include "core/policy/cam.h"
-#include "core/policy/learned.h"
-#include "core/train/param_io.h"
-#include "core/policy/method.h"
+#include "core/nn/cam_net.h"
 #include "core/nn/score_kernel.h"
+#include "core/policy/cam.h"
+#include "core/policy/decompose.h"
+#include "core/policy/learned.h"
+#include "core/policy/method.h"
+#include "core/train/param_io.h"
 
 namespace camx {
 
@@ -46,19 +46,19 @@ void score_all(const CamModel& m, const float* feature, const uint8_t* type, int
     const int n = std::min(kScoreBlock, nc - lo);
     std::fill(at.begin(), at.end(), 0.0f);
     for (int j = 0; j < n; ++j) {
-      for (int c = 0; c < A; ++c) at[static_cast<size_t>(c) * kScoreBlock + j] = cand[static_cast<size_t>(lo + j) * A + c];
+      for (int c = 0; c < A; ++c)
+        at[static_cast<size_t>(c) * kScoreBlock + j] = cand[static_cast<size_t>(lo + j) * A + c];
     }
     project_actions(m.field_wa.data(), H, A, at.data(), n, u.data());
     score_block(z.data(), u.data(), m.field_w2.data(), m.field_b2, H, n, phi.data() + lo);
   }
 }
 
-
 std::string scene_text(const SceneParams& s) {
-  return s.setting + ": " + std::to_string(s.agents) + " agents, side " + std::to_string(s.size) + ", density " +
-         exact_text(s.density) + (s.random_density ? " (random)" : "") + ", min obstacles " +
-         std::to_string(s.min_obstacles) + ", goal distance " + std::to_string(s.min_dist) + ".." +
-         std::to_string(s.max_dist);
+  return s.setting + ": " + std::to_string(s.agents) + " agents, side " + std::to_string(s.size) +
+         ", density " + exact_text(s.density) + (s.random_density ? " (random)" : "") +
+         ", min obstacles " + std::to_string(s.min_obstacles) + ", goal distance " +
+         std::to_string(s.min_dist) + ".." + std::to_string(s.max_dist);
 }
 
 // the value of a key of one learned baseline's training (LearnedMethod::own_train_keys)
@@ -159,8 +159,12 @@ void put_best(TensorFile& f, const std::optional<Validation>& best) {
 
 std::optional<Validation> get_best(StateMeta& meta) {
   if (!meta.get("best.episode")) return std::nullopt;
-  Validation v{static_cast<int>(meta.integer("best.episode")), meta.real("best.unsafe_rate"),
-               meta.real("best.success_rate"), meta.real("best.reward"), true, 0.0};
+  Validation v{static_cast<int>(meta.integer("best.episode")),
+               meta.real("best.unsafe_rate"),
+               meta.real("best.success_rate"),
+               meta.real("best.reward"),
+               true,
+               0.0};
   // (states written before the collisions were kept have none)
   if (meta.get("best.collisions")) v.collisions = meta.real("best.collisions");
   return v;
@@ -220,8 +224,7 @@ namespace {
 
 // the agents that ignore phi in a training episode (a stream of their own: the others' draws
 // unchanged)
-std::vector<uint8_t> greedy_agents(const TrainConfig& cfg, int episode, uint64_t case_seed,
-                                   int N) {
+std::vector<uint8_t> greedy_agents(const TrainConfig& cfg, int episode, uint64_t case_seed, int N) {
   std::vector<uint8_t> greedy(N, 0);
   const double p_greedy = mix_episode(cfg, episode) && cfg.mix_greedy_agents >= 0
                               ? cfg.mix_greedy_agents
@@ -389,8 +392,10 @@ Validation CamTrainer::validate() const {
     free.scene.random_density = false;
     free.scene.min_obstacles = -1;
     auto more = run_episodes(env_, &m, free);
-    if (more) results->insert(results->end(), more->begin(), more->end());
-    else results = more.error();
+    if (more)
+      results->insert(results->end(), more->begin(), more->end());
+    else
+      results = more.error();
   }
   return validation_of(std::move(results), episode_);
 }
@@ -400,7 +405,8 @@ TrainLogRow CamTrainer::round() {
   std::vector<std::vector<AgentTrajectory>> trajs(M);
   std::vector<RolloutStats> stats(M);
   // rollouts => labelled trajectories (episodes in parallel, the model fixed during a round)
-  parallel_indices(M, cfg_.threads, [&](int k) { trajs[k] = rollout(env_, model_, cfg_, episode_ + k, stats[k]); });
+  parallel_indices(M, cfg_.threads,
+                   [&](int k) { trajs[k] = rollout(env_, model_, cfg_, episode_ + k, stats[k]); });
   TrainLogRow row;
   int64_t danger = 0, transitions = 0, feasible = 0, successes = 0, agents = 0;
   for (int k = 0; k < M; ++k) {
@@ -414,7 +420,8 @@ TrainLogRow CamTrainer::round() {
     for (AgentTrajectory& tr : trajs[k]) {
       const int n = static_cast<int>(tr.samples.size());
       for (int t = 0; t < n; ++t) {
-        if (t + 1 < n && !tr.danger[t] && !tr.danger[t + 1]) pairs_.push(tr.samples[t], tr.samples[t + 1]);
+        if (t + 1 < n && !tr.danger[t] && !tr.danger[t + 1])
+          pairs_.push(tr.samples[t], tr.samples[t + 1]);
         (tr.danger[t] ? danger_ : free_).push(std::move(tr.samples[t]));
       }
     }
@@ -423,7 +430,8 @@ TrainLogRow CamTrainer::round() {
   // updates of the three-term loss on mini-batches of each buffer
   const int E = env_.spec().edge_dim, A = env_.spec().action_dim;
   for (int u = 0; u < cfg_.updates; ++u) {
-    Stream rng(cfg_.seed, static_cast<uint64_t>(round_), static_cast<uint64_t>(u), 0, StreamPurpose::kTrain);
+    Stream rng(cfg_.seed, static_cast<uint64_t>(round_), static_cast<uint64_t>(u), 0,
+               StreamPurpose::kTrain);
     std::vector<const GraphSample*> f, d, pn, px;
     for (size_t i : draw_indices(free_.size(), cfg_.batch, rng)) f.push_back(&free_.at(i));
     for (size_t i : draw_indices(danger_.size(), cfg_.batch, rng)) d.push_back(&danger_.at(i));
@@ -488,7 +496,8 @@ Status CamTrainer::restore(const TensorFile& f, const std::string& path) {
   StateMeta meta(f, path);
   auto integer = [&](const std::string& key) { return meta.integer(key); };
   auto real = [&](const std::string& key) { return meta.real(key); };
-  const int64_t episode = integer("episode"), round = integer("round"), steps = integer("adam.steps");
+  const int64_t episode = integer("episode"), round = integer("round"),
+                steps = integer("adam.steps");
   const double lr = real("adam.lr");
   const ReduceOnPlateau::State ps = get_plateau(meta);
   const std::optional<Validation> best = get_best(meta);
@@ -503,7 +512,9 @@ Status CamTrainer::restore(const TensorFile& f, const std::string& path) {
   const int E = env_.spec().edge_dim, A = env_.spec().action_dim;
   ReplayBuffer free(cfg_.buffer), danger(cfg_.buffer);
   PairBuffer pairs(cfg_.buffer);
-  for (auto [prefix, dst] : {std::pair{"free", &free}, {"danger", &danger}, {"pairs.now", &pairs.now_buffer()},
+  for (auto [prefix, dst] : {std::pair{"free", &free},
+                             {"danger", &danger},
+                             {"pairs.now", &pairs.now_buffer()},
                              {"pairs.next", &pairs.next_buffer()}}) {
     if (auto st = get_buffer(f, path, prefix, E, A, *dst); !st) return st;
   }
@@ -565,8 +576,9 @@ RoundReport CamTrainer::next_round() {
   std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,", r.episode,
                 r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(), r.lr, r.unsafe_rate,
                 r.success_rate, static_cast<long long>(r.relabelled), r.admissible_ratio);
-  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(), r.lr,
-                  line + validation_cells(r.validation, false), std::nullopt};
+  RoundReport rep{r.episode,      r.unsafe_rate, r.success_rate,
+                  r.loss.total(), r.lr,          line + validation_cells(r.validation, false),
+                  std::nullopt};
   if (r.validation) rep.validation = summary_of(*r.validation);
   return rep;
 }

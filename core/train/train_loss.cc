@@ -41,8 +41,10 @@ LossTerms loss_terms(const VecT<T>* const phi[4], const int n_of[4], const LossC
   return terms;
 }
 
-template LossTerms loss_terms<float>(const VecT<float>* const[4], const int[4], const LossConfig&, VecT<float>*);
-template LossTerms loss_terms<double>(const VecT<double>* const[4], const int[4], const LossConfig&, VecT<double>*);
+template LossTerms loss_terms<float>(const VecT<float>* const[4], const int[4], const LossConfig&,
+                                     VecT<float>*);
+template LossTerms loss_terms<double>(const VecT<double>* const[4], const int[4], const LossConfig&,
+                                      VecT<double>*);
 
 template <class T>
 LossTerms cam_loss(const CamParams<T>& p, const LossBatch& b, const LossConfig& cfg,
@@ -76,8 +78,10 @@ LossTerms cam_loss(const CamParams<T>& p, const LossBatch& b, const LossConfig& 
   return terms;
 }
 
-template LossTerms cam_loss<float>(const CamParams<float>&, const LossBatch&, const LossConfig&, CamParams<float>&, int);
-template LossTerms cam_loss<double>(const CamParams<double>&, const LossBatch&, const LossConfig&, CamParams<double>&, int);
+template LossTerms cam_loss<float>(const CamParams<float>&, const LossBatch&, const LossConfig&,
+                                   CamParams<float>&, int);
+template LossTerms cam_loss<double>(const CamParams<double>&, const LossBatch&, const LossConfig&,
+                                    CamParams<double>&, int);
 
 double ReduceOnPlateau::step(double metric, double lr) {
   if (!has_best_ || metric < best_ * (1.0 - threshold_)) {

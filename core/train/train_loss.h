@@ -57,10 +57,15 @@ double clip_grad_norm(P& grad, double max_norm) {
 template <class P>
 class AdamOf {
  public:
-  explicit AdamOf(const P& like, double lr = 1e-3, double weight_decay = 1e-8,
-                  double beta1 = 0.9, double beta2 = 0.999, double eps = 1e-8)
-      : m_(like.zeros_like()), v_(like.zeros_like()), lr_(lr), wd_(weight_decay), b1_(beta1),
-        b2_(beta2), eps_(eps) {}
+  explicit AdamOf(const P& like, double lr = 1e-3, double weight_decay = 1e-8, double beta1 = 0.9,
+                  double beta2 = 0.999, double eps = 1e-8)
+      : m_(like.zeros_like()),
+        v_(like.zeros_like()),
+        lr_(lr),
+        wd_(weight_decay),
+        b1_(beta1),
+        b2_(beta2),
+        eps_(eps) {}
   void step(P& params, const P& grad) {
     ++t_;
     std::vector<float*> ps, ms, vs;

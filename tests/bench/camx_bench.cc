@@ -2,16 +2,16 @@
 // Each kernel is measured beside its plain reference or baseline form in the same run.
 #include <benchmark/benchmark.h>
 
-#include "core/policy/cam.h"
-#include "core/policy/ddpg.h"
-#include "core/policy/greedy.h"
-#include "core/policy/macbf.h"
-#include "core/policy/potential_field.h"
 #include "core/nn/cam_model.h"
 #include "core/nn/cam_net.h"
-#include "core/policy/decompose.h"
-#include "core/policy/method.h"
 #include "core/nn/score_kernel.h"
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/decompose.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/method.h"
+#include "core/policy/potential_field.h"
 #include "envs/car.h"
 #include "envs/swarm_scene.h"
 
@@ -47,7 +47,8 @@ void BM_ScoreBlockReference(benchmark::State& state) {
   const HeadData d;
   float phi[kScoreBlock];
   for (auto _ : state) {
-    score_block_reference(d.z.data(), d.u.data(), model().field_w2.data(), 0.1f, 128, kScoreBlock, phi);
+    score_block_reference(d.z.data(), d.u.data(), model().field_w2.data(), 0.1f, 128, kScoreBlock,
+                          phi);
     benchmark::DoNotOptimize(phi);
   }
   state.SetItemsProcessed(state.iterations() * kScoreBlock);

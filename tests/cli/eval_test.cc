@@ -5,12 +5,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <thread>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
 
 #include "core/nn/cam_model.h"
 #include "test_util.h"
@@ -58,7 +57,9 @@ std::string without_wall_time(const std::string& path) {
 
 std::string small_model(const std::string& dir, const std::string& env = "car") {
   const std::string path = dir + "/small.safetensors";
-  EXPECT_TRUE(write_safetensors(path, cam_model_to_tensors(make_random_cam_model(16, 3, 9, 1, 4, env, 0.0f))).ok());
+  EXPECT_TRUE(write_safetensors(
+                  path, cam_model_to_tensors(make_random_cam_model(16, 3, 9, 1, 4, env, 0.0f)))
+                  .ok());
   return path;
 }
 
@@ -79,19 +80,27 @@ TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
   expect_refused("eval --bogus 1" + out, "bogus");
   expect_refused("eval --agents 0 --method greedy" + out, "--agents must be a positive integer");
   expect_refused("eval --cases -2 --method greedy" + out, "--cases must be a positive integer");
-  expect_refused("eval --agents notanumber" + out, "--agents: expected an integer, got 'notanumber'");
+  expect_refused("eval --agents notanumber" + out,
+                 "--agents: expected an integer, got 'notanumber'");
   expect_refused("eval --candidates 0 --method greedy" + out, "--candidates must be in");
-  expect_refused("eval --max-steps 0 --method greedy" + out, "--max-steps must be a positive integer");
-  expect_refused("eval --setting mixed --agents 2000 --method greedy" + out, "too few for 2000 agents");
-  expect_refused("eval --setting dynamic --size 2 --agents 8 --method greedy" + out, "too few for 8 agents");
+  expect_refused("eval --max-steps 0 --method greedy" + out,
+                 "--max-steps must be a positive integer");
+  expect_refused("eval --setting mixed --agents 2000 --method greedy" + out,
+                 "too few for 2000 agents");
+  expect_refused("eval --setting dynamic --size 2 --agents 8 --method greedy" + out,
+                 "too few for 8 agents");
   expect_refused("eval --env plane --method greedy" + out, "unknown env 'plane'");
   expect_refused("eval --method magic" + out, "unknown method 'magic'");
   expect_refused("eval --setting windy --method greedy" + out, "unknown setting 'windy'");
-  expect_refused("eval --model " + dir + "/none.safetensors" + out, "cannot read the model file: No such file");
+  expect_refused("eval --model " + dir + "/none.safetensors" + out,
+                 "cannot read the model file: No such file");
   expect_refused("eval --model " + small_model(dir, "drone") + out, "trained for env 'drone'");
-  expect_refused("eval --method greedy --out /proc/camx-cannot-write", "cannot write to the output directory");
-  expect_refused("eval --method greedy --threshold 0.1" + out, "--threshold applies to the CAM methods");
-  expect_refused("eval --model " + small_model(dir, "car") + " --threshold nan" + out, "--threshold must be a finite number");
+  expect_refused("eval --method greedy --out /proc/camx-cannot-write",
+                 "cannot write to the output directory");
+  expect_refused("eval --method greedy --threshold 0.1" + out,
+                 "--threshold applies to the CAM methods");
+  expect_refused("eval --model " + small_model(dir, "car") + " --threshold nan" + out,
+                 "--threshold must be a finite number");
   expect_refused("eval --env ur5 --method greedy --preferred-candidate maybe" + out,
                  "--preferred-candidate: expected true or false, got 'maybe'");
   expect_refused("eval --method greedy --preferred-candidate true" + out,
@@ -103,7 +112,8 @@ TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
   }
   {
     std::ofstream(dir + "/bad.yaml") << "env: car\nagnts: 5\n";
-    expect_refused("eval " + dir + "/bad.yaml" + out, "bad.yaml:2:1: unknown key 'agnts' (did you mean 'agents'?)");
+    expect_refused("eval " + dir + "/bad.yaml" + out,
+                   "bad.yaml:2:1: unknown key 'agnts' (did you mean 'agents'?)");
   }
   // run from another directory, the default model is still the shipped one
   {
@@ -121,11 +131,17 @@ TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
 TEST(EvalCli, WritesEpisodesAndSummaryCsv) {
   const std::string dir = test::temp_dir("cli");
   std::string out;
-  ASSERT_EQ(camx("eval --method greedy --setting mixed --agents 8 --cases 3 --max-steps 40 --quiet --out " + dir, &out), 0) << out;
+  ASSERT_EQ(camx("eval --method greedy --setting mixed --agents 8 --cases 3 --max-steps 40 --quiet "
+                 "--out " +
+                     dir,
+                 &out),
+            0)
+      << out;
   const auto ep = read_csv(dir + "/episodes.csv");
   ASSERT_EQ(ep.size(), 4u);
-  EXPECT_EQ(ep[0], (std::vector<std::string>{"env", "setting", "agents", "obstacles", "case_seed", "method", "steps",
-                                             "safety_rate", "reward", "success_rate", "collisions", "wall_time_s"}));
+  EXPECT_EQ(ep[0], (std::vector<std::string>{"env", "setting", "agents", "obstacles", "case_seed",
+                                             "method", "steps", "safety_rate", "reward",
+                                             "success_rate", "collisions", "wall_time_s"}));
   for (int k = 1; k <= 3; ++k) {
     EXPECT_EQ(ep[k][0], "car");
     EXPECT_EQ(ep[k][2], "8");
@@ -133,7 +149,8 @@ TEST(EvalCli, WritesEpisodesAndSummaryCsv) {
     EXPECT_EQ(ep[k][5], "greedy");
     EXPECT_LE(std::stoi(ep[k][6]), 40);
     // safety = 1 - collisions / ((steps + 1) * agents)
-    EXPECT_NEAR(std::stod(ep[k][7]), 1.0 - std::stod(ep[k][10]) / ((std::stoi(ep[k][6]) + 1) * 8.0), 1e-6);
+    EXPECT_NEAR(std::stod(ep[k][7]), 1.0 - std::stod(ep[k][10]) / ((std::stoi(ep[k][6]) + 1) * 8.0),
+                1e-6);
   }
   const auto sm = read_csv(dir + "/summary.csv");
   ASSERT_EQ(sm.size(), 2u);
@@ -148,8 +165,13 @@ TEST(EvalCli, SameResultsForAnyThreadCount) {
   for (int threads : {1, 2, 8}) {
     const std::string o = dir + "/t" + std::to_string(threads);
     std::string out;
-    ASSERT_EQ(camx("eval --model " + model + " --setting mixed --size 8 --agents 24 --cases 4 --max-steps 60 --quiet "
-                   "--threads " + std::to_string(threads) + " --out " + o, &out), 0) << out;
+    ASSERT_EQ(camx("eval --model " + model +
+                       " --setting mixed --size 8 --agents 24 --cases 4 --max-steps 60 --quiet "
+                       "--threads " +
+                       std::to_string(threads) + " --out " + o,
+                   &out),
+              0)
+        << out;
     const std::string csv = without_wall_time(o + "/episodes.csv");
     if (threads == 1) {
       reference = csv;
@@ -162,7 +184,8 @@ TEST(EvalCli, SameResultsForAnyThreadCount) {
 TEST(EvalCli, AnEpisodeDoesNotDependOnWhichEpisodesRunBesideIt) {
   const std::string dir = test::temp_dir("cli");
   const std::string model = small_model(dir);
-  const std::string common = " --model " + model + " --setting mixed --size 8 --agents 20 --max-steps 40 --quiet";
+  const std::string common =
+      " --model " + model + " --setting mixed --size 8 --agents 20 --max-steps 40 --quiet";
   ASSERT_EQ(camx("eval" + common + " --cases 5 --out " + dir + "/all"), 0);
   ASSERT_EQ(camx("eval" + common + " --seed 3 --cases 2 --threads 1 --out " + dir + "/part"), 0);
   const auto all = read_csv(dir + "/all/episodes.csv");
@@ -180,8 +203,9 @@ TEST(EvalCli, BenchPrintsEveryFigureAsJson) {
   std::string out;
   ASSERT_EQ(camx("bench --quick --json 2>/dev/null", &out), 0) << out;
   const auto j = nlohmann::json::parse(out.substr(out.find('{')));
-  for (const char* key : {"kernel", "encoder_peak_fraction", "ms_per_agent_step", "scaling_exponent",
-                          "mixed_scaling_exponent", "env_agent_steps_per_s", "fixed_density_ms_per_agent_step"}) {
+  for (const char* key :
+       {"kernel", "encoder_peak_fraction", "ms_per_agent_step", "scaling_exponent",
+        "mixed_scaling_exponent", "env_agent_steps_per_s", "fixed_density_ms_per_agent_step"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_GT(j["kernel"][0]["kernel_pairs_per_s"].get<double>(), 0.0);
@@ -197,9 +221,13 @@ TEST(EvalCli, BenchPrintsEveryFigureAsJson) {
 
 TEST(EvalCli, ScenarioFileAndFlagsAgree) {
   const std::string dir = test::temp_dir("cli");
-  std::ofstream(dir + "/s.yaml") << "env: car\nsetting: mixed\nagents: 8\ncases: 2\nmethod: greedy\nmax_steps: 30\n";
+  std::ofstream(dir + "/s.yaml")
+      << "env: car\nsetting: mixed\nagents: 8\ncases: 2\nmethod: greedy\nmax_steps: 30\n";
   ASSERT_EQ(camx("eval " + dir + "/s.yaml --quiet --out " + dir + "/a"), 0);
-  ASSERT_EQ(camx("eval --setting mixed --agents 8 --cases 2 --method greedy --max-steps 30 --quiet --out " + dir + "/b"), 0);
+  ASSERT_EQ(camx("eval --setting mixed --agents 8 --cases 2 --method greedy --max-steps 30 --quiet "
+                 "--out " +
+                 dir + "/b"),
+            0);
   EXPECT_EQ(without_wall_time(dir + "/a/episodes.csv"), without_wall_time(dir + "/b/episodes.csv"));
 }
 
@@ -213,12 +241,15 @@ TEST(EvalCli, TheShippedModelIsTheDefaultAndSafe) {
   const std::string dir = test::temp_dir("cli");
   std::string out;
   // from the source tree the default model path resolves to the shipped file
-  ASSERT_EQ(test::run("cd " + std::string(CAMX_SOURCE_DIR) + " && " + kCamx +
-                          " eval --setting mixed --agents 64 --cases 4 --quiet --out " + dir + "/cam",
-                      &out),
-            0)
+  ASSERT_EQ(
+      test::run("cd " + std::string(CAMX_SOURCE_DIR) + " && " + kCamx +
+                    " eval --setting mixed --agents 64 --cases 4 --quiet --out " + dir + "/cam",
+                &out),
+      0)
       << out;
-  ASSERT_EQ(camx("eval --method greedy --setting mixed --agents 64 --cases 4 --quiet --out " + dir + "/greedy"), 0);
+  ASSERT_EQ(camx("eval --method greedy --setting mixed --agents 64 --cases 4 --quiet --out " + dir +
+                 "/greedy"),
+            0);
   const double cam = summary_value(dir + "/cam", "safety_rate_mean");
   EXPECT_GE(cam, 0.99);
   EXPECT_LT(summary_value(dir + "/greedy", "safety_rate_mean"), cam - 0.03);
@@ -227,27 +258,36 @@ TEST(EvalCli, TheShippedModelIsTheDefaultAndSafe) {
 TEST(EvalCli, ThresholdOverridesTheModelsAndIsNamedInTheSummaryLine) {
   const std::string model = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors";
   const std::string dir = test::temp_dir("cli");
-  const std::string run = "eval --model " + model + " --setting mixed --agents 16 --cases 2 --max-steps 60 --quiet";
+  const std::string run =
+      "eval --model " + model + " --setting mixed --agents 16 --cases 2 --max-steps 60 --quiet";
   std::string own, never;
   ASSERT_EQ(camx(run + " --out " + dir + "/own", &own), 0) << own;
   // nothing is admissible at a huge threshold: every agent takes its argmax phi, not the goal
   ASSERT_EQ(camx(run + " --threshold 1e9 --out " + dir + "/never", &never), 0) << never;
   EXPECT_NE(own.find("cam (threshold 0.020000)"), std::string::npos) << own;
   EXPECT_NE(never.find("cam (threshold 1000000000.000000)"), std::string::npos) << never;
-  EXPECT_GT(summary_value(dir + "/own", "reward_mean"), summary_value(dir + "/never", "reward_mean") + 0.5);
+  EXPECT_GT(summary_value(dir + "/own", "reward_mean"),
+            summary_value(dir + "/never", "reward_mean") + 0.5);
 }
 
 TEST(EvalCli, TheShippedDubinsModelIsSafeAtItsEvaluationThreshold) {
   const std::string dir = test::temp_dir("cli");
   std::string out;
   // the shipped scenario (threshold 0.05) at 32 agents, a few cases
-  ASSERT_EQ(test::run("cd " + std::string(CAMX_SOURCE_DIR) + " && " + kCamx +
-                          " eval scenarios/eval/dubins_mixed_64.yaml --agents 32 --cases 3 --quiet --out " + dir + "/cam",
-                      &out),
-            0)
+  ASSERT_EQ(
+      test::run(
+          "cd " + std::string(CAMX_SOURCE_DIR) + " && " + kCamx +
+              " eval scenarios/eval/dubins_mixed_64.yaml --agents 32 --cases 3 --quiet --out " +
+              dir + "/cam",
+          &out),
+      0)
       << out;
   EXPECT_NE(out.find("(threshold 0.050000)"), std::string::npos) << out;
-  ASSERT_EQ(camx("eval --env dubins --method greedy --setting mixed --agents 32 --cases 3 --quiet --out " + dir + "/greedy"), 0);
+  ASSERT_EQ(
+      camx(
+          "eval --env dubins --method greedy --setting mixed --agents 32 --cases 3 --quiet --out " +
+          dir + "/greedy"),
+      0);
   const double cam = summary_value(dir + "/cam", "safety_rate_mean");
   EXPECT_GE(cam, 0.99);
   EXPECT_GE(summary_value(dir + "/cam", "success_rate_mean"), 0.95);
@@ -269,8 +309,11 @@ TEST(EvalCli, ReferenceModelIsSafeWhereGreedyIsNot) {
 
 TEST(EvalCli, PotentialFieldBaselineNeedsNoModelAndAvoidsWhatGreedyHits) {
   const std::string dir = test::temp_dir("cli");
-  const std::string common = " --setting mixed --agents 32 --cases 3 --max-steps 120 --candidates 200 --quiet";
-  ASSERT_EQ(camx("eval --method potential-field --model /nonexistent.safetensors" + common + " --out " + dir + "/pf"), 0);
+  const std::string common =
+      " --setting mixed --agents 32 --cases 3 --max-steps 120 --candidates 200 --quiet";
+  ASSERT_EQ(camx("eval --method potential-field --model /nonexistent.safetensors" + common +
+                 " --out " + dir + "/pf"),
+            0);
   ASSERT_EQ(camx("eval --method greedy" + common + " --out " + dir + "/greedy"), 0);
   const double pf = summary_value(dir + "/pf", "safety_rate_mean");
   const double greedy = summary_value(dir + "/greedy", "safety_rate_mean");

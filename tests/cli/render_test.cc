@@ -5,8 +5,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "core/nn/cam_model.h"
 #include "core/io/safetensors.h"
+#include "core/nn/cam_model.h"
 #include "render/image.h"
 #include "render/video.h"
 #include "test_util.h"

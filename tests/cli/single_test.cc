@@ -22,7 +22,9 @@ int camx(const std::string& args, std::string* out = nullptr) {
 
 std::string point_model(const std::string& dir, const std::string& env = "point", int F = 2) {
   const std::string path = dir + "/" + env + ".safetensors";
-  EXPECT_TRUE(write_safetensors(path, mlp_cam_to_tensors(make_random_mlp_cam(F, 2, 16, 1, env, 0.0f))).ok());
+  EXPECT_TRUE(
+      write_safetensors(path, mlp_cam_to_tensors(make_random_mlp_cam(F, 2, 16, 1, env, 0.0f)))
+          .ok());
   return path;
 }
 
@@ -47,7 +49,8 @@ TEST(SingleCli, EvalWritesOneRowPerTrajectoryAndTheInvarianceSummary) {
   EXPECT_NE(out.find("point: 5 trajectories"), std::string::npos) << out;
   const auto ep = lines(dir + "/o/episodes.csv");
   ASSERT_EQ(ep.size(), 6u);
-  EXPECT_EQ(ep[0].rfind("env,case,start_x,start_y,steps,reached,collisions,boundary_states", 0), 0u);
+  EXPECT_EQ(ep[0].rfind("env,case,start_x,start_y,steps,reached,collisions,boundary_states", 0),
+            0u);
   const auto sm = lines(dir + "/o/summary.csv");
   ASSERT_EQ(sm.size(), 2u);
   EXPECT_EQ(sm[1].rfind("point,5,", 0), 0u) << sm[1];
@@ -58,15 +61,18 @@ TEST(SingleCli, BadInputsAreRefusedNamingTheKeyOrFile) {
   const std::string dir = test::temp_dir("single_bad");
   const std::string model = point_model(dir);
   std::string out;
-  EXPECT_EQ(camx("eval --env point --setting mixed --model " + model + " --out " + dir + "/o", &out), 2);
+  EXPECT_EQ(
+      camx("eval --env point --setting mixed --model " + model + " --out " + dir + "/o", &out), 2);
   EXPECT_NE(out.find("key 'setting'"), std::string::npos) << out;
-  EXPECT_EQ(camx("eval --env point --method greedy --model " + model + " --out " + dir + "/o", &out), 2);
+  EXPECT_EQ(
+      camx("eval --env point --method greedy --model " + model + " --out " + dir + "/o", &out), 2);
   EXPECT_NE(out.find("key 'method'"), std::string::npos) << out;
   const std::string dub = point_model(dir, "dubins-single", 5);
   EXPECT_EQ(camx("eval --env point --model " + dub + " --out " + dir + "/o", &out), 2);
   EXPECT_NE(out.find("trained for env 'dubins-single'"), std::string::npos) << out;
   const std::string swarm = dir + "/car.safetensors";
-  ASSERT_TRUE(write_safetensors(swarm, cam_model_to_tensors(make_random_cam_model(8, 1, 9, 1, 2))).ok());
+  ASSERT_TRUE(
+      write_safetensors(swarm, cam_model_to_tensors(make_random_cam_model(8, 1, 9, 1, 2))).ok());
   EXPECT_EQ(camx("eval --env point --model " + swarm + " --out " + dir + "/o", &out), 2);
   EXPECT_NE(out.find(swarm + ": metadata key 'kind'"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/o/summary.csv"));

@@ -1,6 +1,5 @@
 // `camx train` end to end.
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,7 +24,8 @@ std::string write_config(const std::string& dir, const std::string& extra) {
   const bool updates = extra.find("updates:") != std::string::npos;
   std::ofstream(path) << "env: car\nseed: 3\nepisodes: 8\nhidden: 16\nlayers: 3\nmax_steps: 50\n"
                          "candidates: 100\nupdate_every: 4\n"
-                      << (updates ? "" : "updates: 2\n") << "batch: 16\n" << extra;
+                      << (updates ? "" : "updates: 2\n") << "batch: 16\n"
+                      << extra;
   return path;
 }
 
@@ -79,9 +79,11 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
              "key 'mix_setting': a second training setting is a CAM training option"},
         Case{"env: ur5\nsetting: mixed\n",
              "key 'setting': unknown setting 'mixed' for the ur5 env"}}) {
-    std::ofstream(dir + "/bad.yaml") << (c.extra.rfind("env:", 0) == 0 ? "" : "env: car\n") << c.extra;
+    std::ofstream(dir + "/bad.yaml")
+        << (c.extra.rfind("env:", 0) == 0 ? "" : "env: car\n") << c.extra;
     std::string out;
-    EXPECT_EQ(test::run(kCamx + " train " + dir + "/bad.yaml --out " + dir + "/o --quiet", &out), 2) << out;
+    EXPECT_EQ(test::run(kCamx + " train " + dir + "/bad.yaml --out " + dir + "/o --quiet", &out), 2)
+        << out;
     EXPECT_NE(out.find(c.needle), std::string::npos) << out;
     EXPECT_NE(out.find("bad.yaml"), std::string::npos) << out;
   }
@@ -90,12 +92,17 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
 TEST(TrainCli, WritesALogRowPerRoundAndAModelCamxCanEvaluate) {
   const std::string dir = test::temp_dir("train");
   std::string out;
-  ASSERT_EQ(test::run(kCamx + " train " + write_config(dir, "") + " --out " + dir + "/run --quiet", &out), 0) << out;
+  ASSERT_EQ(
+      test::run(kCamx + " train " + write_config(dir, "") + " --out " + dir + "/run --quiet", &out),
+      0)
+      << out;
   std::ifstream log(dir + "/run/train_log.csv");
   std::string header, row;
   std::getline(log, header);
-  EXPECT_EQ(header, "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,admissible_ratio,"
-                    "val_unsafe_rate,val_success_rate,val_reward,val_best");
+  EXPECT_EQ(header,
+            "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,relabelled,"
+            "admissible_ratio,"
+            "val_unsafe_rate,val_success_rate,val_reward,val_best");
   int rows = 0;
   while (std::getline(log, row)) ++rows;
   EXPECT_EQ(rows, 2);
@@ -104,10 +111,12 @@ TEST(TrainCli, WritesALogRowPerRoundAndAModelCamxCanEvaluate) {
   EXPECT_EQ(m->hidden, 16);
   EXPECT_EQ(m->metadata.at("episodes"), "8");
   EXPECT_EQ(m->metadata.at("seed"), "3");
-  ASSERT_EQ(test::run(kCamx + " eval --model " + dir + "/run/model.safetensors --agents 8 --cases 2 --max-steps 30 --quiet --out " +
-                          dir + "/eval",
-                      &out),
-            0)
+  ASSERT_EQ(
+      test::run(kCamx + " eval --model " + dir +
+                    "/run/model.safetensors --agents 8 --cases 2 --max-steps 30 --quiet --out " +
+                    dir + "/eval",
+                &out),
+      0)
       << out;
 }
 
@@ -116,18 +125,23 @@ TEST(TrainCli, ResumeAfterKill9GivesTheUninterruptedRunsLogAndModels) {
   const std::string cfg = write_config(dir, "validate_every: 8\nvalidation_scenes: 2\n");
   // episodes 8 in the config; 40 from the flag
   std::string out;
-  ASSERT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --threads 2 --out " + dir + "/whole --quiet", &out), 0) << out;
+  ASSERT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --threads 2 --out " + dir +
+                          "/whole --quiet",
+                      &out),
+            0)
+      << out;
   // the same run, killed right after its first checkpoint
   const std::string run = dir + "/killed";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    execl(kCamx.c_str(), kCamx.c_str(), "train", cfg.c_str(), "--episodes", "40", "--threads", "2", "--out", run.c_str(),
-          "--quiet", static_cast<char*>(nullptr));
+    execl(kCamx.c_str(), kCamx.c_str(), "train", cfg.c_str(), "--episodes", "40", "--threads", "2",
+          "--out", run.c_str(), "--quiet", static_cast<char*>(nullptr));
     _exit(127);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  while (!std::filesystem::exists(run + "/state.safetensors") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+  while (!std::filesystem::exists(run + "/state.safetensors") &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   kill(pid, SIGKILL);
@@ -135,19 +149,33 @@ TEST(TrainCli, ResumeAfterKill9GivesTheUninterruptedRunsLogAndModels) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
   // without --resume an existing run is not overwritten
-  EXPECT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --out " + run + " --quiet", &out), 2) << out;
-  EXPECT_NE(out.find("pass --resume to continue it or --force to start over"), std::string::npos) << out;
-  ASSERT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --threads 1 --out " + run + " --resume --quiet", &out), 0) << out;
+  EXPECT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --out " + run + " --quiet", &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("pass --resume to continue it or --force to start over"), std::string::npos)
+      << out;
+  ASSERT_EQ(test::run(kCamx + " train " + cfg + " --episodes 40 --threads 1 --out " + run +
+                          " --resume --quiet",
+                      &out),
+            0)
+      << out;
   EXPECT_EQ(test::read_text(run + "/train_log.csv"), test::read_text(dir + "/whole/train_log.csv"));
-  EXPECT_EQ(test::read_text(run + "/model.safetensors"), test::read_text(dir + "/whole/model.safetensors"));
-  EXPECT_EQ(test::read_text(run + "/checkpoint.safetensors"), test::read_text(dir + "/whole/checkpoint.safetensors"));
+  EXPECT_EQ(test::read_text(run + "/model.safetensors"),
+            test::read_text(dir + "/whole/model.safetensors"));
+  EXPECT_EQ(test::read_text(run + "/checkpoint.safetensors"),
+            test::read_text(dir + "/whole/checkpoint.safetensors"));
   auto m = load_cam_model(run + "/model.safetensors");
   ASSERT_TRUE(m.ok()) << m.error().message;
   EXPECT_TRUE(m->metadata.count("validation_safety_rate"));
   EXPECT_TRUE(m->metadata.count("validation_success_rate"));
   // a resume with another config is refused naming the key
-  const std::string other = write_config(dir, "validate_every: 8\nvalidation_scenes: 2\nupdates: 3\n");
-  EXPECT_EQ(test::run(kCamx + " train " + other + " --episodes 40 --out " + run + " --resume --quiet", &out), 2) << out;
+  const std::string other =
+      write_config(dir, "validate_every: 8\nvalidation_scenes: 2\nupdates: 3\n");
+  EXPECT_EQ(
+      test::run(kCamx + " train " + other + " --episodes 40 --out " + run + " --resume --quiet",
+                &out),
+      2)
+      << out;
   EXPECT_NE(out.find("updates = 2 but the config now says 3"), std::string::npos) << out;
 }
 

@@ -28,9 +28,13 @@ TEST(Ur5Cli, GreedyArmsWriteTheirCsvAndVideoAndBadDescriptionsAreRefused) {
   auto probe = render::probe_video(dir + "/v.mp4");
   ASSERT_TRUE(probe.ok()) << probe.error().message;
   EXPECT_GE(probe->frames, 2);
-  EXPECT_EQ(camx("eval --env ur5 --urdf " + dir + "/none.urdf --method greedy --out " + dir + "/p", &out), 2);
+  EXPECT_EQ(
+      camx("eval --env ur5 --urdf " + dir + "/none.urdf --method greedy --out " + dir + "/p", &out),
+      2);
   EXPECT_NE(out.find("none.urdf: no such robot description"), std::string::npos) << out;
-  EXPECT_EQ(camx("eval --env car --urdf " + dir + "/none.urdf --method greedy --out " + dir + "/p", &out), 2);
+  EXPECT_EQ(
+      camx("eval --env car --urdf " + dir + "/none.urdf --method greedy --out " + dir + "/p", &out),
+      2);
   EXPECT_NE(out.find("apply to the ur5 env only"), std::string::npos) << out;
   EXPECT_EQ(camx("eval --env ur5 --setting mixed --method greedy --out " + dir + "/p", &out), 2);
   EXPECT_NE(out.find("expected ur5, train, train-near or train-parked"), std::string::npos) << out;
@@ -48,21 +52,26 @@ TEST(Ur5Cli, GreedyArmsWriteTheirCsvAndVideoAndBadDescriptionsAreRefused) {
            &out),
       0)
       << out;
-  ASSERT_EQ(camx("check " + std::string(CAMX_SOURCE_DIR) + "/scenarios/sweeps/ur5_sweep.yaml", &out), 0) << out;
+  ASSERT_EQ(
+      camx("check " + std::string(CAMX_SOURCE_DIR) + "/scenarios/sweeps/ur5_sweep.yaml", &out), 0)
+      << out;
 }
 
 TEST(Ur5Cli, TheMeshDescriptionEvaluatesAndRendersLikeTheBuiltIn) {
   CAMX_REQUIRE_REFERENCE(urdf, "ur5/ur5.urdf");
   const std::string dir = test::temp_dir("ur5_mesh");
   std::string out;
-  ASSERT_EQ(camx("eval --env ur5 --agents 4 --cases 1 --method greedy --max-steps 10 --urdf " + urdf +
-                     " --out " + dir + "/o --video " + dir + "/v.mp4 --width 320 --height 240",
-                 &out),
-            0)
+  ASSERT_EQ(
+      camx("eval --env ur5 --agents 4 --cases 1 --method greedy --max-steps 10 --urdf " + urdf +
+               " --out " + dir + "/o --video " + dir + "/v.mp4 --width 320 --height 240",
+           &out),
+      0)
       << out;
   // the malformed base visual is reported once
   size_t n = 0;
-  for (size_t at = out.find("base_link"); at != std::string::npos; at = out.find("base_link", at + 1)) ++n;
+  for (size_t at = out.find("base_link"); at != std::string::npos;
+       at = out.find("base_link", at + 1))
+    ++n;
   EXPECT_GE(n, 1u);
   EXPECT_LE(n, 2u) << out;  // once for the run, at most once more for the video's description
   EXPECT_TRUE(std::filesystem::exists(dir + "/v.mp4"));

@@ -30,7 +30,8 @@ TEST(Car, EdgeFeaturesAreNeighbourMinusEgoWithHeadingsAndOneHotType) {
   car.build_graph(ep, g, s);
   ASSERT_EQ(g.edges_of(0), 2);
   const float* f = g.feature.data();
-  const float want_a[] = {1, 0, 0, std::sin(-1.0f), std::cos(-1.0f), std::sin(0.3f), std::cos(0.3f), 1.0f, 0.5f};
+  const float want_a[] = {
+      1, 0, 0, std::sin(-1.0f), std::cos(-1.0f), std::sin(0.3f), std::cos(0.3f), 1.0f, 0.5f};
   const float want_o[] = {0, 1, 0, std::sin(0.3f), std::cos(0.3f), 0.5f, -0.5f, 0, 0};
   EXPECT_EQ(g.type[0], kAgentEdge);
   EXPECT_EQ(g.source[0], 1);
@@ -61,7 +62,8 @@ TEST(Car, GraphMatchesABruteForceNeighbourScanOnALargeSwarm) {
       if (j != i && std::hypot(x[j] - x[i], y[j] - y[i]) < 1.5f) want_a.push_back(j);
     }
     for (int j = 0; j < ep->n_obstacles; ++j) {
-      if (std::hypot(ep->obstacle_x()[j] - x[i], ep->obstacle_y()[j] - y[i]) < 1.5f) want_o.push_back(j);
+      if (std::hypot(ep->obstacle_x()[j] - x[i], ep->obstacle_y()[j] - y[i]) < 1.5f)
+        want_o.push_back(j);
     }
     std::vector<int> got_a, got_o;
     for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {

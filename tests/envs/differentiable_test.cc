@@ -48,7 +48,8 @@ void expect_close(const std::vector<float>& analytic, const std::vector<double>&
   ASSERT_EQ(analytic.size(), numeric.size()) << what;
   int nonzero = 0;
   for (size_t i = 0; i < analytic.size(); ++i) {
-    ASSERT_NEAR(analytic[i], numeric[i], 2e-3 + 2e-3 * std::abs(numeric[i])) << what << " entry " << i;
+    ASSERT_NEAR(analytic[i], numeric[i], 2e-3 + 2e-3 * std::abs(numeric[i]))
+        << what << " entry " << i;
     nonzero += std::abs(numeric[i]) > 1e-4;
   }
   EXPECT_GT(nonzero, 0) << what;
@@ -70,7 +71,9 @@ TEST(Differentiable, StepJacobiansMatchFiniteDifferencesAndTheStep) {
       for (float& v : a) v = rng.uniform(-0.9f, 0.9f);
       std::vector<float> next(S), jac(static_cast<size_t>(S) * A);
       ASSERT_TRUE(env.step_agent(s.data(), a.data(), next.data(), jac.data())) << name;
-      auto f = [&](const float* action, float* out) { env.step_agent(s.data(), action, out, nullptr); };
+      auto f = [&](const float* action, float* out) {
+        env.step_agent(s.data(), action, out, nullptr);
+      };
       expect_close(jac, numeric_jacobian(f, a, S), std::string(name) + " step");
       // the same next state as the episode's step (up to the compiler's contraction of a * b + c
       // into one rounding, which may differ between the two call sites)
@@ -79,7 +82,8 @@ TEST(Differentiable, StepJacobiansMatchFiniteDifferencesAndTheStep) {
       ASSERT_TRUE(ep.ok());
       for (int v = 0; v < S; ++v) ep->var(v)[0] = s[v];
       env.step(*ep, a.data());
-      for (int v = 0; v < S; ++v) ASSERT_NEAR(ep->var(v)[0], next[v], 1e-6f) << name << " variable " << v;
+      for (int v = 0; v < S; ++v)
+        ASSERT_NEAR(ep->var(v)[0], next[v], 1e-6f) << name << " variable " << v;
     }
   }
   // a clipped action moves nothing through its column
@@ -146,11 +150,13 @@ TEST(Differentiable, EdgeFeaturesAreTheGraphsEdges) {
       const std::vector<float> r = state(i);
       for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {
         const int j = g.source[e];
-        std::vector<float> sender = g.type[e] == kAgentEdge
-                                        ? state(j)
-                                        : std::vector<float>{ep->obstacle_x()[j], ep->obstacle_y()[j]};
-        env.edge_features(static_cast<EdgeType>(g.type[e]), r.data(), sender.data(), f.data(), nullptr, nullptr);
-        for (int k = 0; k < E; ++k) ASSERT_EQ(f[k], g.feature[static_cast<size_t>(e) * E + k]) << name;
+        std::vector<float> sender =
+            g.type[e] == kAgentEdge ? state(j)
+                                    : std::vector<float>{ep->obstacle_x()[j], ep->obstacle_y()[j]};
+        env.edge_features(static_cast<EdgeType>(g.type[e]), r.data(), sender.data(), f.data(),
+                          nullptr, nullptr);
+        for (int k = 0; k < E; ++k)
+          ASSERT_EQ(f[k], g.feature[static_cast<size_t>(e) * E + k]) << name;
         ++checked[g.type[e]];
       }
       std::vector<float> goal(E), want(E), gpos(spec.pos_dim);

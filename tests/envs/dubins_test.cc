@@ -54,8 +54,8 @@ TEST(Dubins, PenetrationSumsTheDepthIntoEveryDangerZoneAndIsZeroOutOfDanger) {
   DubinsEnv env;
   // agents 0 and 1 0.1 apart, an obstacle 0.2 from agent 0 (0.3 from agent 1: not in danger
   // range, strict), agent 2 alone
-  Episode ep = DubinsEnv::make_episode({1.0f, 1.1f, 3.0f}, {1.0f, 1.0f, 3.0f}, {0, 0, 0},
-                                       {0, 0, 0}, {0.8f}, {1.0f}, 4, 1.5f);
+  Episode ep = DubinsEnv::make_episode({1.0f, 1.1f, 3.0f}, {1.0f, 1.0f, 3.0f}, {0, 0, 0}, {0, 0, 0},
+                                       {0.8f}, {1.0f}, 4, 1.5f);
   std::vector<float> depth(3, -1.0f);
   std::vector<uint8_t> danger(3), at_goal(3);
   EnvScratch s;

@@ -101,7 +101,8 @@ TEST(Registry, ArmFixturesComeFromTheEnvOfArms) {
   EXPECT_EQ(static_cast<int>(f->bases.size()), find_env("ur5")->spec().slots);
   EXPECT_EQ(f->boxes.size(), 4u);
   EXPECT_EQ(f->dof, find_env("ur5")->spec().state_dim);
-  for (const char* name : {"car", "dubins", "drone"}) EXPECT_EQ(env_fixtures(*find_env(name)), nullptr);
+  for (const char* name : {"car", "dubins", "drone"})
+    EXPECT_EQ(env_fixtures(*find_env(name)), nullptr);
 }
 
 // how far a landscape's state axis reaches is the env's: a full turn for its angles

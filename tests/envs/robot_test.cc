@@ -1,4 +1,6 @@
 // URDF loading (urdfdom, assimp), forward kinematics and arm collision (FCL) for the UR5.
+#include "envs/robot.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -8,7 +10,6 @@
 
 #include "core/base/rng.h"
 #include "envs/arm_collision.h"
-#include "envs/robot.h"
 #include "envs/ur5.h"
 #include "test_util.h"
 
@@ -38,9 +39,10 @@ Eigen::Isometry3d reference_ee(const Eigen::Isometry3d& base, const double* q) {
   };
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
                         Z = Eigen::Vector3d::UnitZ();
-  return base * R(kPi, Z) * T(0, 0, 0.089159) * R(q[0], Z) * T(0, 0.13585, 0) * R(kHalfPi, Y) * R(q[1], Y) *
-         T(0, -0.1197, 0.425) * R(q[2], Y) * T(0, 0, 0.39225) * R(kHalfPi, Y) * R(q[3], Y) *
-         T(0, 0.093, 0) * R(q[4], Z) * T(0, 0, 0.09465) * T(0, 0.0823, 0) * R(-kPi / 2, X);
+  return base * R(kPi, Z) * T(0, 0, 0.089159) * R(q[0], Z) * T(0, 0.13585, 0) * R(kHalfPi, Y) *
+         R(q[1], Y) * T(0, -0.1197, 0.425) * R(q[2], Y) * T(0, 0, 0.39225) * R(kHalfPi, Y) *
+         R(q[3], Y) * T(0, 0.093, 0) * R(q[4], Z) * T(0, 0, 0.09465) * T(0, 0.0823, 0) *
+         R(-kPi / 2, X);
 }
 
 int link_index(const Robot& r, const std::string& name) {
@@ -141,10 +143,13 @@ TEST(Robot, ReferenceMeshDescriptionLoadsWithTheSameKinematics) {
 
 TEST(Robot, BadDescriptionsAreErrorsNamingTheFileAndElement) {
   const std::string dir = test::temp_dir("robot_bad");
-  auto err = [](const Result<Robot>& r) { return r.ok() ? std::string("(loaded)") : r.error().message; };
+  auto err = [](const Result<Robot>& r) {
+    return r.ok() ? std::string("(loaded)") : r.error().message;
+  };
   const std::string junk = write(dir + "/junk.urdf", "<robot name=\"x\"><link name=\"a\"></robot");
   EXPECT_NE(err(load_robot(junk, {}, 5)).find(junk + ": not a valid URDF"), std::string::npos);
-  EXPECT_NE(err(load_robot(dir + "/none.urdf", {}, 5)).find("none.urdf: no such"), std::string::npos);
+  EXPECT_NE(err(load_robot(dir + "/none.urdf", {}, 5)).find("none.urdf: no such"),
+            std::string::npos);
   // joints that do not form a tree, and nesting that would overflow the parser's stack, are
   // refused before the parser sees them (it loops forever on a self-parented joint)
   const std::string limit = "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
@@ -158,18 +163,20 @@ TEST(Robot, BadDescriptionsAreErrorsNamingTheFileAndElement) {
       {j("j1", "a", "b") + j("j2", "b", "b"), "joint 'j2': link 'b' is its own parent"},
       {j("j1", "a", "c") + j("j2", "b", "c"), "link 'c' is the child of joints 'j1' and 'j2'"}};
   for (const auto& [joints, words] : trees) {
-    const std::string f = write(dir + "/tree.urdf", "<robot name=\"x\">" + links + joints + "</robot>");
-    EXPECT_NE(err(load_robot(f, {}, 2)).find(words), std::string::npos) << err(load_robot(f, {}, 2));
+    const std::string f =
+        write(dir + "/tree.urdf", "<robot name=\"x\">" + links + joints + "</robot>");
+    EXPECT_NE(err(load_robot(f, {}, 2)).find(words), std::string::npos)
+        << err(load_robot(f, {}, 2));
   }
   std::string deep = "<robot name=\"x\">";
   for (int k = 0; k < 100000; ++k) deep += "<a>";
   for (int k = 0; k < 100000; ++k) deep += "</a>";
   const std::string df = write(dir + "/deep.urdf", deep + "</robot>");
-  EXPECT_NE(err(load_robot(df, {}, 2)).find("nested 100001 deep"), std::string::npos) << err(load_robot(df, {}, 2));
+  EXPECT_NE(err(load_robot(df, {}, 2)).find("nested 100001 deep"), std::string::npos)
+      << err(load_robot(df, {}, 2));
   std::string chain = "<link name=\"l0\"/>";
   for (int k = 1; k <= 5; ++k) {
-    chain += joint(nm("j", k), k == 3 ? "prismatic" : "revolute",
-                   nm("l", k - 1), nm("l", k));
+    chain += joint(nm("j", k), k == 3 ? "prismatic" : "revolute", nm("l", k - 1), nm("l", k));
     chain += "<link name=\"" + nm("l", k) + "\"/>";
   }
   const std::string prismatic = write(dir + "/prismatic.urdf", urdf_with(chain));
@@ -177,33 +184,34 @@ TEST(Robot, BadDescriptionsAreErrorsNamingTheFileAndElement) {
       << err(load_robot(prismatic, {}, 5));
   std::string three = "<link name=\"l0\"/>";
   for (int k = 1; k <= 3; ++k)
-    three += joint(nm("j", k), "revolute", nm("l", k - 1),
-                   nm("l", k)) +
-             "<link name=\"" + nm("l", k) + "\"/>";
+    three += joint(nm("j", k), "revolute", nm("l", k - 1), nm("l", k)) + "<link name=\"" +
+             nm("l", k) + "\"/>";
   const std::string short_arm = write(dir + "/three.urdf", urdf_with(three));
   EXPECT_NE(err(load_robot(short_arm, {}, 5)).find("has 3 movable joint(s), the arm needs 5"),
             std::string::npos)
       << err(load_robot(short_arm, {}, 5));
-  const std::string missing = write(
-      dir + "/missing.urdf",
-      urdf_with("<link name=\"a\"><collision><geometry><mesh filename=\"meshes/nope.stl\"/>"
-                "</geometry></collision></link>"));
+  const std::string missing =
+      write(dir + "/missing.urdf",
+            urdf_with("<link name=\"a\"><collision><geometry><mesh filename=\"meshes/nope.stl\"/>"
+                      "</geometry></collision></link>"));
   const std::string m = err(load_robot(missing, {}, 0));
   EXPECT_NE(m.find("link 'a' collision"), std::string::npos) << m;
   EXPECT_NE(m.find("nope.stl: cannot read the mesh: No such file or directory"), std::string::npos)
       << m;
   // a mesh path longer than the file system allows is an error, not an exception
-  const std::string long_mesh = write(
-      dir + "/long.urdf", urdf_with("<link name=\"a\"><visual><geometry><mesh filename=\"" +
-                                    std::string(5000, 'm') + ".stl\"/></geometry></visual></link>"));
+  const std::string long_mesh =
+      write(dir + "/long.urdf",
+            urdf_with("<link name=\"a\"><visual><geometry><mesh filename=\"" +
+                      std::string(5000, 'm') + ".stl\"/></geometry></visual></link>"));
   const std::string lm = err(load_robot(long_mesh, {}, 0));
   EXPECT_NE(lm.find("cannot read the mesh: File name too long"), std::string::npos) << lm;
-  const std::string pkg = write(
-      dir + "/pkg.urdf",
-      urdf_with("<link name=\"a\"><visual><geometry><mesh filename=\"package://p/x.obj\"/>"
-                "</geometry></visual></link>"));
+  const std::string pkg =
+      write(dir + "/pkg.urdf",
+            urdf_with("<link name=\"a\"><visual><geometry><mesh filename=\"package://p/x.obj\"/>"
+                      "</geometry></visual></link>"));
   const std::string p = err(load_robot(pkg, {dir + "/nowhere"}, 0));
-  EXPECT_NE(p.find("package://p/x.obj' is not under any package search path"), std::string::npos) << p;
+  EXPECT_NE(p.find("package://p/x.obj' is not under any package search path"), std::string::npos)
+      << p;
 }
 
 TEST(Robot, PackageUrisResolveThroughTheSearchPathAndMeshesAreRead) {
@@ -216,8 +224,9 @@ TEST(Robot, PackageUrisResolveThroughTheSearchPathAndMeshesAreRead) {
         "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
   const std::string urdf = write(
       dir + "/r.urdf",
-      urdf_with("<link name=\"a\"><collision><geometry><mesh filename=\"package://p/meshes/cube.obj\" "
-                "scale=\"2 2 2\"/></geometry></collision></link>"));
+      urdf_with(
+          "<link name=\"a\"><collision><geometry><mesh filename=\"package://p/meshes/cube.obj\" "
+          "scale=\"2 2 2\"/></geometry></collision></link>"));
   std::vector<std::string> warnings;
   auto r = load_robot(urdf, {dir + "/elsewhere", dir + "/share"}, 0, &warnings);
   ASSERT_TRUE(r.ok()) << r.error().message;
@@ -227,7 +236,7 @@ TEST(Robot, PackageUrisResolveThroughTheSearchPathAndMeshesAreRead) {
   EXPECT_EQ(s.mesh->triangle_count(), 12);
   float hi = 0;
   for (float v : s.mesh->vertices) hi = std::max(hi, v);
-  EXPECT_FLOAT_EQ(hi, 2.0f);  // the scale is applied
+  EXPECT_FLOAT_EQ(hi, 2.0f);       // the scale is applied
   EXPECT_EQ(warnings.size(), 1u);  // no visual: drawn with the collision mesh
 }
 

@@ -29,8 +29,10 @@ void check_invariants(const SceneParams& p, const SwarmLayout& l) {
     ASSERT_EQ(l.goal_y[i] - std::floor(l.goal_y[i]), 0.5f);
     ASSERT_LT(l.start_x[i], p.size);
     ASSERT_LT(l.goal_y[i], p.size);
-    ASSERT_TRUE(starts.insert({static_cast<int>(l.start_x[i]), static_cast<int>(l.start_y[i])}).second);
-    ASSERT_TRUE(goals.insert({static_cast<int>(l.goal_x[i]), static_cast<int>(l.goal_y[i])}).second);
+    ASSERT_TRUE(
+        starts.insert({static_cast<int>(l.start_x[i]), static_cast<int>(l.start_y[i])}).second);
+    ASSERT_TRUE(
+        goals.insert({static_cast<int>(l.goal_x[i]), static_cast<int>(l.goal_y[i])}).second);
     const double d = std::hypot(l.goal_x[i] - l.start_x[i], l.goal_y[i] - l.start_y[i]);
     const auto in_bounds = [&](double dist) {
       return dist >= p.min_dist - 1e-9 && (p.max_dist < 0 || dist <= p.max_dist + 1e-9);
@@ -115,7 +117,8 @@ TEST(SwarmScene, ImpossibleRequestsAreErrors) {
   EXPECT_NE(l.error().message.find("cannot generate the scene"), std::string::npos);
   SceneParams q = params("mixed", 2000);
   EXPECT_FALSE(validate_scene_params(q).ok());
-  EXPECT_NE(validate_scene_params(q).error().message.find("too few for 2000 agents"), std::string::npos);
+  EXPECT_NE(validate_scene_params(q).error().message.find("too few for 2000 agents"),
+            std::string::npos);
 }
 
 TEST(SwarmScene, GoalFallsBackToTheNearestCellWhenNoneQualifies) {
@@ -125,7 +128,8 @@ TEST(SwarmScene, GoalFallsBackToTheNearestCellWhenNoneQualifies) {
   auto l = generate_swarm_layout(p, rng);
   ASSERT_TRUE(l.ok());
   for (int i = 0; i < 2; ++i) {
-    EXPECT_NEAR(std::hypot(l->goal_x[i] - l->start_x[i], l->goal_y[i] - l->start_y[i]), std::sqrt(2.0), 1e-6);
+    EXPECT_NEAR(std::hypot(l->goal_x[i] - l->start_x[i], l->goal_y[i] - l->start_y[i]),
+                std::sqrt(2.0), 1e-6);
   }
 }
 

@@ -8,8 +8,8 @@
 #include <set>
 #include <vector>
 
-#include "core/policy/decompose.h"
 #include "core/base/rng.h"
+#include "core/policy/decompose.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 

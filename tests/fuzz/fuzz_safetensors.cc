@@ -1,6 +1,6 @@
 // The safetensors reader and the CAM / baseline model checks over it.
-#include "core/policy/baseline_model.h"
 #include "core/nn/cam_model.h"
+#include "core/policy/baseline_model.h"
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "envs/ur5.h"
 #include "render/landscape_view.h"
 #include "render/plot.h"
-#include "envs/ur5.h"
 #include "render/swarm_view.h"
 
 namespace camx::render {
@@ -245,7 +245,8 @@ TEST(ArmView, TheArmCoversItsLinksProjectionsAndTurnsRedInCollision) {
   robot->link_poses(ur5::bases()[0], q, poses.data());
   int checked = 0;
   for (size_t l = 0; l < robot->links.size(); ++l) {
-    if (robot->links[l].name != "forearm_link" && robot->links[l].name != "upper_arm_link") continue;
+    if (robot->links[l].name != "forearm_link" && robot->links[l].name != "upper_arm_link")
+      continue;
     // the middle of the link's first box, in the world
     const RobotShape& box = robot->links[l].collision.at(robot->links[l].collision.size() / 2);
     const Eigen::Vector3f c = (poses[l] * box.origin).translation().cast<float>();
@@ -262,7 +263,8 @@ TEST(ArmView, TheArmCoversItsLinksProjectionsAndTurnsRedInCollision) {
   (*r)->render(s, hit_img);
   int red = 0;
   for (int y = 0; y < o.height; ++y)
-    for (int x = 0; x < o.width; ++x) red += reddish(hit_img.at(x, y)) && !reddish(free_img.at(x, y));
+    for (int x = 0; x < o.width; ++x)
+      red += reddish(hit_img.at(x, y)) && !reddish(free_img.at(x, y));
   EXPECT_GT(red, 100);  // the arm in collision is drawn red
 }
 

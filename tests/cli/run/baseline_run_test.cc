@@ -5,17 +5,17 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/policy/cam.h"
-#include "core/policy/ddpg.h"
-#include "core/policy/greedy.h"
-#include "core/policy/macbf.h"
-#include "core/policy/potential_field.h"
 #include "cli/run/eval_plan.h"
 #include "cli/run/eval_run.h"
 #include "cli/run/sweep_file.h"
 #include "cli/run/sweep_run.h"
 #include "cli/run/train_run.h"
 #include "core/policy/baseline_model.h"
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "envs/registry.h"
 #include "test_util.h"
 
@@ -66,7 +66,8 @@ TEST(BaselineRun, AnEvalOfABaselineRunsItsActorAndRefusesTheWrongFile) {
   EXPECT_NE(test::read_text(dir + "/out/episodes.csv").find("macbf"), std::string::npos);
   // the wrong kind of file, the wrong baseline, a CAM flag
   const std::string cam = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors";
-  EXPECT_NE(refusal(request("macbf", cam)).find("metadata key 'method' is missing"), std::string::npos)
+  EXPECT_NE(refusal(request("macbf", cam)).find("metadata key 'method' is missing"),
+            std::string::npos)
       << refusal(request("macbf", cam));
   EXPECT_NE(refusal(request("ddpg", macbf)).find("is a macbf model"), std::string::npos)
       << refusal(request("ddpg", macbf));
@@ -96,10 +97,11 @@ TEST(BaselineRun, ASweepRunsEachBaselineWithTheModelOfItsName) {
   const std::string macbf = baseline_file(dir, &macbf_method());
   const std::string ddpg = baseline_file(dir, &ddpg_method());
   const std::string cam = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors";
-  std::ofstream(dir + "/s.yaml") << "env: car\nsetting: static\nmethods: [cam, macbf, ddpg, greedy]\n"
-                                    "models: {cam: " << cam << ", macbf: " << macbf << ", ddpg: " << ddpg
-                                 << "}\ngrid:\n  obstacles: [0]\ncases: 2\nmax_steps: 20\nout: "
-                                 << dir << "/out\n";
+  std::ofstream(dir + "/s.yaml")
+      << "env: car\nsetting: static\nmethods: [cam, macbf, ddpg, greedy]\n"
+         "models: {cam: "
+      << cam << ", macbf: " << macbf << ", ddpg: " << ddpg
+      << "}\ngrid:\n  obstacles: [0]\ncases: 2\nmax_steps: 20\nout: " << dir << "/out\n";
   auto spec = read_sweep(dir + "/s.yaml");
   ASSERT_TRUE(spec.ok()) << spec.error().message;
   ASSERT_EQ(spec->runs.size(), 4u);
@@ -115,7 +117,8 @@ TEST(BaselineRun, ASweepRunsEachBaselineWithTheModelOfItsName) {
   EXPECT_NE(rows.find(",macbf,macbf,"), std::string::npos) << rows;
   EXPECT_NE(rows.find(",ddpg,ddpg,"), std::string::npos) << rows;
   // a baseline without its model; a model of the wrong kind under a baseline's name
-  std::ofstream(dir + "/m.yaml") << "env: car\nsetting: static\nmethods: [macbf]\nmodel: " << cam << "\n";
+  std::ofstream(dir + "/m.yaml") << "env: car\nsetting: static\nmethods: [macbf]\nmodel: " << cam
+                                 << "\n";
   auto missing = read_sweep(dir + "/m.yaml");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("'macbf: PATH' under 'models:'"), std::string::npos)
@@ -124,7 +127,8 @@ TEST(BaselineRun, ASweepRunsEachBaselineWithTheModelOfItsName) {
                                  << macbf << "}\n";
   auto wrong = read_sweep(dir + "/w.yaml");
   ASSERT_FALSE(wrong.ok());
-  EXPECT_NE(wrong.error().message.find("is a macbf model"), std::string::npos) << wrong.error().message;
+  EXPECT_NE(wrong.error().message.find("is a macbf model"), std::string::npos)
+      << wrong.error().message;
 }
 
 TEST(BaselineRun, AMacbfRunResumedFromItsCheckpointEndsWithTheUninterruptedRunsBytes) {

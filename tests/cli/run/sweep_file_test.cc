@@ -1,14 +1,14 @@
-#include "core/policy/cam.h"
-#include "core/policy/ddpg.h"
-#include "core/policy/greedy.h"
-#include "core/policy/macbf.h"
-#include "core/policy/potential_field.h"
 #include "cli/run/sweep_file.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "run_test_util.h"
 #include "test_util.h"
 
@@ -105,11 +105,12 @@ TEST(SweepFile, AnErrorAboutAKeyTheFileLeavesOutNamesTheFile) {
 TEST(SweepFile, AKeyGivenTwiceAnywhereIsRefused) {
   const std::string dir = test::temp_dir("sweep-dup");
   for (const std::string& body : {std::string("cases: 2\ncases: 3\n"),
-                                 std::string("grid:\n  obstacles: [0]\n  obstacles: [1]\n")}) {
+                                  std::string("grid:\n  obstacles: [0]\n  obstacles: [1]\n")}) {
     std::ofstream(dir + "/d.yaml") << "env: car\nsetting: static\nmethods: [greedy]\n" << body;
     auto spec = read_sweep(dir + "/d.yaml");
     ASSERT_FALSE(spec.ok()) << body;
-    EXPECT_NE(spec.error().message.find("is given twice"), std::string::npos) << spec.error().message;
+    EXPECT_NE(spec.error().message.find("is given twice"), std::string::npos)
+        << spec.error().message;
   }
 }
 

@@ -1,14 +1,13 @@
+#include <gtest/gtest.h>
+
+#include "core/baselines/ddpg_train.h"
+#include "core/baselines/macbf_train.h"
+#include "core/engine/engine.h"
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/greedy.h"
 #include "core/policy/macbf.h"
 #include "core/policy/potential_field.h"
-#include "core/baselines/ddpg_train.h"
-#include "core/baselines/macbf_train.h"
-
-#include <gtest/gtest.h>
-
-#include "core/engine/engine.h"
 #include "envs/car.h"
 #include "envs/swarm_scene.h"
 
@@ -59,7 +58,8 @@ std::vector<float> flat_of(const RlNetParams<float>& p) {
 
 std::vector<float> weights(const BaselineModel& m) {
   std::vector<float> v;
-  for (const auto& [k, t] : baseline_model_to_tensors(m).tensors) v.insert(v.end(), t.data.begin(), t.data.end());
+  for (const auto& [k, t] : baseline_model_to_tensors(m).tensors)
+    v.insert(v.end(), t.data.begin(), t.data.end());
   return v;
 }
 
@@ -157,7 +157,8 @@ TEST(MacbfLoss, ChunksGiveTheSameLossAndGradientsForAnyThreadCount) {
   RlNetParams<float> gb[2] = {barrier.zeros_like(), barrier.zeros_like()};
   RlNetParams<float> ga[2] = {actor.zeros_like(), actor.zeros_like()};
   double total[2];
-  for (int t = 0; t < 2; ++t) total[t] = macbf_loss(car, barrier, actor, batch, &gb[t], &ga[t], t + 1).total();
+  for (int t = 0; t < 2; ++t)
+    total[t] = macbf_loss(car, barrier, actor, batch, &gb[t], &ga[t], t + 1).total();
   EXPECT_EQ(total[0], total[1]);
   EXPECT_EQ(flat_of(gb[0]), flat_of(gb[1]));
   EXPECT_EQ(flat_of(ga[0]), flat_of(ga[1]));
@@ -165,7 +166,8 @@ TEST(MacbfLoss, ChunksGiveTheSameLossAndGradientsForAnyThreadCount) {
   // boundaries) is the same loss
   std::vector<const MacbfSample*> twice = batch;
   twice.insert(twice.end(), batch.begin(), batch.end());
-  EXPECT_NEAR(macbf_loss(car, barrier, actor, twice, nullptr, nullptr, 2).total(), total[0], 1e-6 * total[0]);
+  EXPECT_NEAR(macbf_loss(car, barrier, actor, twice, nullptr, nullptr, 2).total(), total[0],
+              1e-6 * total[0]);
   EXPECT_GT(total[0], 0.0);
 }
 
@@ -225,7 +227,8 @@ TEST(DdpgTrain, UpdatesOnOneBatchLowerTheCriticsError) {
   ASSERT_TRUE(probe.restore(st, "s").ok());
   auto staged = probe.read_common(st, "s", "camx-ddpg-state-1");
   ASSERT_TRUE(staged.ok());
-  ASSERT_TRUE(probe.read_states(st, "s", "replay", car.spec().action_dim + 2, true, *staged, replay).ok());
+  ASSERT_TRUE(
+      probe.read_states(st, "s", "replay", car.spec().action_dim + 2, true, *staged, replay).ok());
   std::vector<const StoredState*> batch;
   for (size_t i = 0; i < replay.size() && i < 16; ++i) batch.push_back(&replay[i]);
   const double first = probe.update(batch, 1).critic;

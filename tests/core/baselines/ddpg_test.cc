@@ -48,12 +48,14 @@ TEST(Ddpg, ContactsSplitTheDangerAndTheRewardAddsItsTerms) {
   after[0] -= 0.05f;  // 0.05 closer
   after[1] += 0.05f;  // 0.05 farther
   std::vector<float> r(4);
-  ddpg_rewards(4, with_agent.data(), with_obstacle.data(), before.data(), after.data(), false, r.data());
+  ddpg_rewards(4, with_agent.data(), with_obstacle.data(), before.data(), after.data(), false,
+               r.data());
   EXPECT_NEAR(r[0], -0.1f + 0.5f - 10.0f, 1e-5f);
   EXPECT_NEAR(r[1], -0.1f - 0.5f - 10.0f, 1e-5f);
   EXPECT_NEAR(r[2], -0.1f - 10.0f, 1e-5f);
   EXPECT_NEAR(r[3], -0.1f, 1e-5f);
-  ddpg_rewards(4, with_agent.data(), with_obstacle.data(), before.data(), before.data(), true, r.data());
+  ddpg_rewards(4, with_agent.data(), with_obstacle.data(), before.data(), before.data(), true,
+               r.data());
   EXPECT_NEAR(r[3], 9.9f, 1e-5f);
 }
 

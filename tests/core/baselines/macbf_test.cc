@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "core/nn/rl_net.h"
 #include "core/base/rng.h"
+#include "core/nn/rl_net.h"
 #include "envs/registry.h"
 
 namespace camx {
@@ -52,8 +52,10 @@ TEST(Macbf, NextEdgesAreTheNextStatesEdgesWithExactActionGradients) {
         } else {
           for (int d = 0; d < spec.pos_dim; ++d) sender.push_back(ep->goal_dim(d)[i]);
         }
-        env.edge_features(static_cast<EdgeType>(g.type[e]), state_i.data(), sender.data(), f.data(), nullptr, nullptr);
-        for (int k = 0; k < E; ++k) ASSERT_NEAR(ne.feature[static_cast<size_t>(e) * E + k], f[k], 1e-5f) << name;
+        env.edge_features(static_cast<EdgeType>(g.type[e]), state_i.data(), sender.data(), f.data(),
+                          nullptr, nullptr);
+        for (int k = 0; k < E; ++k)
+          ASSERT_NEAR(ne.feature[static_cast<size_t>(e) * E + k], f[k], 1e-5f) << name;
       }
     }
     // gradients
@@ -127,7 +129,8 @@ TEST(Macbf, LossGradientsMatchFiniteDifferences) {
       net.for_each([&](auto& a) {
         for (Eigen::Index i = 0; i < a.size(); ++i) values.push_back(a.data() + i);
       });
-      grad.for_each([&](const auto& a) { analytic.insert(analytic.end(), a.data(), a.data() + a.size()); });
+      grad.for_each(
+          [&](const auto& a) { analytic.insert(analytic.end(), a.data(), a.data() + a.size()); });
       int compared = 0, nonzero = 0;
       for (size_t i = 0; i < values.size(); i += 53) {
         const float keep = *values[i], eps = 1e-3f;
@@ -137,7 +140,8 @@ TEST(Macbf, LossGradientsMatchFiniteDifferences) {
         const double lo = macbf_loss(env, barrier, actor, batch, nullptr, nullptr).total();
         *values[i] = keep;
         const double fd = (hi - lo) / (2.0 * eps);
-        EXPECT_NEAR(analytic[i], fd, 2e-3 + 2e-2 * std::abs(fd)) << name << " " << which << " " << i;
+        EXPECT_NEAR(analytic[i], fd, 2e-3 + 2e-2 * std::abs(fd))
+            << name << " " << which << " " << i;
         ++compared;
         nonzero += std::abs(fd) > 1e-4;
       }

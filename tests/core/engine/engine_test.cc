@@ -1,8 +1,3 @@
-#include "core/policy/cam.h"
-#include "core/policy/ddpg.h"
-#include "core/policy/greedy.h"
-#include "core/policy/macbf.h"
-#include "core/policy/potential_field.h"
 #include "core/engine/engine.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +8,11 @@
 #include <cstdlib>
 #include <new>
 
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "envs/car.h"
 #include "envs/swarm_scene.h"
 
@@ -56,7 +56,7 @@ TEST(Engine, AStepAllocatesNothingOnceItsBuffersHaveGrown) {
     car.build_graph(ep, graph, env_scratch);
     for (int first = 0; first < N; first += kAgentBlock) {
       act_agents(car, &model, cfg, ep, graph, first, std::min(kAgentBlock, N - first), 4, t,
-                     scratch, actions.data() + first);
+                 scratch, actions.data() + first);
     }
     car.step(ep, actions.data());
     car.check(ep, danger.data(), at_goal.data(), env_scratch);
@@ -162,7 +162,7 @@ TEST(Engine, TheChasingGameFollowsTheChasedAgentsAndScoresProgress) {
   CarEnv car;
   auto p = setting_params(car.spec(), "chase", 9, -1);
   ASSERT_TRUE(p.ok());
-  EXPECT_EQ(p->size, 3);  // max(3, floor(sqrt 9))
+  EXPECT_EQ(p->size, 3);        // max(3, floor(sqrt 9))
   EXPECT_EQ(p->density, 30.0);  // obstacles at a density ~ U(0, 30) per scene
   EXPECT_TRUE(p->random_density);
   EvalConfig cfg;

@@ -1,14 +1,14 @@
+#include "core/engine/vector_env.h"
+
+#include <gtest/gtest.h>
+
+#include "core/engine/engine.h"
+#include "core/nn/cam_net.h"
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/greedy.h"
 #include "core/policy/macbf.h"
 #include "core/policy/potential_field.h"
-#include "core/engine/vector_env.h"
-
-#include <gtest/gtest.h>
-
-#include "core/nn/cam_net.h"
-#include "core/engine/engine.h"
 #include "envs/car.h"
 #include "envs/swarm_scene.h"
 

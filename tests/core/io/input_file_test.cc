@@ -23,7 +23,8 @@ TEST(InputFile, SpecialFilesAndOversizedFilesAreRefusedByKindNamingThePath) {
   };
   EXPECT_TRUE(check_input_file(dir + "/small", "x", 3).ok());
   EXPECT_TRUE(says(check_input_file(dir + "/small", "x", 2), "more than the 2 bytes"));
-  EXPECT_TRUE(says(check_input_file(dir, "model file", 10), dir + ": the model file is a directory"));
+  EXPECT_TRUE(
+      says(check_input_file(dir, "model file", 10), dir + ": the model file is a directory"));
   EXPECT_TRUE(says(check_input_file("/dev/zero", "model file", 10), "a character device"));
   EXPECT_TRUE(says(check_input_file(fifo, "trace", 10), "a FIFO"));
   EXPECT_TRUE(says(check_input_file(dir + "/none", "trace", 10), "No such file"));
@@ -40,7 +41,8 @@ TEST(InputFile, SpecialFilesAndOversizedFilesAreRefusedByKindNamingThePath) {
     ASSERT_FALSE(t.ok());
     auto tr = render::read_trace(p);
     ASSERT_FALSE(tr.ok());
-    EXPECT_NE(tr.error().message.find("not a regular file"), std::string::npos) << tr.error().message;
+    EXPECT_NE(tr.error().message.find("not a regular file"), std::string::npos)
+        << tr.error().message;
     auto r = load_robot(p, {}, 6, nullptr);
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().message.find("not a regular file"), std::string::npos) << r.error().message;

@@ -53,10 +53,12 @@ TEST(Memory, RunsWhoseEstimateExceedsTheCapAreRefusedBeforeTheyStart) {
   const std::string dir = test::temp_dir("memory");
   const std::string camx = CAMX_BINARY;
   std::string out;
-  EXPECT_EQ(test::run(camx + " eval --env car --method greedy --size 4096 --cases 100 --max-memory 1G --out " +
-                          dir + "/e 2>&1",
-                      &out),
-            2);
+  EXPECT_EQ(
+      test::run(
+          camx + " eval --env car --method greedy --size 4096 --cases 100 --max-memory 1G --out " +
+              dir + "/e 2>&1",
+          &out),
+      2);
   EXPECT_NE(out.find("needs about"), std::string::npos) << out;
   EXPECT_NE(out.find("more than the 1.0 GiB --max-memory allows"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir + "/e/episodes.csv"));

@@ -20,8 +20,9 @@ std::string write(const std::string& text) {
 }  // namespace
 
 TEST(Scenario, ReadsKeysAndResolvesTheModelAgainstTheFile) {
-  const std::string path = write("env: car\nsetting: mixed\nagents: 64\ncases: 20\nseed: 5\n"
-                                 "density: 1.5\nmodel: models/car.safetensors\n");
+  const std::string path = write(
+      "env: car\nsetting: mixed\nagents: 64\ncases: 20\nseed: 5\n"
+      "density: 1.5\nmodel: models/car.safetensors\n");
   auto s = read_scenario(path);
   ASSERT_TRUE(s.ok()) << s.error().message;
   EXPECT_EQ(*s->env, "car");
@@ -29,7 +30,8 @@ TEST(Scenario, ReadsKeysAndResolvesTheModelAgainstTheFile) {
   EXPECT_EQ(*s->cases, 20);
   EXPECT_EQ(*s->seed, 5u);
   EXPECT_DOUBLE_EQ(*s->density, 1.5);
-  EXPECT_EQ(*s->model, std::filesystem::path(path).parent_path().string() + "/models/car.safetensors");
+  EXPECT_EQ(*s->model,
+            std::filesystem::path(path).parent_path().string() + "/models/car.safetensors");
   EXPECT_FALSE(s->method.has_value());
 }
 

@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "core/nn/cam_net.h"
-#include "core/policy/decompose.h"
 #include "core/base/rng.h"
+#include "core/nn/cam_net.h"
 #include "core/nn/score_kernel.h"
+#include "core/policy/decompose.h"
 
 namespace camx {
 

@@ -42,22 +42,31 @@ TEST(CamModel, RandomModelRoundTripsThroughTheReferenceLayout) {
 TEST(CamModel, RefusesMissingKeysShapesAndBadValues) {
   expect_error(load_modified([](TensorFile& f) { f.tensors.erase("field.2.bias"); }),
                "'field.2.bias' is missing");
-  expect_error(load_modified([](TensorFile& f) {
-                 f.tensors["edge_embed.0.weight"] = Tensor{"F32", {8, 7}, std::vector<float>(56), {}};
-               }),
-               "'edge_embed.0.weight' has shape [8, 7], expected [8, 9]");
+  expect_error(
+      load_modified([](TensorFile& f) {
+        f.tensors["edge_embed.0.weight"] = Tensor{"F32", {8, 7}, std::vector<float>(56), {}};
+      }),
+      "'edge_embed.0.weight' has shape [8, 7], expected [8, 9]");
   expect_error(load_modified([](TensorFile& f) { f.tensors["embed.0.bias"].data[3] = NAN; }),
                "'embed.0.bias' holds NaN or Inf");
-  expect_error(load_modified([](TensorFile& f) { f.tensors["edge_mlps.1.2.weight"].data[0] = INFINITY; }),
-               "'edge_mlps.1.2.weight' holds NaN or Inf");
+  expect_error(
+      load_modified([](TensorFile& f) { f.tensors["edge_mlps.1.2.weight"].data[0] = INFINITY; }),
+      "'edge_mlps.1.2.weight' holds NaN or Inf");
   expect_error(load_modified([](TensorFile& f) { f.metadata.erase("hidden"); }),
                "'hidden' is missing");
-  expect_error(load_modified([](TensorFile& f) { f.metadata.insert_or_assign("layers", std::string("3")); }),
-               "'convs.2.convs.agent__a_near_a__agent.fx.0.weight' is missing");
-  expect_error(load_modified([](TensorFile& f) { f.metadata.insert_or_assign("hidden", std::string("16")); }), "expected [16, 3]");
-  expect_error(load_modified([](TensorFile& f) { f.metadata.insert_or_assign("threshold", std::string("abc")); }),
+  expect_error(
+      load_modified([](TensorFile& f) { f.metadata.insert_or_assign("layers", std::string("3")); }),
+      "'convs.2.convs.agent__a_near_a__agent.fx.0.weight' is missing");
+  expect_error(load_modified(
+                   [](TensorFile& f) { f.metadata.insert_or_assign("hidden", std::string("16")); }),
+               "expected [16, 3]");
+  expect_error(load_modified([](TensorFile& f) {
+                 f.metadata.insert_or_assign("threshold", std::string("abc"));
+               }),
                "'threshold' is 'abc'");
-  expect_error(load_modified([](TensorFile& f) { f.tensors["extra.weight"] = Tensor{"F32", {1}, {0}, {}}; }),
+  expect_error(load_modified([](TensorFile& f) {
+                 f.tensors["extra.weight"] = Tensor{"F32", {1}, {0}, {}};
+               }),
                "'extra.weight' is not part of the CAM network");
   expect_error(load_modified([](TensorFile& f) {
                  f.tensors["convs.1.convs.obstacle__o_near_a__agent.fx.2.bias"].data[0] += 1;

@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/policy/decompose.h"
 #include "core/nn/score_kernel.h"
+#include "core/policy/decompose.h"
 #include "envs/car.h"
 #include "test_util.h"
 
@@ -19,8 +19,8 @@ float fast_phi(const CamModel& m, const SwarmGraph& g, int agent, const Subgraph
   const int off = g.offset[agent];
   std::vector<float> h(static_cast<size_t>(sg.count) * m.hidden), z(h.size());
   std::vector<float> u(static_cast<size_t>(m.hidden) * kScoreBlock);
-  encode_subgraphs(m, g.feature.data() + static_cast<size_t>(off) * g.edge_dim,
-                   g.type.data() + off, g.edges_of(agent), sg, scratch, h.data());
+  encode_subgraphs(m, g.feature.data() + static_cast<size_t>(off) * g.edge_dim, g.type.data() + off,
+                   g.edges_of(agent), sg, scratch, h.data());
   project_head(m, h.data(), sg.count, z.data());
   std::vector<float> at(static_cast<size_t>(m.action_dim) * kScoreBlock, 0.0f);
   at[0] = a;
@@ -101,12 +101,14 @@ TEST(CamNet, BatchedSubgraphEncoderMatchesThePlainReference) {
     }
     Subgraphs sg;
     std::vector<int> scratch;
-    if (trial % 4 == 0) decompose_none(n, sg);
-    else decompose_random(g.type.data(), n, DecomposeLimits{}, rng, sg, scratch);
+    if (trial % 4 == 0)
+      decompose_none(n, sg);
+    else
+      decompose_random(g.type.data(), n, DecomposeLimits{}, rng, sg, scratch);
     for (int s = 0; s < sg.count; ++s) {
       // reference: each subgraph on its own, scalar loops
-      const auto h = encode_reference(m, g.feature.data(), g.type.data(), sg.edge.data() + sg.offset[s],
-                                      sg.size(s));
+      const auto h = encode_reference(m, g.feature.data(), g.type.data(),
+                                      sg.edge.data() + sg.offset[s], sg.size(s));
       Subgraphs one;
       one.clear();
       one.edge.assign(sg.edge.begin() + sg.offset[s], sg.edge.begin() + sg.offset[s + 1]);
@@ -162,7 +164,8 @@ TEST(CamNet, RepeatedSubgraphsChangeNoComposedPhi) {
       }
     }
     for (float a : {-0.9f, 0.1f, 0.8f}) {
-      ASSERT_NEAR(fast_phi(m, g, 0, sg, a), fast_phi(m, g, 0, with_repeats, a), 1e-6) << "trial " << trial;
+      ASSERT_NEAR(fast_phi(m, g, 0, sg, a), fast_phi(m, g, 0, with_repeats, a), 1e-6)
+          << "trial " << trial;
     }
   }
 }

@@ -89,14 +89,16 @@ TEST(RlNet, ParameterGradientsMatchFiniteDifferences) {
     RlNetParams<double> grad = p.zeros_like();
     rl_backward(p, rl_record(p, b), w, grad);
     std::vector<double> analytic;
-    grad.for_each([&](const auto& a) { analytic.insert(analytic.end(), a.data(), a.data() + a.size()); });
+    grad.for_each(
+        [&](const auto& a) { analytic.insert(analytic.end(), a.data(), a.data() + a.size()); });
     RlNetParams<double> q = p;
     std::vector<double*> values;
     q.for_each([&](auto& a) {
       for (Eigen::Index i = 0; i < a.size(); ++i) values.push_back(a.data() + i);
     });
     ASSERT_EQ(static_cast<int64_t>(values.size()), p.size());
-    expect_matches_fd(analytic, values, [&] { return loss(q, b, w); }, "parameter");
+    expect_matches_fd(
+        analytic, values, [&] { return loss(q, b, w); }, "parameter");
   }
 }
 
@@ -104,42 +106,44 @@ TEST(RlNet, ParameterGradientsMatchFiniteDifferences) {
 // features (MACBF's h(x') flows through the next state's edges)
 TEST(RlNet, ActionAndFeatureGradientsMatchFiniteDifferences) {
   for (bool pool : {false, true}) {
-  const RlNetParams<double> p = cast_rl_net<double>(make_random_rl_net(6, 3, 9, 2, 1, false, 6, pool));
-  GraphBatch b = make_goal_batch(9, 2, 7);
-  b.group = {0, 3, 5};
-  const MatT<double> w = weights_like(b.n_graphs, 1);
-  RlNetParams<double> grad = p.zeros_like();
-  MatT<double> da, dx;
-  rl_backward(p, rl_record(p, b), w, grad, &da, &dx);
-  ASSERT_EQ(da.rows(), b.n_graphs);
-  ASSERT_EQ(dx.rows(), b.offset[b.n_graphs]);
-  // the batch holds floats: difference a double copy of the inputs
-  std::vector<double> actions(b.action.begin(), b.action.end()), features(b.feature.begin(), b.feature.end());
-  auto eval = [&] {
-    GraphBatch c = b;
-    for (size_t i = 0; i < actions.size(); ++i) c.action[i] = static_cast<float>(actions[i]);
-    for (size_t i = 0; i < features.size(); ++i) c.feature[i] = static_cast<float>(features[i]);
-    return loss(p, c, w);
-  };
-  // float inputs limit the step: compare with a looser tolerance through a coarse step
-  auto check = [&](std::vector<double>& v, const MatT<double>& analytic, const char* what) {
-    const double eps = 1e-3;
-    int nonzero = 0;
-    for (size_t i = 0; i < v.size(); ++i) {
-      const double keep = v[i];
-      v[i] = keep + eps;
-      const double lp = eval();
-      v[i] = keep - eps;
-      const double lm = eval();
-      v[i] = keep;
-      const double fd = (lp - lm) / (2 * eps);
-      ASSERT_NEAR(analytic.data()[i], fd, 1e-4 + 1e-3 * std::abs(fd)) << what << " " << i;
-      nonzero += std::abs(fd) > 1e-6;
-    }
-    EXPECT_GT(nonzero, static_cast<int>(v.size()) / 3) << what;
-  };
-  check(actions, da, "action");
-  check(features, dx, "feature");
+    const RlNetParams<double> p =
+        cast_rl_net<double>(make_random_rl_net(6, 3, 9, 2, 1, false, 6, pool));
+    GraphBatch b = make_goal_batch(9, 2, 7);
+    b.group = {0, 3, 5};
+    const MatT<double> w = weights_like(b.n_graphs, 1);
+    RlNetParams<double> grad = p.zeros_like();
+    MatT<double> da, dx;
+    rl_backward(p, rl_record(p, b), w, grad, &da, &dx);
+    ASSERT_EQ(da.rows(), b.n_graphs);
+    ASSERT_EQ(dx.rows(), b.offset[b.n_graphs]);
+    // the batch holds floats: difference a double copy of the inputs
+    std::vector<double> actions(b.action.begin(), b.action.end()),
+        features(b.feature.begin(), b.feature.end());
+    auto eval = [&] {
+      GraphBatch c = b;
+      for (size_t i = 0; i < actions.size(); ++i) c.action[i] = static_cast<float>(actions[i]);
+      for (size_t i = 0; i < features.size(); ++i) c.feature[i] = static_cast<float>(features[i]);
+      return loss(p, c, w);
+    };
+    // float inputs limit the step: compare with a looser tolerance through a coarse step
+    auto check = [&](std::vector<double>& v, const MatT<double>& analytic, const char* what) {
+      const double eps = 1e-3;
+      int nonzero = 0;
+      for (size_t i = 0; i < v.size(); ++i) {
+        const double keep = v[i];
+        v[i] = keep + eps;
+        const double lp = eval();
+        v[i] = keep - eps;
+        const double lm = eval();
+        v[i] = keep;
+        const double fd = (lp - lm) / (2 * eps);
+        ASSERT_NEAR(analytic.data()[i], fd, 1e-4 + 1e-3 * std::abs(fd)) << what << " " << i;
+        nonzero += std::abs(fd) > 1e-6;
+      }
+      EXPECT_GT(nonzero, static_cast<int>(v.size()) / 3) << what;
+    };
+    check(actions, da, "action");
+    check(features, dx, "feature");
   }
 }
 
@@ -223,15 +227,18 @@ TEST(RlNet, GoalEdgesFollowTheEdgeLayoutOfEachEnv) {
       }
       for (int k = 3 + c.own + spec.pos_dim; k < E; ++k) EXPECT_EQ(f[k], 0.0f) << c.env;
     }
-    EXPECT_FLOAT_EQ(with_goals.feature[static_cast<size_t>(with_goals.offset[1] - 1) * E + 3 + c.own], 6.0f);
+    EXPECT_FLOAT_EQ(
+        with_goals.feature[static_cast<size_t>(with_goals.offset[1] - 1) * E + 3 + c.own], 6.0f);
     // the own features are the ones the agent's obstacle edges carry (car, dubins: right after
     // the type)
     if (std::string(c.env) != "drone") {
       for (int i = 0; i < ep->n_agents; ++i) {
         for (int e = g.offset[i]; e < g.offset[i + 1]; ++e) {
           if (g.type[e] != kObstacleEdge) continue;
-          const float* goal = with_goals.feature.data() + static_cast<size_t>(with_goals.offset[i + 1] - 1) * E;
-          for (int k = 0; k < c.own; ++k) EXPECT_EQ(goal[3 + k], g.feature[static_cast<size_t>(e) * E + 3 + k]);
+          const float* goal =
+              with_goals.feature.data() + static_cast<size_t>(with_goals.offset[i + 1] - 1) * E;
+          for (int k = 0; k < c.own; ++k)
+            EXPECT_EQ(goal[3 + k], g.feature[static_cast<size_t>(e) * E + 3 + k]);
         }
       }
     }

@@ -25,7 +25,8 @@ TEST(ScoreKernel, VectorisedKernelMatchesThePlainReference) {
         EXPECT_EQ(fast[j], ref[j]) << "H " << H << " n " << n << " j " << j;
         // and both are the relu-dot computed in double within float rounding
         double d = 0.25;
-        for (int h = 0; h < H; ++h) d += w2[h] * std::max(0.0, static_cast<double>(z[h]) + u[h * kScoreBlock + j]);
+        for (int h = 0; h < H; ++h)
+          d += w2[h] * std::max(0.0, static_cast<double>(z[h]) + u[h * kScoreBlock + j]);
         EXPECT_NEAR(fast[j], d, 1e-5);
       }
     }

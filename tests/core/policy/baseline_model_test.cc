@@ -1,8 +1,3 @@
-#include "core/policy/cam.h"
-#include "core/policy/ddpg.h"
-#include "core/policy/greedy.h"
-#include "core/policy/macbf.h"
-#include "core/policy/potential_field.h"
 #include "core/policy/baseline_model.h"
 
 #include <gtest/gtest.h>
@@ -10,10 +5,15 @@
 #include <cmath>
 #include <limits>
 
-#include "core/nn/cam_model.h"
-#include "core/engine/engine.h"
 #include "core/baselines/macbf.h"
+#include "core/engine/engine.h"
 #include "core/engine/task.h"
+#include "core/nn/cam_model.h"
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "envs/car.h"
 #include "envs/drone.h"
 #include "envs/swarm_scene.h"
@@ -49,7 +49,8 @@ TEST(BaselineModel, FilesRoundTripBothNetworksAndTheirMethod) {
     EXPECT_EQ(back->critic.action_in, m == &ddpg_method() ? car.spec().action_dim : 0);
     EXPECT_TRUE(baseline_fits(*back, *m, car.spec()).ok());
     // the other baseline's method, another env
-    auto wrong = baseline_fits(*back, m == &ddpg_method() ? macbf_method() : ddpg_method(), car.spec());
+    auto wrong =
+        baseline_fits(*back, m == &ddpg_method() ? macbf_method() : ddpg_method(), car.spec());
     ASSERT_FALSE(wrong.ok());
     EXPECT_NE(wrong.error().message.find("metadata 'method'"), std::string::npos);
     DroneEnv drone;
@@ -139,7 +140,8 @@ TEST(BaselineModel, TheEnginesActionIsTheActorsOutputClippedAndThreadCountFree) 
     ec.threads = threads;
     auto r = run_episodes(car, nullptr, ec);
     ASSERT_TRUE(r.ok());
-    for (const auto& e : *r) safety[threads - 1].push_back(e.metrics.safety_rate + e.metrics.reward);
+    for (const auto& e : *r)
+      safety[threads - 1].push_back(e.metrics.safety_rate + e.metrics.reward);
   }
   EXPECT_EQ(safety[0], safety[1]);
 }

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "core/nn/cam_net.h"
 #include "core/base/rng.h"
+#include "core/nn/cam_net.h"
 #include "envs/car.h"
 #include "envs/dubins.h"
 

@@ -1,8 +1,3 @@
-#include "core/policy/cam.h"
-#include "core/policy/ddpg.h"
-#include "core/policy/greedy.h"
-#include "core/policy/macbf.h"
-#include "core/policy/potential_field.h"
 #include "core/policy/method.h"
 
 #include <gtest/gtest.h>
@@ -14,6 +9,11 @@
 
 #include "core/base/rng.h"
 #include "core/io/scenario.h"
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "envs/car.h"
 #include "envs/drone.h"
 #include "envs/dubins.h"
@@ -114,7 +114,8 @@ TEST(Policy, EarlyExitChoosesExactlyWhatFullEvaluationChooses) {
     float a;
     // with an unreachable threshold phi is each agent's best composed score
     m.threshold = 1e9f;
-    for (int i = 0; i < ep->n_agents; ++i) phis.push_back(act_agent(car, &m, full, *ep, g, i, 0, 0, s, &a).phi);
+    for (int i = 0; i < ep->n_agents; ++i)
+      phis.push_back(act_agent(car, &m, full, *ep, g, i, 0, 0, s, &a).phi);
     std::sort(phis.begin(), phis.end());
     m.threshold = phis[phis.size() / 2];
   }
@@ -216,10 +217,9 @@ TEST(Policy, EstimatedPreferenceCostsChooseWhatExactCostsChoose) {
             PolicyScratch s1, s2;
             std::vector<float> a1(2 * ep->n_agents), a2(2 * ep->n_agents);
             std::vector<ActionChoice> c1(ep->n_agents), c2(ep->n_agents);
-            act_agents(*env, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(),
-                           c1.data());
+            act_agents(*env, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(), c1.data());
             act_agents(*reference, &m, cfg, *ep, g, 0, ep->n_agents, k, step, s2, a2.data(),
-                           c2.data());
+                       c2.data());
             for (int i = 0; i < ep->n_agents; ++i) {
               ASSERT_EQ(c1[i].candidate, c2[i].candidate)
                   << method->name() << " early " << early << " scene " << k << " step " << step
@@ -319,10 +319,9 @@ TEST(Policy, PotentialFieldSkipsOnlyDronesWhoseFieldIsZero) {
       PolicyScratch s1, s2;
       std::vector<float> a1(4 * ep->n_agents), a2(4 * ep->n_agents);
       std::vector<ActionChoice> c1(ep->n_agents), c2(ep->n_agents);
-      act_agents(drone, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(),
-                     c1.data());
+      act_agents(drone, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s1, a1.data(), c1.data());
       act_agents(reference, nullptr, cfg, *ep, g, 0, ep->n_agents, k, step, s2, a2.data(),
-                     c2.data());
+                 c2.data());
       for (int i = 0; i < ep->n_agents; ++i) {
         ASSERT_EQ(c1[i].candidate, c2[i].candidate)
             << "scene " << k << " step " << step << " agent " << i;
@@ -367,8 +366,8 @@ TEST(MethodRegistry, EachMethodStatesWhatItNeeds) {
   EXPECT_FALSE(cam_nodecomp_method().decomposes());
   EXPECT_FALSE(greedy_method().uses_model());
   EXPECT_FALSE(potential_field_method().uses_model());
-  for (const Method* m : {&cam_method(), &cam_nodecomp_method(), &greedy_method(),
-                          &potential_field_method()})
+  for (const Method* m :
+       {&cam_method(), &cam_nodecomp_method(), &greedy_method(), &potential_field_method()})
     EXPECT_EQ(m->learned(), nullptr) << m->name();
   ASSERT_EQ(ddpg_method().learned(), &ddpg_method());
   EXPECT_EQ(ddpg_method().model_kind(), ModelKind::kBaseline);
@@ -419,7 +418,8 @@ TEST(Policy, GreedyTakesTheLowestCostCandidate) {
 TEST(Policy, PotentialFieldCanIgnoreAgentsAndCapItsRepulsion) {
   CarEnv car;
   // agent 0 heads up to its goal; agent 1 sits 0.2 ahead of it, an obstacle 0.2 to its right
-  Episode ep = CarEnv::make_episode({1.0f, 1.0f}, {1.0f, 1.2f}, {1.5707963f, 0.0f}, {1.2f}, {1.0f}, 4, 1.5f);
+  Episode ep =
+      CarEnv::make_episode({1.0f, 1.0f}, {1.0f, 1.2f}, {1.5707963f, 0.0f}, {1.2f}, {1.0f}, 4, 1.5f);
   ep.goal = {1.0f, 1.0f, 3.0f, 1.2f};  // x row, then y row
   SwarmGraph g;
   EnvScratch es;
@@ -461,7 +461,8 @@ TEST(Policy, PotentialFieldCanIgnoreAgentsAndCapItsRepulsion) {
   sample_candidates(5, 0, 0, cfg.candidates, 1, cand.data());
   car.preference(on, 0, cand.data(), cfg.candidates, pref.data());
   const float rep = 0.1f * (10.0f - 2.5f) * (10.0f - 2.5f);
-  for (int j = 0; j < cfg.candidates; j += 97) EXPECT_NEAR(capped_cost[j], 0.03f * pref[j] + rep, 1e-3f) << j;
+  for (int j = 0; j < cfg.candidates; j += 97)
+    EXPECT_NEAR(capped_cost[j], 0.03f * pref[j] + rep, 1e-3f) << j;
 }
 
 TEST(Policy, CandidatesAreUniformInTheActionBoxAndKeyedByCaseAgentStep) {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/nn/mlp_cam.h"
 #include "core/base/single_world.h"
+#include "core/nn/mlp_cam.h"
 #include "envs/dubins.h"
 #include "envs/registry.h"
 #include "test_util.h"

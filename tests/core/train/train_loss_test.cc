@@ -97,7 +97,8 @@ TEST(TrainLoss, GradientOfTheLossMatchesFiniteDifferences) {
 
 TEST(TrainLoss, LossAndGradientsAgreeWithPyTorchAutograd) {
   if (test::run("/usr/bin/python3 -c 'import torch' >/dev/null 2>&1") != 0) {
-    GTEST_SKIP() << "Debian's python3-torch is not installed (/usr/bin/python3 cannot import torch)";
+    GTEST_SKIP()
+        << "Debian's python3-torch is not installed (/usr/bin/python3 cannot import torch)";
   }
   const std::string dir = test::temp_dir("torch");
   const CamModel m = make_random_cam_model(16, 3, 9, 1, 31, "car", 0.0f);
@@ -108,11 +109,16 @@ TEST(TrainLoss, LossAndGradientsAgreeWithPyTorchAutograd) {
                       {"danger", to_json(lb.danger)},
                       {"pair_now", to_json(lb.pair_now)},
                       {"pair_next", to_json(lb.pair_next)},
-                      {"config", {{"g1", cfg.gamma_free}, {"g2", cfg.gamma_danger}, {"g3", cfg.gamma_pair}, {"lambda", cfg.lambda}}}};
+                      {"config",
+                       {{"g1", cfg.gamma_free},
+                        {"g2", cfg.gamma_danger},
+                        {"g3", cfg.gamma_pair},
+                        {"lambda", cfg.lambda}}}};
   std::ofstream(dir + "/batch.json") << j.dump();
   std::string out;
-  ASSERT_EQ(test::run("/usr/bin/python3 " + std::string(CAMX_SOURCE_DIR) + "/scripts/torch_reference.py " + dir +
-                          "/m.safetensors " + dir + "/batch.json 2>/dev/null",
+  ASSERT_EQ(test::run("/usr/bin/python3 " + std::string(CAMX_SOURCE_DIR) +
+                          "/scripts/torch_reference.py " + dir + "/m.safetensors " + dir +
+                          "/batch.json 2>/dev/null",
                       &out),
             0)
       << out;

@@ -1,14 +1,14 @@
-#include "core/policy/cam.h"
-#include "core/policy/ddpg.h"
-#include "core/policy/greedy.h"
-#include "core/policy/macbf.h"
-#include "core/policy/potential_field.h"
 #include "core/train/train.h"
 
 #include <gtest/gtest.h>
 
 #include "core/engine/engine.h"
 #include "core/engine/task.h"
+#include "core/policy/cam.h"
+#include "core/policy/ddpg.h"
+#include "core/policy/greedy.h"
+#include "core/policy/macbf.h"
+#include "core/policy/potential_field.h"
 #include "envs/car.h"
 #include "envs/dubins.h"
 #include "envs/registry.h"
@@ -51,7 +51,8 @@ EvalConfig engine_config(const TrainConfig& cfg, const Method* method) {
 
 std::vector<float> weights(const CamModel& m) {
   std::vector<float> flat;
-  for (const auto& [k, t] : cam_model_to_tensors(m).tensors) flat.insert(flat.end(), t.data.begin(), t.data.end());
+  for (const auto& [k, t] : cam_model_to_tensors(m).tensors)
+    flat.insert(flat.end(), t.data.begin(), t.data.end());
   return flat;
 }
 
@@ -348,9 +349,11 @@ TEST(Train, SameSeedSameModelForAnyThreadCount) {
     if (threads == 1) {
       reference = flat;
       // the updates changed the initial weights
-      const TensorFile init = cam_model_to_tensors(make_random_cam_model(16, 3, 9, 1, 11, "car", 0.0f));
+      const TensorFile init =
+          cam_model_to_tensors(make_random_cam_model(16, 3, 9, 1, 11, "car", 0.0f));
       std::vector<float> start;
-      for (const auto& [k, t] : init.tensors) start.insert(start.end(), t.data.begin(), t.data.end());
+      for (const auto& [k, t] : init.tensors)
+        start.insert(start.end(), t.data.begin(), t.data.end());
       EXPECT_NE(flat, start);
     } else {
       EXPECT_EQ(flat, reference);
@@ -377,15 +380,19 @@ TEST(Train, ValidatesAtItsIntervalAndKeepsTheBestCheckpoint) {
   // the best is the lowest unsafe rate (ties to the higher reward)
   const Validation* best = &seen[0];
   for (const Validation& v : seen) {
-    if (v.unsafe_rate < best->unsafe_rate || (v.unsafe_rate == best->unsafe_rate && v.reward > best->reward)) best = &v;
+    if (v.unsafe_rate < best->unsafe_rate ||
+        (v.unsafe_rate == best->unsafe_rate && v.reward > best->reward))
+      best = &v;
   }
   ASSERT_TRUE(tr.best_validation().has_value());
   EXPECT_EQ(tr.best_validation()->episode, best->episode);
   // validation is a pure function of the weights
   EXPECT_EQ(tr.validate().unsafe_rate, seen.back().unsafe_rate);
   EXPECT_EQ(tr.best_model().threshold, cfg.threshold);
-  if (best->episode == 12) EXPECT_EQ(weights(tr.best_model()), weights(tr.model()));
-  else EXPECT_NE(weights(tr.best_model()), weights(tr.model()));
+  if (best->episode == 12)
+    EXPECT_EQ(weights(tr.best_model()), weights(tr.model()));
+  else
+    EXPECT_NE(weights(tr.best_model()), weights(tr.model()));
 }
 
 TEST(Train, RestoredStateContinuesExactlyAsAnUninterruptedRun) {
@@ -419,13 +426,15 @@ TEST(Train, AStateOfAnotherConfigOrDamagedIsRefusedNamingTheKey) {
   CamTrainer b(car, other);
   auto st = b.restore(state, "s.safetensors");
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.error().message.find("updates = 3 but the config now says 5"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("updates = 3 but the config now says 5"), std::string::npos)
+      << st.error().message;
   EXPECT_EQ(b.episode(), 0);
   TensorFile damaged = state;
   damaged.tensors.erase("adam.m.004");
   st = CamTrainer(car, cfg).restore(damaged, "s.safetensors");
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.error().message.find("s.safetensors: key 'adam.m.004'"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("s.safetensors: key 'adam.m.004'"), std::string::npos)
+      << st.error().message;
   damaged = state;
   damaged.tensors["free.offset"].ints.back() += 1;
   st = CamTrainer(car, cfg).restore(damaged, "s.safetensors");
