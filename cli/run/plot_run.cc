@@ -101,6 +101,46 @@ RunStatus plot_training(const PlotRequest& a, std::string& report) {
 
 }  // namespace
 
+namespace {
+
+// the x axis: the one asked for, else the first that varies (the rows of summary.csv)
+Result<const Axis*> plot_x_axis(const PlotRequest& a,
+                                const std::vector<std::vector<std::string>>& rows,
+                                std::map<std::string, size_t>& col) {
+  const Axis* x = nullptr;
+  auto varies = [&](const Axis& ax) {
+    std::set<std::string> v;
+    for (const auto& r : rows) v.insert(r[col[ax.column]]);
+    return v.size() > 1;
+  };
+  if (a.x) {
+    for (const Axis& ax : kAxes)
+      if (*a.x == ax.key) x = &ax;
+    if (!x) return Error{"--x-axis must be agents, obstacles, size or density, got '" + *a.x + "'"};
+  } else {
+    for (const Axis& ax : kAxes)
+      if (!x && varies(ax)) x = &ax;
+    if (!x) x = &kAxes[0];
+  }
+  return x;
+}
+
+// a series' points in x order
+void sort_series(render::Series& s) {
+  std::vector<size_t> idx(s.x.size());
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  std::sort(idx.begin(), idx.end(), [&](size_t i, size_t j) { return s.x[i] < s.x[j]; });
+  render::Series t{s.label, {}, {}, {}};
+  for (size_t i : idx) {
+    t.x.push_back(s.x[i]);
+    t.y.push_back(s.y[i]);
+    t.err.push_back(s.err[i]);
+  }
+  s = t;
+}
+
+}  // namespace
+
 RunStatus run_plot(const PlotRequest& a, std::string& report) {
   if (Status st = render::check_figure_size(a.width, a.height); !st)
     return bad_input(st.error().message);
@@ -117,23 +157,14 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   std::map<std::string, size_t>& col = table->col;
   const std::vector<std::vector<std::string>>& rows = table->rows;
 
-  // the x axis: the one asked for, else the first that varies
-  const Axis* x = nullptr;
+  auto x_or = plot_x_axis(a, rows, col);
+  if (!x_or) return bad_input(x_or.error().message);
+  const Axis* x = *x_or;
   auto varies = [&](const Axis& ax) {
     std::set<std::string> v;
     for (const auto& r : rows) v.insert(r[col[ax.column]]);
     return v.size() > 1;
   };
-  if (a.x) {
-    for (const Axis& ax : kAxes)
-      if (*a.x == ax.key) x = &ax;
-    if (!x)
-      return bad_input("--x-axis must be agents, obstacles, size or density, got '" + *a.x + "'");
-  } else {
-    for (const Axis& ax : kAxes)
-      if (!x && varies(ax)) x = &ax;
-    if (!x) x = &kAxes[0];
-  }
   // the axes that vary independently of x, once (labels name them); one that x determines (the
   // dynamic setting's map size grows with the agents) is part of the x axis
   auto follows_x = [&](const Axis& ax) {
@@ -186,19 +217,6 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   ps.ylabel = "safety rate";
   pr.ylabel = "reward";
   for (const std::string& l : order) {
-    // points in x order
-    auto sort_series = [](render::Series& s) {
-      std::vector<size_t> idx(s.x.size());
-      for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-      std::sort(idx.begin(), idx.end(), [&](size_t i, size_t j) { return s.x[i] < s.x[j]; });
-      render::Series t{s.label, {}, {}, {}};
-      for (size_t i : idx) {
-        t.x.push_back(s.x[i]);
-        t.y.push_back(s.y[i]);
-        t.err.push_back(s.err[i]);
-      }
-      s = t;
-    };
     sort_series(series[l].first);
     sort_series(series[l].second);
     ps.series.push_back(series[l].first);

@@ -11,12 +11,12 @@
 #include <sstream>
 
 #include "cli/run/output.h"
-#include "core/nn/cam_model.h"
-#include "core/policy/cam.h"
-#include "core/policy/learned.h"
 #include "core/io/input_file.h"
 #include "core/io/scenario.h"
 #include "core/io/yaml_keys.h"
+#include "core/nn/cam_model.h"
+#include "core/policy/cam.h"
+#include "core/policy/learned.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
 
@@ -299,6 +299,46 @@ Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, 
   return Ok{};
 }
 
+// the traced episodes (key 'traces': cases, agents of the grid, whether to draw videos)
+Status read_traces(const Reader& r, YAML::Node root, const std::vector<int>& agents, SweepSpec& s) {
+  if (const YAML::Node traces = root["traces"]) {
+    if (!traces.IsMap() || !traces["cases"]) {
+      return r.at(
+          traces,
+          "key 'traces': expected a mapping with 'cases' (and optionally 'agents', 'video')");
+    }
+    for (const auto& kv : traces) {
+      if (auto st = r.unknown(kv.first, kTraceKeys); !st) return st.error();
+    }
+    auto tc = r.list<int>(traces["cases"], "traces.cases");
+    if (!tc) return tc.error();
+    for (int k : *tc) {
+      if (k < 0 || k >= s.base.cases) {
+        return r.at(traces["cases"],
+                    "key 'traces.cases': case " + std::to_string(k) + " is not in [0, cases)");
+      }
+    }
+    s.trace_cases = *tc;
+    if (traces["agents"]) {
+      auto ta = r.list<int>(traces["agents"], "traces.agents");
+      if (!ta) return ta.error();
+      for (int n : *ta) {
+        if (std::find(agents.begin(), agents.end(), n) == agents.end()) {
+          return r.at(traces["agents"], "key 'traces.agents': " + std::to_string(n) +
+                                            " is not an agent count of the grid");
+        }
+      }
+      s.trace_agents = *ta;
+    }
+    if (traces["video"]) {
+      auto v = r.scalar<bool>(traces["video"], "traces.video");
+      if (!v) return v.error();
+      s.trace_video = *v;
+    }
+  }
+  return Ok{};
+}
+
 // the grid's points (the product of its axes, agents outermost) and the traced episodes
 Status read_grid(const Reader& r, YAML::Node root, const Env& env, SweepSpec& s) {
   const RunDefaults defaults = env.defaults(s.setting);
@@ -337,41 +377,7 @@ Status read_grid(const Reader& r, YAML::Node root, const Env& env, SweepSpec& s)
       return r.at(grid["obstacles"], "key 'grid.obstacles': applies to the static setting only");
     }
   }
-  if (const YAML::Node traces = root["traces"]) {
-    if (!traces.IsMap() || !traces["cases"]) {
-      return r.at(
-          traces,
-          "key 'traces': expected a mapping with 'cases' (and optionally 'agents', 'video')");
-    }
-    for (const auto& kv : traces) {
-      if (auto st = r.unknown(kv.first, kTraceKeys); !st) return st.error();
-    }
-    auto tc = r.list<int>(traces["cases"], "traces.cases");
-    if (!tc) return tc.error();
-    for (int k : *tc) {
-      if (k < 0 || k >= s.base.cases) {
-        return r.at(traces["cases"],
-                    "key 'traces.cases': case " + std::to_string(k) + " is not in [0, cases)");
-      }
-    }
-    s.trace_cases = *tc;
-    if (traces["agents"]) {
-      auto ta = r.list<int>(traces["agents"], "traces.agents");
-      if (!ta) return ta.error();
-      for (int n : *ta) {
-        if (std::find(agents.begin(), agents.end(), n) == agents.end()) {
-          return r.at(traces["agents"], "key 'traces.agents': " + std::to_string(n) +
-                                            " is not an agent count of the grid");
-        }
-      }
-      s.trace_agents = *ta;
-    }
-    if (traces["video"]) {
-      auto v = r.scalar<bool>(traces["video"], "traces.video");
-      if (!v) return v.error();
-      s.trace_video = *v;
-    }
-  }
+  if (Status st = read_traces(r, root, agents, s); !st) return st;
   for (int n : agents) {
     for (int d : obstacles) {
       for (int size : sizes) {
@@ -520,8 +526,7 @@ Result<SweepRow> parse_sweep_row(const SweepSpec& s, const std::string& line) {
   }
   row.run = -1;
   for (size_t k = 0; k < s.runs.size(); ++k) {
-    if (f[7] == s.runs[k].method->name() && f[8] == s.runs[k].model)
-      row.run = static_cast<int>(k);
+    if (f[7] == s.runs[k].method->name() && f[8] == s.runs[k].model) row.run = static_cast<int>(k);
   }
   if (row.run < 0)
     return Error{"method '" + f[7] + "' with model '" + f[8] + "' is not a run of this sweep"};
@@ -606,9 +611,9 @@ std::string sweep_summary_markdown(const SweepSpec& s, const std::vector<SweepRo
                   "| %d | %s | %dx%d | %s | %s | %zu | %.5f +- %.5f | %.3f +- %.3f | %.3f +- %.3f "
                   "| %.2f | %.1f | %.1f |\n",
                   p.agents, p.obstacles >= 0 ? std::to_string(p.obstacles).c_str() : "-", p.size,
-                  p.size, r.method->name(), r.model.empty() ? "-" : r.model.c_str(),
-                  g.episodes, g.safety.mean, g.safety.std, g.reward.mean, g.reward.std,
-                  g.success.mean, g.success.std, g.collisions.mean, g.steps, g.obstacles);
+                  p.size, r.method->name(), r.model.empty() ? "-" : r.model.c_str(), g.episodes,
+                  g.safety.mean, g.safety.std, g.reward.mean, g.reward.std, g.success.mean,
+                  g.success.std, g.collisions.mean, g.steps, g.obstacles);
     o << buf;
   }
   return o.str();

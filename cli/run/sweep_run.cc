@@ -16,10 +16,10 @@
 #include "cli/run/eval_plan.h"
 #include "cli/run/output.h"
 #include "cli/run/sweep_file.h"
-#include "core/nn/cam_model.h"
 #include "core/engine/engine.h"
 #include "core/io/input_file.h"
 #include "core/io/output_file.h"
+#include "core/nn/cam_model.h"
 #include "envs/registry.h"
 #include "render/swarm_view.h"
 #include "render/trace_file.h"
@@ -532,9 +532,8 @@ std::string missing_by_shard(const SweepSpec& spec, const std::map<int64_t, std:
 
 }  // namespace
 
-RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
-                       bool complete, std::string& report) {
-  if (dirs.empty()) return bad_input("usage: camx merge DIR... --out DIR");
+// what a merge gathers from the shard directories
+struct MergeState {
   std::map<int, std::string> shard_dirs;
   int shards = 0;  // the n every directory's shard shares; -1 when they differ
   std::optional<SweepSpec> spec;
@@ -544,64 +543,80 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
   std::vector<SweepRow> rows;
   std::map<int64_t, std::string> by_job;
   std::vector<double> wall;
-  for (const std::string& d : dirs) {
-    const fs::path dir(d);
-    json m;
-    try {
-      m = json::parse(read_all(dir / "manifest.json"));
-    } catch (const json::exception& e) {
-      return bad_input((dir / "manifest.json").string() + ": missing or not valid JSON (" +
-                       e.what() + ")");
-    }
-    const std::string h = m.value("/scenario/fnv1a64"_json_pointer, std::string());
-    if (!spec) {
-      auto s = read_sweep((dir / "scenario.yaml").string(), false);
-      if (!s) return bad_input(s.error().message);
-      spec = std::move(*s);
-      hash = h;
-      pref = m.value("preferred_candidate", false);
-      wall.assign(spec->points.size(), 0.0);
-    } else if (h != hash) {
-      return bad_input(d + " holds results of another scenario (fingerprint " + h + ", not " +
-                       hash + ")");
-    } else if (m.value("preferred_candidate", false) != pref) {
-      return bad_input(d + " holds results drawn " +
-                       (pref ? "with uniform candidates only" : "with the preferred candidate") +
-                       ", " + dirs[0] + " " +
-                       (pref ? "with the preferred candidate" : "without it"));
-    }
-    const auto [shard, n] = shard_of(m.value("shard", std::string("1/1")));
-    shards = (shards == 0 || shards == n) && n > 0 ? n : -1;
-    shard_dirs[shard] = d;
-    for (const auto& s : m.value("sessions", json::array())) {
-      json t = s;
-      t["from"] = d;
-      t["shard"] = m.value("shard", std::string("1/1"));
-      sessions.push_back(t);
-    }
-    for (const auto& p : m.value("points", json::array())) {
-      const int i = p.value("point", -1);
-      if (i >= 0 && i < static_cast<int>(wall.size())) wall[i] += p.value("wall_s", 0.0);
-    }
-    auto got = read_rows(*spec, dir / "episodes.csv", false);
-    if (!got) return bad_input(got.error().message);
-    for (SweepRow& r : *got) {
-      const int64_t j = sweep_job(*spec, r.point, r.run, r.case_index);
-      auto it = by_job.find(j);
-      if (it != by_job.end()) {
-        if (it->second != r.line)
-          return bad_input(
-              d + ": a row differs from another directory's row of the same episode: " + r.line);
-        continue;
-      }
-      by_job[j] = r.line;
-      rows.push_back(std::move(r));
-    }
+};
+
+// one shard directory's manifest and rows into the merge (first: the first directory, for
+// messages); an error when it holds another scenario's or another candidate draw's results, or a
+// row that differs from another directory's
+Status read_shard_dir(const std::string& d, const std::string& first, MergeState& st) {
+  const fs::path dir(d);
+  json m;
+  try {
+    m = json::parse(read_all(dir / "manifest.json"));
+  } catch (const json::exception& e) {
+    return Error{(dir / "manifest.json").string() + ": missing or not valid JSON (" + e.what() +
+                 ")"};
   }
+  const std::string h = m.value("/scenario/fnv1a64"_json_pointer, std::string());
+  if (!st.spec) {
+    auto s = read_sweep((dir / "scenario.yaml").string(), false);
+    if (!s) return Error{s.error().message};
+    st.spec = std::move(*s);
+    st.hash = h;
+    st.pref = m.value("preferred_candidate", false);
+    st.wall.assign(st.spec->points.size(), 0.0);
+  } else if (h != st.hash) {
+    return Error{d + " holds results of another scenario (fingerprint " + h + ", not " + st.hash +
+                 ")"};
+  } else if (m.value("preferred_candidate", false) != st.pref) {
+    return Error{d + " holds results drawn " +
+                 (st.pref ? "with uniform candidates only" : "with the preferred candidate") +
+                 ", " + first + " " + (st.pref ? "with the preferred candidate" : "without it")};
+  }
+  const auto [shard, n] = shard_of(m.value("shard", std::string("1/1")));
+  st.shards = (st.shards == 0 || st.shards == n) && n > 0 ? n : -1;
+  st.shard_dirs[shard] = d;
+  for (const auto& s : m.value("sessions", json::array())) {
+    json t = s;
+    t["from"] = d;
+    t["shard"] = m.value("shard", std::string("1/1"));
+    st.sessions.push_back(t);
+  }
+  for (const auto& p : m.value("points", json::array())) {
+    const int i = p.value("point", -1);
+    if (i >= 0 && i < static_cast<int>(st.wall.size())) st.wall[i] += p.value("wall_s", 0.0);
+  }
+  auto got = read_rows(*st.spec, dir / "episodes.csv", false);
+  if (!got) return Error{got.error().message};
+  for (SweepRow& r : *got) {
+    const int64_t j = sweep_job(*st.spec, r.point, r.run, r.case_index);
+    auto it = st.by_job.find(j);
+    if (it != st.by_job.end()) {
+      if (it->second != r.line)
+        return Error{d +
+                     ": a row differs from another directory's row of the same episode: " + r.line};
+      continue;
+    }
+    st.by_job[j] = r.line;
+    st.rows.push_back(std::move(r));
+  }
+
+  return Ok{};
+}
+
+RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
+                       bool complete, std::string& report) {
+  if (dirs.empty()) return bad_input("usage: camx merge DIR... --out DIR");
+  MergeState st;
+  for (const std::string& d : dirs)
+    if (Status s = read_shard_dir(d, dirs[0], st); !s) return bad_input(s.error().message);
+  const std::optional<SweepSpec>& spec = st.spec;
+  const std::string& hash = st.hash;
+  const std::vector<SweepRow>& rows = st.rows;
   const int64_t missing = spec->jobs() - static_cast<int64_t>(rows.size());
   std::string missing_text;
   if (missing > 0) {
-    const std::string where = missing_by_shard(*spec, by_job, shard_dirs, shards);
+    const std::string where = missing_by_shard(*spec, st.by_job, st.shard_dirs, st.shards);
     missing_text = std::to_string(missing) + " of " + std::to_string(spec->jobs()) +
                    " episodes are still missing" + (where.empty() ? "" : " (" + where + ")");
     if (complete)
@@ -623,11 +638,11 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
                    {"merged_from", dirs},
                    {"episodes_total", spec->jobs()},
                    {"episodes_done", static_cast<int64_t>(rows.size())},
-                   {"sessions", sessions}};
-  if (pref) manifest["preferred_candidate"] = true;
+                   {"sessions", st.sessions}};
+  if (st.pref) manifest["preferred_candidate"] = true;
   manifest["points"] = json::array();
   for (size_t p = 0; p < spec->points.size(); ++p)
-    manifest["points"].push_back(point_json(*spec, static_cast<int>(p), wall[p]));
+    manifest["points"].push_back(point_json(*spec, static_cast<int>(p), st.wall[p]));
   if (ec || !write_atomic(out / "episodes.csv", episodes_text(*spec, rows), err) ||
       !write_atomic(out / "summary.csv", sweep_summary(*spec, rows), err) ||
       !write_atomic(out / "summary.md", sweep_summary_markdown(*spec, rows), err) ||
