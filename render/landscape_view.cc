@@ -73,27 +73,20 @@ void colour_bar(Scene& s, float bx, float by0, float by1, float bw, float lo, fl
   s.text(bx + bw / 2, by0 - fs * 0.6f, label, fs * 1.1f, kBlack, HAlign::kCenter, VAlign::kBottom);
 }
 
-LandscapeGeometry landscape_scene(const Landscape& L, const LandscapeLabels& lab, Renderer& ren,
-                                  Scene& s) {
-  s = Scene(ren.width(), ren.height());
-  const float W = static_cast<float>(ren.width()), H = static_cast<float>(ren.height());
-  const float fs = std::clamp(H / 40.0f, 11.0f, 28.0f);
+namespace {
 
-  // phi range: nice ticks covering the data and the level
-  const float lo = std::min(L.min, lab.level), hi = std::max(L.max, lab.level);
-  const std::vector<double> zt = nice_ticks(lo, hi, 5);
-  const double zstep = zt.size() > 1 ? zt[1] - zt[0] : 1.0;
-  const float z0 = static_cast<float>(std::min<double>(zt.front(), lo));
-  const float z1 = static_cast<float>(std::max<double>(zt.back(), hi));
-  const float zh = 1.1f;  // height of the box in world units (x, y span 2)
-  const LandscapeGeometry geo{z0, z1, zh};
-  auto Z = [&](float phi) { return geo.z(phi); };
-  auto X = [&](float i) { return -1.0f + 2.0f * i / static_cast<float>(L.nx - 1); };
-  auto Y = [&](float j) { return -1.0f + 2.0f * j / static_cast<float>(L.ny - 1); };
-  auto color = [&](float phi) { return viridis((phi - L.min) / std::max(1e-12f, L.max - L.min)); };
+// where the landscape's grid and values stand in the box: x and y span [-1, 1], phi the height
+struct Box {
+  const Landscape& L;
+  LandscapeGeometry geo;
+  float X(float i) const { return -1.0f + 2.0f * i / static_cast<float>(L.nx - 1); }
+  float Y(float j) const { return -1.0f + 2.0f * j / static_cast<float>(L.ny - 1); }
+  float Z(float phi) const { return geo.z(phi); }
+};
 
-  // the camera: a fixed direction, backed off until the box and its labels fit the frame
-  // left of the colour bar and below the title
+// the camera: a fixed direction, backed off until the box and its labels fit the frame left of
+// the colour bar and below the title
+void place_camera(float W, float H, float fs, float zh, Scene& s) {
   const Eigen::Vector3f target(0.0f, 0.0f, zh * 0.4f),
       dir = Eigen::Vector3f(0.62f, -0.75f, 0.62f).normalized();
   const float fx0 = fs * 5.0f, fx1 = W - fs * 10.0f, fy0 = fs * 5.0f, fy1 = H - fs * 4.5f;
@@ -116,7 +109,16 @@ LandscapeGeometry landscape_scene(const Landscape& L, const LandscapeLabels& lab
     if ((mxx - mnx <= fx1 - fx0 && mxy - mny <= fy1 - fy0) || dist > 40.0f) break;
   }
   s.light = Eigen::Vector3f(0.4f, -0.6f, 1.0f);
+}
 
+// the floor with its grid and the level set, the surface with per-vertex normals, the level set
+// on the surface
+void draw_surface(const Box& box, const LandscapeLabels& lab, Scene& s) {
+  const Landscape& L = box.L;
+  auto X = [&](float i) { return box.X(i); };
+  auto Y = [&](float j) { return box.Y(j); };
+  auto Z = [&](float phi) { return box.Z(phi); };
+  auto color = [&](float phi) { return viridis((phi - L.min) / std::max(1e-12f, L.max - L.min)); };
   // floor with a light grid, drawn first (depth tested)
   {
     const Eigen::Vector3f n(0, 0, 1);
@@ -161,7 +163,14 @@ LandscapeGeometry landscape_scene(const Landscape& L, const LandscapeLabels& lab
   for (size_t k = 0; k + 3 < seg.size(); k += 4)
     s.line3({X(seg[k]), Y(seg[k + 1]), Z(lab.level) + 0.012f},
             {X(seg[k + 2]), Y(seg[k + 3]), Z(lab.level) + 0.012f}, 3.0f, kContour);
+}
 
+// the floor's front and right edges with ticks, a vertical phi axis at the back left, the labels
+void draw_axes(const Box& box, const LandscapeLabels& lab, const std::vector<double>& zt,
+               double zstep, float fs, Scene& s) {
+  const Landscape& L = box.L;
+  const float zh = box.geo.height;
+  auto Z = [&](float phi) { return box.Z(phi); };
   // axes: the floor's front and right edges with ticks, a vertical phi axis at the back left
   auto text_at = [&](const Eigen::Vector3f& p, const std::string& t, float px, HAlign h, VAlign v) {
     float x, y, d;
@@ -206,6 +215,29 @@ LandscapeGeometry landscape_scene(const Landscape& L, const LandscapeLabels& lab
   text_at({1.3f, 0, 0}, lab.ylabel, fs, HAlign::kLeft, VAlign::kTop);
   text_at(zc + Eigen::Vector3f(0, 0, zh + 0.08f), "\xcf\x86", fs * 1.1f, HAlign::kCenter,
           VAlign::kBottom);
+}
+
+}  // namespace
+
+LandscapeGeometry landscape_scene(const Landscape& L, const LandscapeLabels& lab, Renderer& ren,
+                                  Scene& s) {
+  s = Scene(ren.width(), ren.height());
+  const float W = static_cast<float>(ren.width()), H = static_cast<float>(ren.height());
+  const float fs = std::clamp(H / 40.0f, 11.0f, 28.0f);
+
+  // phi range: nice ticks covering the data and the level
+  const float lo = std::min(L.min, lab.level), hi = std::max(L.max, lab.level);
+  const std::vector<double> zt = nice_ticks(lo, hi, 5);
+  const double zstep = zt.size() > 1 ? zt[1] - zt[0] : 1.0;
+  const float z0 = static_cast<float>(std::min<double>(zt.front(), lo));
+  const float z1 = static_cast<float>(std::max<double>(zt.back(), hi));
+  const float zh = 1.1f;  // height of the box in world units (x, y span 2)
+  const LandscapeGeometry geo{z0, z1, zh};
+  const Box box{L, geo};
+
+  place_camera(W, H, fs, zh, s);
+  draw_surface(box, lab, s);
+  draw_axes(box, lab, zt, zstep, fs, s);
 
   // colour bar: data range in viridis, the level marked
   const bool marked = lab.level >= L.min && lab.level <= L.max;

@@ -41,6 +41,7 @@ def text(path, root):
     t = re.sub(r"[0-9.]+ ms per agent-step", "T ms per agent-step", t)
     t = re.sub(r"in [0-9.]+ (m?s)\b", r"in T \1", t)
     t = re.sub(r"[0-9.]+ episodes/s", "T episodes/s", t)
+    t = re.sub(r"[0-9.]+ frames/s", "T frames/s", t)
     return t
 
 
@@ -48,7 +49,7 @@ def main():
     a, b = Path(sys.argv[1]).resolve(), Path(sys.argv[2]).resolve()
     files = sorted({p.relative_to(a) for p in a.rglob("*") if p.is_file()} |
                    {p.relative_to(b) for p in b.rglob("*") if p.is_file()})
-    skip = {".mp4", ".png"}
+    skip = {".mp4"}
     if any(p.name == "volatile.txt" for p in (a, b)):
         pass
     differ = 0

@@ -14,7 +14,7 @@ cd "$out"
 log="$out/commands.txt"
 [ -f "$log" ] || : > "$log"
 # PARTS: which of eval, sweep, landscape, train to run (default all)
-parts=${PARTS:-eval sweep landscape train}
+parts=${PARTS:-eval sweep landscape train figures}
 want() { [[ " $parts " == *" $1 "* ]]; }
 run() {  # run NAME ARGS...: camx ARGS with its stdout in NAME.txt
   local name=$1
@@ -91,6 +91,21 @@ for cfg in train_car train_car_ddpg train_car_macbf train_point; do
   "$camx" train "$out/$cfg.yaml" --episodes 40 --threads 2 --out "$out/$cfg" --quiet \
     > "$out/$cfg.txt" 2>&1 || echo "exit $?" >> "$out/$cfg.txt"
 done
+fi
+
+# figures: a sweep's and a training's plots, frames of a swarm, a drone and the arms
+if want figures; then
+  for d in sweep train_car; do  # (camx plot has no --quiet)
+    echo "camx plot $d" >> "$log"
+    # (relative: a training figure's title names its directory)
+    (cd "$out" && "$camx" plot "$d" --out "plot-$d.png") > "$out/plot-$d.txt" 2>&1 ||
+      echo "exit $?" >> "$out/plot-$d.txt"
+  done
+  for scen in car_mixed_64 drone_mixed_64 ur5_4; do
+    f=$src/scenarios/eval/$scen.yaml
+    [ -f "$f" ] || f=$src/scenarios/$scen.yaml
+    run "frames-$scen" render "$f" --frames "$out/frames-$scen" --state 5 --width 640 --height 360
+  done
 fi
 
 echo "outputs: $out (compare two with scripts/analysis/compare_outputs.py A B)"
