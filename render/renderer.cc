@@ -154,6 +154,13 @@ struct Renderer::Gl {
   std::map<int, GLuint> textures;  // pixel size => atlas texture
   std::vector<float> quads;        // text vertices of one atlas (n x 8)
 
+  // the scene's batches (flat in pixels, lit in the world, mesh instances) in order
+  void draw_batches(const Scene& scene, const Eigen::Matrix4f& pixels);
+  // its texts over them, one draw per font size
+  void draw_texts(const Scene& scene, const Eigen::Matrix4f& pixels);
+  // one text item's glyph quads => quads
+  void text_quads(const TextItem& t, const GlyphAtlas& a);
+
   ~Gl() {
     if (!ctx) return;
     make_current();
@@ -314,6 +321,105 @@ float Renderer::text_width(const std::string& s, float px) {
   return gl_->font->measure(s, static_cast<int>(std::lround(px)));
 }
 
+void Renderer::Gl::text_quads(const TextItem& t, const GlyphAtlas& a) {
+  const std::vector<uint32_t> cps = decode_utf8(t.text);
+  float w = 0;
+  for (uint32_t cp : cps)
+    if (const Glyph* gl = a.find(cp)) w += gl->advance;
+  float pen = t.h == HAlign::kLeft ? 0 : t.h == HAlign::kCenter ? -w / 2 : -w;
+  const float base = t.v == VAlign::kTop      ? a.ascent
+                     : t.v == VAlign::kMiddle ? (a.ascent - a.descent) / 2
+                     : t.v == VAlign::kBottom ? -a.descent
+                                              : 0;
+  for (uint32_t cp : cps) {
+    const Glyph* gl = a.find(cp);
+    if (!gl) continue;
+    // glyph quad in text coordinates (u along the text, v down from the anchor)
+    const float u0 = std::round(pen + static_cast<float>(gl->left)), u1 = u0 + gl->w;
+    const float v0 = std::round(base - static_cast<float>(gl->top)), v1 = v0 + gl->h;
+    const float s0 = static_cast<float>(gl->x) / a.width,
+                s1 = static_cast<float>(gl->x + gl->w) / a.width;
+    const float q0 = static_cast<float>(gl->y) / a.height,
+                q1 = static_cast<float>(gl->y + gl->h) / a.height;
+    auto vertex = [&](float u, float v, float s, float q) {
+      const float x = t.vertical ? t.x + v : t.x + u;
+      const float y = t.vertical ? t.y - u : t.y + v;
+      quads.insert(quads.end(), {std::round(x), std::round(y), s, q, t.color.r, t.color.g,
+                                 t.color.b, t.color.a});
+    };
+    if (gl->w > 0 && gl->h > 0) {
+      vertex(u0, v0, s0, q0);
+      vertex(u1, v0, s1, q0);
+      vertex(u1, v1, s1, q1);
+      vertex(u0, v0, s0, q0);
+      vertex(u1, v1, s1, q1);
+      vertex(u0, v1, s0, q1);
+    }
+    pen += gl->advance;
+  }
+}
+
+void Renderer::Gl::draw_batches(const Scene& scene, const Eigen::Matrix4f& pixels) {
+  const int flat_sizes[] = {3, 4, 4}, lit_sizes[] = {3, 3, 4};
+  for (const Batch& b : scene.batches) {
+    if (b.v.empty() && b.instances.empty()) continue;
+    if (b.depth_test) {
+      glEnable(GL_DEPTH_TEST);
+      glDepthMask(b.translucent ? GL_FALSE : GL_TRUE);
+    } else {
+      glDisable(GL_DEPTH_TEST);
+    }
+    if (b.kind == Batch::kInstances) {
+      glUseProgram(instance);
+      glUniformMatrix4fv(glGetUniformLocation(instance, "m"), 1, GL_FALSE,
+                         scene.world_to_clip.data());
+      glUniform3fv(glGetUniformLocation(instance, "eye"), 1, scene.eye.data());
+      glUniform3fv(glGetUniformLocation(instance, "light"), 1, scene.light.data());
+      const GLint model = glGetUniformLocation(instance, "model");
+      const GLint color = glGetUniformLocation(instance, "color");
+      for (const MeshInstance& inst : b.instances) {
+        const Gl::GpuMesh& m = mesh(inst.mesh);
+        glBindVertexArray(m.vao);
+        glUniformMatrix4fv(model, 1, GL_FALSE, inst.transform.data());
+        glUniform4f(color, inst.color.r, inst.color.g, inst.color.b, inst.color.a);
+        glDrawElements(GL_TRIANGLES, m.indices, GL_UNSIGNED_INT, nullptr);
+      }
+      glBindVertexArray(vao);
+    } else if (b.kind == Batch::kFlat) {
+      glUseProgram(flat);
+      glUniformMatrix4fv(glGetUniformLocation(flat, "m"), 1, GL_FALSE, pixels.data());
+      draw(b.v, Batch::kFlatFloats, flat_sizes, 3, GL_TRIANGLES);
+    } else {
+      glUseProgram(lit);
+      glUniformMatrix4fv(glGetUniformLocation(lit, "m"), 1, GL_FALSE, scene.world_to_clip.data());
+      glUniform3fv(glGetUniformLocation(lit, "eye"), 1, scene.eye.data());
+      glUniform3fv(glGetUniformLocation(lit, "light"), 1, scene.light.data());
+      draw(b.v, Batch::kLitFloats, lit_sizes, 3, GL_TRIANGLES);
+    }
+  }
+}
+
+void Renderer::Gl::draw_texts(const Scene& scene, const Eigen::Matrix4f& pixels) {
+  const int text_sizes[] = {2, 2, 4};
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(text);
+  glUniformMatrix4fv(glGetUniformLocation(text, "m"), 1, GL_FALSE, pixels.data());
+  glUniform1i(glGetUniformLocation(text, "atlas"), 0);
+  std::map<int, std::vector<const TextItem*>> by_size;
+  for (const TextItem& t : scene.texts) by_size[static_cast<int>(std::lround(t.px))].push_back(&t);
+  for (auto& [px, items] : by_size) {
+    const GlyphAtlas& a = font->atlas(px);
+    const GLuint tex = texture(a.px);
+    quads.clear();
+    for (const TextItem* t : items) {
+      text_quads(*t, a);
+    }
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    if (!quads.empty()) draw(quads, 8, text_sizes, 3, GL_TRIANGLES);
+  }
+}
+
 void Renderer::render(const Scene& scene, Image& out) {
   Gl& g = *gl_;
   // the image is the OSMesa buffer: drawn into directly, or the resolve target of the samples
@@ -341,96 +447,8 @@ void Renderer::render(const Scene& scene, Image& out) {
   pixels(1, 1) = -2.0f / static_cast<float>(g.height);
   pixels(1, 3) = 1.0f;
 
-  const int flat_sizes[] = {3, 4, 4}, lit_sizes[] = {3, 3, 4}, text_sizes[] = {2, 2, 4};
-  for (const Batch& b : scene.batches) {
-    if (b.v.empty() && b.instances.empty()) continue;
-    if (b.depth_test) {
-      glEnable(GL_DEPTH_TEST);
-      glDepthMask(b.translucent ? GL_FALSE : GL_TRUE);
-    } else {
-      glDisable(GL_DEPTH_TEST);
-    }
-    if (b.kind == Batch::kInstances) {
-      glUseProgram(g.instance);
-      glUniformMatrix4fv(glGetUniformLocation(g.instance, "m"), 1, GL_FALSE,
-                         scene.world_to_clip.data());
-      glUniform3fv(glGetUniformLocation(g.instance, "eye"), 1, scene.eye.data());
-      glUniform3fv(glGetUniformLocation(g.instance, "light"), 1, scene.light.data());
-      const GLint model = glGetUniformLocation(g.instance, "model");
-      const GLint color = glGetUniformLocation(g.instance, "color");
-      for (const MeshInstance& inst : b.instances) {
-        const Gl::GpuMesh& m = g.mesh(inst.mesh);
-        glBindVertexArray(m.vao);
-        glUniformMatrix4fv(model, 1, GL_FALSE, inst.transform.data());
-        glUniform4f(color, inst.color.r, inst.color.g, inst.color.b, inst.color.a);
-        glDrawElements(GL_TRIANGLES, m.indices, GL_UNSIGNED_INT, nullptr);
-      }
-      glBindVertexArray(g.vao);
-    } else if (b.kind == Batch::kFlat) {
-      glUseProgram(g.flat);
-      glUniformMatrix4fv(glGetUniformLocation(g.flat, "m"), 1, GL_FALSE, pixels.data());
-      g.draw(b.v, Batch::kFlatFloats, flat_sizes, 3, GL_TRIANGLES);
-    } else {
-      glUseProgram(g.lit);
-      glUniformMatrix4fv(glGetUniformLocation(g.lit, "m"), 1, GL_FALSE, scene.world_to_clip.data());
-      glUniform3fv(glGetUniformLocation(g.lit, "eye"), 1, scene.eye.data());
-      glUniform3fv(glGetUniformLocation(g.lit, "light"), 1, scene.light.data());
-      g.draw(b.v, Batch::kLitFloats, lit_sizes, 3, GL_TRIANGLES);
-    }
-  }
-
-  // text, one draw per font size
-  glDisable(GL_DEPTH_TEST);
-  glUseProgram(g.text);
-  glUniformMatrix4fv(glGetUniformLocation(g.text, "m"), 1, GL_FALSE, pixels.data());
-  glUniform1i(glGetUniformLocation(g.text, "atlas"), 0);
-  std::map<int, std::vector<const TextItem*>> by_size;
-  for (const TextItem& t : scene.texts) by_size[static_cast<int>(std::lround(t.px))].push_back(&t);
-  for (auto& [px, items] : by_size) {
-    const GlyphAtlas& a = g.font->atlas(px);
-    const GLuint tex = g.texture(a.px);
-    g.quads.clear();
-    for (const TextItem* t : items) {
-      const std::vector<uint32_t> cps = decode_utf8(t->text);
-      float w = 0;
-      for (uint32_t cp : cps)
-        if (const Glyph* gl = a.find(cp)) w += gl->advance;
-      float pen = t->h == HAlign::kLeft ? 0 : t->h == HAlign::kCenter ? -w / 2 : -w;
-      const float base = t->v == VAlign::kTop      ? a.ascent
-                         : t->v == VAlign::kMiddle ? (a.ascent - a.descent) / 2
-                         : t->v == VAlign::kBottom ? -a.descent
-                                                   : 0;
-      for (uint32_t cp : cps) {
-        const Glyph* gl = a.find(cp);
-        if (!gl) continue;
-        // glyph quad in text coordinates (u along the text, v down from the anchor)
-        const float u0 = std::round(pen + static_cast<float>(gl->left)), u1 = u0 + gl->w;
-        const float v0 = std::round(base - static_cast<float>(gl->top)), v1 = v0 + gl->h;
-        const float s0 = static_cast<float>(gl->x) / a.width,
-                    s1 = static_cast<float>(gl->x + gl->w) / a.width;
-        const float q0 = static_cast<float>(gl->y) / a.height,
-                    q1 = static_cast<float>(gl->y + gl->h) / a.height;
-        auto vertex = [&](float u, float v, float s, float q) {
-          const float x = t->vertical ? t->x + v : t->x + u;
-          const float y = t->vertical ? t->y - u : t->y + v;
-          g.quads.insert(g.quads.end(), {std::round(x), std::round(y), s, q, t->color.r, t->color.g,
-                                         t->color.b, t->color.a});
-        };
-        if (gl->w > 0 && gl->h > 0) {
-          vertex(u0, v0, s0, q0);
-          vertex(u1, v0, s1, q0);
-          vertex(u1, v1, s1, q1);
-          vertex(u0, v0, s0, q0);
-          vertex(u1, v1, s1, q1);
-          vertex(u0, v1, s0, q1);
-        }
-        pen += gl->advance;
-      }
-    }
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, tex);
-    if (!g.quads.empty()) g.draw(g.quads, 8, text_sizes, 3, GL_TRIANGLES);
-  }
+  g.draw_batches(scene, pixels);
+  g.draw_texts(scene, pixels);
 
   if (g.samples > 0) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo);
