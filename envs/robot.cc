@@ -246,8 +246,11 @@ void Robot::link_poses(const Eigen::Isometry3d& base, const double* q,
   }
 }
 
-Result<Robot> load_robot(const std::string& path, const std::vector<std::string>& package_paths,
-                         int dof, std::vector<std::string>* warnings) {
+namespace {
+
+// the description's text checked (size, nesting, one tree of joints) and parsed by urdfdom, its
+// messages kept for the error
+Result<urdf::ModelInterfaceSharedPtr> parse_description(const std::string& path) {
   if (!path_exists(path)) return Error{path + ": no such robot description"};
   if (auto st = check_input_file(path, "robot description", kMaxRobotBytes); !st) return st.error();
   std::string text;
@@ -276,6 +279,16 @@ Result<Robot> load_robot(const std::string& path, const std::vector<std::string>
   if (!model || !model->getRoot())
     return Error{path + ": not a valid URDF robot description" +
                  (messages.empty() ? std::string() : " (" + messages + ")")};
+  return model;
+}
+
+}  // namespace
+
+Result<Robot> load_robot(const std::string& path, const std::vector<std::string>& package_paths,
+                         int dof, std::vector<std::string>* warnings) {
+  auto parsed = parse_description(path);
+  if (!parsed) return parsed.error();
+  const urdf::ModelInterfaceSharedPtr model = *parsed;
   Robot r;
   r.path = path;
   MeshCache cache;

@@ -192,6 +192,44 @@ Episode Ur5Env::make_episode(const std::vector<int>& slots, const std::vector<fl
   return ep;
 }
 
+namespace {
+
+// the bases in a random order
+std::vector<int> shuffled_bases(Stream& rng) {
+  std::vector<int> all = {0, 1, 2, 3};
+  for (int i = 0; i < ur5::kArms; ++i) std::swap(all[i], all[i + rng.below(ur5::kArms - i)]);
+  return all;
+}
+
+// the fixed test scene of `agents` arms: all four, or a random subset kept in arm order, from
+// their fixed starts to their fixed goals
+void fixed_arms(int agents, Stream& rng, std::vector<int>& slots, std::vector<float>& q,
+                std::vector<float>& g) {
+  std::vector<int> all = {0, 1, 2, 3};
+  if (agents < ur5::kArms) all = shuffled_bases(rng);
+  slots.assign(all.begin(), all.begin() + agents);
+  std::sort(slots.begin(), slots.end());
+  for (int s : slots)
+    for (int k = 0; k < ur5::kDof; ++k) {
+      q.push_back(static_cast<float>(ur5::starts()[s][k]));
+      g.push_back(static_cast<float>(ur5::goals()[s][k]));
+    }
+}
+
+// the bases of a training scene of n arms: one of the 12 ordered pairs, or a random ordered
+// subset
+std::vector<int> training_slots(int n, Stream& rng) {
+  if (n == 2) {
+    const int pair = static_cast<int>(rng.below(12));
+    const int a = pair / 3, b = (a + 1 + pair % 3) % ur5::kArms;
+    return {a, b};
+  }
+  const std::vector<int> all = shuffled_bases(rng);
+  return std::vector<int>(all.begin(), all.begin() + n);
+}
+
+}  // namespace
+
 Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) const {
   auto desc = robot();
   if (!desc) return desc.error();
@@ -202,36 +240,15 @@ Result<Episode> Ur5Env::make_scene(const SceneParams& p, uint64_t case_seed) con
     return Error{"the ur5 setting " + p.setting + " has 1 to 4 arms, got " +
                  std::to_string(p.agents)};
   Stream rng(case_seed, 0, 0, 0, StreamPurpose::kScene);
-  // the bases in a random order
-  auto shuffled_bases = [&rng] {
-    std::vector<int> all = {0, 1, 2, 3};
-    for (int i = 0; i < ur5::kArms; ++i) std::swap(all[i], all[i + rng.below(ur5::kArms - i)]);
-    return all;
-  };
   std::vector<int> slots;
   std::vector<float> q, g;
   if (p.setting == "ur5") {
-    std::vector<int> all = {0, 1, 2, 3};
-    if (p.agents < ur5::kArms) all = shuffled_bases();  // a random subset, kept in arm order
-    slots.assign(all.begin(), all.begin() + p.agents);
-    std::sort(slots.begin(), slots.end());
-    for (int s : slots)
-      for (int k = 0; k < ur5::kDof; ++k) {
-        q.push_back(static_cast<float>(ur5::starts()[s][k]));
-        g.push_back(static_cast<float>(ur5::goals()[s][k]));
-      }
+    fixed_arms(p.agents, rng, slots, q, g);
     return make_episode(slots, q, g);
   }
   const bool parked_setting = p.setting == "train-parked";
   const int n = p.agents;
-  if (n == 2) {  // one of the 12 ordered pairs of bases
-    const int pair = static_cast<int>(rng.below(12));
-    const int a = pair / 3, b = (a + 1 + pair % 3) % ur5::kArms;
-    slots = {a, b};
-  } else {  // a random ordered subset of the bases
-    const std::vector<int> all = shuffled_bases();
-    slots.assign(all.begin(), all.begin() + n);
-  }
+  slots = training_slots(n, rng);
   // then collision-free starts and goals
   ArmCollision coll(*desc, ur5::bases(), ur5::cubes());
   constexpr int kAttempts = 10000;

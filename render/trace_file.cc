@@ -177,6 +177,59 @@ struct Reader {
 
 }  // namespace
 
+namespace {
+
+// the trace's env, sizes and map against what camx knows of its env => f
+Status read_dims(const std::string& path, const json& env, const json& n, const json& sd,
+                 const json& pd, const json& size, TraceFile& f) {
+  EpisodeTrace& t = f.trace;
+  f.info.env = env.get<std::string>();
+  if (n < 1 || n > kMaxAgents || sd < 2 || sd > 64 || pd < 2 || pd > sd)
+    return Error{"trace " + path + ": keys 'agents', 'state_dim', 'pos_dim' must be in [1, " +
+                 std::to_string(kMaxAgents) + "], [2, 64] and [2, state_dim]"};
+  t.n_agents = n.get<int>();
+  t.state_dim = sd.get<int>();
+  t.pos_dim = pd.get<int>();
+  const Env* e = find_env(f.info.env);
+  if (e && (e->spec().state_dim != t.state_dim || e->spec().pos_dim != t.pos_dim))
+    return Error{"trace " + path + ": env '" + f.info.env + "' has state_dim " +
+                 std::to_string(e->spec().state_dim) + " and pos_dim " +
+                 std::to_string(e->spec().pos_dim) + ", the trace says " +
+                 std::to_string(t.state_dim) + " and " + std::to_string(t.pos_dim)};
+  // an env's own dims may be any (the arms' goal is a joint configuration); another env's
+  // trace is drawn as positions on a map
+  if (!e && t.pos_dim > 3)
+    return Error{"trace " + path + ": key 'pos_dim' must be 2 or 3 for env '" + f.info.env +
+                 "' (not one of camx's), got " + std::to_string(t.pos_dim)};
+  const double side = size.get<double>();
+  if (!(side > 0) || side > kMaxMapSide)
+    return Error{"trace " + path + ": key 'map_size' must be in (0, " +
+                 std::to_string(kMaxMapSide) + "]"};
+  t.map_size = static_cast<float>(side);
+  return Ok{};
+}
+
+// key 'slot' (each agent's fixed place: the arms' bases), for envs that have places
+Status read_slots(const json& j, const std::string& path, TraceFile& f) {
+  const int N = f.trace.n_agents;
+  const Env* e = find_env(f.info.env);
+  const int places = e ? e->spec().slots : 0;
+  if (places == 0)
+    return Error{"trace " + path + ": key 'slot': env '" + f.info.env +
+                 "' has no fixed places for its agents"};
+  const json& sl = j["slot"];
+  bool ok = sl.is_array() && static_cast<int64_t>(sl.size()) == N;
+  for (size_t i = 0; ok && i < sl.size(); ++i)
+    ok = sl[i].is_number_integer() && sl[i] >= 0 && sl[i] < places;
+  if (!ok)
+    return Error{"trace " + path + ": key 'slot' must hold " + std::to_string(N) +
+                 " integers in [0, " + std::to_string(places - 1) + "] (each agent's place)"};
+  f.trace.slot = sl.get<std::vector<int>>();
+  return Ok{};
+}
+
+}  // namespace
+
 Result<TraceFile> read_trace(const std::string& path) {
   if (auto st = check_input_file(path, "trace", kMaxTraceBytes); !st) return st.error();
   std::ifstream in(path, std::ios::binary);
@@ -216,29 +269,7 @@ Result<TraceFile> read_trace(const std::string& path) {
   EpisodeTrace& t = f.trace;
   t.chase = r.opt<bool>("chase", V::boolean, false);
   if (!r.bad.empty()) return Error{"trace " + path + ": " + r.bad};
-  f.info.env = env->get<std::string>();
-  if (*n < 1 || *n > kMaxAgents || *sd < 2 || *sd > 64 || *pd < 2 || *pd > *sd)
-    return Error{"trace " + path + ": keys 'agents', 'state_dim', 'pos_dim' must be in [1, " +
-                 std::to_string(kMaxAgents) + "], [2, 64] and [2, state_dim]"};
-  t.n_agents = n->get<int>();
-  t.state_dim = sd->get<int>();
-  t.pos_dim = pd->get<int>();
-  const Env* e = find_env(f.info.env);
-  if (e && (e->spec().state_dim != t.state_dim || e->spec().pos_dim != t.pos_dim))
-    return Error{"trace " + path + ": env '" + f.info.env + "' has state_dim " +
-                 std::to_string(e->spec().state_dim) + " and pos_dim " +
-                 std::to_string(e->spec().pos_dim) + ", the trace says " +
-                 std::to_string(t.state_dim) + " and " + std::to_string(t.pos_dim)};
-  // an env's own dims may be any (the arms' goal is a joint configuration); another env's
-  // trace is drawn as positions on a map
-  if (!e && t.pos_dim > 3)
-    return Error{"trace " + path + ": key 'pos_dim' must be 2 or 3 for env '" + f.info.env +
-                 "' (not one of camx's), got " + std::to_string(t.pos_dim)};
-  const double side = size->get<double>();
-  if (!(side > 0) || side > kMaxMapSide)
-    return Error{"trace " + path + ": key 'map_size' must be in (0, " +
-                 std::to_string(kMaxMapSide) + "]"};
-  t.map_size = static_cast<float>(side);
+  if (Status st = read_dims(path, *env, *n, *sd, *pd, *size, f); !st) return st.error();
   const int N = t.n_agents, S = t.state_dim;
   const int K = static_cast<int>(std::min<size_t>(states->size(), 1u << 30));
   if (K < 1) return Error{"trace " + path + ": key 'states' is empty"};
@@ -266,21 +297,8 @@ Result<TraceFile> read_trace(const std::string& path) {
                 static_cast<size_t>(k) * N);
   }
   if (!r.bad.empty()) return Error{"trace " + path + ": " + r.bad};
-  if (j.contains("slot")) {
-    const Env* e = find_env(f.info.env);
-    const int places = e ? e->spec().slots : 0;
-    if (places == 0)
-      return Error{"trace " + path + ": key 'slot': env '" + f.info.env +
-                   "' has no fixed places for its agents"};
-    const json& sl = j["slot"];
-    bool ok = sl.is_array() && static_cast<int64_t>(sl.size()) == N;
-    for (size_t i = 0; ok && i < sl.size(); ++i)
-      ok = sl[i].is_number_integer() && sl[i] >= 0 && sl[i] < places;
-    if (!ok)
-      return Error{"trace " + path + ": key 'slot' must hold " + std::to_string(N) +
-                   " integers in [0, " + std::to_string(places - 1) + "] (each agent's place)"};
-    t.slot = sl.get<std::vector<int>>();
-  }
+  if (j.contains("slot"))
+    if (Status st = read_slots(j, path, f); !st) return st.error();
   return f;
 }
 

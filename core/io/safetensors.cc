@@ -36,6 +36,90 @@ int64_t Tensor::numel() const {
   return n;
 }
 
+namespace {
+
+// one tensor's entry of the header (key: value) over the data section => t and its byte range
+// [b, e) in the section
+Status read_entry(const std::string& path, const std::string& key, const nlohmann::json& v,
+                  const char* data, uint64_t data_size, Tensor& t, uint64_t& b, uint64_t& e) {
+  if (!v.is_object() || !v.contains("dtype") || !v.contains("shape") ||
+      !v.contains("data_offsets")) {
+    return fail(path, "key '" + key + "': expected an object with dtype, shape and data_offsets");
+  }
+  if (!v["dtype"].is_string()) return fail(path, "key '" + key + "': dtype must be a string");
+  t.dtype = v["dtype"].get<std::string>();
+  const int esize = dtype_size(t.dtype);
+  if (esize == 0) return fail(path, "key '" + key + "': unknown dtype '" + t.dtype + "'");
+  if (!v["shape"].is_array()) return fail(path, "key '" + key + "': shape must be an array");
+  int64_t numel = 1;
+  for (const auto& d : v["shape"]) {
+    if (!d.is_number_unsigned() || d.get<uint64_t>() > (1ull << 40)) {
+      return fail(path, "key '" + key + "': shape entries must be non-negative integers");
+    }
+    t.shape.push_back(d.get<int64_t>());
+    numel *= t.shape.back();
+    if (numel > (1ll << 40)) return fail(path, "key '" + key + "': shape is too large");
+  }
+  const auto& off = v["data_offsets"];
+  if (!off.is_array() || off.size() != 2 || !off[0].is_number_unsigned() ||
+      !off[1].is_number_unsigned()) {
+    return fail(path, "key '" + key + "': data_offsets must be two non-negative integers");
+  }
+  b = off[0].get<uint64_t>();
+  e = off[1].get<uint64_t>();
+  if (b > e) return fail(path, "key '" + key + "': data_offsets begin after they end");
+  if (e > data_size) {
+    return fail(path, "key '" + key + "': truncated: data ends at byte " + std::to_string(e) +
+                          " of the data section but the file holds only " +
+                          std::to_string(data_size));
+  }
+  if (e - b != static_cast<uint64_t>(numel) * esize) {
+    return fail(path, "key '" + key + "': header says " + std::to_string(e - b) +
+                          " bytes but dtype " + t.dtype + " and its shape need " +
+                          std::to_string(numel * esize));
+  }
+  if (t.dtype == "F32") {
+    t.data.resize(numel);
+    if (numel > 0) std::memcpy(t.data.data(), data + b, e - b);
+  } else if (t.dtype == "I64") {
+    t.ints.resize(numel);
+    if (numel > 0) std::memcpy(t.ints.data(), data + b, e - b);
+  }
+  return Ok{};
+}
+
+// the tensors' byte ranges neither overlap nor leave holes in the data section
+Status check_ranges(const std::string& path,
+                    const std::vector<std::pair<uint64_t, uint64_t>>& ranges,
+                    const std::vector<std::string>& range_keys, uint64_t data_size) {
+  // byte ranges must not overlap (a header that reuses bytes lies about its tensors)
+  std::vector<size_t> order(ranges.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ranges[a] < ranges[b]; });
+  for (size_t i = 1; i < order.size(); ++i) {
+    if (ranges[order[i]].first < ranges[order[i - 1]].second) {
+      return fail(path, "key '" + range_keys[order[i]] + "': data_offsets overlap those of '" +
+                            range_keys[order[i - 1]] + "'");
+    }
+  }
+  // ... and cover the data section without holes, as the format requires: bytes no tensor
+  // claims mean a damaged or concatenated file
+  uint64_t covered = 0;
+  for (size_t i : order) {
+    if (ranges[i].first != covered)
+      return fail(path, "key '" + range_keys[i] + "': its data begins at byte " +
+                            std::to_string(ranges[i].first) + " of the data section, after " +
+                            std::to_string(ranges[i].first - covered) + " bytes no tensor holds");
+    covered = ranges[i].second;
+  }
+  if (covered != data_size)
+    return fail(path, std::to_string(data_size - covered) +
+                          " bytes after the last tensor's data (a damaged or concatenated file)");
+  return Ok{};
+}
+
+}  // namespace
+
 Result<TensorFile> read_safetensors(const std::string& path) {
   if (auto st = check_input_file(path, "model file", kMaxModelBytes); !st) return st.error();
   std::ifstream in(path, std::ios::binary);
@@ -83,76 +167,15 @@ Result<TensorFile> read_safetensors(const std::string& path) {
       }
       continue;
     }
-    if (!v.is_object() || !v.contains("dtype") || !v.contains("shape") ||
-        !v.contains("data_offsets")) {
-      return fail(path, "key '" + key + "': expected an object with dtype, shape and data_offsets");
-    }
     Tensor t;
-    if (!v["dtype"].is_string()) return fail(path, "key '" + key + "': dtype must be a string");
-    t.dtype = v["dtype"].get<std::string>();
-    const int esize = dtype_size(t.dtype);
-    if (esize == 0) return fail(path, "key '" + key + "': unknown dtype '" + t.dtype + "'");
-    if (!v["shape"].is_array()) return fail(path, "key '" + key + "': shape must be an array");
-    int64_t numel = 1;
-    for (const auto& d : v["shape"]) {
-      if (!d.is_number_unsigned() || d.get<uint64_t>() > (1ull << 40)) {
-        return fail(path, "key '" + key + "': shape entries must be non-negative integers");
-      }
-      t.shape.push_back(d.get<int64_t>());
-      numel *= t.shape.back();
-      if (numel > (1ll << 40)) return fail(path, "key '" + key + "': shape is too large");
-    }
-    const auto& off = v["data_offsets"];
-    if (!off.is_array() || off.size() != 2 || !off[0].is_number_unsigned() ||
-        !off[1].is_number_unsigned()) {
-      return fail(path, "key '" + key + "': data_offsets must be two non-negative integers");
-    }
-    const uint64_t b = off[0].get<uint64_t>(), e = off[1].get<uint64_t>();
-    if (b > e) return fail(path, "key '" + key + "': data_offsets begin after they end");
-    if (e > data_size) {
-      return fail(path, "key '" + key + "': truncated: data ends at byte " + std::to_string(e) +
-                            " of the data section but the file holds only " +
-                            std::to_string(data_size));
-    }
-    if (e - b != static_cast<uint64_t>(numel) * esize) {
-      return fail(path, "key '" + key + "': header says " + std::to_string(e - b) +
-                            " bytes but dtype " + t.dtype + " and its shape need " +
-                            std::to_string(numel * esize));
-    }
-    if (t.dtype == "F32") {
-      t.data.resize(numel);
-      if (numel > 0) std::memcpy(t.data.data(), bytes.data() + data_begin + b, e - b);
-    } else if (t.dtype == "I64") {
-      t.ints.resize(numel);
-      if (numel > 0) std::memcpy(t.ints.data(), bytes.data() + data_begin + b, e - b);
-    }
+    uint64_t b = 0, e = 0;
+    if (Status st = read_entry(path, key, v, bytes.data() + data_begin, data_size, t, b, e); !st)
+      return st.error();
     ranges.emplace_back(b, e);
     range_keys.push_back(key);
     file.tensors.emplace(key, std::move(t));
   }
-  // byte ranges must not overlap (a header that reuses bytes lies about its tensors)
-  std::vector<size_t> order(ranges.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ranges[a] < ranges[b]; });
-  for (size_t i = 1; i < order.size(); ++i) {
-    if (ranges[order[i]].first < ranges[order[i - 1]].second) {
-      return fail(path, "key '" + range_keys[order[i]] + "': data_offsets overlap those of '" +
-                            range_keys[order[i - 1]] + "'");
-    }
-  }
-  // ... and cover the data section without holes, as the format requires: bytes no tensor
-  // claims mean a damaged or concatenated file
-  uint64_t covered = 0;
-  for (size_t i : order) {
-    if (ranges[i].first != covered)
-      return fail(path, "key '" + range_keys[i] + "': its data begins at byte " +
-                            std::to_string(ranges[i].first) + " of the data section, after " +
-                            std::to_string(ranges[i].first - covered) + " bytes no tensor holds");
-    covered = ranges[i].second;
-  }
-  if (covered != data_size)
-    return fail(path, std::to_string(data_size - covered) +
-                          " bytes after the last tensor's data (a damaged or concatenated file)");
+  if (Status st = check_ranges(path, ranges, range_keys, data_size); !st) return st.error();
   return file;
 }
 
