@@ -248,6 +248,39 @@ void Robot::link_poses(const Eigen::Isometry3d& base, const double* q,
 
 namespace {
 
+// a link's collision and visual shapes (a link without a readable visual drawn with its
+// collision geometry, said once in warnings)
+Status link_shapes(const urdf::LinkConstSharedPtr& ul, const std::string& path,
+                   const std::vector<std::string>& package_paths, MeshCache& cache, RobotLink& link,
+                   bool& warned, std::vector<std::string>* warnings) {
+  for (const auto& c : ul->collision_array) {
+    auto s = shape_of(c->geometry, c->origin, path, "link '" + ul->name + "' collision",
+                      package_paths, cache);
+    if (!s) return s.error();
+    link.collision.push_back(*s);
+  }
+  for (const auto& v : ul->visual_array) {
+    auto s = shape_of(v->geometry, v->origin, path, "link '" + ul->name + "' visual", package_paths,
+                      cache);
+    if (!s) return s.error();
+    if (v->material) {
+      s->rgba[0] = v->material->color.r;
+      s->rgba[1] = v->material->color.g;
+      s->rgba[2] = v->material->color.b;
+      s->rgba[3] = v->material->color.a;
+    }
+    link.visual.push_back(*s);
+  }
+  if (link.visual.empty() && !link.collision.empty()) {
+    link.visual = link.collision;
+    if (warnings && !warned)
+      warnings->push_back(path + ": link '" + ul->name +
+                          "' has no (readable) visual; it is drawn with its collision geometry");
+    warned = true;
+  }
+  return Ok{};
+}
+
 // the description's text checked (size, nesting, one tree of joints) and parsed by urdfdom, its
 // messages kept for the error
 Result<urdf::ModelInterfaceSharedPtr> parse_description(const std::string& path) {
@@ -301,31 +334,8 @@ Result<Robot> load_robot(const std::string& path, const std::vector<std::string>
     link.name = ul->name;
     link.joint = joint;
     link.parent = joint >= 0 ? -2 : -1;  // filled below
-    for (const auto& c : ul->collision_array) {
-      auto s = shape_of(c->geometry, c->origin, path, "link '" + ul->name + "' collision",
-                        package_paths, cache);
-      if (!s) return s.error();
-      link.collision.push_back(*s);
-    }
-    for (const auto& v : ul->visual_array) {
-      auto s = shape_of(v->geometry, v->origin, path, "link '" + ul->name + "' visual",
-                        package_paths, cache);
-      if (!s) return s.error();
-      if (v->material) {
-        s->rgba[0] = v->material->color.r;
-        s->rgba[1] = v->material->color.g;
-        s->rgba[2] = v->material->color.b;
-        s->rgba[3] = v->material->color.a;
-      }
-      link.visual.push_back(*s);
-    }
-    if (link.visual.empty() && !link.collision.empty()) {
-      link.visual = link.collision;
-      if (warnings && !warned)
-        warnings->push_back(path + ": link '" + ul->name +
-                            "' has no (readable) visual; it is drawn with its collision geometry");
-      warned = true;
-    }
+    if (Status st = link_shapes(ul, path, package_paths, cache, link, warned, warnings); !st)
+      return st.error();
     for (const RobotShape& s : link.collision)
       r.has_meshes = r.has_meshes || s.kind == RobotShape::kMesh;
     const int index = static_cast<int>(r.links.size());

@@ -125,6 +125,28 @@ Result<const Axis*> plot_x_axis(const PlotRequest& a,
   return x;
 }
 
+// the axes that vary independently of x, once (labels name them); one that x determines (the
+// dynamic setting's map size grows with the agents) is part of the x axis
+std::set<const Axis*> varying_axes(const Axis* x, const std::vector<std::vector<std::string>>& rows,
+                                   std::map<std::string, size_t>& col) {
+  auto varies = [&](const Axis& ax) {
+    std::set<std::string> v;
+    for (const auto& r : rows) v.insert(r[col[ax.column]]);
+    return v.size() > 1;
+  };
+  auto follows_x = [&](const Axis& ax) {
+    std::map<std::string, std::set<std::string>> at;
+    for (const auto& r : rows) at[r[col[x->column]]].insert(r[col[ax.column]]);
+    for (const auto& [xv, values] : at)
+      if (values.size() > 1) return false;
+    return true;
+  };
+  std::set<const Axis*> varying;
+  for (const Axis& ax : kAxes)
+    if (&ax != x && varies(ax) && !follows_x(ax)) varying.insert(&ax);
+  return varying;
+}
+
 // a series' points in x order
 void sort_series(render::Series& s) {
   std::vector<size_t> idx(s.x.size());
@@ -160,23 +182,7 @@ RunStatus run_plot(const PlotRequest& a, std::string& report) {
   auto x_or = plot_x_axis(a, rows, col);
   if (!x_or) return bad_input(x_or.error().message);
   const Axis* x = *x_or;
-  auto varies = [&](const Axis& ax) {
-    std::set<std::string> v;
-    for (const auto& r : rows) v.insert(r[col[ax.column]]);
-    return v.size() > 1;
-  };
-  // the axes that vary independently of x, once (labels name them); one that x determines (the
-  // dynamic setting's map size grows with the agents) is part of the x axis
-  auto follows_x = [&](const Axis& ax) {
-    std::map<std::string, std::set<std::string>> at;
-    for (const auto& r : rows) at[r[col[x->column]]].insert(r[col[ax.column]]);
-    for (const auto& [xv, values] : at)
-      if (values.size() > 1) return false;
-    return true;
-  };
-  std::set<const Axis*> varying;
-  for (const Axis& ax : kAxes)
-    if (&ax != x && varies(ax) && !follows_x(ax)) varying.insert(&ax);
+  const std::set<const Axis*> varying = varying_axes(x, rows, col);
   // the models each method ran with
   std::map<std::string, std::set<std::string>> models;
   for (const auto& r : rows)

@@ -13,8 +13,14 @@ from pathlib import Path
 START = re.compile(r"^( {0,2})[A-Za-z_~][^;{}()]*\b[\w:~<>,\s*&]*\([^;]*$")
 
 
+def blank_raw_strings(text):
+    """raw string literals (shaders) emptied, their lines kept"""
+    return re.sub(r'R"\((.*?)\)"', lambda m: 'R""' + "\n" * m.group(1).count("\n"), text,
+                  flags=re.S)
+
+
 def functions(path):
-    lines = path.read_text().split("\n")
+    lines = blank_raw_strings(path.read_text()).split("\n")
     i = 0
     while i < len(lines):
         m = START.match(lines[i])
