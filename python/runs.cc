@@ -7,8 +7,9 @@ namespace {
 
 // ---- CSV tables read back as columns (sweeps, single-agent worlds) ----
 
-py::dict read_table(const std::string& path) {
-  const run::Table t = value_or_raise(run::read_csv_table(path));
+// a camx table's columns as numpy arrays: a column of numbers becomes int64 (every cell an
+// integer) or float64, else str
+py::dict table_columns(const run::Table& t) {
   const std::vector<std::string>& names = t.header;
   std::vector<std::vector<std::string>> cols(names.size());
   for (const auto& row : t.rows)
@@ -38,6 +39,10 @@ py::dict read_table(const std::string& path) {
                                                                                 : "str");
   }
   return out;
+}
+
+py::dict read_table(const std::string& path) {
+  return table_columns(value_or_raise(run::read_csv_table(path)));
 }
 
 py::dict episode_columns(const run::EvalPlan& plan, const std::vector<EpisodeResult>& eps) {
@@ -118,7 +123,7 @@ py::dict evaluate(const std::optional<py::object>& scenario, const py::object& p
   emit_warnings(warnings);
   raise_run(st);
   if (plan.swarm) return episode_columns(plan, outcome.episodes);
-  return read_table((std::filesystem::path(plan.out) / "episodes.csv").string());
+  return table_columns(outcome.single_episodes);
 }
 
 // sweep(file, out=None, threads=None, shard=1, shards=1, force=False, progress=None)

@@ -167,7 +167,7 @@ Result<render::TraceFile> record_case(const EvalPlan& plan, int k) {
 }
 
 RunStatus run_eval(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& outcome) {
-  if (plan.single) return run_single_eval(plan, hooks, outcome.report);
+  if (plan.single) return run_single_eval(plan, hooks, outcome.report, &outcome.single_episodes);
   return run_swarm(plan, hooks, outcome);
 }
 

@@ -7,12 +7,14 @@
 
 #include "cli/run/eval_plan.h"
 #include "cli/run/hooks.h"
+#include "cli/run/output.h"
 #include "render/trace_file.h"
 
 namespace camx::run {
 
 struct EvalOutcome {
   std::vector<EpisodeResult> episodes;  // swarm envs, in case order
+  Table single_episodes;                // a single-agent world: the rows of its episodes.csv
   std::string report;                   // the lines a user reads (stdout)
 };
 

@@ -104,6 +104,10 @@ Result<Table> read_csv_table(const std::string& path) {
   if (auto st = check_input_file(path, "table", kMaxTableBytes); !st) return st.error();
   std::ifstream in(path);
   if (!in) return Error{"cannot read " + path};
+  return csv_table(in, path);
+}
+
+Result<Table> csv_table(std::istream& in, const std::string& path) {
   std::string line;
   std::getline(in, line);
   Table t;

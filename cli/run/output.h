@@ -27,6 +27,8 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 };
 Result<Table> read_csv_table(const std::string& path);
+// the same of CSV text (path names it in errors)
+Result<Table> csv_table(std::istream& in, const std::string& path);
 
 // FNV-1a 64 of a file's bytes, as 16 hex digits ("" when it cannot be read)
 std::string file_fingerprint(const std::string& path);

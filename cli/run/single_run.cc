@@ -19,7 +19,8 @@ namespace camx::run {
 
 namespace fs = std::filesystem;
 
-RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::string& report) {
+RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::string& report,
+                          Table* episodes) {
   const SingleEval& p = *plan.single;
   const SingleWorld& w = *p.world;
   std::error_code ec;
@@ -54,6 +55,12 @@ RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::stri
      << fmt6(total.boundary_share()) << ',' << fmt6(total.leaving_share()) << ','
      << fmt6(total.inadmissible_share()) << ','
      << fmt6(total.states ? static_cast<double>(total.infeasible) / total.states : 0.0) << '\n';
+  if (episodes) {
+    std::istringstream rows(ep.str());
+    auto t = csv_table(rows, (fs::path(plan.out) / "episodes.csv").string());
+    if (!t) return failed(t.error().message);
+    *episodes = std::move(*t);
+  }
   std::string err;
   if (!write_atomic(fs::path(plan.out) / "episodes.csv", ep.str(), err) ||
       !write_atomic(fs::path(plan.out) / "summary.csv", sm.str(), err))

@@ -8,12 +8,15 @@
 #include "cli/run/eval_plan.h"
 #include "cli/run/hooks.h"
 #include "cli/run/landscape_run.h"
+#include "cli/run/output.h"
 #include "cli/run/train_run.h"
 
 namespace camx::run {
 
 // plan.single's trajectories => episodes.csv and summary.csv in plan.out
-RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::string& report);
+// (and, when episodes is given, those rows as a table)
+RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::string& report,
+                          Table* episodes = nullptr);
 // the maps of plan.single at the request's case and step
 RunStatus run_single_maps(const LandscapeRequest& request, const EvalPlan& plan,
                           const RunHooks& hooks, std::string& report);
