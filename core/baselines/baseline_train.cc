@@ -110,7 +110,7 @@ TensorFile BaselineTrainer::common_state(const std::string& format) const {
 }
 
 void BaselineTrainer::put_states(TensorFile& f, const std::string& prefix,
-                                 const std::deque<StoredState>& buf) const {
+                                 const Ring<StoredState>& buf) const {
   Tensor scene{"I64", {static_cast<int64_t>(buf.size())}, {}, {}}, agents = scene;
   Tensor state{"F32", {0}, {}, {}}, goal = state, rows = state, next = state;
   for (const StoredState& s : buf) {
@@ -169,7 +169,7 @@ Result<BaselineTrainer::Staged> BaselineTrainer::read_common(const TensorFile& f
 
 Status BaselineTrainer::read_states(const TensorFile& f, const std::string& path,
                                     const std::string& prefix, int width, bool with_next,
-                                    Staged& staged, std::deque<StoredState>& out) const {
+                                    Staged& staged, Ring<StoredState>& out) const {
   const char* keys[] = {".scene", ".agents", ".state", ".goal", ".rows", ".next"};
   const Tensor* t[6];
   for (int k = 0; k < 6; ++k) {
@@ -221,7 +221,7 @@ Status BaselineTrainer::read_states(const TensorFile& f, const std::string& path
       return Error{path + ": key '" + prefix + ".agents': state " + std::to_string(i) + " has " +
                    std::to_string(s.n_agents) + " agents, its scene " +
                    std::to_string(staged.scenes[s.scene]->n_agents)};
-    out.push_back(std::move(s));
+    out.push(std::move(s));
   }
   return Ok{};
 }

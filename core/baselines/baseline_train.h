@@ -4,12 +4,12 @@
 // reference's, and the pieces of their state files.
 #pragma once
 
-#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
 
 #include "core/policy/baseline_model.h"
+#include "core/train/ring.h"
 #include "core/train/train.h"
 #include "core/train/train_loss.h"
 
@@ -59,8 +59,7 @@ class BaselineTrainer : public Trainer {
   // state file pieces: the configuration, counters, networks, optimisers, scheduler and best
   // validation; a buffer of stored states
   TensorFile common_state(const std::string& format) const;
-  void put_states(TensorFile& f, const std::string& prefix,
-                  const std::deque<StoredState>& buf) const;
+  void put_states(TensorFile& f, const std::string& prefix, const Ring<StoredState>& buf) const;
   // what a restore reads before it changes anything
   struct Staged {
     int episode = 0;
@@ -75,7 +74,7 @@ class BaselineTrainer : public Trainer {
   // a buffer of states of rows of `width` floats (and next states when `next`) from episodes
   // before the staged one; their scenes are remade into staged.scenes
   Status read_states(const TensorFile& f, const std::string& path, const std::string& prefix,
-                     int width, bool next, Staged& staged, std::deque<StoredState>& out) const;
+                     int width, bool next, Staged& staged, Ring<StoredState>& out) const;
   void commit(Staged&& staged);
 
   const Env& env_;

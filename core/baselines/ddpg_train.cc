@@ -17,7 +17,8 @@ namespace camx {
 DdpgTrainer::DdpgTrainer(const Env& env, const TrainConfig& cfg)
     : BaselineTrainer(env, cfg, ddpg_method()),
       target_actor_(model_.actor),
-      target_critic_(model_.critic) {}
+      target_critic_(model_.critic),
+      replay_(cfg.buffer) {}
 
 DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
   const EnvSpec& spec = env_.spec();
@@ -180,8 +181,7 @@ DdpgLogRow DdpgTrainer::round() {
     successes += r.successes;
     row.reward += r.reward / M;
     for (StoredState& s : r.transitions) {
-      replay_.push_back(std::move(s));
-      if (replay_.size() > cfg_.buffer) replay_.pop_front();
+      replay_.push(std::move(s));
     }
   }
   episode_ += M;
@@ -222,7 +222,7 @@ Status DdpgTrainer::restore(const TensorFile& f, const std::string& path) {
   RlNetParams<float> ta = target_actor_, tc = target_critic_;
   if (auto st = get_params(f, path, "target_actor", ta); !st) return st;
   if (auto st = get_params(f, path, "target_critic", tc); !st) return st;
-  std::deque<StoredState> replay;
+  Ring<StoredState> replay(cfg_.buffer);
   if (auto st = read_states(f, path, "replay", env_.spec().action_dim + 2, true, *staged, replay);
       !st)
     return st;

@@ -59,7 +59,7 @@ class DdpgTrainer : public BaselineTrainer {
   Rollout rollout(int episode, const Episode& start) const;
 
   RlNetParams<float> target_actor_, target_critic_;
-  std::deque<StoredState> replay_;
+  Ring<StoredState> replay_;
   int round_ = 0;
 };
 

@@ -12,17 +12,10 @@
 
 namespace camx {
 
-namespace {
-
-void push_bounded(std::deque<StoredState>& buf, StoredState s, size_t capacity) {
-  buf.push_back(std::move(s));
-  while (buf.size() > capacity) buf.pop_front();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 MacbfTrainer::MacbfTrainer(const Env& env, const TrainConfig& cfg)
-    : BaselineTrainer(env, cfg, macbf_method()) {}
+    : BaselineTrainer(env, cfg, macbf_method()), free_(cfg.buffer), danger_(cfg.buffer) {}
 
 MacbfSample MacbfTrainer::sample_of(const StoredState& s) const {
   const int A = env_.spec().action_dim;
@@ -60,7 +53,7 @@ MacbfLogRow MacbfTrainer::round() {
         s.rows.push_back(danger[i] ? 1.0f : 0.0f);
       }
       const bool any = std::any_of(danger, danger + N, [](uint8_t d) { return d != 0; });
-      push_bounded(any ? danger_ : free_, std::move(s), cfg_.buffer);
+      (any ? danger_ : free_).push(std::move(s));
     };
     while (run.steps() < cfg_.max_steps && !run.done()) {
       run.step(act);
@@ -118,7 +111,7 @@ Status MacbfTrainer::restore(const TensorFile& f, const std::string& path) {
   auto staged = read_common(f, path, "camx-macbf-state-2");
   if (!staged) return staged.error();
   const int width = env_.spec().action_dim + 1;
-  std::deque<StoredState> free, danger;
+  Ring<StoredState> free(cfg_.buffer), danger(cfg_.buffer);
   if (auto st = read_states(f, path, "free", width, false, *staged, free); !st) return st;
   if (auto st = read_states(f, path, "danger", width, false, *staged, danger); !st) return st;
   commit(std::move(*staged));

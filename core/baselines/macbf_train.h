@@ -36,7 +36,7 @@ class MacbfTrainer : public BaselineTrainer {
   // a stored state (rows: the reference action, then the danger flag) as the loss's sample
   MacbfSample sample_of(const StoredState& s) const;
 
-  std::deque<StoredState> free_, danger_;
+  Ring<StoredState> free_, danger_;
 };
 
 }  // namespace camx

@@ -19,12 +19,6 @@ int relabel(std::vector<uint8_t>& danger, const std::vector<uint8_t>& feasible) 
 
 int relabel(AgentTrajectory& t) { return relabel(t.danger, t.feasible); }
 
-void ReplayBuffer::push(GraphSample s) {
-  if (capacity_ == 0) return;
-  if (items_.size() == capacity_) items_.pop_front();
-  items_.push_back(std::move(s));
-}
-
 void PairBuffer::push(GraphSample now, GraphSample next) {
   now_.push(std::move(now));
   next_.push(std::move(next));

@@ -10,6 +10,7 @@
 #include "core/base/rng.h"
 #include "core/io/safetensors.h"
 #include "core/nn/cam_grad.h"
+#include "core/train/ring.h"
 
 namespace camx {
 
@@ -44,18 +45,7 @@ int relabel(AgentTrajectory& traj);
 int relabel(std::vector<uint8_t>& danger, const std::vector<uint8_t>& feasible);
 
 // A bounded first-in first-out store of samples; the oldest are dropped when full.
-class ReplayBuffer {
- public:
-  explicit ReplayBuffer(size_t capacity) : capacity_(capacity) {}
-  void push(GraphSample s);
-  size_t size() const { return items_.size(); }
-  const GraphSample& at(size_t i) const { return items_[i]; }
-  void clear() { items_.clear(); }
-
- private:
-  size_t capacity_;
-  std::deque<GraphSample> items_;
-};
+using ReplayBuffer = Ring<GraphSample>;
 
 // Pairs of consecutive free samples (x_t, a_t) -> (x_{t+1}, a_{t+1}), bounded the same way.
 class PairBuffer {

@@ -217,7 +217,7 @@ TEST(DdpgTrain, UpdatesOnOneBatchLowerTheCriticsError) {
   tr.round();
   TensorFile st = tr.state();
   // the replay's first states as a batch
-  std::deque<StoredState> replay;
+  Ring<StoredState> replay(cfg.buffer);
   struct Probe : DdpgTrainer {
     using DdpgTrainer::DdpgTrainer;
     using DdpgTrainer::read_common;

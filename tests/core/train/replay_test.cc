@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "core/base/graph.h"
+#include "core/train/ring.h"
 
 namespace camx {
 
@@ -78,6 +81,25 @@ TEST(Replay, DrawnIndicesAreInRangeAndReproducible) {
   }
   for (int s : seen) EXPECT_EQ(s, 1);
   EXPECT_TRUE(draw_indices(0, 5, a).empty());
+}
+
+// the one bounded buffer of the trainers' replays: item 0 the oldest, the oldest dropped at the
+// bound, nothing kept with capacity 0
+TEST(Ring, KeepsTheNewestCapacityItemsOldestFirst) {
+  Ring<int> r(3);
+  for (int k = 0; k < 5; ++k) r.push(k);
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[0], 2);
+  EXPECT_EQ(r.at(1), 3);
+  EXPECT_EQ(r[2], 4);
+  std::vector<int> seen(r.begin(), r.end());
+  EXPECT_EQ(seen, (std::vector<int>{2, 3, 4}));
+  Ring<int> none(0);
+  none.push(1);
+  EXPECT_TRUE(none.empty());
+  r.clear();
+  EXPECT_EQ(r.size(), 0u);
+  EXPECT_EQ(r.capacity(), 3u);
 }
 
 }  // namespace camx
