@@ -535,6 +535,7 @@ struct Bench {
   const Env* env = nullptr;
   CamModel m;
   std::string model_path, model_name;
+  MeshArm mesh_arm;  // the reference's UR5 meshes (sections 5b and 6), loaded once
   int cores = 1;
   double secs = 1.0;
   const std::function<void(const std::string&)>& text;
@@ -770,7 +771,7 @@ void bench_section_render(Bench& b) {
 void bench_section_ur5_frames(Bench& b) {
   nlohmann::json& j = b.j;
   auto say = [&](const std::string& s) { b.say(s); };
-  const MeshArm mesh_arm = reference_arm(b.a.reference_dir);
+  const MeshArm& mesh_arm = b.mesh_arm;
   // 5b. UR5 frames (and 6. below), with the reference meshes when they are there
   {
     const UrRenderFigures u = bench_ur5_render(arms_env(), mesh_arm);
@@ -798,7 +799,7 @@ void bench_section_ur5_collision(Bench& b) {
   const BenchRequest& a = b.a;
   nlohmann::json& j = b.j;
   auto say = [&](const std::string& s) { b.say(s); };
-  const MeshArm mesh_arm = reference_arm(b.a.reference_dir);
+  const MeshArm& mesh_arm = b.mesh_arm;
   // 6. UR5 collision checks
   {
     const UrFigures u = bench_ur5_collision(arms_env(), a.quick ? 500 : 20000, mesh_arm);
@@ -868,7 +869,7 @@ RunStatus bench_model(Bench& b) {
 
 RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::string&)>& text,
                     nlohmann::json& j) {
-  Bench b{a, nullptr, {}, {}, {}, 1, 1.0, text, j};
+  Bench b{a, nullptr, {}, {}, {}, {}, 1, 1.0, text, j};
   if (RunStatus st = bench_model(b); !st.ok()) return st;
   j = nlohmann::json::object();
   j["model"] = b.model_name;
@@ -881,6 +882,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
   bench_section_fixed_density(b);
   bench_section_env(b);
   bench_section_render(b);
+  b.mesh_arm = reference_arm(a.reference_dir);
   bench_section_ur5_frames(b);
   bench_section_ur5_collision(b);
   return {};

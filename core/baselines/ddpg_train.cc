@@ -249,11 +249,7 @@ RoundReport DdpgTrainer::next_round() {
   std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%d,%.3g,%.6f,%.6f,%.4f,%zu,", r.episode,
                 r.loss.critic, r.loss.actor, r.loss.total(), r.warmup ? 1 : 0, r.lr, r.unsafe_rate,
                 r.success_rate, r.reward, r.transitions);
-  RoundReport rep{r.episode,      r.unsafe_rate, r.success_rate,
-                  r.loss.total(), r.lr,          line + validation_cells(r.validation, true),
-                  std::nullopt};
-  if (r.validation) rep.validation = summary_of(*r.validation);
-  return rep;
+  return report_of(r, line + validation_cells(r.validation, true));
 }
 
 }  // namespace camx

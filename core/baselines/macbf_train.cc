@@ -137,11 +137,7 @@ RoundReport MacbfTrainer::next_round() {
                 r.episode, r.loss.safe, r.loss.danger, r.loss.deriv, r.loss.reference,
                 r.loss.total(), r.barrier ? "barrier" : "actor", r.lr, r.unsafe_rate,
                 r.success_rate, r.free, r.danger);
-  RoundReport rep{r.episode,      r.unsafe_rate, r.success_rate,
-                  r.loss.total(), r.lr,          line + validation_cells(r.validation, true),
-                  std::nullopt};
-  if (r.validation) rep.validation = summary_of(*r.validation);
-  return rep;
+  return report_of(r, line + validation_cells(r.validation, true));
 }
 
 }  // namespace camx

@@ -2,13 +2,18 @@
 
 namespace camx {
 
-EpisodeRun::EpisodeRun(const Env& env, const Task& task, Episode& ep)
-    : env_(&env),
-      ep_(&ep),
-      task_(task.start(ep)),
-      danger_(ep.n_agents),
-      at_goal_(ep.n_agents),
-      actions_(static_cast<size_t>(ep.n_agents) * env.spec().action_dim) {
+EpisodeRun::EpisodeRun(const Env& env, const Task& task, Episode& ep) : env_(&env) {
+  start(task, ep);
+}
+
+void EpisodeRun::start(const Task& task, Episode& ep) {
+  ep_ = &ep;
+  task_ = task.start(ep);
+  danger_.assign(ep.n_agents, 0);
+  at_goal_.assign(ep.n_agents, 0);
+  actions_.assign(static_cast<size_t>(ep.n_agents) * env_->spec().action_dim, 0.0f);
+  steps_ = 0;
+  done_ = false;
   observe();
 }
 

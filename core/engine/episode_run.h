@@ -17,6 +17,8 @@ class EpisodeRun {
  public:
   // state 0 of the episode: goals placed, checked, observed by the task
   EpisodeRun(const Env& env, const Task& task, Episode& ep);
+  // the same for another episode of the env, the buffers (graph, scratch) kept
+  void start(const Task& task, Episode& ep);
 
   // graphs of the current state => graph()
   void build_graph();

@@ -48,7 +48,10 @@ Status VectorEnv::start(Slot& s, int b, Episode* given, bool features) {
   ++s.episodes;
   const int N = s.ep->n_agents;
   s.reward.assign(N, 0.0f);
-  s.run = std::make_unique<EpisodeRun>(env_, *task_, *s.ep);
+  if (s.run)
+    s.run->start(*task_, *s.ep);  // the slot's graph and scratch kept
+  else
+    s.run = std::make_unique<EpisodeRun>(env_, *task_, *s.ep);
   s.restarted = true;
   observe(s, features);
   return Ok{};

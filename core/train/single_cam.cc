@@ -289,8 +289,6 @@ SingleTrainer::Round SingleTrainer::round() {
 
 namespace camx {
 
-namespace {
-
 ValidationSummary summary_of(const SingleValidation& v) {
   ValidationSummary s;
   s.episode = v.episode;
@@ -300,8 +298,6 @@ ValidationSummary summary_of(const SingleValidation& v) {
   s.leaving_share = v.leaving_share;
   return s;
 }
-
-}  // namespace
 
 std::string SingleTrainer::log_header() const {
   return "episode,loss_free,loss_danger,loss_pair,loss,lr,unsafe_rate,success_rate,"
@@ -320,10 +316,7 @@ RoundReport SingleTrainer::next_round() {
                   r.validation->best ? 1 : 0);
   else
     std::snprintf(line + len, sizeof line - len, ",,,\n");
-  RoundReport rep{r.episode, r.unsafe_rate, r.success_rate, r.loss.total(),
-                  r.lr,      line,          std::nullopt};
-  if (r.validation) rep.validation = summary_of(*r.validation);
-  return rep;
+  return report_of(r, line);
 }
 
 std::optional<ValidationSummary> SingleTrainer::best_summary() const {

@@ -89,6 +89,9 @@ struct SingleValidation {
 // the training distribution, exploration), labels from the next state, relabelling, replay
 // buffers of [features, action] rows, `updates` Adam steps of the three-term loss; validation
 // on fixed evaluation-start episodes, the best kept by (unsafe rate, success, leaving share).
+// a single-agent validation as the run reports it (leaving share in place of the reward)
+ValidationSummary summary_of(const SingleValidation& v);
+
 class SingleTrainer : public Trainer {
  public:
   SingleTrainer(const SingleWorld& world, const TrainConfig& cfg);

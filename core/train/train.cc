@@ -576,11 +576,7 @@ RoundReport CamTrainer::next_round() {
   std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.3g,%.6f,%.6f,%lld,%.6f,", r.episode,
                 r.loss.free, r.loss.danger, r.loss.pair, r.loss.total(), r.lr, r.unsafe_rate,
                 r.success_rate, static_cast<long long>(r.relabelled), r.admissible_ratio);
-  RoundReport rep{r.episode,      r.unsafe_rate, r.success_rate,
-                  r.loss.total(), r.lr,          line + validation_cells(r.validation, false),
-                  std::nullopt};
-  if (r.validation) rep.validation = summary_of(*r.validation);
-  return rep;
+  return report_of(r, line + validation_cells(r.validation, false));
 }
 
 std::optional<ValidationSummary> CamTrainer::best_summary() const {

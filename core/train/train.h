@@ -150,6 +150,15 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& model, cons
 
 // a Validation as the run reports it
 ValidationSummary summary_of(const Validation& v);
+// a round's row of any trainer (its episode, rates, loss terms, lr and validation) with its
+// train_log.csv row, as the run reports it
+template <class Row>
+RoundReport report_of(const Row& r, std::string log_row) {
+  RoundReport rep{r.episode, r.unsafe_rate,      r.success_rate, r.loss.total(),
+                  r.lr,      std::move(log_row), std::nullopt};
+  if (r.validation) rep.validation = summary_of(*r.validation);
+  return rep;
+}
 // a validation's cells of a train_log.csv row (with the mean collisions: the baselines'), or
 // empty cells, '\n'-terminated
 std::string validation_cells(const std::optional<Validation>& v, bool collisions);
