@@ -83,11 +83,12 @@ add_library(camx_core
   core/base/spatial_grid.cc
   # nn: the CAM network, its kernels and gradients, the baselines' and the MLP networks
   core/nn/cam_model.cc
-  core/nn/cam_net.cc
+  core/nn/cam_forward.cc
   core/nn/score_kernel.cc
-  core/nn/cam_grad.cc
-  core/nn/gnn_grad.cc
-  core/nn/rl_net.cc
+  core/nn/cam_backprop.cc
+  core/nn/gnn_backprop.cc
+  core/nn/layers.cc
+  core/nn/baseline_net.cc
   core/nn/mlp_cam.cc
   # policy: the methods and their registry, candidates, decomposition, landscapes
   core/policy/method.cc
@@ -112,6 +113,7 @@ add_library(camx_core
   # train: the Trainer interface and registry, the CAM trainer, losses, buffers, state files
   core/train/trainer.cc
   core/train/train.cc
+  core/train/train_config.cc
   core/train/train_loss.cc
   core/train/replay.cc
   core/train/param_io.cc
@@ -189,7 +191,7 @@ add_library(camx_run
   cli/run/landscape_run.cc
   cli/run/render_run.cc
   cli/run/plot_run.cc
-  cli/run/bench.cc
+  cli/run/bench/bench.cc
 )
 target_link_libraries(camx_run PUBLIC camx_render camx_envs camx_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 camx_precompile(camx_run <nlohmann/json.hpp>)

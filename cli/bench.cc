@@ -1,6 +1,6 @@
 // `camx bench [--json] [--quick]`: performance figures measured in one run, as ratios
-// (cli/run/bench.h).
-#include "cli/run/bench.h"
+// (cli/run/bench/bench.h).
+#include "cli/run/bench/bench.h"
 
 #include <iostream>
 

@@ -26,7 +26,7 @@
 #include "core/io/input_file.h"
 #include "core/io/safetensors.h"
 #include "core/io/scenario.h"
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 #include "core/nn/mlp_cam.h"
 #include "core/policy/method.h"
 #include "envs/registry.h"

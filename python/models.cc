@@ -69,17 +69,17 @@ Model save_model(const py::object& file, const py::dict& params, const std::stri
   const bool mlp = f.tensors.count("net.0.weight") > 0;
   if (mlp) {
     const int64_t hidden = shape("net.0.weight", 0), in = shape("net.0.weight", 1);
-    const World* w = find_world(env);
-    if (!w || !w->single)
+    const SingleWorld* w = find_single_world(env);
+    if (!w)
       raise_message("env '" + env + "': an MLP CAM (keys net.*) is for a single-agent world (" +
                     world_names_text() + ")");
-    if (in <= w->single->feature_dim)
+    if (in <= w->feature_dim)
       raise_message("parameters['net.0.weight'] has " + std::to_string(in) +
-                    " columns; expected the world's " + std::to_string(w->single->feature_dim) +
+                    " columns; expected the world's " + std::to_string(w->feature_dim) +
                     " features + action_dim");
     f.metadata["kind"] = "mlp";
-    f.metadata["input_dim"] = std::to_string(w->single->feature_dim);
-    f.metadata["action_dim"] = std::to_string(in - w->single->feature_dim);
+    f.metadata["input_dim"] = std::to_string(w->feature_dim);
+    f.metadata["action_dim"] = std::to_string(in - w->feature_dim);
     f.metadata["hidden"] = std::to_string(hidden);
   } else {
     const int64_t hidden = shape("embed.0.weight", 0);

@@ -5,7 +5,7 @@ namespace camx::python {
 
 namespace {
 
-// ---- CSV tables read back as columns (sweeps, single-agent worlds) ----
+// ---- tables as columns (sweeps, single-agent worlds, read_table) ----
 
 // a camx table's columns as numpy arrays: a column of numbers becomes int64 (every cell an
 // integer) or float64, else str
@@ -45,7 +45,8 @@ py::dict read_table(const std::string& path) {
   return table_columns(value_or_raise(run::read_csv_table(path)));
 }
 
-py::dict episode_columns(const run::EvalPlan& plan, const std::vector<EpisodeResult>& eps) {
+py::dict episode_columns(const run::EvalPlan& plan, const run::SwarmEval& swarm,
+                         const std::vector<EpisodeResult>& eps) {
   const size_t n = eps.size();
   auto agents = empty<int64_t>({static_cast<py::ssize_t>(n)});
   auto obstacles = empty<int64_t>({static_cast<py::ssize_t>(n)});
@@ -74,11 +75,11 @@ py::dict episode_columns(const run::EvalPlan& plan, const std::vector<EpisodeRes
   };
   py::dict d;
   d["env"] = repeat(plan.env_name);
-  d["setting"] = repeat(plan.swarm->setting);
+  d["setting"] = repeat(swarm.setting);
   d["agents"] = agents;
   d["obstacles"] = obstacles;
   d["case_seed"] = seeds;
-  d["method"] = repeat(plan.swarm->method);
+  d["method"] = repeat(swarm.method);
   d["steps"] = steps;
   d["safety_rate"] = safety;
   d["reward"] = reward;
@@ -122,7 +123,8 @@ py::dict evaluate(const std::optional<py::object>& scenario, const py::object& p
                progress, warnings);
   emit_warnings(warnings);
   raise_run(st);
-  if (plan.swarm) return episode_columns(plan, outcome.episodes);
+  if (const run::SwarmEval* swarm = plan.swarm())
+    return episode_columns(plan, *swarm, outcome.episodes);
   return table_columns(outcome.single_episodes);
 }
 
@@ -139,15 +141,13 @@ py::dict sweep(const py::object& file, const std::optional<py::object>& out,
   request.force = force;
   std::vector<std::string> warnings;
   std::string report;
-  const RunStatus st =
-      run_long([&](const run::RunHooks& hooks) { return run::run_sweep(request, hooks, report); },
-               progress, warnings);
+  run::Table rows;
+  const RunStatus st = run_long(
+      [&](const run::RunHooks& hooks) { return run::run_sweep(request, hooks, report, &rows); },
+      progress, warnings);
   emit_warnings(warnings);
   raise_run(st);
-  // the rows the run wrote: in --out, else the file's out (as the runner chooses)
-  std::string dir = request.out.value_or("");
-  if (dir.empty()) dir = value_or_raise(run::read_sweep(request.file, false)).out;
-  return read_table((std::filesystem::path(dir) / "episodes.csv").string());
+  return table_columns(rows);
 }
 
 }  // namespace

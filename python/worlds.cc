@@ -11,8 +11,9 @@ namespace {
 // an env's scenes as an evaluation plans them: the keys checked with the command line's
 // messages (method greedy: no model is read)
 struct Scenes {
-  run::EvalPlan plan;
-  const Env& env() const { return *plan.swarm->env; }
+  run::EvalPlan plan;  // of a swarm env (plan_scenes refuses the others)
+  const run::SwarmEval& swarm() const { return *plan.swarm(); }
+  const Env& env() const { return *swarm().env; }
 };
 
 Scenes plan_scenes(const std::string& env, int batch, const py::kwargs& kwargs,
@@ -34,7 +35,7 @@ Scenes plan_scenes(const std::string& env, int batch, const py::kwargs& kwargs,
   request.flags.method = "greedy";
   request.flags.cases = batch;
   Scenes s{value_or_raise(run::plan_eval(request))};
-  if (!s.plan.swarm)
+  if (!s.plan.swarm())
     raise_message(call + ": '" + env + "' is a single-agent world; " + call +
                   " runs the swarm envs (" +
                   [] {
@@ -70,7 +71,7 @@ class PyVectorEnv {
   PyVectorEnv(const std::string& env, int num_envs, bool autoreset, const py::kwargs& kwargs,
               const std::string& call)
       : scenes_(std::make_shared<Scenes>(plan_scenes(env, num_envs, kwargs, call))) {
-    const EvalConfig& cfg = scenes_->plan.swarm->config;
+    const EvalConfig& cfg = scenes_->swarm().config;
     VectorEnvConfig vc;
     vc.scene = cfg.scene;
     vc.batch = num_envs;
@@ -117,7 +118,7 @@ class PyVectorEnv {
                                     std::optional<int> candidates) {
     if (!vec_->started()) raise_message("policy_actions() before reset()");
     const Method& m = method_of(method, spec(), N(), false);
-    PolicyConfig pc = scenes_->plan.swarm->config.policy;
+    PolicyConfig pc = scenes_->swarm().config.policy;
     pc.method = &m;
     if (candidates) {
       if (*candidates < 1 || *candidates > 1000000)
@@ -168,7 +169,7 @@ class PyVectorEnv {
     const float* ap = full.data();
     {
       py::gil_scoped_release release;
-      vec_->phi(*cam, m, scenes_->plan.swarm->config.policy.limits, ap, static_cast<int>(K), o);
+      vec_->phi(*cam, m, scenes_->swarm().config.policy.limits, ap, static_cast<int>(K), o);
     }
     return out;
   }

@@ -9,12 +9,12 @@ add_executable(camx_tests
   core/nn/score_kernel_test.cc
   core/io/safetensors_test.cc
   core/nn/cam_model_test.cc
-  core/nn/cam_net_test.cc
+  core/nn/cam_forward_test.cc
   core/policy/decompose_test.cc
   core/base/spatial_grid_test.cc
   core/policy/method_test.cc
-  core/nn/cam_grad_test.cc
-  core/nn/rl_net_test.cc
+  core/nn/cam_backprop_test.cc
+  core/nn/baseline_net_test.cc
   core/baselines/ddpg_test.cc
   core/baselines/macbf_test.cc
   core/policy/baseline_model_test.cc
@@ -24,6 +24,7 @@ add_executable(camx_tests
   core/train/train_loss_test.cc
   core/train/replay_test.cc
   core/train/train_test.cc
+  core/train/train_config_test.cc
   core/engine/engine_test.cc
   core/engine/vector_env_test.cc
   core/engine/metrics_test.cc
@@ -85,7 +86,7 @@ gtest_discover_tests(camx_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # microbenchmarks: built with the tests, run by hand (build/camx_microbench), not by ctest
 find_package(benchmark REQUIRED)
-add_executable(camx_microbench bench/camx_bench.cc)
+add_executable(camx_microbench ${CMAKE_SOURCE_DIR}/cli/run/bench/micro.cc)
 target_link_libraries(camx_microbench PRIVATE camx_envs camx_core benchmark::benchmark)
 set_target_properties(camx_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

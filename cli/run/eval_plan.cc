@@ -258,27 +258,31 @@ Result<EvalPlan> plan_eval(const EvalRequest& a) {
   if (w->single) {
     auto p = plan_single(o, *w->single, a.scenario, plan);
     if (!p) return p.error();
-    plan.single = std::move(*p);
+    plan.world = std::make_shared<SingleEval>(std::move(*p));
   } else {
     auto p = plan_swarm(o, *w->swarm, plan);
     if (!p) return p.error();
-    plan.swarm = std::move(*p);
     // the engine holds every case's scene; a video keeps one episode's states and its frames
-    const EvalConfig& cfg = plan.swarm->config;
-    if (Status st = check_run_memory(*plan.swarm->env, cfg, cfg.cases, plan.video.empty() ? 0 : 1,
+    const EvalConfig& cfg = p->config;
+    if (Status st = check_run_memory(*p->env, cfg, cfg.cases, plan.video.empty() ? 0 : 1,
                                      plan.video.empty() ? 0 : frame_bytes(plan.frames));
         !st)
       return st.error();
+    plan.world = std::make_shared<SwarmEval>(std::move(*p));
   }
   // the video may not replace any input of the run
-  const std::string model = plan.swarm ? plan.swarm->model : plan.single->model_path;
   if (const std::string e = output_is_input("--video", plan.video,
                                             {{"scenario", a.scenario.value_or("")},
-                                             {"model", model},
+                                             {"model", plan.world->model_file()},
                                              {"robot description", o.urdf.value_or("")}});
       !e.empty())
     return Error{e};
   return plan;
+}
+
+Result<const SwarmEval*> swarm_of(const EvalPlan& plan, const std::string& what) {
+  if (const SwarmEval* s = plan.swarm()) return s;
+  return Error{plan.env_name + " has no " + what + " (a single-agent world)"};
 }
 
 }  // namespace camx::run

@@ -1,13 +1,16 @@
 // An evaluation planned: a scenario file's keys with the flags over them, checked against the
-// world they name, the model loaded, nothing run. One plan for any world, dispatched once:
-// a swarm env's plan carries the engine's EvalConfig, a single-agent world's its run options.
+// world they name, the model loaded, nothing run. One plan for any world: its EvalWorld, made
+// once by plan_eval, is a swarm env's (the engine's EvalConfig) or a single-agent world's (its
+// run options), and runs the evaluation and the landscape maps of its kind.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "cli/run/hooks.h"
 #include "core/base/env.h"
 #include "core/engine/engine.h"
 #include "core/io/scenario.h"
@@ -18,6 +21,28 @@
 #include "render/swarm_view.h"
 
 namespace camx::run {
+
+struct EvalPlan;
+struct EvalOutcome;       // eval_run.h
+struct LandscapeRequest;  // landscape_run.h
+struct SwarmEval;
+
+// What a plan evaluates, whichever kind of world it is.
+class EvalWorld {
+ public:
+  virtual ~EvalWorld() = default;
+  // the model file the run reads ("" for a method without one)
+  virtual const std::string& model_file() const = 0;
+  // the episodes => outcome, and the files in plan.out (eval_run.cc, single_run.cc)
+  virtual RunStatus run(const EvalPlan& plan, const RunHooks& hooks,
+                        EvalOutcome& outcome) const = 0;
+  // the landscape maps at the request's case and step (landscape_run.cc, single_run.cc)
+  virtual RunStatus maps(const LandscapeRequest& request, const EvalPlan& plan,
+                         const RunHooks& hooks, std::string& report) = 0;
+  // the swarm env's evaluation, else null
+  virtual SwarmEval* swarm() { return nullptr; }
+  const SwarmEval* swarm() const { return const_cast<EvalWorld*>(this)->swarm(); }
+};
 
 // the most cases of an evaluation (the scenes of a Python VectorEnv too)
 inline constexpr int kMaxCases = 1000000;
@@ -30,7 +55,7 @@ struct EvalRequest {
 };
 
 // a swarm env's evaluation: the env, the loaded model, the engine's config
-struct SwarmEval {
+struct SwarmEval : EvalWorld {
   const Env* env = nullptr;
   std::shared_ptr<const Env> owned_env;           // an env built for this run (a robot description)
   std::string setting, method, model;             // model: the file ("" for methods without one)
@@ -40,15 +65,26 @@ struct SwarmEval {
   EvalConfig config;
   // the engine's CAM argument: the model for the CAM methods, else null
   const CamModel* cam_model() const { return config.policy.method->uses_cam() ? &cam : nullptr; }
+
+  const std::string& model_file() const override { return model; }
+  RunStatus run(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& outcome) const override;
+  RunStatus maps(const LandscapeRequest& request, const EvalPlan& plan, const RunHooks& hooks,
+                 std::string& report) override;
+  SwarmEval* swarm() override { return this; }
 };
 
 // a single-agent world's evaluation
-struct SingleEval {
+struct SingleEval : EvalWorld {
   const SingleWorld* world = nullptr;
   std::string model_path;
   MlpCam model;
   SingleRunOptions options;
   int cases = 100, threads = 0;
+
+  const std::string& model_file() const override { return model_path; }
+  RunStatus run(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& outcome) const override;
+  RunStatus maps(const LandscapeRequest& request, const EvalPlan& plan, const RunHooks& hooks,
+                 std::string& report) override;
 };
 
 struct EvalPlan {
@@ -56,9 +92,15 @@ struct EvalPlan {
   int video_case = 0;
   render::FrameOptions frames;
   std::vector<std::string> warnings;  // about a robot description
-  std::optional<SwarmEval> swarm;     // exactly one of the two
-  std::optional<SingleEval> single;
+  std::shared_ptr<EvalWorld> world;   // what is evaluated
+  // the swarm env's evaluation, else null (a single-agent world)
+  SwarmEval* swarm() { return world->swarm(); }
+  const SwarmEval* swarm() const { return std::as_const(*world).swarm(); }
 };
+
+// the swarm env's evaluation of a plan, or an error naming `what` a single-agent world lacks
+// ("an episode trace", ...)
+Result<const SwarmEval*> swarm_of(const EvalPlan& plan, const std::string& what);
 
 // scenarios/models/NAME under the first of the roots that has it ("." the working directory),
 // else under the first root

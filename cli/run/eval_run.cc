@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include "cli/run/output.h"
-#include "cli/run/single_run.h"
 #include "envs/registry.h"
 
 namespace camx::run {
@@ -58,7 +57,7 @@ RunStatus write_video(const EvalPlan& plan, const RunHooks& hooks, std::string& 
   if (!trace) return bad_input(trace.error().message);
   const auto v0 = std::chrono::steady_clock::now();
   render::FrameOptions fo = plan.frames;
-  fo.robot = env_robot(*plan.swarm->env);
+  fo.robot = env_robot(*plan.swarm()->env);
   Status st = render::write_swarm_video(*trace, plan.video, fo, hooks.frames);
   if (!st) return failed(st.error().message);
   char line[320];
@@ -69,8 +68,10 @@ RunStatus write_video(const EvalPlan& plan, const RunHooks& hooks, std::string& 
   return {};
 }
 
-RunStatus run_swarm(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& outcome) {
-  const SwarmEval& s = *plan.swarm;
+}  // namespace
+
+RunStatus SwarmEval::run(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& outcome) const {
+  const SwarmEval& s = *this;
   const EvalConfig& cfg = s.config;
   std::string err;
   if (!writable_directory(plan.out, err)) return bad_input(err);
@@ -114,10 +115,8 @@ RunStatus run_swarm(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& ou
   return write_video(plan, hooks, outcome.report);
 }
 
-}  // namespace
-
 std::string eval_episodes_csv(const EvalPlan& plan, const std::vector<EpisodeResult>& results) {
-  const SwarmEval& s = *plan.swarm;
+  const SwarmEval& s = *plan.swarm();
   std::ostringstream ep;
   ep << "env,setting,agents,obstacles,case_seed,method,steps,safety_rate,reward,success_rate,"
         "collisions,wall_time_s\n";
@@ -131,7 +130,7 @@ std::string eval_episodes_csv(const EvalPlan& plan, const std::vector<EpisodeRes
 }
 
 std::string eval_summary_csv(const EvalPlan& plan, const std::vector<EpisodeResult>& results) {
-  const SwarmEval& s = *plan.swarm;
+  const SwarmEval& s = *plan.swarm();
   const EvalStats st = eval_stats(results);
   const MeanStd &sf = st.safety, &rw = st.reward, &sc = st.success, &c = st.collisions;
   std::ostringstream sm;
@@ -146,8 +145,9 @@ std::string eval_summary_csv(const EvalPlan& plan, const std::vector<EpisodeResu
 }
 
 Result<render::TraceFile> record_case(const EvalPlan& plan, int k) {
-  if (!plan.swarm) return Error{plan.env_name + " has no episode trace (a single-agent world)"};
-  const SwarmEval& s = *plan.swarm;
+  auto swarm = swarm_of(plan, "episode trace");
+  if (!swarm) return swarm.error();
+  const SwarmEval& s = **swarm;
   EvalConfig cfg = s.config;
   cfg.record = true;
   render::TraceFile f;
@@ -167,8 +167,7 @@ Result<render::TraceFile> record_case(const EvalPlan& plan, int k) {
 }
 
 RunStatus run_eval(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& outcome) {
-  if (plan.single) return run_single_eval(plan, hooks, outcome.report, &outcome.single_episodes);
-  return run_swarm(plan, hooks, outcome);
+  return plan.world->run(plan, hooks, outcome);
 }
 
 }  // namespace camx::run

@@ -8,7 +8,6 @@
 
 #include "cli/run/eval_run.h"
 #include "cli/run/output.h"
-#include "cli/run/single_run.h"
 #include "core/policy/landscape.h"
 #include "render/landscape_view.h"
 #include "render/plot.h"
@@ -152,9 +151,12 @@ RunStatus run_landscape(const LandscapeRequest& a, const RunHooks& hooks, std::s
   ea.flags.cases = a.case_index + 1;
   auto planned = plan_eval(ea);
   if (!planned) return bad_input(planned.error().message);
-  EvalPlan& plan = *planned;
-  if (plan.single) return run_single_maps(a, plan, hooks, report);
-  SwarmEval& sw = *plan.swarm;
+  return planned->world->maps(a, *planned, hooks, report);
+}
+
+RunStatus SwarmEval::maps(const LandscapeRequest& a, const EvalPlan& plan, const RunHooks& hooks,
+                          std::string& report) {
+  SwarmEval& sw = *this;
   if (!sw.cam_model())
     return bad_input(a.scenario + ": the method '" + sw.method + "' has no CAM to draw");
   auto spec_or = landscape_spec(a, sw);

@@ -61,10 +61,9 @@ RunStatus run_render(const RenderRequest& a, const RunHooks& hooks, std::string&
     auto plan = plan_eval(ea);
     if (!plan) return bad_input(plan.error().message);
     for (const std::string& w : plan->warnings) hooks.warn("warning: " + w);
-    if (!plan->swarm)
-      return bad_input(
-          a.input + ": a single-agent world has no episode frames (camx landscape draws its maps)");
-    o.robot = env_robot(*plan->swarm->env);
+    auto swarm = swarm_of(*plan, "episode frames (camx landscape draws its maps)");
+    if (!swarm) return bad_input(a.input + ": " + swarm.error().message);
+    o.robot = env_robot(*(*swarm)->env);
     hooks.say("running case " + std::to_string(a.case_index) + " of " + a.input);
     auto t = record_case(*plan, a.case_index);
     if (!t) return bad_input(t.error().message);

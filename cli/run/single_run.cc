@@ -1,5 +1,3 @@
-#include "cli/run/single_run.h"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +5,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli/run/eval_plan.h"
+#include "cli/run/eval_run.h"
+#include "cli/run/landscape_run.h"
 #include "cli/run/output.h"
 #include "core/io/input_file.h"
 #include "core/io/output_file.h"
@@ -19,9 +20,9 @@ namespace camx::run {
 
 namespace fs = std::filesystem;
 
-RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::string& report,
-                          Table* episodes) {
-  const SingleEval& p = *plan.single;
+RunStatus SingleEval::run(const EvalPlan& plan, const RunHooks& hooks, EvalOutcome& outcome) const {
+  const SingleEval& p = *this;
+  std::string& report = outcome.report;
   const SingleWorld& w = *p.world;
   std::error_code ec;
   fs::create_directories(plan.out, ec);
@@ -55,11 +56,11 @@ RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::stri
      << fmt6(total.boundary_share()) << ',' << fmt6(total.leaving_share()) << ','
      << fmt6(total.inadmissible_share()) << ','
      << fmt6(total.states ? static_cast<double>(total.infeasible) / total.states : 0.0) << '\n';
-  if (episodes) {
+  {
     std::istringstream rows(ep.str());
     auto t = csv_table(rows, (fs::path(plan.out) / "episodes.csv").string());
     if (!t) return failed(t.error().message);
-    *episodes = std::move(*t);
+    outcome.single_episodes = std::move(*t);
   }
   std::string err;
   if (!write_atomic(fs::path(plan.out) / "episodes.csv", ep.str(), err) ||
@@ -79,9 +80,9 @@ RunStatus run_single_eval(const EvalPlan& plan, const RunHooks& hooks, std::stri
   return {};
 }
 
-RunStatus run_single_maps(const LandscapeRequest& a, const EvalPlan& plan, const RunHooks&,
-                          std::string& report) {
-  const SingleEval& p = *plan.single;
+RunStatus SingleEval::maps(const LandscapeRequest& a, const EvalPlan&, const RunHooks&,
+                           std::string& report) {
+  const SingleEval& p = *this;
   const SingleWorld& w = *p.world;
   if (a.x || a.y || a.x_range || a.y_range)
     return bad_input("the maps of " + w.name +

@@ -218,7 +218,7 @@ class SweepSession {
   // this shard's missing episodes, point by point; every finished one a row on disk
   RunStatus run();
   // the canonical episodes.csv, the summaries, the traced episodes' videos
-  RunStatus finish(std::string& report);
+  RunStatus finish(std::string& report, Table* episodes);
 
  private:
   bool pending(int p, int r, int k) const {
@@ -443,10 +443,17 @@ RunStatus SweepSession::run() {
   return {};
 }
 
-RunStatus SweepSession::finish(std::string& report) {
+RunStatus SweepSession::finish(std::string& report, Table* episodes) {
   const fs::path summary = out_ / "summary.csv";
   std::string err;
-  if (!write_atomic(episodes_, episodes_text(spec_, rows_), err) ||
+  const std::string rows = episodes_text(spec_, rows_);
+  if (episodes) {
+    std::istringstream in(rows);
+    auto t = csv_table(in, episodes_.string());
+    if (!t) return failed(t.error().message);
+    *episodes = std::move(*t);
+  }
+  if (!write_atomic(episodes_, rows, err) ||
       !write_atomic(summary, sweep_summary(spec_, rows_), err) ||
       !write_atomic(out_ / "summary.md", sweep_summary_markdown(spec_, rows_), err))
     return failed(err);
@@ -477,7 +484,8 @@ RunStatus SweepSession::finish(std::string& report) {
 
 }  // namespace
 
-RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& report) {
+RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& report,
+                    Table* episodes) {
   auto loaded = read_sweep(a.file, true);
   if (!loaded) return bad_input(loaded.error().message);
   SweepSpec spec = std::move(*loaded);
@@ -493,7 +501,7 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
   SweepSession session(a, spec, hooks, out_dir);
   for (auto step : {&SweepSession::open, &SweepSession::run})
     if (RunStatus st = (session.*step)(); !st.ok()) return st;
-  return session.finish(report);
+  return session.finish(report, episodes);
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/run/hooks.h"
+#include "cli/run/output.h"
 
 namespace camx::run {
 
@@ -20,8 +21,10 @@ struct SweepRequest {
 };
 
 // runs the request's missing episodes; stops (kInterrupted, every finished row kept) when
-// hooks.progress->stop is set
-RunStatus run_sweep(const SweepRequest& request, const RunHooks& hooks, std::string& report);
+// hooks.progress->stop is set. When the run finishes, `episodes` (if given) holds the rows of
+// episodes.csv as written: those of earlier sessions and this one's.
+RunStatus run_sweep(const SweepRequest& request, const RunHooks& hooks, std::string& report,
+                    Table* episodes = nullptr);
 // the file read and checked, its models loaded and every scene generated; nothing run
 RunStatus check_sweep(const std::string& file, std::string& report);
 // shard directories of one sweep => one directory; the report says which episodes are still

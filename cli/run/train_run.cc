@@ -16,7 +16,6 @@
 #include "core/io/input_file.h"
 #include "core/io/memory.h"
 #include "core/io/output_file.h"
-#include "core/io/scenario.h"
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/macbf.h"
@@ -29,80 +28,6 @@ namespace camx::run {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// every config key that goes into TrainConfig: its field and the values it takes (lo <= v <=
-// hi, or lo < v when lo_open), with the words of the message when it is out of range
-template <class F>
-void each_train_key(TrainConfig& c, F&& f) {
-  f("seed", c.seed, 0, kInf, false, "");
-  f("episodes", c.episodes, 0, kInf, true, "a positive integer");
-  f("hidden", c.hidden, 1, 4096, false, "an integer in [1, 4096]");
-  f("layers", c.layers, 1, 16, false, "an integer in [1, 16]");
-  f("max_steps", c.max_steps, 0, kInf, true, "a positive integer");
-  f("candidates", c.candidates, 1, 1000000, false, "an integer in [1, 1000000]");
-  f("explore", c.explore, 0, 1, false, "a probability in [0, 1]");
-  f("greedy_agents", c.greedy_agents, 0, 1, false, "a probability in [0, 1]");
-  f("mix_greedy_agents", c.mix_greedy_agents, 0, 1, false, "a probability in [0, 1]");
-  f("update_every", c.update_every, 0, kInf, true, "a positive integer");
-  f("updates", c.updates, 0, kInf, false, "a non-negative integer");
-  f("batch", c.batch, 0, kInf, true, "a positive integer");
-  f("buffer", c.buffer, 0, kInf, true, "a positive integer");
-  f("lr", c.lr, 0, kInf, true, "a positive number");
-  f("weight_decay", c.weight_decay, 0, kInf, false, "a non-negative number");
-  f("clip", c.clip, 0, kInf, true, "a positive number");
-  f("gamma_free", c.loss.gamma_free, 0, kInf, false, "a non-negative number");
-  f("gamma_danger", c.loss.gamma_danger, 0, kInf, false, "a non-negative number");
-  f("gamma_pair", c.loss.gamma_pair, 0, kInf, false, "a non-negative number");
-  f("lambda", c.loss.lambda, 0, kInf, false, "a non-negative number");
-  f("recovery", c.recovery, 0, 1, false, "");
-  f("applied_actions", c.applied_actions, 0, 1, false, "");
-  f("threads", c.threads, 0, kInf, false, "a non-negative integer");
-  f("threshold", c.threshold, -kInf, kInf, true, "a finite number");
-  f("validate_every", c.validate_every, 0, kInf, true, "a positive integer");
-  f("validation_scenes", c.validation_scenes, 1, 100000, false, "an integer in [1, 100000]");
-  f("validation_free_scenes", c.validation_free_scenes, 0, 100000, false,
-    "an integer in [0, 100000]");
-  f("validation_max_steps", c.validation_max_steps, 0, kInf, true, "a positive integer");
-  f("mix_every", c.mix_every, 0, kInf, true, "a positive integer");
-  f("plateau_patience", c.plateau_patience, 0, kInf, false, "a non-negative integer");
-  f("plateau_factor", c.plateau_factor, 0, 1, true, "a number in (0, 1]");
-  f("min_lr", c.min_lr, 0, kInf, false, "a non-negative number");
-  f("alternate", c.alternate, 0, kInf, true, "a positive integer");
-  f("noise", c.noise, 0, 10, false, "a number in [0, 10]");
-  f("warmup", c.warmup, 0, kInf, false, "a non-negative integer");
-}
-
-// the options' values moved into cfg, each checked against its range => "" or the message
-std::string apply_options(const std::string& file, const TrainOptions& o, TrainConfig& cfg) {
-  std::string error;
-  TrainOptions::visit(
-      [&](const char* key, const char*, auto& opt) {
-        using O = typename std::decay_t<decltype(opt)>::value_type;
-        if (!opt || !error.empty()) return;
-        // (two steps: clang discards a nested generic lambda's branch only on its own type)
-        if constexpr (std::is_arithmetic_v<O>)
-          each_train_key(cfg, [&](const char* k, auto& field, double lo, double hi, bool lo_open,
-                                  const char* expected) {
-            using T = std::decay_t<decltype(field)>;
-            if (std::strcmp(k, key) != 0) return;
-            if constexpr (std::is_arithmetic_v<T>) {
-              const double v = static_cast<double>(*opt);
-              const bool ok = std::isfinite(v) ? (lo_open ? v > lo : v >= lo) && v <= hi
-                                               : std::is_integral_v<O>;
-              if (!ok && *expected) {
-                error = file + ": key '" + key + "': expected " + expected + ", got " +
-                        std::to_string(*opt);
-                return;
-              }
-              field = static_cast<T>(*opt);
-            }
-          });
-      },
-      o);
-  return error;
-}
 
 }  // namespace
 
@@ -145,93 +70,61 @@ Status check_train_memory(const TrainConfig& cfg, const Env& env) {
                       "lower 'buffer', 'batch', 'hidden' or 'validation_scenes'");
 }
 
-// the learned baseline a training key belongs to (LearnedMethod::own_train_keys)
-std::string own_key_method(const std::string& key) {
-  for (const Method* m : methods())
-    if (const LearnedMethod* l = m->learned())
-      for (const std::string& k : l->own_train_keys())
-        if (k == key) return l->name();
-  return "";
-}
-
 }  // namespace
 
 namespace {
 
-// the keys every trainer reads, the method and the world => plan.config, plan.world
-Status plan_common(const std::string& f, const TrainOptions& o, TrainPlan& plan) {
+// the method, the keys that do not apply to it, the selection and the world => plan.config,
+// plan.world
+Status plan_common(const std::string& f, const TrainFile& t, TrainPlan& plan) {
   TrainConfig& cfg = plan.config;
-  if (const std::string msg = apply_options(f, o, cfg); !msg.empty()) return Error{msg};
   if (cfg.validation_free_scenes > cfg.validation_scenes)
     return Error{f + ": key 'validation_free_scenes': expected at most validation_scenes (" +
                  std::to_string(cfg.validation_scenes) + "), got " +
                  std::to_string(cfg.validation_free_scenes)};
-  if (o.agents && *o.agents <= 0)
-    return Error{f + ": key 'agents': expected a positive integer, got " +
-                 std::to_string(*o.agents)};
-  if (o.validation_agents && *o.validation_agents <= 0)
-    return Error{f + ": key 'validation_agents': expected a positive integer, got " +
-                 std::to_string(*o.validation_agents)};
-  if (o.method) {
-    auto m = find_method(*o.method);
-    if (!m || !is_trained(**m))
-      return Error{f + ": key 'method': expected cam, ddpg or macbf (what is trained), got '" +
-                   *o.method + "'"};
-    cfg.method = *m;
-  }
-  if (o.select) {
-    auto sel = parse_selection(*o.select);
-    if (!sel)
-      return Error{f + ": key 'select': expected safety or safety+success, got '" + *o.select +
-                   "'"};
-    cfg.select = *sel;
-  }
-  // keys of one learned baseline only
-  const std::pair<const char*, bool> own[] = {{"alternate", o.alternate.has_value()},
-                                              {"noise", o.noise.has_value()},
-                                              {"warmup", o.warmup.has_value()}};
-  for (const auto& [key, given] : own)
-    if (given)
-      if (const std::string owner = own_key_method(key); owner != cfg.method->name())
-        return Error{f + ": key '" + key + "': applies to method " + owner + " only"};
-  cfg.env = o.env.value_or(kDefaultWorld);
+  auto m = find_method(t.method);
+  if (!m || !is_trained(**m))
+    return Error{f + ": key 'method': expected cam, ddpg or macbf (what is trained), got '" +
+                 t.method + "'"};
+  cfg.method = *m;
+  // a key of one trainer given to another
+  for (const TrainKey& key : train_keys())
+    if (*key.method && t.has(key.name) && cfg.method->name() != std::string(key.method))
+      return Error{f + ": key '" + key.name + "': applies to method " + key.method + " only"};
+  auto sel = parse_selection(t.select);
+  if (!sel)
+    return Error{f + ": key 'select': expected safety or safety+success, got '" + t.select + "'"};
+  cfg.select = *sel;
   plan.world = find_world(cfg.env);
   if (!plan.world)
     return Error{f + ": key 'env': unknown env '" + cfg.env + "' (expected one of " +
                  world_names_text() + ")"};
-  if (o.mix_density && !o.mix_setting)
+  if (t.has("mix_density") && !t.has("mix_setting"))
     return Error{f + ": key 'mix_density' needs key 'mix_setting'"};
-  if (o.mix_density && !(std::isfinite(*o.mix_density) && *o.mix_density >= 0))
-    return Error{f + ": key 'mix_density': expected a non-negative number, got " +
-                 std::to_string(*o.mix_density)};
   return Ok{};
 }
 
 // a single-agent world's run: the keys of the swarm envs refused
-Status check_single_keys(const std::string& f, const TrainOptions& o, const TrainConfig& cfg) {
+Status check_single_keys(const std::string& f, const TrainFile& t, const TrainConfig& cfg) {
   if (cfg.method != &cam_method())
     return Error{f + ": key 'method': the single-agent world " + cfg.env + " trains MLP CAMs only"};
-  if (o.setting || o.agents || o.mix_setting || o.validation_setting || o.validation_agents ||
-      cfg.validation_free_scenes > 0)
-    return Error{f + ": key '" +
-                 (o.setting              ? "setting"
-                  : o.agents             ? "agents"
-                  : o.mix_setting        ? "mix_setting"
-                  : o.validation_setting ? "validation_setting"
-                  : o.validation_agents  ? "validation_agents"
-                                         : "validation_free_scenes") +
-                 "': the single-agent world " + cfg.env +
-                 " validates on its evaluation starts (there are no settings)"};
-  if (o.greedy_agents)
+  for (const char* key : {"setting", "agents", "mix_setting", "validation_setting",
+                          "validation_agents", "validation_free_scenes"})
+    if (t.has(key) &&
+        (std::string(key) != "validation_free_scenes" || cfg.validation_free_scenes > 0))
+      return Error{f + ": key '" + key + "': the single-agent world " + cfg.env +
+                   " validates on its evaluation starts (there are no settings)"};
+  if (t.has("greedy_agents"))
     return Error{f + ": key 'greedy_agents': the single-agent world " + cfg.env +
                  " has no other agents"};
-  if (o.init)
+  if (t.has("init"))
     return Error{f + ": key 'init': the single-agent world " + cfg.env +
                  " trains its MLP CAMs from random weights"};
-  if (o.urdf || o.package_path)
-    return Error{f + ": key '" + (o.urdf ? "urdf" : "package_path") + "': the single-agent world " +
-                 cfg.env + " has no robot description"};
-  if (o.select)
+  for (const char* key : {"urdf", "package_path"})
+    if (t.has(key))
+      return Error{f + ": key '" + key + "': the single-agent world " + cfg.env +
+                   " has no robot description"};
+  if (t.has("select"))
     return Error{f + ": key 'select': the single-agent world " + cfg.env +
                  " ranks validations by collisions, goals missed and states leaving the "
                  "admissible set"};
@@ -240,84 +133,68 @@ Status check_single_keys(const std::string& f, const TrainOptions& o, const Trai
 
 // a swarm env's run: its robot description, the method's fit, the training scenes and
 // the initial weights
-Status plan_swarm_scenes(const std::string& f, const TrainOptions& o, TrainPlan& plan) {
+Status plan_swarm_scenes(const std::string& f, const TrainFile& t, TrainPlan& plan) {
   TrainConfig& cfg = plan.config;
   // (a registry env lives as long as the program; an env with the config's description is owned)
   plan.env = std::shared_ptr<const Env>(std::shared_ptr<const Env>(), plan.world->swarm);
-  if (o.urdf || o.package_path) {
-    if (!o.urdf) return Error{f + ": key 'package_path' needs key 'urdf'"};
-    auto owned =
-        env_with_robot(*plan.world->swarm, *o.urdf, o.package_path.value_or(""), &plan.warnings);
+  if (t.has("urdf") || t.has("package_path")) {
+    if (!t.has("urdf")) return Error{f + ": key 'package_path' needs key 'urdf'"};
+    auto owned = env_with_robot(*plan.world->swarm, t.urdf, t.package_path, &plan.warnings);
     if (!owned) return Error{f + ": key 'urdf': " + owned.error().message};
     plan.env = *owned;
-    cfg.robot_description = *o.urdf;
+    cfg.robot_description = t.urdf;
   }
   const Env& env = *plan.env;
   if (auto st = method_applies(*cfg.method, env.spec()); !st)
     return Error{f + ": key 'method': " + st.error().message};
-  // keys of CAM training only: the key, whether it is given, what it gives
-  const std::tuple<const char*, bool, const char*> cam_only[] = {
-      {"recovery", cfg.recovery, "recovery labels are"},
-      {"applied_actions", cfg.applied_actions, "actions recorded as applied are"},
-      {"init", o.init.has_value(), "initial weights from a file are"},
-      {"mix_setting", o.mix_setting.has_value(), "a second training setting is"},
-      {"greedy_agents", cfg.greedy_agents > 0, "agents that ignore phi are"},
-      {"mix_greedy_agents", o.mix_greedy_agents.has_value(), "agents that ignore phi are"}};
-  if (cfg.method != &cam_method())
-    for (const auto& [key, given, what] : cam_only)
-      if (given) return Error{f + ": key '" + key + "': " + what + " a CAM training option"};
-  auto tp = env.setting_params(o.setting.value_or("train"), o.agents.value_or(-1), -1);
-  if (!tp)
-    return Error{f + ": key '" + (o.agents ? "agents" : "setting") + "': " + tp.error().message};
+  const char* agents_key = t.has("agents") ? "agents" : "setting";
+  auto tp = env.setting_params(t.setting, t.has("agents") ? t.agents : -1, -1);
+  if (!tp) return Error{f + ": key '" + agents_key + "': " + tp.error().message};
   if (auto st = validate_scene_params(*tp); !st)
     return Error{f + ": key 'agents': " + st.error().message};
   cfg.scene = *tp;
   if (auto st = method_applies(*cfg.method, env.spec(), tp->agents); !st)
-    return Error{f + ": key '" + (o.agents ? "agents" : "setting") + "': " + st.error().message};
-  // uniform candidates unless asked (SPEC section 7): with the ur5's straight step in the rollouts
-  // its training was worse (README "UR5 arms")
-  cfg.preferred_candidate = o.preferred_candidate.value_or(false);
-  if (o.init) {
-    auto m = load_cam_model(*o.init);
+    return Error{f + ": key '" + agents_key + "': " + st.error().message};
+  if (t.has("init")) {
+    auto m = load_cam_model(t.init);
     if (!m) return Error{f + ": key 'init': " + m.error().message};
     const EnvSpec& es = env.spec();
     if (m->env != es.name || m->hidden != cfg.hidden || m->layers != cfg.layers ||
         m->edge_dim != es.edge_dim || m->action_dim != es.action_dim)
-      return Error{f + ": key 'init': " + *o.init + " is a CAM of env " + m->env + ", hidden " +
+      return Error{f + ": key 'init': " + t.init + " is a CAM of env " + m->env + ", hidden " +
                    std::to_string(m->hidden) + ", layers " + std::to_string(m->layers) +
                    "; this run trains env " + cfg.env + ", hidden " + std::to_string(cfg.hidden) +
                    ", layers " + std::to_string(cfg.layers)};
-    cfg.init = std::make_shared<const CamModel>(std::move(*m));
-    cfg.init_file = *o.init;
+    cfg.cam.init = std::make_shared<const CamModel>(std::move(*m));
+    cfg.cam.init_file = t.init;
   }
   return Ok{};
 }
 
 // the second training setting, the validation scenes and the memory the run needs
-Status plan_mix_and_validation(const std::string& f, const TrainOptions& o, TrainPlan& plan) {
+Status plan_mix_and_validation(const std::string& f, const TrainFile& t, TrainPlan& plan) {
   TrainConfig& cfg = plan.config;
   const Env& env = *plan.env;
-  const SceneParams* tp = &cfg.scene;
-  if (o.mix_every && !o.mix_setting) return Error{f + ": key 'mix_every' needs key 'mix_setting'"};
-  if (o.mix_greedy_agents && !o.mix_setting)
-    return Error{f + ": key 'mix_greedy_agents' needs key 'mix_setting'"};
-  if (o.mix_setting) {
-    auto mp = env.setting_params(*o.mix_setting, o.agents.value_or(tp->agents), -1);
+  for (const char* key : {"mix_every", "mix_greedy_agents"})
+    if (t.has(key) && !t.has("mix_setting"))
+      return Error{f + ": key '" + key + "' needs key 'mix_setting'"};
+  if (t.has("mix_setting")) {
+    auto mp = env.setting_params(t.mix_setting, t.has("agents") ? t.agents : cfg.scene.agents, -1);
     if (!mp) return Error{f + ": key 'mix_setting': " + mp.error().message};
-    if (o.mix_density) {
+    if (t.has("mix_density")) {
       if (mp->min_obstacles >= 0)
-        return Error{f + ": key 'mix_density': setting " + *o.mix_setting +
+        return Error{f + ": key 'mix_density': setting " + t.mix_setting +
                      " places a count of obstacles, not a density"};
-      mp->density = *o.mix_density;
+      mp->density = t.mix_density;
       mp->random_density = false;
     }
     if (auto st = validate_scene_params(*mp); !st)
-      return Error{f + ": key '" + (o.mix_density ? "mix_density" : "mix_setting") +
+      return Error{f + ": key '" + (t.has("mix_density") ? "mix_density" : "mix_setting") +
                    "': " + st.error().message};
-    cfg.mix_scene = *mp;
-    if (!o.mix_every) cfg.mix_every = 2;
+    cfg.cam.mix_scene = *mp;
+    if (!t.has("mix_every")) cfg.cam.mix_every = 2;
   }
-  if (cfg.recovery && !env.spec().measures_penetration)
+  if (cfg.cam.recovery && !env.spec().measures_penetration)
     return Error{f + ": key 'recovery': the " + cfg.env +
                  " env does not measure penetration (recovery labels need it; " +
                  env_names_with(&EnvSpec::measures_penetration) + " do)"};
@@ -325,8 +202,10 @@ Status plan_mix_and_validation(const std::string& f, const TrainOptions& o, Trai
     if (auto st = preferred_action_applies(env.spec()); !st)
       return Error{f + ": key 'preferred_candidate': " + st.error().message};
   // the validation scenes: the env's validation setting by default
-  const std::string vs = o.validation_setting.value_or(env.spec().validation_setting);
-  auto vp = env.setting_params(vs, o.validation_agents.value_or(env.defaults(vs).agents), -1);
+  const std::string vs =
+      t.has("validation_setting") ? t.validation_setting : env.spec().validation_setting;
+  auto vp = env.setting_params(
+      vs, t.has("validation_agents") ? t.validation_agents : env.defaults(vs).agents, -1);
   if (!vp) return Error{f + ": key 'validation_setting': " + vp.error().message};
   if (auto st = validate_scene_params(*vp); !st)
     return Error{f + ": key 'validation_agents': " + st.error().message};
@@ -342,19 +221,27 @@ Status plan_mix_and_validation(const std::string& f, const TrainOptions& o, Trai
 Result<TrainPlan> plan_train(const TrainRequest& a) {
   auto loaded = read_train_config(a.config);
   if (!loaded) return loaded.error();
-  TrainOptions o = *loaded;
-  if (a.episodes) o.episodes = a.episodes;
-  if (a.threads) o.threads = a.threads;
+  const TrainFile& t = *loaded;
   const std::string& f = a.config;
   TrainPlan plan;
   plan.request = a;
-  if (Status st = plan_common(f, o, plan); !st) return st.error();
+  plan.config = t.config;
+  // the flags that override keys, within the keys' ranges
+  for (const auto& [name, flag, field] : {std::tuple{"episodes", a.episodes, &plan.config.episodes},
+                                          std::tuple{"threads", a.threads, &plan.config.threads}}) {
+    if (!flag) continue;
+    if (const KeyRange& r = train_key(name).range; !r.holds(*flag))
+      return Error{std::string("--") + name + ": expected " + r.expected + ", got " +
+                   std::to_string(*flag)};
+    *field = *flag;
+  }
+  if (Status st = plan_common(f, t, plan); !st) return st.error();
   if (plan.world->single) {
-    if (Status st = check_single_keys(f, o, plan.config); !st) return st.error();
+    if (Status st = check_single_keys(f, t, plan.config); !st) return st.error();
     return plan;
   }
-  if (Status st = plan_swarm_scenes(f, o, plan); !st) return st.error();
-  if (Status st = plan_mix_and_validation(f, o, plan); !st) return st.error();
+  if (Status st = plan_swarm_scenes(f, t, plan); !st) return st.error();
+  if (Status st = plan_mix_and_validation(f, t, plan); !st) return st.error();
   return plan;
 }
 

@@ -37,13 +37,13 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
   // the potential field while warming up, then the actor with Gaussian noise
   auto act = [&](const SwarmGraph& g, const Episode& now, float* a) {
     const int t = run.steps();
-    if (e < cfg_.warmup) {
+    if (e < cfg_.ddpg.warmup) {
       reference_actions(env_, now, g, case_seed, t, a);
     } else {
       baseline_actions(env_, model_, now, g, 0, N, a);
       Stream rng(case_seed, 0, 0, static_cast<uint64_t>(t), StreamPurpose::kExplore);
       for (int k = 0; k < N * A; ++k)
-        a[k] = std::clamp(a[k] + static_cast<float>(cfg_.noise * rng.normal()), -1.0f, 1.0f);
+        a[k] = std::clamp(a[k] + static_cast<float>(cfg_.ddpg.noise * rng.normal()), -1.0f, 1.0f);
     }
     s = StoredState{e, N, now.state, now.goal, {}, {}};
   };
@@ -168,7 +168,7 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
 DdpgLogRow DdpgTrainer::round() {
   const int M = std::min(cfg_.update_every, cfg_.episodes - episode_);
   DdpgLogRow row;
-  row.warmup = episode_ < cfg_.warmup;
+  row.warmup = episode_ < cfg_.ddpg.warmup;
   std::vector<const Episode*> starts;
   for (int k = 0; k < M; ++k) starts.push_back(&scene(episode_ + k));
   std::vector<Rollout> rolls(M);

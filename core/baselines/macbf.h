@@ -5,7 +5,7 @@
 
 #include "core/base/env.h"
 #include "core/base/graph.h"
-#include "core/nn/rl_net.h"
+#include "core/nn/baseline_net.h"
 
 namespace camx {
 

@@ -65,7 +65,7 @@ MacbfLogRow MacbfTrainer::round() {
   }
   ++episode_;
   // iterations on batches of both buffers, one network learning
-  row.barrier = (e / cfg_.alternate) % 2 == 0;
+  row.barrier = (e / cfg_.macbf.alternate) % 2 == 0;
   for (int u = 0; u < cfg_.updates; ++u) {
     Stream rng(cfg_.seed, static_cast<uint64_t>(e), static_cast<uint64_t>(u), 0,
                StreamPurpose::kTrain);

@@ -14,10 +14,6 @@ namespace camx {
 
 namespace {
 
-std::string where(const std::string& path, const YAML::Mark& mark) {
-  return file_position(path, mark.line, mark.column);
-}
-
 size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> row(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -31,22 +27,6 @@ size_t edit_distance(const std::string& a, const std::string& b) {
     }
   }
   return row[b.size()];
-}
-
-template <class T>
-Status read_scalar(const std::string& path, const YAML::Node& node, const std::string& key,
-                   std::optional<T>& out) {
-  const char* expected = expected_kind<T>();
-  if (!node.IsScalar()) {
-    return Error{where(path, node.Mark()) + ": key '" + key + "': expected " + expected};
-  }
-  try {
-    out = node.as<T>();
-  } catch (const YAML::Exception&) {
-    return Error{where(path, node.Mark()) + ": key '" + key + "': expected " + expected +
-                 ", got '" + node.Scalar() + "'"};
-  }
-  return Ok{};
 }
 
 template <class Options>
@@ -103,8 +83,7 @@ Status check_unique_keys(const std::string& path, const YAML::Node& map) {
   return Ok{};
 }
 
-template <class Options>
-Result<Options> read_options(const std::string& path, const char* what) {
+Result<YAML::Node> load_key_mapping(const std::string& path, const char* what) {
   if (auto st = check_input_file(path, what, kMaxConfigBytes); !st) return st.error();
   std::ifstream probe(path);
   if (!probe) return Error{path + ": cannot open " + what};
@@ -118,53 +97,43 @@ Result<Options> read_options(const std::string& path, const char* what) {
   }
   if (!root.IsMap()) return Error{path + ": expected a mapping of keys at the top level"};
   if (auto st = check_unique_keys(path, root); !st) return st.error();
+  return root;
+}
+
+template <class Options>
+Result<Options> read_options(const std::string& path, const char* what) {
+  auto loaded = load_key_mapping(path, what);
+  if (!loaded) return loaded.error();
+  const YAML::Node& root = *loaded;
   Options s;
-  for (const auto& kv : root) {
-    if (!kv.first.IsScalar())
-      return Error{where(path, kv.first.Mark()) +
-                   ": a key must be a plain name, not a list or a mapping"};
-    const std::string key = kv.first.Scalar();
-    bool known = false;
-    Status st = Ok{};
-    Options::visit(
-        [&](const char* k, const char*, auto& field) {
-          if (key != k) return;
-          known = true;
-          st = read_scalar(path, kv.second, key, field);
-        },
-        s);
-    if (!known) {
-      const std::string near = nearest_key(key, keys_of<Options>());
-      return Error{where(path, kv.first.Mark()) + ": unknown key '" + key + "'" +
-                   (near.empty() ? "" : " (did you mean '" + near + "'?)")};
-    }
-    if (!st) return st.error();
-  }
+  Status st = read_each_key(path, root, keys_of<Options>(),
+                            [&](const std::string& key, const YAML::Node& value, Status& read) {
+                              bool known = false;
+                              Options::visit(
+                                  [&](const char* k, const char*, auto& field) {
+                                    if (key != k) return;
+                                    known = true;
+                                    typename std::decay_t<decltype(field)>::value_type v{};
+                                    read = read_scalar(path, value, key, v);
+                                    if (read) field = v;
+                                  },
+                                  s);
+                              return known;
+                            });
+  if (!st) return st.error();
   return s;
 }
 
-namespace {
-
-// paths in the file are relative to the file
-void resolve_paths(const std::string& path,
-                   std::initializer_list<std::optional<std::string>*> fields) {
-  for (std::optional<std::string>* f : fields)
-    if (*f && !(*f)->empty() && std::filesystem::path(**f).is_relative())
-      *f = (std::filesystem::path(path).parent_path() / **f).lexically_normal().string();
-}
-
-}  // namespace
-
-Result<TrainOptions> read_train_config(const std::string& path) {
-  auto r = read_options<TrainOptions>(path, "training config");
-  if (r) resolve_paths(path, {&r->urdf, &r->init});
-  return r;
+std::string path_in_file(const std::string& file, const std::string& p) {
+  if (p.empty() || !std::filesystem::path(p).is_relative()) return p;
+  return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
 }
 
 Result<EvalOptions> read_scenario(const std::string& path) {
   auto r = read_options<EvalOptions>(path, "scenario file");
   if (!r) return r.error();
-  resolve_paths(path, {&r->model, &r->urdf});
+  for (std::optional<std::string>* f : {&r->model, &r->urdf})
+    if (*f) *f = path_in_file(path, **f);
   return r;
 }
 

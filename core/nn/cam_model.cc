@@ -37,10 +37,8 @@ std::vector<TensorSpec> expected_tensors(int H, int K, int E, int A) {
 }
 
 void fill_linear(Linear& l, const Tensor& w, const Tensor& b) {
-  l.out = static_cast<int>(w.shape[0]);
-  l.in = static_cast<int>(w.shape[1]);
-  l.w = Eigen::Map<const MatR>(w.data.data(), l.out, l.in);
-  l.b = Eigen::Map<const VecF>(b.data.data(), l.out);
+  l.w = Eigen::Map<const MatR>(w.data.data(), w.shape[0], w.shape[1]);
+  l.b = Eigen::Map<const VecF>(b.data.data(), w.shape[0]);
 }
 
 void fill_mlp(Mlp2& m, const TensorFile& f, const std::string& prefix) {
@@ -49,9 +47,9 @@ void fill_mlp(Mlp2& m, const TensorFile& f, const std::string& prefix) {
 }
 
 void put_linear(TensorFile& f, const std::string& prefix, const Linear& l) {
-  Tensor w{"F32", {l.out, l.in}, {}, {}};
+  Tensor w{"F32", {l.out(), l.in()}, {}, {}};
   w.data.assign(l.w.data(), l.w.data() + l.w.size());
-  Tensor b{"F32", {l.out}, {}, {}};
+  Tensor b{"F32", {l.out()}, {}, {}};
   b.data.assign(l.b.data(), l.b.data() + l.b.size());
   f.tensors[prefix + ".weight"] = std::move(w);
   f.tensors[prefix + ".bias"] = std::move(b);
@@ -60,21 +58,6 @@ void put_linear(TensorFile& f, const std::string& prefix, const Linear& l) {
 void put_mlp(TensorFile& f, const std::string& prefix, const Mlp2& m) {
   put_linear(f, prefix + ".0", m.l0);
   put_linear(f, prefix + ".2", m.l2);
-}
-
-void init_linear(Linear& l, int in, int out, Stream& rng) {
-  l.in = in;
-  l.out = out;
-  const float bound = 1.0f / std::sqrt(static_cast<float>(in));
-  l.w.resize(out, in);
-  for (int i = 0; i < out * in; ++i) l.w.data()[i] = rng.uniform(-bound, bound);
-  l.b.resize(out);
-  for (int i = 0; i < out; ++i) l.b[i] = rng.uniform(-bound, bound);
-}
-
-void init_mlp(Mlp2& m, int in, int hid, int out, Stream& rng) {
-  init_linear(m.l0, in, hid, rng);
-  init_linear(m.l2, hid, out, rng);
 }
 
 void transpose_once(Linear& l) { l.wt = l.w.transpose(); }

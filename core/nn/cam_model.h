@@ -10,24 +10,9 @@
 
 #include "core/base/result.h"
 #include "core/io/safetensors.h"
+#include "core/nn/layers.h"
 
 namespace camx {
-
-using MatR = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using VecF = Eigen::VectorXf;
-
-// y = W x + b, W stored (out x in) row-major as in PyTorch
-struct Linear {
-  int in = 0, out = 0;
-  MatR w;   // (out x in)
-  VecF b;   // (out)
-  MatR wt;  // (in x out), w transposed once for row-block products
-};
-
-// Lin(in, hidden) - ReLU - Lin(hidden, out)
-struct Mlp2 {
-  Linear l0, l2;
-};
 
 struct CamModel {
   // sizes first

@@ -86,9 +86,9 @@ MlpCam make_random_mlp_cam(int input_dim, int action_dim, int hidden, uint64_t s
 
 TensorFile mlp_cam_to_tensors(const MlpCam& m) {
   TensorFile f;
-  const LinearP<float>* ls[3] = {&m.p.l0, &m.p.l1, &m.p.l2};
+  const LinearT<float>* ls[3] = {&m.p.l0, &m.p.l1, &m.p.l2};
   for (int k = 0; k < 3; ++k) {
-    const LinearP<float>& l = *ls[k];
+    const LinearT<float>& l = *ls[k];
     Tensor w{"F32", {l.w.rows(), l.w.cols()}, {}, {}};
     w.data.assign(l.w.data(), l.w.data() + l.w.size());
     Tensor b{"F32", {l.b.size()}, {}, {}};
@@ -132,7 +132,7 @@ Result<MlpCam> mlp_cam_from_tensors(const TensorFile& f, const std::string& path
                                          {"net.2.weight", {hid, hid}}, {"net.2.bias", {hid}},
                                          {"net.4.weight", {1, hid}},   {"net.4.bias", {1}}};
   if (auto st = check_tensor_set(f, path, specs, "MLP CAM"); !st) return st.error();
-  LinearP<float>* ls[3] = {&m.p.l0, &m.p.l1, &m.p.l2};
+  LinearT<float>* ls[3] = {&m.p.l0, &m.p.l1, &m.p.l2};
   for (int k = 0; k < 3; ++k) {
     const Tensor& w = f.tensors.at(std::string(kKeys[k]) + ".weight");
     const Tensor& b = f.tensors.at(std::string(kKeys[k]) + ".bias");

@@ -11,14 +11,14 @@
 
 #include "core/base/result.h"
 #include "core/io/safetensors.h"
-#include "core/nn/cam_grad.h"
+#include "core/nn/cam_backprop.h"
 
 namespace camx {
 
 template <class T>
 struct MlpParams : ParamSet<MlpParams<T>> {
   int input_dim = 0, action_dim = 0, hidden = 0;  // F, A, H
-  LinearP<T> l0, l1, l2;                          // (H x (F+A)), (H x H), (1 x H)
+  LinearT<T> l0, l1, l2;                          // (H x (F+A)), (H x H), (1 x H)
 
   template <class P, class F>
   static void visit(P& p, F& f) {

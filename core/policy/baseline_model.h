@@ -10,7 +10,7 @@
 #include "core/base/graph.h"
 #include "core/base/result.h"
 #include "core/io/safetensors.h"
-#include "core/nn/rl_net.h"
+#include "core/nn/baseline_net.h"
 #include "core/policy/learned.h"
 
 namespace camx {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/base/env.h"
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 #include "core/nn/score_kernel.h"
 #include "core/policy/decompose.h"
 

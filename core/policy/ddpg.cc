@@ -14,7 +14,6 @@ class DdpgMethod final : public LearnedMethod {
   const char* second_network() const override { return "critic"; }
   bool actor_squashes() const override { return true; }
   bool second_reads_action() const override { return true; }
-  std::vector<std::string> own_train_keys() const override { return {"noise", "warmup"}; }
   bool second_pools() const override { return true; }
 };
 

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "core/base/rng.h"
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 #include "core/nn/score_kernel.h"
 
 namespace camx {

@@ -22,8 +22,6 @@ class LearnedMethod : public Method {
   virtual bool actor_squashes() const = 0;
   virtual bool second_reads_action() const = 0;
   virtual bool second_pools() const = 0;
-  // the training keys only this method takes (ddpg: noise, warmup; macbf: alternate)
-  virtual std::vector<std::string> own_train_keys() const = 0;
 };
 
 // the learned baseline of a name (ddpg, macbf), else null

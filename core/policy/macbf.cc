@@ -14,7 +14,6 @@ class MacbfMethod final : public LearnedMethod {
   const char* second_network() const override { return "barrier"; }
   bool actor_squashes() const override { return false; }
   bool second_reads_action() const override { return false; }
-  std::vector<std::string> own_train_keys() const override { return {"alternate"}; }
   bool second_pools() const override { return false; }
 };
 

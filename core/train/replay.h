@@ -9,7 +9,7 @@
 #include "core/base/result.h"
 #include "core/base/rng.h"
 #include "core/io/safetensors.h"
-#include "core/nn/cam_grad.h"
+#include "core/nn/cam_backprop.h"
 #include "core/train/ring.h"
 
 namespace camx {

@@ -133,16 +133,6 @@ SingleMaps single_maps(const SingleWorld& w, const MlpCam& m, const float* state
   return maps;
 }
 
-void SingleTrainer::Rows::push(const float* row) {
-  if (capacity == 0) return;
-  if (size() < capacity) {
-    data.insert(data.end(), row, row + width);
-    return;
-  }
-  std::memcpy(data.data() + next * width, row, sizeof(float) * width);
-  next = (next + 1) % capacity;
-}
-
 SingleTrainer::SingleTrainer(const SingleWorld& world, const TrainConfig& cfg)
     : world_(world),
       cfg_(cfg),
@@ -150,12 +140,11 @@ SingleTrainer::SingleTrainer(const SingleWorld& world, const TrainConfig& cfg)
                                  world.name, 0.0f)),
       adam_(model_.p, cfg.lr, cfg.weight_decay),
       plateau_(cfg.plateau_factor, cfg.plateau_patience, cfg.min_lr),
-      best_params_(model_.p) {
-  for (Rows* r : {&free_, &danger_, &pair_now_, &pair_next_}) {
-    r->width = world.feature_dim + world.action_dim;
-    r->capacity = cfg.buffer;
-  }
-}
+      free_(cfg.buffer),
+      danger_(cfg.buffer),
+      pair_now_(cfg.buffer),
+      pair_next_(cfg.buffer),
+      best_params_(model_.p) {}
 
 MlpCam SingleTrainer::best_model() const {
   MlpCam m = model_;
@@ -197,20 +186,21 @@ void SingleTrainer::push_episode(const SingleEpisode& e) {
   };
   for (int t = 0; t < e.steps; ++t) {
     fill(t, row);
-    (label[t] ? danger_ : free_).push(row.data());
+    (label[t] ? danger_ : free_).push(row);
     if (t + 1 < e.steps && !label[t] && !label[t + 1]) {
       fill(t + 1, next_row);
-      pair_now_.push(row.data());
-      pair_next_.push(next_row.data());
+      pair_now_.push(row);
+      pair_next_.push(next_row);
     }
   }
 }
 
 MatT<float> SingleTrainer::draw(const Rows& rows, const std::vector<size_t>& idx) const {
-  MatT<float> x(static_cast<Eigen::Index>(idx.size()), rows.width);
+  const int width = world_.feature_dim + world_.action_dim;
+  MatT<float> x(static_cast<Eigen::Index>(idx.size()), width);
   for (size_t i = 0; i < idx.size(); ++i)
-    std::memcpy(x.row(static_cast<Eigen::Index>(i)).data(), rows.data.data() + idx[i] * rows.width,
-                sizeof(float) * rows.width);
+    std::memcpy(x.row(static_cast<Eigen::Index>(i)).data(), rows[idx[i]].data(),
+                sizeof(float) * width);
   return x;
 }
 
@@ -252,7 +242,7 @@ SingleTrainer::Round SingleTrainer::round() {
     const int n_of[4] = {static_cast<int>(fi.size()), static_cast<int>(di.size()),
                          static_cast<int>(pi.size()), static_cast<int>(pi.size())};
     VecT<float> dphi[4];
-    const LossTerms t = loss_terms(phi, n_of, cfg_.loss, dphi);
+    const LossTerms t = loss_terms(phi, n_of, cfg_.cam.loss, dphi);
     MlpParams<float> grad = model_.p.zeros_like();
     for (int k = 0; k < 4; ++k)
       if (n_of[k] > 0) mlp_backward(model_.p, tape[k], dphi[k], grad);

@@ -10,6 +10,7 @@
 
 #include "core/base/single_world.h"
 #include "core/nn/mlp_cam.h"
+#include "core/train/ring.h"
 #include "core/train/train.h"
 
 namespace camx {
@@ -118,13 +119,8 @@ class SingleTrainer : public Trainer {
   SingleValidation validate() const;
 
  private:
-  struct Rows {
-    int width = 0;
-    size_t capacity = 0, next = 0;
-    std::vector<float> data;  // (size x width), a ring once full
-    size_t size() const { return width ? data.size() / width : 0; }
-    void push(const float* row);
-  };
+  // [features, action] rows, the oldest dropped past the buffer's bound
+  using Rows = Ring<std::vector<float>>;
   void push_episode(const SingleEpisode& e);
   MatT<float> draw(const Rows& rows, const std::vector<size_t>& idx) const;
 

@@ -9,7 +9,7 @@
 #include "core/engine/engine.h"
 #include "core/engine/episode_run.h"
 #include "core/engine/metrics.h"
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 #include "core/nn/score_kernel.h"
 #include "core/policy/cam.h"
 #include "core/policy/decompose.h"
@@ -61,14 +61,6 @@ std::string scene_text(const SceneParams& s) {
          std::to_string(s.min_dist) + ".." + std::to_string(s.max_dist);
 }
 
-// the value of a key of one learned baseline's training (LearnedMethod::own_train_keys)
-std::string own_key_text(const TrainConfig& c, const std::string& key) {
-  if (key == "alternate") return std::to_string(c.alternate);
-  if (key == "noise") return exact_text(c.noise);
-  if (key == "warmup") return std::to_string(c.warmup);
-  return "";
-}
-
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainConfig& c) {
@@ -88,10 +80,10 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
       {"lr", exact_text(c.lr)},
       {"weight_decay", exact_text(c.weight_decay)},
       {"clip", exact_text(c.clip)},
-      {"gamma_free", exact_text(c.loss.gamma_free)},
-      {"gamma_danger", exact_text(c.loss.gamma_danger)},
-      {"gamma_pair", exact_text(c.loss.gamma_pair)},
-      {"lambda", exact_text(c.loss.lambda)},
+      {"gamma_free", exact_text(c.cam.loss.gamma_free)},
+      {"gamma_danger", exact_text(c.cam.loss.gamma_danger)},
+      {"gamma_pair", exact_text(c.cam.loss.gamma_pair)},
+      {"lambda", exact_text(c.cam.loss.lambda)},
       {"threshold", exact_text(c.threshold)},
       {"validate_every", std::to_string(c.validate_every)},
       {"validation_scenes", std::to_string(c.validation_scenes)},
@@ -103,11 +95,13 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   // the learned baselines came later: a CAM run's fingerprint does not name its method
   if (const LearnedMethod* l = c.method->learned()) {
     f.emplace_back("method", l->name());
-    for (const std::string& key : l->own_train_keys()) f.emplace_back(key, own_key_text(c, key));
+    for (const TrainKey& key : train_keys())
+      if (std::string(key.method) == l->name())
+        f.emplace_back(key.name, train_key_text(c, key.name));
   }
   // recovery labels came later: runs without them keep their fingerprint
-  if (c.recovery) f.emplace_back("recovery", "true");
-  if (c.applied_actions) f.emplace_back("applied_actions", "true");
+  if (c.cam.recovery) f.emplace_back("recovery", "true");
+  if (c.cam.applied_actions) f.emplace_back("applied_actions", "true");
   // and the env's preferred action among the candidates
   if (c.preferred_candidate) f.emplace_back("preferred_candidate", "true");
   // and the selection by safety and success
@@ -118,15 +112,15 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   if (c.validation_free_scenes > 0)
     f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));
   // and initial weights from a file
-  if (c.init) f.emplace_back("init", c.init_file);
+  if (c.cam.init) f.emplace_back("init", c.cam.init_file);
   // and agents that ignore phi
-  if (c.greedy_agents > 0) f.emplace_back("greedy_agents", exact_text(c.greedy_agents));
+  if (c.cam.greedy_agents > 0) f.emplace_back("greedy_agents", exact_text(c.cam.greedy_agents));
   // and scenes of a second setting
-  if (c.mix_every > 0) {
-    f.emplace_back("mix_scene", scene_text(c.mix_scene));
-    f.emplace_back("mix_every", std::to_string(c.mix_every));
-    if (c.mix_greedy_agents >= 0)
-      f.emplace_back("mix_greedy_agents", exact_text(c.mix_greedy_agents));
+  if (c.cam.mix_every > 0) {
+    f.emplace_back("mix_scene", scene_text(c.cam.mix_scene));
+    f.emplace_back("mix_every", std::to_string(c.cam.mix_every));
+    if (c.cam.mix_greedy_agents >= 0)
+      f.emplace_back("mix_greedy_agents", exact_text(c.cam.mix_greedy_agents));
   }
   return f;
 }
@@ -170,16 +164,6 @@ std::optional<Validation> get_best(StateMeta& meta) {
   return v;
 }
 
-const char* selection_name(Selection s) {
-  return s == Selection::kSafety ? "safety" : "safety+success";
-}
-
-std::optional<Selection> parse_selection(const std::string& name) {
-  for (Selection s : {Selection::kSafety, Selection::kSafetyAndSuccess})
-    if (name == selection_name(s)) return s;
-  return std::nullopt;
-}
-
 double selection_score(const Validation& v, Selection s) {
   return s == Selection::kSafety ? v.unsafe_rate : v.unsafe_rate + (1.0 - v.success_rate);
 }
@@ -211,13 +195,13 @@ namespace {
 
 // whether a training episode's scene comes from the mix_setting
 bool mix_episode(const TrainConfig& cfg, int episode) {
-  return cfg.mix_every > 0 && episode % cfg.mix_every == cfg.mix_every - 1;
+  return cfg.cam.mix_every > 0 && episode % cfg.cam.mix_every == cfg.cam.mix_every - 1;
 }
 
 }  // namespace
 
 const SceneParams& training_scene(const TrainConfig& cfg, int episode) {
-  return mix_episode(cfg, episode) ? cfg.mix_scene : cfg.scene;
+  return mix_episode(cfg, episode) ? cfg.cam.mix_scene : cfg.scene;
 }
 
 namespace {
@@ -226,9 +210,9 @@ namespace {
 // unchanged)
 std::vector<uint8_t> greedy_agents(const TrainConfig& cfg, int episode, uint64_t case_seed, int N) {
   std::vector<uint8_t> greedy(N, 0);
-  const double p_greedy = mix_episode(cfg, episode) && cfg.mix_greedy_agents >= 0
-                              ? cfg.mix_greedy_agents
-                              : cfg.greedy_agents;
+  const double p_greedy = mix_episode(cfg, episode) && cfg.cam.mix_greedy_agents >= 0
+                              ? cfg.cam.mix_greedy_agents
+                              : cfg.cam.greedy_agents;
   if (p_greedy > 0)
     for (int i = 0; i < N; ++i)
       greedy[i] = Stream(case_seed, 1, i, 0, StreamPurpose::kExplore).uniform_double() < p_greedy;
@@ -255,7 +239,7 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   ScoreScratch score_scratch;
   // the setting's task moves the goals (the chasing game's targets) as in the engine
   EpisodeRun run(env, task_of_setting(sp.setting), ep);
-  if (cfg.recovery) env.penetration(ep, depth.data(), run.scratch());
+  if (cfg.cam.recovery) env.penetration(ep, depth.data(), run.scratch());
   st = RolloutStats{};
   st.agents = N;
   const float tau = m.threshold;
@@ -285,7 +269,7 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
     }
     // each transition records the action as chosen or, with applied_actions, as the env applies
     // it (an arm at its goal holds still: zero rates)
-    if (cfg.applied_actions) env.applied_actions(e, actions);
+    if (cfg.cam.applied_actions) env.applied_actions(e, actions);
     for (int i = 0; i < N; ++i)
       traj[i].samples.back().action.assign(actions + static_cast<size_t>(i) * A,
                                            actions + static_cast<size_t>(i + 1) * A);
@@ -293,10 +277,10 @@ std::vector<AgentTrajectory> rollout(const Env& env, const CamModel& m, const Tr
   while (run.steps() < cfg.max_steps && !run.done()) {
     run.step(act);
     // label of each transition: the next state is in danger (unless a recovery)
-    if (cfg.recovery) env.penetration(ep, depth_next.data(), run.scratch());
+    if (cfg.cam.recovery) env.penetration(ep, depth_next.data(), run.scratch());
     for (int i = 0; i < N; ++i) {
       traj[i].danger.push_back(
-          transition_label(run.danger()[i], cfg.recovery, depth[i], depth_next[i]));
+          transition_label(run.danger()[i], cfg.cam.recovery, depth[i], depth_next[i]));
       st.danger += run.danger()[i];
     }
     depth.swap(depth_next);
@@ -316,10 +300,10 @@ namespace {
 // the config's initial weights (its metadata dropped, threshold 0 as the rollouts use them), or
 // random ones from the seed
 CamModel initial_model(const Env& env, const TrainConfig& cfg) {
-  if (!cfg.init)
+  if (!cfg.cam.init)
     return make_random_cam_model(cfg.hidden, cfg.layers, env.spec().edge_dim, env.spec().action_dim,
                                  cfg.seed, env.spec().name, 0.0f);
-  CamModel m = *cfg.init;
+  CamModel m = *cfg.cam.init;
   m.metadata.clear();
   m.threshold = 0.0f;
   return m;
@@ -442,7 +426,7 @@ TrainLogRow CamTrainer::round() {
     LossBatch lb{make_graph_batch(f, E, A), make_graph_batch(d, E, A), make_graph_batch(pn, E, A),
                  make_graph_batch(px, E, A)};
     CamParams<float> grad = params_.zeros_like();
-    const LossTerms t = cam_loss(params_, lb, cfg_.loss, grad, cfg_.threads);
+    const LossTerms t = cam_loss(params_, lb, cfg_.cam.loss, grad, cfg_.threads);
     clip_grad_norm(grad, cfg_.clip);
     adam_.step(params_, grad);
     row.loss.free += t.free / cfg_.updates;

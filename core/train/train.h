@@ -16,68 +16,11 @@
 #include "core/policy/method.h"
 #include "core/train/param_io.h"
 #include "core/train/replay.h"
+#include "core/train/train_config.h"
 #include "core/train/train_loss.h"
 #include "core/train/trainer.h"
 
 namespace camx {
-
-// how validations are ranked: by their unsafe rate alone, or by the unsafe rate plus the rate
-// of agents that missed their goals (states in danger and goals missed weigh alike)
-enum class Selection { kSafety, kSafetyAndSuccess };
-const char* selection_name(Selection s);
-std::optional<Selection> parse_selection(const std::string& name);
-
-struct TrainConfig {
-  std::string env = "car";
-  // what is trained: a CAM (cam), or a learned baseline (ddpg, macbf)
-  const Method* method = &default_method();
-  SceneParams scene;  // the training distribution (the cli fills it from the env)
-  // CAM: with mix_every = k > 0, every k-th training scene (episodes k-1, 2k-1, ...) is drawn
-  // from mix_scene instead (another setting, say the chasing game)
-  SceneParams mix_scene;
-  int mix_every = 0;
-  // CAM: the initial weights (null: random ones from the seed) and the file they came from
-  std::shared_ptr<const CamModel> init;
-  std::string init_file;
-  int hidden = 128, layers = 3;
-  uint64_t seed = 0;
-  int episodes = 2000;  // training episodes in all
-  int max_steps = 256;  // per episode
-  int candidates = 2000;
-  bool preferred_candidate = false;  // the policy's (PolicyConfig::preferred_candidate)
-  double explore = 0.1;              // probability of a random admissible (or any) candidate
-  // CAM: probability that an agent of a training scene ignores phi for the whole episode and
-  // always takes its goal-preferred candidate (its transitions are labelled and learned as the
-  // others'), so that the CAM does not learn to count on its neighbours giving way
-  double greedy_agents = 0;
-  // CAM: the same probability for the mix_setting scenes alone (negative: greedy_agents)
-  double mix_greedy_agents = -1;
-  int update_every = 10;  // episodes between rounds of updates
-  int updates = 20;       // updates per round
-  int batch = 256;        // graphs per set and update
-  double lr = 1e-3, weight_decay = 1e-8, clip = 5.0;
-  size_t buffer = 100000;  // samples per replay buffer
-  LossConfig loss;
-  bool applied_actions = false;    // transitions record the actions as the env applies them
-  bool recovery = false;           // recovery labels (transition_label); the env must measure
-                                   // penetration
-  float threshold = 0.02f;         // admissible at evaluation (validation, the written model);
-                                   // rollouts use 0
-  int validate_every = 400;        // episodes between validations (and checkpoints)
-  int validation_scenes = 50;      // fixed scenes, case seeds drawn from the training seed
-  SceneParams validation_scene;    // their distribution (the cli: the training one by default)
-  int validation_free_scenes = 0;  // the first k of them run once more without obstacles
-  int validation_max_steps = 512;
-  int plateau_patience = 2;  // validations without a lower unsafe rate before the lr drops
-  double plateau_factor = 0.5, min_lr = 1e-5;
-  int alternate = 10;  // MACBF: episodes updating the barrier, then as many the actor
-  double noise = 0.1;  // DDPG: std of the Gaussian exploration noise on the actor
-  int warmup = 100;    // DDPG: first episodes exploring with the potential field
-  int threads = 0;
-  // what ranks validations (the best checkpoint, and the plateau scheduler's measure)
-  Selection select = Selection::kSafety;
-  std::string robot_description;  // ur5: the URDF trained with ("": the built-in one)
-};
 
 // the configuration values a run's state depends on, as (key, value) pairs (all but episodes
 // and threads)

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/nn/cam_grad.h"
+#include "core/nn/cam_backprop.h"
 
 namespace camx {
 

@@ -55,8 +55,7 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
              "key 'init': " + std::string(CAMX_SOURCE_DIR) +
                  "/scenarios/models/drone.safetensors is a CAM of env drone, hidden 128, layers 3; "
                  "this run trains env car, hidden 128"},
-        Case{"method: ddpg\ninit: x.safetensors\n",
-             "key 'init': initial weights from a file are a CAM training option"},
+        Case{"method: ddpg\ninit: x.safetensors\n", "key 'init': applies to method cam only"},
         Case{"mix_every: 2\n", "key 'mix_every' needs key 'mix_setting'"},
         Case{"mix_density: 0\n", "key 'mix_density' needs key 'mix_setting'"},
         Case{"mix_setting: train\nmix_density: -1\n",
@@ -65,18 +64,18 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
              "key 'mix_density': setting static places a count of obstacles, not a density"},
         Case{"greedy_agents: 1.5\n", "key 'greedy_agents': expected a probability in [0, 1]"},
         Case{"method: ddpg\ngreedy_agents: 0.2\n",
-             "key 'greedy_agents': agents that ignore phi are a CAM training option"},
+             "key 'greedy_agents': applies to method cam only"},
         Case{"env: point\ngreedy_agents: 0.2\n",
              "key 'greedy_agents': the single-agent world point has no other agents"},
         Case{"mix_greedy_agents: 0.2\n", "key 'mix_greedy_agents' needs key 'mix_setting'"},
         Case{"mix_setting: train\nmix_greedy_agents: 2\n",
              "key 'mix_greedy_agents': expected a probability in [0, 1]"},
         Case{"method: ddpg\nmix_greedy_agents: 0.2\n",
-             "key 'mix_greedy_agents': agents that ignore phi are a CAM training option"},
+             "key 'mix_greedy_agents': applies to method cam only"},
         Case{"mix_setting: chase\nmix_every: 0\n", "key 'mix_every': expected a positive integer"},
         Case{"mix_setting: chaos\n", "key 'mix_setting': unknown setting 'chaos'"},
         Case{"method: macbf\nmix_setting: chase\n",
-             "key 'mix_setting': a second training setting is a CAM training option"},
+             "key 'mix_setting': applies to method cam only"},
         Case{"env: ur5\nsetting: mixed\n",
              "key 'setting': unknown setting 'mixed' for the ur5 env"}}) {
     std::ofstream(dir + "/bad.yaml")

@@ -58,8 +58,8 @@ TEST(BaselineRun, AnEvalOfABaselineRunsItsActorAndRefusesTheWrongFile) {
   r.flags.out = dir + "/out";
   auto plan = plan_eval(r);
   ASSERT_TRUE(plan.ok()) << plan.error().message;
-  EXPECT_EQ(plan->swarm->config.policy.baseline, plan->swarm->baseline.get());
-  EXPECT_EQ(plan->swarm->cam_model(), nullptr);
+  EXPECT_EQ(plan->swarm()->config.policy.baseline, plan->swarm()->baseline.get());
+  EXPECT_EQ(plan->swarm()->cam_model(), nullptr);
   EvalOutcome out;
   ASSERT_TRUE(run_eval(*plan, RunHooks{}, out).ok());
   ASSERT_EQ(out.episodes.size(), 2u);
@@ -86,10 +86,10 @@ TEST(BaselineRun, AnEvalOfABaselineRunsItsActorAndRefusesTheWrongFile) {
   none.flags.model.reset();
   auto shipped = plan_eval(none);
   ASSERT_TRUE(shipped.ok()) << shipped.error().message;
-  EXPECT_EQ(std::filesystem::weakly_canonical(shipped->swarm->model),
+  EXPECT_EQ(std::filesystem::weakly_canonical(shipped->swarm()->model),
             std::filesystem::weakly_canonical(std::string(CAMX_SOURCE_DIR) +
                                               "/scenarios/models/car_ddpg.safetensors"));
-  EXPECT_EQ(shipped->swarm->baseline->method, &ddpg_method());
+  EXPECT_EQ(shipped->swarm()->baseline->method, &ddpg_method());
 }
 
 TEST(BaselineRun, ASweepRunsEachBaselineWithTheModelOfItsName) {
@@ -165,7 +165,8 @@ TEST(BaselineRun, AMacbfRunResumedFromItsCheckpointEndsWithTheUninterruptedRunsB
       {"env: car\nmethod: greedy\n", "'method'"},
       {"env: car\nmethod: macbf\nnoise: 0.2\n", "'noise'"},
       {"env: car\nmethod: macbf\nrecovery: true\n", "'recovery'"},
-      {"env: car\nalternate: 3\n", "'alternate'"},
+      {"env: car\nalternate: 3\n", "key 'alternate': applies to method macbf only"},
+      {"env: car\nmethod: ddpg\ngamma_free: 0.1\n", "key 'gamma_free': applies to method cam only"},
       {"env: ur5\nmethod: macbf\n", "'method'"},
       {"env: ur5\nmethod: ddpg\nagents: 3\n", "key 'method': the learned baseline ddpg"},
       {"env: point\nmethod: macbf\n", "'method'"}};

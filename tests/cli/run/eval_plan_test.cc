@@ -31,9 +31,9 @@ std::string refusal(const EvalRequest& r) {
 TEST(EvalPlan, ASwarmEnvsDefaultsComeFromTheEnv) {
   auto p = plan_eval(request("car", "car.safetensors"));
   ASSERT_TRUE(p.ok()) << p.error().message;
-  ASSERT_TRUE(p->swarm.has_value());
-  EXPECT_FALSE(p->single.has_value());
-  const SwarmEval& s = *p->swarm;
+  ASSERT_NE(p->swarm(), nullptr);
+  EXPECT_EQ(p->swarm(), p->world.get());
+  const SwarmEval& s = *p->swarm();
   EXPECT_EQ(s.setting, "mixed");
   EXPECT_EQ(s.config.scene.agents, 64);
   EXPECT_EQ(s.config.scene.size, 32);
@@ -49,29 +49,29 @@ TEST(EvalPlan, ASwarmEnvsDefaultsComeFromTheEnv) {
   arms.flags.method = "greedy";
   auto u = plan_eval(arms);
   ASSERT_TRUE(u.ok()) << u.error().message;
-  EXPECT_EQ(u->swarm->setting, "ur5");
-  EXPECT_EQ(u->swarm->config.scene.agents, 4);
-  EXPECT_EQ(u->swarm->config.policy.candidates, 20000);
-  EXPECT_EQ(u->swarm->config.max_steps, 256);
-  EXPECT_TRUE(u->swarm->config.policy.preferred_candidate);   // the ur5's preferred action
-  EXPECT_FALSE(p->swarm->config.policy.preferred_candidate);  // the car has none
-  EXPECT_FALSE(u->swarm->needs_model);
+  EXPECT_EQ(u->swarm()->setting, "ur5");
+  EXPECT_EQ(u->swarm()->config.scene.agents, 4);
+  EXPECT_EQ(u->swarm()->config.policy.candidates, 20000);
+  EXPECT_EQ(u->swarm()->config.max_steps, 256);
+  EXPECT_TRUE(u->swarm()->config.policy.preferred_candidate);   // the ur5's preferred action
+  EXPECT_FALSE(p->swarm()->config.policy.preferred_candidate);  // the car has none
+  EXPECT_FALSE(u->swarm()->needs_model);
 
   EvalRequest chase = request("drone", "drone.safetensors");
   chase.flags.setting = "chase";
   chase.flags.agents = 16;
   auto c = plan_eval(chase);
   ASSERT_TRUE(c.ok()) << c.error().message;
-  EXPECT_EQ(c->swarm->config.max_steps, 256);
-  EXPECT_EQ(c->swarm->config.scene.size, 8);  // max(3, floor(2 sqrt 16)) for 3-D worlds
-  EXPECT_TRUE(c->swarm->config.task->goals_are_agents());
+  EXPECT_EQ(c->swarm()->config.max_steps, 256);
+  EXPECT_EQ(c->swarm()->config.scene.size, 8);  // max(3, floor(2 sqrt 16)) for 3-D worlds
+  EXPECT_TRUE(c->swarm()->config.task->goals_are_agents());
 }
 
 TEST(EvalPlan, TheDefaultModelIsFoundFromAnyWorkingDirectory) {
   // a plan made without --model reads the shipped file, wherever the tests run from
   auto p = plan_eval(request("car"));
   ASSERT_TRUE(p.ok()) << p.error().message;
-  EXPECT_EQ(std::filesystem::weakly_canonical(p->swarm->model),
+  EXPECT_EQ(std::filesystem::weakly_canonical(p->swarm()->model),
             std::filesystem::weakly_canonical(kModels + "car.safetensors"));
 
   // the first root that holds the file wins; with none, the first root's path is named
@@ -103,17 +103,17 @@ TEST(EvalPlan, FlagsOverrideTheEnvsDefaults) {
   arms.flags.preferred_candidate = false;
   auto u = plan_eval(arms);
   ASSERT_TRUE(u.ok()) << u.error().message;
-  EXPECT_FALSE(u->swarm->config.policy.preferred_candidate);
+  EXPECT_FALSE(u->swarm()->config.policy.preferred_candidate);
   auto p = plan_eval(r);
   ASSERT_TRUE(p.ok()) << p.error().message;
-  const EvalConfig& cfg = p->swarm->config;
+  const EvalConfig& cfg = p->swarm()->config;
   EXPECT_EQ(cfg.scene.agents, 3);  // the static setting's default
   EXPECT_EQ(cfg.scene.min_obstacles, 7);
   EXPECT_EQ(cfg.cases, 3);
   EXPECT_EQ(cfg.policy.candidates, 50);
   EXPECT_EQ(cfg.max_steps, 9);
   EXPECT_EQ(cfg.seed, 11u);
-  EXPECT_FLOAT_EQ(p->swarm->cam.threshold, 0.25f);
+  EXPECT_FLOAT_EQ(p->swarm()->cam.threshold, 0.25f);
   EXPECT_EQ(p->out, "/tmp/x");
 }
 
@@ -122,11 +122,12 @@ TEST(EvalPlan, ASingleAgentWorldGetsItsOwnPlan) {
   r.flags.cases = 4;
   auto p = plan_eval(r);
   ASSERT_TRUE(p.ok()) << p.error().message;
-  EXPECT_FALSE(p->swarm.has_value());
-  ASSERT_TRUE(p->single.has_value());
-  EXPECT_EQ(p->single->world->name, "point");
-  EXPECT_EQ(p->single->cases, 4);
-  EXPECT_EQ(p->single->options.max_steps, 256);
+  EXPECT_EQ(p->swarm(), nullptr);
+  auto* single = dynamic_cast<const SingleEval*>(p->world.get());
+  ASSERT_NE(single, nullptr);
+  EXPECT_EQ(single->world->name, "point");
+  EXPECT_EQ(single->cases, 4);
+  EXPECT_EQ(single->options.max_steps, 256);
   EXPECT_EQ(p->out, "runs/eval-point");
   EvalRequest swarm_key = request("point", "point.safetensors");
   swarm_key.flags.agents = 3;

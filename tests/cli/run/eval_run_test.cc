@@ -43,7 +43,7 @@ TEST(EvalRun, WritesTheEnginesResultsAndSaysWhatItDid) {
   EXPECT_EQ(watched, 2);
   ASSERT_EQ(out.episodes.size(), 2u);
   // the same numbers as the engine run directly
-  auto direct = run_episodes(*plan.swarm->env, &plan.swarm->cam, plan.swarm->config);
+  auto direct = run_episodes(*plan.swarm()->env, &plan.swarm()->cam, plan.swarm()->config);
   ASSERT_TRUE(direct.ok());
   for (size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(out.episodes[k].steps, (*direct)[k].steps);

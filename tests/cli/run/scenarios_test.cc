@@ -70,7 +70,8 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
       r.scenario = p.string();
       auto plan = plan_eval(r);
       ASSERT_TRUE(plan.ok()) << plan.error().message;
-      EXPECT_TRUE(plan->swarm.has_value() != plan->single.has_value());
+      EXPECT_EQ(plan->swarm() != nullptr,
+                dynamic_cast<const SingleEval*>(plan->world.get()) == nullptr);
       ++evals;
     }
   }

@@ -61,6 +61,26 @@ TEST(SweepRun, AStoppedSweepKeepsItsRowsAndItsRerunEndsWithTheSameBytes) {
   EXPECT_EQ(test::read_text(dir + "/run/summary.csv"), test::read_text(dir + "/ref/summary.csv"));
 }
 
+TEST(SweepRun, TheRowsComeBackInMemoryAsWrittenThoseOfEarlierSessionsToo) {
+  const std::string dir = test::temp_dir("sweep-rows");
+  const std::string file = sweep_file(dir);
+  SweepRequest r;
+  r.file = file;
+  r.out = dir + "/run";
+  std::string report;
+  Table rows, resumed;
+  ASSERT_TRUE(run_sweep(r, RunHooks{}, report, &rows).ok()) << report;
+  // a second session runs nothing and hands over the first one's rows
+  ASSERT_TRUE(run_sweep(r, RunHooks{}, report, &resumed).ok()) << report;
+  EXPECT_NE(report.find("(0 run now)"), std::string::npos) << report;
+  EXPECT_EQ(resumed.rows, rows.rows);
+  auto read = read_csv_table(dir + "/run/episodes.csv");
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_EQ(rows.header, read->header);
+  EXPECT_EQ(rows.rows, read->rows);
+  EXPECT_EQ(rows.rows.size(), 12u);
+}
+
 TEST(SweepRun, CheckCountsTheEpisodesAndRefusesABadFile) {
   const std::string dir = test::temp_dir("sweep-check");
   std::string report;

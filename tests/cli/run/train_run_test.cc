@@ -32,25 +32,25 @@ TEST(TrainPlan, MixDensityFixesTheSecondSettingsObstacles) {
   auto p = plan(dir, std::string(kSmall) + "mix_setting: train\nmix_every: 5\nmix_density: 0\n");
   ASSERT_TRUE(p.ok()) << p.error().message;
   const TrainConfig& c = p->config;
-  EXPECT_EQ(c.mix_every, 5);
-  EXPECT_EQ(c.mix_scene.setting, "train");
-  EXPECT_EQ(c.mix_scene.size, c.scene.size);
-  EXPECT_DOUBLE_EQ(c.mix_scene.density, 0.0);
-  EXPECT_FALSE(c.mix_scene.random_density);
+  EXPECT_EQ(c.cam.mix_every, 5);
+  EXPECT_EQ(c.cam.mix_scene.setting, "train");
+  EXPECT_EQ(c.cam.mix_scene.size, c.scene.size);
+  EXPECT_DOUBLE_EQ(c.cam.mix_scene.density, 0.0);
+  EXPECT_FALSE(c.cam.mix_scene.random_density);
   EXPECT_TRUE(c.scene.random_density);  // the main scenes keep theirs
   EXPECT_DOUBLE_EQ(c.scene.density, 30.0);
   // the mixed-in scenes are drawn obstacle-free
   const Env& env = *p->env;
   for (uint64_t seed = 0; seed < 5; ++seed) {
-    auto ep = env.make_scene(c.mix_scene, seed);
+    auto ep = env.make_scene(c.cam.mix_scene, seed);
     ASSERT_TRUE(ep.ok()) << ep.error().message;
     EXPECT_EQ(ep->n_obstacles, 0);
     EXPECT_EQ(ep->n_agents, 3);
   }
   auto dense = plan(dir, std::string(kSmall) + "mix_setting: mixed\nagents: 3\nmix_density: 2.5\n");
   ASSERT_TRUE(dense.ok()) << dense.error().message;
-  EXPECT_DOUBLE_EQ(dense->config.mix_scene.density, 2.5);
-  EXPECT_EQ(dense->config.mix_scene.size, 32);
+  EXPECT_DOUBLE_EQ(dense->config.cam.mix_scene.density, 2.5);
+  EXPECT_EQ(dense->config.cam.mix_scene.size, 32);
 }
 
 TEST(TrainPlan, EveryKeyLandsInTheConfig) {
@@ -80,11 +80,11 @@ TEST(TrainPlan, EveryKeyLandsInTheConfig) {
   EXPECT_DOUBLE_EQ(c.lr, 0.01);
   EXPECT_DOUBLE_EQ(c.weight_decay, 0.5);
   EXPECT_DOUBLE_EQ(c.clip, 2);
-  EXPECT_FLOAT_EQ(c.loss.gamma_free, 0.1f);
-  EXPECT_FLOAT_EQ(c.loss.gamma_danger, 0.2f);
-  EXPECT_FLOAT_EQ(c.loss.gamma_pair, 0.3f);
-  EXPECT_FLOAT_EQ(c.loss.lambda, 0.4f);
-  EXPECT_TRUE(c.recovery);
+  EXPECT_FLOAT_EQ(c.cam.loss.gamma_free, 0.1f);
+  EXPECT_FLOAT_EQ(c.cam.loss.gamma_danger, 0.2f);
+  EXPECT_FLOAT_EQ(c.cam.loss.gamma_pair, 0.3f);
+  EXPECT_FLOAT_EQ(c.cam.loss.lambda, 0.4f);
+  EXPECT_TRUE(c.cam.recovery);
   EXPECT_EQ(c.threads, 1);
   EXPECT_FLOAT_EQ(c.threshold, 0.05f);
   EXPECT_EQ(c.validate_every, 6);

@@ -27,7 +27,7 @@ TrainConfig tiny_macbf(int threads) {
   cfg.batch = 12;
   cfg.buffer = 500;
   cfg.lr = 3e-4;
-  cfg.alternate = 2;
+  cfg.macbf.alternate = 2;
   cfg.max_steps = 25;
   cfg.seed = 4;
   cfg.validate_every = 3;
@@ -44,7 +44,7 @@ TrainConfig tiny_ddpg(int threads) {
   cfg.update_every = 4;
   cfg.updates = 3;
   cfg.batch = 8;
-  cfg.warmup = 4;
+  cfg.ddpg.warmup = 4;
   cfg.clip = 0.5;
   cfg.validate_every = 8;
   return cfg;
@@ -116,7 +116,7 @@ TEST(MacbfTrain, RestoredStateContinuesExactlyAsAnUninterruptedRun) {
   EXPECT_EQ(resumed.state().metadata, whole.state().metadata);
   // another configuration's state, a damaged one
   TrainConfig other = cfg;
-  other.alternate = 3;
+  other.macbf.alternate = 3;
   MacbfTrainer mismatch(car, other);
   auto st = mismatch.restore(first.state(), "state.safetensors");
   ASSERT_FALSE(st.ok());
@@ -247,7 +247,7 @@ TEST(BaselineTrainers, RolloutsFollowTheSettingsTask) {
     cfg.scene = *setting_params(car.spec(), chase ? "chase" : "train", 3, -1);
     cfg.episodes = 4;
     cfg.validate_every = 4;
-    cfg.warmup = 4;
+    cfg.ddpg.warmup = 4;
     DdpgTrainer tr(car, cfg);
     while (!tr.done()) tr.next_round();
     const TensorFile f = tr.state();

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/base/rng.h"
-#include "core/nn/rl_net.h"
+#include "core/nn/baseline_net.h"
 #include "envs/registry.h"
 
 namespace camx {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/engine/engine.h"
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/greedy.h"

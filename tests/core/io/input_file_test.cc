@@ -7,6 +7,7 @@
 
 #include "core/io/safetensors.h"
 #include "core/io/scenario.h"
+#include "core/train/train_config.h"
 #include "envs/robot.h"
 #include "render/trace_file.h"
 #include "test_util.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/base/rng.h"
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 #include "envs/car.h"
 #include "envs/dubins.h"
 

@@ -99,7 +99,7 @@ TEST(Train, AppliedActionsRecordAnArmAtItsGoalWithZeroRatesAndTheDefaultTheChose
   cfg.max_steps = 20;
   const CamModel m = make_random_cam_model(16, 3, 18, 5, 3, "ur5", 0.0f);
   for (bool applied : {true, false}) {
-    cfg.applied_actions = applied;
+    cfg.cam.applied_actions = applied;
     int held = 0, held_moving = 0, moved = 0;
     for (int e = 0; e < 6; ++e) {
       RolloutStats st;
@@ -172,7 +172,7 @@ TEST(Train, GreedyAgentsTakeTheirGoalPreferredCandidateWhateverPhiSays) {
   CarEnv car;
   TrainConfig cfg = tiny_config(1);
   cfg.explore = 0.0;
-  cfg.greedy_agents = 1.0;
+  cfg.cam.greedy_agents = 1.0;
   // no candidate is admissible at this threshold: a CAM agent takes the argmax of phi, never
   // (but by chance) its goal-preferred candidate
   CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
@@ -192,20 +192,20 @@ TEST(Train, GreedyAgentsTakeTheirGoalPreferredCandidateWhateverPhiSays) {
     EXPECT_EQ(st.danger, greedy.metrics.collisions) << e;
     EXPECT_EQ(st.successes, greedy.metrics.successes) << e;
     TrainConfig plain = cfg;
-    plain.greedy_agents = 0.0;
+    plain.cam.greedy_agents = 0.0;
     rollout(car, m, plain, e, cam);
     differs_from_cam += cam.steps != st.steps || cam.danger != st.danger;
   }
   EXPECT_GT(differs_from_cam, 0);
   // p = 0.5 over 40 episodes of 3 agents: each agent is greedy or not for its whole episode,
   // about half of them greedy
-  cfg.greedy_agents = 0.5;
+  cfg.cam.greedy_agents = 0.5;
   int greedy_agents = 0, agents = 0;
   for (int e = 0; e < 40; ++e) {
     RolloutStats st, all, none;
     TrainConfig g1 = cfg, g0 = cfg;
-    g1.greedy_agents = 1.0;
-    g0.greedy_agents = 0.0;
+    g1.cam.greedy_agents = 1.0;
+    g0.cam.greedy_agents = 0.0;
     const auto half = rollout(car, m, cfg, e, st);
     const auto greedy = rollout(car, m, g1, e, all);
     const auto cam = rollout(car, m, g0, e, none);
@@ -227,14 +227,14 @@ TEST(Train, EveryMixEveryThTrainingSceneComesFromTheMixSetting) {
   CarEnv car;
   TrainConfig mixed = tiny_config(1), plain = tiny_config(1), chase = tiny_config(1);
   chase.scene = *setting_params(car.spec(), "chase", 3, -1);
-  mixed.mix_scene = chase.scene;
-  mixed.mix_every = 3;
+  mixed.cam.mix_scene = chase.scene;
+  mixed.cam.mix_every = 3;
   const CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
   for (int e = 0; e < 6; ++e) {
     RolloutStats sm, so;
     auto got = rollout(car, m, mixed, e, sm);
     auto want = rollout(car, m, e % 3 == 2 ? chase : plain, e, so);
-    EXPECT_EQ(&training_scene(mixed, e), e % 3 == 2 ? &mixed.mix_scene : &mixed.scene);
+    EXPECT_EQ(&training_scene(mixed, e), e % 3 == 2 ? &mixed.cam.mix_scene : &mixed.scene);
     ASSERT_EQ(sm.steps, so.steps) << e;
     ASSERT_EQ(sm.danger, so.danger) << e;
     ASSERT_EQ(got.size(), want.size());
@@ -253,18 +253,18 @@ TEST(Train, MixGreedyAgentsSetTheGreedyShareOfTheMixScenesAlone) {
   CarEnv car;
   TrainConfig cfg = tiny_config(1);
   cfg.explore = 0.0;
-  cfg.mix_scene = cfg.scene;
-  cfg.mix_scene.density = 0.0;
-  cfg.mix_scene.random_density = false;
-  cfg.mix_every = 2;
+  cfg.cam.mix_scene = cfg.scene;
+  cfg.cam.mix_scene.density = 0.0;
+  cfg.cam.mix_scene.random_density = false;
+  cfg.cam.mix_every = 2;
   CamModel m = make_random_cam_model(16, 3, 9, 1, 3, "car", 0.0f);
   m.threshold = 1e9f;  // nothing admissible: a CAM agent takes the argmax, a greedy one its goal
   for (const double mix_p : {1.0, 0.0}) {
     TrainConfig both = cfg, all = cfg, none = cfg;
-    both.greedy_agents = 1.0 - mix_p;
-    both.mix_greedy_agents = mix_p;
-    all.greedy_agents = 1.0;
-    none.greedy_agents = 0.0;
+    both.cam.greedy_agents = 1.0 - mix_p;
+    both.cam.mix_greedy_agents = mix_p;
+    all.cam.greedy_agents = 1.0;
+    none.cam.greedy_agents = 0.0;
     int differs = 0;
     for (int e = 0; e < 6; ++e) {
       RolloutStats got_st, want_st, other_st;
@@ -291,12 +291,12 @@ TEST(Train, AnInitModelGivesTheFirstWeightsAndNothingElseOfIt) {
   TrainConfig cfg = tiny_config(1);
   CamModel m = make_random_cam_model(16, 3, 9, 1, 99, "car", 0.3f);
   m.metadata["validation_episode"] = "7";
-  cfg.init = std::make_shared<const CamModel>(m);
+  cfg.cam.init = std::make_shared<const CamModel>(m);
   CamTrainer from_init(car, cfg);
   EXPECT_EQ(weights(from_init.model()), weights(m));
   EXPECT_EQ(from_init.model().threshold, 0.0f);  // the rollouts' threshold, not the file's
   EXPECT_TRUE(from_init.model().metadata.empty());
-  cfg.init = nullptr;
+  cfg.cam.init = nullptr;
   CamTrainer random(car, cfg);
   EXPECT_NE(weights(random.model()), weights(m));
 }
@@ -309,9 +309,9 @@ TEST(Train, RecoveryLabelsFreeSomeDangerStepsAndChangeNothingElse) {
   int64_t plain_labels = 0, recovery_labels = 0;
   for (int e = 0; e < 12; ++e) {
     RolloutStats st, sr;
-    cfg.recovery = false;
+    cfg.cam.recovery = false;
     auto plain = rollout(env, m, cfg, e, st);
-    cfg.recovery = true;
+    cfg.cam.recovery = true;
     auto rec = rollout(env, m, cfg, e, sr);
     // the same episode (labels do not steer the rollout)
     ASSERT_EQ(st.steps, sr.steps);

@@ -8,7 +8,7 @@
 
 #include "core/base/env.h"
 #include "core/base/graph.h"
-#include "core/nn/gnn_grad.h"
+#include "core/nn/gnn_backprop.h"
 
 namespace camx {
 
@@ -20,7 +20,7 @@ struct RlNetParams : GnnParams<T>, ParamSet<RlNetParams<T>> {
   int out = 0;          // outputs per graph
   bool squash = false;  // tanh on the outputs
   bool pool = false;    // the head also reads the max of h over the graph's group (its state)
-  Mlp2P<T> head;        // (hidden [+ hidden] + action_in) -> hidden -> out
+  Mlp2T<T> head;        // (hidden [+ hidden] + action_in) -> hidden -> out
 
   int head_in() const { return this->hidden * (pool ? 2 : 1) + action_in; }
 

@@ -1,4 +1,4 @@
-#include "cli/run/bench.h"
+#include "cli/run/bench/bench.h"
 
 #include <Eigen/Core>
 #include <chrono>
@@ -12,8 +12,8 @@
 #include "cli/run/eval_plan.h"
 #include "core/engine/engine.h"
 #include "core/io/input_file.h"
+#include "core/nn/cam_forward.h"
 #include "core/nn/cam_model.h"
-#include "core/nn/cam_net.h"
 #include "core/nn/score_kernel.h"
 #include "core/policy/cam.h"
 #include "core/policy/greedy.h"
@@ -287,11 +287,11 @@ double bench_env(const Env& env, int steps) {
   return N * static_cast<double>(steps) / el;
 }
 
-// PyTorch eager on the same weights and shapes (scripts/bench_torch.py), or why not
+// PyTorch eager on the same weights and shapes (cli/run/bench/bench_torch.py), or why not
 nlohmann::json bench_torch(const std::string& model_path, int rows, int candidates, int threads) {
-  const std::string script = CAMX_SOURCE_DIR "/scripts/bench_torch.py";
+  const std::string script = CAMX_SOURCE_DIR "/cli/run/bench/bench_torch.py";
   if (!path_exists("/usr/bin/python3") || !path_exists(script)) {
-    return {{"error", "/usr/bin/python3 or scripts/bench_torch.py is missing"}};
+    return {{"error", "/usr/bin/python3 or cli/run/bench/bench_torch.py is missing"}};
   }
   // the baseline's best case: OpenBLAS's own kernel choice (the two variables unset)
   const std::string cmd = "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE /usr/bin/python3 " +
@@ -519,8 +519,8 @@ namespace {
 
 // the env whose frames are robot arms (the UR5), or null
 const Env* arms_env() {
-  for (const World& w : worlds())
-    if (w.swarm && w.swarm->spec().view == EnvView::kArms) return w.swarm;
+  for (const std::string& name : env_names())
+    if (const Env* e = find_env(name); e->spec().view == EnvView::kArms) return e;
   return nullptr;
 }
 

@@ -1,4 +1,4 @@
-#include "core/nn/gnn_grad.h"
+#include "core/nn/gnn_backprop.h"
 
 #include <algorithm>
 #include <cassert>
@@ -9,20 +9,11 @@
 
 namespace camx {
 
-void init_linear(LinearP<float>& l, int in, int out, Stream& rng) {
-  const float bound = 1.0f / std::sqrt(static_cast<float>(in));
-  l.w.resize(out, in);
-  for (Eigen::Index i = 0; i < l.w.size(); ++i) l.w.data()[i] = rng.uniform(-bound, bound);
-  l.b.resize(out);
-  for (Eigen::Index i = 0; i < l.b.size(); ++i) l.b[i] = rng.uniform(-bound, bound);
-}
-
 namespace {
 
-Mlp2P<float> random_mlp(int in, int hidden, int out, Stream& rng) {
-  Mlp2P<float> m;
-  init_linear(m.l0, in, hidden, rng);
-  init_linear(m.l2, hidden, out, rng);
+Mlp2 random_mlp(int in, int hidden, int out, Stream& rng) {
+  Mlp2 m;
+  init_mlp(m, in, hidden, out, rng);
   return m;
 }
 
@@ -43,7 +34,7 @@ GnnParams<float> make_random_gnn(int hidden, int layers, int edge_dim, uint64_t 
   return p;
 }
 
-Mlp2P<float> make_random_mlp(int in, int hidden, int out, uint64_t seed) {
+Mlp2T<float> make_random_mlp(int in, int hidden, int out, uint64_t seed) {
   Stream rng(seed, 1, 0, 0, StreamPurpose::kTrain);
   return random_mlp(in, hidden, out, rng);
 }

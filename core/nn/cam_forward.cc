@@ -1,4 +1,4 @@
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 
 #include <algorithm>
 #include <cassert>
@@ -21,8 +21,8 @@ float* ensure(std::vector<float>& v, size_t n) {
 
 // X (rows x in) => Y (rows x out) = X W^T + b
 void linear_rows(const Linear& l, const float* x, int rows, float* y) {
-  MapR out(y, rows, l.out);
-  out.noalias() = MapCR(x, rows, l.in) * l.wt;
+  MapR out(y, rows, l.out());
+  out.noalias() = MapCR(x, rows, l.in()) * l.wt;
   out.rowwise() += l.b.transpose();
 }
 
@@ -33,7 +33,7 @@ void relu(float* p, size_t n) {
 // X (rows x in) => Y (rows x out) = l2(relu(l0(X))); tmp holds (rows x hidden)
 void mlp_rows(const Mlp2& m, const float* x, int rows, float* tmp, float* y) {
   linear_rows(m.l0, x, rows, tmp);
-  relu(tmp, static_cast<size_t>(rows) * m.l0.out);
+  relu(tmp, static_cast<size_t>(rows) * m.l0.out());
   linear_rows(m.l2, tmp, rows, y);
 }
 
@@ -170,10 +170,10 @@ namespace {
 
 // plain y = W x + b with double accumulation
 std::vector<float> ref_linear(const Linear& l, const std::vector<float>& x) {
-  std::vector<float> y(l.out);
-  for (int o = 0; o < l.out; ++o) {
+  std::vector<float> y(l.out());
+  for (int o = 0; o < l.out(); ++o) {
     double v = l.b[o];
-    for (int i = 0; i < l.in; ++i) v += static_cast<double>(l.w(o, i)) * x[i];
+    for (int i = 0; i < l.in(); ++i) v += static_cast<double>(l.w(o, i)) * x[i];
     y[o] = static_cast<float>(v);
   }
   return y;

@@ -1,4 +1,4 @@
-#include "core/nn/rl_net.h"
+#include "core/nn/baseline_net.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,10 @@
-// Google Benchmark suite for camx's kernels (not a test: run build/camx_microbench).
+// Google Benchmark suite of camx's kernels (built with the tests, run by hand:
+// build/camx_microbench); `camx bench` (bench.cc) is the report with ratios.
 // Each kernel is measured beside its plain reference or baseline form in the same run.
 #include <benchmark/benchmark.h>
 
+#include "core/nn/cam_forward.h"
 #include "core/nn/cam_model.h"
-#include "core/nn/cam_net.h"
 #include "core/nn/score_kernel.h"
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "core/nn/cam_model.h"
-#include "core/nn/gnn_grad.h"
+#include "core/nn/gnn_backprop.h"
 
 namespace camx {
 
@@ -12,7 +12,7 @@ namespace camx {
 template <class T>
 struct CamParams : GnnParams<T>, ParamSet<CamParams<T>> {
   int action_dim = 0;
-  Mlp2P<T> field;
+  Mlp2T<T> field;
 
   // the arrays in the flat parameter layout: the body's, then the head's
   template <class P, class F>

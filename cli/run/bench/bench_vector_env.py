@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The Python vector env's cost over the engine's own stepping, measured in one run.
 
-usage: PYTHONPATH=build/python /usr/bin/python3 scripts/bench_vector_env.py [ENV] [B] [N] [STEPS]
+usage: PYTHONPATH=build/python /usr/bin/python3 cli/run/bench/bench_vector_env.py [ENV] [B] [N] [STEPS]
 Steps B episodes of N agents (default car, 64 x 64) with a fixed action array: once through
 VectorEnv.step (actions from numpy, observations, rewards and flags back as numpy arrays) and
 once in C++ alone (VectorEnv.step_native: the same stepping, graphs and checks, nothing

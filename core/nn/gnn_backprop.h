@@ -10,47 +10,9 @@
 #include <vector>
 
 #include "core/base/rng.h"
+#include "core/nn/layers.h"
 
 namespace camx {
-
-template <class T>
-using MatT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-template <class T>
-using VecT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
-
-template <class T>
-struct LinearP {
-  MatT<T> w;  // (out x in)
-  VecT<T> b;  // (out)
-};
-
-// the layer pieces of the forward and reverse passes (also the MLP CAM's): y = x W^T + b over
-// the rows of x
-template <class T>
-inline MatT<T> lin(const LinearP<T>& l, const MatT<T>& x) {
-  MatT<T> y = x * l.w.transpose();
-  y.rowwise() += l.b.transpose();
-  return y;
-}
-
-template <class T>
-inline MatT<T> relu(const MatT<T>& x) {
-  return x.cwiseMax(T(0));
-}
-
-// y = lin(x): dy => grads of l, and dx (when wanted)
-template <class T>
-inline void lin_back(const LinearP<T>& l, const MatT<T>& x, const MatT<T>& dy, LinearP<T>& g,
-                     MatT<T>* dx) {
-  g.w.noalias() += dy.transpose() * x;
-  g.b += dy.colwise().sum().transpose();
-  if (dx) *dx = dy * l.w;
-}
-
-template <class T>
-inline MatT<T> relu_back(const MatT<T>& pre, const MatT<T>& dy) {
-  return (pre.array() > T(0)).select(dy, T(0));
-}
 
 // any parameter set with for_each over its arrays: a copy with every array zero, and the number
 // of values
@@ -76,11 +38,6 @@ void zip_arrays(P& dst, const P& src, F&& f) {
   dst.for_each([&](auto& a) { f(a.data(), from[k++], a.size()); });
 }
 
-template <class T>
-struct Mlp2P {
-  LinearP<T> l0, l2;
-};
-
 // for_each (every weight and bias array, in the flat parameter order), zeros_like and size of a
 // parameter set: Derived provides `template <class P, class F> static void visit(P&, F&)`
 template <class Derived>
@@ -100,25 +57,12 @@ struct ParamSet {
   const Derived& self() const { return static_cast<const Derived&>(*this); }
 };
 
-// a layer or an MLP of scalar T from any source naming its pieces alike (a model's float
-// layers, or parameters)
-template <class T, class L>
-LinearP<T> cast_linear(const L& l) {
-  return {l.w.template cast<T>(), l.b.template cast<T>()};
-}
-
-// a two-layer MLP: l2(relu(l0(x)))
-template <class T>
-inline MatT<T> mlp(const Mlp2P<T>& m, const MatT<T>& x) {
-  return lin(m.l2, relu(lin(m.l0, x)));
-}
-
 // The body's parameters (the shared fx once per layer), or their gradients.
 template <class T>
 struct GnnParams {
   int hidden = 0, layers = 0, edge_dim = 0;
-  Mlp2P<T> embed, edge_embed;
-  std::vector<Mlp2P<T>> fx, edge_mlp;  // (layers)
+  Mlp2T<T> embed, edge_embed;
+  std::vector<Mlp2T<T>> fx, edge_mlp;  // (layers)
 
  protected:
   // calls f(w) for every array of the body, in the flat parameter order
@@ -140,11 +84,6 @@ struct GnnParams {
   }
 };
 
-template <class T, class M>
-Mlp2P<T> cast_mlp(const M& m) {
-  return {cast_linear<T>(m.l0), cast_linear<T>(m.l2)};
-}
-
 // the body's part of dst from any source naming its networks alike (a CAM model, parameters)
 template <class T, class Src>
 void cast_body(const Src& src, GnnParams<T>& dst) {
@@ -161,13 +100,10 @@ void cast_body(const Src& src, GnnParams<T>& dst) {
   }
 }
 
-// random weights and biases U(+-1/sqrt(in)) (the reference's initialisation), drawn from rng
-void init_linear(LinearP<float>& l, int in, int out, Stream& rng);
-
 // random parameters of a body (the reference's initialisation: U(+-1/sqrt(fan_in)))
 GnnParams<float> make_random_gnn(int hidden, int layers, int edge_dim, uint64_t seed);
 // a random MLP in -> hidden -> out, the same initialisation
-Mlp2P<float> make_random_mlp(int in, int hidden, int out, uint64_t seed);
+Mlp2T<float> make_random_mlp(int in, int hidden, int out, uint64_t seed);
 
 // A batch of graphs, each the full incoming graph of one ego agent, with one action each.
 struct GraphBatch {

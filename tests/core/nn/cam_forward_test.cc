@@ -1,4 +1,4 @@
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 
 #include <gtest/gtest.h>
 

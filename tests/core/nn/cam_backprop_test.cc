@@ -1,11 +1,11 @@
-#include "core/nn/cam_grad.h"
+#include "core/nn/cam_backprop.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/base/rng.h"
-#include "core/nn/cam_net.h"
+#include "core/nn/cam_forward.h"
 #include "core/nn/score_kernel.h"
 #include "core/policy/decompose.h"
 

@@ -1,4 +1,4 @@
-#include "core/nn/cam_grad.h"
+#include "core/nn/cam_backprop.h"
 
 #include <cassert>
 
@@ -42,7 +42,7 @@ CamParams<T> cast_params(const CamParams<float>& p) {
 }
 
 void set_params(CamModel& m, const CamParams<float>& p) {
-  auto put = [](Mlp2& d, const Mlp2P<float>& s) {
+  auto put = [](Mlp2& d, const Mlp2T<float>& s) {
     d.l0.w = s.l0.w;
     d.l0.b = s.l0.b;
     d.l2.w = s.l2.w;
