@@ -79,6 +79,7 @@ add_library(camx_core
   core/io/output_file.cc
   core/io/memory.cc
   core/io/scenario.cc
+  core/io/shipped.cc
   # base: the spatial grid (the Env, Episode and graph headers are header-only)
   core/base/spatial_grid.cc
   # nn: the CAM network, its kernels and gradients, the baselines' and the MLP networks
@@ -129,6 +130,8 @@ target_include_directories(camx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(camx_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json yaml-cpp)
 camx_precompile(camx_core)
 target_compile_definitions(camx_core PUBLIC CAMX_VERSION="${PROJECT_VERSION}")
+# the last place shipped files are looked for (core/io/shipped.h)
+target_compile_definitions(camx_core PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # envs: one env per file pair, registered in one table
 add_library(camx_envs
@@ -223,6 +226,37 @@ if(CAMX_PYTHON)
       "(scripts/setup.sh installs pybind11-dev python3-dev python3-numpy)")
   endif()
 endif()
+
+# install: PREFIX/bin/camx, the shipped files under PREFIX/share/camx (where an installed camx
+# finds them, core/io/shipped.h), the Python module under PREFIX/lib/python3/dist-packages
+include(GNUInstallDirs)
+set(CAMX_SHARE ${CMAKE_INSTALL_DATADIR}/camx)
+install(TARGETS camx RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(dir models robots eval sweeps train)
+  install(DIRECTORY scenarios/${dir} DESTINATION ${CAMX_SHARE}/scenarios)
+endforeach()
+install(FILES cli/run/bench/bench_torch.py DESTINATION ${CAMX_SHARE}/cli/run/bench)
+set(CAMX_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+  "where cmake --install puts the Python module, under the prefix")
+if(TARGET camx_python)
+  install(TARGETS camx_python LIBRARY DESTINATION ${CAMX_PYTHON_INSTALL_DIR})
+endif()
+
+# cpack -G DEB: build/camx_<version>_amd64.deb with what cmake --install installs under /usr,
+# depending on the runtime libraries the binary and the module link (dpkg-shlibdeps)
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME camx)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Control Admissibility Models for multi-agent navigation: evaluate, train, render")
+set(CPACK_PACKAGE_CONTACT "camx <camx@localhost>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3 (>= 3.11), python3 (<< 3.12), python3-numpy")
+set(CPACK_PACKAGE_DIRECTORY ${CMAKE_BINARY_DIR})
+include(CPack)
 
 if(CAMX_FUZZ)
   add_subdirectory(tests/fuzz)

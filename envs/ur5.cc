@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/base/rng.h"
+#include "core/io/shipped.h"
 
 namespace camx::ur5 {
 
@@ -51,7 +52,7 @@ const double (&goals())[kArms][kDof] {
   return g;
 }
 
-std::string builtin_urdf() { return CAMX_SOURCE_DIR "/scenarios/robots/ur5.urdf"; }
+std::string builtin_urdf() { return shipped_file("scenarios/robots/ur5.urdf"); }
 
 }  // namespace camx::ur5
 

@@ -3,6 +3,8 @@
 # usage: scripts/setup.sh [--no-build] [--test] [extra cmake -D options...]
 #   --test  also the references the test suite compares against (python3-torch for the
 #           network's loss and gradients and the Python module's phi, python3-scipy for the LQR)
+#           and what its install and docs tests run (python3-setuptools, -wheel, -venv: pip
+#           install into a venv; dpkg-dev: the .deb; mkdocs: the docs site; strace)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,7 +24,8 @@ build=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
-    --test) packages+=(python3-torch python3-scipy) ;;
+    --test) packages+=(python3-torch python3-scipy python3-setuptools python3-wheel python3-venv
+      dpkg-dev mkdocs strace) ;;
     *) break ;;
   esac
   shift

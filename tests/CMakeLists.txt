@@ -108,6 +108,17 @@ set_tests_properties(SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun PR
   ENVIRONMENT CAMX_SLURM_TEST_TIMEOUT=${slurm_job_timeout})
 add_subdirectory(fuzz)
 
+# camx installed as users install it (tests/install/install_test.sh): cmake --install into a
+# prefix, pip into a venv, cpack's .deb extracted; each run from an unrelated directory
+foreach(mode prefix pip deb)
+  if(NOT mode STREQUAL "pip" OR TARGET camx_python)
+    add_test(NAME Install.${mode}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${mode} ${CMAKE_SOURCE_DIR}
+        ${CMAKE_BINARY_DIR} ${Python3_EXECUTABLE})
+    set_tests_properties(Install.${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
+endforeach()
+
 # the Python module (tests/python, pytest with Debian's /usr/bin/python3); skips (exit 77) when
 # the module was not built or pytest is missing
 if(TARGET camx_python)

@@ -7,6 +7,7 @@
 #include "cli/run/output.h"
 #include "core/io/input_file.h"
 #include "core/io/memory.h"
+#include "core/io/shipped.h"
 #include "core/policy/method.h"
 #include "envs/registry.h"
 #include "envs/swarm_scene.h"
@@ -205,16 +206,11 @@ Result<SingleEval> plan_single(const EvalOptions& o, const SingleWorld& w,
 }  // namespace
 
 std::string shipped_model_file(const std::string& name, const std::vector<std::string>& roots) {
-  auto under = [&](const std::string& root) {
-    return (root == "." ? "" : root + "/") + "scenarios/models/" + name;
-  };
-  for (const std::string& root : roots)
-    if (path_exists(under(root))) return under(root);
-  return under(roots.empty() ? "." : roots[0]);
+  return shipped_file("scenarios/models/" + name, roots);
 }
 
 std::string shipped_model_file(const std::string& name) {
-  return shipped_model_file(name, {".", CAMX_SOURCE_DIR});
+  return shipped_model_file(name, shipped_roots());
 }
 
 Result<EvalOptions> merged_options(const EvalRequest& a) {

@@ -12,6 +12,7 @@
 #include "cli/run/eval_plan.h"
 #include "core/engine/engine.h"
 #include "core/io/input_file.h"
+#include "core/io/shipped.h"
 #include "core/nn/cam_forward.h"
 #include "core/nn/cam_model.h"
 #include "core/nn/score_kernel.h"
@@ -289,7 +290,7 @@ double bench_env(const Env& env, int steps) {
 
 // PyTorch eager on the same weights and shapes (cli/run/bench/bench_torch.py), or why not
 nlohmann::json bench_torch(const std::string& model_path, int rows, int candidates, int threads) {
-  const std::string script = CAMX_SOURCE_DIR "/cli/run/bench/bench_torch.py";
+  const std::string script = shipped_file("cli/run/bench/bench_torch.py");
   if (!path_exists("/usr/bin/python3") || !path_exists(script)) {
     return {{"error", "/usr/bin/python3 or cli/run/bench/bench_torch.py is missing"}};
   }
