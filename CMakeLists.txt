@@ -195,6 +195,7 @@ add_library(camx_run
   cli/run/render_run.cc
   cli/run/plot_run.cc
   cli/run/bench/bench.cc
+  cli/run/key_reference.cc
 )
 target_link_libraries(camx_run PUBLIC camx_render camx_envs camx_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 camx_precompile(camx_run <nlohmann/json.hpp>)
@@ -202,7 +203,7 @@ target_compile_definitions(camx_run PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}
 
 # cli: the camx command, one file per subcommand (flags -> one call -> print)
 add_executable(camx cli/main.cc cli/flags.cc cli/eval.cc cli/train.cc cli/sweep.cc cli/render.cc
-  cli/plot.cc cli/landscape.cc cli/bench.cc)
+  cli/plot.cc cli/landscape.cc cli/bench.cc cli/keys.cc)
 target_link_libraries(camx PRIVATE camx_run cxxopts::cxxopts)
 target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -13,5 +13,6 @@ int plot_main(int argc, char** argv);
 int landscape_main(int argc, char** argv);
 int render_main(int argc, char** argv);
 int bench_main(int argc, char** argv);
+int keys_main(int argc, char** argv);
 
 }  // namespace camx::cli

@@ -40,6 +40,8 @@ const Command kCommands[] = {
      "                                 draw one episode as an MP4 video or PNG frames\n"},
     {"bench", camx::cli::bench_main,
      "  bench [--json] [--quick]       performance figures measured in one run\n"},
+    {"keys", camx::cli::keys_main,
+     "  keys [scenario|sweep|train]    every key of camx's files, as Markdown tables\n"},
 };
 
 std::string usage() {

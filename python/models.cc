@@ -201,21 +201,34 @@ py::array_t<float> model_phi(const Model& m, const py::object& x, const py::obje
 
 void bind_models(py::module_& m) {
   py::class_<Model>(m, "Model", "A CAM (graph network) or MLP CAM loaded from a .safetensors file.")
-      .def_property_readonly("kind", [](const Model& x) { return x.cam ? "cam" : "mlp"; })
-      .def_property_readonly("path", [](const Model& x) { return x.path; })
-      .def_property_readonly("env", [](const Model& x) { return x.cam ? x.cam->env : x.mlp->env; })
+      .def_property_readonly("kind", [](const Model& x) { return x.cam ? "cam" : "mlp"; },
+                             "'cam' (a graph network) or 'mlp' (a single-agent world's MLP CAM)")
+      .def_property_readonly("path", [](const Model& x) { return x.path; },
+                             "the file it was loaded from ('' for a model made in memory)")
+      .def_property_readonly("env", [](const Model& x) { return x.cam ? x.cam->env : x.mlp->env; },
+                             "the world it was trained for")
       .def_property_readonly(
-          "threshold", [](const Model& x) { return x.cam ? x.cam->threshold : x.mlp->threshold; })
-      .def_property_readonly("hidden",
-                             [](const Model& x) { return x.cam ? x.cam->hidden : x.mlp->p.hidden; })
-      .def_property_readonly("layers", [](const Model& x) { return x.cam ? x.cam->layers : 2; })
-      .def_property_readonly("edge_dim", [](const Model& x) { return x.cam ? x.cam->edge_dim : 0; })
-      .def_property_readonly("input_dim",
-                             [](const Model& x) { return x.mlp ? x.mlp->p.input_dim : 0; })
+          "threshold", [](const Model& x) { return x.cam ? x.cam->threshold : x.mlp->threshold; },
+          "its admissibility threshold: an action is admissible when phi > threshold")
+      .def_property_readonly(
+          "hidden", [](const Model& x) { return x.cam ? x.cam->hidden : x.mlp->p.hidden; },
+          "hidden width H")
+      .def_property_readonly(
+          "layers", [](const Model& x) { return x.cam ? x.cam->layers : 2; },
+          "message-passing layers K (an MLP CAM: its hidden layers, 2)")
+      .def_property_readonly(
+          "edge_dim", [](const Model& x) { return x.cam ? x.cam->edge_dim : 0; },
+          "floats per edge of the graphs it scores (0 for an MLP CAM)")
+      .def_property_readonly(
+          "input_dim", [](const Model& x) { return x.mlp ? x.mlp->p.input_dim : 0; },
+          "an MLP CAM's state features (0 for a graph network)")
       .def_property_readonly(
           "action_dim",
-          [](const Model& x) { return x.cam ? x.cam->action_dim : x.mlp->p.action_dim; })
-      .def_property_readonly("metadata", [](const Model& x) { return x.metadata(); })
+          [](const Model& x) { return x.cam ? x.cam->action_dim : x.mlp->p.action_dim; },
+          "floats per action")
+      .def_property_readonly(
+          "metadata", [](const Model& x) { return x.metadata(); },
+          "the file's metadata (env, sizes, threshold, training provenance) as a dict of str")
       .def("parameters", &parameters,
            "The network's tensors as a dict of float32 arrays, in the reference's state-dict keys.")
       .def("phi", &model_phi, py::arg("edge_attr"), py::arg("edge_type") = py::none(),

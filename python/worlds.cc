@@ -497,9 +497,11 @@ void bind_vector_env(py::module_& m) {
              return std::make_unique<PyVectorEnv>(env, num_envs, true, kw, "VectorEnv");
            }),
            py::arg("env"), py::arg("num_envs"))
-      .def_property_readonly("num_envs", &PyVectorEnv::B)
-      .def_property_readonly("num_agents", &PyVectorEnv::N)
-      .def_property_readonly("spec", [](const PyVectorEnv& v) { return spec_dict(v.spec()); })
+      .def_property_readonly("num_envs", &PyVectorEnv::B, "episodes stepped together, B")
+      .def_property_readonly("num_agents", &PyVectorEnv::N, "agents of every episode, N")
+      .def_property_readonly(
+          "spec", [](const PyVectorEnv& v) { return spec_dict(v.spec()); },
+          "the env's dimensions and names, as camx.env_spec(env) gives them")
       .def(
           "reset",
           [](PyVectorEnv& v, const py::object& seed) {
@@ -553,12 +555,19 @@ void bind_world(py::module_& m) {
       .def(
           "reset", [](PyWorld& w, const py::object& seed) { w.reset(seed_arg(seed)); },
           py::arg("seed") = 0, "A fresh drawn scene of case seed `seed`.")
-      .def_property_readonly("spec", [](const PyWorld& v) { return spec_dict(v.spec()); })
-      .def_property_readonly("num_agents", &PyVectorEnv::N)
-      .def_property_readonly("case_seed", [](const PyWorld& w) { return w.vec_->case_seed(0); })
-      .def_property_readonly("steps", [](const PyWorld& w) { return w.vec_->steps(0); })
-      .def_property_readonly("map_size",
-                             [](const PyWorld& w) { return w.vec_->episode(0).map_size; })
+      .def_property_readonly(
+          "spec", [](const PyWorld& v) { return spec_dict(v.spec()); },
+          "the env's dimensions and names, as camx.env_spec(env) gives them")
+      .def_property_readonly("num_agents", &PyVectorEnv::N, "agents of the scene, N")
+      .def_property_readonly(
+          "case_seed", [](const PyWorld& w) { return w.vec_->case_seed(0); },
+          "the case seed the scene was drawn from")
+      .def_property_readonly(
+          "steps", [](const PyWorld& w) { return w.vec_->steps(0); },
+          "steps taken since the scene was drawn")
+      .def_property_readonly(
+          "map_size", [](const PyWorld& w) { return w.vec_->episode(0).map_size; },
+          "the side of the square map")
       .def_property_readonly(
           "state",
           [](const PyWorld& w) {
@@ -607,7 +616,8 @@ void bind_world(py::module_& m) {
           },
           py::arg("actions"), "actions (N, A) => (rewards (N,), terminated, truncated, info)")
       .def("policy_actions", &PyVectorEnv::policy_actions, py::arg("model") = py::none(),
-           py::arg("method") = "cam", py::arg("candidates") = py::none())
+           py::arg("method") = "cam", py::arg("candidates") = py::none(),
+           "The engine's action choice at the current state (N, A), as camx eval makes it.")
       .def("phi", &PyVectorEnv::phi, py::arg("model"), py::arg("actions"),
            py::arg("method") = "cam", "actions (N, K, A) or (K, A) => (N, K)");
 }

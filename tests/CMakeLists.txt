@@ -108,6 +108,15 @@ set_tests_properties(SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun PR
   ENVIRONMENT CAMX_SLURM_TEST_TIMEOUT=${slurm_job_timeout})
 add_subdirectory(fuzz)
 
+# the documentation against camx itself (tests/docs/docs_test.sh): the site builds strictly, the
+# generated reference pages are current, every documented command parses
+foreach(mode site current commands)
+  add_test(NAME Docs.${mode}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_test.sh ${mode} ${CMAKE_SOURCE_DIR}
+      ${CMAKE_BINARY_DIR})
+  set_tests_properties(Docs.${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+
 # camx installed as users install it (tests/install/install_test.sh): cmake --install into a
 # prefix, pip into a venv, cpack's .deb extracted; each run from an unrelated directory
 foreach(mode prefix pip deb)

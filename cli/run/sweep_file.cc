@@ -22,17 +22,64 @@
 
 namespace camx::run {
 
+const std::vector<SweepKey>& sweep_keys() {
+  static const std::vector<SweepKey> keys = {
+      {"env", "a string", "the world (camx eval --help lists them; default car)"},
+      {"setting", "a string",
+       "the scene distribution (default: the env's, mixed; ur5: ur5); camx eval --help lists "
+       "each env's"},
+      {"methods", "a list of strings",
+       "the methods run at every grid point (default [cam]); the CAM methods run once per model, "
+       "ddpg and macbf with the model of their name, the others once"},
+      {"model", "a string", "the one CAM model file (relative to the sweep file)"},
+      {"models", "a mapping",
+       "name: file, or name: {path, threshold}, of several models (CAMs under any name, a "
+       "learned baseline's under the name of its method)"},
+      {"models.NAME.path", "a string", "the entry's model file (relative to the sweep file)"},
+      {"models.NAME.threshold", "a number", "the entry's admissibility threshold (CAMs only)"},
+      {"grid", "a mapping", "the axes of the grid, whose product is the sweep's points"},
+      {"grid.agents", "a list of integers", "agent counts (outermost axis)"},
+      {"grid.obstacles", "a list of integers", "obstacle counts (static setting)"},
+      {"grid.size", "a list of integers", "map sides"},
+      {"grid.density", "a list of numbers", "obstacle densities (candidates per unit area)"},
+      {"cases", "an integer", "episodes per point and method; case k runs case seed seed + k"},
+      {"seed", "a non-negative integer", "the base case seed (default 0)"},
+      {"max_steps", "an integer", "step limit per episode (default: the setting's)"},
+      {"candidates", "an integer", "candidate actions per agent and step (default: the env's)"},
+      {"threads", "an integer", "worker threads (0: all cores; results do not depend on it)"},
+      {"out", "a string", "the output directory (relative to the working directory)"},
+      {"traces", "a mapping", "the episodes whose every state is written for rendering"},
+      {"traces.cases", "a list of integers", "the traced cases"},
+      {"traces.agents", "a list of integers", "at these agent counts (default: every point)"},
+      {"traces.video", "true or false", "also draw each traced episode as an MP4"},
+      {"threshold", "a number", "admissible: phi > threshold, for every CAM model (default: each "
+                                "model's own)"},
+      {"preferred_candidate", "true or false",
+       "the last candidate is the env's preferred action, where it has one (default: the env's)"},
+  };
+  return keys;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kTopKeys = {
-    "env",     "setting", "methods", "model",     "models",
-    "grid",    "cases",   "seed",    "max_steps", "candidates",
-    "threads", "out",     "traces",  "threshold", "preferred_candidate"};
-const std::vector<std::string> kTraceKeys = {"cases", "agents", "video"};
-const std::vector<std::string> kGridKeys = {"agents", "obstacles", "size", "density"};
-const std::vector<std::string> kModelKeys = {"path", "threshold"};
+// the names of the table's keys under a prefix ("" the top level, "grid.", "traces.", "models.*.")
+std::vector<std::string> keys_under(const std::string& prefix) {
+  std::vector<std::string> k;
+  for (const SweepKey& key : sweep_keys()) {
+    const std::string name = key.name;
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    if (rest.find('.') == std::string::npos) k.push_back(rest);
+  }
+  return k;
+}
+
+const std::vector<std::string> kTopKeys = keys_under("");
+const std::vector<std::string> kTraceKeys = keys_under("traces.");
+const std::vector<std::string> kGridKeys = keys_under("grid.");
+const std::vector<std::string> kModelKeys = keys_under("models.NAME.");
 
 class Reader {
  public:
@@ -411,15 +458,6 @@ Status read_grid(const Reader& r, YAML::Node root, const Env& env, SweepSpec& s)
 
 }  // namespace
 
-const std::vector<std::string>& sweep_keys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k = kTopKeys;
-    for (const auto& g : kGridKeys) k.push_back("grid." + g);
-    for (const auto& t : kTraceKeys) k.push_back("traces." + t);
-    return k;
-  }();
-  return keys;
-}
 
 Result<SweepSpec> read_sweep(const std::string& path, bool check_models) {
   if (auto st = check_input_file(path, "sweep file", kMaxConfigBytes); !st) return st.error();

@@ -78,8 +78,14 @@ struct SweepSpec {
 // are resolved against the file's directory.
 Result<SweepSpec> read_sweep(const std::string& path, bool check_models = true);
 
-// the keys of a sweep file (top level, then grid)
-const std::vector<std::string>& sweep_keys();
+// Every key of a sweep file, once: the reader's lists of valid keys and the key reference are
+// made from it. Nested keys are dotted ("grid.agents"; "models.NAME.path" for an entry).
+struct SweepKey {
+  const char* name;
+  const char* kind;  // what its value must be: "an integer", "a list of numbers", ...
+  const char* help;
+};
+const std::vector<SweepKey>& sweep_keys();
 
 // One row of episodes.csv.
 struct SweepRow {

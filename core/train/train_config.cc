@@ -24,7 +24,11 @@ const std::vector<TrainKey>& train_keys() {
   static const std::vector<TrainKey> keys = [] {
     std::vector<TrainKey> k;
     TrainFile t;
-    visit_train_keys(t, [&](const TrainKey& key, auto&) { k.push_back(key); });
+    visit_train_keys(t, [&](TrainKey key, const auto& field) {
+      using T = std::decay_t<decltype(field)>;
+      key.kind = *key.range.expected ? key.range.expected : expected_kind<T>();
+      k.push_back(key);
+    });
     return k;
   }();
   return keys;
@@ -122,6 +126,11 @@ Result<TrainFile> read_train_config(const std::string& path) {
 std::string train_key_text(const TrainConfig& c, const std::string& key) {
   TrainFile t;
   t.config = c;
+  return train_key_text(t, key);
+}
+
+std::string train_key_text(const TrainFile& file, const std::string& key) {
+  TrainFile t = file;
   std::string text;
   visit_train_keys(t, [&](const TrainKey& k, const auto& field) {
     using T = std::decay_t<decltype(field)>;

@@ -108,6 +108,7 @@ struct TrainKey {
   const char* help;
   const char* method;
   KeyRange range;
+  const char* kind = "";  // what its value must be, in words (train_keys() fills it)
 };
 
 // What a training config file says: the trainers' values (defaults where a key is not given),
@@ -155,7 +156,7 @@ void visit_train_keys(TrainFile& t, F&& f) {
     cam.mix_every);
   f(TrainKey{"mix_density",
              "a fixed obstacle density (candidates per unit area) of the mix_setting scenes "
-             "instead of the setting's; 0 gives obstacle-free scenes",
+             "(default: the setting's own); 0 gives obstacle-free scenes",
              "cam", margin},
     t.mix_density);
   f(TrainKey{"mix_greedy_agents",
@@ -229,7 +230,8 @@ void visit_train_keys(TrainFile& t, F&& f) {
              "",
              {0, 100000, false, "an integer in [0, 100000]"}},
     c.validation_free_scenes);
-  f(TrainKey{"validation_setting", "their setting: train (default), static, dynamic or mixed", "",
+  f(TrainKey{"validation_setting",
+             "their setting (default: the env's validation setting, train but for the ur5's)", "",
              any},
     t.validation_setting);
   f(TrainKey{"validation_agents", "their agents (default: the setting's)", "", positive},
@@ -278,7 +280,8 @@ const TrainKey& train_key(const std::string& name);
 // column. Paths (init, urdf) are relative to the file.
 Result<TrainFile> read_train_config(const std::string& path);
 
-// the value of a key in a config, as text (exact for numbers), or "" for an unknown key
+// the value of a key in a config or a file, as text (exact for numbers), or "" for an unknown key
 std::string train_key_text(const TrainConfig& c, const std::string& key);
+std::string train_key_text(const TrainFile& t, const std::string& key);
 
 }  // namespace camx

@@ -1,0 +1,34 @@
+# The camx documentation site: `mkdocs build --strict` (a test runs it) or `mkdocs serve`.
+site_name: camx
+site_description: Control Admissibility Models for multi-agent navigation, on CPUs
+docs_dir: docs
+site_dir: build/site
+strict: true
+theme:
+  name: mkdocs
+nav:
+  - Home: index.md
+  - Getting started:
+      - The two commands and installing: getting-started/index.md
+      - Building from source: getting-started/build.md
+  - Guide:
+      - Evaluation: guide/evaluation.md
+      - Environments and settings: guide/environments.md
+      - Single-agent worlds: guide/single-agent.md
+      - UR5 arms: guide/ur5.md
+      - Methods and baselines: guide/baselines.md
+      - Sweeps: guide/sweeps.md
+      - Training: guide/training.md
+      - Rendering: guide/rendering.md
+      - Python: guide/python.md
+      - Clusters (Slurm): guide/clusters.md
+      - The engine: guide/engine.md
+  - Reference:
+      - Commands and flags: reference/commands.md
+      - File keys: reference/keys.md
+      - Python API: reference/python.md
+      - File formats: reference/formats.md
+  - Robustness: robustness.md
+  - Architecture: architecture.md
+  - Measurements:
+      - Speed: measurements/speed.md
