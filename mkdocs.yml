@@ -19,6 +19,8 @@ nav:
       - Methods and baselines: guide/baselines.md
       - Sweeps: guide/sweeps.md
       - Training: guide/training.md
+      - Training recipes: guide/recipes.md
+      - Reproducing the paper: guide/reproducing.md
       - Rendering: guide/rendering.md
       - Python: guide/python.md
       - Clusters (Slurm): guide/clusters.md
@@ -32,3 +34,6 @@ nav:
   - Architecture: architecture.md
   - Measurements:
       - Speed: measurements/speed.md
+      - "2026-12-16: the paper's figures": measurements/2026-12-16-paper-figures.md
+      - "2026-12-18: the chase, thresholds, training scenes": measurements/2026-12-18-chase-thresholds.md
+      - "2026-12-22: the UR5's candidates and descriptions": measurements/2026-12-22-ur5.md
