@@ -80,6 +80,7 @@ add_library(camx_core
   core/io/memory.cc
   core/io/scenario.cc
   core/io/shipped.cc
+  core/io/dir_lock.cc
   # base: the spatial grid (the Env, Episode and graph headers are header-only)
   core/base/spatial_grid.cc
   # nn: the CAM network, its kernels and gradients, the baselines' and the MLP networks

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <memory>
 
+#include "core/io/output_file.h"
+
 namespace camx::render {
 
 namespace {
@@ -64,10 +66,7 @@ Status write_png(const Image& image, const std::string& path) {
     std::filesystem::remove(tmp, rec);
     return Error{"cannot write " + path + ": " + (flushed ? std::strerror(errno) : why)};
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Error{"cannot write " + path + ": " + ec.message()};
-  return Ok{};
+  return publish_file(tmp, path);
 }
 
 Result<Image> read_png(const std::string& path) {

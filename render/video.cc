@@ -10,6 +10,8 @@ extern "C" {
 
 #include <filesystem>
 
+#include "core/io/output_file.h"
+
 namespace camx::render {
 
 namespace {
@@ -158,9 +160,8 @@ Status VideoWriter::close() {
   if (rc < 0) return Error{"video " + a.path + ": cannot finish the file: " + av_message(rc)};
   rc = avio_closep(&a.fmt->pb);
   if (rc < 0) return Error{"video " + a.path + ": cannot close: " + av_message(rc)};
-  std::error_code ec;
-  std::filesystem::rename(a.tmp, a.path, ec);
-  if (ec) return Error{"video " + a.path + ": " + ec.message()};
+  if (Status st = publish_file(a.tmp, a.path); !st)
+    return Error{"video " + a.path + ": " + st.error().message};
   a.closed = true;
   return Ok{};
 }

@@ -52,6 +52,7 @@ add_executable(camx_tests
   render/trace_file_test.cc
   cli/eval_test.cc
   cli/train_test.cc
+  cli/durability_test.cc
   cli/sweep_test.cc
   cli/render_test.cc
   cli/single_test.cc
@@ -107,6 +108,13 @@ set_tests_properties(SlurmCluster.SubmitKillRequeueMergeEqualsTheUnshardedRun PR
   SKIP_RETURN_CODE 77 TIMEOUT ${slurm_timeout}
   ENVIRONMENT CAMX_SLURM_TEST_TIMEOUT=${slurm_job_timeout})
 add_subdirectory(fuzz)
+
+# the order of fsync and rename of every kind of file camx publishes, read off strace
+add_test(NAME Durability.FsyncBeforeRenameDirectoryAfter
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/durability/fsync_order_test.sh $<TARGET_FILE:camx>
+    ${CMAKE_SOURCE_DIR})
+set_tests_properties(Durability.FsyncBeforeRenameDirectoryAfter PROPERTIES SKIP_RETURN_CODE 77
+  TIMEOUT 600)
 
 # the documentation against camx itself (tests/docs/docs_test.sh): the site builds strictly, the
 # generated reference pages are current, every documented command parses

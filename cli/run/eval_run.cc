@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cli/run/output.h"
+#include "core/io/dir_lock.h"
 #include "envs/registry.h"
 
 namespace camx::run {
@@ -75,6 +76,8 @@ RunStatus SwarmEval::run(const EvalPlan& plan, const RunHooks& hooks, EvalOutcom
   const EvalConfig& cfg = s.config;
   std::string err;
   if (!writable_directory(plan.out, err)) return bad_input(err);
+  auto lock = DirLock::acquire(plan.out, "camx eval");
+  if (!lock) return bad_input(lock.error().message);
   hooks.say("env " + plan.env_name + ", setting " + s.setting + ", " +
             std::to_string(cfg.scene.agents) + " agents, map " + std::to_string(cfg.scene.size) +
             "x" + std::to_string(cfg.scene.size) + ", method " + s.method +

@@ -9,6 +9,7 @@
 #include "cli/run/eval_run.h"
 #include "cli/run/landscape_run.h"
 #include "cli/run/output.h"
+#include "core/io/dir_lock.h"
 #include "core/io/input_file.h"
 #include "core/io/output_file.h"
 #include "core/io/scenario.h"
@@ -27,6 +28,8 @@ RunStatus SingleEval::run(const EvalPlan& plan, const RunHooks& hooks, EvalOutco
   std::error_code ec;
   fs::create_directories(plan.out, ec);
   if (ec) return bad_input("cannot create the output directory " + plan.out + ": " + ec.message());
+  auto lock = DirLock::acquire(plan.out, "camx eval");
+  if (!lock) return bad_input(lock.error().message);
   hooks.say("env " + w.name + " (single agent), model " + p.model_path + ", " +
             std::to_string(p.cases) + " trajectories, " + std::to_string(p.options.candidates) +
             " candidates");

@@ -17,6 +17,7 @@
 #include "cli/run/output.h"
 #include "cli/run/sweep_file.h"
 #include "core/engine/engine.h"
+#include "core/io/dir_lock.h"
 #include "core/io/input_file.h"
 #include "core/io/output_file.h"
 #include "core/nn/cam_model.h"
@@ -426,9 +427,12 @@ RunStatus SweepSession::run() {
           if (failure.empty() && !progress_.stop) failure = run_cases_of(p, r, traced, *f);
       }
       wall_[p] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      // the rows of a finished point made durable before the manifest counts them
+      if (Status st = f->sync(); !st && failure.empty()) failure = st.error().message;
       if (!progress_.stop) write_manifest("running");
     }
   }
+  (void)f->sync();  // what was appended, made durable whatever stops the session
   if (!failure.empty()) {
     write_manifest("failed");
     return failed(failure + "; " + std::to_string(rows_.size()) + " finished episodes kept in " +
@@ -498,6 +502,8 @@ RunStatus run_sweep(const SweepRequest& a, const RunHooks& hooks, std::string& r
   if (out_dir.empty())
     return bad_input(a.file + ": no output directory: pass --out DIR or add 'out:' to the file");
   if (auto st = check_scenes(spec, *find_env(spec.env)); !st) return bad_input(st.error().message);
+  auto lock = DirLock::acquire(out_dir, "camx sweep");
+  if (!lock) return bad_input(lock.error().message);
   SweepSession session(a, spec, hooks, out_dir);
   for (auto step : {&SweepSession::open, &SweepSession::run})
     if (RunStatus st = (session.*step)(); !st.ok()) return st;
@@ -632,8 +638,9 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
                     "; run the missing shards again (they resume), then merge");
   }
   const fs::path out(out_dir);
+  auto lock = DirLock::acquire(out_dir, "camx merge");
+  if (!lock) return bad_input(lock.error().message);
   std::error_code ec;
-  fs::create_directories(out, ec);
   std::string err;
   json models = json::object();
   for (const SweepModel& m : spec->models) models[m.name] = {{"path", m.path}};

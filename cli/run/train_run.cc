@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <tuple>
@@ -13,6 +14,7 @@
 
 #include "cli/run/output.h"
 #include "core/engine/task.h"
+#include "core/io/dir_lock.h"
 #include "core/io/input_file.h"
 #include "core/io/memory.h"
 #include "core/io/output_file.h"
@@ -286,13 +288,24 @@ Result<double> resume_run(Trainer& trainer, const TrainPlan& plan, const RunFile
   if (!state) return Error{"--resume: " + state.error().message};
   if (auto st = trainer.restore(*state, files.state.string()); !st) return st.error();
   const double wall_before = std::strtod(state->metadata["wall_s"].c_str(), nullptr);
-  // rows written after the checkpoint are redone: keep the header and the rows up to it
+  // rows written after the checkpoint are redone: keep the header and the complete rows up to
+  // it. The first line that is not one (torn by a kill, or the zero bytes a power loss can leave
+  // past the last sync) ends what is kept: the rows before the checkpoint were synced first.
   std::ifstream in(files.log);
   if (!in) return Error{"--resume: cannot read " + files.log.string()};
-  std::string kept, line;
-  for (int n = 0; std::getline(in, line); ++n) {
-    if (n > 0 && std::atol(line.c_str()) > trainer.episode()) break;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string kept;
+  for (size_t at = 0, n = 0; at < text.size(); ++n) {
+    const size_t end = text.find('\n', at);
+    if (end == std::string::npos) break;  // a torn last line
+    const std::string line = text.substr(at, end - at);
+    if (n > 0) {
+      char* rest = nullptr;
+      const long episode = std::strtol(line.c_str(), &rest, 10);
+      if (rest == line.c_str() || *rest != ',' || episode > trainer.episode()) break;
+    }
     kept += line + "\n";
+    at = end + 1;
   }
   std::string err;
   if (!write_atomic(files.log, kept, err)) return Error{"--resume: cannot rewrite the log: " + err};
@@ -374,6 +387,8 @@ RunStatus run_rounds(Trainer& trainer, const TrainPlan& plan, const RunHooks& ho
   const TrainRequest& a = plan.request;
   const TrainConfig& cfg = plan.config;
   const RunFiles files{fs::path(a.out)};
+  auto lock = DirLock::acquire(a.out, "camx train");
+  if (!lock) return bad_input(lock.error().message);
   double wall_before = 0;  // seconds spent by the run before this process (resumed runs)
   if (a.resume) {
     auto before = resume_run(trainer, plan, files, hooks);
@@ -393,9 +408,13 @@ RunStatus run_rounds(Trainer& trainer, const TrainPlan& plan, const RunHooks& ho
       return failed(st.error().message +
                     (trainer.resumable() ? "; --resume continues from the last checkpoint" : ""));
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (r.validation)
+    // the state a checkpoint writes names the log's rows up to its episode: they are made
+    // durable first, so that after a power loss a resume never finds the state ahead of the log
+    if (r.validation) {
+      if (Status st = log->sync(); !st) return failed(st.error().message);
       if (Status st = checkpoint(trainer, cfg, files, *r.validation, wall_before + el); !st)
         return failed(st.error().message);
+    }
     if (hooks.status)
       hooks.status(status_text(r, cfg.episodes, (r.episode - first_episode) / std::max(el, 1e-9)),
                    trainer.done() || r.validation.has_value());

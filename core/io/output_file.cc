@@ -34,7 +34,48 @@ bool write_all(int fd, const char* p, size_t n) {
 
 std::string tmp_of(const std::string& path) { return path + ".tmp"; }
 
+std::string parent_of(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+// tmp (synced) renamed onto path, then the directory synced
+Status rename_durably(const std::string& tmp, const std::string& path) {
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = reason();
+    ::unlink(tmp.c_str());
+    return Error{"cannot write " + path + ": cannot rename " + tmp + " onto it: " + why};
+  }
+  if (Status st = sync_directory(parent_of(path)); !st)
+    return Error{"cannot write " + path + ": " + st.error().message};
+  return Ok{};
+}
+
 }  // namespace
+
+Status sync_directory(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return Error{"cannot sync the directory " + dir + ": " + reason()};
+  const bool ok = ::fsync(fd) == 0;
+  const std::string why = ok ? "" : reason();
+  ::close(fd);
+  if (!ok) return Error{"cannot sync the directory " + dir + ": " + why};
+  return Ok{};
+}
+
+Status publish_file(const std::string& tmp, const std::string& path) {
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return Error{"cannot write " + path + ": cannot reopen " + tmp + ": " + reason()};
+  const bool synced = ::fsync(fd) == 0;
+  const std::string why = synced ? "" : reason();
+  ::close(fd);
+  if (!synced) {
+    ::unlink(tmp.c_str());
+    return Error{"cannot write " + path + ": " + why + " (nothing written)"};
+  }
+  return rename_durably(tmp, path);
+}
 
 Result<AtomicFile> AtomicFile::create(const std::string& path) {
   const std::string tmp = tmp_of(path);
@@ -72,17 +113,14 @@ Status AtomicFile::commit() {
   const int fd = fd_;
   fd_ = -1;
   const std::string tmp = tmp_of(path_);
-  if (::close(fd) != 0) {
-    const std::string why = reason();
+  const bool synced = ::fsync(fd) == 0;
+  const std::string sync_why = synced ? "" : reason();
+  if (::close(fd) != 0 || !synced) {
+    const std::string why = synced ? reason() : sync_why;
     ::unlink(tmp.c_str());
     return Error{"cannot write " + path_ + ": " + why + " (nothing written)"};
   }
-  if (::rename(tmp.c_str(), path_.c_str()) != 0) {
-    const std::string why = reason();
-    ::unlink(tmp.c_str());
-    return Error{"cannot write " + path_ + ": cannot rename " + tmp + " onto it: " + why};
-  }
-  return Ok{};
+  return rename_durably(tmp, path_);
 }
 
 Status write_file_atomic(const std::string& path, std::string_view bytes) {
@@ -104,6 +142,12 @@ LineAppender::LineAppender(LineAppender&& o) noexcept : path_(std::move(o.path_)
 
 LineAppender::~LineAppender() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+Status LineAppender::sync() {
+  if (fd_ < 0) return Error{"cannot sync " + path_ + ": the file is closed"};
+  if (::fsync(fd_) != 0) return Error{"cannot sync " + path_ + ": " + reason()};
+  return Ok{};
 }
 
 Status LineAppender::append(std::string_view text) {
