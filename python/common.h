@@ -283,4 +283,20 @@ void bind_models(py::module_& m);
 void bind_worlds(py::module_& m);
 void bind_runs(py::module_& m);
 
+// The lock of a mutable object (VectorEnv, World) for one call from Python: a call on an
+// object another thread is in waits for it, and calls on other objects run in parallel. It is
+// taken with the GIL released (the thread inside may need the GIL back to finish) and held to
+// the call's end; recursive, so a call made of the object's other calls holds it once.
+class ObjectLock {
+ public:
+  explicit ObjectLock(std::recursive_mutex& m) : lock_(m, std::defer_lock) {
+    if (lock_.try_lock()) return;
+    py::gil_scoped_release release;
+    lock_.lock();
+  }
+
+ private:
+  std::unique_lock<std::recursive_mutex> lock_;
+};
+
 }  // namespace camx::python

@@ -85,8 +85,11 @@ class PyVectorEnv {
   const EnvSpec& spec() const { return vec_->env().spec(); }
   int B() const { return vec_->batch(); }
   int N() const { return vec_->agents(); }
+  // this object's lock for one call from Python (every call that reads or changes its state)
+  ObjectLock guard() const { return ObjectLock(mutex_); }
 
   void reset(uint64_t seed) {
+    const ObjectLock lock = guard();
     Status st = Ok{};
     {
       py::gil_scoped_release release;
@@ -96,6 +99,7 @@ class PyVectorEnv {
   }
 
   void step(const py::object& actions_obj) {
+    const ObjectLock lock = guard();
     Array<float> a = Array<float>::ensure(actions_obj);
     if (!a) raise_message("actions must be an array of numbers");
     if (B() == 1 && a.ndim() == 2 && single_)
@@ -116,6 +120,7 @@ class PyVectorEnv {
   // the engine's choice of a method at the current states
   py::array_t<float> policy_actions(const Model* model, const std::string& method,
                                     std::optional<int> candidates) {
+    const ObjectLock lock = guard();
     if (!vec_->started()) raise_message("policy_actions() before reset()");
     const Method& m = method_of(method, spec(), N(), false);
     PolicyConfig pc = scenes_->swarm().config.policy;
@@ -138,6 +143,7 @@ class PyVectorEnv {
 
   py::array_t<float> phi(const Model& model, const py::object& actions_obj,
                          const std::string& method) {
+    const ObjectLock lock = guard();
     if (!vec_->started()) raise_message("phi() before reset()");
     const Method& m = method_of(method, spec(), N(), true);
     const CamModel* cam = cam_of(&model, m, spec());
@@ -176,6 +182,7 @@ class PyVectorEnv {
 
   // the obstacles of every slot's episode, batched: (M, 2) and offsets (B + 1)
   py::tuple obstacles() {
+    const ObjectLock lock = guard();
     const int B = this->B();
     auto off = empty<int64_t>({B + 1});
     int64_t* oo = off.mutable_data();
@@ -281,6 +288,7 @@ class PyVectorEnv {
   // observations: every slot's state, goals and graph, batched (the obstacles are static within
   // an episode: obstacles())
   py::dict observations() {
+    const ObjectLock lock = guard();
     const int B = this->B(), N = this->N(), E = spec().edge_dim;
     std::vector<int64_t> edge_off(B + 1, 0), obst_off(B + 1, 0);
     for (int b = 0; b < B; ++b) {
@@ -371,6 +379,7 @@ class PyVectorEnv {
   }
 
   py::tuple flags() {
+    const ObjectLock lock = guard();
     Flags f(B(), N());
     for (int b = 0; b < B(); ++b) write_flags(b, f);
     return f.tuple();
@@ -379,6 +388,7 @@ class PyVectorEnv {
   // steps n times with the same actions, nothing returned to Python: the engine's own stepping
   // for the benchmark of the bindings' cost; seconds taken
   double step_native(const py::object& actions_obj, int n) {
+    const ObjectLock lock = guard();
     Array<float> a = Array<float>::ensure(actions_obj);
     expect_shape(a, "actions", {B(), N(), spec().action_dim});
     check_values(a.data(), a.size(), "actions", true);
@@ -392,6 +402,7 @@ class PyVectorEnv {
   std::shared_ptr<Scenes> scenes_;
   std::unique_ptr<VectorEnv> vec_;
   bool single_ = false;  // a World: one slot, arrays without the batch dimension
+  mutable std::recursive_mutex mutex_;
 
  private:
   static void check_or_raise_nogil(const Status& st) {
@@ -505,6 +516,7 @@ void bind_vector_env(py::module_& m) {
       .def(
           "reset",
           [](PyVectorEnv& v, const py::object& seed) {
+            const ObjectLock lock = v.guard();
             v.reset(seed.is_none() ? 0 : seed_arg(seed));
             py::tuple f = v.flags();
             py::dict info = f[3];
@@ -516,6 +528,7 @@ void bind_vector_env(py::module_& m) {
       .def(
           "step",
           [](PyVectorEnv& v, const py::object& actions) {
+            const ObjectLock lock = v.guard();
             v.step(actions);
             py::tuple f = v.flags();
             return py::make_tuple(v.observations(), f[0], f[1], f[2], f[3]);
@@ -560,17 +573,30 @@ void bind_world(py::module_& m) {
           "the env's dimensions and names, as camx.env_spec(env) gives them")
       .def_property_readonly("num_agents", &PyVectorEnv::N, "agents of the scene, N")
       .def_property_readonly(
-          "case_seed", [](const PyWorld& w) { return w.vec_->case_seed(0); },
+          "case_seed",
+          [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
+            return w.vec_->case_seed(0);
+          },
           "the case seed the scene was drawn from")
       .def_property_readonly(
-          "steps", [](const PyWorld& w) { return w.vec_->steps(0); },
+          "steps",
+          [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
+            return w.vec_->steps(0);
+          },
           "steps taken since the scene was drawn")
       .def_property_readonly(
-          "map_size", [](const PyWorld& w) { return w.vec_->episode(0).map_size; },
+          "map_size",
+          [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
+            return w.vec_->episode(0).map_size;
+          },
           "the side of the square map")
       .def_property_readonly(
           "state",
           [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
             auto ep = w.vec_->shared_episode(0);
             const py::ssize_t N = ep->n_agents, S = ep->state_dim;
             return view(ep->state.data(), {N, S}, {4, 4 * N}, ep);
@@ -579,6 +605,7 @@ void bind_world(py::module_& m) {
       .def_property_readonly(
           "goal",
           [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
             auto ep = w.vec_->shared_episode(0);
             const py::ssize_t N = ep->n_agents, P = ep->pos_dim;
             return view(ep->goal.data(), {N, P}, {4, 4 * N}, ep);
@@ -587,6 +614,7 @@ void bind_world(py::module_& m) {
       .def_property_readonly(
           "obstacles",
           [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
             auto ep = w.vec_->shared_episode(0);
             const py::ssize_t M = ep->n_obstacles;
             return view(ep->obstacle.data(), {M, 2}, {4, 4 * M}, ep);
@@ -595,6 +623,7 @@ void bind_world(py::module_& m) {
       .def(
           "graph",
           [](PyWorld& w) {
+            const ObjectLock lock = w.guard();
             py::dict d = w.observations();
             d.attr("pop")("state");
             d.attr("pop")("goal");
@@ -605,6 +634,7 @@ void bind_world(py::module_& m) {
       .def(
           "step",
           [](PyWorld& w, const py::object& actions) {
+            const ObjectLock lock = w.guard();
             w.step(actions);
             py::tuple f = w.flags();
             py::dict info = f[3];
