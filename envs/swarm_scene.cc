@@ -15,12 +15,14 @@ constexpr float kStartClearance = 0.4f;   // ... or this close to a start
 constexpr float kObstacleSpacing = 0.8f;  // accepted obstacles are farther apart than this
 constexpr int kMaxStaticRounds = 20;      // 1, 2, 4, ... candidates, about 1e6 in all
 
-// greedy obstacle acceptance against the obstacles accepted so far (a grid of 0.8 cells)
+// greedy obstacle acceptance against the obstacles accepted so far, in a flat grid of 0.8-cell
+// buckets that hold their obstacles' coordinates inline (a scene of 65536 agents offers ten
+// million candidates, each looking at nine buckets: no pointer to follow, few cache lines)
 class ObstacleSet {
  public:
   ObstacleSet(int size, const SwarmLayout& layout) : size_(size) {
     n_ = static_cast<int>(std::ceil(size / kObstacleSpacing)) + 1;
-    buckets_.assign(static_cast<size_t>(n_) * n_, {});
+    buckets_.assign(static_cast<size_t>(n_) * n_, Bucket{});
     flags_.assign(static_cast<size_t>(size) * size, 0);
     for (size_t i = 0; i < layout.goal_x.size(); ++i)
       flags_[cell(layout.goal_x[i], layout.goal_y[i])] |= 1;
@@ -41,26 +43,46 @@ class ObstacleSet {
               by = static_cast<int>(y / kObstacleSpacing);
     for (int gy = std::max(by - 1, 0); gy <= std::min(by + 1, n_ - 1); ++gy) {
       for (int gx = std::max(bx - 1, 0); gx <= std::min(bx + 1, n_ - 1); ++gx) {
-        for (int k : buckets_[static_cast<size_t>(gy) * n_ + gx]) {
-          const float dx = out.obs_x[k] - x, dy = out.obs_y[k] - y;
+        const Bucket& b = buckets_[static_cast<size_t>(gy) * n_ + gx];
+        for (int k = 0; k < b.count; ++k) {
+          const float dx = b.x[k] - x, dy = b.y[k] - y;
           if (dx * dx + dy * dy <= kObstacleSpacing * kObstacleSpacing) return false;
         }
       }
     }
-    buckets_[static_cast<size_t>(by) * n_ + bx].push_back(static_cast<int>(out.obs_x.size()));
+    Bucket& own = buckets_[static_cast<size_t>(by) * n_ + bx];
+    // points of one 0.8-cell bucket more than 0.8 apart: at most 3 fit (an equilateral triangle
+    // of side 1.035 x 0.8 is the largest in the square; 4 need a side over 0.8); one slot spare
+    assert(own.count < Bucket::kCapacity);
+    if (own.count == Bucket::kCapacity) return false;  // (unreachable; never written past)
+    own.x[own.count] = x;
+    own.y[own.count] = y;
+    ++own.count;
     out.obs_x.push_back(x);
     out.obs_y.push_back(y);
     return true;
   }
 
+  // the bytes of the grid a map of this side needs (the memory estimate's)
+  static uint64_t bytes(uint64_t side) {
+    const uint64_t n =
+        static_cast<uint64_t>(std::ceil(static_cast<double>(side) / kObstacleSpacing)) + 1;
+    return n * n * sizeof(Bucket) + side * side;
+  }
+
  private:
+  struct Bucket {
+    static constexpr int kCapacity = 4;
+    float x[kCapacity] = {}, y[kCapacity] = {};
+    int count = 0;
+  };
   int cell(float x, float y) const {
     const int i = std::clamp(static_cast<int>(x), 0, size_ - 1);
     const int j = std::clamp(static_cast<int>(y), 0, size_ - 1);
     return j * size_ + i;
   }
   int size_, n_;
-  std::vector<std::vector<int>> buckets_;
+  std::vector<Bucket> buckets_;
   std::vector<uint8_t> flags_;  // (size x size) bit 0: goal cell, bit 1: start cell
 };
 
@@ -191,8 +213,8 @@ Status validate_scene_params(const SceneParams& p) {
                  std::to_string(p.size * p.size) + " cells, too few for " +
                  std::to_string(p.agents) + " agents (one start cell and one goal cell each)"};
   }
-  // drawing the goals visits every cell once per agent
-  if (static_cast<int64_t>(p.size) * p.size * p.agents > kMaxGoalWork)
+  // drawing unbounded goals visits every cell once per agent (bounded ones a fixed square)
+  if (p.max_dist < 0 && static_cast<int64_t>(p.size) * p.size * p.agents > kMaxGoalWork)
     return Error{std::to_string(p.agents) + " agents on a " + std::to_string(p.size) + "x" +
                  std::to_string(p.size) + " map: drawing their goals visits agents x cells = " +
                  std::to_string(static_cast<int64_t>(p.size) * p.size * p.agents) +
@@ -213,6 +235,51 @@ Status validate_scene_params(const SceneParams& p) {
   return Ok{};
 }
 
+namespace {
+
+// how far a goal cell is outside a start's bounds [min_dist, max_dist] (0: within)
+double goal_gap(const SceneParams& p, int c, int si, int sj) {
+  const int size = p.size;
+  const double d = std::hypot(c % size - si, c / size - sj);
+  const double hi = p.max_dist < 0 ? d : p.max_dist;
+  return d < p.min_dist ? p.min_dist - d : (d > hi ? d - hi : 0.0);
+}
+
+// The goal cell of the agent starting in cell `start`: uniformly among the free cells within
+// its bounds, listed in cell order (`ok`, reused), else the free cell nearest to the bounds
+// (lowest cell index on ties). With a bounded max_dist only the square of half-width
+// floor(max_dist) around the start can hold such cells, and it is listed in cell order too: the
+// same list and the same draw as a scan of the whole map, in time independent of the map.
+int draw_goal_cell(const SceneParams& p, int start, const std::vector<uint8_t>& taken,
+                   std::vector<int>& ok, Stream& rng) {
+  const int size = p.size, si = start % size, sj = start / size;
+  ok.clear();
+  if (p.max_dist >= 0) {
+    const int r = static_cast<int>(std::floor(p.max_dist));
+    for (int j = std::max(0, sj - r); j <= std::min(size - 1, sj + r); ++j)
+      for (int i = std::max(0, si - r); i <= std::min(size - 1, si + r); ++i) {
+        const int c = j * size + i;
+        if (!taken[c] && goal_gap(p, c, si, sj) == 0.0) ok.push_back(c);
+      }
+    if (!ok.empty()) return ok[rng.below(static_cast<uint32_t>(ok.size()))];
+  }
+  // the whole map: unbounded goal distances, or a bounded square that is full
+  int nearest = -1;
+  double nearest_gap = 0;
+  for (int c = 0; c < size * size; ++c) {
+    if (taken[c]) continue;
+    const double gap = goal_gap(p, c, si, sj);
+    if (gap == 0.0) ok.push_back(c);
+    if (nearest < 0 || gap < nearest_gap) {
+      nearest = c;
+      nearest_gap = gap;
+    }
+  }
+  return ok.empty() ? nearest : ok[rng.below(static_cast<uint32_t>(ok.size()))];
+}
+
+}  // namespace
+
 Result<SwarmLayout> generate_swarm_layout(const SceneParams& p, Stream& rng) {
   const int size = p.size, n = p.agents, cells = size * size;
   SwarmLayout out;
@@ -231,22 +298,7 @@ Result<SwarmLayout> generate_swarm_layout(const SceneParams& p, Stream& rng) {
   std::vector<uint8_t> goal_taken(cells, 0);
   std::vector<int> ok;
   for (int i = 0; i < n; ++i) {
-    const int si = start[i] % size, sj = start[i] / size;
-    ok.clear();
-    int nearest = -1;
-    double nearest_gap = 0;
-    for (int c = 0; c < cells; ++c) {
-      if (goal_taken[c]) continue;
-      const double d = std::hypot(c % size - si, c / size - sj);
-      const double hi = p.max_dist < 0 ? d : p.max_dist;
-      const double gap = d < p.min_dist ? p.min_dist - d : (d > hi ? d - hi : 0.0);
-      if (gap == 0.0) ok.push_back(c);
-      if (nearest < 0 || gap < nearest_gap) {
-        nearest = c;
-        nearest_gap = gap;
-      }
-    }
-    const int g = ok.empty() ? nearest : ok[rng.below(static_cast<uint32_t>(ok.size()))];
+    const int g = draw_goal_cell(p, start[i], goal_taken, ok, rng);
     goal_taken[g] = 1;
     out.goal_x.push_back(static_cast<float>(g % size) + 0.5f);
     out.goal_y.push_back(static_cast<float>(g / size) + 0.5f);
@@ -289,8 +341,8 @@ SwarmEnv::SceneMemory SwarmEnv::scene_memory(const SceneParams& p) const {
   const uint64_t grid = std::min<uint64_t>(cells, 1u << 22);  // SpatialGrid's cap
   SceneMemory m;
   m.episode = 4 * n * (2 * spec().state_dim + spec().pos_dim) + 16 * obstacles + 8 * grid + 4096;
-  // cell (int), goal_taken and flags (bytes), buckets (a vector each)
-  m.making = 6 * cells + 24 * buckets * buckets + 8 * obstacles + 16 * n;
+  // cell (int) and goal_taken (a byte) per cell, the obstacle grid and its cell flags
+  m.making = 5 * cells + ObstacleSet::bytes(side) + 8 * obstacles + 16 * n;
   return m;
 }
 

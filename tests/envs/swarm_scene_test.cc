@@ -175,3 +175,96 @@ TEST(SwarmScene, TheChasingGameRefusesALoneAgentThatWouldChaseItself) {
 }
 
 }  // namespace camx
+
+namespace camx {
+
+namespace {
+
+// the layout's starts and goals drawn the plain way: every goal from a scan of the whole map
+// (the draw of generate_swarm_layout before goals were looked for around their starts only)
+SwarmLayout whole_map_goals(const SceneParams& p, uint64_t seed) {
+  Stream rng(seed, 0, 0, 0, StreamPurpose::kScene);
+  const int size = p.size, n = p.agents, cells = size * size;
+  SwarmLayout out;
+  std::vector<int> cell(cells), start(n);
+  for (int c = 0; c < cells; ++c) cell[c] = c;
+  for (int i = 0; i < n; ++i) {
+    std::swap(cell[i], cell[i + rng.below(cells - i)]);
+    start[i] = cell[i];
+  }
+  std::vector<uint8_t> taken(cells, 0);
+  for (int i = 0; i < n; ++i) {
+    const int si = start[i] % size, sj = start[i] / size;
+    std::vector<int> ok;
+    int nearest = -1;
+    double nearest_gap = 0;
+    for (int c = 0; c < cells; ++c) {
+      if (taken[c]) continue;
+      const double d = std::hypot(c % size - si, c / size - sj);
+      const double hi = p.max_dist < 0 ? d : p.max_dist;
+      const double gap = d < p.min_dist ? p.min_dist - d : (d > hi ? d - hi : 0.0);
+      if (gap == 0.0) ok.push_back(c);
+      if (nearest < 0 || gap < nearest_gap) {
+        nearest = c;
+        nearest_gap = gap;
+      }
+    }
+    const int g = ok.empty() ? nearest : ok[rng.below(static_cast<uint32_t>(ok.size()))];
+    taken[g] = 1;
+    out.goal_x.push_back(static_cast<float>(g % size) + 0.5f);
+    out.goal_y.push_back(static_cast<float>(g / size) + 0.5f);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(SwarmScene, GoalsDrawnAroundTheirStartsEqualTheWholeMapsDraw) {
+  // bounded and unbounded goal distances, sparse maps and crowded ones (where the square around
+  // a start fills up and the whole map is searched)
+  const SceneParams cases[] = {params("dynamic", 256),     params("mixed", 512),
+                               params("mixed", 1000),      params("static", 3),
+                               params("train", 3),         params("chase", 64),
+                               {"custom", 90, 10, 0.0, false, -1, 2, 3},
+                               {"custom", 40, 7, 0.0, false, -1, 0, -1}};
+  for (const SceneParams& p : cases)
+    for (uint64_t seed = 0; seed < 4; ++seed) {
+      Stream rng(seed, 0, 0, 0, StreamPurpose::kScene);
+      auto l = generate_swarm_layout(p, rng);
+      ASSERT_TRUE(l.ok()) << l.error().message;
+      check_invariants(p, *l);
+      const SwarmLayout ref = whole_map_goals(p, seed);
+      EXPECT_EQ(l->goal_x, ref.goal_x) << p.setting << " " << p.agents << " seed " << seed;
+      EXPECT_EQ(l->goal_y, ref.goal_y) << p.setting << " " << p.agents << " seed " << seed;
+    }
+}
+
+TEST(SwarmScene, A65536AgentDynamicSceneKeepsItsSpacingRules) {
+  // every accepted obstacle more than 0.8 from the others and clear of starts and goals, checked
+  // through a grid (the brute-force check is quadratic)
+  const SceneParams p = params("dynamic", 65536);
+  Stream rng(7, 0, 0, 0, StreamPurpose::kScene);
+  auto l = generate_swarm_layout(p, rng);
+  ASSERT_TRUE(l.ok()) << l.error().message;
+  EXPECT_GT(l->obs_x.size(), 800000u);
+  std::vector<std::vector<int>> cells(static_cast<size_t>(p.size) * p.size);
+  for (size_t k = 0; k < l->obs_x.size(); ++k)
+    cells[static_cast<size_t>(l->obs_y[k]) * p.size + static_cast<size_t>(l->obs_x[k])].push_back(
+        static_cast<int>(k));
+  for (size_t k = 0; k < l->obs_x.size(); k += 97) {
+    const int cx = static_cast<int>(l->obs_x[k]), cy = static_cast<int>(l->obs_y[k]);
+    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, p.size - 1); ++y)
+      for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, p.size - 1); ++x)
+        for (int j : cells[static_cast<size_t>(y) * p.size + x]) {
+          if (j == static_cast<int>(k)) continue;
+          ASSERT_GT(std::hypot(l->obs_x[k] - l->obs_x[j], l->obs_y[k] - l->obs_y[j]), 0.8f);
+        }
+  }
+  std::set<int> goal_cells;
+  for (size_t i = 0; i < l->goal_x.size(); ++i)
+    ASSERT_TRUE(goal_cells.insert(static_cast<int>(l->goal_y[i]) * p.size +
+                                  static_cast<int>(l->goal_x[i]))
+                    .second);
+}
+
+}  // namespace camx

@@ -170,8 +170,10 @@ TEST(EvalPlan, RefusalsNameWhatIsWrong) {
   EvalRequest crowd2 = request("car", "car.safetensors");
   crowd2.flags.agents = 200000;
   EXPECT_NE(refusal(crowd2).find("at most 100000"), std::string::npos) << refusal(crowd2);
-  // goals drawn cell by cell for each agent: 100000 agents on a 4096-cell side would take hours
+  // unbounded goal distances (the training setting) visit every cell for each agent: 100000
+  // agents on a 4096-cell side would take hours (the other settings' bounded goals do not)
   EvalRequest slow = request("car", "car.safetensors");
+  slow.flags.setting = "train";
   slow.flags.agents = 100000;
   slow.flags.size = 4096;
   slow.flags.density = 0;
