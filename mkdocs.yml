@@ -37,3 +37,4 @@ nav:
       - "2026-12-16: the paper's figures": measurements/2026-12-16-paper-figures.md
       - "2026-12-18: the chase, thresholds, training scenes": measurements/2026-12-18-chase-thresholds.md
       - "2026-12-22: the UR5's candidates and descriptions": measurements/2026-12-22-ur5.md
+      - "2026-12-23: scenes of 65,536 agents": measurements/2026-12-23-scenes.md

@@ -733,6 +733,29 @@ void bench_section_env(Bench& b) {
       num("%.3g", env_rate) + " agent-steps/s\n");
 }
 
+// 4b. drawing a scene: a dynamic scene of N cars (starts, goals, obstacles at density 10 on a
+// floor(sqrt(16 N)) map), the mean over a few case seeds, and the exponent of its growth
+void bench_section_scenes(Bench& b) {
+  std::vector<double> agents, seconds;
+  std::string line = "\n4b. drawing a dynamic scene (density 10):";
+  for (const int n : {512, 4096, 65536}) {
+    auto p = b.env->setting_params("dynamic", n, -1);
+    if (!p) continue;
+    const int seeds = n > 10000 ? 1 : 4;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int s = 0; s < seeds; ++s) (void)b.env->make_scene(*p, static_cast<uint64_t>(s));
+    const double sec =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / seeds;
+    agents.push_back(n);
+    seconds.push_back(sec);
+    b.j["scene_seconds"][std::to_string(n)] = sec;
+    line += " " + std::to_string(n) + " agents " + num("%.3g", sec) + " s;";
+  }
+  const double slope = loglog_slope(agents, seconds);
+  b.j["scene_exponent"] = slope;
+  b.say(line + " exponent " + num("%.3f", slope) + " (linear: 1)\n");
+}
+
 // 5. rendering: frames, video and a landscape
 void bench_section_render(Bench& b) {
   const BenchRequest& a = b.a;
@@ -882,6 +905,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
   bench_section_dense(b);
   bench_section_fixed_density(b);
   bench_section_env(b);
+  bench_section_scenes(b);
   bench_section_render(b);
   b.mesh_arm = reference_arm(a.reference_dir);
   bench_section_ur5_frames(b);
