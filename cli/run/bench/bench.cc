@@ -10,9 +10,11 @@
 #include <thread>
 
 #include "cli/run/eval_plan.h"
+#include "cli/run/train_run.h"
 #include "core/engine/engine.h"
 #include "core/io/input_file.h"
 #include "core/io/shipped.h"
+#include "core/train/trainer.h"
 #include "core/nn/cam_forward.h"
 #include "core/nn/cam_model.h"
 #include "core/nn/score_kernel.h"
@@ -756,6 +758,37 @@ void bench_section_scenes(Bench& b) {
   b.say(line + " exponent " + num("%.3f", slope) + " (linear: 1)\n");
 }
 
+// 4c. training: episodes per second of each trainer on its shipped Car config (the rollouts and
+// rounds of updates of the first episodes, no validation: validate_every is past them)
+void bench_section_training(Bench& b) {
+  std::string line = "\n4c. training, shipped Car configs (episodes/s, " +
+                     std::to_string(b.cores) + " threads):";
+  const std::pair<const char*, int> runs[] = {
+      {"train_car", b.a.quick ? 10 : 40},
+      {"train_car_ddpg", b.a.quick ? 10 : 40},
+      {"train_car_macbf", b.a.quick ? 1 : 4}};
+  for (const auto& [config, episodes] : runs) {
+    TrainRequest r;
+    r.config = shipped_file(std::string("scenarios/train/") + config + ".yaml");
+    r.threads = b.a.threads;
+    auto plan = plan_train(r);
+    if (!plan) {
+      b.j["training_episodes_per_s"][config] = nullptr;
+      line += std::string(" ") + config + " (" + plan.error().message + ");";
+      continue;
+    }
+    std::unique_ptr<Trainer> trainer =
+        make_trainer(plan->env.get(), plan->world->single, plan->config);
+    const auto t0 = std::chrono::steady_clock::now();
+    while (trainer->episode() < episodes && !trainer->done()) (void)trainer->next_round();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rate = trainer->episode() / std::max(sec, 1e-9);
+    b.j["training_episodes_per_s"][config] = rate;
+    line += std::string(" ") + config + " " + num("%.3g", rate) + ";";
+  }
+  b.say(line + "\n");
+}
+
 // 5. rendering: frames, video and a landscape
 void bench_section_render(Bench& b) {
   const BenchRequest& a = b.a;
@@ -906,6 +939,7 @@ RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::s
   bench_section_fixed_density(b);
   bench_section_env(b);
   bench_section_scenes(b);
+  bench_section_training(b);
   bench_section_render(b);
   b.mesh_arm = reference_arm(a.reference_dir);
   bench_section_ur5_frames(b);
