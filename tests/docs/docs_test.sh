@@ -36,6 +36,10 @@ $(head -40 "$tmp/$page.diff")"
   commands)
     lines=$(wc -l <"$src/README.md")
     [ "$lines" -le 300 ] || fail "README.md has $lines lines (at most 300)"
+    # the README's links into the docs and its images exist (the site build checks the rest)
+    for f in $(grep -o '](docs/[^)#]*' "$src/README.md" | sed 's/^](//' | sort -u); do
+      [ -e "$src/$f" ] || fail "README.md links $f, which does not exist"
+    done
     checked=0
     while IFS=$'\t' read -r where cmd; do
       # build/camx ARGS or camx ARGS, a trailing comment dropped
