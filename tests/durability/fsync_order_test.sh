@@ -16,7 +16,9 @@ cd "$tmp"
 traced() {  # traced NAME ARGS...: camx ARGS under strace into NAME.strace
   local name=$1
   shift
-  strace -f -qq -y -o "$tmp/$name.strace" -e trace=openat,fsync,fdatasync,rename,renameat,renameat2 \
+  # (LeakSanitizer cannot run under ptrace: an instrumented build's leak check is off here)
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+    strace -f -qq -y -o "$tmp/$name.strace" -e trace=openat,fsync,fdatasync,rename,renameat,renameat2 \
     "$camx" "$@" >"$tmp/$name.out" 2>&1 || { cat "$tmp/$name.out"; echo "FAIL: camx $*"; exit 1; }
 }
 

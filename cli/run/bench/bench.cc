@@ -740,7 +740,10 @@ void bench_section_env(Bench& b) {
 void bench_section_scenes(Bench& b) {
   std::vector<double> agents, seconds;
   std::string line = "\n4b. drawing a dynamic scene (density 10):";
-  for (const int n : {512, 4096, 65536}) {
+  // (--quick: the smaller two, a smoke test that runs in sanitizer builds too)
+  const std::vector<int> counts = b.a.quick ? std::vector<int>{512, 4096}
+                                            : std::vector<int>{512, 4096, 65536};
+  for (const int n : counts) {
     auto p = b.env->setting_params("dynamic", n, -1);
     if (!p) continue;
     const int seeds = n > 10000 ? 1 : 4;
@@ -763,10 +766,9 @@ void bench_section_scenes(Bench& b) {
 void bench_section_training(Bench& b) {
   std::string line = "\n4c. training, shipped Car configs (episodes/s, " +
                      std::to_string(b.cores) + " threads):";
-  const std::pair<const char*, int> runs[] = {
-      {"train_car", b.a.quick ? 10 : 40},
-      {"train_car_ddpg", b.a.quick ? 10 : 40},
-      {"train_car_macbf", b.a.quick ? 1 : 4}};
+  // (--quick: one round of the CAM trainer alone)
+  std::vector<std::pair<const char*, int>> runs = {{"train_car", 1}};
+  if (!b.a.quick) runs = {{"train_car", 40}, {"train_car_ddpg", 40}, {"train_car_macbf", 4}};
   for (const auto& [config, episodes] : runs) {
     TrainRequest r;
     r.config = shipped_file(std::string("scenarios/train/") + config + ".yaml");
