@@ -549,10 +549,44 @@ void bind_vector_env(py::module_& m) {
            "Benchmark: steps `steps` times with the same actions in C++; returns the seconds.");
 }
 
+// World's read-only views of its live episode: state, goals, obstacles
+void bind_world_views(py::class_<PyWorld>& world) {
+  world
+      .def_property_readonly(
+          "state",
+          [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
+            auto ep = w.vec_->shared_episode(0);
+            const py::ssize_t N = ep->n_agents, S = ep->state_dim;
+            return view(ep->state.data(), {N, S}, {4, 4 * N}, ep);
+          },
+          "(N, S) float32, a read-only view of the live state")
+      .def_property_readonly(
+          "goal",
+          [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
+            auto ep = w.vec_->shared_episode(0);
+            const py::ssize_t N = ep->n_agents, P = ep->pos_dim;
+            return view(ep->goal.data(), {N, P}, {4, 4 * N}, ep);
+          },
+          "(N, P) float32 view")
+      .def_property_readonly(
+          "obstacles",
+          [](const PyWorld& w) {
+            const ObjectLock lock = w.guard();
+            auto ep = w.vec_->shared_episode(0);
+            const py::ssize_t M = ep->n_obstacles;
+            return view(ep->obstacle.data(), {M, 2}, {4, 4 * M}, ep);
+          },
+          "(M, 2) float32 view (x, y)");
+}
+
 // World: one episode, its arrays without the batch dimension
 void bind_world(py::module_& m) {
-  py::class_<PyWorld>(m, "World",
-                      "One episode of a swarm env; state, goals and obstacles as views.")
+  py::class_<PyWorld> world(m, "World",
+                            "One episode of a swarm env; state, goals and obstacles as views.");
+  bind_world_views(world);
+  world
       .def(py::init([](const std::string& env, const py::object& seed, const py::kwargs& kw) {
              auto w = std::make_unique<PyWorld>(env, 1, false, kw, "World");
              w->single_ = true;
@@ -593,33 +627,6 @@ void bind_world(py::module_& m) {
             return w.vec_->episode(0).map_size;
           },
           "the side of the square map")
-      .def_property_readonly(
-          "state",
-          [](const PyWorld& w) {
-            const ObjectLock lock = w.guard();
-            auto ep = w.vec_->shared_episode(0);
-            const py::ssize_t N = ep->n_agents, S = ep->state_dim;
-            return view(ep->state.data(), {N, S}, {4, 4 * N}, ep);
-          },
-          "(N, S) float32, a read-only view of the live state")
-      .def_property_readonly(
-          "goal",
-          [](const PyWorld& w) {
-            const ObjectLock lock = w.guard();
-            auto ep = w.vec_->shared_episode(0);
-            const py::ssize_t N = ep->n_agents, P = ep->pos_dim;
-            return view(ep->goal.data(), {N, P}, {4, 4 * N}, ep);
-          },
-          "(N, P) float32 view")
-      .def_property_readonly(
-          "obstacles",
-          [](const PyWorld& w) {
-            const ObjectLock lock = w.guard();
-            auto ep = w.vec_->shared_episode(0);
-            const py::ssize_t M = ep->n_obstacles;
-            return view(ep->obstacle.data(), {M, 2}, {4, 4 * M}, ep);
-          },
-          "(M, 2) float32 view (x, y)")
       .def(
           "graph",
           [](PyWorld& w) {

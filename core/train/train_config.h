@@ -124,14 +124,21 @@ struct TrainFile {
   bool has(const std::string& key) const { return given.count(key) > 0; }
 };
 
-// f(key, field) for every key of a training config, once, in the order of the key reference
-template <class F>
-void visit_train_keys(TrainFile& t, F&& f) {
-  constexpr double inf = 1e308;
-  const KeyRange any{}, positive{0, inf, true, "a positive integer"},
+// the ranges the keys share
+struct KeyRanges {
+  static constexpr double inf = 1e308;
+  KeyRange any{}, positive{0, inf, true, "a positive integer"},
       count{0, inf, false, "a non-negative integer"},
       probability{0, 1, false, "a probability in [0, 1]"},
       margin{0, inf, false, "a non-negative number"};
+};
+
+// the keys of the scenes, the network and the rollouts (the first part of visit_train_keys)
+template <class F>
+void visit_scene_keys(TrainFile& t, F& f) {
+  const KeyRanges r;
+  const KeyRange &any = r.any, &positive = r.positive, &probability = r.probability,
+                 &margin = r.margin;
   TrainConfig& c = t.config;
   CamTrainConfig& cam = c.cam;
   f(TrainKey{"env", "the world (camx eval --help lists them)", "", any}, c.env);
@@ -190,6 +197,16 @@ void visit_train_keys(TrainFile& t, F&& f) {
              "goal-preferred candidate (default 0)",
              "cam", probability},
     cam.greedy_agents);
+}
+
+// the keys of the updates, the validations and the learned baselines (the second part)
+template <class F>
+void visit_update_keys(TrainFile& t, F& f) {
+  const KeyRanges r;
+  constexpr double inf = KeyRanges::inf;
+  const KeyRange &any = r.any, &positive = r.positive, &count = r.count, &margin = r.margin;
+  TrainConfig& c = t.config;
+  CamTrainConfig& cam = c.cam;
   f(TrainKey{"update_every", "episodes between rounds of updates", "", positive}, c.update_every);
   f(TrainKey{"updates", "updates per round", "", count}, c.updates);
   f(TrainKey{"batch", "graphs per set and update", "", positive}, c.batch);
@@ -268,6 +285,13 @@ void visit_train_keys(TrainFile& t, F&& f) {
   f(TrainKey{"warmup", "first episodes exploring with the potential field (default 100)", "ddpg",
              count},
     c.ddpg.warmup);
+}
+
+// f(key, field) for every key of a training config, once, in the order of the key reference
+template <class F>
+void visit_train_keys(TrainFile& t, F&& f) {
+  visit_scene_keys(t, f);
+  visit_update_keys(t, f);
 }
 
 // every key of a training config, in the order of visit_train_keys
