@@ -40,7 +40,10 @@ const std::vector<std::string>& shipped_roots() {
   static const std::vector<std::string> roots = [] {
     std::vector<std::string> r = {"."};
     if (const std::string share = installed_share_dir(); !share.empty()) r.push_back(share);
-    r.push_back(CAMX_SOURCE_DIR);
+    // (appended, not constructed from the literal: GCC 12 misreads the copy of some lengths)
+    std::string source;
+    source += CAMX_SOURCE_DIR;
+    r.push_back(std::move(source));
     return r;
   }();
   return roots;
