@@ -40,10 +40,13 @@ const std::vector<std::string>& shipped_roots() {
   static const std::vector<std::string> roots = [] {
     std::vector<std::string> r = {"."};
     if (const std::string share = installed_share_dir(); !share.empty()) r.push_back(share);
-    // (appended, not constructed from the literal: GCC 12 misreads the copy of some lengths)
-    std::string source;
-    source += CAMX_SOURCE_DIR;
-    r.push_back(std::move(source));
+    // GCC 12 reports a copy of a literal of 32 to 35 characters into a std::string as out of
+    // bounds (a known false -Warray-bounds of its inlined char_traits); the source path may be
+    // that long
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
+    r.emplace_back(CAMX_SOURCE_DIR);
+#pragma GCC diagnostic pop
     return r;
   }();
   return roots;
