@@ -82,6 +82,7 @@ add_library(camx_core
   core/io/shipped.cc
   core/io/dir_lock.cc
   # base: the spatial grid (the Env, Episode and graph headers are header-only)
+  core/base/phase_clock.cc
   core/base/spatial_grid.cc
   # nn: the CAM network, its kernels and gradients, the baselines' and the MLP networks
   core/nn/cam_model.cc

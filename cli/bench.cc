@@ -1,4 +1,4 @@
-// `camx bench [--json] [--quick]`: performance figures measured in one run, as ratios
+// `camx bench [--json] [--quick] [--only SECTIONS]`: performance figures measured in one run, as ratios
 // (cli/run/bench/bench.h).
 #include "cli/run/bench/bench.h"
 
@@ -16,6 +16,8 @@ int bench_main(int argc, char** argv) {
       "reference", "the reference data directory (default: ../shared/reference beside the source)",
       cxxopts::value<std::string>())("json", "print one JSON object")(
       "quick", "fewer steps and sizes (a smoke test, not a measurement)")(
+      "only", "the sections to run, comma-separated (" + run::bench_section_names() + ")",
+      cxxopts::value<std::vector<std::string>>())(
       "threads", "worker threads (0: all cores)", cxxopts::value<std::string>())("h,help",
                                                                                  "show this help");
   cxxopts::ParseResult r;
@@ -24,6 +26,7 @@ int bench_main(int argc, char** argv) {
   request.reference_dir = CAMX_SOURCE_DIR "/../shared/reference";
   try {
     take(r, "model", request.model);
+    if (r.count("only")) request.only = r["only"].as<std::vector<std::string>>();
     request.reference_dir = take_or(r, "reference", request.reference_dir);
     request.threads = take_or(r, "threads", 0);
   } catch (const FlagError& e) {

@@ -39,7 +39,8 @@ const Command kCommands[] = {
      "  render EPISODE.json|SCENARIO.yaml --video FILE | --frames DIR\n"
      "                                 draw one episode as an MP4 video or PNG frames\n"},
     {"bench", camx::cli::bench_main,
-     "  bench [--json] [--quick]       performance figures measured in one run\n"},
+     "  bench [--json] [--quick] [--only SECTIONS]\n"
+     "                                 performance figures measured in one run\n"},
     {"keys", camx::cli::keys_main,
      "  keys [scenario|sweep|train]    every key of camx's files, as Markdown tables\n"},
 };

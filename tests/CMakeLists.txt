@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 get_filename_component(CAMX_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 
 add_executable(camx_tests
+  core/base/phase_clock_test.cc
   core/base/rng_test.cc
   envs/fastmath_test.cc
   core/nn/score_kernel_test.cc

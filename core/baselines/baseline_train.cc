@@ -73,7 +73,7 @@ Validation BaselineTrainer::validate() const {
 
 std::optional<Validation> BaselineTrainer::maybe_validate() {
   if (episode_ % cfg_.validate_every != 0 && !done()) return std::nullopt;
-  Validation v = validate();
+  Validation v = clock_.time("validation", [&] { return validate(); });
   v.best = better_than(v, best_, cfg_.select);
   if (v.best) {
     best_ = v;

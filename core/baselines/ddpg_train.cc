@@ -89,37 +89,44 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
   GraphBatch now, next;
   now.action_dim = next.action_dim = A;
   std::vector<float> reward, finished;
-  Episode ep;
-  SwarmGraph g;
-  for (const StoredState* s : batch) {
-    for (int k = 0; k < 2; ++k) {
-      episode_of(*s, k == 1, ep, g);
-      append_state(k == 0 ? now : next, g);
+  clock_.time("batches", [&] {
+    Episode ep;
+    SwarmGraph g;
+    for (const StoredState* s : batch) {
+      for (int k = 0; k < 2; ++k) {
+        episode_of(*s, k == 1, ep, g);
+        append_state(k == 0 ? now : next, g);
+      }
+      for (int i = 0; i < s->n_agents; ++i) {
+        const float* row = s->rows.data() + static_cast<size_t>(i) * W;
+        now.action.insert(now.action.end(), row, row + A);
+        reward.push_back(row[A]);
+        finished.push_back(row[A + 1]);
+      }
     }
-    for (int i = 0; i < s->n_agents; ++i) {
-      const float* row = s->rows.data() + static_cast<size_t>(i) * W;
-      now.action.insert(now.action.end(), row, row + A);
-      reward.push_back(row[A]);
-      finished.push_back(row[A + 1]);
-    }
-  }
+  });
   const int G = now.n_graphs;
   DdpgTerms terms;
   if (G == 0) return terms;
-  // the target: r + gamma (1 - finished) Q'(x', pi'(x') + clipped noise)
-  const MatT<float> ta = rl_forward(target_actor_, next);
-  Stream rng(noise_seed, 0, 0, 0, StreamPurpose::kTrain);
-  next.action.resize(static_cast<size_t>(G) * A);
-  for (int i = 0; i < G; ++i) {
-    for (int c = 0; c < A; ++c) {
-      const float n = static_cast<float>(
-          std::clamp(DC::kTargetNoise * rng.normal(), -DC::kTargetClip, DC::kTargetClip));
-      next.action[static_cast<size_t>(i) * A + c] = std::clamp(ta(i, c) + n, -1.0f, 1.0f);
-    }
-  }
-  const MatT<float> qn = rl_forward(target_critic_, next);
-  // the critic: mean (Q(x, a) - y)^2
-  const RlTape<float> tq = rl_record(model_.critic, now);
+  // the bodies' products: five forward passes, two backward (twice a forward each; the third,
+  // through the critic to the action, stops at its head)
+  clock_.add_flops(9 * gnn_record_flops(model_.critic, now.offset.back()));
+  // the forward passes before any update, two at a time: the target's, and the critic's and
+  // the actor's at x (each a function of its own weights: the same values in any order)
+  PhaseClock& c = clock_;
+  MatT<float> qn;
+  RlTape<float> tq, pa;
+  c.time("forward", [&] {
+    parallel_indices(2, cfg_.threads, [&](int k) {
+      if (k == 0) {
+        qn = target_values(next, noise_seed);
+      } else {
+        tq = rl_record(model_.critic, now);
+        pa = rl_record(model_.actor, now);
+      }
+    });
+  });
+  // the critic: mean (Q(x, a) - y)^2, y = r + gamma (1 - finished) Q'(x', pi'(x') + noise)
   MatT<float> dq(G, 1);
   for (int i = 0; i < G; ++i) {
     const float y = reward[i] + static_cast<float>(DC::kDiscount) * (1.0f - finished[i]) * qn(i, 0);
@@ -128,17 +135,20 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
     dq(i, 0) = 2.0f * d / G;
   }
   RlNetParams<float> gc = model_.critic.zeros_like();
-  rl_backward(model_.critic, tq, dq, gc);
-  clip_grad_norm(gc, cfg_.clip);
-  adam_critic_.step(model_.critic, gc);
+  c.time("backward", [&] { rl_backward(model_.critic, tq, dq, gc); });
+  c.time("optimiser", [&] {
+    clip_grad_norm(gc, cfg_.clip);
+    adam_critic_.step(model_.critic, gc);
+  });
   // the actor: -mean Q(x, pi(x)) + 0.1 mean ||pi(x)||^2, through the updated critic
-  const RlTape<float> pa = rl_record(model_.actor, now);
   GraphBatch with_pi = now;
   std::copy(pa.y.data(), pa.y.data() + pa.y.size(), with_pi.action.begin());
-  const RlTape<float> tpi = rl_record(model_.critic, with_pi);
+  const RlTape<float> tpi = c.time("forward", [&] { return rl_record(model_.critic, with_pi); });
+  // (the critic's own gradients are not wanted here: only d Q / d action, through its head)
   MatT<float> dqa = MatT<float>::Constant(G, 1, -1.0f / G), da;
-  RlNetParams<float> scratch = model_.critic.zeros_like();
-  rl_backward(model_.critic, tpi, dqa, scratch, &da);
+  c.time("backward", [&] {
+    rl_backward(model_.critic, tpi, dqa, static_cast<RlNetParams<float>*>(nullptr), &da);
+  });
   MatT<float> dpi(G, A);
   for (int i = 0; i < G; ++i) {
     terms.actor -= tpi.y(i, 0) / G;
@@ -149,9 +159,11 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
     }
   }
   RlNetParams<float> ga = model_.actor.zeros_like();
-  rl_backward(model_.actor, pa, dpi, ga);
-  clip_grad_norm(ga, cfg_.clip);
-  adam_actor_.step(model_.actor, ga);
+  c.time("backward", [&] { rl_backward(model_.actor, pa, dpi, ga); });
+  c.time("optimiser", [&] {
+    clip_grad_norm(ga, cfg_.clip);
+    adam_actor_.step(model_.actor, ga);
+  });
   // Polyak averaging of the targets
   auto polyak = [](RlNetParams<float>& target, const RlNetParams<float>& p) {
     const float keep = static_cast<float>(DC::kPolyak),
@@ -160,9 +172,27 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
       for (Eigen::Index i = 0; i < n; ++i) t[i] = keep * t[i] + take * s[i];
     });
   };
-  polyak(target_critic_, model_.critic);
-  polyak(target_actor_, model_.actor);
+  c.time("optimiser", [&] {
+    polyak(target_critic_, model_.critic);
+    polyak(target_actor_, model_.actor);
+  });
   return terms;
+}
+
+MatT<float> DdpgTrainer::target_values(GraphBatch& next, uint64_t noise_seed) const {
+  using DC = DdpgConstants;
+  const int A = env_.spec().action_dim, G = next.n_graphs;
+  const MatT<float> ta = rl_forward(target_actor_, next);
+  Stream rng(noise_seed, 0, 0, 0, StreamPurpose::kTrain);
+  next.action.resize(static_cast<size_t>(G) * A);
+  for (int i = 0; i < G; ++i) {
+    for (int c = 0; c < A; ++c) {
+      const float n = static_cast<float>(
+          std::clamp(DC::kTargetNoise * rng.normal(), -DC::kTargetClip, DC::kTargetClip));
+      next.action[static_cast<size_t>(i) * A + c] = std::clamp(ta(i, c) + n, -1.0f, 1.0f);
+    }
+  }
+  return rl_forward(target_critic_, next);
 }
 
 DdpgLogRow DdpgTrainer::round() {
@@ -173,7 +203,10 @@ DdpgLogRow DdpgTrainer::round() {
   for (int k = 0; k < M; ++k) starts.push_back(&scene(episode_ + k));
   std::vector<Rollout> rolls(M);
   // episodes in parallel, the actor fixed during a round
-  parallel_indices(M, cfg_.threads, [&](int k) { rolls[k] = rollout(episode_ + k, *starts[k]); });
+  clock_.time("rollout", [&] {
+    parallel_indices(M, cfg_.threads,
+                     [&](int k) { rolls[k] = rollout(episode_ + k, *starts[k]); });
+  });
   int agents = 0, collided = 0, successes = 0;
   for (Rollout& r : rolls) {
     agents += r.agents;

@@ -57,6 +57,8 @@ class DdpgTrainer : public BaselineTrainer {
     double reward = 0;
   };
   Rollout rollout(int episode, const Episode& start) const;
+  // Q'(x', pi'(x') + clipped noise) of the target networks, the noisy actions into next
+  MatT<float> target_values(GraphBatch& next, uint64_t noise_seed) const;
 
   RlNetParams<float> target_actor_, target_critic_;
   Ring<StoredState> replay_;

@@ -185,7 +185,8 @@ MacbfTerms chunk_loss(const Env& env, const RlNetParams<float>& barrier,
   if (barrier_learns) rl_backward(barrier, hb, dh, gb);
   MatT<float> dfeat;
   if (barrier_learns || ga)
-    rl_backward(barrier, hn, dhn, gb, static_cast<MatT<float>*>(nullptr), ga ? &dfeat : nullptr);
+    rl_backward(barrier, hn, dhn, barrier_learns ? &gb : nullptr,
+                static_cast<MatT<float>*>(nullptr), ga ? &dfeat : nullptr);
   if (ga) {
     // h(x') -> x' edges -> the executed actions (zero where the clip holds) -> pi
     std::vector<float> dact(act.size(), 0.0f);

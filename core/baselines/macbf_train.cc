@@ -37,7 +37,7 @@ MacbfLogRow MacbfTrainer::round() {
   const uint64_t case_seed = training_case_seed(cfg_, e);
   Episode ep = scene(e);
   const int N = ep.n_agents;
-  if (N > 0) {
+  if (N > 0) clock_.time("rollout", [&] {
     std::vector<float> ref(static_cast<size_t>(N) * A);
     EpisodeRun run(env_, task_of_setting(cfg_.scene.setting), ep);
     int64_t states = 0, in_danger = 0;
@@ -62,7 +62,7 @@ MacbfLogRow MacbfTrainer::round() {
     }
     row.unsafe_rate = states > 0 ? static_cast<double>(in_danger) / states : 0.0;
     row.success_rate = run.task().finish(run.steps()).success_rate;
-  }
+  });
   ++episode_;
   // iterations on batches of both buffers, one network learning
   row.barrier = (e / cfg_.macbf.alternate) % 2 == 0;
@@ -74,19 +74,29 @@ MacbfLogRow MacbfTrainer::round() {
     for (size_t i : draw_indices(danger_.size(), cfg_.batch, rng)) picked.push_back(&danger_[i]);
     if (picked.empty()) break;
     std::vector<MacbfSample> samples(picked.size());
-    parallel_indices(static_cast<int>(picked.size()), cfg_.threads,
-                     [&](int i) { samples[i] = sample_of(*picked[i]); });
+    clock_.time("batches", [&] {
+      parallel_indices(static_cast<int>(picked.size()), cfg_.threads,
+                       [&](int i) { samples[i] = sample_of(*picked[i]); });
+    });
     std::vector<const MacbfSample*> batch;
     for (const MacbfSample& s : samples) batch.push_back(&s);
     RlNetParams<float> grad = row.barrier ? model_.critic.zeros_like() : model_.actor.zeros_like();
-    const MacbfTerms t =
-        macbf_loss(env_, model_.critic, model_.actor, batch, row.barrier ? &grad : nullptr,
-                   row.barrier ? nullptr : &grad, cfg_.threads);
-    clip_grad_norm(grad, cfg_.clip);
-    if (row.barrier)
-      adam_critic_.step(model_.critic, grad);
-    else
-      adam_actor_.step(model_.actor, grad);
+    // the bodies' products: three forward passes, two backward (twice a forward each; the
+    // barrier's through x' only to the edges while the actor learns)
+    int64_t edges = 0;
+    for (const MacbfSample& s : samples) edges += s.graph.offset.back();
+    clock_.add_flops((row.barrier ? 7 : 6) * gnn_record_flops(model_.critic, edges));
+    const MacbfTerms t = clock_.time("forward + backward", [&] {
+      return macbf_loss(env_, model_.critic, model_.actor, batch, row.barrier ? &grad : nullptr,
+                        row.barrier ? nullptr : &grad, cfg_.threads);
+    });
+    clock_.time("optimiser", [&] {
+      clip_grad_norm(grad, cfg_.clip);
+      if (row.barrier)
+        adam_critic_.step(model_.critic, grad);
+      else
+        adam_actor_.step(model_.actor, grad);
+    });
     row.loss.safe += t.safe / cfg_.updates;
     row.loss.danger += t.danger / cfg_.updates;
     row.loss.deriv += t.deriv / cfg_.updates;

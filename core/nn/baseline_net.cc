@@ -71,16 +71,17 @@ MatT<T> rl_forward(const RlNetParams<T>& p, const GraphBatch& b) {
 
 template <class T>
 void rl_backward(const RlNetParams<T>& p, const RlTape<T>& f, const MatT<T>& dy,
-                 RlNetParams<T>& grad, MatT<T>* daction, MatT<T>* dfeature) {
+                 RlNetParams<T>* grad, MatT<T>* daction, MatT<T>* dfeature) {
   const int H = p.hidden;
   assert(dy.rows() == f.body.G && dy.cols() == p.out);
   // tanh' = 1 - y^2
   const MatT<T> dz = p.squash ? MatT<T>(dy.array() * (T(1) - f.y.array().square())) : dy;
   MatT<T> dr;
-  lin_back(p.head.l2, relu(f.pre), dz, grad.head.l2, &dr);
+  lin_back(p.head.l2, relu(f.pre), dz, grad ? &grad->head.l2 : nullptr, &dr);
   MatT<T> din;
-  lin_back(p.head.l0, f.in, relu_back(f.pre, dr), grad.head.l0, &din);
+  lin_back(p.head.l0, f.in, relu_back(f.pre, dr), grad ? &grad->head.l0 : nullptr, &din);
   if (daction) *daction = din.rightCols(p.action_in);
+  if (!grad && !dfeature) return;
   MatT<T> dm = din.leftCols(H);
   if (p.pool) {
     // each pooled value's gradient goes to the graph that gave it
@@ -159,10 +160,10 @@ template RlTape<double> rl_record<double>(const RlNetParams<double>&, const Grap
 template MatT<float> rl_forward<float>(const RlNetParams<float>&, const GraphBatch&);
 template MatT<double> rl_forward<double>(const RlNetParams<double>&, const GraphBatch&);
 template void rl_backward<float>(const RlNetParams<float>&, const RlTape<float>&,
-                                 const MatT<float>&, RlNetParams<float>&, MatT<float>*,
+                                 const MatT<float>&, RlNetParams<float>*, MatT<float>*,
                                  MatT<float>*);
 template void rl_backward<double>(const RlNetParams<double>&, const RlTape<double>&,
-                                  const MatT<double>&, RlNetParams<double>&, MatT<double>*,
+                                  const MatT<double>&, RlNetParams<double>*, MatT<double>*,
                                   MatT<double>*);
 
 }  // namespace camx

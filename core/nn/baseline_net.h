@@ -55,11 +55,17 @@ RlTape<T> rl_record(const RlNetParams<T>& p, const GraphBatch& batch);
 template <class T>
 MatT<T> rl_forward(const RlNetParams<T>& p, const GraphBatch& batch);
 
-// From dL/dy (G x out): parameter gradients added into grad; dL/d(action) (G x action_in) and
-// dL/d(edge features) (N x E) when asked for.
+// From dL/dy (G x out): parameter gradients added into grad (unless it is null: only the
+// inputs' gradients are then computed, and only as far back as they need); dL/d(action)
+// (G x action_in) and dL/d(edge features) (N x E) when asked for.
 template <class T>
 void rl_backward(const RlNetParams<T>& p, const RlTape<T>& tape, const MatT<T>& dy,
-                 RlNetParams<T>& grad, MatT<T>* daction = nullptr, MatT<T>* dfeature = nullptr);
+                 RlNetParams<T>* grad, MatT<T>* daction = nullptr, MatT<T>* dfeature = nullptr);
+template <class T>
+void rl_backward(const RlNetParams<T>& p, const RlTape<T>& tape, const MatT<T>& dy,
+                 RlNetParams<T>& grad, MatT<T>* daction = nullptr, MatT<T>* dfeature = nullptr) {
+  rl_backward(p, tape, dy, &grad, daction, dfeature);
+}
 
 // The baselines' input: every agent's graph of `g` with its goal edge appended (last); false
 // when the env has no goal edges.

@@ -78,7 +78,7 @@ void cam_backward(const CamParams<T>& p, const CamTape<T>& f, const VecT<T>& dph
   lin_back(p.field.l2, relu(f.y), dout, grad.field.l2, &dr);
   MatT<T> dxa;
   lin_back(p.field.l0, f.xa, relu_back(f.y, dr), grad.field.l0, &dxa);
-  gnn_backward<T>(p, f.body, dxa.leftCols(p.hidden), grad);
+  gnn_backward<T>(p, f.body, dxa.leftCols(p.hidden), &grad);
 }
 
 template CamParams<float> cast_params<float>(const CamParams<float>&);

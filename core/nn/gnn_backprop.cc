@@ -115,8 +115,9 @@ GnnTape<T> gnn_record(const GnnParams<T>& p, const GraphBatch& b, int types) {
 }
 
 template <class T>
-void gnn_backward(const GnnParams<T>& p, const GnnTape<T>& f, MatT<T> dm, GnnParams<T>& grad,
+void gnn_backward(const GnnParams<T>& p, const GnnTape<T>& f, MatT<T> dm, GnnParams<T>* grad,
                   MatT<T>* dx) {
+  if (!grad && !dx) return;
   const int G = f.G, N = f.N, H = f.H, K = f.K;
   assert(dm.rows() == G && dm.cols() == H);
   MatT<T> dn = MatT<T>::Zero(N, H);  // gradient of the edge states leaving layer k
@@ -124,9 +125,10 @@ void gnn_backward(const GnnParams<T>& p, const GnnTape<T>& f, MatT<T> dm, GnnPar
     if (k < K - 1) {
       // n_{k+1} = n_k + l2(relu(l0([n_k, m_{k+1}])))
       MatT<T> dq;
-      lin_back(p.edge_mlp[k].l2, relu(f.pu[k]), dn, grad.edge_mlp[k].l2, &dq);
+      lin_back(p.edge_mlp[k].l2, relu(f.pu[k]), dn, grad ? &grad->edge_mlp[k].l2 : nullptr, &dq);
       MatT<T> dc;
-      lin_back(p.edge_mlp[k].l0, f.c[k], relu_back(f.pu[k], dq), grad.edge_mlp[k].l0, &dc);
+      lin_back(p.edge_mlp[k].l0, f.c[k], relu_back(f.pu[k], dq),
+               grad ? &grad->edge_mlp[k].l0 : nullptr, &dc);
       dn += dc.leftCols(H);
       for (int e = 0; e < N; ++e) dm.row(f.graph_of[e]) += dc.row(e).tail(H);
     }
@@ -139,30 +141,32 @@ void gnn_backward(const GnnParams<T>& p, const GnnTape<T>& f, MatT<T> dm, GnnPar
       }
     }
     MatT<T> dv;
-    lin_back(p.fx[k].l2, f.v[k], dmsg, grad.fx[k].l2, &dv);
+    lin_back(p.fx[k].l2, f.v[k], dmsg, grad ? &grad->fx[k].l2 : nullptr, &dv);
     MatT<T> dnk;
-    lin_back(p.fx[k].l0, f.n[k], relu_back(f.u[k], dv), grad.fx[k].l0, &dnk);
+    lin_back(p.fx[k].l0, f.n[k], relu_back(f.u[k], dv), grad ? &grad->fx[k].l0 : nullptr,
+             &dnk);
     dn += dnk;
   }
   // edge embedding
   MatT<T> da;
-  lin_back(p.edge_embed.l2, relu(f.ze), dn, grad.edge_embed.l2, &da);
-  lin_back(p.edge_embed.l0, f.x, relu_back(f.ze, da), grad.edge_embed.l0, dx);
+  lin_back(p.edge_embed.l2, relu(f.ze), dn, grad ? &grad->edge_embed.l2 : nullptr, &da);
+  lin_back(p.edge_embed.l0, f.x, relu_back(f.ze, da), grad ? &grad->edge_embed.l0 : nullptr, dx);
+  if (!grad) return;
   // node embedding of [1, 0, 0], shared by every graph
   const VecT<T> dm0 = dm.colwise().sum().transpose();
   const VecT<T> am = f.zm.cwiseMax(T(0));
-  grad.embed.l2.w.noalias() += dm0 * am.transpose();
-  grad.embed.l2.b += dm0;
+  grad->embed.l2.w.noalias() += dm0 * am.transpose();
+  grad->embed.l2.b += dm0;
   const VecT<T> dzm = (f.zm.array() > T(0)).select(p.embed.l2.w.transpose() * dm0, T(0));
-  grad.embed.l0.w.col(0) += dzm;
-  grad.embed.l0.b += dzm;
+  grad->embed.l0.w.col(0) += dzm;
+  grad->embed.l0.b += dzm;
 }
 
 template GnnTape<float> gnn_record<float>(const GnnParams<float>&, const GraphBatch&, int);
 template GnnTape<double> gnn_record<double>(const GnnParams<double>&, const GraphBatch&, int);
 template void gnn_backward<float>(const GnnParams<float>&, const GnnTape<float>&, MatT<float>,
-                                  GnnParams<float>&, MatT<float>*);
+                                  GnnParams<float>*, MatT<float>*);
 template void gnn_backward<double>(const GnnParams<double>&, const GnnTape<double>&, MatT<double>,
-                                   GnnParams<double>&, MatT<double>*);
+                                   GnnParams<double>*, MatT<double>*);
 
 }  // namespace camx

@@ -140,10 +140,18 @@ struct GnnTape {
 template <class T>
 GnnTape<T> gnn_record(const GnnParams<T>& p, const GraphBatch& batch, int types);
 
-// From dL/dh (G x H): the body's parameter gradients added into grad and, when dx is given,
-// dL/d(edge features) (N x E).
+// From dL/dh (G x H): the body's parameter gradients added into grad (unless it is null: the
+// weights' products are then skipped) and, when dx is given, dL/d(edge features) (N x E).
 template <class T>
-void gnn_backward(const GnnParams<T>& p, const GnnTape<T>& tape, MatT<T> dm, GnnParams<T>& grad,
+void gnn_backward(const GnnParams<T>& p, const GnnTape<T>& tape, MatT<T> dm, GnnParams<T>* grad,
                   MatT<T>* dx = nullptr);
+
+// the floating-point operations of the body's per-edge matrix products in gnn_record over
+// n_edges edges (2 per multiply-add; the backward pass's are about twice these)
+template <class T>
+double gnn_record_flops(const GnnParams<T>& p, int64_t n_edges) {
+  const double H = p.hidden, K = p.layers, hh = 2.0 * H * H;
+  return static_cast<double>(n_edges) * (2.0 * p.edge_dim * H + hh + K * 2 * hh + (K - 1) * 3 * hh);
+}
 
 }  // namespace camx

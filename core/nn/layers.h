@@ -50,13 +50,20 @@ inline MatT<T> relu(const MatT<T>& x) {
   return x.cwiseMax(T(0));
 }
 
-// y = lin(x): dy => grads of l, and dx (when wanted)
+// y = lin(x): dy => grads of l (unless g is null) and dx (when wanted)
+template <class T>
+inline void lin_back(const LinearT<T>& l, const MatT<T>& x, const MatT<T>& dy, LinearT<T>* g,
+                     MatT<T>* dx) {
+  if (g) {
+    g->w.noalias() += dy.transpose() * x;
+    g->b += dy.colwise().sum().transpose();
+  }
+  if (dx) *dx = dy * l.w;
+}
 template <class T>
 inline void lin_back(const LinearT<T>& l, const MatT<T>& x, const MatT<T>& dy, LinearT<T>& g,
                      MatT<T>* dx) {
-  g.w.noalias() += dy.transpose() * x;
-  g.b += dy.colwise().sum().transpose();
-  if (dx) *dx = dy * l.w;
+  lin_back(l, x, dy, &g, dx);
 }
 
 template <class T>

@@ -389,8 +389,11 @@ TrainLogRow CamTrainer::round() {
   std::vector<std::vector<AgentTrajectory>> trajs(M);
   std::vector<RolloutStats> stats(M);
   // rollouts => labelled trajectories (episodes in parallel, the model fixed during a round)
-  parallel_indices(M, cfg_.threads,
-                   [&](int k) { trajs[k] = rollout(env_, model_, cfg_, episode_ + k, stats[k]); });
+  clock_.time("rollout", [&] {
+    parallel_indices(M, cfg_.threads, [&](int k) {
+      trajs[k] = rollout(env_, model_, cfg_, episode_ + k, stats[k]);
+    });
+  });
   TrainLogRow row;
   int64_t danger = 0, transitions = 0, feasible = 0, successes = 0, agents = 0;
   for (int k = 0; k < M; ++k) {
@@ -400,35 +403,42 @@ TrainLogRow CamTrainer::round() {
     successes += stats[k].successes;
     agents += stats[k].agents;
     row.relabelled += stats[k].relabelled;
-    // trajectories => replay buffers, in episode order
-    for (AgentTrajectory& tr : trajs[k]) {
-      const int n = static_cast<int>(tr.samples.size());
-      for (int t = 0; t < n; ++t) {
-        if (t + 1 < n && !tr.danger[t] && !tr.danger[t + 1])
-          pairs_.push(tr.samples[t], tr.samples[t + 1]);
-        (tr.danger[t] ? danger_ : free_).push(std::move(tr.samples[t]));
-      }
-    }
   }
+  // trajectories => replay buffers, in episode order
+  clock_.time("buffers", [&] {
+    for (std::vector<AgentTrajectory>& episode : trajs)
+      for (AgentTrajectory& tr : episode) {
+        const int n = static_cast<int>(tr.samples.size());
+        for (int t = 0; t < n; ++t) {
+          if (t + 1 < n && !tr.danger[t] && !tr.danger[t + 1])
+            pairs_.push(tr.samples[t], tr.samples[t + 1]);
+          (tr.danger[t] ? danger_ : free_).push(std::move(tr.samples[t]));
+        }
+      }
+  });
   episode_ += M;
   // updates of the three-term loss on mini-batches of each buffer
   const int E = env_.spec().edge_dim, A = env_.spec().action_dim;
   for (int u = 0; u < cfg_.updates; ++u) {
     Stream rng(cfg_.seed, static_cast<uint64_t>(round_), static_cast<uint64_t>(u), 0,
                StreamPurpose::kTrain);
-    std::vector<const GraphSample*> f, d, pn, px;
-    for (size_t i : draw_indices(free_.size(), cfg_.batch, rng)) f.push_back(&free_.at(i));
-    for (size_t i : draw_indices(danger_.size(), cfg_.batch, rng)) d.push_back(&danger_.at(i));
-    for (size_t i : draw_indices(pairs_.size(), cfg_.batch, rng)) {
-      pn.push_back(&pairs_.now(i));
-      px.push_back(&pairs_.next(i));
-    }
-    LossBatch lb{make_graph_batch(f, E, A), make_graph_batch(d, E, A), make_graph_batch(pn, E, A),
-                 make_graph_batch(px, E, A)};
+    const LossBatch lb = clock_.time("batches", [&] {
+      std::vector<const GraphSample*> f, d, pn, px;
+      for (size_t i : draw_indices(free_.size(), cfg_.batch, rng)) f.push_back(&free_.at(i));
+      for (size_t i : draw_indices(danger_.size(), cfg_.batch, rng)) d.push_back(&danger_.at(i));
+      for (size_t i : draw_indices(pairs_.size(), cfg_.batch, rng)) {
+        pn.push_back(&pairs_.now(i));
+        px.push_back(&pairs_.next(i));
+      }
+      return LossBatch{make_graph_batch(f, E, A), make_graph_batch(d, E, A),
+                       make_graph_batch(pn, E, A), make_graph_batch(px, E, A)};
+    });
     CamParams<float> grad = params_.zeros_like();
-    const LossTerms t = cam_loss(params_, lb, cfg_.cam.loss, grad, cfg_.threads);
-    clip_grad_norm(grad, cfg_.clip);
-    adam_.step(params_, grad);
+    const LossTerms t = cam_loss(params_, lb, cfg_.cam.loss, grad, cfg_.threads, &clock_);
+    clock_.time("optimiser", [&] {
+      clip_grad_norm(grad, cfg_.clip);
+      adam_.step(params_, grad);
+    });
     row.loss.free += t.free / cfg_.updates;
     row.loss.danger += t.danger / cfg_.updates;
     row.loss.pair += t.pair / cfg_.updates;
@@ -441,7 +451,7 @@ TrainLogRow CamTrainer::round() {
   row.success_rate = agents > 0 ? static_cast<double>(successes) / agents : 0.0;
   row.admissible_ratio = transitions > 0 ? static_cast<double>(feasible) / transitions : 0.0;
   if (episode_ / cfg_.validate_every > (episode_ - M) / cfg_.validate_every || done()) {
-    Validation v = validate();
+    Validation v = clock_.time("validation", [&] { return validate(); });
     v.best = better_than(v, best_, cfg_.select);
     if (v.best) {
       best_ = v;

@@ -48,14 +48,21 @@ template LossTerms loss_terms<double>(const VecT<double>* const[4], const int[4]
 
 template <class T>
 LossTerms cam_loss(const CamParams<T>& p, const LossBatch& b, const LossConfig& cfg,
-                   CamParams<T>& grad, int threads) {
+                   CamParams<T>& grad, int threads, PhaseClock* clock) {
+  PhaseClock unused;
+  PhaseClock& c = clock ? *clock : unused;
   // the four batches are independent: forward passes in parallel, then the loss, then the
   // backward passes in parallel, each into its own gradient, summed in a fixed order (the same
   // result for any thread count)
   const GraphBatch* batch[4] = {&b.free, &b.danger, &b.pair_now, &b.pair_next};
   std::vector<CamTape<T>> tape(4);
-  parallel_indices(4, threads, [&](int k) {
-    if (batch[k]->n_graphs > 0) tape[k] = cam_record(p, *batch[k]);
+  // the body's products forward, and twice them backward
+  for (const GraphBatch* g : batch)
+    c.add_flops(3 * gnn_record_flops<T>(p, g->offset.empty() ? 0 : g->offset.back()));
+  c.time("forward", [&] {
+    parallel_indices(4, threads, [&](int k) {
+      if (batch[k]->n_graphs > 0) tape[k] = cam_record(p, *batch[k]);
+    });
   });
   std::vector<VecT<T>> dphi(4);
   const VecT<T>* phi[4] = {&tape[0].phi, &tape[1].phi, &tape[2].phi, &tape[3].phi};
@@ -63,8 +70,10 @@ LossTerms cam_loss(const CamParams<T>& p, const LossBatch& b, const LossConfig& 
                         b.pair_next.n_graphs};
   const LossTerms terms = loss_terms(phi, sizes, cfg, dphi.data());
   std::vector<CamParams<T>> part(4, p.zeros_like());
-  parallel_indices(4, threads, [&](int k) {
-    if (batch[k]->n_graphs > 0) cam_backward(p, tape[k], dphi[k], part[k]);
+  c.time("backward", [&] {
+    parallel_indices(4, threads, [&](int k) {
+      if (batch[k]->n_graphs > 0) cam_backward(p, tape[k], dphi[k], part[k]);
+    });
   });
   for (const CamParams<T>& g : part) {
     std::vector<T*> dst;
@@ -79,9 +88,9 @@ LossTerms cam_loss(const CamParams<T>& p, const LossBatch& b, const LossConfig& 
 }
 
 template LossTerms cam_loss<float>(const CamParams<float>&, const LossBatch&, const LossConfig&,
-                                   CamParams<float>&, int);
+                                   CamParams<float>&, int, PhaseClock*);
 template LossTerms cam_loss<double>(const CamParams<double>&, const LossBatch&, const LossConfig&,
-                                    CamParams<double>&, int);
+                                    CamParams<double>&, int, PhaseClock*);
 
 double ReduceOnPlateau::step(double metric, double lr) {
   if (!has_best_ || metric < best_ * (1.0 - threshold_)) {

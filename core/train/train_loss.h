@@ -2,6 +2,8 @@
 // gradient-norm clipping, reduce-on-plateau learning rate), PyTorch's semantics throughout.
 #pragma once
 
+#include "core/base/phase_clock.h"
+
 #include <cmath>
 #include <vector>
 
@@ -30,10 +32,11 @@ struct LossTerms {
 // mean_free relu(g1 - phi) + mean_danger relu(g2 + phi)
 //   + mean_pairs relu(g3 - (phi(x', a') - phi(x, a) + lambda phi(x, a)));
 // an empty set adds nothing. Gradients are added into grad. The three terms run on up to
-// `threads` workers (0: all cores) with the same result for any count.
+// `threads` workers (0: all cores) with the same result for any count; a clock, when given,
+// adds the forward and backward passes' wall time.
 template <class T>
 LossTerms cam_loss(const CamParams<T>& p, const LossBatch& batch, const LossConfig& cfg,
-                   CamParams<T>& grad, int threads = 1);
+                   CamParams<T>& grad, int threads = 1, PhaseClock* clock = nullptr);
 
 // the three terms from phi of the four sets (free, danger, pair now, pair next; n_of[k] values
 // each, n_of[3] == n_of[2]) and d loss / d phi of every value into dphi[0..3]

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "core/base/phase_clock.h"
 #include "core/base/result.h"
 #include "core/io/safetensors.h"
 
@@ -59,6 +60,12 @@ class Trainer {
   // the inverse; a state of another configuration (or damaged) is an error naming the file
   // and key, and leaves the trainer as it was
   virtual Status restore(const TensorFile& state, const std::string& path);
+  // wall seconds per phase of every round run so far (rollout, batches, forward, backward,
+  // optimiser, validation, ...; the bench's breakdown)
+  const PhaseClock& clock() const { return clock_; }
+
+ protected:
+  PhaseClock clock_;
 };
 
 class Method;

@@ -217,6 +217,31 @@ TEST(EvalCli, BenchPrintsEveryFigureAsJson) {
   EXPECT_GT(j["ms_per_agent_step"]["dynamic"]["256"].get<double>(), 0.0);
   EXPECT_GT(j["dense"]["chase"]["obstacles"].get<double>(), 10.0);
   EXPECT_GT(j["env_agent_steps_per_s"].get<double>(), 0.0);
+  // the scenes' drawing and the training section (--quick: one CAM round, no validation)
+  EXPECT_GT(j["scene_seconds"]["4096"].get<double>(), 0.0);
+  const auto& car = j["training"]["train_car"];
+  EXPECT_GT(car["episodes_per_s"].get<double>(), 0.0);
+  EXPECT_GT(car["gemm_peak_share"].get<double>(), 0.0);
+  double share = 0;
+  for (const char* phase : {"rollout", "forward", "backward", "optimiser"}) {
+    EXPECT_GT(car["phase_share"][phase].get<double>(), 0.0) << phase;
+    share += car["phase_share"][phase].get<double>();
+  }
+  EXPECT_GT(share, 0.9);
+  EXPECT_LE(share, 1.0 + 1e-9);
+  EXPECT_TRUE(car["projected_recipe_minutes"].is_null());
+}
+
+TEST(EvalCli, BenchRunsTheNamedSectionsOnly) {
+  std::string out;
+  ASSERT_EQ(camx("bench --quick --json --only scenes 2>/dev/null", &out), 0) << out;
+  const auto j = nlohmann::json::parse(out.substr(out.find('{')));
+  EXPECT_TRUE(j.contains("scene_seconds"));
+  EXPECT_FALSE(j.contains("kernel"));
+  EXPECT_FALSE(j.contains("training"));
+  EXPECT_EQ(camx("bench --only scenes,nope 2>&1", &out), 2);
+  EXPECT_NE(out.find("no section 'nope'"), std::string::npos) << out;
+  EXPECT_NE(out.find("training"), std::string::npos) << out;
 }
 
 TEST(EvalCli, ScenarioFileAndFlagsAgree) {

@@ -154,13 +154,15 @@ struct EncoderFigures {
 
 // the encoder over real block workloads of a mixed-setting scene, single thread, against the
 // GEMM peak of an Eigen (4096 x 128) x (128 x 128) float product on the same thread
+double gemm_peak_gflops(double secs) {
+  MatR a = MatR::Random(4096, 128), b = MatR::Random(128, 128), c(4096, 128);
+  const double t = seconds_per_call([&] { c.noalias() = a * b; }, secs);
+  return 2.0 * 4096 * 128 * 128 / t * 1e-9;
+}
+
 EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
   EncoderFigures f;
-  {
-    MatR a = MatR::Random(4096, 128), b = MatR::Random(128, 128), c(4096, 128);
-    const double t = seconds_per_call([&] { c.noalias() = a * b; }, secs);
-    f.peak_gflops = 2.0 * 4096 * 128 * 128 / t * 1e-9;
-  }
+  f.peak_gflops = gemm_peak_gflops(secs);
   auto params = setting_params(env.spec(), "mixed", 512, -1);
   auto ep = env.make_scene(*params, 0);
   SwarmGraph g;
@@ -762,10 +764,16 @@ void bench_section_scenes(Bench& b) {
 }
 
 // 4c. training: episodes per second of each trainer on its shipped Car config (the rollouts and
-// rounds of updates of the first episodes, no validation: validate_every is past them)
+// rounds of updates of the first episodes, then one validation), the breakdown by phase, and the
+// full recipe's wall time projected from them (its episodes at that rate plus its validations)
 void bench_section_training(Bench& b) {
-  std::string line = "\n4c. training, shipped Car configs (episodes/s, " +
-                     std::to_string(b.cores) + " threads):";
+  std::string line = "\n4c. training, shipped Car configs (" + std::to_string(b.cores) +
+                     " threads; episodes/s without validation, the share of each phase, one "
+                     "validation in s, the full recipe projected):";
+  // the products' share of the peak of all the threads (each thread's peak as one's)
+  const double peak = gemm_peak_gflops(b.secs) * b.cores;
+  line += " GEMM peak " + num("%.0f", peak) + " GFLOP/s;";
+  b.j["training_gemm_peak_gflops"] = peak;
   // (--quick: one round of the CAM trainer alone)
   std::vector<std::pair<const char*, int>> runs = {{"train_car", 1}};
   if (!b.a.quick) runs = {{"train_car", 40}, {"train_car_ddpg", 40}, {"train_car_macbf", 4}};
@@ -774,19 +782,49 @@ void bench_section_training(Bench& b) {
     r.config = shipped_file(std::string("scenarios/train/") + config + ".yaml");
     r.threads = b.a.threads;
     auto plan = plan_train(r);
+    nlohmann::json& out = b.j["training"][config];
     if (!plan) {
       b.j["training_episodes_per_s"][config] = nullptr;
-      line += std::string(" ") + config + " (" + plan.error().message + ");";
+      line += std::string("\n  ") + config + " (" + plan.error().message + ")";
       continue;
     }
-    std::unique_ptr<Trainer> trainer =
-        make_trainer(plan->env.get(), plan->world->single, plan->config);
-    const auto t0 = std::chrono::steady_clock::now();
-    while (trainer->episode() < episodes && !trainer->done()) (void)trainer->next_round();
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double rate = trainer->episode() / std::max(sec, 1e-9);
+    TrainConfig cfg = plan->config;
+    const int recipe_episodes = cfg.episodes, recipe_validate_every = cfg.validate_every;
+    cfg.episodes = episodes;
+    // the last round ends with the one validation (--quick: none)
+    if (!b.a.quick) cfg.validate_every = episodes;
+    std::unique_ptr<Trainer> trainer = make_trainer(plan->env.get(), plan->world->single, cfg);
+    while (!trainer->done()) (void)trainer->next_round();
+    const PhaseClock& clock = trainer->clock();
+    const double validation = clock.seconds("validation");
+    const double train_sec = clock.total() - validation;
+    const double rate = trainer->episode() / std::max(train_sec, 1e-9);
+    const double projected = recipe_episodes / rate +
+                             static_cast<double>(recipe_episodes / recipe_validate_every) * validation;
     b.j["training_episodes_per_s"][config] = rate;
-    line += std::string(" ") + config + " " + num("%.3g", rate) + ";";
+    out["episodes_per_s"] = rate;
+    out["recipe_episodes"] = recipe_episodes;
+    out["validation_seconds"] = nullptr;
+    out["projected_recipe_minutes"] = nullptr;
+    if (!b.a.quick) {
+      out["validation_seconds"] = validation;
+      out["projected_recipe_minutes"] = projected / 60;
+    }
+    line += std::string("\n  ") + config + ": " + num("%.3g", rate) + " episodes/s;";
+    const double gemm_sec = clock.seconds("forward") + clock.seconds("backward") +
+                            clock.seconds("forward + backward");
+    const double share = clock.flops() / std::max(gemm_sec, 1e-9) * 1e-9 / peak;
+    out["gemm_peak_share"] = share;
+    line += " forward and backward at " + num("%.0f", 100 * share) + "% of the peak;";
+    for (const auto& [phase, sec] : clock.phases()) {
+      if (phase == "validation") continue;
+      out["phase_share"][phase] = sec / std::max(train_sec, 1e-9);
+      line += " " + phase + " " + num("%.0f", 100 * sec / std::max(train_sec, 1e-9)) + "%";
+    }
+    if (!b.a.quick)
+      line += "; validation " + num("%.3g", validation) + " s; " +
+              std::to_string(recipe_episodes) + " episodes projected " +
+              num("%.1f", projected / 60) + " min";
   }
   b.say(line + "\n");
 }
@@ -924,29 +962,55 @@ RunStatus bench_model(Bench& b) {
   return {};
 }
 
+// the sections in their order of printing
+struct BenchSection {
+  std::string name;
+  void (*run)(Bench&);
+};
+const std::vector<BenchSection>& bench_sections() {
+  static const std::vector<BenchSection> sections = {
+      {"kernel", bench_section_kernel},
+      {"encoder", bench_section_encoder},
+      {"e2e", bench_section_e2e},
+      {"dense", bench_section_dense},
+      {"fixed-density", bench_section_fixed_density},
+      {"env", bench_section_env},
+      {"scenes", bench_section_scenes},
+      {"training", bench_section_training},
+      {"render", bench_section_render},
+      {"ur5", [](Bench& b) {
+         b.mesh_arm = reference_arm(b.a.reference_dir);
+         bench_section_ur5_frames(b);
+         bench_section_ur5_collision(b);
+       }}};
+  return sections;
+}
+
 }  // namespace
 
 RunStatus run_bench(const BenchRequest& a, const std::function<void(const std::string&)>& text,
                     nlohmann::json& j) {
+  for (const std::string& name : a.only)
+    if (std::none_of(bench_sections().begin(), bench_sections().end(),
+                     [&](const BenchSection& s) { return s.name == name; }))
+      return bad_input("--only: no section '" + name + "' (the sections: " +
+                       bench_section_names() + ")");
   Bench b{a, nullptr, {}, {}, {}, {}, 1, 1.0, text, j};
   if (RunStatus st = bench_model(b); !st.ok()) return st;
   j = nlohmann::json::object();
   j["model"] = b.model_name;
   j["threads"] = b.cores;
   b.say("camx bench: model " + b.model_name + ", " + std::to_string(b.cores) + " threads\n");
-  bench_section_kernel(b);
-  bench_section_encoder(b);
-  bench_section_e2e(b);
-  bench_section_dense(b);
-  bench_section_fixed_density(b);
-  bench_section_env(b);
-  bench_section_scenes(b);
-  bench_section_training(b);
-  bench_section_render(b);
-  b.mesh_arm = reference_arm(a.reference_dir);
-  bench_section_ur5_frames(b);
-  bench_section_ur5_collision(b);
+  for (const BenchSection& s : bench_sections())
+    if (a.only.empty() || std::find(a.only.begin(), a.only.end(), s.name) != a.only.end())
+      s.run(b);
   return {};
+}
+
+std::string bench_section_names() {
+  std::string names;
+  for (const BenchSection& s : bench_sections()) names += (names.empty() ? "" : ", ") + s.name;
+  return names;
 }
 
 }  // namespace camx::run

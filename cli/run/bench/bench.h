@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/run/hooks.h"
 
@@ -17,7 +18,11 @@ struct BenchRequest {
   std::string reference_dir;         // the reference data (its Car model and UR5 meshes)
   bool quick = false;                // fewer steps and sizes, for a smoke test
   int threads = 0;                   // 0: all cores
+  std::vector<std::string> only;     // the sections to run (empty: all)
 };
+
+// the sections' names, comma-separated
+std::string bench_section_names();
 
 // every figure into `figures` (the JSON of `camx bench --json`), the readable lines to `text`
 RunStatus run_bench(const BenchRequest& request,

@@ -147,6 +147,28 @@ TEST(RlNet, ActionAndFeatureGradientsMatchFiniteDifferences) {
   }
 }
 
+// without a parameter gradient (the trainers' passes that want only d/d input) the input
+// gradients are the same numbers, and nothing else is computed
+TEST(RlNet, InputGradientsAloneEqualThoseBesideTheParameters) {
+  for (bool pool : {false, true}) {
+    const RlNetParams<float> p = make_random_rl_net(6, 3, 9, 2, 1, false, 6, pool);
+    GraphBatch b = make_goal_batch(9, 2, 7);
+    b.group = {0, 3, 5};
+    const MatT<float> w = weights_like(b.n_graphs, 1).cast<float>();
+    const RlTape<float> tape = rl_record(p, b);
+    RlNetParams<float> grad = p.zeros_like();
+    MatT<float> da, dx, da_alone, dx_alone, da_head;
+    rl_backward(p, tape, w, grad, &da, &dx);
+    rl_backward(p, tape, w, static_cast<RlNetParams<float>*>(nullptr), &da_alone, &dx_alone);
+    rl_backward(p, tape, w, static_cast<RlNetParams<float>*>(nullptr), &da_head);
+    ASSERT_GT(da.cwiseAbs().maxCoeff(), 0.0f);
+    ASSERT_GT(dx.cwiseAbs().maxCoeff(), 0.0f);
+    EXPECT_EQ(da, da_alone);
+    EXPECT_EQ(dx, dx_alone);
+    EXPECT_EQ(da, da_head);
+  }
+}
+
 // the pooled critic reads its state's other agents and nothing of other states
 TEST(RlNet, ThePooledCriticSeesItsOwnStateOnly) {
   const RlNetParams<float> p = make_random_rl_net(8, 2, 9, 2, 1, false, 3, true);
