@@ -98,6 +98,8 @@ add_library(camx_core
   core/policy/candidates.cc
   core/policy/cam.cc
   core/policy/greedy.cc
+  core/policy/orca.cc
+  core/policy/orca_lp.cc
   core/policy/potential_field.cc
   core/policy/learned.cc
   core/policy/ddpg.cc

@@ -21,6 +21,9 @@ CarEnv::CarEnv() {
   spec_.state_names = {"x", "y", "theta"};
   spec_.state_reach = {0.5f, 0.5f, 3.14159265f};
   spec_.action_names = {"turn"};
+  spec_.velocity = true;
+  // at its one speed
+  spec_.cruise_speed = kSpeed;
 }
 
 Episode CarEnv::make_episode(const std::vector<float>& x, const std::vector<float>& y,
@@ -110,6 +113,13 @@ void CarEnv::preference(const Episode& ep, int i, const float* a, int n, float* 
     const float dx = x + kSpeed * ct - gx, dy = y + kSpeed * st - gy;
     cost[j] = dx * dx + dy * dy;
   }
+}
+
+bool CarEnv::velocity(const Episode& ep, int i, float* v) const {
+  const float th = ep.var(kTheta)[i];
+  v[0] = kSpeed * std::cos(th);
+  v[1] = kSpeed * std::sin(th);
+  return true;
 }
 
 void CarEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {

@@ -24,6 +24,7 @@ class CarEnv : public SwarmEnv {
                   float* jacobian) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
+  bool velocity(const Episode& ep, int agent, float* v) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,
                       float* pos) const override;
   void step(Episode& ep, const float* actions) const override;

@@ -34,6 +34,10 @@ DroneEnv::DroneEnv() {
   spec_.state_names = {"x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw"};
   spec_.state_reach = {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 3.14159265f, 3.14159265f, 3.14159265f};
   spec_.action_names = {"thrust", "roll_rate", "pitch_rate", "yaw_rate"};
+  spec_.velocity = true;
+  // 1 per unit of time (a step is kSubsteps x kDt), the top speed its preference (an LQR to
+  // the goal) reaches
+  spec_.cruise_speed = kSubsteps * kDt;
 
   // the dynamics linearised at hover, discretised with dt 0.01 (SPEC section 4)
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(9, 9), B = Eigen::MatrixXd::Zero(9, 4);
@@ -222,6 +226,11 @@ bool DroneEnv::step_agent(const float* state, const float* a, float* next, float
 }
 
 // the candidates sixteen at a time through integrate's substep (drone_substep.h)
+bool DroneEnv::velocity(const Episode& ep, int i, float* v) const {
+  for (int d = 0; d < 3; ++d) v[d] = kSubsteps * kDt * ep.var(kVx + d)[i];
+  return true;
+}
+
 void DroneEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {
   constexpr int L = DroneLanes::kLanes;
   DroneLanes l;

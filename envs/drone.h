@@ -28,6 +28,7 @@ class DroneEnv : public SwarmEnv {
                   float* jacobian) const override;
   void preference(const Episode& ep, int agent, const float* actions, int n,
                   float* cost) const override;
+  bool velocity(const Episode& ep, int agent, float* v) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,
                       float* pos) const override;
   // the first substep moves by 0.01 |v| per axis, the other nine by at most 0.01 (v is clipped

@@ -31,6 +31,9 @@ DubinsEnv::DubinsEnv() {
   spec_.state_names = {"x", "y", "v", "theta"};
   spec_.state_reach = {0.5f, 0.5f, 0.5f, 3.14159265f};
   spec_.action_names = {"accel", "turn"};
+  spec_.velocity = true;
+  // at its top speed, 1
+  spec_.cruise_speed = kDt;
 }
 
 Episode DubinsEnv::make_episode(const std::vector<float>& x, const std::vector<float>& y,
@@ -190,6 +193,13 @@ bool DubinsEnv::preference_estimate(const Episode& ep, int i, const float* a, in
   // NaN fails the comparison: no estimate
   const Eigen::Map<const Eigen::ArrayXf> c(cost, n), e(err, n);
   return ((c + e) < 1e30f).all();
+}
+
+bool DubinsEnv::velocity(const Episode& ep, int i, float* v) const {
+  const float th = ep.var(kTheta)[i], s = kDt * ep.var(kV)[i];
+  v[0] = s * std::cos(th);
+  v[1] = s * std::sin(th);
+  return true;
 }
 
 void DubinsEnv::next_positions(const Episode& ep, int i, const float* a, int n, float* pos) const {

@@ -28,6 +28,7 @@ class DubinsEnv : public SwarmEnv {
                   float* cost) const override;
   bool preference_estimate(const Episode& ep, int agent, const float* actions, int n, float* cost,
                            float* err) const override;
+  bool velocity(const Episode& ep, int agent, float* v) const override;
   void next_positions(const Episode& ep, int agent, const float* actions, int n,
                       float* pos) const override;
   void step(Episode& ep, const float* actions) const override;

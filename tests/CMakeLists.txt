@@ -14,6 +14,8 @@ add_executable(camx_tests
   core/policy/decompose_test.cc
   core/base/spatial_grid_test.cc
   core/policy/method_test.cc
+  core/policy/orca_lp_test.cc
+  core/policy/orca_test.cc
   core/nn/cam_backprop_test.cc
   core/nn/baseline_net_test.cc
   core/baselines/ddpg_test.cc

@@ -44,6 +44,9 @@ struct EnvSpec {
   std::string state_kind = "positions";   // what the state is, for messages ("joint angles")
   bool measures_penetration = false;      // penetration() is implemented (recovery labels)
   bool preferred_action = false;          // preferred_action() is implemented
+  bool velocity = false;                  // velocity() is implemented (ORCA applies)
+  float cruise_speed = 0.0f;              // distance per step at the speed the env's preference
+                                          // drives an agent (ORCA's time horizons)
   bool learned_baselines = false;         // goal edges, split contacts, a differentiable step and
                                           // edge features (DDPG-GNN and MACBF-GNN apply)
   bool robot_description = false;         // takes a robot description file (--urdf)
@@ -187,6 +190,10 @@ class Env {
   // variables 0 .. pos_dim-1 of every env are the position
   virtual void next_positions(const Episode& ep, int agent, const float* actions, int n,
                               float* pos) const = 0;
+
+  // agent i's velocity now, in position units per step (pos_dim values), where the env has one
+  // (spec().velocity): what ORCA takes a neighbour's motion to be
+  virtual bool velocity(const Episode& /*ep*/, int /*agent*/, float* /*v*/) const { return false; }
 
   // An upper bound on the distance agent i's position moves in one step under any action
   // (infinity, the default: unknown). The potential field skips the candidates' next positions

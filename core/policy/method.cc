@@ -4,6 +4,7 @@
 #include "core/policy/ddpg.h"
 #include "core/policy/greedy.h"
 #include "core/policy/macbf.h"
+#include "core/policy/orca.h"
 #include "core/policy/potential_field.h"
 
 namespace camx {
@@ -13,9 +14,9 @@ namespace {
 // the registry: every method, in the order help and messages list them (the first is the
 // default)
 const std::vector<const Method*>& registry() {
-  static const std::vector<const Method*> r = {&cam_method(),    &cam_nodecomp_method(),
-                                               &greedy_method(), &potential_field_method(),
-                                               &ddpg_method(),   &macbf_method()};
+  static const std::vector<const Method*> r = {
+      &cam_method(),  &cam_nodecomp_method(), &greedy_method(), &potential_field_method(),
+      &orca_method(), &ddpg_method(),         &macbf_method()};
   return r;
 }
 

@@ -181,6 +181,47 @@ TEST(EvalCli, SameResultsForAnyThreadCount) {
   }
 }
 
+// ORCA on each env it applies to: the same episodes for any thread count, and it avoids more
+// than the preference alone does
+TEST(EvalCli, OrcaGivesTheSameResultsForAnyThreadCountInEveryEnv) {
+  const std::string dir = test::temp_dir("cli");
+  for (const std::string env : {"car", "dubins", "drone"}) {
+    std::string reference;
+    for (int threads : {1, 2}) {
+      const std::string o = dir + "/" + env + std::to_string(threads);
+      std::string out;
+      ASSERT_EQ(camx("eval --env " + env +
+                         " --method orca --setting mixed --size 8 --agents 24 --cases 3 "
+                         "--max-steps 60 --quiet --threads " +
+                         std::to_string(threads) + " --out " + o,
+                     &out),
+                0)
+          << out;
+      const std::string csv = without_wall_time(o + "/episodes.csv");
+      if (threads == 1)
+        reference = csv;
+      else
+        EXPECT_EQ(csv, reference) << env;
+    }
+    const std::string g = dir + "/" + env + "greedy";
+    ASSERT_EQ(camx("eval --env " + env +
+                   " --method greedy --setting mixed --size 8 --agents 24 --cases 3 "
+                   "--max-steps 60 --quiet --out " +
+                   g),
+              0);
+    const double orca_safety = std::stod(read_csv(dir + "/" + env + "1/summary.csv")[1][5]);
+    const double greedy_safety = std::stod(read_csv(g + "/summary.csv")[1][5]);
+    EXPECT_GT(orca_safety, greedy_safety) << env;
+  }
+  std::string out;
+  EXPECT_EQ(camx("eval --env ur5 --method orca --cases 1 --quiet --out " + dir + "/u 2>&1", &out),
+            2);
+  EXPECT_NE(out.find("positions and velocities"), std::string::npos) << out;
+  EXPECT_EQ(camx("eval --env point --method orca --cases 1 --quiet --out " + dir + "/p 2>&1", &out),
+            2);
+  EXPECT_NE(out.find("orca"), std::string::npos) << out;
+}
+
 TEST(EvalCli, AnEpisodeDoesNotDependOnWhichEpisodesRunBesideIt) {
   const std::string dir = test::temp_dir("cli");
   const std::string model = small_model(dir);

@@ -13,6 +13,7 @@
 #include "core/policy/ddpg.h"
 #include "core/policy/greedy.h"
 #include "core/policy/macbf.h"
+#include "core/policy/orca.h"
 #include "core/policy/potential_field.h"
 #include "envs/car.h"
 #include "envs/drone.h"
@@ -341,7 +342,7 @@ TEST(Policy, PotentialFieldSkipsOnlyDronesWhoseFieldIsZero) {
 TEST(MethodRegistry, NamesEveryMethodOnceInOrder) {
   std::string list;
   const auto all = methods();
-  ASSERT_EQ(all.size(), 6u);
+  ASSERT_EQ(all.size(), 7u);
   EXPECT_EQ(all[0], &default_method());
   for (size_t i = 0; i < all.size(); ++i) {
     list += i == 0 ? "" : i + 1 == all.size() ? " or " : ", ";
@@ -351,7 +352,7 @@ TEST(MethodRegistry, NamesEveryMethodOnceInOrder) {
     EXPECT_EQ(*found, all[i]);
     EXPECT_GT(std::string(all[i]->help()).size(), 10u) << all[i]->name();
   }
-  EXPECT_EQ(list, "cam, cam-nodecomp, greedy, potential-field, ddpg or macbf");
+  EXPECT_EQ(list, "cam, cam-nodecomp, greedy, potential-field, orca, ddpg or macbf");
   EXPECT_EQ(list, method_names());
   const auto bad = find_method("ppo");
   ASSERT_FALSE(bad.ok());
@@ -366,8 +367,9 @@ TEST(MethodRegistry, EachMethodStatesWhatItNeeds) {
   EXPECT_FALSE(cam_nodecomp_method().decomposes());
   EXPECT_FALSE(greedy_method().uses_model());
   EXPECT_FALSE(potential_field_method().uses_model());
-  for (const Method* m :
-       {&cam_method(), &cam_nodecomp_method(), &greedy_method(), &potential_field_method()})
+  EXPECT_FALSE(orca_method().uses_model());
+  for (const Method* m : {&cam_method(), &cam_nodecomp_method(), &greedy_method(),
+                          &potential_field_method(), &orca_method()})
     EXPECT_EQ(m->learned(), nullptr) << m->name();
   ASSERT_EQ(ddpg_method().learned(), &ddpg_method());
   EXPECT_EQ(ddpg_method().model_kind(), ModelKind::kBaseline);
@@ -393,6 +395,9 @@ TEST(MethodRegistry, AMethodThatDoesNotFitTheEnvIsRefusedWithTheReason) {
   ASSERT_FALSE(ddpg.ok());
   EXPECT_NE(ddpg.error().message.find("(car, dubins, drone do)"), std::string::npos)
       << ddpg.error().message;
+  auto orca = method_applies(orca_method(), ur5->spec(), 3);
+  ASSERT_FALSE(orca.ok());
+  EXPECT_NE(orca.error().message.find("positions and velocities"), std::string::npos);
   EXPECT_FALSE(method_applies(cam_method(), ur5->spec(), 1).ok());
   EXPECT_TRUE(method_applies(greedy_method(), ur5->spec(), 1).ok());
 }
