@@ -1,12 +1,12 @@
 # The paper's Car dynamic sweep: N agents on a floor(sqrt(16 N)) map at obstacle density 10
 # (saturated), 100 cases per point, CAM with and without decomposition, the learned baselines,
-# greedy and the potential-field baseline.
+# greedy, the potential-field baseline and ORCA.
 #   build/camx sweep scenarios/sweeps/car_dynamic_sweep.yaml
 # ddpg, macbf: the DDPG-GNN and MACBF-GNN baselines trained by camx (README, "Learned
 # baselines").
 env: car
 setting: dynamic
-methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field, orca]
 models: {cam: ../models/car.safetensors, ddpg: ../models/car_ddpg.safetensors, macbf: ../models/car_macbf.safetensors}
 grid:
   agents: [1, 3, 8, 16, 32, 64, 128, 256]

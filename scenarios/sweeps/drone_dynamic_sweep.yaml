@@ -4,7 +4,7 @@
 # baselines").
 env: drone
 setting: dynamic
-methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field, orca]
 models: {cam: ../models/drone.safetensors, ddpg: ../models/drone_ddpg.safetensors, macbf: ../models/drone_macbf.safetensors}
 grid:
   agents: [1, 3, 8, 16, 32, 64, 128, 256]

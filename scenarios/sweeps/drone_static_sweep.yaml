@@ -4,7 +4,7 @@
 # baselines").
 env: drone
 setting: static
-methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field, orca]
 models: {cam: ../models/drone.safetensors, ddpg: ../models/drone_ddpg.safetensors, macbf: ../models/drone_macbf.safetensors}
 grid:
   obstacles: [0, 5, 10, 15, 20]

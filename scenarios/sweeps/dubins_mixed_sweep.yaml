@@ -4,7 +4,7 @@
 # baselines").
 env: dubins
 setting: mixed
-methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field, orca]
 models: {cam: ../models/dubins.safetensors, ddpg: ../models/dubins_ddpg.safetensors, macbf: ../models/dubins_macbf.safetensors}
 grid:
   agents: [1, 3, 8, 16, 32, 64, 128, 256, 512]

@@ -4,7 +4,7 @@
 # baselines").
 env: dubins
 setting: static
-methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field]
+methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field, orca]
 models: {cam: ../models/dubins.safetensors, ddpg: ../models/dubins_ddpg.safetensors, macbf: ../models/dubins_macbf.safetensors}
 grid:
   obstacles: [0, 5, 10, 15, 20]
