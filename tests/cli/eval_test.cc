@@ -257,6 +257,7 @@ TEST(EvalCli, BenchPrintsEveryFigureAsJson) {
   EXPECT_GT(j["ms_per_agent_step"]["chase"]["64"].get<double>(), 0.0);
   EXPECT_GT(j["ms_per_agent_step"]["dynamic"]["256"].get<double>(), 0.0);
   EXPECT_GT(j["dense"]["chase"]["obstacles"].get<double>(), 10.0);
+  EXPECT_GT(j["dense"]["chase"]["encoder_peak_fraction"].get<double>(), 0.0);
   EXPECT_GT(j["env_agent_steps_per_s"].get<double>(), 0.0);
   // the scenes' drawing and the training section (--quick: one CAM round, no validation)
   EXPECT_GT(j["scene_seconds"]["4096"].get<double>(), 0.0);

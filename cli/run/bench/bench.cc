@@ -160,11 +160,10 @@ double gemm_peak_gflops(double secs) {
   return 2.0 * 4096 * 128 * 128 / t * 1e-9;
 }
 
-EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
-  EncoderFigures f;
-  f.peak_gflops = gemm_peak_gflops(secs);
-  auto params = setting_params(env.spec(), "mixed", 512, -1);
-  auto ep = env.make_scene(*params, 0);
+// the encoder's GFLOP/s, one thread, on the blocks of one step of a scene (each agent's
+// subgraphs drawn as the CAM method draws them) => f.gflops, f.rows_per_block
+void scene_encoder(const Env& env, const CamModel& m, const Episode* ep, double secs,
+                   EncoderFigures& f) {
   SwarmGraph g;
   EnvScratch es;
   env.build_graph(*ep, g, es);
@@ -204,6 +203,14 @@ EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
       },
       secs);
   f.gflops = flops / t * 1e-9;
+}
+
+EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
+  EncoderFigures f;
+  f.peak_gflops = gemm_peak_gflops(secs);
+  auto params = setting_params(env.spec(), "mixed", 512, -1);
+  auto ep = env.make_scene(*params, 0);
+  scene_encoder(env, m, &*ep, secs, f);
   return f;
 }
 
@@ -246,9 +253,10 @@ E2E bench_e2e(const Env& env, const CamModel& m, int agents, int candidates, int
 // `cases` episodes of `agents` at a fixed obstacle density, `steps` steps each
 struct Dense {
   double ms_per_agent_step = 0, nodecomp_ms_per_agent_step = 0, obstacles = 0;
+  double encoder_peak_fraction = 0;  // the encoder on its blocks, one thread
 };
 Dense bench_dense(const Env& env, const CamModel& m, const std::string& setting, int agents,
-                  double density, int cases, int steps, int threads) {
+                  double density, int cases, int steps, int threads, double secs) {
   auto params = env.setting_params(setting, agents, -1);
   params->density = density;
   params->random_density = false;
@@ -258,6 +266,11 @@ Dense bench_dense(const Env& env, const CamModel& m, const std::string& setting,
     scenes.push_back(std::move(*env.make_scene(*params, k)));
     d.obstacles += scenes.back().n_obstacles / static_cast<double>(cases);
   }
+  // the encoder on the first scene's first step, against the GEMM peak
+  EncoderFigures f;
+  f.peak_gflops = gemm_peak_gflops(secs);
+  scene_encoder(env, m, &scenes.front(), secs, f);
+  d.encoder_peak_fraction = f.gflops / f.peak_gflops;
   for (const Method* method : {&cam_method(), &cam_nodecomp_method()}) {
     EvalConfig cfg;
     cfg.scene = *params;
@@ -677,7 +690,7 @@ void bench_section_dense(Bench& b) {
                         {"dynamic", 256, 10.0, 2, a.quick ? 3 : 40}};
   for (const Case& c : cases) {
     const Dense d =
-        bench_dense(*env, m, c.setting, c.agents, c.density, c.cases, c.steps, a.threads);
+        bench_dense(*env, m, c.setting, c.agents, c.density, c.cases, c.steps, a.threads, b.secs);
     const std::string n = std::to_string(c.agents);
     j["ms_per_agent_step"][c.setting][n] = d.ms_per_agent_step;
     j["dense"][c.setting] = {{"agents", c.agents},
@@ -685,13 +698,15 @@ void bench_section_dense(Bench& b) {
                              {"obstacles", d.obstacles},
                              {"ms_per_agent_step", d.ms_per_agent_step},
                              {"nodecomp_ms_per_agent_step", d.nodecomp_ms_per_agent_step},
+                             {"encoder_peak_fraction", d.encoder_peak_fraction},
                              {"vs_mixed_512", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0}};
     say("   " + std::string(c.setting) + ", " + n + " agents at density " + num("%.0f", c.density) +
         " (" + num("%.0f", d.obstacles) + " obstacles), " + std::to_string(c.steps) +
         " steps: " + num("%.4f", d.ms_per_agent_step) + " (x" +
         num("%.2f", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0) +
         " the mixed 512-agent figure; the whole graph as one subgraph " +
-        num("%.4f", d.nodecomp_ms_per_agent_step) + ")\n");
+        num("%.4f", d.nodecomp_ms_per_agent_step) + "; its encoder at " +
+        num("%.0f", 100 * d.encoder_peak_fraction) + "% of the GEMM peak)\n");
   }
 }
 
