@@ -193,6 +193,7 @@ add_library(camx_run
   cli/run/eval_run.cc
   cli/run/single_run.cc
   cli/run/train_run.cc
+  cli/run/calibrate_run.cc
   cli/run/sweep_file.cc
   cli/run/sweep_run.cc
   cli/run/landscape_run.cc
@@ -206,7 +207,7 @@ camx_precompile(camx_run <nlohmann/json.hpp>)
 target_compile_definitions(camx_run PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # cli: the camx command, one file per subcommand (flags -> one call -> print)
-add_executable(camx cli/main.cc cli/flags.cc cli/eval.cc cli/train.cc cli/sweep.cc cli/render.cc
+add_executable(camx cli/main.cc cli/flags.cc cli/calibrate.cc cli/eval.cc cli/train.cc cli/sweep.cc cli/render.cc
   cli/plot.cc cli/landscape.cc cli/bench.cc cli/keys.cc)
 target_link_libraries(camx PRIVATE camx_run cxxopts::cxxopts)
 target_compile_definitions(camx PRIVATE CAMX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

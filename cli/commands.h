@@ -14,5 +14,6 @@ int landscape_main(int argc, char** argv);
 int render_main(int argc, char** argv);
 int bench_main(int argc, char** argv);
 int keys_main(int argc, char** argv);
+int calibrate_main(int argc, char** argv);
 
 }  // namespace camx::cli

@@ -38,6 +38,9 @@ const Command kCommands[] = {
     {"render", camx::cli::render_main,
      "  render EPISODE.json|SCENARIO.yaml --video FILE | --frames DIR\n"
      "                                 draw one episode as an MP4 video or PNG frames\n"},
+    {"calibrate", camx::cli::calibrate_main,
+     "  calibrate MODEL [--suite FILE] [--out DIR]\n"
+     "                                 choose a CAM's threshold over a suite of settings\n"},
     {"bench", camx::cli::bench_main,
      "  bench [--json] [--quick] [--only SECTIONS]\n"
      "                                 performance figures measured in one run\n"},

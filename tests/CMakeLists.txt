@@ -53,6 +53,7 @@ add_executable(camx_tests
   render/font_test.cc
   render/scene_test.cc
   render/trace_file_test.cc
+  cli/calibrate_test.cc
   cli/eval_test.cc
   cli/train_test.cc
   cli/durability_test.cc

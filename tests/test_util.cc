@@ -66,6 +66,30 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(read_text(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+std::string without_wall_time(const std::string& path) {
+  std::string text;
+  for (auto row : read_csv(path)) {
+    row.pop_back();
+    for (const auto& c : row) text += c + ",";
+    text += "\n";
+  }
+  return text;
+}
+
 int spawn(const std::vector<std::string>& argv) {
   const pid_t pid = fork();
   if (pid != 0) return pid;

@@ -19,6 +19,10 @@ std::string temp_dir(const std::string& tag);
 int run(const std::string& cmd, std::string* out = nullptr);
 
 std::string read_text(const std::string& path);
+// a CSV file's rows, split at commas (no quoting), the header first
+std::vector<std::vector<std::string>> read_csv(const std::string& path);
+// episodes.csv without its last column (the wall time), as text
+std::string without_wall_time(const std::string& path);
 
 // starts a program (argv[0] is its path) with stdout and stderr to /dev/null; returns its pid
 int spawn(const std::vector<std::string>& argv);

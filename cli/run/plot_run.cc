@@ -40,13 +40,7 @@ Result<Table> read_table(const fs::path& csv, std::initializer_list<const char*>
 }
 
 Status write_figure(const render::Figure& fig, const PlotRequest& a, const std::string& out) {
-  auto ren = render::Renderer::create(a.width, a.height, 4);
-  if (!ren) return ren.error();
-  render::Scene scene(a.width, a.height);
-  render::plot_scene(fig, **ren, scene);
-  render::Image img;
-  (*ren)->render(scene, img);
-  return render::write_png(img, out);
+  return write_figure_png(fig, a.width, a.height, out);
 }
 
 // a training run's curves (train_log.csv of any trainer): loss, unsafe rate and success rate
@@ -162,6 +156,16 @@ void sort_series(render::Series& s) {
 }
 
 }  // namespace
+
+Status write_figure_png(const render::Figure& fig, int width, int height, const std::string& out) {
+  auto ren = render::Renderer::create(width, height, 4);
+  if (!ren) return ren.error();
+  render::Scene scene(width, height);
+  render::plot_scene(fig, **ren, scene);
+  render::Image img;
+  (*ren)->render(scene, img);
+  return render::write_png(img, out);
+}
 
 RunStatus run_plot(const PlotRequest& a, std::string& report) {
   if (Status st = render::check_figure_size(a.width, a.height); !st)

@@ -20,3 +20,15 @@ struct PlotRequest {
 RunStatus run_plot(const PlotRequest& request, std::string& report);
 
 }  // namespace camx::run
+
+namespace camx::render {
+struct Figure;
+}
+
+namespace camx::run {
+
+// a figure drawn off-screen to a PNG file (written atomically)
+Status write_figure_png(const render::Figure& figure, int width, int height,
+                        const std::string& out);
+
+}  // namespace camx::run

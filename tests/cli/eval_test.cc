@@ -30,31 +30,6 @@ void expect_refused(const std::string& args, const std::string& needle) {
   EXPECT_NE(out.find(needle), std::string::npos) << args << "\n" << out;
 }
 
-std::vector<std::vector<std::string>> read_csv(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(test::read_text(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-// episodes.csv without its wall-time column
-std::string without_wall_time(const std::string& path) {
-  std::string text;
-  for (auto row : read_csv(path)) {
-    row.pop_back();
-    for (const auto& c : row) text += c + ",";
-    text += "\n";
-  }
-  return text;
-}
-
 std::string small_model(const std::string& dir, const std::string& env = "car") {
   const std::string path = dir + "/small.safetensors";
   EXPECT_TRUE(write_safetensors(
@@ -64,7 +39,7 @@ std::string small_model(const std::string& dir, const std::string& env = "car") 
 }
 
 double summary_value(const std::string& dir, const std::string& column) {
-  const auto rows = read_csv(dir + "/summary.csv");
+  const auto rows = test::read_csv(dir + "/summary.csv");
   for (size_t c = 0; c < rows[0].size(); ++c) {
     if (rows[0][c] == column) return std::stod(rows[1][c]);
   }
@@ -137,7 +112,7 @@ TEST(EvalCli, WritesEpisodesAndSummaryCsv) {
                  &out),
             0)
       << out;
-  const auto ep = read_csv(dir + "/episodes.csv");
+  const auto ep = test::read_csv(dir + "/episodes.csv");
   ASSERT_EQ(ep.size(), 4u);
   EXPECT_EQ(ep[0], (std::vector<std::string>{"env", "setting", "agents", "obstacles", "case_seed",
                                              "method", "steps", "safety_rate", "reward",
@@ -152,7 +127,7 @@ TEST(EvalCli, WritesEpisodesAndSummaryCsv) {
     EXPECT_NEAR(std::stod(ep[k][7]), 1.0 - std::stod(ep[k][10]) / ((std::stoi(ep[k][6]) + 1) * 8.0),
                 1e-6);
   }
-  const auto sm = read_csv(dir + "/summary.csv");
+  const auto sm = test::read_csv(dir + "/summary.csv");
   ASSERT_EQ(sm.size(), 2u);
   EXPECT_EQ(sm[1][4], "3");
   EXPECT_NE(out.find("wrote"), std::string::npos);
@@ -172,7 +147,7 @@ TEST(EvalCli, SameResultsForAnyThreadCount) {
                    &out),
               0)
         << out;
-    const std::string csv = without_wall_time(o + "/episodes.csv");
+    const std::string csv = test::without_wall_time(o + "/episodes.csv");
     if (threads == 1) {
       reference = csv;
     } else {
@@ -197,7 +172,7 @@ TEST(EvalCli, OrcaGivesTheSameResultsForAnyThreadCountInEveryEnv) {
                      &out),
                 0)
           << out;
-      const std::string csv = without_wall_time(o + "/episodes.csv");
+      const std::string csv = test::without_wall_time(o + "/episodes.csv");
       if (threads == 1)
         reference = csv;
       else
@@ -209,8 +184,8 @@ TEST(EvalCli, OrcaGivesTheSameResultsForAnyThreadCountInEveryEnv) {
                    "--max-steps 60 --quiet --out " +
                    g),
               0);
-    const double orca_safety = std::stod(read_csv(dir + "/" + env + "1/summary.csv")[1][5]);
-    const double greedy_safety = std::stod(read_csv(g + "/summary.csv")[1][5]);
+    const double orca_safety = std::stod(test::read_csv(dir + "/" + env + "1/summary.csv")[1][5]);
+    const double greedy_safety = std::stod(test::read_csv(g + "/summary.csv")[1][5]);
     EXPECT_GT(orca_safety, greedy_safety) << env;
   }
   std::string out;
@@ -229,8 +204,8 @@ TEST(EvalCli, AnEpisodeDoesNotDependOnWhichEpisodesRunBesideIt) {
       " --model " + model + " --setting mixed --size 8 --agents 20 --max-steps 40 --quiet";
   ASSERT_EQ(camx("eval" + common + " --cases 5 --out " + dir + "/all"), 0);
   ASSERT_EQ(camx("eval" + common + " --seed 3 --cases 2 --threads 1 --out " + dir + "/part"), 0);
-  const auto all = read_csv(dir + "/all/episodes.csv");
-  const auto part = read_csv(dir + "/part/episodes.csv");
+  const auto all = test::read_csv(dir + "/all/episodes.csv");
+  const auto part = test::read_csv(dir + "/part/episodes.csv");
   ASSERT_EQ(part.size(), 3u);
   for (int k = 1; k <= 2; ++k) {
     auto a = all[3 + k], b = part[k];
@@ -295,7 +270,7 @@ TEST(EvalCli, ScenarioFileAndFlagsAgree) {
                  "--out " +
                  dir + "/b"),
             0);
-  EXPECT_EQ(without_wall_time(dir + "/a/episodes.csv"), without_wall_time(dir + "/b/episodes.csv"));
+  EXPECT_EQ(test::without_wall_time(dir + "/a/episodes.csv"), test::without_wall_time(dir + "/b/episodes.csv"));
 }
 
 TEST(EvalCli, TheShippedModelIsTheDefaultAndSafe) {

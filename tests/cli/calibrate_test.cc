@@ -1,0 +1,180 @@
+// `camx calibrate`: the rule, the suite file's checks and the refusal of shipped case seeds, a
+// small calibration end to end (its table, figure and model), and the override.
+#include "cli/run/calibrate_run.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "core/io/safetensors.h"
+#include "envs/registry.h"
+#include "test_util.h"
+
+namespace camx {
+namespace {
+
+namespace fs = std::filesystem;
+using run::CalibrationRow;
+
+const std::string kCamx = CAMX_BINARY;
+const std::string kModel = std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors";
+
+TEST(Calibration, TheRuleTakesTheHighestRewardSumThenTheSafestThenTheLowest) {
+  const std::vector<double> t = {0.0, 0.02, 0.07};
+  auto rows = [](double r0, double s0, double r1, double s1, double r2, double s2) {
+    return std::vector<CalibrationRow>{
+        {0.0, "a", 1, s0, r0, 1},  {0.0, "b", 1, 1.0, 1.0, 1},   {0.02, "a", 1, s1, r1, 1},
+        {0.02, "b", 1, 1.0, 1.0, 1}, {0.07, "a", 1, s2, r2, 1}, {0.07, "b", 1, 1.0, 1.0, 1}};
+  };
+  EXPECT_EQ(run::choose_threshold(t, rows(1, 0.9, 3, 0.9, 2, 0.99)), 1);  // the reward sum
+  EXPECT_EQ(run::choose_threshold(t, rows(1, 0.9, 3, 0.9, 3, 0.99)), 2);  // tie: the safer
+  EXPECT_EQ(run::choose_threshold(t, rows(3, 0.99, 3, 0.9, 3, 0.99)), 0);  // then the lower
+  // the sum is over the whole suite: a loss in one setting can outweigh gains in another
+  std::vector<CalibrationRow> r = rows(2, 1, 2.5, 1, 2, 1);
+  r[3].reward = 0.0;  // threshold 0.02 costs setting b a whole point
+  EXPECT_EQ(run::choose_threshold(t, r), 0);
+}
+
+std::string write(const std::string& dir, const std::string& name, const std::string& body) {
+  std::ofstream(dir + "/" + name) << body;
+  return dir + "/" + name;
+}
+
+TEST(Calibration, SuiteFilesAreCheckedAndShippedCaseSeedsRefused) {
+  const std::string dir = test::temp_dir("calibrate");
+  const EnvSpec& car = find_env("car")->spec();
+  auto refused = [&](const std::string& body, const std::string& says) {
+    auto s = run::read_suite(write(dir, "s.yaml", body), car);
+    ASSERT_FALSE(s.ok()) << body;
+    EXPECT_NE(s.error().message.find(says), std::string::npos) << s.error().message;
+  };
+  const std::string entries = "settings:\n  - {setting: mixed, agents: 8}\n";
+  refused("seed: 0\n" + entries, "overlap the shipped tables");
+  refused("seed: 999999\n" + entries, "below 1000000");
+  refused("seed: 1000000\nsettings:\n  - {setting: swarm, agents: 8}\n", "no setting 'swarm'");
+  refused("seed: 1000000\nsettings:\n  - {setting: mixed, agnets: 8}\n", "did you mean 'agents'");
+  refused("seed: 1000000\nthresholds: [0.02, 2]\n" + entries, "in [-1, 1]");
+  refused("seed: 1000000\ncases: x\n" + entries, "s.yaml:2:");
+  refused("seed: 1000000\n", "no settings");
+  auto ok = run::read_suite(
+      write(dir, "s.yaml", "seed: 2000000\ncases: 3\n" + entries +
+                               "  - {setting: chase, agents: 16, density: 0, label: free}\n"),
+      car);
+  ASSERT_TRUE(ok.ok()) << ok.error().message;
+  ASSERT_EQ(ok->entries.size(), 2u);
+  EXPECT_EQ(ok->entries[0].label, "mixed-8");
+  EXPECT_EQ(ok->entries[1].label, "free");
+  EXPECT_EQ(ok->thresholds, run::default_suite(car).thresholds);
+  // the default suite: every setting but training's, the chasing game with and without
+  // obstacles, from a seed no shipped table uses
+  const run::Suite d = run::default_suite(car);
+  EXPECT_GE(d.seed, run::kCalibrationSeeds);
+  std::set<std::string> labels;
+  for (const auto& e : d.entries) labels.insert(e.label);
+  EXPECT_EQ(labels, (std::set<std::string>{"static-3-obstacles10", "dynamic-16", "dynamic-128",
+                                           "mixed-64", "mixed-256", "chase-64",
+                                           "chase-64-density0"}));
+  EXPECT_EQ(run::default_suite(find_env("ur5")->spec()).entries.size(), 3u);
+}
+
+// every shipped scenario, sweep and experiment file, and every seed the docs' commands name,
+// stays below the calibrations' case seeds
+TEST(Calibration, NoShippedTableUsesACalibrationsCaseSeeds) {
+  int files = 0;
+  const std::regex seed(R"((?:^|\n)\s*seed:\s*(\d+))"), cases(R"((?:^|\n)\s*cases:\s*(\d+))"),
+      flag(R"(--seed[ =](\d+))");
+  for (const char* root : {"scenarios", "docs"})
+    for (const auto& f : fs::recursive_directory_iterator(std::string(CAMX_SOURCE_DIR) + "/" + root)) {
+      const std::string ext = f.path().extension().string();
+      if (ext != ".yaml" && ext != ".md") continue;
+      const std::string text = test::read_text(f.path().string());
+      long long first = 0, count = 100;
+      std::smatch m;
+      if (ext == ".yaml" && f.path().string().find("/train/") == std::string::npos) {
+        if (std::regex_search(text, m, seed)) first = std::stoll(m[1]);
+        if (std::regex_search(text, m, cases)) count = std::stoll(m[1]);
+        EXPECT_LE(first + count, static_cast<long long>(run::kCalibrationSeeds)) << f.path();
+        ++files;
+      }
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), flag);
+           it != std::sregex_iterator(); ++it)
+        EXPECT_LT(std::stoll((*it)[1]) + 1000, static_cast<long long>(run::kCalibrationSeeds))
+            << f.path();
+    }
+  EXPECT_GT(files, 20);
+}
+
+TEST(Calibration, ASmallSuiteEndToEnd) {
+  const std::string dir = test::temp_dir("calibrate");
+  const std::string suite =
+      write(dir, "suite.yaml",
+            "seed: 1000000\ncases: 2\nthresholds: [0, 0.02, 0.07]\nmax_steps: 60\n"
+            "settings:\n  - {setting: mixed, agents: 12}\n"
+            "  - {setting: chase, agents: 8, density: 0, label: chase-free}\n");
+  const std::string out = dir + "/cal";
+  std::string said;
+  ASSERT_EQ(test::run(kCamx + " calibrate " + kModel + " --suite " + suite + " --out " + out +
+                          " --quiet 2>&1",
+                      &said),
+            0)
+      << said;
+  // the table: every threshold of every entry, read back to apply the rule by hand
+  const auto rows = test::read_csv(out + "/calibration.csv");
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows[0][0], "threshold");
+  std::map<std::string, double> sum;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i][2], "2");
+    sum[rows[i][0]] += std::stod(rows[i][4]);
+  }
+  std::string best;
+  for (const auto& [t, s] : sum)
+    if (best.empty() || s > sum[best] + 1e-9) best = t;
+  auto model = read_safetensors(out + "/model.safetensors");
+  ASSERT_TRUE(model.ok());
+  EXPECT_EQ(std::stod(model->metadata.at("threshold")), std::stod(best));
+  for (const char* key : {"calibration.rule", "calibration.suite", "calibration.thresholds",
+                          "calibration.table", "calibration.source"})
+    EXPECT_TRUE(model->metadata.count(key)) << key;
+  EXPECT_NE(model->metadata.at("calibration.suite").find("from 1000000"), std::string::npos);
+  EXPECT_GT(fs::file_size(out + "/calibration.png"), 1000u);
+  EXPECT_NE(said.find("threshold " + best), std::string::npos) << said;
+  // the calibrated model evaluates at its threshold; --threshold overrides it: the episodes
+  // equal the original model's at that threshold
+  const std::string common = " --agents 6 --cases 2 --max-steps 30 --quiet";
+  ASSERT_EQ(test::run(kCamx + " eval --model " + out + "/model.safetensors" + common + " --out " +
+                          dir + "/e1 2>&1",
+                      &said),
+            0);
+  EXPECT_NE(said.find("(threshold " + std::string(best == "0.07" ? "0.07" : best)),
+            std::string::npos)
+      << said;
+  for (const std::string t : {"0", "0.07"}) {
+    ASSERT_EQ(test::run(kCamx + " eval --model " + out + "/model.safetensors --threshold " + t +
+                        common + " --out " + dir + "/o" + t),
+              0);
+    ASSERT_EQ(test::run(kCamx + " eval --model " + kModel + " --threshold " + t + common +
+                        " --out " + dir + "/r" + t),
+              0);
+    EXPECT_EQ(test::without_wall_time(dir + "/o" + t + "/episodes.csv"),
+              test::without_wall_time(dir + "/r" + t + "/episodes.csv"));
+  }
+  // a second run resumes: nothing is run again and the same choice is made
+  ASSERT_EQ(test::run(kCamx + " calibrate " + kModel + " --suite " + suite + " --out " + out +
+                          " 2>&1",
+                      &said),
+            0);
+  EXPECT_NE(said.find("0 episodes to run"), std::string::npos) << said;
+  // seeds of the shipped tables are refused before anything runs
+  write(dir, "bad.yaml", "seed: 0\nsettings:\n  - {setting: mixed, agents: 8}\n");
+  EXPECT_EQ(test::run(kCamx + " calibrate " + kModel + " --suite " + dir + "/bad.yaml --out " +
+                          dir + "/bad 2>&1",
+                      &said),
+            2);
+  EXPECT_NE(said.find("bad.yaml: case seeds from 0 overlap"), std::string::npos) << said;
+}
+
+}  // namespace
+}  // namespace camx
