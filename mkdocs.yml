@@ -20,6 +20,7 @@ nav:
       - Sweeps: guide/sweeps.md
       - Training: guide/training.md
       - Training recipes: guide/recipes.md
+      - Calibrating a threshold: guide/calibration.md
       - Reproducing the paper: guide/reproducing.md
       - Rendering: guide/rendering.md
       - Python: guide/python.md
