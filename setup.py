@@ -18,7 +18,7 @@ from setuptools.command.build_ext import build_ext
 SRC = pathlib.Path(__file__).parent.resolve()
 VERSION = re.search(r"project\(camx VERSION ([0-9.]+)", (SRC / "CMakeLists.txt").read_text())[1]
 SHIPPED = ["scenarios/models", "scenarios/robots", "scenarios/eval", "scenarios/sweeps",
-           "scenarios/train"]
+           "scenarios/train", "scenarios/calibration"]
 
 
 class CMakeBuild(build_ext):
