@@ -83,28 +83,33 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
   return r;
 }
 
-DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint64_t noise_seed) {
+DdpgTrainer::Batch DdpgTrainer::batch_of(const std::vector<const StoredState*>& batch) const {
   const int A = env_.spec().action_dim, W = A + 2;
-  using DC = DdpgConstants;
-  GraphBatch now, next;
-  now.action_dim = next.action_dim = A;
-  std::vector<float> reward, finished;
-  clock_.time("batches", [&] {
-    Episode ep;
-    SwarmGraph g;
-    for (const StoredState* s : batch) {
-      for (int k = 0; k < 2; ++k) {
-        episode_of(*s, k == 1, ep, g);
-        append_state(k == 0 ? now : next, g);
-      }
-      for (int i = 0; i < s->n_agents; ++i) {
-        const float* row = s->rows.data() + static_cast<size_t>(i) * W;
-        now.action.insert(now.action.end(), row, row + A);
-        reward.push_back(row[A]);
-        finished.push_back(row[A + 1]);
-      }
+  Batch b;
+  b.now.action_dim = b.next.action_dim = A;
+  Episode ep;
+  SwarmGraph g;
+  for (const StoredState* s : batch) {
+    for (int k = 0; k < 2; ++k) {
+      episode_of(*s, k == 1, ep, g);
+      append_state(k == 0 ? b.now : b.next, g);
     }
-  });
+    for (int i = 0; i < s->n_agents; ++i) {
+      const float* row = s->rows.data() + static_cast<size_t>(i) * W;
+      b.now.action.insert(b.now.action.end(), row, row + A);
+      b.reward.push_back(row[A]);
+      b.finished.push_back(row[A + 1]);
+    }
+  }
+  return b;
+}
+
+DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint64_t noise_seed) {
+  const int A = env_.spec().action_dim;
+  using DC = DdpgConstants;
+  Batch b = clock_.time("batches", [&] { return batch_of(batch); });
+  GraphBatch &now = b.now, &next = b.next;
+  const std::vector<float>&reward = b.reward, &finished = b.finished;
   const int G = now.n_graphs;
   DdpgTerms terms;
   if (G == 0) return terms;

@@ -57,6 +57,12 @@ class DdpgTrainer : public BaselineTrainer {
     double reward = 0;
   };
   Rollout rollout(int episode, const Episode& start) const;
+  // a batch's states and next states as graphs, its actions, rewards and finished flags
+  struct Batch {
+    GraphBatch now, next;
+    std::vector<float> reward, finished;
+  };
+  Batch batch_of(const std::vector<const StoredState*>& batch) const;
   // Q'(x', pi'(x') + clipped noise) of the target networks, the noisy actions into next
   MatT<float> target_values(GraphBatch& next, uint64_t noise_seed) const;
 
