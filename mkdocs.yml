@@ -40,3 +40,4 @@ nav:
       - "2026-12-22: the UR5's candidates and descriptions": measurements/2026-12-22-ur5.md
       - "2026-12-23: scenes of 65,536 agents": measurements/2026-12-23-scenes.md
       - "2026-12-23: ORCA beside CAM and the baselines": measurements/2026-12-23-orca.md
+      - "2026-12-23: where the trainers spend their time": measurements/2026-12-23-training.md
