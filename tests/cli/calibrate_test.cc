@@ -92,7 +92,10 @@ TEST(Calibration, NoShippedTableUsesACalibrationsCaseSeeds) {
       const std::string text = test::read_text(f.path().string());
       long long first = 0, count = 100;
       std::smatch m;
-      if (ext == ".yaml" && f.path().string().find("/train/") == std::string::npos) {
+      // (training configs have no case seeds; calibration suites start at the bound)
+      const std::string path = f.path().string();
+      if (ext == ".yaml" && path.find("/train/") == std::string::npos &&
+          path.find("/calibration/") == std::string::npos) {
         if (std::regex_search(text, m, seed)) first = std::stoll(m[1]);
         if (std::regex_search(text, m, cases)) count = std::stoll(m[1]);
         EXPECT_LE(first + count, static_cast<long long>(run::kCalibrationSeeds)) << f.path();

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cli/run/calibrate_run.h"
 #include "cli/run/eval_plan.h"
 #include "cli/run/sweep_file.h"
 #include "cli/run/sweep_run.h"
 #include "cli/run/train_run.h"
+#include "envs/registry.h"
 
 namespace camx::run {
 
@@ -20,7 +22,7 @@ namespace fs = std::filesystem;
 // that compare models)
 std::vector<fs::path> shipped() {
   std::vector<fs::path> files;
-  for (const char* folder : {"eval", "sweeps", "train", "experiments"})
+  for (const char* folder : {"eval", "sweeps", "train", "experiments", "calibration"})
     for (const auto& e : fs::directory_iterator(fs::path(CAMX_SOURCE_DIR) / "scenarios" / folder))
       if (e.path().extension() == ".yaml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
@@ -40,7 +42,7 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
   const auto files = shipped();
   ASSERT_GE(files.size(), 27u);
   const bool shared = fs::exists(fs::path(CAMX_SOURCE_DIR) / "../shared/reference/models");
-  int evals = 0, sweeps = 0, trainings = 0, skipped = 0;
+  int evals = 0, sweeps = 0, trainings = 0, suites = 0, skipped = 0;
   for (const fs::path& p : files) {
     const std::string name = p.filename().string(), folder = p.parent_path().filename().string();
     SCOPED_TRACE(folder + "/" + name);
@@ -56,6 +58,12 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
       ASSERT_TRUE(plan.ok()) << plan.error().message;
       EXPECT_GT(plan->config.episodes, 0);
       ++trainings;
+    } else if (folder == "calibration") {
+      // a calibration suite of the Car env (its case seeds from kCalibrationSeeds)
+      auto suite = read_suite(p.string(), find_env("car")->spec());
+      ASSERT_TRUE(suite.ok()) << suite.error().message;
+      EXPECT_GE(suite->seed, kCalibrationSeeds);
+      ++suites;
     } else if (folder == "sweeps" || folder == "experiments") {
       std::string report;
       const RunStatus st = check_sweep(p.string(), report);
@@ -78,19 +86,20 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
   if (skipped > 0)
     std::cout << "[ note ] " << skipped
               << " shipped files name ../shared/reference, which is not present; not checked\n";
-  EXPECT_EQ(evals + sweeps + trainings + skipped, static_cast<int>(files.size()));
+  EXPECT_EQ(evals + sweeps + trainings + suites + skipped, static_cast<int>(files.size()));
+  EXPECT_GE(suites, 1);
   EXPECT_GE(evals, 5);
   EXPECT_GE(trainings, 6);
 }
 
-// the scenarios folder holds its four kinds of file in their folders, and the models and robot
+// the scenarios folder holds its five kinds of file in their folders, and the models and robot
 // descriptions they name
 TEST(ShippedScenarios, EveryFileIsInTheFolderOfItsKind) {
   for (const auto& e : fs::directory_iterator(fs::path(CAMX_SOURCE_DIR) / "scenarios")) {
     const std::string name = e.path().filename().string();
     EXPECT_TRUE(e.is_directory()) << name << " is not in a folder of scenarios/";
     EXPECT_TRUE(name == "eval" || name == "sweeps" || name == "train" || name == "experiments" ||
-                name == "models" || name == "robots")
+                name == "calibration" || name == "models" || name == "robots")
         << name;
   }
 }
