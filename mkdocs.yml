@@ -21,6 +21,7 @@ nav:
       - Training: guide/training.md
       - Training recipes: guide/recipes.md
       - Calibrating a threshold: guide/calibration.md
+      - The baselines' tuning protocol: guide/tuning.md
       - Reproducing the paper: guide/reproducing.md
       - Rendering: guide/rendering.md
       - Python: guide/python.md
