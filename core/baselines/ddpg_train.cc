@@ -56,9 +56,9 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
     ddpg_rewards(N, with_agent.data(), with_obstacle.data(), before.data(), after.data(),
                  all_at_goal, reward.data());
     const bool collided = std::any_of(danger, danger + N, [](uint8_t d) { return d != 0; });
-    // a collision or the end of the task ends the episode: no value after it; the step limit
-    // does not (its last state is bootstrapped)
-    const bool finished = collided || all_at_goal;
+    // a collision (unless end_on_collision is off) or the end of the task ends the episode: no
+    // value after it; the step limit does not (its last state is bootstrapped)
+    const bool finished = (collided && cfg_.ddpg.end_on_collision) || all_at_goal;
     const float* act_taken = run.actions();
     double mean = 0;
     for (int i = 0; i < N; ++i) {
@@ -73,10 +73,8 @@ DdpgTrainer::Rollout DdpgTrainer::rollout(int e, const Episode& start) const {
     r.transitions.push_back(std::move(s));
     before.swap(after);
     r.reward += mean;
-    if (finished) {
-      r.collided = collided;
-      break;
-    }
+    r.collided = r.collided || collided;
+    if (finished) break;
   }
   r.collided_agents = static_cast<int>(std::count(hit.begin(), hit.end(), 1));
   r.successes = run.task().finish(run.steps()).successes;

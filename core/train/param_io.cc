@@ -1,5 +1,6 @@
 #include "core/train/param_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -44,6 +45,16 @@ Status check_state_header(const TensorFile& f, const std::string& path, const st
       return Error{path + ": the run was started with " + key + " = " +
                    (was == f.metadata.end() ? std::string("(none)") : was->second) +
                    " but the config now says " + value + "; resume with the original config"};
+  }
+  // and a key the run was started with that the config no longer gives (the keys that enter
+  // the fingerprint only away from their defaults)
+  for (const auto& [meta, value] : f.metadata) {
+    if (meta.rfind("config.", 0) != 0) continue;
+    const std::string key = meta.substr(7);
+    if (std::none_of(fingerprint.begin(), fingerprint.end(),
+                     [&](const auto& kv) { return kv.first == key; }))
+      return Error{path + ": the run was started with " + key + " = " + value +
+                   " but the config now leaves it at its default; resume with the original config"};
   }
   return Ok{};
 }

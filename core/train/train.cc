@@ -95,9 +95,13 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   // the learned baselines came later: a CAM run's fingerprint does not name its method
   if (const LearnedMethod* l = c.method->learned()) {
     f.emplace_back("method", l->name());
-    for (const TrainKey& key : train_keys())
-      if (std::string(key.method) == l->name())
-        f.emplace_back(key.name, train_key_text(c, key.name));
+    for (const TrainKey& key : train_keys()) {
+      if (std::string(key.method) != l->name()) continue;
+      // episodes that go on after a collision came later: the reference's choice keeps its
+      // fingerprint
+      if (std::string(key.name) == "end_on_collision" && c.ddpg.end_on_collision) continue;
+      f.emplace_back(key.name, train_key_text(c, key.name));
+    }
   }
   // recovery labels came later: runs without them keep their fingerprint
   if (c.cam.recovery) f.emplace_back("recovery", "true");

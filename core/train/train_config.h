@@ -48,6 +48,9 @@ struct CamTrainConfig {
 struct DdpgTrainConfig {
   double noise = 0.1;  // std of the Gaussian exploration noise on the actor
   int warmup = 100;    // first episodes exploring with the potential field
+  // a collision ends the training episode (the reference's); false: it goes on, the reward
+  // charging every collision
+  bool end_on_collision = true;
 };
 
 // what MACBF training reads beyond the common keys
@@ -285,6 +288,11 @@ void visit_update_keys(TrainFile& t, F& f) {
   f(TrainKey{"warmup", "first episodes exploring with the potential field (default 100)", "ddpg",
              count},
     c.ddpg.warmup);
+  f(TrainKey{"end_on_collision",
+             "a collision ends the training episode, as the reference's (default true); false: "
+             "it goes on and the reward charges every collision",
+             "ddpg", any},
+    c.ddpg.end_on_collision);
 }
 
 // f(key, field) for every key of a training config, once, in the order of the key reference

@@ -205,6 +205,30 @@ TEST(DdpgTrain, SameSeedSameModelForAnyThreadCountAndAResumeContinuesExactly) {
   EXPECT_NE(st.error().message.find("m.safetensors"), std::string::npos);
 }
 
+// with end_on_collision off an episode goes on past its collisions: the warm-up's dense scenes
+// give longer episodes, so more transitions, and such a run's state is not the default's
+TEST(DdpgTrain, EpisodesGoOnPastCollisionsWhenAsked) {
+  CarEnv car;
+  TrainConfig cfg = tiny_ddpg(1);
+  cfg.episodes = 4;  // the warm-up's episodes only
+  cfg.max_steps = 60;
+  DdpgTrainer ends(car, cfg);
+  const DdpgLogRow a = ends.round();
+  cfg.ddpg.end_on_collision = false;
+  DdpgTrainer goes_on(car, cfg);
+  const DdpgLogRow b = goes_on.round();
+  EXPECT_GT(a.unsafe_rate, 0.0);  // some episodes collided
+  EXPECT_GT(b.transitions, a.transitions);
+  EXPECT_GE(b.unsafe_rate, a.unsafe_rate);
+  // neither run's state resumes the other
+  for (auto [to, from] : {std::pair{&ends, &goes_on}, std::pair{&goes_on, &ends}}) {
+    auto st = to->restore(from->state(), "state.safetensors");
+    ASSERT_FALSE(st.ok());
+    EXPECT_NE(st.error().message.find("end_on_collision"), std::string::npos)
+        << st.error().message;
+  }
+}
+
 // repeated updates on one batch fit the critic to its (moving, Polyak-averaged) targets: the
 // TD error falls
 TEST(DdpgTrain, UpdatesOnOneBatchLowerTheCriticsError) {
