@@ -156,6 +156,11 @@ void SwarmEnv::swarm_spec(EnvSpec& s) {
   s.measures_penetration = true;
   s.learned_baselines = true;
   s.settings = {"train", "static", "dynamic", "mixed", "chase"};
+  // the static setting's 3 agents among 10 obstacles, dynamic and mixed small and large, the
+  // chasing game with and without obstacles
+  s.calibration_points = {{"static", 3, 10, {}},  {"dynamic", 16, -1, {}}, {"dynamic", 128, -1, {}},
+                          {"mixed", 64, -1, {}},  {"mixed", 256, -1, {}},  {"chase", 64, -1, {}},
+                          {"chase", 64, -1, 0.0}};
 }
 
 Result<Episode> SwarmEnv::given_scene(std::vector<float> state, std::vector<float> goal,

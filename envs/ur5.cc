@@ -129,6 +129,7 @@ EnvSpec ur5_spec() {
   spec_.default_setting = "ur5";
   spec_.validation_setting = "ur5";
   spec_.settings = {"ur5", "train", "train-near", "train-parked"};
+  spec_.calibration_points = {{"ur5", 2, -1, {}}, {"ur5", 3, -1, {}}, {"ur5", 4, -1, {}}};
   return spec_;
 }
 

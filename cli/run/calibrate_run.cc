@@ -105,17 +105,10 @@ Status read_entry(const std::string& path, const YAML::Node& node, const EnvSpec
 Suite default_suite(const EnvSpec& spec) {
   Suite s;
   s.thresholds = {0.0, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1};
-  for (const std::string& setting : spec.settings) {
-    auto add = [&](int agents, int obstacles = -1, std::optional<double> density = {}) {
-      SuiteEntry e{"", setting, agents, obstacles, density, 0};
-      e.label = default_label(e);
-      s.entries.push_back(e);
-    };
-    if (setting == "static") add(3, 10);
-    if (setting == "dynamic") add(16), add(128);
-    if (setting == "mixed") add(64), add(256);
-    if (setting == "chase") add(64), add(64, -1, 0.0);
-    if (setting == "ur5") add(2), add(3), add(4);
+  for (const SettingPoint& p : spec.calibration_points) {
+    SuiteEntry e{"", p.setting, p.agents, p.obstacles, p.density, 0};
+    e.label = default_label(e);
+    s.entries.push_back(e);
   }
   s.text = suite_text(s);
   return s;

@@ -39,10 +39,10 @@ struct Suite {
   std::string text;                     // what it is, for the model's metadata
 };
 
-// an env's default suite: every setting it has but training's, at small and large agent counts
-// (the static setting's 3 agents among 10 obstacles, dynamic 16 and 128, mixed 64 and 256, the
-// chasing game of 64 with and without obstacles; the UR5's 2, 3 and 4 arms), thresholds
-// 0, 0.01, 0.02, 0.03, 0.05, 0.07 and 0.1, 20 cases each from case seed 1000000
+// an env's default suite: its EnvSpec::calibration_points (the swarm envs: the static setting's
+// 3 agents among 10 obstacles, dynamic 16 and 128, mixed 64 and 256, the chasing game of 64 with
+// and without obstacles; the UR5's 2, 3 and 4 arms), thresholds 0, 0.01, 0.02, 0.03, 0.05, 0.07
+// and 0.1, 20 cases each from case seed 1000000
 Suite default_suite(const EnvSpec& spec);
 
 // a suite file (YAML: seed, cases, thresholds, max_steps, candidates, settings: a list of

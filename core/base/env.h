@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,14 @@ namespace camx {
 
 // how frames draw an env's episodes: agents in the plane, agents in a volume, robot arms
 enum class EnvView { kPlanar, kVolume, kArms };
+
+// a setting at an agent count (and a static setting's obstacle count, or a density)
+struct SettingPoint {
+  std::string setting;
+  int agents = 0;
+  int obstacles = -1;             // -1: the setting's
+  std::optional<double> density;  // else the setting's
+};
 
 struct EnvSpec {
   std::string name;
@@ -58,6 +67,9 @@ struct EnvSpec {
   std::string default_setting = "mixed";  // of an evaluation
   std::string validation_setting = "train";  // of a training run's validation
   std::vector<std::string> settings;         // every setting it has, for messages
+  // the default suite of `camx calibrate`: each setting it ships figures for, from small to
+  // large
+  std::vector<SettingPoint> calibration_points;
 };
 
 // What a scene is drawn from; every scene is a pure function of (SceneParams, case seed).

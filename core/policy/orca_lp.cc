@@ -51,8 +51,10 @@ Vec<D> ball_start(double R, const Vec<D>& pref, bool direction) {
   return pref.squaredNorm() > R * R ? Vec<D>(pref.normalized() * R) : pref;
 }
 
-bool violated(const HalfSpace<2>& h, const Vec<2>& v) { return h.normal.dot(v - h.point) < 0; }
-bool violated(const HalfSpace<3>& h, const Vec<3>& v) { return h.normal.dot(v - h.point) < 0; }
+template <int D>
+bool violated(const HalfSpace<D>& h, const Vec<D>& v) {
+  return h.normal.dot(v - h.point) < 0;
+}
 
 // The 3-D program on constraint i's plane within the ball, constraints 0 .. i - 1 holding.
 bool on_plane(const std::vector<HalfSpace<3>>& c, int i, double R, const Vec<3>& pref,

@@ -97,10 +97,9 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
     f.emplace_back("method", l->name());
     for (const TrainKey& key : train_keys()) {
       if (std::string(key.method) != l->name()) continue;
-      // episodes that go on after a collision came later: the reference's choice keeps its
-      // fingerprint
-      if (std::string(key.name) == "end_on_collision" && c.ddpg.end_on_collision) continue;
-      f.emplace_back(key.name, train_key_text(c, key.name));
+      const std::string value = train_key_text(c, key.name);
+      if (!key.fingerprint_at_default && value == train_key_text(TrainConfig{}, key.name)) continue;
+      f.emplace_back(key.name, value);
     }
   }
   // recovery labels came later: runs without them keep their fingerprint

@@ -112,6 +112,9 @@ struct TrainKey {
   const char* method;
   KeyRange range;
   const char* kind = "";  // what its value must be, in words (train_keys() fills it)
+  // false for a key that came after runs existed: a learned baseline's state fingerprint names
+  // it only away from its default, so those runs keep theirs
+  bool fingerprint_at_default = true;
 };
 
 // What a training config file says: the trainers' values (defaults where a key is not given),
@@ -291,7 +294,7 @@ void visit_update_keys(TrainFile& t, F& f) {
   f(TrainKey{"end_on_collision",
              "a collision ends the training episode, as the reference's (default true); false: "
              "it goes on and the reward charges every collision",
-             "ddpg", any},
+             "ddpg", any, "", false},
     c.ddpg.end_on_collision);
 }
 

@@ -133,27 +133,32 @@ TEST(EvalCli, WritesEpisodesAndSummaryCsv) {
   EXPECT_NE(out.find("wrote"), std::string::npos);
 }
 
+// `camx eval ARGS` at each thread count into OUT/t<threads>: every run's episodes equal the
+// first's
+void expect_same_episodes_for_threads(const std::string& args, const std::string& out,
+                                      std::initializer_list<int> threads) {
+  std::string reference;
+  for (int t : threads) {
+    const std::string o = out + "/t" + std::to_string(t);
+    std::string said;
+    ASSERT_EQ(camx("eval " + args + " --quiet --threads " + std::to_string(t) + " --out " + o,
+                   &said),
+              0)
+        << said;
+    const std::string csv = test::without_wall_time(o + "/episodes.csv");
+    if (reference.empty())
+      reference = csv;
+    else
+      EXPECT_EQ(csv, reference) << args << ", threads " << t;
+  }
+}
+
 TEST(EvalCli, SameResultsForAnyThreadCount) {
   const std::string dir = test::temp_dir("cli");
   const std::string model = small_model(dir);
-  std::string reference;
-  for (int threads : {1, 2, 8}) {
-    const std::string o = dir + "/t" + std::to_string(threads);
-    std::string out;
-    ASSERT_EQ(camx("eval --model " + model +
-                       " --setting mixed --size 8 --agents 24 --cases 4 --max-steps 60 --quiet "
-                       "--threads " +
-                       std::to_string(threads) + " --out " + o,
-                   &out),
-              0)
-        << out;
-    const std::string csv = test::without_wall_time(o + "/episodes.csv");
-    if (threads == 1) {
-      reference = csv;
-    } else {
-      EXPECT_EQ(csv, reference) << "threads " << threads;
-    }
-  }
+  expect_same_episodes_for_threads(
+      "--model " + model + " --setting mixed --size 8 --agents 24 --cases 4 --max-steps 60", dir,
+      {1, 2, 8});
 }
 
 // ORCA on each env it applies to: the same episodes for any thread count, and it avoids more
@@ -161,30 +166,18 @@ TEST(EvalCli, SameResultsForAnyThreadCount) {
 TEST(EvalCli, OrcaGivesTheSameResultsForAnyThreadCountInEveryEnv) {
   const std::string dir = test::temp_dir("cli");
   for (const std::string env : {"car", "dubins", "drone"}) {
-    std::string reference;
-    for (int threads : {1, 2}) {
-      const std::string o = dir + "/" + env + std::to_string(threads);
-      std::string out;
-      ASSERT_EQ(camx("eval --env " + env +
-                         " --method orca --setting mixed --size 8 --agents 24 --cases 3 "
-                         "--max-steps 60 --quiet --threads " +
-                         std::to_string(threads) + " --out " + o,
-                     &out),
-                0)
-          << out;
-      const std::string csv = test::without_wall_time(o + "/episodes.csv");
-      if (threads == 1)
-        reference = csv;
-      else
-        EXPECT_EQ(csv, reference) << env;
-    }
+    expect_same_episodes_for_threads(
+        "--env " + env + " --method orca --setting mixed --size 8 --agents 24 --cases 3 "
+                         "--max-steps 60",
+        dir + "/" + env, {1, 2});
     const std::string g = dir + "/" + env + "greedy";
     ASSERT_EQ(camx("eval --env " + env +
                    " --method greedy --setting mixed --size 8 --agents 24 --cases 3 "
                    "--max-steps 60 --quiet --out " +
                    g),
               0);
-    const double orca_safety = std::stod(test::read_csv(dir + "/" + env + "1/summary.csv")[1][5]);
+    const double orca_safety =
+        std::stod(test::read_csv(dir + "/" + env + "/t1/summary.csv")[1][5]);
     const double greedy_safety = std::stod(test::read_csv(g + "/summary.csv")[1][5]);
     EXPECT_GT(orca_safety, greedy_safety) << env;
   }

@@ -162,11 +162,11 @@ double gemm_peak_gflops(double secs) {
 
 // the encoder's GFLOP/s, one thread, on the blocks of one step of a scene (each agent's
 // subgraphs drawn as the CAM method draws them) => f.gflops, f.rows_per_block
-void scene_encoder(const Env& env, const CamModel& m, const Episode* ep, double secs,
+void scene_encoder(const Env& env, const CamModel& m, const Episode& ep, double secs,
                    EncoderFigures& f) {
   SwarmGraph g;
   EnvScratch es;
-  env.build_graph(*ep, g, es);
+  env.build_graph(ep, g, es);
   // the block workloads of one step: subgraphs of kAgentBlock agents each
   struct Block {
     int first_edge, n_edges;
@@ -176,8 +176,8 @@ void scene_encoder(const Env& env, const CamModel& m, const Episode* ep, double 
   std::vector<int> scratch;
   Subgraphs one;
   double flops = 0, rows = 0;
-  for (int first = 0; first < ep->n_agents; first += kAgentBlock) {
-    const int n = std::min(kAgentBlock, ep->n_agents - first);
+  for (int first = 0; first < ep.n_agents; first += kAgentBlock) {
+    const int n = std::min(kAgentBlock, ep.n_agents - first);
     Block b{g.offset[first], g.offset[first + n] - g.offset[first], {}};
     b.sg.clear();
     for (int a = first; a < first + n; ++a) {
@@ -210,7 +210,7 @@ EncoderFigures bench_encoder(const Env& env, const CamModel& m, double secs) {
   f.peak_gflops = gemm_peak_gflops(secs);
   auto params = setting_params(env.spec(), "mixed", 512, -1);
   auto ep = env.make_scene(*params, 0);
-  scene_encoder(env, m, &*ep, secs, f);
+  scene_encoder(env, m, *ep, secs, f);
   return f;
 }
 
@@ -269,7 +269,7 @@ Dense bench_dense(const Env& env, const CamModel& m, const std::string& setting,
   // the encoder on the first scene's first step, against the GEMM peak
   EncoderFigures f;
   f.peak_gflops = gemm_peak_gflops(secs);
-  scene_encoder(env, m, &scenes.front(), secs, f);
+  scene_encoder(env, m, scenes.front(), secs, f);
   d.encoder_peak_fraction = f.gflops / f.peak_gflops;
   for (const Method* method : {&cam_method(), &cam_nodecomp_method()}) {
     EvalConfig cfg;
