@@ -33,6 +33,24 @@ std::vector<uint8_t> lookahead_unsafe(const Env& env, const Episode& ep, int hor
   return unsafe;
 }
 
+void rollout_safe_labels(std::vector<std::vector<uint8_t>>& labels,
+                         const std::vector<std::vector<uint8_t>>& danger, int horizon) {
+  const int T = static_cast<int>(danger.size());
+  if (T == 0) return;
+  const size_t N = danger[0].size();
+  // free[i]: states from t on (t included) that keep agent i out of danger, capped at horizon + 1
+  std::vector<int> free(N, 0);
+  for (int t = T - 1; t >= 0; --t) {
+    for (size_t i = 0; i < N; ++i) {
+      free[i] = danger[t][i] ? 0 : std::min(free[i] + 1, horizon + 1);
+      if (labels[t][i] == kGcbfUnsafe) continue;
+      // safe when every state of t .. t + horizon the episode has is free
+      const bool safe = free[i] == std::min(horizon + 1, T - t);
+      labels[t][i] = safe ? kGcbfSafe : kGcbfUnlabelled;
+    }
+  }
+}
+
 namespace {
 
 constexpr float kSlackWeight = 10.0f, kSlackPrice = 1000.0f;
@@ -82,13 +100,13 @@ std::vector<float> cbf_qp_actions(const Env& env, const RlNetParams<float>& barr
                       s.nominal.begin() + static_cast<size_t>(i + 1) * A);
     qp.slack_weight = kSlackWeight;
     qp.slack_price = kSlackPrice;
-    // (h(x'(u0)) + g . (u - u0) - h) / dt + alpha h >= -r
+    // (h(x'(u0)) + g . (u - u0) - h) / dt + qp_alpha h >= -r
     double gu0 = 0;
     for (int c = 0; c < A; ++c) {
       qp.gradient.push_back(g[c] / p.dt);
       gu0 += static_cast<double>(qp.gradient[c]) * qp.nominal[c];
     }
-    qp.bound = static_cast<float>(gu0 - (tape.y(i, 0) - h(i, 0)) / p.dt - p.alpha * h(i, 0));
+    qp.bound = static_cast<float>(gu0 - (tape.y(i, 0) - h(i, 0)) / p.dt - p.qp_alpha * h(i, 0));
     const CbfQpSolution sol = solve_cbf_qp(qp);
     std::copy(sol.action.begin(), sol.action.end(), out.begin() + static_cast<size_t>(i) * A);
     if (slack) (*slack)[i] = sol.slack;
@@ -133,24 +151,32 @@ GcbfTerms chunk_loss(const Env& env, const RlNetParams<float>& cbf,
   GraphBatch next;
   if (!step_chunk(env, batch, lo, hi, c, act.data(), ne, next)) return t;
   const RlTape<float> hn = rl_record(cbf, next);
+  // dhn: h(x')'s gradient of every agent; dhn_w: of the labelled ones, which alone teach the
+  // barrier's weights through the h-dot term
   MatT<float> dh = MatT<float>::Zero(G, 1), dhn = MatT<float>::Zero(G, 1),
-              dpi = MatT<float>::Zero(G, A);
+              dhn_w = MatT<float>::Zero(G, 1), dpi = MatT<float>::Zero(G, A);
+  bool unlabelled = false;
   const float hd = static_cast<float>(p.h_dot_coef), ac = static_cast<float>(p.action_coef);
   for (size_t k = lo; k < hi; ++k) {
     const GcbfSample& s = *batch[k];
     for (int a = 0; a < s.ep.n_agents; ++a) {
       const int i = c.graph0[k - lo] + a;
       const float h = hb.y(i, 0), h2 = hn.y(i, 0);
-      if (s.unsafe[a]) {
+      const uint8_t label = s.label[a];
+      if (label == kGcbfUnsafe) {
         if (h + p.eps > 0) t.unsafe += (h + p.eps) / n.unsafe, dh(i, 0) += 1.0f / n.unsafe;
-      } else if (p.eps - h > 0) {
+      } else if (label == kGcbfSafe && p.eps - h > 0) {
         t.safe += (p.eps - h) / n.safe, dh(i, 0) -= 1.0f / n.safe;
       }
+      unlabelled |= label == kGcbfUnlabelled;
       const float v = p.eps - (h2 - h) / p.dt - p.alpha * h;
       if (v > 0) {
         t.h_dot += v / n.all;
         dhn(i, 0) -= hd / (p.dt * n.all);
-        dh(i, 0) += hd * (1.0f / p.dt - p.alpha) / n.all;
+        if (label != kGcbfUnlabelled) {
+          dhn_w(i, 0) = dhn(i, 0);
+          dh(i, 0) += hd * (1.0f / p.dt - p.alpha) / n.all;
+        }
       }
       for (int d = 0; d < A; ++d) {
         const size_t j = static_cast<size_t>(i) * A + d;
@@ -163,8 +189,15 @@ GcbfTerms chunk_loss(const Env& env, const RlNetParams<float>& cbf,
   t.sum = t.unsafe + t.safe + p.h_dot_coef * t.h_dot + p.action_coef * t.action;
   if (gc) rl_backward(cbf, hb, dh, *gc);
   MatT<float> dfeat;
-  if (gc || ga)
-    rl_backward(cbf, hn, dhn, gc, static_cast<MatT<float>*>(nullptr), ga ? &dfeat : nullptr);
+  if (!unlabelled) {
+    if (gc || ga)
+      rl_backward(cbf, hn, dhn, gc, static_cast<MatT<float>*>(nullptr), ga ? &dfeat : nullptr);
+  } else {
+    if (gc) rl_backward(cbf, hn, dhn_w, *gc);
+    if (ga)
+      rl_backward(cbf, hn, dhn, static_cast<RlNetParams<float>*>(nullptr),
+                  static_cast<MatT<float>*>(nullptr), &dfeat);
+  }
   if (ga) {
     // h(x') -> x' edges -> the executed actions (zero where the box clips) -> pi
     const std::vector<float> dact = chunk_action_gradient(batch, lo, hi, c, ne, dfeat, A);
@@ -188,7 +221,10 @@ GcbfTerms gcbfplus_loss(const Env& env, const RlNetParams<float>& cbf,
                         int threads) {
   Counts n;
   for (const GcbfSample* s : batch) {
-    for (uint8_t u : s->unsafe) (u ? n.unsafe : n.safe)++;
+    for (uint8_t l : s->label) {
+      if (l == kGcbfUnsafe) ++n.unsafe;
+      if (l == kGcbfSafe) ++n.safe;
+    }
     n.all += s->ep.n_agents;
   }
   return sum_chunks<GcbfTerms>(

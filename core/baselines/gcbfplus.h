@@ -19,18 +19,29 @@ std::vector<uint8_t> lookahead_unsafe(const Env& env, const Episode& ep, int hor
 // every agent's nominal action => (N x A)
 std::vector<float> nominal_actions(const Env& env, const Episode& ep);
 
+// an agent's label in a stored state
+enum GcbfLabel : uint8_t { kGcbfSafe = 0, kGcbfUnsafe = 1, kGcbfUnlabelled = 2 };
+
+// The labels of an episode's states under `safe_labels: rollout` (the paper's code): agent i of
+// state t stays unsafe when labelled so; it is safe when danger[t'][i] is 0 for every
+// t <= t' <= t + horizon within the episode, and unlabelled otherwise. labels, danger: one
+// (N) vector per state, in order.
+void rollout_safe_labels(std::vector<std::vector<uint8_t>>& labels,
+                         const std::vector<std::vector<uint8_t>>& danger, int horizon);
+
 // One stored state of the GCBF+ buffers.
 struct GcbfSample {
-  Episode ep;                   // the state (agents, goals, obstacles)
-  SwarmGraph graph;             // its graph, goal edges included
-  std::vector<float> nominal;   // (N x A) every agent's nominal action
-  std::vector<uint8_t> unsafe;  // (N) the look-ahead label; the others are safe
+  Episode ep;                  // the state (agents, goals, obstacles)
+  SwarmGraph graph;            // its graph, goal edges included
+  std::vector<float> nominal;  // (N x A) every agent's nominal action
+  std::vector<uint8_t> label;  // (N) each agent's GcbfLabel
 };
 
 // The paper's constants (eps its margins, alpha its class-K function alpha h) and the weights.
 // h-dot is the barrier's change over one step divided by the time a step counts for (dt).
 struct GcbfLossParams {
   float eps = 0.02f, alpha = 1.0f, dt = 0.1f;
+  float qp_alpha = 1.0f;  // the class-K rate of the CBF-QP's condition
   float residual = 2.0f;  // the policy's action: clip(nominal + residual x tanh output)
   double action_coef = 1e-4, h_dot_coef = 0.2;
 };
@@ -48,16 +59,17 @@ struct GcbfTerms {
 };
 
 // Agent i's CBF-QP action of a state under a barrier (GCBF+ uses the target barrier): the action
-// nearest the nominal one with h-dot + alpha h >= 0, h(x') linearised in agent i's action about
-// every agent's nominal action (the others held at theirs), relaxed by a slack priced as the
-// paper's QP (w = 10, p = 1000) => (N x A); slack (N) when given.
+// nearest the nominal one with h-dot + qp_alpha h >= 0, h(x') linearised in agent i's action
+// about every agent's nominal action (the others held at theirs), relaxed by a slack priced as
+// the paper's QP (w = 10, p = 1000) => (N x A); slack (N) when given.
 std::vector<float> cbf_qp_actions(const Env& env, const RlNetParams<float>& barrier,
                                   const GcbfSample& s, const GcbfLossParams& p,
                                   std::vector<float>* slack = nullptr);
 
 // GCBF+'s loss over a batch: mean over unsafe agents relu(h + eps) + mean over safe ones
 // relu(eps - h) + h_dot_coef x mean over agents relu(eps - h-dot - alpha h), h-dot from one step
-// of the policy's actions through the env's differentiable step with the edge set held, +
+// of the policy's actions through the env's differentiable step with the edge set held (for an
+// unlabelled agent this term teaches the policy only, as the paper's code), +
 // action_coef x mean over agents |nominal + residual pi(x) - u_qp|^2, u_qp the CBF-QP action of
 // `target`. Gradients added into grad_cbf / grad_actor when given. Samples are processed in fixed
 // chunks on up to `threads` workers (0: all); the result does not depend on the thread count.

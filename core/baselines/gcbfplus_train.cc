@@ -23,6 +23,7 @@ GcbfLossParams GcbfTrainer::loss_params() const {
   p.residual = method_.residual_scale();
   p.action_coef = cfg_.gcbf.action_coef;
   p.h_dot_coef = cfg_.gcbf.h_dot_coef;
+  p.qp_alpha = static_cast<float>(cfg_.gcbf.qp_alpha);
   return p;
 }
 
@@ -33,45 +34,58 @@ GcbfSample GcbfTrainer::sample_of(const StoredState& s) const {
   for (int i = 0; i < s.n_agents; ++i) {
     const float* row = s.rows.data() + static_cast<size_t>(i) * (A + 1);
     out.nominal.insert(out.nominal.end(), row, row + A);
-    out.unsafe.push_back(row[A] != 0.0f);
+    out.label.push_back(static_cast<uint8_t>(row[A]));
   }
   return out;
 }
 
-GcbfLogRow GcbfTrainer::round() {
+void GcbfTrainer::collect(int e, Episode ep, GcbfLogRow& row) {
   const int A = env_.spec().action_dim;
+  const int N = ep.n_agents;
+  EpisodeRun run(env_, task_of_setting(cfg_.scene.setting), ep);
+  int64_t states = 0, in_danger = 0, labelled = 0;
+  // the episode's states with their nominal actions, and their labels and danger in order
+  std::vector<StoredState> stored;
+  std::vector<std::vector<uint8_t>> labels, danger;
+  const bool rollout_safe = cfg_.gcbf.safe_labels == "rollout";
+  auto act = [&](const SwarmGraph& g, const Episode& now, float* a) {
+    const std::vector<float> u = nominal_actions(env_, now);
+    baseline_actions(env_, model_, now, g, 0, N, a, u.data());
+    labels.push_back(lookahead_unsafe(env_, now, cfg_.gcbf.horizon, &u));
+    if (rollout_safe) danger.push_back(lookahead_unsafe(env_, now, 0));
+    StoredState s{e, N, now.state, now.goal, {}, {}};
+    for (int i = 0; i < N; ++i) {
+      s.rows.insert(s.rows.end(), u.begin() + static_cast<size_t>(i) * A,
+                    u.begin() + static_cast<size_t>(i + 1) * A);
+      s.rows.push_back(0.0f);  // its label, once the episode has ended
+    }
+    stored.push_back(std::move(s));
+  };
+  while (run.steps() < cfg_.max_steps && !run.done()) {
+    run.step(act);
+    states += N;
+    in_danger += std::count(run.danger(), run.danger() + N, 1);
+  }
+  if (rollout_safe) rollout_safe_labels(labels, danger, cfg_.gcbf.horizon);
+  for (size_t t = 0; t < stored.size(); ++t) {
+    StoredState& s = stored[t];
+    for (int i = 0; i < N; ++i)
+      s.rows[static_cast<size_t>(i) * (A + 1) + A] = labels[t][i];
+    const int64_t k = std::count(labels[t].begin(), labels[t].end(), kGcbfUnsafe);
+    labelled += k;
+    if (k > 0) unsafe_.push(s);
+    all_.push(std::move(s));
+  }
+  row.unsafe_rate = states > 0 ? static_cast<double>(in_danger) / states : 0.0;
+  row.labelled = states > 0 ? static_cast<double>(labelled) / states : 0.0;
+  row.success_rate = run.task().finish(run.steps()).success_rate;
+}
+
+GcbfLogRow GcbfTrainer::round() {
   const int e = episode_;
   GcbfLogRow row;
   Episode ep = scene(e);
-  const int N = ep.n_agents;
-  if (N > 0) clock_.time("rollout", [&] {
-    EpisodeRun run(env_, task_of_setting(cfg_.scene.setting), ep);
-    int64_t states = 0, in_danger = 0, labelled = 0;
-    // the policy's actions; the state with its nominal actions and look-ahead labels stored
-    auto act = [&](const SwarmGraph& g, const Episode& now, float* a) {
-      const std::vector<float> u = nominal_actions(env_, now);
-      baseline_actions(env_, model_, now, g, 0, N, a, u.data());
-      const std::vector<uint8_t> unsafe = lookahead_unsafe(env_, now, cfg_.gcbf.horizon, &u);
-      StoredState s{e, N, now.state, now.goal, {}, {}};
-      for (int i = 0; i < N; ++i) {
-        s.rows.insert(s.rows.end(), u.begin() + static_cast<size_t>(i) * A,
-                      u.begin() + static_cast<size_t>(i + 1) * A);
-        s.rows.push_back(unsafe[i] ? 1.0f : 0.0f);
-      }
-      const int64_t k = std::count(unsafe.begin(), unsafe.end(), 1);
-      labelled += k;
-      if (k > 0) unsafe_.push(s);
-      all_.push(std::move(s));
-    };
-    while (run.steps() < cfg_.max_steps && !run.done()) {
-      run.step(act);
-      states += N;
-      in_danger += std::count(run.danger(), run.danger() + N, 1);
-    }
-    row.unsafe_rate = states > 0 ? static_cast<double>(in_danger) / states : 0.0;
-    row.labelled = states > 0 ? static_cast<double>(labelled) / states : 0.0;
-    row.success_rate = run.task().finish(run.steps()).success_rate;
-  });
+  if (ep.n_agents > 0) clock_.time("rollout", [&] { collect(e, std::move(ep), row); });
   ++episode_;
   const GcbfLossParams lp = loss_params();
   int done = 0;
@@ -142,6 +156,12 @@ Status GcbfTrainer::restore(const TensorFile& f, const std::string& path) {
   Ring<StoredState> all(cfg_.buffer), unsafe(cfg_.buffer);
   if (auto st = read_states(f, path, "all", width, false, *staged, all); !st) return st;
   if (auto st = read_states(f, path, "unsafe", width, false, *staged, unsafe); !st) return st;
+  for (const auto& [name, ring] : {std::pair{"all", &all}, std::pair{"unsafe", &unsafe}})
+    for (const StoredState& s : *ring)
+      for (size_t at = width - 1; at < s.rows.size(); at += width)
+        if (const float l = s.rows[at]; l != 0.0f && l != 1.0f && l != 2.0f)
+          return Error{path + ": tensor '" + name + ".rows': expected labels 0 (safe), 1 (unsafe) "
+                       "or 2 (unlabelled), got " + std::to_string(s.rows[at])};
   commit(std::move(*staged));
   target_ = std::move(target);
   all_ = std::move(all);

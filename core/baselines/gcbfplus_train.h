@@ -1,6 +1,7 @@
 // Training GCBF+: episodes of the current policy (the nominal action plus its residual, without
-// noise), every state labelled by the nominal controller's look-ahead into a buffer of all
-// states and, when some agent is unsafe, one of unsafe states; after each episode `updates`
+// noise), every state labelled by the nominal controller's look-ahead (unsafe) and by
+// `safe_labels` (safe), at the episode's end, into a buffer of all states and, when some agent
+// is unsafe, one of unsafe states; after each episode `updates`
 // iterations of the GCBF+ loss on a batch of each, both networks learning at once; the CBF-QP
 // targets from a target barrier averaged towards the barrier (tau 0.5) after each episode;
 // validation, checkpoints and resume as the other baselines'.
@@ -36,7 +37,9 @@ class GcbfTrainer : public BaselineTrainer {
   GcbfLossParams loss_params() const;
 
  private:
-  // a stored state (rows: the nominal action, then the unsafe label) as the loss's sample
+  // one episode of the policy from ep (episode e) into the buffers, its figures into row
+  void collect(int e, Episode ep, GcbfLogRow& row);
+  // a stored state (rows: the nominal action, then the GcbfLabel) as the loss's sample
   GcbfSample sample_of(const StoredState& s) const;
 
   Ring<StoredState> all_, unsafe_;

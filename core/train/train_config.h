@@ -63,6 +63,11 @@ struct GcbfTrainConfig {
   int horizon = 32;           // look-ahead steps of the nominal controller that label a state
   double action_coef = 1e-4;  // weight of the policy's distance to the CBF-QP action
   double h_dot_coef = 0.2;    // weight of the barrier's decrease condition
+  // which agents the loss calls safe: "all" that the look-ahead does not call unsafe, or
+  // "rollout": those the collected episode keeps out of danger for `horizon` steps (the paper's
+  // code), the others unlabelled
+  std::string safe_labels = "all";
+  double qp_alpha = 1.0;  // the class-K rate of the CBF-QP's condition (the paper's code: 0.1)
 };
 
 struct TrainConfig {
@@ -319,6 +324,17 @@ void visit_baseline_keys(TrainFile& t, F& f) {
   f(TrainKey{"h_dot_coef", "weight of the barrier's decrease condition (default 0.2)",
              "gcbfplus", margin},
     c.gcbf.h_dot_coef);
+  f(TrainKey{"safe_labels",
+             "which agents are labelled safe: all (default: every agent the look-ahead does not "
+             "label unsafe) or rollout (those the collected episode keeps out of danger for "
+             "horizon steps, as the paper's code; the others are unlabelled)",
+             "gcbfplus", any, "", false},
+    c.gcbf.safe_labels);
+  f(TrainKey{"qp_alpha",
+             "class-K rate of the CBF-QP's condition h-dot + qp_alpha h >= 0 (default 1; the "
+             "paper's code 0.1)",
+             "gcbfplus", margin, "", false},
+    c.gcbf.qp_alpha);
   f(TrainKey{"end_on_collision",
              "a collision ends the training episode, as the reference's (default true); false: "
              "it goes on and the reward charges every collision",

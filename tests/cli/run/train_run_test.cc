@@ -137,7 +137,11 @@ TEST(TrainPlan, OutOfRangeAndNonFiniteValuesAreRefusedNamingTheKey) {
            {"env: point\nvalidation_free_scenes: 1\n",
             "key 'validation_free_scenes': the single-agent"},
            {"select: success\n", "key 'select': expected safety or safety+success, got 'success'"},
-           {"env: point\nselect: safety\n", "key 'select': the single-agent world point"}}) {
+           {"env: point\nselect: safety\n", "key 'select': the single-agent world point"},
+           {"method: gcbfplus\nsafe_labels: some\n",
+            "key 'safe_labels': expected all or rollout, got 'some'"},
+           {"method: gcbfplus\nqp_alpha: -1\n", "key 'qp_alpha': expected a non-negative number"},
+           {"qp_alpha: 0.1\n", "key 'qp_alpha': applies to method gcbfplus only"}}) {
     auto p = plan(dir, yaml);
     ASSERT_FALSE(p.ok()) << yaml;
     EXPECT_NE(p.error().message.find(words), std::string::npos) << p.error().message;

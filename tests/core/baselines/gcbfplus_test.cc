@@ -57,7 +57,7 @@ GcbfSample sample_of(const Env& env, uint64_t seed, int horizon) {
   env.build_graph(s.ep, base, scratch);
   EXPECT_TRUE(add_goal_edges(env, s.ep, base, s.graph));
   s.nominal = nominal_actions(env, s.ep);
-  s.unsafe = lookahead_unsafe(env, s.ep, horizon);
+  s.label = lookahead_unsafe(env, s.ep, horizon);  // unsafe (1) or safe (0)
   return s;
 }
 
@@ -203,8 +203,8 @@ TEST(Gcbf, LossGradientsMatchFiniteDifferences) {
     const Env& env = *find_env(name);
     const int A = env.spec().action_dim, E = env.spec().edge_dim;
     std::vector<GcbfSample> samples = {sample_of(env, 10, 16), sample_of(env, 11, 16)};
-    samples[0].unsafe[0] = 1;  // both kinds of agents in the batch
-    samples[0].unsafe[1] = 0;
+    samples[0].label[0] = kGcbfUnsafe;  // both kinds of agents in the batch
+    samples[0].label[1] = kGcbfSafe;
     std::vector<const GcbfSample*> batch;
     for (const auto& s : samples) batch.push_back(&s);
     RlNetParams<float> cbf = make_random_rl_net(8, 3, E, 0, 1, false, 31);
@@ -235,6 +235,83 @@ TEST(Gcbf, LossGradientsMatchFiniteDifferences) {
     EXPECT_EQ(weights(BaselineModel{&gcbfplus_method(), name, 8, 3, E, A, ga1, gc1, {}}),
               weights(BaselineModel{&gcbfplus_method(), name, 8, 3, E, A, ga2, gc2, {}}));
   }
+}
+
+// the paper code's safe labels: safe when the episode keeps the agent out of danger for the
+// state and the `horizon` after it (fewer at the episode's end); unsafe labels stay
+TEST(Gcbf, RolloutSafeLabelsNeedTheHorizonFree) {
+  // agents: 0 in danger at t = 3; 1 never; 2 at the last state; 3 labelled unsafe at t = 1
+  const std::vector<std::vector<uint8_t>> danger = {
+      {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 1, 0}};
+  std::vector<std::vector<uint8_t>> labels(6, std::vector<uint8_t>(4, kGcbfSafe));
+  labels[1][3] = kGcbfUnsafe;
+  rollout_safe_labels(labels, danger, 2);
+  const uint8_t S = kGcbfSafe, U = kGcbfUnsafe, L = kGcbfUnlabelled;
+  const std::vector<std::vector<uint8_t>> want = {
+      {S, S, S, S}, {L, S, S, U}, {L, S, S, S}, {L, S, L, S}, {S, S, L, S}, {S, S, L, S}};
+  EXPECT_EQ(labels, want);
+}
+
+// the QP's class-K rate: at a positive barrier a smaller rate asks more of every agent's action
+TEST(Gcbf, ASmallerQpRateMovesTheActionsFurther) {
+  const Env& env = *find_env("car");
+  const GcbfSample s = sample_of(env, 4, 16);
+  RlNetParams<float> barrier = make_random_rl_net(8, 2, env.spec().edge_dim, 0, 1, false, 9);
+  centre(barrier, {&s}, 0.05f);
+  GcbfLossParams p;
+  const std::vector<float> fast = cbf_qp_actions(env, barrier, s, p);
+  p.qp_alpha = 0.1f;
+  const std::vector<float> slow = cbf_qp_actions(env, barrier, s, p);
+  const int A = env.spec().action_dim;
+  int further = 0;
+  for (int i = 0; i < s.ep.n_agents; ++i) {
+    double d_fast = 0, d_slow = 0;
+    for (int c = 0; c < A; ++c) {
+      const size_t j = static_cast<size_t>(i) * A + c;
+      d_fast += std::pow(fast[j] - s.nominal[j], 2);
+      d_slow += std::pow(slow[j] - s.nominal[j], 2);
+    }
+    EXPECT_GE(d_slow, d_fast - 1e-9) << i;
+    further += d_slow > d_fast + 1e-9;
+  }
+  EXPECT_GT(further, 0);
+}
+
+// an unlabelled agent's h-dot term teaches the policy (its gradient is the total's) and not the
+// barrier, as the paper's code stops it
+TEST(Gcbf, UnlabelledAgentsTeachThePolicyOnly) {
+  const Env& env = *find_env("car");
+  const int A = env.spec().action_dim, E = env.spec().edge_dim;
+  std::vector<GcbfSample> samples = {sample_of(env, 10, 16), sample_of(env, 11, 16)};
+  for (GcbfSample& s : samples) std::fill(s.label.begin(), s.label.end(), kGcbfUnlabelled);
+  std::vector<const GcbfSample*> batch;
+  for (const auto& s : samples) batch.push_back(&s);
+  RlNetParams<float> cbf = make_random_rl_net(8, 3, E, 0, 1, false, 31);
+  RlNetParams<float> target = make_random_rl_net(8, 3, E, 0, 1, false, 33);
+  RlNetParams<float> actor = make_random_rl_net(8, 3, E, 0, A, true, 32);
+  actor.head.l2.w *= 0.1f;
+  actor.head.l2.b *= 0.1f;
+  centre(cbf, batch, 0.0f);
+  centre(target, batch, -0.05f);
+  GcbfLossParams p;
+  p.action_coef = 0.0;  // the h-dot term alone, large enough to be seen
+  p.h_dot_coef = 20.0;
+  RlNetParams<float> gc = cbf.zeros_like(), ga = actor.zeros_like();
+  const GcbfTerms t = gcbfplus_loss(env, cbf, target, actor, batch, p, &gc, &ga);
+  EXPECT_EQ(t.unsafe + t.safe, 0.0);
+  EXPECT_GT(t.h_dot, 0.0);
+  for (float v : test::flat_of(gc)) ASSERT_EQ(v, 0.0f);
+  auto loss = [&] { return gcbfplus_loss(env, cbf, target, actor, batch, p, nullptr, nullptr).total(); };
+  test::expect_gradients_match(actor, ga, loss, 47, "actor");
+  // labelled, the same term teaches the barrier too
+  for (GcbfSample& s : samples) std::fill(s.label.begin(), s.label.end(), kGcbfSafe);
+  RlNetParams<float> gc2 = cbf.zeros_like(), ga2 = actor.zeros_like();
+  gcbfplus_loss(env, cbf, target, actor, batch, p, &gc2, &ga2);
+  double norm = 0;
+  for (float v : test::flat_of(gc2)) norm += std::abs(v);
+  EXPECT_GT(norm, 0.0);
+  const std::vector<float> a1 = test::flat_of(ga), a2 = test::flat_of(ga2);
+  for (size_t i = 0; i < a1.size(); ++i) EXPECT_NEAR(a2[i], a1[i], 1e-6 + 1e-5 * std::abs(a1[i]));
 }
 
 TEST(GcbfTrain, BothNetworksLearnAndTheTargetFollows) {
@@ -288,6 +365,51 @@ TEST(GcbfTrain, SameModelForAnyThreadCountAndAResumeContinuesExactly) {
   ASSERT_FALSE(sd.ok());
   EXPECT_NE(sd.error().message.find("target_cbf"), std::string::npos) << sd.error().message;
   EXPECT_EQ(d.episode(), 0);
+}
+
+// safe labels from the episode: every kind of label is stored, the run is the same for any
+// thread count, resumes exactly, and a stored label out of range is refused by name
+TEST(GcbfTrain, RolloutSafeLabelsAreStoredAndDeterministic) {
+  CarEnv car;
+  std::vector<float> w[2];
+  std::vector<int> kinds(3, 0);
+  for (int threads : {1, 2}) {
+    TrainConfig cfg = tiny_gcbf(threads);
+    cfg.gcbf.safe_labels = "rollout";
+    cfg.gcbf.qp_alpha = 0.1;
+    GcbfTrainer tr(car, cfg);
+    while (!tr.done()) tr.round();
+    w[threads - 1] = weights(tr.model());
+    const Tensor& rows = tr.state().tensors.at("all.rows");
+    const int width = car.spec().action_dim + 1;
+    for (size_t at = width - 1; at < rows.data.size(); at += width)
+      ++kinds.at(static_cast<size_t>(rows.data[at]));
+  }
+  EXPECT_EQ(w[0], w[1]);
+  for (int k = 0; k < 3; ++k) EXPECT_GT(kinds[k], 0) << "label " << k;
+  GcbfTrainer labelled_all(car, tiny_gcbf(2));
+  while (!labelled_all.done()) labelled_all.round();
+  EXPECT_NE(weights(labelled_all.model()), w[1]);
+  TrainConfig cfg = tiny_gcbf(2);
+  cfg.gcbf.safe_labels = "rollout";
+  cfg.gcbf.qp_alpha = 0.1;
+  GcbfTrainer first(car, cfg);
+  for (int i = 0; i < 3; ++i) first.round();
+  GcbfTrainer resumed(car, cfg);
+  ASSERT_TRUE(resumed.restore(first.state(), "state.safetensors").ok());
+  while (!resumed.done()) resumed.round();
+  EXPECT_EQ(weights(resumed.model()), w[1]);
+  TensorFile damaged = first.state();
+  damaged.tensors.at("all.rows").data[car.spec().action_dim] = 7.0f;
+  GcbfTrainer d(car, cfg);
+  auto st = d.restore(damaged, "state.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("all.rows"), std::string::npos) << st.error().message;
+  // a state of the default labels is refused by a run of the paper's
+  GcbfTrainer other(car, cfg);
+  auto so = other.restore(labelled_all.state(), "state.safetensors");
+  ASSERT_FALSE(so.ok());
+  EXPECT_NE(so.error().message.find("safe_labels"), std::string::npos) << so.error().message;
 }
 
 }  // namespace camx
