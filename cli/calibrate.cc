@@ -1,5 +1,5 @@
-// `camx calibrate MODEL [--suite FILE] [--thresholds LIST] [--out DIR]`: a CAM's threshold
-// chosen by calibration (cli/run/calibrate_run.h).
+// `camx calibrate MODEL [--suite FILE] [--thresholds LIST] [--out DIR] [--per-task]`: a CAM's
+// threshold (and with --per-task each task's) chosen by calibration (cli/run/calibrate_run.h).
 #include <cmath>
 
 #include "cli/commands.h"
@@ -20,7 +20,10 @@ int calibrate_main(int argc, char** argv) {
       "out", "output directory (default: runs/calibrate-<model's name>)",
       cxxopts::value<std::string>())("threads", "worker threads (0: all cores)",
                                      cxxopts::value<std::string>())(
-      "quiet", "no progress line")("h,help", "show this help");
+      "per-task",
+      "also a threshold for each task of the suite (navigation, the chasing game), by the same "
+      "rule over its entries alone, for every setting of that task")("quiet", "no progress line")(
+      "h,help", "show this help");
   opts.parse_positional({"model"});
   cxxopts::ParseResult r;
   if (const int code = parse_or_exit(opts, "calibrate", argc, argv, r)) return code < 0 ? 0 : code;
@@ -32,6 +35,7 @@ int calibrate_main(int argc, char** argv) {
     take(r, "suite", request.suite);
     take(r, "out", request.out);
     take(r, "threads", request.threads);
+    request.per_task = r.count("per-task") > 0;
     if (r.count("thresholds")) request.thresholds = r["thresholds"].as<std::vector<double>>();
   } catch (const FlagError& e) {
     return fail("calibrate", e.message);

@@ -211,6 +211,21 @@ void bind_models(py::module_& m) {
           "threshold", [](const Model& x) { return x.cam ? x.cam->threshold : x.mlp->threshold; },
           "its admissibility threshold: an action is admissible when phi > threshold")
       .def_property_readonly(
+          "setting_thresholds",
+          [](const Model& x) {
+            return x.cam ? x.cam->setting_threshold : std::map<std::string, float>{};
+          },
+          "the settings with a threshold of their own (from `camx calibrate --per-task`), as a "
+          "dict setting -> threshold; the others use `threshold`")
+      .def(
+          "threshold_in",
+          [](const Model& x, const std::string& setting) {
+            return x.cam ? x.cam->threshold_in(setting) : x.mlp->threshold;
+          },
+          py::arg("setting"),
+          "The threshold a run in `setting` uses: the setting's own when the file has one, else "
+          "`threshold`.")
+      .def_property_readonly(
           "hidden", [](const Model& x) { return x.cam ? x.cam->hidden : x.mlp->p.hidden; },
           "hidden width H")
       .def_property_readonly(

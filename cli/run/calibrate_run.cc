@@ -12,6 +12,7 @@
 #include "cli/run/output.h"
 #include "cli/run/plot_run.h"
 #include "cli/run/sweep_run.h"
+#include "core/engine/task.h"
 #include "core/io/dir_lock.h"
 #include "core/io/output_file.h"
 #include "core/io/safetensors.h"
@@ -181,6 +182,21 @@ int choose_threshold(const std::vector<double>& thresholds,
   return best;
 }
 
+std::map<std::string, int> choose_task_thresholds(const Suite& suite,
+                                                  const std::vector<CalibrationRow>& rows,
+                                                  const EnvSpec& spec) {
+  std::map<std::string, std::string> task_of;  // entry label -> its setting's task
+  for (const SuiteEntry& e : suite.entries) task_of[e.label] = task_of_setting(e.setting).name();
+  std::map<std::string, std::vector<CalibrationRow>> by_task;
+  for (const CalibrationRow& r : rows) by_task[task_of.at(r.label)].push_back(r);
+  std::map<std::string, int> out;
+  for (const std::string& setting : spec.settings) {
+    auto own = by_task.find(task_of_setting(setting).name());
+    if (own != by_task.end()) out[setting] = choose_threshold(suite.thresholds, own->second);
+  }
+  return out;
+}
+
 namespace {
 
 // the model entry of threshold i in an entry's sweep
@@ -264,14 +280,28 @@ Status write_calibration_figure(const Suite& s, const std::vector<CalibrationRow
   return write_figure_png(fig, 1600, 640, out);
 }
 
-// the model file with the chosen threshold and the calibration's facts in its metadata
+// the model file with the chosen threshold (and each setting's, when `per` has them) and the
+// calibration's facts in its metadata; the source's own setting thresholds are dropped
 Status write_calibrated_model(const std::string& model, const Suite& s, int chosen,
+                              const std::map<std::string, int>& per,
                               const std::vector<CalibrationRow>& rows, const std::string& out) {
   auto f = read_safetensors(model);
   if (!f) return f.error();
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", s.thresholds[chosen]);
-  f->metadata["threshold"] = buf;
+  auto text = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return std::string(buf);
+  };
+  for (auto it = f->metadata.begin(); it != f->metadata.end();)
+    it = it->first.rfind("threshold.", 0) == 0 ? f->metadata.erase(it) : std::next(it);
+  f->metadata["threshold"] = text(s.thresholds[chosen]);
+  for (const auto& [setting, i] : per) f->metadata["threshold." + setting] = text(s.thresholds[i]);
+  if (per.empty())
+    f->metadata.erase("calibration.per_task");
+  else
+    f->metadata["calibration.per_task"] =
+        "each task's threshold by the same rule over its entries alone, for every setting of "
+        "that task (threshold.<setting>); 'threshold' is the whole suite's";
   f->metadata["calibration.rule"] =
       "the highest sum over the suite of the mean reward; ties to the higher least safety rate, "
       "then to the lower threshold";
@@ -280,9 +310,46 @@ Status write_calibrated_model(const std::string& model, const Suite& s, int chos
   for (double t : s.thresholds) tried += (tried.empty() ? "" : ", ") + number(t);
   f->metadata["calibration.thresholds"] = tried;
   f->metadata["calibration.table"] = table_csv(rows);
-  f->metadata["calibration.source"] = fs::weakly_canonical(model).string() + " (fingerprint " +
+  f->metadata["calibration.source"] = model + " (fingerprint " +
                                       file_fingerprint(model) + ")";
   return write_safetensors(out, *f);
+}
+
+// the sum of reward over the rows whose setting's threshold is chosen[setting] (else `all`)
+double reward_sum(const Suite& s, int all, const std::map<std::string, int>& chosen,
+                  const std::vector<CalibrationRow>& rows) {
+  double sum = 0;
+  for (const SuiteEntry& e : s.entries) {
+    auto it = chosen.find(e.setting);
+    const double t = s.thresholds[it == chosen.end() ? all : it->second];
+    for (const CalibrationRow& r : rows)
+      if (r.label == e.label && r.threshold == t) sum += r.reward;
+  }
+  return sum;
+}
+
+std::string calibration_report(const std::string& model, const Suite& s, int chosen,
+                               const std::map<std::string, int>& per,
+                               const std::vector<CalibrationRow>& rows, const std::string& out) {
+  char total[32];
+  std::snprintf(total, sizeof total, "%.3f", reward_sum(s, chosen, {}, rows));
+  std::string r = "calibrated " + model + " over " + s.text + ": threshold " +
+                  number(s.thresholds[chosen]) + " (highest sum of reward " + total + ")\n";
+  if (!per.empty()) {
+    std::map<std::string, std::pair<int, std::string>> tasks;  // task -> (index, its settings)
+    for (const auto& [setting, i] : per) {
+      auto& [index, settings] = tasks[task_of_setting(setting).name()];
+      index = i;
+      settings += (settings.empty() ? "" : ", ") + setting;
+    }
+    std::string list;
+    for (const auto& [task, t] : tasks)
+      list += (list.empty() ? "" : "; ") + task + " " + number(s.thresholds[t.first]) + " (" +
+              t.second + ")";
+    std::snprintf(total, sizeof total, "%.3f", reward_sum(s, chosen, per, rows));
+    r += "per task: " + list + " (sum of reward " + total + ")\n";
+  }
+  return r + "wrote " + out + "/calibration.csv, calibration.png and model.safetensors\n";
 }
 
 }  // namespace
@@ -331,23 +398,16 @@ RunStatus run_calibration(const CalibrateRequest& a, const RunHooks& hooks, std:
     rows.insert(rows.end(), got->begin(), got->end());
   }
   const int chosen = choose_threshold(s.thresholds, rows);
+  const std::map<std::string, int> per =
+      a.per_task ? choose_task_thresholds(s, rows, spec) : std::map<std::string, int>{};
   if (auto st = write_file_atomic(out + "/calibration.csv", table_csv(rows)); !st)
     return failed(st.error().message);
   if (auto st = write_calibration_figure(s, rows, out + "/calibration.png"); !st)
     return failed(st.error().message);
-  if (auto st = write_calibrated_model(a.model, s, chosen, rows, out + "/model.safetensors"); !st)
+  if (auto st = write_calibrated_model(a.model, s, chosen, per, rows, out + "/model.safetensors");
+      !st)
     return failed(st.error().message);
-  std::ostringstream r;
-  r << "calibrated " << a.model << " over " << s.text << ": threshold "
-    << number(s.thresholds[chosen]) << " (highest sum of reward";
-  double sum = 0;
-  for (const CalibrationRow& row : rows)
-    if (row.threshold == s.thresholds[chosen]) sum += row.reward;
-  char total[32];
-  std::snprintf(total, sizeof total, "%.3f", sum);
-  r << " " << total << ")\nwrote " << out
-    << "/calibration.csv, calibration.png and model.safetensors\n";
-  report = r.str();
+  report = calibration_report(a.model, s, chosen, per, rows, out);
   return {};
 }
 

@@ -4,11 +4,13 @@
 // paper's reward, which charges every step in danger), ties to the higher least safety rate,
 // then to the lower threshold. It writes the table (threshold x setting: safety, reward,
 // success) as calibration.csv, its figure, and the model with the chosen threshold and the
-// calibration's facts in its metadata. Each suite entry runs as a sweep of its own under OUT/
+// calibration's facts in its metadata; with per_task, also each task's threshold by the same rule
+// over that task's entries, for the settings of that task. Each suite entry runs as a sweep of its own under OUT/
 // (resumable like any sweep).
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,12 +64,21 @@ struct CalibrationRow {
 int choose_threshold(const std::vector<double>& thresholds,
                      const std::vector<CalibrationRow>& rows);
 
+// `--per-task`: the rule applied to the entries of each task (navigation, the chasing game) alone
+// => setting -> index into thresholds, for every setting of the env whose task the suite has
+std::map<std::string, int> choose_task_thresholds(const Suite& suite,
+                                                  const std::vector<CalibrationRow>& rows,
+                                                  const EnvSpec& spec);
+
 struct CalibrateRequest {
   std::string model;                 // a CAM file
   std::optional<std::string> suite;  // a suite file, else the env's default
   std::optional<std::vector<double>> thresholds;  // over the suite's
   std::optional<std::string> out;                 // default runs/calibrate-<model's file stem>
   std::optional<int> threads;
+  // a threshold for each task of the suite as well, written for each of the env's settings of
+  // that task (metadata `threshold.<setting>`); the suite-wide one stays the default of the rest
+  bool per_task = false;
 };
 
 RunStatus run_calibration(const CalibrateRequest& request, const RunHooks& hooks,

@@ -74,7 +74,12 @@ Status load_method_model(const EvalOptions& o, const Method& method, const EnvSp
     s.cam = std::move(*loaded);
     if (auto st = model_fits_env(s.cam, spec0); !st)
       return Error{s.model + ": the model " + st.error().message};
-    if (o.threshold) s.cam.threshold = static_cast<float>(*o.threshold);
+    if (o.threshold) {
+      s.cam.threshold = static_cast<float>(*o.threshold);
+    } else {
+      s.cam.threshold = s.cam.threshold_in(s.setting);
+      s.threshold_source = s.cam.threshold_source(s.setting);
+    }
   }
   return Ok{};
 }

@@ -60,6 +60,7 @@ struct SwarmEval : EvalWorld {
   std::shared_ptr<const Env> owned_env;           // an env built for this run (a robot description)
   std::string setting, method, model;             // model: the file ("" for methods without one)
   CamModel cam;                                   // the CAM methods' model
+  std::string threshold_source;  // how cam.threshold was chosen, when the model has several
   std::shared_ptr<const BaselineModel> baseline;  // the learned baselines' (config.policy.baseline)
   bool needs_model = false;  // the method reads a model file (a CAM or a baseline's)
   EvalConfig config;

@@ -103,7 +103,10 @@ RunStatus SwarmEval::run(const EvalPlan& plan, const RunHooks& hooks, EvalOutcom
   const EvalStats st = eval_stats(eps);
   const MeanStd &sf = st.safety, &rw = st.reward, &sc = st.success;
   const int64_t agent_steps = st.agent_steps;
-  const std::string tau = s.cam_model() ? " (threshold " + fmt6(s.cam.threshold) + ")" : "";
+  const std::string tau =
+      s.cam_model() ? " (threshold " + fmt6(s.cam.threshold) +
+                          (s.threshold_source.empty() ? "" : ", " + s.threshold_source) + ")"
+                    : "";
   char line[320];
   std::snprintf(line, sizeof line,
                 "%s %s %d agents, %s%s: safety %.4f +- %.4f, reward %.3f +- %.3f, success %.3f; "

@@ -341,6 +341,8 @@ Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, 
                                       st.error().message);
     if (const auto t = s.models[i].threshold ? s.models[i].threshold : s.threshold)
       m->threshold = static_cast<float>(*t);
+    else
+      m->threshold = m->threshold_in(s.setting);
     s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
   }
   return Ok{};

@@ -307,8 +307,18 @@ RunStatus SweepSession::open() {
     }
   }
   models_ = json::object();
-  for (const SweepModel& m : spec_.models)
+  for (const SweepModel& m : spec_.models) {
     models_[m.name] = {{"path", m.path}, {"fnv1a64", file_fingerprint(m.path)}};
+    if (!m.model) continue;
+    // a CAM's threshold, and how it was chosen when its file has one per setting
+    models_[m.name]["threshold"] = m.model->threshold;
+    const std::string source = m.threshold || spec_.threshold
+                                   ? std::string()
+                                   : m.model->threshold_source(spec_.setting);
+    if (!source.empty())
+      hooks_.say("model " + m.name + ": threshold " + fmt6(m.model->threshold) + " (" + source +
+                 ")");
+  }
   sessions_ = manifest.value("sessions", json::array());
   session_ = {{"start", utc_now()},
               {"threads", spec_.base.threads},

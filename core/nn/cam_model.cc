@@ -99,6 +99,22 @@ Result<NetSizes> parse_net_sizes(const TensorFile& f, const std::string& path) {
   return n;
 }
 
+Result<std::map<std::string, float>> parse_setting_thresholds(const TensorFile& f,
+                                                              const std::string& path) {
+  std::map<std::string, float> out;
+  const std::string prefix = "threshold.";
+  for (const auto& [key, value] : f.metadata) {
+    if (key.compare(0, prefix.size(), prefix) != 0) continue;
+    char* end = nullptr;
+    const float t = std::strtof(value.c_str(), &end);
+    if (key.size() == prefix.size() || value.empty() || *end != '\0' || !std::isfinite(t))
+      return Error{path + ": metadata key '" + key + "' is '" + value +
+                   "', expected a finite number (a setting's threshold)"};
+    out[key.substr(prefix.size())] = t;
+  }
+  return out;
+}
+
 Status parse_threshold_and_env(const TensorFile& f, const std::string& path, float& threshold,
                                std::string& env) {
   auto thr = f.metadata.find("threshold");
@@ -196,6 +212,9 @@ Result<CamModel> cam_model_from_tensors(const TensorFile& f, const std::string& 
   m.edge_dim = n->edge_dim;
   m.action_dim = n->action_dim;
   if (auto st = parse_threshold_and_env(f, path, m.threshold, m.env); !st) return st.error();
+  auto own = parse_setting_thresholds(f, path);
+  if (!own) return own.error();
+  m.setting_threshold = std::move(*own);
   m.metadata = f.metadata;
   const auto specs = expected_tensors(m.hidden, m.layers, m.edge_dim, m.action_dim);
   if (auto st = check_tensor_set(f, path, specs, "CAM network"); !st) return st.error();

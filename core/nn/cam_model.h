@@ -21,8 +21,23 @@ struct CamModel {
   int edge_dim = 0;        // E
   int action_dim = 0;      // A
   float threshold = 0.0f;  // admissible: phi > threshold
+  // the settings with a threshold of their own (metadata `threshold.<setting>`, written by
+  // `camx calibrate --per-task`); every other setting uses `threshold`
+  std::map<std::string, float> setting_threshold;
   std::string env;
   std::map<std::string, std::string> metadata;
+
+  // the threshold of a run in `setting`
+  float threshold_in(const std::string& setting) const {
+    auto it = setting_threshold.find(setting);
+    return it == setting_threshold.end() ? threshold : it->second;
+  }
+  // how a run in `setting` came by its threshold, for its report: "" when the model has one
+  // threshold, else "the model's for <setting>" or "the model's default"
+  std::string threshold_source(const std::string& setting) const {
+    if (setting_threshold.empty()) return "";
+    return setting_threshold.count(setting) ? "the model's for " + setting : "the model's default";
+  }
 
   Mlp2 embed;                  // node embedding, input one-hot (3)
   Mlp2 edge_embed;             // edge embedding, input (E)
@@ -61,6 +76,10 @@ struct NetSizes {
   int hidden = 0, layers = 0, edge_dim = 0, action_dim = 0;
 };
 Result<NetSizes> parse_net_sizes(const TensorFile& f, const std::string& path);
+// the metadata's `threshold.<setting>` keys => (setting, threshold), each a finite number
+Result<std::map<std::string, float>> parse_setting_thresholds(const TensorFile& f,
+                                                              const std::string& path);
+
 Status parse_threshold_and_env(const TensorFile& f, const std::string& path, float& threshold,
                                std::string& env);
 Status check_tensor_set(const TensorFile& f, const std::string& path,

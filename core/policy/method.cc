@@ -1,5 +1,7 @@
 #include "core/policy/method.h"
 
+#include <algorithm>
+
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/gcbfplus.h"
@@ -73,7 +75,16 @@ ActionChoice act_agent(const Env& env, const CamModel* model, const PolicyConfig
 }
 
 Status model_fits_env(const CamModel& m, const EnvSpec& spec) {
-  return dims_fit_env(m.env, m.edge_dim, m.action_dim, spec);
+  if (auto st = dims_fit_env(m.env, m.edge_dim, m.action_dim, spec); !st) return st;
+  for (const auto& [setting, t] : m.setting_threshold) {
+    if (std::find(spec.settings.begin(), spec.settings.end(), setting) != spec.settings.end())
+      continue;
+    std::string names;
+    for (const std::string& n : spec.settings) names += (names.empty() ? "" : ", ") + n;
+    return Error{"has metadata key 'threshold." + setting + "', and the " + spec.name +
+                 " env has no setting '" + setting + "' (its settings: " + names + ")"};
+  }
+  return Ok{};
 }
 
 Status dims_fit_env(const std::string& env, int edge_dim, int action_dim, const EnvSpec& spec) {

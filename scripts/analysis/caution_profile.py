@@ -54,6 +54,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("models", nargs="+")
     p.add_argument("--threshold", type=float, default=None)
+    p.add_argument("--setting", default="mixed", help="whose threshold (default: mixed)")
     p.add_argument("--graphs", type=int, default=2000)
     p.add_argument("--distances", default="0.35,0.4,0.45,0.5")
     p.add_argument("--pocket-obstacle", type=float, default=0.4)
@@ -65,7 +66,7 @@ def main():
         m = camx.load_model(path)
         if m.env != "car":
             raise SystemExit(f"{path}: a {m.env} model; this profile is the car's")
-        t = m.threshold if a.threshold is None else a.threshold
+        t = m.threshold_in(a.setting) if a.threshold is None else a.threshold
         rng = np.random.default_rng(0)
         for kind in ("agent", "obstacle", "pocket"):
             cells = [admissible_share(m, t, kind, d, a.pocket_obstacle, a.graphs, rng)

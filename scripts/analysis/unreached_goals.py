@@ -71,7 +71,7 @@ def main():
     p.add_argument("--max-steps", type=int, default=512)
     a = p.parse_args()
     model = camx.load_model(a.model)
-    threshold = model.threshold if a.threshold is None else a.threshold
+    threshold = model.threshold_in(a.setting) if a.threshold is None else a.threshold
     keys = {"setting": a.setting, "agents": a.agents, "max_steps": a.max_steps}
     scratch = tempfile.TemporaryDirectory()
     if a.threshold is not None:

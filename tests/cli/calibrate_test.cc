@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <tuple>
 
 #include "core/io/safetensors.h"
 #include "envs/registry.h"
@@ -35,6 +36,33 @@ TEST(Calibration, TheRuleTakesTheHighestRewardSumThenTheSafestThenTheLowest) {
   std::vector<CalibrationRow> r = rows(2, 1, 2.5, 1, 2, 1);
   r[3].reward = 0.0;  // threshold 0.02 costs setting b a whole point
   EXPECT_EQ(run::choose_threshold(t, r), 0);
+}
+
+// --per-task: the same rule over each task's entries alone, for every setting of the task
+TEST(Calibration, PerTaskTheRuleRunsOverEachTasksEntriesAlone) {
+  run::Suite suite;
+  suite.thresholds = {0.0, 0.02, 0.07};
+  suite.entries = {{"mixed-64", "mixed", 64, -1, {}, 0}, {"dynamic-16", "dynamic", 16, -1, {}, 0},
+                   {"chase-64", "chase", 64, -1, {}, 0}};
+  // navigation is best at 0.02 (though dynamic alone would take 0.07), the chase at 0.07 by
+  // more than navigation loses there
+  const std::vector<CalibrationRow> rows = {
+      {0.0, "mixed-64", 1, 1, 8.0, 1},   {0.02, "mixed-64", 1, 1, 8.7, 1},
+      {0.07, "mixed-64", 1, 1, 6.5, 1},  {0.0, "dynamic-16", 1, 1, 7.0, 1},
+      {0.02, "dynamic-16", 1, 1, 8.1, 1}, {0.07, "dynamic-16", 1, 1, 8.2, 1},
+      {0.0, "chase-64", 1, 1, -50, 1},   {0.02, "chase-64", 1, 1, -14, 1},
+      {0.07, "chase-64", 1, 1, 3.0, 1}};
+  EXPECT_EQ(run::choose_threshold(suite.thresholds, rows), 2);
+  const std::map<std::string, int> per =
+      run::choose_task_thresholds(suite, rows, find_env("car")->spec());
+  EXPECT_EQ(per, (std::map<std::string, int>{
+                     {"chase", 2}, {"dynamic", 1}, {"mixed", 1}, {"static", 1}, {"train", 1}}));
+  // a suite without the chase leaves the chase to the suite's threshold
+  const std::vector<CalibrationRow> navigation(rows.begin(), rows.begin() + 6);
+  run::Suite nav = suite;
+  nav.entries.pop_back();
+  EXPECT_EQ(run::choose_task_thresholds(nav, navigation, find_env("car")->spec()).count("chase"),
+            0u);
 }
 
 std::string write(const std::string& dir, const std::string& name, const std::string& body) {
@@ -109,6 +137,89 @@ TEST(Calibration, NoShippedTableUsesACalibrationsCaseSeeds) {
   EXPECT_GT(files, 20);
 }
 
+// the rule by hand over the calibration table's rows of one entry label => its threshold
+std::string best_of(const std::vector<std::vector<std::string>>& rows, const std::string& label) {
+  std::string best;
+  double best_reward = 0;
+  for (size_t i = 1; i < rows.size(); ++i)
+    if (rows[i][1] == label && (best.empty() || std::stod(rows[i][4]) > best_reward + 1e-9))
+      best = rows[i][0], best_reward = std::stod(rows[i][4]);
+  return best;
+}
+
+// `--per-task` over the same suite (resumed, nothing run again): each task's threshold by the rule
+// over its entry, written for its settings, used by eval in them and said so; --threshold still
+// wins; a bad setting threshold is refused naming its key
+void expect_per_task_thresholds(const std::string& dir, const std::string& suite,
+                                   const std::string& out,
+                                   const std::vector<std::vector<std::string>>& rows) {
+  std::string said;
+  ASSERT_EQ(test::run(kCamx + " calibrate " + kModel + " --suite " + suite + " --out " + out +
+                          " --per-task 2>&1",
+                      &said),
+            0)
+      << said;
+  EXPECT_NE(said.find("0 episodes to run"), std::string::npos) << said;
+  EXPECT_NE(said.find("per task: chase " + best_of(rows, "chase-free") + " (chase); navigation " +
+                      best_of(rows, "mixed-12") + " (dynamic, mixed, static, train)"),
+            std::string::npos)
+      << said;
+  const std::string model = out + "/model.safetensors";
+  auto file = read_safetensors(model);
+  ASSERT_TRUE(file.ok());
+  EXPECT_EQ(std::stod(file->metadata.at("threshold.chase")), std::stod(best_of(rows, "chase-free")));
+  for (const char* setting : {"train", "static", "dynamic", "mixed"})
+    EXPECT_EQ(std::stod(file->metadata.at("threshold." + std::string(setting))),
+              std::stod(best_of(rows, "mixed-12")));
+  EXPECT_TRUE(file->metadata.count("calibration.per_task"));
+  const std::string common = " --agents 6 --cases 2 --max-steps 30 --quiet";
+  for (const auto& [setting, label] :
+       {std::pair{"chase", "chase-free"}, std::pair{"dynamic", "mixed-12"}}) {
+    const std::string t = best_of(rows, label), flags = " --setting " + std::string(setting) + common;
+    ASSERT_EQ(test::run(kCamx + " eval --model " + model + flags + " --out " + dir + "/p" +
+                            setting + " 2>&1",
+                        &said),
+              0)
+        << said;
+    char shown[32];  // as eval prints it
+    std::snprintf(shown, sizeof shown, "%.6f", std::stod(t));
+    EXPECT_NE(said.find("(threshold " + std::string(shown) + ", the model's for " + setting + ")"),
+              std::string::npos)
+        << said;
+    ASSERT_EQ(test::run(kCamx + " eval --model " + kModel + " --threshold " + t + flags +
+                        " --out " + dir + "/q" + setting),
+              0);
+    EXPECT_EQ(test::without_wall_time(dir + "/p" + setting + "/episodes.csv"),
+              test::without_wall_time(dir + "/q" + setting + "/episodes.csv"));
+  }
+  ASSERT_EQ(test::run(kCamx + " eval --model " + model + " --setting chase --threshold 0.5" +
+                          common + " --out " + dir + "/ov 2>&1",
+                      &said),
+            0);
+  EXPECT_NE(said.find("(threshold 0.500000)"), std::string::npos) << said;
+  // a setting without its own threshold takes the default, and says so
+  TensorFile partial = *file;
+  partial.metadata.erase("threshold.dynamic");
+  ASSERT_TRUE(write_safetensors(dir + "/partial.safetensors", partial).ok());
+  ASSERT_EQ(test::run(kCamx + " eval --model " + dir + "/partial.safetensors --setting dynamic" +
+                          common + " --out " + dir + "/dy 2>&1",
+                      &said),
+            0);
+  EXPECT_NE(said.find("the model's default)"), std::string::npos) << said;
+  for (const auto& [key, value, words] :
+       {std::tuple{"threshold.chase", "often", "metadata key 'threshold.chase' is 'often'"},
+        std::tuple{"threshold.nowhere", "0.1", "no setting 'nowhere'"}}) {
+    TensorFile bad = *file;
+    bad.metadata[key] = value;
+    ASSERT_TRUE(write_safetensors(dir + "/bad.safetensors", bad).ok());
+    EXPECT_EQ(test::run(kCamx + " eval --model " + dir + "/bad.safetensors" + common + " --out " +
+                            dir + "/bad 2>&1",
+                        &said),
+              2);
+    EXPECT_NE(said.find(words), std::string::npos) << said;
+  }
+}
+
 TEST(Calibration, ASmallSuiteEndToEnd) {
   const std::string dir = test::temp_dir("calibrate");
   const std::string suite =
@@ -170,6 +281,7 @@ TEST(Calibration, ASmallSuiteEndToEnd) {
                       &said),
             0);
   EXPECT_NE(said.find("0 episodes to run"), std::string::npos) << said;
+  expect_per_task_thresholds(dir, suite, out, rows);
   // seeds of the shipped tables are refused before anything runs
   write(dir, "bad.yaml", "seed: 0\nsettings:\n  - {setting: mixed, agents: 8}\n");
   EXPECT_EQ(test::run(kCamx + " calibrate " + kModel + " --suite " + dir + "/bad.yaml --out " +

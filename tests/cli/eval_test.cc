@@ -98,7 +98,8 @@ TEST(EvalCli, BadInputIsRefusedWithExitCode2BeforeAnyWork) {
                         &msg),
               0)
         << msg;
-    EXPECT_NE(msg.find("cam (threshold 0.020000)"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("cam (threshold 0.020000, the model's for mixed)"), std::string::npos)
+        << msg;
   }
   EXPECT_FALSE(std::filesystem::exists(dir + "/o/episodes.csv"));
 }
@@ -272,7 +273,10 @@ TEST(EvalCli, TheShippedModelIsTheDefaultAndSafe) {
   ASSERT_TRUE(m.ok()) << m.error().message;
   EXPECT_EQ(m->env, "car");
   EXPECT_EQ(m->hidden, 128);
-  EXPECT_FLOAT_EQ(m->threshold, 0.02f);
+  // calibrated per task (docs/guide/calibration.md): navigation 0.02, the chase 0.1
+  for (const char* setting : {"train", "static", "dynamic", "mixed"})
+    EXPECT_FLOAT_EQ(m->threshold_in(setting), 0.02f) << setting;
+  EXPECT_FLOAT_EQ(m->threshold_in("chase"), 0.1f);
   const std::string dir = test::temp_dir("cli");
   std::string out;
   // from the source tree the default model path resolves to the shipped file
@@ -299,7 +303,7 @@ TEST(EvalCli, ThresholdOverridesTheModelsAndIsNamedInTheSummaryLine) {
   ASSERT_EQ(camx(run + " --out " + dir + "/own", &own), 0) << own;
   // nothing is admissible at a huge threshold: every agent takes its argmax phi, not the goal
   ASSERT_EQ(camx(run + " --threshold 1e9 --out " + dir + "/never", &never), 0) << never;
-  EXPECT_NE(own.find("cam (threshold 0.020000)"), std::string::npos) << own;
+  EXPECT_NE(own.find("cam (threshold 0.020000, the model's for mixed)"), std::string::npos) << own;
   EXPECT_NE(never.find("cam (threshold 1000000000.000000)"), std::string::npos) << never;
   EXPECT_GT(summary_value(dir + "/own", "reward_mean"),
             summary_value(dir + "/never", "reward_mean") + 0.5);

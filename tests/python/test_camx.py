@@ -95,6 +95,21 @@ def test_composed_phi_is_the_min_over_subgraphs_and_below_the_full_graphs():
     assert not np.array_equal(composed, full)
 
 
+def test_a_model_calibrated_per_task_names_each_settings_threshold():
+    m = car_model()
+    assert m.setting_thresholds["chase"] == pytest.approx(0.1)
+    assert m.threshold_in("chase") == pytest.approx(0.1)
+    assert m.threshold_in("mixed") == pytest.approx(0.02)
+    assert m.threshold_in("nowhere") == pytest.approx(m.threshold)  # the default
+    # evaluate runs the chase at the chase's threshold, the same episodes as asking for it
+    keys = dict(env="car", setting="chase", agents=8, cases=2, max_steps=40)
+    own = camx.evaluate(model=str(MODEL), **keys)
+    asked = camx.evaluate(model=str(MODEL), threshold=0.1, **keys)
+    other = camx.evaluate(model=str(MODEL), threshold=0.02, **keys)
+    np.testing.assert_array_equal(own["reward"], asked["reward"])
+    assert not np.array_equal(own["reward"], other["reward"])
+
+
 def test_save_model_round_trips_and_names_bad_keys(tmp_path):
     m = car_model()
     p = m.parameters()

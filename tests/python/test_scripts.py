@@ -25,7 +25,8 @@ def test_unreached_goals_counts_the_cars_evaluate_misses():
     got = camx.evaluate(model=str(MODEL), env="car", cases=3, seed=5, **keys)
     missed = 0
     for k in range(3):
-        steps, n, rows = unreached.episode(model, "car", 5 + k, keys, model.threshold)
+        steps, n, rows = unreached.episode(model, "car", 5 + k, keys,
+                                            model.threshold_in("mixed"))
         assert n == 16
         assert steps == got["steps"][k]
         assert len(rows) == round(n * (1 - got["success_rate"][k]))
@@ -64,8 +65,9 @@ def test_caution_profile_shares_follow_the_threshold():
     for kind in ("agent", "obstacle", "pocket"):
         assert profile.admissible_share(model, -1e9, kind, 0.4, 0.4, 50, rng) == 1.0
         assert profile.admissible_share(model, 1e9, kind, 0.4, 0.4, 50, rng) == 0.0
-        near = profile.admissible_share(model, model.threshold, kind, 0.31, 0.4, 200, rng)
-        far = profile.admissible_share(model, model.threshold, kind, 1.4, 0.4, 200, rng)
+        t = model.threshold_in("mixed")
+        near = profile.admissible_share(model, t, kind, 0.31, 0.4, 200, rng)
+        far = profile.admissible_share(model, t, kind, 1.4, 0.4, 200, rng)
         assert near < far
 
 

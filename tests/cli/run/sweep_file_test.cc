@@ -138,6 +138,13 @@ TEST(SweepFile, AModelEntryCarriesItsOwnThreshold) {
   auto plain = read_sweep(dir + "/u.yaml");
   ASSERT_TRUE(plain.ok()) << plain.error().message;
   EXPECT_EQ(plain->models[0].model->threshold, 0.02f);  // the file's own
+  // a model calibrated per task: its threshold of the sweep's setting, unless the sweep gives one
+  std::ofstream(dir + "/c.yaml") << "env: car\nsetting: chase\nmethods: [cam]\nmodels:\n  a: "
+                                 << model << "\n  b: {path: " << model << ", threshold: 0.03}\n";
+  auto chase = read_sweep(dir + "/c.yaml");
+  ASSERT_TRUE(chase.ok()) << chase.error().message;
+  EXPECT_EQ(chase->models[0].model->threshold, 0.1f);
+  EXPECT_EQ(chase->models[1].model->threshold, 0.03f);
 
   struct Case {
     std::string entry, needle;
