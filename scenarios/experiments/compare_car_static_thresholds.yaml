@@ -1,7 +1,7 @@
 # camx's Car model and the reference one at several admissibility thresholds (needs ../shared
 # next to the repository): the static setting, 3 cars on 4 x 4, at least 0 to 20 obstacles;
 # decomposition on, case seeds 0..99. Each model entry is (file, threshold); "own" is the file's
-# threshold (0.02 for both). See the README ("Admissibility threshold and the chase").
+# threshold (0.02 for both in this setting). See docs/measurements/2026-12-18-chase-thresholds.md.
 #   build/camx sweep scenarios/experiments/compare_car_static_thresholds.yaml
 env: car
 setting: static
