@@ -56,7 +56,9 @@ double clip_grad_norm(P& grad, double max_norm) {
   return norm;
 }
 
-// torch.optim.Adam (weight decay added to the gradient) over a parameter set P
+// torch.optim.Adam (weight decay added to the gradient) over a parameter set P; or, after
+// decouple_weight_decay(), AdamW (optax.adamw, torch.optim.AdamW: the decay lr x wd x p applied to
+// the parameters beside the Adam step, outside its moments)
 template <class P>
 class AdamOf {
  public:
@@ -87,15 +89,22 @@ class AdamOf {
     const float sqrt_bc2 = static_cast<float>(std::sqrt(bc2));
     const float b1 = static_cast<float>(b1_), b2 = static_cast<float>(b2_);
     const float wd = static_cast<float>(wd_), eps = static_cast<float>(eps_);
+    const float decay = static_cast<float>(lr_ * wd_);
     for (size_t k = 0; k < ps.size(); ++k) {
       for (Eigen::Index i = 0; i < sizes[k]; ++i) {
-        const float g = gs[k][i] + wd * ps[k][i];
+        float g = gs[k][i];
+        if (decoupled_)
+          ps[k][i] -= decay * ps[k][i];  // first, as torch.optim.AdamW
+        else
+          g += wd * ps[k][i];
         ms[k][i] = b1 * ms[k][i] + (1.0f - b1) * g;
         vs[k][i] = b2 * vs[k][i] + (1.0f - b2) * g * g;
         ps[k][i] -= step * ms[k][i] / (std::sqrt(vs[k][i]) / sqrt_bc2 + eps);
       }
     }
   }
+  void decouple_weight_decay() { decoupled_ = true; }
+  bool decoupled() const { return decoupled_; }
   double lr() const { return lr_; }
   void set_lr(double lr) { lr_ = lr; }
   int64_t steps() const { return t_; }
@@ -108,6 +117,7 @@ class AdamOf {
  private:
   P m_, v_;
   double lr_, wd_, b1_, b2_, eps_;
+  bool decoupled_ = false;
   int64_t t_ = 0;
 };
 

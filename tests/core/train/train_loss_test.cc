@@ -167,6 +167,27 @@ TEST(TrainLoss, AdamStepsLikeTorch) {
   EXPECT_LT(std::abs(q.field.l0.w(0, 0)), std::abs(p.field.l0.w(0, 0)) + 1e-12);
 }
 
+// AdamW (GCBF+'s optimiser): the decay lr x wd x p shrinks the weights beside the step, where
+// Adam with the decay in its gradient moves a weight without gradient by a whole lr
+TEST(TrainLoss, AdamWDecaysTheWeightsBesideTheStep) {
+  CamParams<float> p = params_of(make_random_cam_model(2, 1, 1, 1, 3));
+  CamParams<float> g = p.zeros_like();
+  g.field.l2.b[0] = 0.5f;
+  const float b0 = p.field.l2.b[0], w0 = p.field.l0.w(0, 0);
+  ASSERT_GT(std::abs(w0), 1e-3f);
+  const float lr = 1e-3f, wd = 0.1f;
+  CamParams<float> q = p;
+  Adam adamw(q, lr, wd);
+  adamw.decouple_weight_decay();
+  adamw.step(q, g);
+  EXPECT_NEAR(q.field.l2.b[0], b0 * (1 - lr * wd) - lr * 0.5f / (0.5f + 1e-8f), 1e-7);
+  EXPECT_FLOAT_EQ(q.field.l0.w(0, 0), w0 * (1 - lr * wd));  // no gradient: the decay alone
+  CamParams<float> r = p;
+  Adam adam(r, lr, wd);
+  adam.step(r, g);
+  EXPECT_NEAR(std::abs(r.field.l0.w(0, 0)), std::abs(w0) - lr, 1e-6);  // a whole lr towards 0
+}
+
 TEST(TrainLoss, GradientClippingAndPlateauSchedule) {
   CamParams<float> g = params_of(make_random_cam_model(4, 1, 9, 1, 2)).zeros_like();
   g.field.l2.b[0] = 3.0f;
