@@ -98,6 +98,9 @@ Status plan_common(const std::string& f, const TrainFile& t, TrainPlan& plan) {
   if (!sel)
     return Error{f + ": key 'select': expected safety or safety+success, got '" + t.select + "'"};
   cfg.select = *sel;
+  if (cfg.gcbf.optimizer != "adamw" && cfg.gcbf.optimizer != "adam")
+    return Error{f + ": key 'optimizer': expected adamw or adam, got '" + cfg.gcbf.optimizer +
+                 "'"};
   if (cfg.gcbf.safe_labels != "all" && cfg.gcbf.safe_labels != "rollout")
     return Error{f + ": key 'safe_labels': expected all or rollout, got '" +
                  cfg.gcbf.safe_labels + "'"};

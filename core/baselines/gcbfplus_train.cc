@@ -20,8 +20,10 @@ GcbfTrainer::GcbfTrainer(const Env& env, const TrainConfig& cfg)
   // the paper's optimiser is AdamW (optax.adamw): its weight decay shrinks the weights beside the
   // Adam step. Added to the gradient (torch.optim.Adam, the other baselines' reference), it is
   // all an Adam step sees where the loss's own gradient is small, and walks those weights to 0.
-  adam_actor_.decouple_weight_decay();
-  adam_critic_.decouple_weight_decay();
+  if (cfg.gcbf.optimizer == "adamw") {
+    adam_actor_.decouple_weight_decay();
+    adam_critic_.decouple_weight_decay();
+  }
 }
 
 GcbfLossParams GcbfTrainer::loss_params() const {

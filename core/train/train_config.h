@@ -68,6 +68,8 @@ struct GcbfTrainConfig {
   // code), the others unlabelled
   std::string safe_labels = "all";
   double qp_alpha = 1.0;  // the class-K rate of the CBF-QP's condition (the paper's code: 0.1)
+  // "adamw" (the paper's: decoupled weight decay) or "adam" (the decay added to the gradient)
+  std::string optimizer = "adamw";
 };
 
 struct TrainConfig {
@@ -335,6 +337,12 @@ void visit_baseline_keys(TrainFile& t, F& f) {
              "paper's code 0.1)",
              "gcbfplus", margin, "", false},
     c.gcbf.qp_alpha);
+  f(TrainKey{"optimizer",
+             "adamw (default: the paper's, the weight decay shrinking the weights beside the Adam "
+             "step) or adam (the decay added to the gradient, as torch.optim.Adam; the shipped "
+             "car model's)",
+             "gcbfplus", any},
+    c.gcbf.optimizer);
   f(TrainKey{"end_on_collision",
              "a collision ends the training episode, as the reference's (default true); false: "
              "it goes on and the reward charges every collision",

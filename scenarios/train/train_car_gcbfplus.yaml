@@ -9,6 +9,9 @@
 # the target barrier moves half-way to the barrier. Validation on 50 scenes of the same
 # distribution; the checkpoint by unsafe rate plus missed-goal rate (episode 200 of this run,
 # the shipped model: later validations lose the goals, see docs/measurements/tuning.md).
+# Its optimiser is Adam with the weight decay in the gradient (optimizer: adam), which this
+# model was trained with; with the paper's AdamW (tuning run 7) the safest checkpoint at the
+# success target was less safe (validation unsafe 0.142 against 0.116).
 env: car
 method: gcbfplus
 seed: 0
@@ -33,3 +36,4 @@ select: safety+success
 plateau_patience: 4
 plateau_factor: 0.5
 min_lr: 3.0e-6
+optimizer: adam

@@ -141,7 +141,9 @@ TEST(TrainPlan, OutOfRangeAndNonFiniteValuesAreRefusedNamingTheKey) {
            {"method: gcbfplus\nsafe_labels: some\n",
             "key 'safe_labels': expected all or rollout, got 'some'"},
            {"method: gcbfplus\nqp_alpha: -1\n", "key 'qp_alpha': expected a non-negative number"},
-           {"qp_alpha: 0.1\n", "key 'qp_alpha': applies to method gcbfplus only"}}) {
+           {"qp_alpha: 0.1\n", "key 'qp_alpha': applies to method gcbfplus only"},
+           {"method: gcbfplus\noptimizer: sgd\n",
+            "key 'optimizer': expected adamw or adam, got 'sgd'"}}) {
     auto p = plan(dir, yaml);
     ASSERT_FALSE(p.ok()) << yaml;
     EXPECT_NE(p.error().message.find(words), std::string::npos) << p.error().message;

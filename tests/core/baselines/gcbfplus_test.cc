@@ -330,6 +330,24 @@ TEST(GcbfTrain, BothNetworksLearnAndTheTargetFollows) {
   ASSERT_TRUE(tr.best_validation().has_value());
 }
 
+// the optimiser: AdamW by default (the paper's); adam keeps the decay in the gradient, and the
+// two train different models
+TEST(GcbfTrain, AdamWByDefaultAndAdamWhenAsked) {
+  CarEnv car;
+  TrainConfig cfg = tiny_gcbf(1);
+  cfg.weight_decay = 0.1;  // large enough to tell the two apart in a few steps
+  GcbfTrainer w(car, cfg);
+  cfg.gcbf.optimizer = "adam";
+  GcbfTrainer a(car, cfg);
+  while (!w.done()) w.round();
+  while (!a.done()) a.round();
+  EXPECT_NE(weights(w.model()), weights(a.model()));
+  // and a state of one is refused by a run of the other, naming the key
+  auto st = a.restore(w.state(), "state.safetensors");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("optimizer"), std::string::npos) << st.error().message;
+}
+
 TEST(GcbfTrain, SameModelForAnyThreadCountAndAResumeContinuesExactly) {
   CarEnv car;
   std::vector<float> w[2];
