@@ -250,6 +250,11 @@ TEST(EvalCli, BenchRunsTheNamedSectionsOnly) {
   EXPECT_TRUE(j.contains("scene_seconds"));
   EXPECT_FALSE(j.contains("kernel"));
   EXPECT_FALSE(j.contains("training"));
+  // a section that reads another's figure runs alone too (dense: the mixed 512-agent figure)
+  ASSERT_EQ(camx("bench --quick --json --only dense 2>/dev/null", &out), 0) << out;
+  const auto d = nlohmann::json::parse(out.substr(out.find('{')));
+  EXPECT_TRUE(d.contains("dense"));
+  EXPECT_FALSE(d["ms_per_agent_step"].contains("mixed"));
   EXPECT_EQ(camx("bench --only scenes,nope 2>&1", &out), 2);
   EXPECT_NE(out.find("no section 'nope'"), std::string::npos) << out;
   EXPECT_NE(out.find("training"), std::string::npos) << out;

@@ -678,8 +678,10 @@ void bench_section_dense(Bench& b) {
   nlohmann::json& j = b.j;
   auto say = [&](const std::string& s) { b.say(s); };
   // the dense cases: when no candidate is admissible on every subgraph, many more are scored
-  const double mixed512 =
-      j["ms_per_agent_step"]["mixed"]["2000"].value(a.quick ? "256" : "512", 0.0);
+  // (0 when the mixed section did not run: `--only dense`)
+  const nlohmann::json::json_pointer at(std::string("/ms_per_agent_step/mixed/2000/") +
+                                        (a.quick ? "256" : "512"));
+  const double mixed512 = j.contains(at) ? j.at(at).get<double>() : 0.0;
   struct Case {
     const char* setting;
     int agents;
@@ -702,9 +704,11 @@ void bench_section_dense(Bench& b) {
                              {"vs_mixed_512", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0}};
     say("   " + std::string(c.setting) + ", " + n + " agents at density " + num("%.0f", c.density) +
         " (" + num("%.0f", d.obstacles) + " obstacles), " + std::to_string(c.steps) +
-        " steps: " + num("%.4f", d.ms_per_agent_step) + " (x" +
-        num("%.2f", mixed512 > 0 ? d.ms_per_agent_step / mixed512 : 0) +
-        " the mixed 512-agent figure; the whole graph as one subgraph " +
+        " steps: " + num("%.4f", d.ms_per_agent_step) + " (" +
+        (mixed512 > 0 ? "x" + num("%.2f", d.ms_per_agent_step / mixed512) +
+                            " the mixed 512-agent figure; "
+                      : std::string()) +
+        "the whole graph as one subgraph " +
         num("%.4f", d.nodecomp_ms_per_agent_step) + "; its encoder at " +
         num("%.0f", 100 * d.encoder_peak_fraction) + "% of the GEMM peak)\n");
   }
@@ -969,6 +973,9 @@ RunStatus bench_model(Bench& b) {
     auto loaded = load_cam_model(model_path);
     if (!loaded) return bad_input(loaded.error().message);
     m = std::move(*loaded);
+    // every case at the navigation threshold, the one bench figures have always used (the
+    // chase's own, when the model has one, changes its episodes and not its cost per step)
+    m.threshold = m.threshold_in(env->spec().default_setting);
   }
   if (auto st = model_fits_env(m, env->spec()); !st)
     return bad_input(model_path + ": a Car model is needed; this one " + st.error().message);
