@@ -1,11 +1,11 @@
 # The paper's dynamic setting for the drone with camx's drone model, 100 cases per point.
 #   build/camx sweep scenarios/sweeps/drone_dynamic_sweep.yaml
-# ddpg, macbf: the DDPG-GNN and MACBF-GNN baselines trained by camx (README, "Learned
+# ddpg, macbf, gcbfplus: the DDPG-GNN, MACBF-GNN and GCBF+ baselines trained by camx (README, "Learned
 # baselines").
 env: drone
 setting: dynamic
-methods: [cam, cam-nodecomp, ddpg, macbf, greedy, potential-field, orca]
-models: {cam: ../models/drone.safetensors, ddpg: ../models/drone_ddpg.safetensors, macbf: ../models/drone_macbf.safetensors}
+methods: [cam, cam-nodecomp, ddpg, macbf, gcbfplus, greedy, potential-field, orca]
+models: {cam: ../models/drone.safetensors, ddpg: ../models/drone_ddpg.safetensors, macbf: ../models/drone_macbf.safetensors, gcbfplus: ../models/drone_gcbfplus.safetensors}
 grid:
   agents: [1, 3, 8, 16, 32, 64, 128, 256]
 cases: 100

@@ -1,18 +1,18 @@
-# GCBF+ for the quadrotor drone (docs/guide/baselines.md#gcbf): the paper's training distribution
-# adapted to camx's maps (8 agents on the static setting's 4 x 4 map with its 10 obstacles;
-# the paper: 8 agents in a 4 x 4 area), and its hyperparameters where it gives them: look-ahead
-# 32 steps, learning rate 3e-5 for both networks, weight decay 1e-3, gradient norms clipped at
-# 2, action weight 1.0e-3 (the paper's for its linear drone), h-dot weight 0.01, mini-batches of
-# 256 states (128 of all states, 128 with an unsafe agent). After each episode 4 updates (the
-# 2-hour budget's share of the paper's epochs); the target barrier moves half-way to the barrier.
-# Validation on 50 scenes of the same distribution; the checkpoint by unsafe rate plus
-# missed-goal rate.
+# GCBF+ for the drone (docs/guide/baselines.md#gcbf), as tuned under docs/guide/tuning.md
+# (tuning run 2, scenarios/train/tuning/gcbfplus_drone_2.yaml): the paper's training
+# distribution adapted to camx's maps (8 agents on the static setting's map with its 10
+# obstacles) and its hyperparameters where it gives them (AdamW, learning rate 3e-5, weight
+# decay 1e-3, gradient norms clipped at 2, h-dot weight 0.01, mini-batches of 256 states), with
+# two tuned: a look-ahead of 8 steps and an action weight of 3e-3 (the paper's drone: 1e-3).
+# After each episode 4 updates; the target barrier moves half-way to the barrier. Validation on
+# 50 scenes of the same distribution; the checkpoint by unsafe rate plus missed-goal rate
+# (episode 250, the shipped model; the run continued to 500 finds none better by that rule).
 env: drone
 method: gcbfplus
 seed: 0
 setting: static
 agents: 8
-episodes: 1000
+episodes: 250
 max_steps: 256
 updates: 4
 batch: 128
@@ -20,8 +20,8 @@ buffer: 100000
 lr: 3.0e-5
 weight_decay: 1.0e-3
 clip: 2.0
-horizon: 32
-action_coef: 1.0e-3
+horizon: 8
+action_coef: 3.0e-3
 h_dot_coef: 0.01
 validate_every: 50
 validation_scenes: 50
