@@ -237,7 +237,8 @@ Status read_models(const Reader& r, YAML::Node root, SweepSpec& s,
   if (root["model"]) {
     auto p = r.scalar<std::string>(root["model"], "model");
     if (!p) return p.error();
-    s.models.push_back({fs::path(*p).stem().string(), resolve(*p), std::nullopt, nullptr, nullptr});
+    s.models.push_back(
+        {fs::path(*p).stem().string(), resolve(*p), std::nullopt, nullptr, nullptr, {}});
     model_nodes.push_back(root["model"]);
   } else if (root["models"]) {
     if (!root["models"].IsMap() || root["models"].size() == 0) {
@@ -276,7 +277,7 @@ Status read_models(const Reader& r, YAML::Node root, SweepSpec& s,
       const YAML::Node path_node = kv.second.IsMap() ? kv.second["path"] : kv.second;
       auto p = r.scalar<std::string>(path_node, kv.second.IsMap() ? key + ".path" : key);
       if (!p) return p.error();
-      s.models.push_back({*name, resolve(*p), threshold, nullptr, nullptr});
+      s.models.push_back({*name, resolve(*p), threshold, nullptr, nullptr, {}});
       model_nodes.push_back(path_node);
     }
   }
@@ -339,10 +340,12 @@ Status load_models(const Reader& r, const std::vector<YAML::Node>& model_nodes, 
     if (auto st = model_fits_env(*m, env.spec()); !st)
       return r.at(model_nodes[i], "model '" + s.models[i].name + "' (" + s.models[i].path + ") " +
                                       st.error().message);
-    if (const auto t = s.models[i].threshold ? s.models[i].threshold : s.threshold)
+    if (const auto t = s.models[i].threshold ? s.models[i].threshold : s.threshold) {
       m->threshold = static_cast<float>(*t);
-    else
+    } else {
       m->threshold = m->threshold_in(s.setting);
+      s.models[i].threshold_source = m->threshold_source(s.setting);
+    }
     s.models[i].model = std::make_shared<const CamModel>(std::move(*m));
   }
   return Ok{};

@@ -30,6 +30,9 @@ struct SweepModel {
   std::optional<double> threshold;
   std::shared_ptr<const CamModel> model;          // loaded and checked by read_sweep (check_models)
   std::shared_ptr<const BaselineModel> baseline;  // the same, for a baseline's name
+  // how the CAM's threshold was chosen when its file has one per setting and the sweep gives none
+  // ("the model's for <setting>"), else ""
+  std::string threshold_source;
   // the methods it serves: the CAM methods, or the baseline of its name
   bool serves(const Method& m) const;
 };

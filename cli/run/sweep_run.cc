@@ -312,12 +312,9 @@ RunStatus SweepSession::open() {
     if (!m.model) continue;
     // a CAM's threshold, and how it was chosen when its file has one per setting
     models_[m.name]["threshold"] = m.model->threshold;
-    const std::string source = m.threshold || spec_.threshold
-                                   ? std::string()
-                                   : m.model->threshold_source(spec_.setting);
-    if (!source.empty())
-      hooks_.say("model " + m.name + ": threshold " + fmt6(m.model->threshold) + " (" + source +
-                 ")");
+    if (!m.threshold_source.empty())
+      hooks_.say("model " + m.name + ": threshold " + fmt6(m.model->threshold) + " (" +
+                 m.threshold_source + ")");
   }
   sessions_ = manifest.value("sessions", json::array());
   session_ = {{"start", utc_now()},

@@ -18,7 +18,8 @@ std::vector<float> nominal_actions(const Env& env, const Episode& ep) {
 }
 
 std::vector<uint8_t> lookahead_unsafe(const Env& env, const Episode& ep, int horizon,
-                                      const std::vector<float>* nominal) {
+                                      const std::vector<float>* nominal,
+                                      std::vector<uint8_t>* now) {
   const int N = ep.n_agents;
   std::vector<uint8_t> unsafe(N, 0), danger(N), at_goal(N);
   Episode run = ep;
@@ -26,6 +27,7 @@ std::vector<uint8_t> lookahead_unsafe(const Env& env, const Episode& ep, int hor
   for (int t = 0;; ++t) {
     env.check(run, danger.data(), at_goal.data(), scratch);
     for (int i = 0; i < N; ++i) unsafe[i] |= danger[i];
+    if (t == 0 && now) *now = danger;
     if (t == horizon) break;
     const std::vector<float> u = t == 0 && nominal ? *nominal : nominal_actions(env, run);
     env.step(run, u.data());

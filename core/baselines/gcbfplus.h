@@ -12,9 +12,11 @@ namespace camx {
 
 // The look-ahead labels of a state: agent i is unsafe when, with every agent on its nominal
 // action (core/policy/nominal.h), it is in a collision now or within `horizon` steps => (N).
-// `nominal`: the agents' nominal actions at ep (N x A) when the caller has them.
+// `nominal`: the agents' nominal actions at ep (N x A) when the caller has them; `now`: set to the
+// agents' danger at ep itself when given.
 std::vector<uint8_t> lookahead_unsafe(const Env& env, const Episode& ep, int horizon,
-                                      const std::vector<float>* nominal = nullptr);
+                                      const std::vector<float>* nominal = nullptr,
+                                      std::vector<uint8_t>* now = nullptr);
 
 // every agent's nominal action => (N x A)
 std::vector<float> nominal_actions(const Env& env, const Episode& ep);

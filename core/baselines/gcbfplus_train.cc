@@ -59,8 +59,9 @@ void GcbfTrainer::collect(int e, Episode ep, GcbfLogRow& row) {
   auto act = [&](const SwarmGraph& g, const Episode& now, float* a) {
     const std::vector<float> u = nominal_actions(env_, now);
     baseline_actions(env_, model_, now, g, 0, N, a, u.data());
-    labels.push_back(lookahead_unsafe(env_, now, cfg_.gcbf.horizon, &u));
-    if (rollout_safe) danger.push_back(lookahead_unsafe(env_, now, 0));
+    if (rollout_safe) danger.emplace_back();
+    std::vector<uint8_t>* now_danger = rollout_safe ? &danger.back() : nullptr;
+    labels.push_back(lookahead_unsafe(env_, now, cfg_.gcbf.horizon, &u, now_danger));
     StoredState s{e, N, now.state, now.goal, {}, {}};
     for (int i = 0; i < N; ++i) {
       s.rows.insert(s.rows.end(), u.begin() + static_cast<size_t>(i) * A,
