@@ -42,4 +42,5 @@ nav:
       - "2026-12-23: scenes of 65,536 agents": measurements/2026-12-23-scenes.md
       - "2026-12-23: ORCA beside CAM and the baselines": measurements/2026-12-23-orca.md
       - "2026-12-23: where the trainers spend their time": measurements/2026-12-23-training.md
+      - "2026-12-24: CAM and GCBF+ to 16,384 agents": measurements/2026-12-24-gcbfplus-scale.md
       - "The baselines' tuning runs": measurements/tuning.md

@@ -6,9 +6,8 @@ cases: 100
 seed: 0
 method: cam
 candidates: 2000
-# admissible: phi > 0.05 (the model file says 0.02, its training validation's threshold; see the
-# README's Environments section)
-threshold: 0.05
+# admissible: phi above the model's calibrated threshold, 0.1 (docs/guide/calibration.md; these
+# files said threshold: 0.05 until 2026-12-24)
 max_steps: 512
 model: ../models/dubins.safetensors
 out: runs/dubins_mixed_64

@@ -12,7 +12,6 @@ cases: 100
 seed: 0
 max_steps: 512
 candidates: 2000
-# admissible: phi > 0.05 (the model file says 0.02, its training validation's threshold; see the
-# README's Environments section)
-threshold: 0.05
+# admissible: phi above the model's calibrated threshold, 0.1 (docs/guide/calibration.md; these
+# files said threshold: 0.05 until 2026-12-24)
 out: runs/dubins_static_sweep

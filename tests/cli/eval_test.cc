@@ -314,10 +314,10 @@ TEST(EvalCli, ThresholdOverridesTheModelsAndIsNamedInTheSummaryLine) {
             summary_value(dir + "/never", "reward_mean") + 0.5);
 }
 
-TEST(EvalCli, TheShippedDubinsModelIsSafeAtItsEvaluationThreshold) {
+TEST(EvalCli, TheShippedDubinsModelIsSafeAtItsCalibratedThreshold) {
   const std::string dir = test::temp_dir("cli");
   std::string out;
-  // the shipped scenario (threshold 0.05) at 32 agents, a few cases
+  // the shipped scenario (no threshold key: the model's calibrated 0.1) at 32 agents, a few cases
   ASSERT_EQ(
       test::run(
           "cd " + std::string(CAMX_SOURCE_DIR) + " && " + kCamx +
@@ -326,7 +326,7 @@ TEST(EvalCli, TheShippedDubinsModelIsSafeAtItsEvaluationThreshold) {
           &out),
       0)
       << out;
-  EXPECT_NE(out.find("(threshold 0.050000)"), std::string::npos) << out;
+  EXPECT_NE(out.find("(threshold 0.100000)"), std::string::npos) << out;
   ASSERT_EQ(
       camx(
           "eval --env dubins --method greedy --setting mixed --agents 32 --cases 3 --quiet --out " +
