@@ -203,9 +203,9 @@ namespace {
 std::string entry_model(int i) { return "t" + std::to_string(i); }
 
 // an entry's sweep file: the CAM at every threshold, one grid point
+// (no thread count: results do not depend on it, so a calibration resumes with any)
 std::string entry_sweep(const Suite& s, const SuiteEntry& e, const EnvSpec& spec,
-                        const std::string& model, const std::string& out,
-                        std::optional<int> threads) {
+                        const std::string& model, const std::string& out) {
   std::ostringstream y;
   y << "# a calibration's entry " << e.label << " (camx calibrate)\n";
   y << "env: " << spec.name << "\nsetting: " << e.setting << "\nmethods: [cam]\nmodels:\n";
@@ -218,7 +218,6 @@ std::string entry_sweep(const Suite& s, const SuiteEntry& e, const EnvSpec& spec
   y << "cases: " << (e.cases > 0 ? e.cases : s.cases) << "\nseed: " << s.seed << "\n";
   if (s.max_steps > 0) y << "max_steps: " << s.max_steps << "\n";
   if (s.candidates > 0) y << "candidates: " << s.candidates << "\n";
-  if (threads) y << "threads: " << *threads << "\n";
   y << "out: '" << out << "'\n";
   return y.str();
 }
@@ -380,12 +379,13 @@ RunStatus run_calibration(const CalibrateRequest& a, const RunHooks& hooks, std:
     std::error_code ec;
     fs::create_directories(dir, ec);
     const std::string file = dir + "/sweep.yaml";
-    if (auto st = write_file_atomic(file, entry_sweep(s, e, spec, model_path, dir, a.threads)); !st)
+    if (auto st = write_file_atomic(file, entry_sweep(s, e, spec, model_path, dir)); !st)
       return failed(st.error().message);
     if (hooks.note) hooks.note(e.label + ": " + std::to_string(s.thresholds.size()) +
                                " thresholds (" + file + ")");
     SweepRequest r;
     r.file = file;
+    r.threads = a.threads;
     if (hooks.progress) {  // each entry's counters from zero (a stop request stays)
       hooks.progress->cases_done = 0;
       hooks.progress->agent_steps = 0;

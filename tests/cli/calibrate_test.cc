@@ -275,11 +275,13 @@ TEST(Calibration, ASmallSuiteEndToEnd) {
     EXPECT_EQ(test::without_wall_time(dir + "/o" + t + "/episodes.csv"),
               test::without_wall_time(dir + "/r" + t + "/episodes.csv"));
   }
-  // a second run resumes: nothing is run again and the same choice is made
+  // a second run resumes, with another thread count too (results do not depend on it): nothing
+  // is run again and the same choice is made
   ASSERT_EQ(test::run(kCamx + " calibrate " + kModel + " --suite " + suite + " --out " + out +
-                          " 2>&1",
+                          " --threads 1 2>&1",
                       &said),
-            0);
+            0)
+      << said;
   EXPECT_NE(said.find("0 episodes to run"), std::string::npos) << said;
   expect_per_task_thresholds(dir, suite, out, rows);
   // seeds of the shipped tables are refused before anything runs
