@@ -18,6 +18,7 @@
 #include "core/io/input_file.h"
 #include "core/io/memory.h"
 #include "core/io/output_file.h"
+#include "core/policy/baseline_model.h"
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/macbf.h"
@@ -140,6 +141,39 @@ Status check_single_keys(const std::string& f, const TrainFile& t, const TrainCo
   return Ok{};
 }
 
+// the initial weights of a run (key init): a model of the method being trained (a CAM or the
+// learned baseline), of the env and of the config's sizes
+Status read_init(const std::string& f, const std::string& path, const EnvSpec& es,
+                 TrainConfig& cfg) {
+  std::string env, kind = "CAM";
+  int hidden = 0, layers = 0, edge_dim = 0, action_dim = 0;
+  if (const LearnedMethod* learned = cfg.method->learned()) {
+    auto m = load_baseline_model(path);
+    if (!m) return Error{f + ": key 'init': " + m.error().message};
+    if (m->method != learned) {
+      return Error{f + ": key 'init': " + path + " is a " + m->method->name() +
+                   " model; this run trains " + learned->name()};
+    }
+    std::tie(env, kind, hidden, layers, edge_dim, action_dim) = std::tuple(
+        m->env, std::string(m->method->name()) + " model", m->hidden, m->layers, m->edge_dim, m->action_dim);
+    cfg.baseline_init = std::make_shared<const BaselineModel>(std::move(*m));
+  } else {
+    auto m = load_cam_model(path);
+    if (!m) return Error{f + ": key 'init': " + m.error().message};
+    std::tie(env, hidden, layers, edge_dim, action_dim) =
+        std::tuple(m->env, m->hidden, m->layers, m->edge_dim, m->action_dim);
+    cfg.cam.init = std::make_shared<const CamModel>(std::move(*m));
+  }
+  if (env != es.name || hidden != cfg.hidden || layers != cfg.layers ||
+      edge_dim != es.edge_dim || action_dim != es.action_dim)
+    return Error{f + ": key 'init': " + path + " is a " + kind + " of env " + env + ", hidden " +
+                 std::to_string(hidden) + ", layers " + std::to_string(layers) +
+                 "; this run trains env " + cfg.env + ", hidden " + std::to_string(cfg.hidden) +
+                 ", layers " + std::to_string(cfg.layers)};
+  cfg.init_file = path;
+  return Ok{};
+}
+
 // a swarm env's run: its robot description, the method's fit, the training scenes and
 // the initial weights
 Status plan_swarm_scenes(const std::string& f, const TrainFile& t, TrainPlan& plan) {
@@ -164,19 +198,7 @@ Status plan_swarm_scenes(const std::string& f, const TrainFile& t, TrainPlan& pl
   cfg.scene = *tp;
   if (auto st = method_applies(*cfg.method, env.spec(), tp->agents); !st)
     return Error{f + ": key '" + agents_key + "': " + st.error().message};
-  if (t.has("init")) {
-    auto m = load_cam_model(t.init);
-    if (!m) return Error{f + ": key 'init': " + m.error().message};
-    const EnvSpec& es = env.spec();
-    if (m->env != es.name || m->hidden != cfg.hidden || m->layers != cfg.layers ||
-        m->edge_dim != es.edge_dim || m->action_dim != es.action_dim)
-      return Error{f + ": key 'init': " + t.init + " is a CAM of env " + m->env + ", hidden " +
-                   std::to_string(m->hidden) + ", layers " + std::to_string(m->layers) +
-                   "; this run trains env " + cfg.env + ", hidden " + std::to_string(cfg.hidden) +
-                   ", layers " + std::to_string(cfg.layers)};
-    cfg.cam.init = std::make_shared<const CamModel>(std::move(*m));
-    cfg.cam.init_file = t.init;
-  }
+  if (t.has("init")) return read_init(f, t.init, env.spec(), plan.config);
   return Ok{};
 }
 

@@ -22,12 +22,26 @@ uint64_t training_case_seed(const TrainConfig& cfg, int episode) {
   return Stream(cfg.seed, static_cast<uint64_t>(episode), 0, 0, StreamPurpose::kScene).next();
 }
 
+namespace {
+
+// the config's initial weights (their metadata dropped), or random ones from the seed
+BaselineModel initial_baseline(const LearnedMethod& method, const EnvSpec& spec,
+                               const TrainConfig& cfg) {
+  if (!cfg.baseline_init)
+    return make_random_baseline(method, spec, cfg.hidden, cfg.layers, cfg.seed);
+  BaselineModel m = *cfg.baseline_init;
+  m.metadata.clear();
+  return m;
+}
+
+}  // namespace
+
 BaselineTrainer::BaselineTrainer(const Env& env, const TrainConfig& cfg,
                                  const LearnedMethod& method)
     : env_(env),
       cfg_(cfg),
       method_(method),
-      model_(make_random_baseline(method, env.spec(), cfg.hidden, cfg.layers, cfg.seed)),
+      model_(initial_baseline(method, env.spec(), cfg)),
       adam_actor_(model_.actor, cfg.lr, cfg.weight_decay),
       adam_critic_(model_.critic, cfg.lr, cfg.weight_decay),
       plateau_(cfg.plateau_factor, cfg.plateau_patience, cfg.min_lr),

@@ -115,7 +115,7 @@ std::vector<std::pair<std::string, std::string>> config_fingerprint(const TrainC
   if (c.validation_free_scenes > 0)
     f.emplace_back("validation_free_scenes", std::to_string(c.validation_free_scenes));
   // and initial weights from a file
-  if (c.cam.init) f.emplace_back("init", c.cam.init_file);
+  if (!c.init_file.empty()) f.emplace_back("init", c.init_file);
   // and agents that ignore phi
   if (c.cam.greedy_agents > 0) f.emplace_back("greedy_agents", exact_text(c.cam.greedy_agents));
   // and scenes of a second setting

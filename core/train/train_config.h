@@ -30,9 +30,8 @@ struct CamTrainConfig {
   // mix_scene instead (another setting, say the chasing game)
   SceneParams mix_scene;
   int mix_every = 0;
-  // the initial weights (null: random ones from the seed) and the file they came from
+  // the initial weights (null: random ones from the seed; TrainConfig::init_file names them)
   std::shared_ptr<const CamModel> init;
-  std::string init_file;
   // probability that an agent of a training scene ignores phi for the whole episode and always
   // takes its goal-preferred candidate (its transitions are labelled and learned as the
   // others'), so that the CAM does not learn to count on its neighbours giving way
@@ -102,6 +101,10 @@ struct TrainConfig {
   // what ranks validations (the best checkpoint, and the plateau scheduler's measure)
   Selection select = Selection::kSafety;
   std::string robot_description;  // ur5: the URDF trained with ("": the built-in one)
+  // the file of the initial weights ("": random ones from the seed): a CAM's (cam.init) or the
+  // learned baseline's (baseline_init), of the same env and sizes
+  std::string init_file;
+  std::shared_ptr<const BaselineModel> baseline_init;
   // each trainer's own keys
   CamTrainConfig cam;
   DdpgTrainConfig ddpg;
@@ -193,9 +196,9 @@ void visit_scene_keys(TrainFile& t, F& f) {
              "cam", probability},
     cam.mix_greedy_agents);
   f(TrainKey{"init",
-             "start from this CAM's weights (a model file of the same env and sizes) instead of "
-             "random ones; relative to the config file",
-             "cam", any},
+             "start from these weights instead of random ones: a model file of the same method, "
+             "env and sizes (a curriculum's earlier stage); relative to the config file",
+             "", any},
     t.init);
   f(TrainKey{"hidden", "hidden width H", "", {1, 4096, false, "an integer in [1, 4096]"}},
     c.hidden);

@@ -55,7 +55,20 @@ TEST(TrainCli, BadConfigValuesAreRefusedNamingTheKey) {
              "key 'init': " + std::string(CAMX_SOURCE_DIR) +
                  "/scenarios/models/drone.safetensors is a CAM of env drone, hidden 128, layers 3; "
                  "this run trains env car, hidden 128"},
-        Case{"method: ddpg\ninit: x.safetensors\n", "key 'init': applies to method cam only"},
+        Case{"method: ddpg\ninit: " + std::string(CAMX_SOURCE_DIR) +
+                 "/scenarios/models/car.safetensors\n",
+             "key 'init': " + std::string(CAMX_SOURCE_DIR) + "/scenarios/models/car.safetensors"},
+        Case{"method: ddpg\ninit: " + std::string(CAMX_SOURCE_DIR) +
+                 "/scenarios/models/car_macbf.safetensors\n",
+             "key 'init': " + std::string(CAMX_SOURCE_DIR) +
+                 "/scenarios/models/car_macbf.safetensors is a macbf model; this run trains ddpg"},
+        Case{"method: ddpg\ninit: " + std::string(CAMX_SOURCE_DIR) +
+                 "/scenarios/models/drone_ddpg.safetensors\n",
+             "key 'init': " + std::string(CAMX_SOURCE_DIR) +
+                 "/scenarios/models/drone_ddpg.safetensors is a ddpg model of env drone, hidden "
+                 "128, layers 3; this run trains env car"},
+        Case{"env: point\ninit: x.safetensors\n",
+             "key 'init': the single-agent world point trains its MLP CAMs from random weights"},
         Case{"mix_every: 2\n", "key 'mix_every' needs key 'mix_setting'"},
         Case{"mix_density: 0\n", "key 'mix_density' needs key 'mix_setting'"},
         Case{"mix_setting: train\nmix_density: -1\n",

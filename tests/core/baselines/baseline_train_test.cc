@@ -196,6 +196,37 @@ TEST(DdpgTrain, SameSeedSameModelForAnyThreadCountAndAResumeContinuesExactly) {
   EXPECT_NE(st.error().message.find("m.safetensors"), std::string::npos);
 }
 
+// a curriculum's next stage starts from the earlier stage's weights (key init): the trainer's
+// first model is the given one, its targets too, and training goes on from there as it would
+// have from a random start of those weights
+TEST(BaselineTrain, AnInitialModelIsWhereEveryTrainerStarts) {
+  CarEnv car;
+  TrainConfig stage1 = tiny_ddpg(1);
+  DdpgTrainer first(car, stage1);
+  while (!first.done()) first.round();
+  TrainConfig stage2 = tiny_ddpg(1);
+  stage2.seed = 9;
+  stage2.baseline_init = std::make_shared<const BaselineModel>(first.model());
+  stage2.init_file = "stage1.safetensors";
+  DdpgTrainer second(car, stage2);
+  EXPECT_EQ(weights(second.model()), weights(first.model()));
+  EXPECT_TRUE(second.model().metadata.empty());
+  TrainConfig fresh = stage2;
+  fresh.baseline_init = nullptr;
+  fresh.init_file.clear();
+  EXPECT_NE(weights(DdpgTrainer(car, fresh).model()), weights(first.model()));
+  second.round();
+  EXPECT_NE(weights(second.model()), weights(first.model()));
+  // the same for MACBF: its first model is the file's
+  MacbfTrainer macbf_first(car, tiny_macbf(1));
+  macbf_first.round();
+  TrainConfig m2 = tiny_macbf(1);
+  m2.baseline_init = std::make_shared<const BaselineModel>(macbf_first.model());
+  EXPECT_EQ(weights(MacbfTrainer(car, m2).model()), weights(macbf_first.model()));
+  // and a run from initial weights is not resumed from a state of one without them
+  EXPECT_NE(config_fingerprint(stage2), config_fingerprint(fresh));
+}
+
 // with end_on_collision off an episode goes on past its collisions: the warm-up's dense scenes
 // give longer episodes, so more transitions, and such a run's state is not the default's
 TEST(DdpgTrain, EpisodesGoOnPastCollisionsWhenAsked) {
