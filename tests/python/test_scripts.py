@@ -121,3 +121,23 @@ def test_ur5_stalls_probe_composes_the_engines_phi():
         np.testing.assert_allclose(r["straight_phi"].min(), composed, atol=2e-5)
         after = np.linalg.norm(np.array(w.state)[k] - goal[k])
         assert r["straight_reaches"] == (after < goal_dist)
+
+
+def test_trace_flight_counts_agents_off_the_map_and_at_their_clips():
+    tf = script("trace_flight")
+    # two drones, three states: drone 1 leaves the 3 x 3 map and rides the velocity and roll clips
+    still = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    away = [[1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 0.3, 0.0, 0.0],
+            [2.5, 3.2, 1.0, 1.0, -1.0, 0.2, -1.5707964, 0.0, 0.0],
+            [2.5, 4.2, 1.0, 1.0, -1.0, 1.0, 1.5707964, 1.5707964, 0.0]]
+    t = {"env": "drone", "pos_dim": 3, "map_size": 3.0, "goals": [[1, 1, 2], [1, 1, 1]],
+         "states": [[still, away[k]] for k in range(3)]}
+    clips = [("vx", 1.0), ("vz", 1.0), ("roll", 1.5707), ("pitch", 1.5707)]
+    rows = tf.flight(t, [0, 1, -1, 7], clips)
+    assert [r[0] for r in rows] == [0, 1, 2]  # step 7 is past the end; -1 is the last
+    assert [r[3] for r in rows] == [0, 1, 1]
+    assert rows[0][4] == {"vx": 0, "vz": 0, "roll": 0, "pitch": 0}
+    assert rows[1][4] == {"vx": 1, "vz": 0, "roll": 1, "pitch": 0}
+    assert rows[2][4] == {"vx": 1, "vz": 1, "roll": 1, "pitch": 1}
+    np.testing.assert_allclose(rows[0][1:3], [0.5, 0.0], atol=1e-6)
+    np.testing.assert_allclose(rows[2][2], 1.0, atol=1e-6)  # drone 0, one below its goal
