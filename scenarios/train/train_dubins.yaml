@@ -23,8 +23,8 @@ gamma_danger: 0.01
 gamma_pair: 0.01
 lambda: 0.1
 recovery: true
-# admissible at evaluation: phi > threshold (rollouts during training use 0); the dubins
-# evaluation scenarios use 0.05 (`threshold:` / `--threshold`, see the README)
+# admissible at evaluation: phi > threshold (rollouts during training use 0); the shipped
+# model's threshold is the calibration's, 0.1 (docs/guide/calibration.md)
 threshold: 0.02
 # validation every 400 episodes (and a checkpoint) on 2 fixed mixed scenes of 512 agents (~5 10^5
 # agent-states; their case seeds come from the training seed, not the evaluation's 0..99): 50

@@ -7,9 +7,11 @@ it at the same case seeds).
         [--model scenarios/models/ur5.safetensors] [--threshold T] [--agents 3] [--cases 100] \
         [--seed 0] [--urdf PATH] [--details 3] [--preferred-candidate true|false]
 
-Prints, per subset of bases (2 and 3 arms are random subsets of the four), its number of cases
-and, per base, how many of them end with that arm never at its goal and how many put it in
-danger. For the first `--details` stalled arms it replays the case to the step before the end
+Prints, per subset of bases (2 and 3 arms are random subsets of the four), its number of cases,
+their mean and median steps against the fewest any policy needs (the straight-line bound: the
+steps after which straight steps of every arm, each joint by at most 0.1, leave the slowest arm
+within the goal distance), and, per base, how many of them end with that arm never at its goal
+and how many put it in danger. For the first `--details` stalled arms it replays the case to the step before the end
 and gives the arm's joint distance to its goal; the phi, on each subgraph (one other arm), of the
 clipped straight step a = clip((q_goal - q) / 0.1, -1, 1); the best composed phi among 20000
 uniform candidates that bring the arm within the goal distance; and whether the straight step,
@@ -49,6 +51,16 @@ def run(model, seed, keys, steps=None, candidates=None):
         t += 1
         ended = terminated or truncated
     return w, t, ended, reached, danger
+
+
+def straight_bound(q, goal, goal_dist):
+    """The fewest steps q += 0.1 a (|a| <= 1 per joint) after which every arm of q (N, 5) is within
+    goal_dist of its goal (N, 5): each joint's gap closes by at most 0.1 a step."""
+    gap = np.abs(np.asarray(goal, float) - np.asarray(q, float))
+    k = 0
+    while np.any(np.linalg.norm(np.maximum(gap - STEP * k, 0.0), axis=1) >= goal_dist):
+        k += 1
+    return k
 
 
 def stall(model, w, k, goal_dist, rng):
@@ -103,12 +115,17 @@ def main():
         keys["preferred_candidate"] = a.preferred_candidate == "true"
     goal_dist = camx.env_spec("ur5")["goal_dist"]
     cases, missed, danger = Counter(), Counter(), Counter()
+    steps_of, bound_of = {}, {}
     stalled = []
     for s in range(a.seed, a.seed + a.cases):
+        w0 = camx.World("ur5", seed=s, **keys)
+        bound = straight_bound(w0.state, w0.goal, goal_dist)
         w, steps, _, reached, hit = run(model, s, keys)
         b = bases(w)
         subset = tuple(sorted(b))
         cases[subset] += 1
+        steps_of.setdefault(subset, []).append(steps)
+        bound_of[subset] = bound
         for i in range(len(b)):
             missed[(subset, b[i])] += not reached[i]
             danger[(subset, b[i])] += bool(hit[i])
@@ -117,7 +134,9 @@ def main():
     for subset in sorted(cases):
         arms = ", ".join(f"arm {j}: missed {missed[(subset, j)]}, danger {danger[(subset, j)]}"
                          for j in subset)
-        print(f"bases {subset}: {cases[subset]} cases; {arms}")
+        st = np.array(steps_of[subset])
+        print(f"bases {subset}: {cases[subset]} cases, steps mean {st.mean():.1f} median "
+              f"{np.median(st):.0f} (straight-line bound {bound_of[subset]}); {arms}")
     print(f"{len(stalled)} arms of {a.agents * a.cases} never at their goal")
     rng = np.random.default_rng(0)
     for s, i, steps in stalled[:a.details]:

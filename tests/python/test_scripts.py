@@ -141,3 +141,22 @@ def test_trace_flight_counts_agents_off_the_map_and_at_their_clips():
     assert rows[2][4] == {"vx": 1, "vz": 1, "roll": 1, "pitch": 1}
     np.testing.assert_allclose(rows[0][1:3], [0.5, 0.0], atol=1e-6)
     np.testing.assert_allclose(rows[2][2], 1.0, atol=1e-6)  # drone 0, one below its goal
+
+
+def test_ur5_stalls_straight_line_bound_is_the_fewest_steps_to_every_goal():
+    stalls = script("ur5_stalls")
+    q = np.zeros((2, 5))
+    goal = np.zeros((2, 5))
+    assert stalls.straight_bound(q, goal, 0.3) == 0
+    goal[0, 0] = 0.5  # 0.5 -> 0.4 -> 0.3 (not yet within 0.3) -> 0.2
+    assert stalls.straight_bound(q, goal, 0.3) == 3
+    goal[1, :2] = 0.25  # |(0.25, 0.25)| = 0.354, then |(0.15, 0.15)| = 0.212; the slowest arm counts
+    assert stalls.straight_bound(q, goal, 0.3) == 3
+    goal[0, 0] = 0.0
+    assert stalls.straight_bound(q, goal, 0.3) == 1
+    # the fixed starts and goals: every arm needs some steps, and no episode is shorter
+    w = camx.World("ur5", seed=0, agents=4)
+    bound = stalls.straight_bound(w.state, w.goal, camx.env_spec("ur5")["goal_dist"])
+    assert 15 < bound < 40
+    got = camx.evaluate(model=str(UR5_MODEL), env="ur5", cases=2, seed=0, agents=4, candidates=500)
+    assert min(got["steps"]) >= bound

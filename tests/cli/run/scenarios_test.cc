@@ -59,8 +59,10 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
       EXPECT_GT(plan->config.episodes, 0);
       ++trainings;
     } else if (folder == "calibration") {
-      // a calibration suite of the Car env (its case seeds from kCalibrationSeeds)
-      auto suite = read_suite(p.string(), find_env("car")->spec());
+      // a calibration suite of the env whose settings it names (the car's, or the ur5's for
+      // ur5_*.yaml), its case seeds from kCalibrationSeeds
+      const char* env = name.rfind("ur5_", 0) == 0 ? "ur5" : "car";
+      auto suite = read_suite(p.string(), find_env(env)->spec());
       ASSERT_TRUE(suite.ok()) << suite.error().message;
       EXPECT_GE(suite->seed, kCalibrationSeeds);
       ++suites;
