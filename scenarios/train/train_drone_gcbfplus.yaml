@@ -6,13 +6,14 @@
 # two tuned: a look-ahead of 8 steps and an action weight of 3e-3 (the paper's drone: 1e-3).
 # After each episode 4 updates; the target barrier moves half-way to the barrier. Validation on
 # 50 scenes of the same distribution; the checkpoint by unsafe rate plus missed-goal rate
-# (episode 250, the shipped model; the run continued to 500 finds none better by that rule).
+# (episode 950, the shipped model: the run was trained to 250 episodes, then resumed to 500 and
+# 1000; see docs/measurements/tuning.md).
 env: drone
 method: gcbfplus
 seed: 0
 setting: static
 agents: 8
-episodes: 250
+episodes: 1000
 max_steps: 256
 updates: 4
 batch: 128
