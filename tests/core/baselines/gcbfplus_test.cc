@@ -330,6 +330,22 @@ TEST(GcbfTrain, BothNetworksLearnAndTheTargetFollows) {
   ASSERT_TRUE(tr.best_validation().has_value());
 }
 
+// a run from a trained model (key init) starts at its weights, the target barrier too
+TEST(GcbfTrain, AnInitialModelIsWhereTheRunAndItsTargetStart) {
+  CarEnv car;
+  GcbfTrainer first(car, tiny_gcbf(1));
+  first.round();
+  TrainConfig cfg = tiny_gcbf(1);
+  cfg.seed = 11;
+  cfg.baseline_init = std::make_shared<const BaselineModel>(first.model());
+  cfg.init_file = "first.safetensors";
+  GcbfTrainer second(car, cfg);
+  EXPECT_EQ(weights(second.model()), weights(first.model()));
+  BaselineModel target = second.model();
+  target.critic = second.target();
+  EXPECT_EQ(weights(target), weights(first.model()));
+}
+
 // the optimiser: AdamW by default (the paper's); adam keeps the decay in the gradient, and the
 // two train different models
 TEST(GcbfTrain, AdamWByDefaultAndAdamWhenAsked) {
