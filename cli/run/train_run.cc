@@ -154,8 +154,9 @@ Status read_init(const std::string& f, const std::string& path, const EnvSpec& e
       return Error{f + ": key 'init': " + path + " is a " + m->method->name() +
                    " model; this run trains " + learned->name()};
     }
-    std::tie(env, kind, hidden, layers, edge_dim, action_dim) = std::tuple(
-        m->env, std::string(m->method->name()) + " model", m->hidden, m->layers, m->edge_dim, m->action_dim);
+    std::tie(env, kind, hidden, layers, edge_dim, action_dim) =
+        std::tuple(m->env, std::string(m->method->name()) + " model", m->hidden, m->layers,
+                   m->edge_dim, m->action_dim);
     cfg.baseline_init = std::make_shared<const BaselineModel>(std::move(*m));
   } else {
     auto m = load_cam_model(path);

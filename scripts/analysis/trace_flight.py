@@ -3,8 +3,9 @@
 --video`, format camx-trace-1), the agents' distance to their goals, how many are outside the
 map, and how many ride a clip of the state (a velocity or angle at its bound), at a few steps.
 
-    PYTHONPATH=build/python /usr/bin/python3 scripts/analysis/trace_flight.py TRACE.json [TRACE.json ...] \
-        [--steps 0,10,40,100,-1] [--clips vx:1,vy:1,vz:1,roll:1.5707,pitch:1.5707]
+    PYTHONPATH=build/python /usr/bin/python3 scripts/analysis/trace_flight.py \
+        TRACE.json [TRACE.json ...] [--steps 0,10,40,100,-1] \
+        [--clips vx:1,vy:1,vz:1,roll:1.5707,pitch:1.5707]
 
 A state variable counts as at its clip when its magnitude is within 1e-3 of the bound given
 (`--clips NAME:BOUND`, names from the trace's env: camx.env_spec(env)["state_names"]; the

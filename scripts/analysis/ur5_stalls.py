@@ -11,11 +11,12 @@ Prints, per subset of bases (2 and 3 arms are random subsets of the four), its n
 their mean and median steps against the fewest any policy needs (the straight-line bound: the
 steps after which straight steps of every arm, each joint by at most 0.1, leave the slowest arm
 within the goal distance), and, per base, how many of them end with that arm never at its goal
-and how many put it in danger. For the first `--details` stalled arms it replays the case to the step before the end
-and gives the arm's joint distance to its goal; the phi, on each subgraph (one other arm), of the
-clipped straight step a = clip((q_goal - q) / 0.1, -1, 1); the best composed phi among 20000
-uniform candidates that bring the arm within the goal distance; and whether the straight step,
-taken with every other arm still, touches anything and reaches the goal.
+and how many put it in danger. For the first `--details` stalled arms it replays the case to the
+step before the end and gives the arm's joint distance to its goal; the phi, on each subgraph
+(one other arm), of the clipped straight step a = clip((q_goal - q) / 0.1, -1, 1); the best
+composed phi among 20000 uniform candidates that bring the arm within the goal distance; and
+whether the straight step, taken with every other arm still, touches anything and reaches the
+goal.
 """
 import argparse
 import os

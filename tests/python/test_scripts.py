@@ -150,7 +150,7 @@ def test_ur5_stalls_straight_line_bound_is_the_fewest_steps_to_every_goal():
     assert stalls.straight_bound(q, goal, 0.3) == 0
     goal[0, 0] = 0.5  # 0.5 -> 0.4 -> 0.3 (not yet within 0.3) -> 0.2
     assert stalls.straight_bound(q, goal, 0.3) == 3
-    goal[1, :2] = 0.25  # |(0.25, 0.25)| = 0.354, then |(0.15, 0.15)| = 0.212; the slowest arm counts
+    goal[1, :2] = 0.25  # |(0.25, 0.25)| = 0.354, then |(0.15, 0.15)| = 0.212: the slowest counts
     assert stalls.straight_bound(q, goal, 0.3) == 3
     goal[0, 0] = 0.0
     assert stalls.straight_bound(q, goal, 0.3) == 1
