@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/policy/baseline_model.h"
+#include "core/train/train_config.h"
 
 namespace camx::test {
 
@@ -24,6 +25,16 @@ inline std::vector<float> weights(const BaselineModel& m) {
   for (const auto& [k, t] : baseline_model_to_tensors(m).tensors)
     v.insert(v.end(), t.data.begin(), t.data.end());
   return v;
+}
+
+// cfg with another seed, starting from model's weights as the config key init would (file names
+// the file they came from)
+inline TrainConfig starting_from(TrainConfig cfg, const BaselineModel& model,
+                                 const std::string& file, uint64_t seed) {
+  cfg.seed = seed;
+  cfg.baseline_init = std::make_shared<const BaselineModel>(model);
+  cfg.init_file = file;
+  return cfg;
 }
 
 // every `stride`-th parameter of net: grad's value against the central difference (step 1e-3)

@@ -59,12 +59,21 @@ TEST(ShippedScenarios, EveryFileIsReadAndCheckedByItsCommand) {
       EXPECT_GT(plan->config.episodes, 0);
       ++trainings;
     } else if (folder == "calibration") {
-      // a calibration suite of the env whose settings it names (the car's, or the ur5's for
-      // ur5_*.yaml), its case seeds from kCalibrationSeeds
-      const char* env = name.rfind("ur5_", 0) == 0 ? "ur5" : "car";
-      auto suite = read_suite(p.string(), find_env(env)->spec());
-      ASSERT_TRUE(suite.ok()) << suite.error().message;
-      EXPECT_GE(suite->seed, kCalibrationSeeds);
+      // a calibration suite of some env (one whose settings it names), its case seeds from
+      // kCalibrationSeeds
+      std::string errors;
+      bool read = false;
+      for (const std::string& env : env_names()) {
+        auto suite = read_suite(p.string(), find_env(env)->spec());
+        if (!suite.ok()) {
+          errors += env + ": " + suite.error().message + "\n";
+          continue;
+        }
+        read = true;
+        EXPECT_GE(suite->seed, kCalibrationSeeds);
+        break;
+      }
+      ASSERT_TRUE(read) << errors;
       ++suites;
     } else if (folder == "sweeps" || folder == "experiments") {
       std::string report;

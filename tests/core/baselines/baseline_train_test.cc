@@ -52,6 +52,7 @@ TrainConfig tiny_ddpg(int threads) {
 }
 
 using test::flat_of;
+using test::starting_from;
 using test::weights;
 
 }  // namespace
@@ -204,10 +205,7 @@ TEST(BaselineTrain, AnInitialModelIsWhereEveryTrainerStarts) {
   TrainConfig stage1 = tiny_ddpg(1);
   DdpgTrainer first(car, stage1);
   while (!first.done()) first.round();
-  TrainConfig stage2 = tiny_ddpg(1);
-  stage2.seed = 9;
-  stage2.baseline_init = std::make_shared<const BaselineModel>(first.model());
-  stage2.init_file = "stage1.safetensors";
+  const TrainConfig stage2 = starting_from(tiny_ddpg(1), first.model(), "stage1.safetensors", 9);
   DdpgTrainer second(car, stage2);
   EXPECT_EQ(weights(second.model()), weights(first.model()));
   EXPECT_TRUE(second.model().metadata.empty());
@@ -220,8 +218,7 @@ TEST(BaselineTrain, AnInitialModelIsWhereEveryTrainerStarts) {
   // the same for MACBF: its first model is the file's
   MacbfTrainer macbf_first(car, tiny_macbf(1));
   macbf_first.round();
-  TrainConfig m2 = tiny_macbf(1);
-  m2.baseline_init = std::make_shared<const BaselineModel>(macbf_first.model());
+  const TrainConfig m2 = starting_from(tiny_macbf(1), macbf_first.model(), "macbf.safetensors", 4);
   EXPECT_EQ(weights(MacbfTrainer(car, m2).model()), weights(macbf_first.model()));
   // and a run from initial weights is not resumed from a state of one without them
   EXPECT_NE(config_fingerprint(stage2), config_fingerprint(fresh));

@@ -335,11 +335,8 @@ TEST(GcbfTrain, AnInitialModelIsWhereTheRunAndItsTargetStart) {
   CarEnv car;
   GcbfTrainer first(car, tiny_gcbf(1));
   first.round();
-  TrainConfig cfg = tiny_gcbf(1);
-  cfg.seed = 11;
-  cfg.baseline_init = std::make_shared<const BaselineModel>(first.model());
-  cfg.init_file = "first.safetensors";
-  GcbfTrainer second(car, cfg);
+  GcbfTrainer second(car,
+                     test::starting_from(tiny_gcbf(1), first.model(), "first.safetensors", 11));
   EXPECT_EQ(weights(second.model()), weights(first.model()));
   BaselineModel target = second.model();
   target.critic = second.target();
