@@ -24,24 +24,26 @@ uint64_t training_case_seed(const TrainConfig& cfg, int episode) {
 
 namespace {
 
-// the config's initial weights (their metadata dropped), or random ones from the seed
+// the config's initial weights (their metadata dropped), or random ones from the seed; the
+// run's residual either way
 BaselineModel initial_baseline(const LearnedMethod& method, const EnvSpec& spec,
-                               const TrainConfig& cfg) {
-  if (!cfg.baseline_init)
-    return make_random_baseline(method, spec, cfg.hidden, cfg.layers, cfg.seed);
-  BaselineModel m = *cfg.baseline_init;
+                               const TrainConfig& cfg, float residual) {
+  BaselineModel m = cfg.baseline_init
+                        ? *cfg.baseline_init
+                        : make_random_baseline(method, spec, cfg.hidden, cfg.layers, cfg.seed);
   m.metadata.clear();
+  m.residual = residual;
   return m;
 }
 
 }  // namespace
 
 BaselineTrainer::BaselineTrainer(const Env& env, const TrainConfig& cfg,
-                                 const LearnedMethod& method)
+                                 const LearnedMethod& method, float residual)
     : env_(env),
       cfg_(cfg),
       method_(method),
-      model_(initial_baseline(method, env.spec(), cfg)),
+      model_(initial_baseline(method, env.spec(), cfg, residual)),
       adam_actor_(model_.actor, cfg.lr, cfg.weight_decay),
       adam_critic_(model_.critic, cfg.lr, cfg.weight_decay),
       plateau_(cfg.plateau_factor, cfg.plateau_patience, cfg.min_lr),

@@ -35,7 +35,9 @@ struct StoredState {
 
 class BaselineTrainer : public Trainer {
  public:
-  BaselineTrainer(const Env& env, const TrainConfig& cfg, const LearnedMethod& method);
+  // residual: the actor's scale on the nominal action (BaselineModel::residual)
+  BaselineTrainer(const Env& env, const TrainConfig& cfg, const LearnedMethod& method,
+                  float residual);
   bool done() const override { return episode_ >= cfg_.episodes; }
   int episode() const override { return episode_; }
   std::optional<ValidationSummary> best_summary() const override;

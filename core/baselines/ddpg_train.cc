@@ -10,12 +10,58 @@
 #include "core/engine/metrics.h"
 #include "core/engine/task.h"
 #include "core/policy/ddpg.h"
+#include "core/policy/nominal.h"
 #include "core/train/replay.h"
 
 namespace camx {
 
+void ddpg_actor_actions(const std::vector<float>& nominal, float residual, MatT<float>& y) {
+  if (residual <= 0) return;
+  const int A = static_cast<int>(y.cols());
+  for (Eigen::Index i = 0; i < y.rows(); ++i)
+    for (int c = 0; c < A; ++c)
+      y(i, c) = std::clamp(nominal[static_cast<size_t>(i) * A + c] + residual * y(i, c), -1.0f,
+                           1.0f);
+}
+
+double ddpg_actor_objective(const RlNetParams<float>& critic, const GraphBatch& now,
+                            const MatT<float>& y, const std::vector<float>& nominal,
+                            float residual, MatT<float>& dy, PhaseClock* clock) {
+  using DC = DdpgConstants;
+  const int G = now.n_graphs, A = static_cast<int>(y.cols());
+  PhaseClock own;
+  PhaseClock& c = clock ? *clock : own;
+  GraphBatch with_pi = now;
+  MatT<float> act = y;
+  ddpg_actor_actions(nominal, residual, act);
+  std::copy(act.data(), act.data() + act.size(), with_pi.action.begin());
+  const RlTape<float> tpi = c.time("forward", [&] { return rl_record(critic, with_pi); });
+  // (the critic's own gradients are not wanted here: only d Q / d action, through its head)
+  MatT<float> dqa = MatT<float>::Constant(G, 1, -1.0f / G), da;
+  c.time("backward", [&] {
+    rl_backward(critic, tpi, dqa, static_cast<RlNetParams<float>*>(nullptr), &da);
+  });
+  double value = 0;
+  dy.resize(G, A);
+  for (int i = 0; i < G; ++i) {
+    value -= tpi.y(i, 0) / G;
+    for (int k = 0; k < A; ++k) {
+      const float a = y(i, k);
+      value += DC::kActionPenalty * a * a / G;
+      // through the clip of a residual actor's action: residual inside the box, 0 outside
+      float g = da(i, k);
+      if (residual > 0) {
+        const float raw = nominal[static_cast<size_t>(i) * A + k] + residual * a;
+        g = raw > -1.0f && raw < 1.0f ? residual * g : 0.0f;
+      }
+      dy(i, k) = g + static_cast<float>(2.0 * DC::kActionPenalty) * a / G;
+    }
+  }
+  return value;
+}
+
 DdpgTrainer::DdpgTrainer(const Env& env, const TrainConfig& cfg)
-    : BaselineTrainer(env, cfg, ddpg_method()),
+    : BaselineTrainer(env, cfg, ddpg_method(), static_cast<float>(cfg.ddpg.residual)),
       target_actor_(model_.actor),
       target_critic_(model_.critic),
       replay_(cfg.buffer) {}
@@ -91,6 +137,11 @@ DdpgTrainer::Batch DdpgTrainer::batch_of(const std::vector<const StoredState*>& 
     for (int k = 0; k < 2; ++k) {
       episode_of(*s, k == 1, ep, g);
       append_state(k == 0 ? b.now : b.next, g);
+      if (model_.residual > 0) {
+        const std::vector<float> u = nominal_actions(env_, ep);
+        std::vector<float>& to = k == 0 ? b.nominal : b.nominal_next;
+        to.insert(to.end(), u.begin(), u.end());
+      }
     }
     for (int i = 0; i < s->n_agents; ++i) {
       const float* row = s->rows.data() + static_cast<size_t>(i) * W;
@@ -103,7 +154,6 @@ DdpgTrainer::Batch DdpgTrainer::batch_of(const std::vector<const StoredState*>& 
 }
 
 DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint64_t noise_seed) {
-  const int A = env_.spec().action_dim;
   using DC = DdpgConstants;
   Batch b = clock_.time("batches", [&] { return batch_of(batch); });
   GraphBatch &now = b.now, &next = b.next;
@@ -122,7 +172,7 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
   c.time("forward", [&] {
     parallel_indices(2, cfg_.threads, [&](int k) {
       if (k == 0) {
-        qn = target_values(next, noise_seed);
+        qn = target_values(next, b.nominal_next, noise_seed);
       } else {
         tq = rl_record(model_.critic, now);
         pa = rl_record(model_.actor, now);
@@ -143,24 +193,9 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
     clip_grad_norm(gc, cfg_.clip);
     adam_critic_.step(model_.critic, gc);
   });
-  // the actor: -mean Q(x, pi(x)) + 0.1 mean ||pi(x)||^2, through the updated critic
-  GraphBatch with_pi = now;
-  std::copy(pa.y.data(), pa.y.data() + pa.y.size(), with_pi.action.begin());
-  const RlTape<float> tpi = c.time("forward", [&] { return rl_record(model_.critic, with_pi); });
-  // (the critic's own gradients are not wanted here: only d Q / d action, through its head)
-  MatT<float> dqa = MatT<float>::Constant(G, 1, -1.0f / G), da;
-  c.time("backward", [&] {
-    rl_backward(model_.critic, tpi, dqa, static_cast<RlNetParams<float>*>(nullptr), &da);
-  });
-  MatT<float> dpi(G, A);
-  for (int i = 0; i < G; ++i) {
-    terms.actor -= tpi.y(i, 0) / G;
-    for (int c = 0; c < A; ++c) {
-      const float a = pa.y(i, c);
-      terms.actor += DC::kActionPenalty * a * a / G;
-      dpi(i, c) = da(i, c) + static_cast<float>(2.0 * DC::kActionPenalty) * a / G;
-    }
-  }
+  // the actor: -mean Q(x, pi(x)) + 0.1 mean ||output||^2, through the updated critic
+  MatT<float> dpi;
+  terms.actor = ddpg_actor_objective(model_.critic, now, pa.y, b.nominal, model_.residual, dpi, &c);
   RlNetParams<float> ga = model_.actor.zeros_like();
   c.time("backward", [&] { rl_backward(model_.actor, pa, dpi, ga); });
   c.time("optimiser", [&] {
@@ -182,10 +217,13 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
   return terms;
 }
 
-MatT<float> DdpgTrainer::target_values(GraphBatch& next, uint64_t noise_seed) const {
+MatT<float> DdpgTrainer::target_values(GraphBatch& next, const std::vector<float>& nominal,
+                                       uint64_t noise_seed) const {
   using DC = DdpgConstants;
   const int A = env_.spec().action_dim, G = next.n_graphs;
-  const MatT<float> ta = rl_forward(target_actor_, next);
+  MatT<float> ta = rl_forward(target_actor_, next);
+  // pi'(x'): the target actor's action (on the nominal one for a residual actor)
+  ddpg_actor_actions(nominal, model_.residual, ta);
   Stream rng(noise_seed, 0, 0, 0, StreamPurpose::kTrain);
   next.action.resize(static_cast<size_t>(G) * A);
   for (int i = 0; i < G; ++i) {

@@ -35,6 +35,17 @@ struct DdpgConstants {
   static constexpr double kActionPenalty = 0.1;
 };
 
+// a residual actor's actions from its outputs y (G x A) in place: clip(nominal + residual y);
+// unchanged for residual 0
+void ddpg_actor_actions(const std::vector<float>& nominal, float residual, MatT<float>& y);
+
+// The actor's objective on a batch (now: its states, the actions to be replaced) with outputs y
+// (G x A): -mean Q(x, pi(x)) + 0.1 mean ||y||^2 through `critic`, pi(x) the actions of y (above)
+// => its value and d/dy (through the clip: 0 where it binds); the passes timed on `clock`
+double ddpg_actor_objective(const RlNetParams<float>& critic, const GraphBatch& now,
+                            const MatT<float>& y, const std::vector<float>& nominal,
+                            float residual, MatT<float>& dy, PhaseClock* clock = nullptr);
+
 class DdpgTrainer : public BaselineTrainer {
  public:
   DdpgTrainer(const Env& env, const TrainConfig& cfg);
@@ -61,10 +72,12 @@ class DdpgTrainer : public BaselineTrainer {
   struct Batch {
     GraphBatch now, next;
     std::vector<float> reward, finished;
+    std::vector<float> nominal, nominal_next;  // (G x A) a residual actor's nominal actions
   };
   Batch batch_of(const std::vector<const StoredState*>& batch) const;
   // Q'(x', pi'(x') + clipped noise) of the target networks, the noisy actions into next
-  MatT<float> target_values(GraphBatch& next, uint64_t noise_seed) const;
+  MatT<float> target_values(GraphBatch& next, const std::vector<float>& nominal,
+                            uint64_t noise_seed) const;
 
   RlNetParams<float> target_actor_, target_critic_;
   Ring<StoredState> replay_;

@@ -9,14 +9,6 @@
 
 namespace camx {
 
-std::vector<float> nominal_actions(const Env& env, const Episode& ep) {
-  const int A = env.spec().action_dim;
-  std::vector<float> u(static_cast<size_t>(ep.n_agents) * A);
-  for (int i = 0; i < ep.n_agents; ++i)
-    nominal_action(env, ep, i, u.data() + static_cast<size_t>(i) * A);
-  return u;
-}
-
 std::vector<uint8_t> lookahead_unsafe(const Env& env, const Episode& ep, int horizon,
                                       const std::vector<float>* nominal,
                                       std::vector<uint8_t>* now) {

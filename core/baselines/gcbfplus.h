@@ -18,9 +18,6 @@ std::vector<uint8_t> lookahead_unsafe(const Env& env, const Episode& ep, int hor
                                       const std::vector<float>* nominal = nullptr,
                                       std::vector<uint8_t>* now = nullptr);
 
-// every agent's nominal action => (N x A)
-std::vector<float> nominal_actions(const Env& env, const Episode& ep);
-
 // an agent's label in a stored state
 enum GcbfLabel : uint8_t { kGcbfSafe = 0, kGcbfUnsafe = 1, kGcbfUnlabelled = 2 };
 

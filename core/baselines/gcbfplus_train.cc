@@ -7,13 +7,14 @@
 #include "core/engine/episode_run.h"
 #include "core/engine/task.h"
 #include "core/policy/gcbfplus.h"
+#include "core/policy/nominal.h"
 #include "core/train/param_io.h"
 #include "core/train/replay.h"
 
 namespace camx {
 
 GcbfTrainer::GcbfTrainer(const Env& env, const TrainConfig& cfg)
-    : BaselineTrainer(env, cfg, gcbfplus_method()),
+    : BaselineTrainer(env, cfg, gcbfplus_method(), gcbfplus_method().residual_scale()),
       all_(cfg.buffer),
       unsafe_(cfg.buffer),
       target_(model_.critic) {
@@ -28,7 +29,7 @@ GcbfTrainer::GcbfTrainer(const Env& env, const TrainConfig& cfg)
 
 GcbfLossParams GcbfTrainer::loss_params() const {
   GcbfLossParams p;
-  p.residual = method_.residual_scale();
+  p.residual = model_.residual;
   p.action_coef = cfg_.gcbf.action_coef;
   p.h_dot_coef = cfg_.gcbf.h_dot_coef;
   p.qp_alpha = static_cast<float>(cfg_.gcbf.qp_alpha);

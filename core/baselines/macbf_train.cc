@@ -15,7 +15,7 @@ namespace camx {
 namespace {}  // namespace
 
 MacbfTrainer::MacbfTrainer(const Env& env, const TrainConfig& cfg)
-    : BaselineTrainer(env, cfg, macbf_method()), free_(cfg.buffer), danger_(cfg.buffer) {}
+    : BaselineTrainer(env, cfg, macbf_method(), 0.0f), free_(cfg.buffer), danger_(cfg.buffer) {}
 
 MacbfSample MacbfTrainer::sample_of(const StoredState& s) const {
   const int A = env_.spec().action_dim;

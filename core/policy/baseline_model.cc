@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "core/nn/cam_model.h"
@@ -57,6 +58,20 @@ RlNetParams<float> get_net(const TensorFile& f, const std::string& prefix, int H
   return p;
 }
 
+// metadata 'residual' (a finite number in [0, 4]), else the method's own
+Result<float> parse_residual(const TensorFile& f, const std::string& path,
+                             const LearnedMethod& method) {
+  auto it = f.metadata.find("residual");
+  if (it == f.metadata.end()) return method.residual_scale();
+  char* end = nullptr;
+  const float r = std::strtof(it->second.c_str(), &end);
+  if (it->second.empty() || *end != '\0' || !std::isfinite(r) || r < 0 || r > 4)
+    return Error{path + ": metadata key 'residual' is '" + it->second +
+                 "', expected a number in [0, 4] (the actor's scale on the nominal action; 0: "
+                 "the action is the actor's)"};
+  return r;
+}
+
 }  // namespace
 
 BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& spec, int hidden,
@@ -68,6 +83,7 @@ BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& s
   m.layers = layers;
   m.edge_dim = spec.edge_dim;
   m.action_dim = spec.action_dim;
+  m.residual = method.residual_scale();
   const Shapes s = shapes_of(method, spec.action_dim);
   m.actor = make_random_rl_net(hidden, layers, spec.edge_dim, 0, s.actor_out, s.squash, seed);
   m.critic = make_random_rl_net(hidden, layers, spec.edge_dim, s.critic_in, 1, false,
@@ -86,6 +102,14 @@ TensorFile baseline_model_to_tensors(const BaselineModel& m) {
   f.metadata["layers"] = std::to_string(m.layers);
   f.metadata["edge_dim"] = std::to_string(m.edge_dim);
   f.metadata["action_dim"] = std::to_string(m.action_dim);
+  // only away from the method's own, so the files of the methods' defaults keep their bytes
+  if (m.residual != m.method->residual_scale()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", m.residual);
+    f.metadata["residual"] = buf;
+  } else {
+    f.metadata.erase("residual");
+  }
   return f;
 }
 
@@ -114,6 +138,9 @@ Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std
   m.edge_dim = n->edge_dim;
   m.action_dim = n->action_dim;
   m.metadata = f.metadata;
+  auto residual = parse_residual(f, path, *m.method);
+  if (!residual) return residual.error();
+  m.residual = *residual;
   const Shapes s = shapes_of(*m.method, m.action_dim);
   std::vector<TensorSpec> specs =
       net_tensors("actor", m.hidden, m.layers, m.edge_dim, 0, s.actor_out, false);
@@ -146,7 +173,7 @@ void baseline_actions(const Env& env, const BaselineModel& m, const Episode& ep,
   const GraphBatch batch = goal_batch(env, ep, g, first, n);
   const MatT<float> y = rl_forward(m.actor, batch);
   const int A = m.action_dim;
-  const float scale = m.method->residual_scale();
+  const float scale = m.residual;
   std::vector<float> own(A, 0.0f);
   for (int b = 0; b < n; ++b) {
     const float* u = nominal ? nominal + static_cast<size_t>(b) * A : own.data();

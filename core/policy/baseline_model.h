@@ -21,6 +21,10 @@ struct BaselineModel {
   int hidden = 0, layers = 0, edge_dim = 0, action_dim = 0;
   RlNetParams<float> actor;   // the policy: A outputs (DDPG: tanh-squashed)
   RlNetParams<float> critic;  // DDPG: Q(x, a), one output; MACBF, GCBF+: the barrier h(x)
+  // > 0: the action is clip(nominal + residual x the actor's output), the actor a residual on
+  // the nominal controller; 0: the clipped output. The method's (LearnedMethod::residual_scale)
+  // unless the file's metadata 'residual' says otherwise (a DDPG-GNN run's `residual` key).
+  float residual = 0;
   std::map<std::string, std::string> metadata;
   // the second network's name in files and messages: "critic" or "barrier"
   const char* second() const { return method->second_network(); }
@@ -32,7 +36,7 @@ BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& s
 
 TensorFile baseline_model_to_tensors(const BaselineModel& m);
 // every key, dtype and shape against the metadata (method, env, hidden, layers, edge_dim,
-// action_dim), finite weights, no key outside the networks; errors name the file and key
+// action_dim, residual when given), finite weights, no key outside the networks; errors name the file and key
 Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std::string& path);
 Result<BaselineModel> load_baseline_model(const std::string& path);
 

@@ -27,4 +27,12 @@ void nominal_action(const Env& env, const Episode& ep, int agent, float* out) {
   for (int d = 0; d < A; ++d) out[d] = cand[static_cast<size_t>(best) * A + d];
 }
 
+std::vector<float> nominal_actions(const Env& env, const Episode& ep) {
+  const int A = env.spec().action_dim;
+  std::vector<float> u(static_cast<size_t>(ep.n_agents) * A);
+  for (int i = 0; i < ep.n_agents; ++i)
+    nominal_action(env, ep, i, u.data() + static_cast<size_t>(i) * A);
+  return u;
+}
+
 }  // namespace camx

@@ -50,6 +50,9 @@ struct DdpgTrainConfig {
   // a collision ends the training episode (the reference's); false: it goes on, the reward
   // charging every collision
   bool end_on_collision = true;
+  // > 0: the actor is a residual on the nominal controller, its action clip(nominal + residual x
+  // tanh output) (as GCBF+'s policy); 0: the reference's, the action the squashed output
+  double residual = 0;
 };
 
 // what MACBF training reads beyond the common keys
@@ -305,6 +308,7 @@ template <class F>
 void visit_baseline_keys(TrainFile& t, F& f) {
   const KeyRanges r;
   const KeyRange &any = r.any, &positive = r.positive, &count = r.count, &margin = r.margin;
+  const KeyRange residual{0, 4, false, "a number in [0, 4]"};
   TrainConfig& c = t.config;
   f(TrainKey{"alternate", "episodes updating the barrier, then as many the actor (default 10)",
              "macbf", positive},
@@ -351,6 +355,12 @@ void visit_baseline_keys(TrainFile& t, F& f) {
              "it goes on and the reward charges every collision",
              "ddpg", any, "", false},
     c.ddpg.end_on_collision);
+  f(TrainKey{"residual",
+             "0 (default: the reference's actor, its action the tanh output) or the scale of an "
+             "actor that is a residual on the env's nominal action: clip(nominal + residual x "
+             "output), a change to the method (docs: the tuning protocol)",
+             "ddpg", residual, "", false},
+    c.ddpg.residual);
 }
 
 // f(key, field) for every key of a training config, once, in the order of the key reference

@@ -6,6 +6,7 @@
 #include "core/policy/cam.h"
 #include "core/policy/ddpg.h"
 #include "core/policy/greedy.h"
+#include "core/policy/nominal.h"
 #include "core/policy/macbf.h"
 #include "core/policy/potential_field.h"
 #include "envs/car.h"
@@ -309,6 +310,110 @@ TEST(BaselineTrainers, RolloutsFollowTheSettingsTask) {
     else
       EXPECT_EQ(moved, 0);
   }
+}
+
+}  // namespace camx
+
+namespace camx {
+
+namespace {
+
+// a car scene of 4 agents as the DDPG critic's batch (one group), its nominal actions
+struct ActorBatch {
+  GraphBatch now;
+  std::vector<float> nominal;
+};
+ActorBatch actor_batch(const Env& env) {
+  auto ep = env.make_scene(*setting_params(env.spec(), "train", 4, -1), 3);
+  EXPECT_TRUE(ep.ok());
+  SwarmGraph g, with_goal;
+  EnvScratch scratch;
+  env.build_graph(*ep, g, scratch);
+  add_goal_edges(env, *ep, g, with_goal);
+  ActorBatch b;
+  append_state(b.now, with_goal);
+  b.now.action_dim = env.spec().action_dim;
+  b.now.action.assign(static_cast<size_t>(b.now.n_graphs) * b.now.action_dim, 0.0f);
+  b.nominal = nominal_actions(env, *ep);
+  return b;
+}
+
+}  // namespace
+
+// the actor's step: d/dy of -mean Q(x, pi(x)) + 0.1 mean ||y||^2 against central differences,
+// for the reference's actor (pi = y) and a residual one (pi = clip(nominal + r y), 0 where the
+// clip binds)
+TEST(DdpgActor, ObjectiveGradientMatchesFiniteDifferences) {
+  CarEnv car;
+  const ActorBatch b = actor_batch(car);
+  const BaselineModel m = make_random_baseline(ddpg_method(), car.spec(), 8, 2, 5);
+  const int G = b.now.n_graphs, A = car.spec().action_dim;
+  Stream rng(7, 0, 0, 0, StreamPurpose::kTrain);
+  MatT<float> y(G, A);
+  for (int i = 0; i < G; ++i)
+    for (int c = 0; c < A; ++c) y(i, c) = static_cast<float>(0.8 * (2.0 * rng.uniform() - 1.0));
+  for (float residual : {0.0f, 1.5f}) {
+    MatT<float> dy, unused;
+    ddpg_actor_objective(m.critic, b.now, y, b.nominal, residual, dy);
+    int clipped = 0;
+    for (int i = 0; i < G; ++i) {
+      for (int c = 0; c < A; ++c) {
+        MatT<float> hi = y, lo = y;
+        const float eps = 1e-3f;
+        hi(i, c) += eps;
+        lo(i, c) -= eps;
+        const double fd = (ddpg_actor_objective(m.critic, b.now, hi, b.nominal, residual, unused) -
+                           ddpg_actor_objective(m.critic, b.now, lo, b.nominal, residual, unused)) /
+                          (2.0 * eps);
+        EXPECT_NEAR(dy(i, c), fd, 1e-3 + 1e-2 * std::abs(fd)) << residual << " " << i << " " << c;
+        const float raw = b.nominal[static_cast<size_t>(i) * A + c] + residual * y(i, c);
+        if (residual > 0 && (raw <= -1.0f || raw >= 1.0f)) ++clipped;
+      }
+    }
+    if (residual > 0) {
+      EXPECT_GT(clipped, 0) << "the clip is not exercised";
+    }
+  }
+}
+
+// key residual: the actor acts on the nominal action (an actor whose outputs are 0 takes it),
+// the model file says so in its metadata and reads back, the run's state is not the default's
+TEST(DdpgTrain, AResidualActorActsOnTheNominalAction) {
+  CarEnv car;
+  TrainConfig cfg = tiny_ddpg(1);
+  cfg.ddpg.residual = 0.5;
+  DdpgTrainer tr(car, cfg);
+  EXPECT_EQ(tr.model().residual, 0.5f);
+  BaselineModel m = tr.model();
+  m.actor.head.l2.w.setZero();
+  m.actor.head.l2.b.setZero();
+  auto ep = car.make_scene(*setting_params(car.spec(), "train", 3, -1), 1);
+  ASSERT_TRUE(ep.ok());
+  SwarmGraph g;
+  EnvScratch scratch;
+  car.build_graph(*ep, g, scratch);
+  std::vector<float> acts(static_cast<size_t>(3) * car.spec().action_dim);
+  baseline_actions(car, m, *ep, g, 0, 3, acts.data());
+  EXPECT_EQ(acts, nominal_actions(car, *ep));
+  // the file keeps the scale; a default model's file has no such key
+  const TensorFile f = baseline_model_to_tensors(m);
+  EXPECT_EQ(f.metadata.at("residual"), "0.5");
+  auto back = baseline_model_from_tensors(f, "r.safetensors");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->residual, 0.5f);
+  EXPECT_EQ(baseline_model_to_tensors(DdpgTrainer(car, tiny_ddpg(1)).model()).metadata.count(
+                "residual"),
+            0u);
+  TensorFile bad = f;
+  bad.metadata["residual"] = "-1";
+  auto refused = baseline_model_from_tensors(bad, "r.safetensors");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("'residual'"), std::string::npos);
+  // training runs and moves the actor; the fingerprint names the key
+  tr.round();
+  tr.round();
+  EXPECT_NE(weights(tr.model()), weights(m));
+  EXPECT_NE(config_fingerprint(cfg), config_fingerprint(tiny_ddpg(1)));
 }
 
 }  // namespace camx

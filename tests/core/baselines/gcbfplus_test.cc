@@ -232,8 +232,8 @@ TEST(Gcbf, LossGradientsMatchFiniteDifferences) {
     const double one = gcbfplus_loss(env, cbf, target, actor, many, p, &gc1, &ga1, 1).total();
     const double two = gcbfplus_loss(env, cbf, target, actor, many, p, &gc2, &ga2, 2).total();
     EXPECT_EQ(one, two);
-    EXPECT_EQ(weights(BaselineModel{&gcbfplus_method(), name, 8, 3, E, A, ga1, gc1, {}}),
-              weights(BaselineModel{&gcbfplus_method(), name, 8, 3, E, A, ga2, gc2, {}}));
+    EXPECT_EQ(weights(BaselineModel{&gcbfplus_method(), name, 8, 3, E, A, ga1, gc1, 2.0f, {}}),
+              weights(BaselineModel{&gcbfplus_method(), name, 8, 3, E, A, ga2, gc2, 2.0f, {}}));
   }
 }
 
