@@ -36,7 +36,8 @@ BaselineModel make_random_baseline(const LearnedMethod& method, const EnvSpec& s
 
 TensorFile baseline_model_to_tensors(const BaselineModel& m);
 // every key, dtype and shape against the metadata (method, env, hidden, layers, edge_dim,
-// action_dim, residual when given), finite weights, no key outside the networks; errors name the file and key
+// action_dim, residual when given), finite weights, no key outside the networks; errors name
+// the file and key
 Result<BaselineModel> baseline_model_from_tensors(const TensorFile& f, const std::string& path);
 Result<BaselineModel> load_baseline_model(const std::string& path);
 
