@@ -1,6 +1,8 @@
 // The learned baselines' common shape (DDPG-GNN, MACBF-GNN, GCBF+): an actor network on the
-// graph with goal edges whose clipped output (GCBF+: on top of the nominal action) is the action, and a second network trained beside it
-// (DDPG: the critic Q(x, a); MACBF and GCBF+: the barrier h(x)), both in a model file of their own.
+// graph with goal edges whose clipped output (GCBF+, and a DDPG-GNN model trained with key
+// residual: on top of the nominal action) is the action, and a second network trained beside it
+// (DDPG: the critic Q(x, a); MACBF and GCBF+: the barrier h(x)), both in a model file of their
+// own.
 #pragma once
 
 #include "core/policy/method.h"
@@ -23,7 +25,8 @@ class LearnedMethod : public Method {
   virtual bool second_reads_action() const = 0;
   virtual bool second_pools() const = 0;
   // > 0: the actor's output is a residual on the nominal controller (core/policy/nominal.h),
-  // the action clip(nominal + scale x output) (GCBF+: 2); 0: the action is the clipped output
+  // the action clip(nominal + scale x output) (GCBF+: 2); 0: the action is the clipped output.
+  // A model's own (BaselineModel::residual) starts here and may differ (DDPG's key residual).
   virtual float residual_scale() const { return 0.0f; }
 };
 
