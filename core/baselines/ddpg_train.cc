@@ -20,17 +20,14 @@ void ddpg_actor_actions(const std::vector<float>& nominal, float residual, MatT<
   const int A = static_cast<int>(y.cols());
   for (Eigen::Index i = 0; i < y.rows(); ++i)
     for (int c = 0; c < A; ++c)
-      y(i, c) = std::clamp(nominal[static_cast<size_t>(i) * A + c] + residual * y(i, c), -1.0f,
-                           1.0f);
+      y(i, c) = actor_action(y(i, c), nominal[static_cast<size_t>(i) * A + c], residual);
 }
 
 double ddpg_actor_objective(const RlNetParams<float>& critic, const GraphBatch& now,
                             const MatT<float>& y, const std::vector<float>& nominal,
-                            float residual, MatT<float>& dy, PhaseClock* clock) {
+                            float residual, MatT<float>& dy, PhaseClock& c) {
   using DC = DdpgConstants;
   const int G = now.n_graphs, A = static_cast<int>(y.cols());
-  PhaseClock own;
-  PhaseClock& c = clock ? *clock : own;
   GraphBatch with_pi = now;
   MatT<float> act = y;
   ddpg_actor_actions(nominal, residual, act);
@@ -195,7 +192,7 @@ DdpgTerms DdpgTrainer::update(const std::vector<const StoredState*>& batch, uint
   });
   // the actor: -mean Q(x, pi(x)) + 0.1 mean ||output||^2, through the updated critic
   MatT<float> dpi;
-  terms.actor = ddpg_actor_objective(model_.critic, now, pa.y, b.nominal, model_.residual, dpi, &c);
+  terms.actor = ddpg_actor_objective(model_.critic, now, pa.y, b.nominal, model_.residual, dpi, c);
   RlNetParams<float> ga = model_.actor.zeros_like();
   c.time("backward", [&] { rl_backward(model_.actor, pa, dpi, ga); });
   c.time("optimiser", [&] {

@@ -44,7 +44,7 @@ void ddpg_actor_actions(const std::vector<float>& nominal, float residual, MatT<
 // => its value and d/dy (through the clip: 0 where it binds); the passes timed on `clock`
 double ddpg_actor_objective(const RlNetParams<float>& critic, const GraphBatch& now,
                             const MatT<float>& y, const std::vector<float>& nominal,
-                            float residual, MatT<float>& dy, PhaseClock* clock = nullptr);
+                            float residual, MatT<float>& dy, PhaseClock& clock);
 
 class DdpgTrainer : public BaselineTrainer {
  public:

@@ -178,10 +178,8 @@ void baseline_actions(const Env& env, const BaselineModel& m, const Episode& ep,
   for (int b = 0; b < n; ++b) {
     const float* u = nominal ? nominal + static_cast<size_t>(b) * A : own.data();
     if (scale > 0 && !nominal) nominal_action(env, ep, first + b, own.data());
-    for (int c = 0; c < A; ++c) {
-      const float raw = scale > 0 ? u[c] + scale * y(b, c) : y(b, c);
-      actions[static_cast<size_t>(b) * A + c] = std::clamp(raw, -1.0f, 1.0f);
-    }
+    for (int c = 0; c < A; ++c)
+      actions[static_cast<size_t>(b) * A + c] = actor_action(y(b, c), u[c], scale);
   }
 }
 

@@ -3,6 +3,7 @@
 // names the method, the env and the sizes; the actor's deterministic action for evaluation.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <string>
 
@@ -44,6 +45,12 @@ Result<BaselineModel> load_baseline_model(const std::string& path);
 // "was trained for env 'drone' (edge_dim 20, action_dim 4), not for 'car' (...)", or a method
 // that is not the model's
 Status baseline_fits(const BaselineModel& m, const Method& method, const EnvSpec& spec);
+
+// the action of an actor's output y for a nominal action u: clip(u + residual y) for a residual
+// actor (residual > 0), else clip(y)
+inline float actor_action(float y, float u, float residual) {
+  return std::clamp(residual > 0 ? u + residual * y : y, -1.0f, 1.0f);
+}
 
 // The actor's actions of agents first .. first + n - 1 of graph g (the env's graph without goal
 // edges), clipped to [-1, 1] => actions (n x A). A residual method adds the agents' nominal

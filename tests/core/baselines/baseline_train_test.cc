@@ -354,7 +354,8 @@ TEST(DdpgActor, ObjectiveGradientMatchesFiniteDifferences) {
     for (int c = 0; c < A; ++c) y(i, c) = static_cast<float>(0.8 * (2.0 * rng.uniform() - 1.0));
   for (float residual : {0.0f, 1.5f}) {
     MatT<float> dy, unused;
-    ddpg_actor_objective(m.critic, b.now, y, b.nominal, residual, dy);
+    PhaseClock clock;
+    ddpg_actor_objective(m.critic, b.now, y, b.nominal, residual, dy, clock);
     int clipped = 0;
     for (int i = 0; i < G; ++i) {
       for (int c = 0; c < A; ++c) {
@@ -362,9 +363,10 @@ TEST(DdpgActor, ObjectiveGradientMatchesFiniteDifferences) {
         const float eps = 1e-3f;
         hi(i, c) += eps;
         lo(i, c) -= eps;
-        const double fd = (ddpg_actor_objective(m.critic, b.now, hi, b.nominal, residual, unused) -
-                           ddpg_actor_objective(m.critic, b.now, lo, b.nominal, residual, unused)) /
-                          (2.0 * eps);
+        auto objective = [&](const MatT<float>& at) {
+          return ddpg_actor_objective(m.critic, b.now, at, b.nominal, residual, unused, clock);
+        };
+        const double fd = (objective(hi) - objective(lo)) / (2.0 * eps);
         EXPECT_NEAR(dy(i, c), fd, 1e-3 + 1e-2 * std::abs(fd)) << residual << " " << i << " " << c;
         const float raw = b.nominal[static_cast<size_t>(i) * A + c] + residual * y(i, c);
         if (residual > 0 && (raw <= -1.0f || raw >= 1.0f)) ++clipped;
