@@ -24,7 +24,6 @@
 #include "envs/registry.h"
 #include "envs/robot.h"
 #include "envs/swarm_scene.h"
-#include "envs/ur5.h"
 #include "render/landscape_view.h"
 #include "render/swarm_view.h"
 #include "render/video.h"
@@ -432,12 +431,13 @@ struct MeshArm {
   std::shared_ptr<const Robot> robot;
   std::string note;  // why there is none
 };
-MeshArm reference_arm(const std::string& reference_dir) {
+MeshArm reference_arm(const Env* arm, const std::string& reference_dir) {
   const std::string path = reference_dir + "/ur5/ur5.urdf";
+  if (!arm) return {nullptr, "no env of robot arms"};
   if (!path_exists(path)) return {nullptr, "no " + path};
-  auto mesh = load_robot(path, {}, ur5::kDof);
+  auto mesh = load_env_robot(*arm, path, "", nullptr);
   if (!mesh) return {nullptr, mesh.error().message};
-  return {std::make_shared<const Robot>(std::move(*mesh)), ""};
+  return {*mesh, ""};
 }
 
 struct UrRenderFigures {
@@ -500,17 +500,23 @@ struct UrFigures {
 UrFigures bench_ur5_collision(const Env* arm, int checks, const MeshArm& mesh) {
   UrFigures f;
   f.checks = checks;
-  std::vector<double> q(static_cast<size_t>(checks) * 4 * ur5::kDof);
+  const ArmFixtures* fixtures = arm ? env_fixtures(*arm) : nullptr;
+  if (!fixtures) {
+    f.error = "no env of robot arms";
+    return f;
+  }
+  const size_t dof = static_cast<size_t>(fixtures->dof);
+  std::vector<double> q(static_cast<size_t>(checks) * 4 * dof);
   Stream rng(5, 0, 0, 0, StreamPurpose::kScene);
   for (double& v : q) v = rng.uniform(-3.14159265f, 3.14159265f);
   auto time = [&](std::shared_ptr<const Robot> robot, double& us, double& narrow) {
-    ArmCollision c(std::move(robot), ur5::bases(), ur5::cubes());
+    ArmCollision c(std::move(robot), fixtures->bases, fixtures->boxes);
     const int arms[4] = {0, 1, 2, 3};
     uint8_t hit[4];
     int64_t pairs = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < checks; ++k) {
-      c.check(arms, 4, q.data() + static_cast<size_t>(k) * 4 * ur5::kDof, hit);
+      c.check(arms, 4, q.data() + static_cast<size_t>(k) * 4 * dof, hit);
       pairs += c.narrow_tests();
     }
     us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
@@ -518,10 +524,6 @@ UrFigures bench_ur5_collision(const Env* arm, int checks, const MeshArm& mesh) {
     narrow = static_cast<double>(pairs) / checks;
   };
   // the built-in description, as the env loads it
-  if (!arm) {
-    f.error = "no env of robot arms";
-    return f;
-  }
   const std::shared_ptr<const Robot> builtin = env_robot(*arm);
   if (!builtin) {
     f.error = "the ur5 env's built-in description does not load";
@@ -1001,7 +1003,7 @@ const std::vector<BenchSection>& bench_sections() {
       {"training", bench_section_training},
       {"render", bench_section_render},
       {"ur5", [](Bench& b) {
-         b.mesh_arm = reference_arm(b.a.reference_dir);
+         b.mesh_arm = reference_arm(arms_env(), b.a.reference_dir);
          bench_section_ur5_frames(b);
          bench_section_ur5_collision(b);
        }}};
