@@ -241,6 +241,11 @@ TEST(EvalCli, BenchPrintsEveryFigureAsJson) {
   EXPECT_GT(share, 0.9);
   EXPECT_LE(share, 1.0 + 1e-9);
   EXPECT_TRUE(car["projected_recipe_minutes"].is_null());
+  // the arms' sections find their env, its fixtures and its built-in description
+  EXPECT_FALSE(j["ur5_collision"].contains("error")) << j["ur5_collision"].dump();
+  EXPECT_GT(j["ur5_collision"]["primitive_us"].get<double>(), 0.0);
+  EXPECT_GT(j["ur5_collision"]["primitive_narrow_tests"].get<double>(), 0.0);
+  EXPECT_GT(j["ur5_render"]["frames"].get<int>(), 0);
 }
 
 TEST(EvalCli, BenchRunsTheNamedSectionsOnly) {
