@@ -13,6 +13,7 @@
 #include "core/policy/ddpg.h"
 #include "core/policy/greedy.h"
 #include "core/policy/macbf.h"
+#include "core/policy/nominal.h"
 #include "core/policy/orca.h"
 #include "core/policy/potential_field.h"
 #include "envs/car.h"
@@ -248,6 +249,49 @@ TEST(Policy, EstimatedPreferenceCostsChooseWhatExactCostsChoose) {
   }
   EXPECT_EQ(compared, 2 * 3 * 40 * 24 * 6);
   EXPECT_GT(estimated, 2 * 3 * 40 * 24 / 2) << "most agents' costs are estimated";
+}
+
+// The nominal action of the learned CBF methods takes the dubins lattice's costs estimated too
+// and picks the point the exact costs pick (ties to the first): along episodes with agents
+// parked on their goals, and with quantised costs, whose ties the estimates do not see.
+TEST(Policy, EstimatedCostsGiveTheExactNominalAction) {
+  DubinsEnv dubins;
+  ExactDubins exact;
+  TiedDubins tied;
+  ExactTiedDubins tied_exact;
+  int compared = 0, differ = 0;
+  for (auto [env, reference] :
+       {std::pair<const Env*, const Env*>{&dubins, &exact}, {&tied, &tied_exact}}) {
+    auto ep = dubins.make_scene(SceneParams{"custom", 24, 6, 2.0, false, -1, 1, 3}, 41);
+    ASSERT_TRUE(ep.ok());
+    for (int i = 0; i < ep->n_agents; i += 6) {
+      ep->goal[i] = ep->var(DubinsEnv::kX)[i];
+      ep->goal[ep->n_agents + i] = ep->var(DubinsEnv::kY)[i];
+      ep->var(DubinsEnv::kV)[i] = 0.0f;
+    }
+    for (int step = 0; step < 30; ++step) {
+      const std::vector<float> u = nominal_actions(*env, *ep),
+                               ref = nominal_actions(*reference, *ep);
+      ASSERT_EQ(u, ref) << "step " << step;
+      compared += ep->n_agents;
+      // the lowest estimate alone would pick other points of the tied lattice
+      if (env == &tied) {
+        const int k = nominal_lattice_points(2), n = k * k;
+        std::vector<float> lattice(2 * n), cost(n), err(n);
+        for (int j = 0; j < n; ++j)
+          for (int d = 0; d < 2; ++d)
+            lattice[2 * j + d] = -1.0f + 2.0f * ((d == 0 ? j : j / k) % k) / (k - 1);
+        for (int i = 0; i < ep->n_agents; ++i) {
+          ASSERT_TRUE(env->preference_estimate(*ep, i, lattice.data(), n, cost.data(), err.data()));
+          const size_t j = std::min_element(cost.begin(), cost.end()) - cost.begin();
+          differ += lattice[2 * j] != u[2 * i] || lattice[2 * j + 1] != u[2 * i + 1];
+        }
+      }
+      dubins.step(*ep, u.data());
+    }
+  }
+  EXPECT_EQ(compared, 2 * 30 * 24);
+  EXPECT_GT(differ, 0) << "the quantised costs tie";
 }
 
 namespace {
