@@ -18,7 +18,9 @@ int sweep_main(int argc, char** argv) {
                                      "worker threads (0: all cores; overrides the file's)",
                                      cxxopts::value<std::string>())(
       "force", "move results of another version of the file aside and start over")(
-      "quiet", "no progress line")("h,help", "show this help");
+      "rerun-changed",
+      "run again the episodes of models whose files changed since they ran (their rows moved "
+      "aside)")("quiet", "no progress line")("h,help", "show this help");
   auto add = opts.add_options();
   add_memory_flag(add);
   opts.parse_positional({"file"});
@@ -46,6 +48,7 @@ int sweep_main(int argc, char** argv) {
   if (request.threads && *request.threads < 0)
     return fail("sweep", "--threads must be >= 0, got " + std::to_string(*request.threads));
   request.force = r.count("force") > 0;
+  request.rerun_changed = r.count("rerun-changed") > 0;
   Terminal term("sweep", r.count("quiet") > 0, true);
   std::string report;
   const run::RunStatus st = run::run_sweep(request, term.hooks(), report);

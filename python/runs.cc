@@ -128,9 +128,10 @@ py::dict evaluate(const std::optional<py::object>& scenario, const py::object& p
   return table_columns(outcome.single_episodes);
 }
 
-// sweep(file, out=None, threads=None, shard=1, shards=1, force=False, progress=None)
+// sweep(file, out=None, threads=None, shard=1, shards=1, force=False, rerun_changed=False,
+//       progress=None)
 py::dict sweep(const py::object& file, const std::optional<py::object>& out,
-               std::optional<int> threads, int shard, int shards, bool force,
+               std::optional<int> threads, int shard, int shards, bool force, bool rerun_changed,
                const py::object& progress) {
   run::SweepRequest request;
   request.file = path_or_str(file, "file");
@@ -139,6 +140,7 @@ py::dict sweep(const py::object& file, const std::optional<py::object>& out,
   request.shard = shard;
   request.shards = shards;
   request.force = force;
+  request.rerun_changed = rerun_changed;
   std::vector<std::string> warnings;
   std::string report;
   run::Table rows;
@@ -159,7 +161,8 @@ void bind_runs(py::module_& m) {
         "columns of episodes.csv as numpy arrays; files are written only when out= is given.");
   m.def("sweep", &sweep, py::arg("file"), py::kw_only(), py::arg("out") = py::none(),
         py::arg("threads") = py::none(), py::arg("shard") = 1, py::arg("shards") = 1,
-        py::arg("force") = false, py::arg("progress") = py::none(),
+        py::arg("force") = false, py::arg("rerun_changed") = false,
+        py::arg("progress") = py::none(),
         "Runs (or resumes) a sweep file into its directory => the columns of episodes.csv.");
   m.def("read_table", &read_table, py::arg("path"), "A camx CSV file as a dict of columns.");
 }

@@ -197,6 +197,25 @@ RunStatus check_sweep(const std::string& file, std::string& report) {
 
 namespace {
 
+// The models of the spec whose files changed since a directory's rows ran with them (the
+// fingerprints its manifest records; a manifest without one says nothing), and what changed:
+// "model 'ddpg' (PATH: fingerprint A when they ran, B now)".
+std::set<std::string> changed_models(const json& manifest, const SweepSpec& spec,
+                                     std::string& what) {
+  std::set<std::string> changed;
+  const json models = manifest.value("models", json::object());
+  for (const SweepModel& m : spec.models) {
+    if (!models.is_object() || !models.contains(m.name) || !models[m.name].is_object()) continue;
+    const std::string old = models[m.name].value("fnv1a64", std::string());
+    const std::string now = file_fingerprint(m.path);
+    if (old.empty() || old == now) continue;
+    changed.insert(m.name);
+    what += (what.empty() ? "" : "; ") + ("model '" + m.name + "' (" + m.path + ": fingerprint " +
+                                          old + " when they ran, " + now + " now)");
+  }
+  return changed;
+}
+
 // One run of a sweep into its directory: the manifest (what ran, where, from what), the rows
 // found there and those this run adds, the episodes file appended row by row.
 class SweepSession {
@@ -226,6 +245,8 @@ class SweepSession {
     const int64_t j = sweep_job(spec_, p, r, k);
     return j % a_.shards == a_.shard - 1 && !done_.count(j);
   }
+  // the rows of the changed models moved into OUT/replaced-<time>/episodes.csv, to run again
+  RunStatus rerun_models(const std::set<std::string>& changed, const std::string& what);
   // the pending cases of (point, run) that are traced (or not) through the engine
   std::string run_cases_of(int p, int r, bool traced, LineAppender& f);
   void write_manifest(const std::string& status);
@@ -251,6 +272,8 @@ RunStatus SweepSession::open() {
   if (ec)
     return bad_input("cannot create the output directory " + out_.string() + ": " + ec.message());
   json manifest = json::object();
+  std::set<std::string> changed;
+  std::string changed_what;
   if (path_exists(manifest_path_)) {
     try {
       manifest = json::parse(read_all(manifest_path_));
@@ -263,6 +286,7 @@ RunStatus SweepSession::open() {
     // not say): rows drawn otherwise are not resumed
     const bool old_pref = manifest.value("preferred_candidate", false);
     const bool pref = spec_.base.policy.preferred_candidate;
+    changed = changed_models(manifest, spec_, changed_what);
     std::string why;
     if (old_hash != hash_)
       why = "results of another version of the scenario file (fingerprint " + old_hash + ", now " +
@@ -274,6 +298,9 @@ RunStatus SweepSession::open() {
             (old_pref ? "with the env's preferred action as a candidate"
                       : "with uniform candidates only") +
             " (preferred_candidate: " + (pref ? "true" : "false") + " now)";
+    else if (!changed.empty() && !a_.rerun_changed)
+      why = "results of other versions of " + changed_what +
+            " (--rerun-changed runs only their episodes again)";
     if (!why.empty()) {
       if (!a_.force)
         return bad_input(out_.string() + " holds " + why +
@@ -289,6 +316,7 @@ RunStatus SweepSession::open() {
                          ec.message());
       hooks_.warn("moved the old results into " + aside.string());
       manifest = json::object();
+      changed.clear();
     }
   } else if (path_exists(episodes_)) {
     return bad_input(episodes_.string() +
@@ -297,6 +325,8 @@ RunStatus SweepSession::open() {
   auto old_rows = read_rows(spec_, episodes_, true, &hooks_);
   if (!old_rows) return bad_input(old_rows.error().message);
   rows_ = std::move(*old_rows);
+  if (!changed.empty())
+    if (RunStatus st = rerun_models(changed, changed_what); !st.ok()) return st;
   for (const SweepRow& r : rows_) done_.insert(sweep_job(spec_, r.point, r.run, r.case_index));
 
   wall_.assign(spec_.points.size(), 0.0);
@@ -324,6 +354,26 @@ RunStatus SweepSession::open() {
   std::string err;
   if (!write_atomic(scenario_copy, read_all(a_.file), err)) return bad_input(err);
   write_manifest("running");
+  return {};
+}
+
+RunStatus SweepSession::rerun_models(const std::set<std::string>& changed,
+                                     const std::string& what) {
+  std::vector<SweepRow> keep, moved;
+  for (SweepRow& r : rows_)
+    (changed.count(spec_.runs[r.run].model) ? moved : keep).push_back(std::move(r));
+  rows_ = std::move(keep);
+  if (moved.empty()) return {};
+  const fs::path aside = out_ / ("replaced-" + utc_now());
+  std::error_code ec;
+  fs::create_directories(aside, ec);
+  std::string err;
+  // the moved rows on disk before episodes.csv loses them
+  if (ec || !write_atomic(aside / "episodes.csv", episodes_text(spec_, moved), err) ||
+      !write_atomic(episodes_, episodes_text(spec_, rows_), err))
+    return failed(err.empty() ? "cannot create " + aside.string() + ": " + ec.message() : err);
+  hooks_.warn("moved the " + std::to_string(moved.size()) + " episodes of " + what + " into " +
+              (aside / "episodes.csv").string() + "; they run again");
   return {};
 }
 
@@ -564,7 +614,23 @@ struct MergeState {
   std::vector<SweepRow> rows;
   std::map<int64_t, std::string> by_job;
   std::vector<double> wall;
+  json models;  // the first directory's models (name => path, fingerprint)
 };
+
+// an error when directory d ran a model whose file differs from the first directory's
+Status same_models(const std::string& d, const std::string& first, const json& models,
+                   const json& ours) {
+  if (!models.is_object() || !ours.is_object()) return Ok{};
+  for (const auto& [name, m] : ours.items()) {
+    if (!models.contains(name) || !m.is_object() || !models[name].is_object()) continue;
+    const std::string a = models[name].value("fnv1a64", std::string());
+    const std::string b = m.value("fnv1a64", std::string());
+    if (!a.empty() && !b.empty() && a != b)
+      return Error{d + " holds results of another version of model '" + name + "' (fingerprint " +
+                   b + ", " + first + " " + a + ")"};
+  }
+  return Ok{};
+}
 
 // one shard directory's manifest and rows into the merge (first: the first directory, for
 // messages); an error when it holds another scenario's or another candidate draw's results, or a
@@ -586,6 +652,7 @@ Status read_shard_dir(const std::string& d, const std::string& first, MergeState
     st.hash = h;
     st.pref = m.value("preferred_candidate", false);
     st.wall.assign(st.spec->points.size(), 0.0);
+    st.models = m.value("models", json::object());
   } else if (h != st.hash) {
     return Error{d + " holds results of another scenario (fingerprint " + h + ", not " + st.hash +
                  ")"};
@@ -594,6 +661,7 @@ Status read_shard_dir(const std::string& d, const std::string& first, MergeState
                  (st.pref ? "with uniform candidates only" : "with the preferred candidate") +
                  ", " + first + " " + (st.pref ? "with the preferred candidate" : "without it")};
   }
+  if (Status s = same_models(d, first, st.models, m.value("models", json::object())); !s) return s;
   const auto [shard, n] = shard_of(m.value("shard", std::string("1/1")));
   st.shards = (st.shards == 0 || st.shards == n) && n > 0 ? n : -1;
   st.shard_dirs[shard] = d;
@@ -650,7 +718,12 @@ RunStatus merge_sweeps(const std::vector<std::string>& dirs, const std::string& 
   std::error_code ec;
   std::string err;
   json models = json::object();
-  for (const SweepModel& m : spec->models) models[m.name] = {{"path", m.path}};
+  for (const SweepModel& m : spec->models) {
+    models[m.name] = {{"path", m.path}};
+    if (st.models.contains(m.name) && st.models[m.name].is_object() &&
+        st.models[m.name].contains("fnv1a64"))
+      models[m.name]["fnv1a64"] = st.models[m.name]["fnv1a64"];
+  }
   json manifest = {{"camx_version", CAMX_VERSION},
                    {"git_revision", git_revision()},
                    {"scenario", {{"fnv1a64", hash}}},

@@ -18,6 +18,9 @@ struct SweepRequest {
   int shard = 1, shards = 1;       // run the jobs j with j % shards == shard - 1
   std::optional<int> threads;      // else the file's (results do not depend on it)
   bool force = false;              // move results of another scenario version aside
+  // run again the episodes of the models whose files changed since they ran (their rows moved
+  // aside, every other row kept); without it such a directory is refused
+  bool rerun_changed = false;
 };
 
 // runs the request's missing episodes; stops (kInterrupted, every finished row kept) when

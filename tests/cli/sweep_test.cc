@@ -383,3 +383,59 @@ TEST(SweepCli, AChangedScenarioIntoAnOldDirectoryIsRefusedUnlessForced) {
 }
 
 }  // namespace camx
+
+namespace camx {
+
+namespace {
+
+// a random Car CAM of that seed at path
+void write_small_model(const std::string& path, uint64_t seed) {
+  ASSERT_TRUE(write_safetensors(
+                  path, cam_model_to_tensors(make_random_cam_model(16, 2, 9, 1, seed, "car", 0.0f)))
+                  .ok());
+}
+
+}  // namespace
+
+// A model file that changed since a directory's rows ran with it: the sweep refuses to mix the
+// two (nothing touched), --rerun-changed moves only that model's rows aside and runs them again,
+// and shards that ran different versions do not merge.
+TEST(SweepCli, AChangedModelIsRefusedOrRunAgainAlone) {
+  const std::string dir = test::temp_dir("sweep");
+  write_small_model(dir + "/m.safetensors", 4);
+  const std::string file = write_sweep(
+      dir,
+      "env: car\nsetting: mixed\nmethods: [cam, greedy]\nmodel: m.safetensors\n"
+      "grid:\n  agents: [2, 6]\n  size: [4]\ncases: 3\nseed: 7\nmax_steps: 30\ncandidates: 64\n");
+  std::string out;
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/o", &out), 0) << out;
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/s1 --shard 1/2", &out), 0) << out;
+  const std::string before = test::read_text(dir + "/o/episodes.csv");
+  fs::copy_file(kModel, dir + "/m.safetensors", fs::copy_options::overwrite_existing);
+  EXPECT_EQ(run_sweep(file + " --out " + dir + "/o", &out), 2) << out;
+  EXPECT_NE(out.find("other versions of model 'm' (" + dir + "/m.safetensors: fingerprint "),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("--rerun-changed"), std::string::npos) << out;
+  EXPECT_EQ(test::read_text(dir + "/o/episodes.csv"), before);
+  // the new model's rows equal a fresh run's; greedy's are the old ones, kept
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/o --rerun-changed", &out), 0) << out;
+  EXPECT_NE(out.find("moved the 6 episodes of model 'm'"), std::string::npos) << out;
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/fresh", &out), 0) << out;
+  EXPECT_EQ(test::read_text(dir + "/o/episodes.csv"), test::read_text(dir + "/fresh/episodes.csv"));
+  EXPECT_NE(test::read_text(dir + "/o/episodes.csv"), before);
+  int aside = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/o"))
+    if (e.path().filename().string().rfind("replaced-", 0) == 0)
+      aside = rows_of((e.path() / "episodes.csv").string());
+  EXPECT_EQ(aside, 6) << "the old model's rows are kept aside";
+  // the directory now records the new file: a plain resume runs nothing
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/o", &out), 0) << out;
+  // shard 1 ran the old file, shard 2 the new one
+  ASSERT_EQ(run_sweep(file + " --out " + dir + "/s2 --shard 2/2", &out), 0) << out;
+  EXPECT_EQ(test::run(kCamx + " merge " + dir + "/s1 " + dir + "/s2 --out " + dir + "/m", &out), 2)
+      << out;
+  EXPECT_NE(out.find("another version of model 'm'"), std::string::npos) << out;
+}
+
+}  // namespace camx
