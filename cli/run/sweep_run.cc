@@ -197,17 +197,25 @@ RunStatus check_sweep(const std::string& file, std::string& report) {
 
 namespace {
 
-// The models of the spec whose files changed since a directory's rows ran with them (the
-// fingerprints its manifest records; a manifest without one says nothing), and what changed:
-// "model 'ddpg' (PATH: fingerprint A when they ran, B now)".
+// each model's file fingerprint, by name, read once per session
+std::map<std::string, std::string> model_fingerprints(const SweepSpec& spec) {
+  std::map<std::string, std::string> f;
+  for (const SweepModel& m : spec.models) f[m.name] = file_fingerprint(m.path);
+  return f;
+}
+
+// The models of the spec whose files (their fingerprints now) changed since a directory's rows ran
+// with them (the fingerprints its manifest records; a manifest without one says nothing), and
+// what changed: "model 'ddpg' (PATH: fingerprint A when they ran, B now)".
 std::set<std::string> changed_models(const json& manifest, const SweepSpec& spec,
+                                     const std::map<std::string, std::string>& fingerprints,
                                      std::string& what) {
   std::set<std::string> changed;
   const json models = manifest.value("models", json::object());
   for (const SweepModel& m : spec.models) {
     if (!models.is_object() || !models.contains(m.name) || !models[m.name].is_object()) continue;
     const std::string old = models[m.name].value("fnv1a64", std::string());
-    const std::string now = file_fingerprint(m.path);
+    const std::string& now = fingerprints.at(m.name);
     if (old.empty() || old == now) continue;
     changed.insert(m.name);
     what += (what.empty() ? "" : "; ") + ("model '" + m.name + "' (" + m.path + ": fingerprint " +
@@ -272,6 +280,7 @@ RunStatus SweepSession::open() {
   if (ec)
     return bad_input("cannot create the output directory " + out_.string() + ": " + ec.message());
   json manifest = json::object();
+  const std::map<std::string, std::string> fingerprints = model_fingerprints(spec_);
   std::set<std::string> changed;
   std::string changed_what;
   if (path_exists(manifest_path_)) {
@@ -286,7 +295,7 @@ RunStatus SweepSession::open() {
     // not say): rows drawn otherwise are not resumed
     const bool old_pref = manifest.value("preferred_candidate", false);
     const bool pref = spec_.base.policy.preferred_candidate;
-    changed = changed_models(manifest, spec_, changed_what);
+    changed = changed_models(manifest, spec_, fingerprints, changed_what);
     std::string why;
     if (old_hash != hash_)
       why = "results of another version of the scenario file (fingerprint " + old_hash + ", now " +
@@ -338,7 +347,7 @@ RunStatus SweepSession::open() {
   }
   models_ = json::object();
   for (const SweepModel& m : spec_.models) {
-    models_[m.name] = {{"path", m.path}, {"fnv1a64", file_fingerprint(m.path)}};
+    models_[m.name] = {{"path", m.path}, {"fnv1a64", fingerprints.at(m.name)}};
     if (!m.model) continue;
     // a CAM's threshold, and how it was chosen when its file has one per setting
     models_[m.name]["threshold"] = m.model->threshold;

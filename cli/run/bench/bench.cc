@@ -526,7 +526,7 @@ UrFigures bench_ur5_collision(const Env* arm, int checks, const MeshArm& mesh) {
   // the built-in description, as the env loads it
   const std::shared_ptr<const Robot> builtin = env_robot(*arm);
   if (!builtin) {
-    f.error = "the ur5 env's built-in description does not load";
+    f.error = "the " + arm->spec().name + " env's built-in description does not load";
     return f;
   }
   time(builtin, f.primitive_us, f.primitive_narrow);
