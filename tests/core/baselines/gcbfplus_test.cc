@@ -411,7 +411,8 @@ TEST(GcbfTrain, RolloutSafeLabelsAreStoredAndDeterministic) {
     GcbfTrainer tr(car, cfg);
     while (!tr.done()) tr.round();
     w[threads - 1] = weights(tr.model());
-    const Tensor& rows = tr.state().tensors.at("all.rows");
+    const TensorFile state = tr.state();  // by value: the rows live as long as it does
+    const Tensor& rows = state.tensors.at("all.rows");
     const int width = car.spec().action_dim + 1;
     for (size_t at = width - 1; at < rows.data.size(); at += width)
       ++kinds.at(static_cast<size_t>(rows.data[at]));
