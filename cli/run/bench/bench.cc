@@ -1002,7 +1002,8 @@ const std::vector<BenchSection>& bench_sections() {
       {"scenes", bench_section_scenes},
       {"training", bench_section_training},
       {"render", bench_section_render},
-      {"ur5", [](Bench& b) {
+      // named after the arms env (the UR5), not spelled here
+      {arms_env() ? arms_env()->spec().name : std::string("arms"), [](Bench& b) {
          b.mesh_arm = reference_arm(arms_env(), b.a.reference_dir);
          bench_section_ur5_frames(b);
          bench_section_ur5_collision(b);
